@@ -1,0 +1,34 @@
+// Shared by every full-screen pass: the push-constant block (mirrors `PassConstants` in
+// src/ssao/params.rs, 96 bytes) and the view-space reconstruction.
+//
+// View space here is x right, y down, z forward (z = linear view depth > 0): the camera's
+// right-handed view space turned 180 degrees about x, so pixel axes and view axes agree.
+
+layout(push_constant) uniform Push {
+    vec2 full_size;
+    vec2 inv_full_size;
+    vec2 tan_half;         // tan(fov/2) on x and y
+    vec2 quarter_size;     // ceil(full_size / 4)
+    vec4 jitter;           // the per-pass jitter of a deinterleaved layer pass
+    float radius;          // R, in view units
+    float neg_inv_r2;      // -1 / R^2
+    float radius_to_screen;// 0.5 * H / tan(fovy/2): view units at z = 1 to pixels
+    float bias;
+    float ao_scale;        // 1 / (1 - bias)
+    float power;
+    float sharpness;       // blur sharpness per view unit
+    float near_z;
+    float far_z;           // background depth
+    int layer;             // layer index (AO pass) or first layer (deinterleave)
+    int mode;              // blur axis, or composite output
+    int flags;
+} pc;
+
+const int FLAG_RANDOMIZE = 1;
+
+ivec2 full_max() { return ivec2(pc.full_size) - 1; }
+
+vec3 view_pos(ivec2 px, float z) {
+    vec2 ndc = (vec2(px) + 0.5) * pc.inv_full_size * 2.0 - 1.0;
+    return vec3(ndc * pc.tan_half * z, z);
+}

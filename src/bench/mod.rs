@@ -1,0 +1,119 @@
+//! The headless benchmark: both modes in one run, alternating frame by frame so that
+//! clock and thermal drift hit both alike; per-pass GPU times from timestamp queries,
+//! read from each frame-in-flight's pool only after its fence, so the queue never waits.
+
+pub mod plot;
+pub mod report;
+pub mod stats;
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use crate::cli::BenchArgs;
+use crate::error::Result;
+use crate::scene::{Camera, Scene};
+use crate::ssao::{FrameSettings, Mode, Renderer, Show};
+use crate::vk::commands::FrameSlot;
+use crate::vk::timer::{GpuTimer, ScopeTime};
+use crate::vk::Gpu;
+use report::{Report, RunResult};
+
+const FRAMES_IN_FLIGHT: usize = 2;
+const TIMESTAMPS_PER_FRAME: u32 = 128;
+
+/// One frame's scope times, for one mode.
+type Samples = BTreeMap<Mode, Vec<Vec<ScopeTime>>>;
+
+pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs) -> Result<()> {
+    let base = args.ao.params();
+    base.validate()?;
+    let radii = args.radii.clone().unwrap_or_else(|| vec![base.radius]);
+    for &radius in &radii {
+        crate::ssao::AoParams { radius, ..base.clone() }.validate()?;
+    }
+    for &(w, h) in &args.sizes {
+        crate::ssao::targets::check_size(gpu, w, h)?;
+    }
+    let total = (args.sizes.len() * radii.len() * args.modes.len()) as u64 * u64::from(args.warmup + args.frames);
+    let progress = indicatif::ProgressBar::new(total).with_style(
+        indicatif::ProgressStyle::with_template("{msg:>28} [{bar:30}] {pos}/{len} frames, {eta} left")
+            .expect("a valid template")
+            .progress_chars("=> "),
+    );
+
+    let mut results = Vec::new();
+    for &(width, height) in &args.sizes {
+        let renderer = Renderer::new(gpu, scene, width, height)?;
+        for &radius in &radii {
+            progress.set_message(format!("{width}x{height}, radius {radius} m"));
+            let params = crate::ssao::AoParams { radius, ..base.clone() };
+            let samples = measure(&renderer, &params, camera, args, &progress)?;
+            for (mode, frames) in samples {
+                results.push(RunResult::new(width, height, radius, mode, renderer.targets.memory_for(mode), &frames));
+            }
+        }
+    }
+    progress.finish_and_clear();
+
+    let report = Report::new(gpu, scene, camera, &base, args, results);
+    report.print_table();
+    if let Some(path) = &args.json {
+        report.write_json(path)?;
+        println!("wrote {}", path.display());
+    }
+    if let Some(path) = &args.csv {
+        report.write_csv(path)?;
+        println!("wrote {}", path.display());
+    }
+    if let Some(path) = &args.plot {
+        plot::write_svg(&report, path)?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// Warm-up and measured frames of every mode, interleaved: frame k runs mode k % n.
+fn measure(
+    renderer: &Renderer,
+    params: &crate::ssao::AoParams,
+    camera: Camera,
+    args: &BenchArgs,
+    progress: &indicatif::ProgressBar,
+) -> Result<Samples> {
+    let gpu = &renderer.gpu;
+    let mut slots = Vec::new();
+    for _ in 0..FRAMES_IN_FLIGHT {
+        slots.push((FrameSlot::new(&renderer.pool)?, GpuTimer::new(gpu, TIMESTAMPS_PER_FRAME)?, None::<(Mode, bool)>));
+    }
+    let modes = &args.modes;
+    let per_mode = args.warmup + args.frames;
+    let mut samples: Samples = modes.iter().map(|&m| (m, Vec::new())).collect();
+    let collect = |slot: &(FrameSlot, GpuTimer, Option<(Mode, bool)>), samples: &mut Samples| -> Result<()> {
+        if let Some((mode, measured)) = slot.2 {
+            let times = slot.1.results()?;
+            if measured {
+                samples.get_mut(&mode).expect("mode listed").push(times);
+            }
+        }
+        Ok(())
+    };
+    for k in 0..per_mode as usize * modes.len() {
+        let mode = modes[k % modes.len()];
+        let measured = k / modes.len() >= args.warmup as usize;
+        let slot = &mut slots[k % FRAMES_IN_FLIGHT];
+        // begin() waits for this slot's previous frame, whose timings are then final.
+        let cmd = slot.0.begin()?;
+        collect(slot, &mut samples)?;
+        let settings = FrameSettings { mode, show: Show::Ao, params: params.clone(), camera, poison: false };
+        renderer.record(cmd, &settings, Some(&mut slot.1));
+        slot.0.submit(&[], &[])?;
+        slot.2 = Some((mode, measured));
+        progress.inc(1);
+    }
+    for slot in &mut slots {
+        slot.0.wait()?;
+        collect(slot, &mut samples)?;
+        slot.2 = None;
+    }
+    Ok(samples)
+}

@@ -1,0 +1,260 @@
+//! Benchmark results: the table on stdout, JSON and CSV for comparing GPUs.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use super::stats::Stats;
+use crate::cli::BenchArgs;
+use crate::error::{Error, Result};
+use crate::scene::{Camera, Scene};
+use crate::ssao::{AoParams, Mode};
+use crate::vk::context::DeviceChoice;
+use crate::vk::timer::ScopeTime;
+use crate::vk::Gpu;
+
+pub const FRAME: &str = "frame";
+pub const BEFORE_AO: [&str; 2] = ["depth pre-pass", "linear depth"];
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct PassResult {
+    pub name: String,
+    /// 0: the whole frame; 1: a pass; 2: a layer inside the 16-layer pass.
+    pub depth: u32,
+    #[serde(flatten)]
+    pub stats: Stats,
+}
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct RunResult {
+    pub width: u32,
+    pub height: u32,
+    pub radius_m: f32,
+    pub mode: Mode,
+    pub gpu_memory_bytes: u64,
+    pub passes: Vec<PassResult>,
+    /// Everything after the linear depth, per frame.
+    pub ao_pipeline: Stats,
+    /// The AO passes alone: the full-res pass, or the 16 layer passes together.
+    pub ao_stage: Stats,
+    pub frame: Stats,
+    /// Frame mean minus the sum of the passes' means: barriers and gaps between passes.
+    pub unattributed_mean_ms: f64,
+}
+
+fn scope_ms(frame: &[ScopeTime], name: &str) -> f64 {
+    frame.iter().filter(|s| s.name == name).map(|s| s.ms).sum()
+}
+
+pub fn ao_stage_name(mode: Mode) -> &'static str {
+    match mode {
+        Mode::Full => "ao full-res",
+        Mode::Deinterleaved => "ao 16 layers",
+    }
+}
+
+impl RunResult {
+    pub fn new(width: u32, height: u32, radius_m: f32, mode: Mode, gpu_memory_bytes: u64, frames: &[Vec<ScopeTime>]) -> RunResult {
+        let mut names: Vec<(String, u32)> = Vec::new();
+        for frame in frames {
+            for s in frame {
+                if !names.iter().any(|(n, _)| *n == s.name) {
+                    names.push((s.name.clone(), s.depth));
+                }
+            }
+        }
+        let series = |f: &dyn Fn(&[ScopeTime]) -> f64| -> Vec<f64> { frames.iter().map(|fr| f(fr)).collect() };
+        let passes: Vec<PassResult> = names
+            .iter()
+            .map(|(name, depth)| PassResult { name: name.clone(), depth: *depth, stats: Stats::of(&series(&|fr| scope_ms(fr, name))) })
+            .collect();
+        let frame = Stats::of(&series(&|fr| scope_ms(fr, FRAME)));
+        let ao_pipeline = Stats::of(&series(&|fr| scope_ms(fr, FRAME) - BEFORE_AO.iter().map(|n| scope_ms(fr, n)).sum::<f64>()));
+        let ao_stage = Stats::of(&series(&|fr| scope_ms(fr, ao_stage_name(mode))));
+        let attributed: f64 = passes.iter().filter(|p| p.depth == 1).map(|p| p.stats.mean_ms).sum();
+        RunResult {
+            width,
+            height,
+            radius_m,
+            mode,
+            gpu_memory_bytes,
+            passes,
+            ao_pipeline,
+            ao_stage,
+            frame,
+            unattributed_mean_ms: frame.mean_ms - attributed,
+        }
+    }
+}
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Ratio {
+    pub width: u32,
+    pub height: u32,
+    pub radius_m: f32,
+    /// full / deinterleaved, medians of the AO passes alone.
+    pub ao_stage: f64,
+    /// full / deinterleaved, medians of everything after the linear depth.
+    pub ao_pipeline: f64,
+}
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Report {
+    pub device: DeviceChoice,
+    pub timestamp_period_ns: f32,
+    pub scene: String,
+    pub triangles: usize,
+    pub camera: Camera,
+    pub params: AoParams,
+    pub warmup_frames: u32,
+    pub measured_frames: u32,
+    pub git_commit: String,
+    pub results: Vec<RunResult>,
+    pub ratios: Vec<Ratio>,
+}
+
+impl Report {
+    pub fn new(gpu: &Gpu, scene: &Scene, camera: Camera, params: &AoParams, args: &BenchArgs, results: Vec<RunResult>) -> Report {
+        let mut ratios = Vec::new();
+        for full in results.iter().filter(|r| r.mode == Mode::Full) {
+            let twin = results
+                .iter()
+                .find(|r| r.mode == Mode::Deinterleaved && r.width == full.width && r.height == full.height && r.radius_m == full.radius_m);
+            if let Some(d) = twin {
+                ratios.push(Ratio {
+                    width: full.width,
+                    height: full.height,
+                    radius_m: full.radius_m,
+                    ao_stage: full.ao_stage.median_ms / d.ao_stage.median_ms,
+                    ao_pipeline: full.ao_pipeline.median_ms / d.ao_pipeline.median_ms,
+                });
+            }
+        }
+        Report {
+            device: gpu.choice.clone(),
+            timestamp_period_ns: gpu.properties.limits.timestamp_period,
+            scene: scene.path.display().to_string(),
+            triangles: scene.triangle_count(),
+            camera,
+            params: params.clone(),
+            warmup_frames: args.warmup,
+            measured_frames: args.frames,
+            git_commit: env!("GIT_COMMIT").to_string(),
+            results,
+            ratios,
+        }
+    }
+
+    pub fn table(&self) -> String {
+        let mut out = String::new();
+        let d = &self.device;
+        let _ = writeln!(out, "device: {} ({}), driver {}, Vulkan {}", d.name, d.device_type, d.driver, d.api_version);
+        let _ = writeln!(
+            out,
+            "scene: {} ({} triangles); {} warm-up + {} measured frames per mode; blur {}; times in ms (median / min / p95)",
+            self.scene,
+            self.triangles,
+            self.warmup_frames,
+            self.measured_frames,
+            if self.params.blur { "on" } else { "off" }
+        );
+        let mut groups: Vec<(u32, u32, f32)> = Vec::new();
+        for r in &self.results {
+            if !groups.contains(&(r.width, r.height, r.radius_m)) {
+                groups.push((r.width, r.height, r.radius_m));
+            }
+        }
+        for (w, h, radius) in groups {
+            let runs: Vec<&RunResult> = self.results.iter().filter(|r| (r.width, r.height, r.radius_m) == (w, h, radius)).collect();
+            let _ = writeln!(out, "\n{w}x{h}, radius {radius} m");
+            let mut header = format!("{:<24}", "pass");
+            for r in &runs {
+                let _ = write!(header, " | {:^26}", r.mode.name());
+            }
+            let _ = writeln!(out, "{header}");
+            let cell = |s: Option<&Stats>| match s {
+                Some(s) => format!("{:>8.3} {:>8.3} {:>8.3}", s.median_ms, s.min_ms, s.p95_ms),
+                None => format!("{:>26}", "-"),
+            };
+            let mut names: Vec<(String, u32)> = Vec::new();
+            for r in &runs {
+                let mut at = 0;
+                for p in &r.passes {
+                    match names.iter().position(|(n, _)| *n == p.name) {
+                        Some(i) => at = i + 1,
+                        None => {
+                            names.insert(at, (p.name.clone(), p.depth));
+                            at += 1;
+                        }
+                    }
+                }
+            }
+            for (name, depth) in names.iter().filter(|(n, _)| n != FRAME) {
+                let mut line = format!("{:<24}", format!("{}{}", "  ".repeat(depth.saturating_sub(1) as usize), name));
+                for r in &runs {
+                    let _ = write!(line, " | {}", cell(r.passes.iter().find(|p| p.name == *name).map(|p| &p.stats)));
+                }
+                let _ = writeln!(out, "{line}");
+            }
+            let summary: [(&str, &dyn Fn(&RunResult) -> String); 5] = [
+                ("AO stage", &|r| cell(Some(&r.ao_stage))),
+                ("AO pipeline (after z)", &|r| cell(Some(&r.ao_pipeline))),
+                ("frame", &|r| cell(Some(&r.frame))),
+                ("unattributed (mean)", &|r| format!("{:>8.3}{:>18}", r.unattributed_mean_ms, "")),
+                ("GPU memory (MiB)", &|r| format!("{:>8.1}{:>18}", r.gpu_memory_bytes as f64 / 1048576.0, "")),
+            ];
+            for (label, f) in summary {
+                let mut line = format!("{label:<24}");
+                for r in &runs {
+                    let _ = write!(line, " | {}", f(r));
+                }
+                let _ = writeln!(out, "{line}");
+            }
+            if let Some(ratio) = self.ratios.iter().find(|q| (q.width, q.height, q.radius_m) == (w, h, radius)) {
+                let _ = writeln!(out, "full / deinterleaved: AO stage {:.2}x, AO pipeline {:.2}x", ratio.ao_stage, ratio.ao_pipeline);
+            }
+        }
+        out
+    }
+
+    pub fn print_table(&self) {
+        print!("{}", self.table());
+    }
+
+    pub fn write_json(&self, path: &Path) -> Result<()> {
+        let text = serde_json::to_string_pretty(self).expect("the report serialises");
+        write(path, text + "\n")
+    }
+
+    pub fn write_csv(&self, path: &Path) -> Result<()> {
+        let mut out = String::from("device,driver,scene,width,height,radius_m,mode,pass,depth,median_ms,min_ms,p95_ms,mean_ms,samples\n");
+        for r in &self.results {
+            let summary = [("ao stage", 1, r.ao_stage), ("ao pipeline", 1, r.ao_pipeline)];
+            let rows = r.passes.iter().map(|p| (p.name.as_str(), p.depth, p.stats)).chain(summary);
+            for (name, depth, s) in rows {
+                let _ = writeln!(
+                    out,
+                    "{:?},{:?},{:?},{},{},{},{},{:?},{},{:.6},{:.6},{:.6},{:.6},{}",
+                    self.device.name,
+                    self.device.driver,
+                    self.scene,
+                    r.width,
+                    r.height,
+                    r.radius_m,
+                    r.mode.name(),
+                    name,
+                    depth,
+                    s.median_ms,
+                    s.min_ms,
+                    s.p95_ms,
+                    s.mean_ms,
+                    s.samples
+                );
+            }
+        }
+        write(path, out)
+    }
+}
+
+fn write(path: &Path, text: String) -> Result<()> {
+    std::fs::write(path, text).map_err(|source| Error::Io { context: format!("cannot write {}", path.display()), source })
+}

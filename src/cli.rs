@@ -1,0 +1,155 @@
+//! Command-line arguments shared by `render`, `bench` and `view`.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use glam::Vec3;
+
+use crate::error::{Error, Result};
+use crate::scene::{self, Camera, Scene};
+use crate::ssao::params::parse_size;
+use crate::ssao::{AoParams, Mode};
+
+#[derive(Args, Clone, Debug)]
+pub struct SceneArgs {
+    /// A glTF 2.0 scene (.gltf or .glb); default: the project's scenes/colonnade.gltf.
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
+    /// Camera position, x,y,z in scene units (default: the glTF's camera, or framed).
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub eye: Option<Vec3>,
+    /// Point the camera looks at, x,y,z.
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub target: Option<Vec3>,
+    /// Vertical field of view in degrees.
+    #[arg(long)]
+    pub fov: Option<f32>,
+}
+
+fn parse_vec3(s: &str) -> Result<Vec3, String> {
+    let parts: Vec<f32> =
+        s.split(',').map(|p| p.trim().parse::<f32>()).collect::<Result<_, _>>().map_err(|_| format!("{s:?} is not x,y,z"))?;
+    match parts[..] {
+        [x, y, z] if parts.iter().all(|v| v.is_finite()) => Ok(Vec3::new(x, y, z)),
+        _ => Err(format!("{s:?} is not three numbers x,y,z")),
+    }
+}
+
+impl SceneArgs {
+    pub fn load(&self) -> Result<Scene> {
+        let path = self.scene.clone().unwrap_or_else(scene::default_scene_path);
+        scene::load(&path)
+    }
+
+    pub fn camera(&self, scene: &Scene) -> Result<Camera> {
+        let mut camera = scene.default_camera();
+        if let Some(fov) = self.fov {
+            if !(1.0..=170.0).contains(&fov) {
+                return Err(Error::InvalidParameter(format!("--fov {fov} is out of range: allowed 1 to 170 degrees")));
+            }
+            camera.fov_y_deg = fov;
+        }
+        if self.eye.is_some() || self.target.is_some() {
+            let eye = self.eye.unwrap_or(camera.eye);
+            let target = self.target.unwrap_or(eye + camera.forward);
+            if (target - eye).length_squared() == 0.0 {
+                return Err(Error::InvalidParameter("--eye and --target are the same point".into()));
+            }
+            camera = Camera::look_at(eye, target, camera.fov_y_deg, scene.radius());
+        }
+        Ok(camera)
+    }
+}
+
+/// The technique's parameters (the original sample's defaults).
+#[derive(Args, Clone, Debug)]
+pub struct AoArgs {
+    /// AO radius in metres (0.01 to 100).
+    #[arg(long, default_value_t = 2.0)]
+    pub radius: f32,
+    /// Scene units per metre: 100 for a scene modelled in centimetres (1e-4 to 1e4).
+    #[arg(long, default_value_t = 1.0)]
+    pub units_per_metre: f32,
+    /// Angle bias (0 to 0.5).
+    #[arg(long, default_value_t = 0.2)]
+    pub bias: f32,
+    /// Power exponent applied last (0 to 4).
+    #[arg(long, default_value_t = 2.0)]
+    pub power: f32,
+    /// Cross-bilateral blur (on by default).
+    #[arg(long, overrides_with = "no_blur")]
+    pub blur: bool,
+    /// No blur.
+    #[arg(long)]
+    pub no_blur: bool,
+    /// Blur sharpness (0 to 16).
+    #[arg(long, default_value_t = 8.0)]
+    pub sharpness: f32,
+    /// The same jitter (1, 0, 1) for every pixel.
+    #[arg(long)]
+    pub no_randomize: bool,
+}
+
+impl AoArgs {
+    pub fn params(&self) -> AoParams {
+        AoParams {
+            radius: self.radius,
+            units_per_metre: self.units_per_metre,
+            bias: self.bias,
+            power: self.power,
+            blur: !self.no_blur,
+            sharpness: self.sharpness,
+            randomize: !self.no_randomize,
+        }
+    }
+}
+
+fn parse_sizes(s: &str) -> std::result::Result<Vec<(u32, u32)>, String> {
+    s.split(',').map(parse_size).collect()
+}
+
+fn parse_list<T: std::str::FromStr>(s: &str) -> std::result::Result<Vec<T>, String> {
+    s.split(',').map(|p| p.trim().parse::<T>().map_err(|_| format!("{p:?} is not a number"))).collect()
+}
+
+fn parse_modes(s: &str) -> std::result::Result<Vec<Mode>, String> {
+    s.split(',')
+        .map(|m| match m.trim() {
+            "full" => Ok(Mode::Full),
+            "deinterleaved" => Ok(Mode::Deinterleaved),
+            other => Err(format!("{other:?} is not a mode (full, deinterleaved)")),
+        })
+        .collect()
+}
+
+#[derive(Args, Clone, Debug)]
+pub struct BenchArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Sizes to measure, WxH[,WxH...].
+    #[arg(long, default_value = "1920x1080", value_parser = parse_sizes)]
+    pub sizes: std::vec::Vec<(u32, u32)>,
+    /// Modes to measure; they alternate frame by frame.
+    #[arg(long, default_value = "full,deinterleaved", value_parser = parse_modes)]
+    pub modes: std::vec::Vec<Mode>,
+    /// AO radii to sweep, in metres (default: --radius alone).
+    #[arg(long, value_parser = parse_list::<f32>)]
+    pub radii: Option<std::vec::Vec<f32>>,
+    /// Frames per mode before measuring.
+    #[arg(long, default_value_t = 10)]
+    pub warmup: u32,
+    /// Frames per mode measured.
+    #[arg(long, default_value_t = 100)]
+    pub frames: u32,
+    /// Write the results as JSON.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    /// Write the per-pass results as CSV.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Write an SVG plot of AO time against radius and size (for sweeps).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub ao: AoArgs,
+}

@@ -1,0 +1,149 @@
+//! The command line: `render`, `bench`, `make-scene`. anyhow lives here only.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Arc;
+
+use anyhow::{bail, Context as _};
+use clap::{Args, Parser, Subcommand};
+use deinterleaved_ssao::scene;
+use deinterleaved_ssao::ssao::params::parse_size;
+use deinterleaved_ssao::ssao::{FrameSettings, Mode, Renderer, Show};
+use deinterleaved_ssao::vk::{readback, Gpu, GpuOptions};
+
+#[derive(Parser)]
+#[command(version, about = "Deinterleaved texturing for cache-efficient SSAO, on Vulkan")]
+struct Cli {
+    /// Khronos validation with synchronization validation; any message makes the exit
+    /// status non-zero.
+    #[arg(long, global = true)]
+    validate: bool,
+    /// The Vulkan device: its index or part of its name (default: prefer a discrete GPU).
+    #[arg(long, global = true, value_name = "NAME-or-INDEX")]
+    device: Option<String>,
+    /// More log output (repeat for more).
+    #[arg(short, long, global = true, action = clap::ArgAction::Count)]
+    verbose: u8,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render one frame headless and write a PNG.
+    Render(RenderArgs),
+    /// Benchmark both modes with per-pass GPU times.
+    Bench(Box<deinterleaved_ssao::cli::BenchArgs>),
+    /// Regenerate the default scene (scenes/colonnade.gltf).
+    MakeScene {
+        #[arg(long, default_value = "scenes")]
+        output_dir: PathBuf,
+    },
+}
+
+#[derive(Args, Clone, Debug)]
+struct RenderArgs {
+    #[command(flatten)]
+    scene: deinterleaved_ssao::cli::SceneArgs,
+    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+    size: (u32, u32),
+    #[arg(long, default_value = "out.png")]
+    output: PathBuf,
+    #[arg(long, value_enum, default_value = "ao")]
+    show: Show,
+    #[arg(long, value_enum, default_value = "deinterleaved")]
+    mode: Mode,
+    #[command(flatten)]
+    ao: deinterleaved_ssao::cli::AoArgs,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let level = match cli.verbose {
+        0 => "warn",
+        1 => "info",
+        _ => "debug",
+    };
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or(level)).format_timestamp(None).init();
+    match run(&cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn gpu_options(cli: &Cli) -> GpuOptions {
+    GpuOptions { validate: cli.validate, device: cli.device.clone(), surface_extensions: Vec::new() }
+}
+
+fn run(cli: &Cli) -> anyhow::Result<()> {
+    match &cli.command {
+        Command::MakeScene { output_dir } => {
+            let path = scene::generate::write(output_dir)?;
+            println!("wrote {}", path.display());
+            Ok(())
+        }
+        Command::Render(args) => with_gpu(cli, |gpu| render(gpu, args)),
+        Command::Bench(args) => {
+            let scene = args.scene.load()?;
+            let camera = args.scene.camera(&scene)?;
+            with_gpu(cli, |gpu| deinterleaved_ssao::bench::run(gpu, &scene, camera, args).map_err(anyhow::Error::from))
+        }
+    }
+}
+
+/// Runs `f` with a device, then, once every Vulkan object is gone, fails if validation
+/// said anything (messages from device destruction, such as leaks, count too).
+fn with_gpu(cli: &Cli, f: impl FnOnce(&Arc<Gpu>) -> anyhow::Result<()>) -> anyhow::Result<()> {
+    let gpu = Gpu::new(&gpu_options(cli))?;
+    let messages = gpu.messages();
+    let result = f(&gpu);
+    drop(gpu);
+    result?;
+    let count = messages.count();
+    if count > 0 {
+        bail!("{count} validation message(s); see the log above");
+    }
+    Ok(())
+}
+
+fn render(gpu: &Arc<Gpu>, args: &RenderArgs) -> anyhow::Result<()> {
+    let params = args.ao.params();
+    params.validate()?;
+    let scene = args.scene.load()?;
+    let camera = args.scene.camera(&scene)?;
+    let (width, height) = args.size;
+    let renderer = Renderer::new(gpu, &scene, width, height)?;
+    let settings = FrameSettings { mode: args.mode, show: args.show, params, camera, poison: false };
+    renderer.render(&settings)?;
+    let rgba = match args.show {
+        Show::Depth => depth_to_grey(&readback::read_f32(gpu, &renderer.pool, &renderer.targets.view_z, 0)?, camera.far),
+        Show::Normals => readback::read_layer(gpu, &renderer.pool, &renderer.targets.normals, 0)?,
+        _ => renderer.read_output()?,
+    };
+    write_png(&args.output, width, height, rgba)?;
+    println!("wrote {} ({}x{}, {} mode, {:?})", args.output.display(), width, height, args.mode.name(), args.show);
+    Ok(())
+}
+
+/// Near is white, the farthest surface black, the background dark blue.
+fn depth_to_grey(z: &[f32], far: f32) -> Vec<u8> {
+    let (lo, hi) = z.iter().filter(|&&v| v < far).fold((f32::MAX, f32::MIN), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+    z.iter()
+        .flat_map(|&v| {
+            if v >= far {
+                [20, 20, 60, 255]
+            } else {
+                let g = (255.0 * (1.0 - (v - lo) / (hi - lo).max(1e-6))) as u8;
+                [g, g, g, 255]
+            }
+        })
+        .collect()
+}
+
+fn write_png(path: &Path, width: u32, height: u32, rgba: Vec<u8>) -> anyhow::Result<()> {
+    let img = image::RgbaImage::from_raw(width, height, rgba).context("image size mismatch")?;
+    img.save(path).with_context(|| format!("cannot write {}", path.display()))
+}

@@ -1,0 +1,63 @@
+//! The camera: from the glTF, framed from the scene's bounds, or given on the command line.
+//! Projection is reversed-Z with an infinite far plane (d = near / z), which keeps D32's
+//! precision where it matters and makes the linear depth a single division.
+
+use glam::{Mat4, Vec3};
+
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Camera {
+    pub eye: Vec3,
+    pub forward: Vec3,
+    pub up: Vec3,
+    /// Vertical field of view, degrees.
+    pub fov_y_deg: f32,
+    pub near: f32,
+    /// The depth the background is given (and beyond which nothing is occluded).
+    pub far: f32,
+}
+
+impl Camera {
+    /// The sample's 40 degree view, framed so the whole bounding sphere is in sight.
+    pub fn framing(min: Vec3, max: Vec3) -> Camera {
+        let center = (min + max) * 0.5;
+        let radius = ((max - min).length() * 0.5).max(1e-3);
+        let fov_y_deg = 40.0f32;
+        let distance = radius / (fov_y_deg.to_radians() * 0.5).sin();
+        let dir = Vec3::new(0.55, 0.45, 1.0).normalize();
+        let eye = center + dir * distance;
+        Camera::look_at(eye, center, fov_y_deg, radius)
+    }
+
+    /// A camera at `eye` looking at `target`; `scene_radius` sets near and far.
+    pub fn look_at(eye: Vec3, target: Vec3, fov_y_deg: f32, scene_radius: f32) -> Camera {
+        let forward = (target - eye).try_normalize().unwrap_or(Vec3::NEG_Z);
+        let up = if forward.cross(Vec3::Y).length_squared() < 1e-6 { Vec3::Z } else { Vec3::Y };
+        let (near, far) = Camera::planes(scene_radius);
+        Camera { eye, forward, up, fov_y_deg, near, far }
+    }
+
+    pub fn planes(scene_radius: f32) -> (f32, f32) {
+        let r = scene_radius.max(1e-3);
+        // Far stays below f16's largest value: the blur reads depth as RG16F.
+        ((r * 1e-3).max(1e-4), (r * 100.0).min(60000.0))
+    }
+
+    pub fn view(&self) -> Mat4 {
+        Mat4::look_to_rh(self.eye, self.forward, self.up)
+    }
+
+    /// Vulkan clip space (y down) with reversed infinite depth.
+    pub fn projection(&self, aspect: f32) -> Mat4 {
+        let mut p = Mat4::perspective_infinite_reverse_rh(self.fov_y_deg.to_radians(), aspect, self.near);
+        p.y_axis.y = -p.y_axis.y;
+        p
+    }
+
+    pub fn view_proj(&self, aspect: f32) -> Mat4 {
+        self.projection(aspect) * self.view()
+    }
+
+    pub fn tan_half_fov_y(&self) -> f32 {
+        (self.fov_y_deg.to_radians() * 0.5).tan()
+    }
+}

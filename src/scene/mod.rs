@@ -1,0 +1,21 @@
+//! Scenes: glTF loading (every node of the default scene, transforms baked into world
+//! space), the camera, and the generator of the project's own default scene.
+
+pub mod camera;
+pub mod generate;
+pub mod load;
+
+pub use camera::Camera;
+pub use load::{load, DrawRange, Scene};
+
+/// The project's default scene, relative to the crate root.
+pub const DEFAULT_SCENE: &str = "scenes/colonnade.gltf";
+
+/// The default scene's path: beside the executable's crate when run from a checkout.
+pub fn default_scene_path() -> std::path::PathBuf {
+    let here = std::path::Path::new(DEFAULT_SCENE);
+    if here.exists() {
+        return here.to_path_buf();
+    }
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(DEFAULT_SCENE)
+}

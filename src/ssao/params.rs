@@ -1,0 +1,178 @@
+//! The technique's parameters, with the original sample's defaults and allowed ranges,
+//! shared by the command line, the viewer, the GPU passes and the CPU reference.
+
+use bytemuck::{Pod, Zeroable};
+
+use crate::error::{Error, Result};
+use crate::scene::Camera;
+
+/// How AO is computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Mode {
+    /// One full-resolution pass with per-pixel jitter from a 4x4 texture (the baseline).
+    Full,
+    /// Deinterleave, 16 quarter-resolution passes, re-interleave (the paper's method).
+    Deinterleaved,
+}
+
+impl Mode {
+    pub const ALL: [Mode; 2] = [Mode::Full, Mode::Deinterleaved];
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Full => "full",
+            Mode::Deinterleaved => "deinterleaved",
+        }
+    }
+}
+
+/// What the last pass writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Show {
+    /// AO only, as the sample shows it.
+    Ao,
+    /// AO multiplied into a simple headlight shading of the scene.
+    Composite,
+    /// |full - deinterleaved|, scaled 8x so it is visible.
+    Diff,
+    /// Linear view depth, mapped to grey.
+    Depth,
+    /// Reconstructed view-space normals (N * 0.5 + 0.5).
+    Normals,
+}
+
+impl Show {
+    /// The composite shader's mode (glsl/composite.frag).
+    pub fn shader_mode(self) -> i32 {
+        match self {
+            Show::Composite => 1,
+            Show::Diff => 2,
+            _ => 0,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct AoParams {
+    /// AO radius in metres.
+    pub radius: f32,
+    /// Scene units per metre (100 for a centimetre scene).
+    pub units_per_metre: f32,
+    pub bias: f32,
+    pub power: f32,
+    pub blur: bool,
+    /// Cross-bilateral blur sharpness, per metre of depth difference.
+    pub sharpness: f32,
+    pub randomize: bool,
+}
+
+impl Default for AoParams {
+    fn default() -> Self {
+        AoParams { radius: 2.0, units_per_metre: 1.0, bias: 0.2, power: 2.0, blur: true, sharpness: 8.0, randomize: true }
+    }
+}
+
+pub const RADIUS_RANGE: (f32, f32) = (0.01, 100.0);
+pub const UNITS_PER_METRE_RANGE: (f32, f32) = (1e-4, 1e4);
+pub const BIAS_RANGE: (f32, f32) = (0.0, 0.5);
+pub const POWER_RANGE: (f32, f32) = (0.0, 4.0);
+pub const SHARPNESS_RANGE: (f32, f32) = (0.0, 16.0);
+
+fn check(name: &str, value: f32, (lo, hi): (f32, f32)) -> Result<()> {
+    if value.is_finite() && value >= lo && value <= hi {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter(format!("--{name} {value} is out of range: allowed {lo} to {hi}")))
+    }
+}
+
+impl AoParams {
+    pub fn validate(&self) -> Result<()> {
+        check("radius", self.radius, RADIUS_RANGE)?;
+        check("units-per-metre", self.units_per_metre, UNITS_PER_METRE_RANGE)?;
+        check("bias", self.bias, BIAS_RANGE)?;
+        check("power", self.power, POWER_RANGE)?;
+        check("sharpness", self.sharpness, SHARPNESS_RANGE)
+    }
+}
+
+/// The push constants of every full-screen pass; mirrors `Push` in glsl/include/common.glsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct PassConstants {
+    pub full_size: [f32; 2],
+    pub inv_full_size: [f32; 2],
+    pub tan_half: [f32; 2],
+    pub quarter_size: [f32; 2],
+    pub jitter: [f32; 4],
+    pub radius: f32,
+    pub neg_inv_r2: f32,
+    pub radius_to_screen: f32,
+    pub bias: f32,
+    pub ao_scale: f32,
+    pub power: f32,
+    pub sharpness: f32,
+    pub near_z: f32,
+    pub far_z: f32,
+    pub layer: i32,
+    pub mode: i32,
+    pub flags: i32,
+}
+
+pub const FLAG_RANDOMIZE: i32 = 1;
+
+const _: () = assert!(std::mem::size_of::<PassConstants>() == crate::vk::pipeline::PASS_CONSTANTS_SIZE as usize);
+
+impl PassConstants {
+    pub fn new(params: &AoParams, camera: &Camera, width: u32, height: u32) -> PassConstants {
+        let (w, h) = (width as f32, height as f32);
+        let tan_y = camera.tan_half_fov_y();
+        let r = params.radius * params.units_per_metre;
+        PassConstants {
+            full_size: [w, h],
+            inv_full_size: [1.0 / w, 1.0 / h],
+            tan_half: [tan_y * w / h, tan_y],
+            quarter_size: [width.div_ceil(4) as f32, height.div_ceil(4) as f32],
+            jitter: [1.0, 0.0, 1.0, 1.0],
+            radius: r,
+            neg_inv_r2: -1.0 / (r * r),
+            radius_to_screen: 0.5 * h / tan_y,
+            bias: params.bias,
+            ao_scale: 1.0 / (1.0 - params.bias),
+            power: params.power,
+            sharpness: params.sharpness / params.units_per_metre,
+            near_z: camera.near,
+            far_z: camera.far,
+            layer: 0,
+            mode: 0,
+            flags: if params.randomize { FLAG_RANDOMIZE } else { 0 },
+        }
+    }
+
+    pub fn with_layer(mut self, layer: i32, jitter: [f32; 4]) -> PassConstants {
+        self.layer = layer;
+        self.jitter = jitter;
+        self
+    }
+
+    pub fn with_mode(mut self, mode: i32) -> PassConstants {
+        self.mode = mode;
+        self
+    }
+
+    pub fn randomize(&self) -> bool {
+        self.flags & FLAG_RANDOMIZE != 0
+    }
+}
+
+/// Parses `WxH`, rejecting zero.
+pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("{s:?} is not WIDTHxHEIGHT"))?;
+    let w: u32 = w.trim().parse().map_err(|_| format!("{s:?}: width {w:?} is not a whole number"))?;
+    let h: u32 = h.trim().parse().map_err(|_| format!("{s:?}: height {h:?} is not a whole number"))?;
+    if w == 0 || h == 0 {
+        return Err(format!("{s:?}: width and height must be at least 1"));
+    }
+    Ok((w, h))
+}

@@ -1,0 +1,41 @@
+//! The baseline: AO in one full-resolution pass, jitter per pixel from a 4x4 texture.
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::{FullscreenPass, Recorder};
+use crate::error::Result;
+use crate::ssao::jitter;
+use crate::ssao::params::PassConstants;
+use crate::ssao::targets::AO_Z_FORMAT;
+use crate::vk::commands::CommandPool;
+use crate::vk::memory::{upload, Sampler};
+use crate::vk::sync::State;
+use crate::vk::{shaders, Gpu, Image, ImageDesc};
+
+pub struct AoFullPass {
+    pass: FullscreenPass,
+    jitter: Image,
+    wrap: Sampler,
+}
+
+impl AoFullPass {
+    pub fn new(gpu: &Arc<Gpu>, pool: &CommandPool) -> Result<Self> {
+        let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST;
+        let jitter_image = Image::new(gpu, ImageDesc::new("jitter 4x4", vk::Format::R32G32B32A32_SFLOAT, 4, 4, usage))?;
+        let table = jitter::table(true);
+        upload::image(gpu, pool, &jitter_image, bytemuck::cast_slice(&table), State::FragmentSampled)?;
+        Ok(AoFullPass {
+            pass: FullscreenPass::new(gpu, "ao full", shaders::AO_FULL_FRAG, 2, &[AO_Z_FORMAT])?,
+            jitter: jitter_image,
+            wrap: Sampler::nearest(gpu, true)?,
+        })
+    }
+
+    pub fn record(&self, rec: &mut Recorder, view_z: &Image, out: &Image, c: &PassConstants) {
+        rec.prepare(&[view_z, &self.jitter], &[out]);
+        let jitter_input = (self.jitter.view, self.wrap.raw, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL);
+        self.pass.draw(rec, &[out.view], out.extent(), &[rec.input(view_z.view), jitter_input], c);
+    }
+}

@@ -1,0 +1,36 @@
+//! The last pass: power, then AO only, AO times shading, or the two modes' difference,
+//! into the output image (offscreen or a swapchain image).
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::{FullscreenPass, Recorder};
+use crate::error::Result;
+use crate::ssao::params::{PassConstants, Show};
+use crate::vk::{shaders, Gpu, Image};
+
+pub struct CompositePass(FullscreenPass);
+
+impl CompositePass {
+    pub fn new(gpu: &Arc<Gpu>, output_format: vk::Format) -> Result<Self> {
+        Ok(Self(FullscreenPass::new(gpu, "composite", shaders::COMPOSITE_FRAG, 3, &[output_format])?))
+    }
+
+    /// `ao_b` is read only for `Show::Diff`.
+    pub fn record(
+        &self,
+        rec: &mut Recorder,
+        ao_a: &Image,
+        ao_b: Option<&Image>,
+        view_z: &Image,
+        out: &Image,
+        show: Show,
+        c: &PassConstants,
+    ) {
+        let b = ao_b.unwrap_or(ao_a);
+        rec.prepare(&[ao_a, b, view_z], &[out]);
+        let inputs = [rec.input(ao_a.view), rec.input(b.view), rec.input(view_z.view)];
+        self.0.draw(rec, &[out.view], out.extent(), &inputs, &c.with_mode(show.shader_mode()));
+    }
+}

@@ -1,0 +1,123 @@
+//! One file per pass. A pass owns its pipeline, moves its inputs and outputs into the
+//! states it needs (through the barrier table) and records its draws; `frame.rs` calls
+//! the passes in order.
+
+pub mod ao_full;
+pub mod ao_layers;
+pub mod blur;
+pub mod composite;
+pub mod deinterleave;
+pub mod depth;
+pub mod linearize;
+pub mod normals;
+pub mod reinterleave;
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::params::PassConstants;
+use crate::error::Result;
+use crate::vk::pipeline::{FullscreenDesc, Pipeline};
+use crate::vk::sync::{Barriers, State};
+use crate::vk::timer::GpuTimer;
+use crate::vk::{Gpu, Image};
+
+/// What every pass records with: the command buffer, the barrier batch, the timer.
+pub struct Recorder<'a> {
+    pub gpu: &'a Gpu,
+    pub cmd: vk::CommandBuffer,
+    pub barriers: Barriers,
+    pub timer: Option<&'a mut GpuTimer>,
+    /// Nearest, clamp to edge: every texelFetch input.
+    pub sampler: vk::Sampler,
+}
+
+impl Recorder<'_> {
+    /// Runs `f` inside a named timer scope (when timing).
+    pub fn scope<T>(&mut self, name: &str, f: impl FnOnce(&mut Self) -> T) -> T {
+        if let Some(t) = self.timer.as_deref_mut() {
+            t.begin(self.cmd, name);
+        }
+        let value = f(self);
+        if let Some(t) = self.timer.as_deref_mut() {
+            t.end(self.cmd);
+        }
+        value
+    }
+
+    /// Moves `reads` to fragment-sampled and `writes` to colour attachments (discarding
+    /// what they held), in one barrier.
+    pub fn prepare(&mut self, reads: &[&Image], writes: &[&Image]) {
+        for image in reads {
+            self.barriers.image(image, State::FragmentSampled);
+        }
+        for image in writes {
+            self.barriers.discard(image, State::ColorAttachment);
+        }
+        self.barriers.record(&self.gpu.device, self.cmd);
+    }
+
+    /// A sampled input for `push_images`.
+    pub fn input(&self, view: vk::ImageView) -> (vk::ImageView, vk::Sampler, vk::ImageLayout) {
+        (view, self.sampler, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
+    }
+}
+
+/// A pipeline that draws one triangle over its colour attachments.
+pub struct FullscreenPass {
+    pipeline: Pipeline,
+}
+
+impl FullscreenPass {
+    pub fn new(gpu: &Arc<Gpu>, name: &str, fragment: &[u32], samplers: u32, color_formats: &[vk::Format]) -> Result<Self> {
+        Ok(FullscreenPass { pipeline: Pipeline::fullscreen(gpu, &FullscreenDesc { name, fragment, samplers, color_formats })? })
+    }
+
+    /// One draw into `attachments` (all of `extent`), reading `inputs`.
+    pub fn draw(
+        &self,
+        rec: &Recorder,
+        attachments: &[vk::ImageView],
+        extent: vk::Extent2D,
+        inputs: &[(vk::ImageView, vk::Sampler, vk::ImageLayout)],
+        constants: &PassConstants,
+    ) {
+        let colors: Vec<_> = attachments
+            .iter()
+            .map(|&view| {
+                vk::RenderingAttachmentInfo::default()
+                    .image_view(view)
+                    .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+                    // Every texel is written by the full-screen triangle.
+                    .load_op(vk::AttachmentLoadOp::DONT_CARE)
+                    .store_op(vk::AttachmentStoreOp::STORE)
+            })
+            .collect();
+        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
+        let info = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&colors);
+        let d = &rec.gpu.device;
+        // SAFETY: cmd is recording; the attachments are in COLOR_ATTACHMENT_OPTIMAL and
+        // the inputs in SHADER_READ_ONLY_OPTIMAL (the pass's `prepare` saw to both).
+        unsafe {
+            d.cmd_begin_rendering(rec.cmd, &info);
+            set_viewport(d, rec.cmd, extent);
+            self.pipeline.bind(rec.cmd);
+            self.pipeline.push_images(rec.cmd, inputs);
+            self.pipeline.push_constants(rec.cmd, bytemuck::bytes_of(constants));
+            d.cmd_draw(rec.cmd, 3, 1, 0, 0);
+            d.cmd_end_rendering(rec.cmd);
+        }
+    }
+}
+
+pub fn set_viewport(device: &ash::Device, cmd: vk::CommandBuffer, extent: vk::Extent2D) {
+    let viewport =
+        vk::Viewport { x: 0.0, y: 0.0, width: extent.width as f32, height: extent.height as f32, min_depth: 0.0, max_depth: 1.0 };
+    let scissor = vk::Rect2D { offset: vk::Offset2D::default(), extent };
+    // SAFETY: cmd is recording and the pipeline declares both states dynamic.
+    unsafe {
+        device.cmd_set_viewport(cmd, 0, &[viewport]);
+        device.cmd_set_scissor(cmd, 0, &[scissor]);
+    }
+}

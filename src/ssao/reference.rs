@@ -1,0 +1,254 @@
+//! The CPU reference of the whole chain, line for line with the GLSL (glsl/include/*.glsl
+//! and the pass shaders): linear depth, normals, AO both ways (with the deinterleaved
+//! path's quarter-resolution snapping), re-interleave, blur, power. It starts from the
+//! GPU's hardware depth, the one input the CPU cannot reproduce bit for bit.
+//!
+//! Intermediate formats are modelled: RGBA8 normals, R16F AO layers, RG16F (AO, z).
+
+use glam::{Vec2, Vec3};
+use half::f16;
+
+use super::jitter::{self, JitterTable};
+use super::params::{Mode, PassConstants};
+
+const DIRECTIONS: [Vec2; 8] = [
+    Vec2::new(1.0, 0.0),
+    Vec2::new(0.70710678, 0.70710678),
+    Vec2::new(0.0, 1.0),
+    Vec2::new(-0.70710678, 0.70710678),
+    Vec2::new(-1.0, 0.0),
+    Vec2::new(-0.70710678, -0.70710678),
+    Vec2::new(0.0, -1.0),
+    Vec2::new(0.70710678, -0.70710678),
+];
+const NUM_STEPS: usize = 4;
+const BLUR_RADIUS: i32 = 3;
+const BLUR_FALLOFF: f32 = 1.0 / (2.0 * 1.5 * 1.5);
+
+/// A W x H image of `T`, row-major.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Grid<T> {
+    pub width: u32,
+    pub height: u32,
+    pub data: Vec<T>,
+}
+
+impl<T: Copy> Grid<T> {
+    pub fn from_fn(width: u32, height: u32, f: impl Fn(i32, i32) -> T) -> Grid<T> {
+        let data = (0..height as i32).flat_map(|y| (0..width as i32).map(move |x| (x, y))).map(|(x, y)| f(x, y)).collect();
+        Grid { width, height, data }
+    }
+    pub fn at(&self, x: i32, y: i32) -> T {
+        self.data[(y as u32 * self.width + x as u32) as usize]
+    }
+    /// Clamp-to-edge fetch.
+    pub fn clamped(&self, x: i32, y: i32) -> T {
+        self.at(x.clamp(0, self.width as i32 - 1), y.clamp(0, self.height as i32 - 1))
+    }
+}
+
+fn f16_round(x: f32) -> f32 {
+    f16::from_f32(x).to_f32()
+}
+
+pub fn view_pos(c: &PassConstants, x: i32, y: i32, z: f32) -> Vec3 {
+    let ndc = (Vec2::new(x as f32, y as f32) + 0.5) * Vec2::from(c.inv_full_size) * 2.0 - 1.0;
+    let xy = ndc * Vec2::from(c.tan_half) * z;
+    Vec3::new(xy.x, xy.y, z)
+}
+
+pub fn linearize(depth: &Grid<f32>, c: &PassConstants) -> Grid<f32> {
+    Grid::from_fn(depth.width, depth.height, |x, y| {
+        let d = depth.at(x, y);
+        if d > 0.0 {
+            (c.near_z / d).min(c.far_z)
+        } else {
+            c.far_z
+        }
+    })
+}
+
+fn shorter_difference(view_z: &Grid<f32>, c: &PassConstants, p: Vec3, x: i32, y: i32, axis: (i32, i32), extent: i32, coord: i32) -> Vec3 {
+    let has_fwd = coord + 1 < extent;
+    let has_back = coord > 0;
+    let at = |dx: i32, dy: i32| view_pos(c, x + dx, y + dy, view_z.at(x + dx, y + dy));
+    let fwd = if has_fwd { at(axis.0, axis.1) - p } else { Vec3::ZERO };
+    let back = if has_back { p - at(-axis.0, -axis.1) } else { Vec3::ZERO };
+    if !has_fwd {
+        return back;
+    }
+    if !has_back {
+        return fwd;
+    }
+    if fwd.dot(fwd) < back.dot(back) {
+        fwd
+    } else {
+        back
+    }
+}
+
+pub fn normal_at(view_z: &Grid<f32>, c: &PassConstants, x: i32, y: i32) -> Vec3 {
+    let p = view_pos(c, x, y, view_z.at(x, y));
+    let dx = shorter_difference(view_z, c, p, x, y, (1, 0), view_z.width as i32, x);
+    let dy = shorter_difference(view_z, c, p, x, y, (0, 1), view_z.height as i32, y);
+    let n = dy.cross(dx);
+    let len2 = n.dot(n);
+    if len2 > 0.0 {
+        n / len2.sqrt()
+    } else {
+        Vec3::new(0.0, 0.0, -1.0)
+    }
+}
+
+pub fn normals(view_z: &Grid<f32>, c: &PassConstants) -> Grid<Vec3> {
+    Grid::from_fn(view_z.width, view_z.height, |x, y| normal_at(view_z, c, x, y))
+}
+
+pub fn encode_normal(n: Vec3) -> [u8; 4] {
+    let e = ((n * 0.5 + 0.5) * 255.0).round().clamp(Vec3::ZERO, Vec3::splat(255.0));
+    [e.x as u8, e.y as u8, e.z as u8, 255]
+}
+
+pub fn decode_normal(e: [u8; 4]) -> Vec3 {
+    Vec3::new(e[0] as f32, e[1] as f32, e[2] as f32) / 255.0 * 2.0 - 1.0
+}
+
+fn ao_contribution(c: &PassConstants, p: Vec3, n: Vec3, s: Vec3) -> f32 {
+    let v = s - p;
+    let v_dot_v = v.dot(v);
+    if v_dot_v <= 0.0 {
+        return 0.0;
+    }
+    let n_dot_v = n.dot(v) / v_dot_v.sqrt();
+    (n_dot_v - c.bias).clamp(0.0, 1.0) * (v_dot_v * c.neg_inv_r2 + 1.0).clamp(0.0, 1.0)
+}
+
+/// The estimator of glsl/include/ao.glsl; `sample` gives the view position `offset`
+/// texels from the centre.
+pub fn estimate_ao(c: &PassConstants, p: Vec3, n: Vec3, jitter: [f32; 4], radius_px: f32, sample: impl Fn(Vec2) -> Vec3) -> f32 {
+    if radius_px < 1.0 {
+        return 1.0;
+    }
+    let step_px = radius_px / (NUM_STEPS + 1) as f32;
+    let mut sum = 0.0;
+    for d in DIRECTIONS {
+        let dir = Vec2::new(d.x * jitter[0] - d.y * jitter[1], d.x * jitter[1] + d.y * jitter[0]);
+        let mut ray_px = jitter[2] * step_px + 1.0;
+        for _ in 0..NUM_STEPS {
+            let offset = (ray_px * dir + 0.5).floor();
+            sum += ao_contribution(c, p, n, sample(offset));
+            ray_px += step_px;
+        }
+    }
+    sum *= c.ao_scale / (DIRECTIONS.len() * NUM_STEPS) as f32;
+    (1.0 - 2.0 * sum).clamp(0.0, 1.0)
+}
+
+/// The baseline: per-pixel jitter, full-resolution samples, normals inline.
+pub fn ao_full(view_z: &Grid<f32>, c: &PassConstants, table: &JitterTable) -> Grid<f32> {
+    let randomize = c.randomize();
+    Grid::from_fn(view_z.width, view_z.height, |x, y| {
+        let z = view_z.at(x, y);
+        let p = view_pos(c, x, y, z);
+        let n = normal_at(view_z, c, x, y);
+        let jitter = if randomize { table[jitter::index(x as u32, y as u32)] } else { [1.0, 0.0, 1.0, 1.0] };
+        estimate_ao(c, p, n, jitter, c.radius * c.radius_to_screen / z, |o| {
+            let (sx, sy) = (x + o.x as i32, y + o.y as i32);
+            let (sx, sy) = (sx.clamp(0, view_z.width as i32 - 1), sy.clamp(0, view_z.height as i32 - 1));
+            view_pos(c, sx, sy, view_z.at(sx, sy))
+        })
+    })
+}
+
+pub fn quarter(width: u32, height: u32) -> (u32, u32) {
+    (width.div_ceil(4), height.div_ceil(4))
+}
+
+/// Layer `i` holds the full-res texels (4*qx + i%4, 4*qy + i/4), clamped to the edge.
+pub fn deinterleave<T: Copy>(full: &Grid<T>) -> Vec<Grid<T>> {
+    let (qw, qh) = quarter(full.width, full.height);
+    (0..16).map(|i| Grid::from_fn(qw, qh, |qx, qy| full.clamped(qx * 4 + (i & 3), qy * 4 + (i >> 2)))).collect()
+}
+
+/// Full-res pixel (x, y) reads layer (y&3)*4 + (x&3) at (x>>2, y>>2).
+pub fn reinterleave<T: Copy>(layers: &[Grid<T>], width: u32, height: u32) -> Grid<T> {
+    Grid::from_fn(width, height, |x, y| layers[((y & 3) * 4 + (x & 3)) as usize].at(x >> 2, y >> 2))
+}
+
+/// The 16 quarter-resolution passes.
+pub fn ao_layers(layer_z: &[Grid<f32>], normals: &Grid<[u8; 4]>, c: &PassConstants, table: &JitterTable) -> Vec<Grid<f32>> {
+    let (w, h) = (normals.width as i32, normals.height as i32);
+    (0..16)
+        .map(|i| {
+            let lz = &layer_z[i];
+            let (ox, oy) = ((i & 3) as i32, (i >> 2) as i32);
+            let full_pixel = |qx: i32, qy: i32| ((qx * 4 + ox).min(w - 1), (qy * 4 + oy).min(h - 1));
+            Grid::from_fn(lz.width, lz.height, |qx, qy| {
+                let (px, py) = full_pixel(qx, qy);
+                let z = lz.at(qx, qy);
+                let n = decode_normal(normals.at(px, py));
+                estimate_ao(c, view_pos(c, px, py, z), n, table[i], c.radius * c.radius_to_screen * 0.25 / z, |o| {
+                    let (sx, sy) = ((qx + o.x as i32).clamp(0, lz.width as i32 - 1), (qy + o.y as i32).clamp(0, lz.height as i32 - 1));
+                    let (fx, fy) = full_pixel(sx, sy);
+                    view_pos(c, fx, fy, lz.at(sx, sy))
+                })
+            })
+        })
+        .collect()
+}
+
+fn blur_weight(c: &PassConstants, r: i32, dz: f32) -> f32 {
+    let d = dz * c.sharpness;
+    (-((r * r) as f32) * BLUR_FALLOFF - d * d).exp2()
+}
+
+/// One axis of the cross-bilateral blur over (AO, z) in RG16F.
+pub fn blur(ao_z: &Grid<[f32; 2]>, c: &PassConstants, axis: (i32, i32)) -> Grid<[f32; 2]> {
+    Grid::from_fn(ao_z.width, ao_z.height, |x, y| {
+        let centre = ao_z.at(x, y);
+        let (mut sum, mut weight_sum) = (centre[0], 1.0);
+        for r in 1..=BLUR_RADIUS {
+            let a = ao_z.clamped(x + axis.0 * r, y + axis.1 * r);
+            let b = ao_z.clamped(x - axis.0 * r, y - axis.1 * r);
+            let wa = blur_weight(c, r, a[1] - centre[1]);
+            let wb = blur_weight(c, r, b[1] - centre[1]);
+            sum += wa * a[0] + wb * b[0];
+            weight_sum += wa + wb;
+        }
+        [f16_round(sum / weight_sum), centre[1]]
+    })
+}
+
+/// Everything the reference computes for one mode.
+pub struct Reference {
+    pub view_z: Grid<f32>,
+    /// RGBA8 normals, as the deinterleaved path stores them.
+    pub normals: Grid<[u8; 4]>,
+    /// (AO, z) as RG16F after the AO stage, before the blur.
+    pub ao_z: Grid<[f32; 2]>,
+    /// The final AO after blur (if on) and power.
+    pub ao: Grid<f32>,
+}
+
+pub fn run(mode: Mode, depth: &Grid<f32>, c: &PassConstants, blur_on: bool) -> Reference {
+    let table = jitter::table(c.randomize());
+    let view_z = linearize(depth, c);
+    let normals_f = normals(&view_z, c);
+    let normals =
+        Grid { width: normals_f.width, height: normals_f.height, data: normals_f.data.iter().map(|&n| encode_normal(n)).collect() };
+    let ao = match mode {
+        Mode::Full => ao_full(&view_z, c, &table),
+        Mode::Deinterleaved => {
+            let layers = ao_layers(&deinterleave(&view_z), &normals, c, &table);
+            let layers: Vec<Grid<f32>> = layers
+                .into_iter()
+                .map(|g| Grid { width: g.width, height: g.height, data: g.data.into_iter().map(f16_round).collect() })
+                .collect();
+            reinterleave(&layers, depth.width, depth.height)
+        }
+    };
+    let ao_z = Grid::from_fn(depth.width, depth.height, |x, y| [f16_round(ao.at(x, y)), f16_round(view_z.at(x, y))]);
+    let blurred = if blur_on { blur(&blur(&ao_z, c, (1, 0)), c, (0, 1)) } else { ao_z.clone() };
+    let ao = Grid { width: depth.width, height: depth.height, data: blurred.data.iter().map(|v| v[0].powf(c.power)).collect() };
+    Reference { view_z, normals, ao_z, ao }
+}

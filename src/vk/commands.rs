@@ -1,0 +1,115 @@
+//! Command pools, per-frame command buffers with their fence, and one-shot submissions.
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::Gpu;
+use crate::error::{Result, VkContext};
+
+pub struct CommandPool {
+    gpu: Arc<Gpu>,
+    pub raw: vk::CommandPool,
+}
+
+impl CommandPool {
+    pub fn new(gpu: &Arc<Gpu>) -> Result<CommandPool> {
+        let info = vk::CommandPoolCreateInfo::default()
+            .queue_family_index(gpu.queue_family)
+            .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
+        // SAFETY: a valid create info on a live device.
+        let raw = unsafe { gpu.device.create_command_pool(&info, None) }.vk("vkCreateCommandPool")?;
+        Ok(CommandPool { gpu: gpu.clone(), raw })
+    }
+
+    pub fn allocate(&self) -> Result<vk::CommandBuffer> {
+        let info =
+            vk::CommandBufferAllocateInfo::default().command_pool(self.raw).level(vk::CommandBufferLevel::PRIMARY).command_buffer_count(1);
+        // SAFETY: the pool is live and used from this thread only.
+        let buffers = unsafe { self.gpu.device.allocate_command_buffers(&info) }.vk("vkAllocateCommandBuffers")?;
+        Ok(buffers[0])
+    }
+
+    /// Records `f` into a fresh command buffer, submits it and waits for it.
+    pub fn run_once<T>(&self, f: impl FnOnce(vk::CommandBuffer) -> Result<T>) -> Result<T> {
+        let mut slot = FrameSlot::new(self)?;
+        let cmd = slot.begin()?;
+        let value = f(cmd)?;
+        slot.submit(&[], &[])?;
+        slot.wait()?;
+        Ok(value)
+    }
+}
+
+impl Drop for CommandPool {
+    fn drop(&mut self) {
+        // SAFETY: every command buffer of the pool has completed (owners wait first);
+        // destroying the pool frees them.
+        unsafe { self.gpu.device.destroy_command_pool(self.raw, None) };
+    }
+}
+
+/// One command buffer and the fence that says when the GPU is done with it.
+pub struct FrameSlot {
+    gpu: Arc<Gpu>,
+    pub cmd: vk::CommandBuffer,
+    pub fence: vk::Fence,
+    submitted: bool,
+}
+
+impl FrameSlot {
+    pub fn new(pool: &CommandPool) -> Result<FrameSlot> {
+        let gpu = pool.gpu.clone();
+        let cmd = pool.allocate()?;
+        // SAFETY: a valid create info on a live device.
+        let fence = unsafe { gpu.device.create_fence(&vk::FenceCreateInfo::default(), None) }.vk("vkCreateFence")?;
+        Ok(FrameSlot { gpu, cmd, fence, submitted: false })
+    }
+
+    /// Waits for the previous use of this slot, then starts recording.
+    pub fn begin(&mut self) -> Result<vk::CommandBuffer> {
+        self.wait()?;
+        let info = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+        // SAFETY: the fence wait above means the GPU is done with this buffer.
+        unsafe {
+            self.gpu.device.reset_command_buffer(self.cmd, vk::CommandBufferResetFlags::empty()).vk("vkResetCommandBuffer")?;
+            self.gpu.device.begin_command_buffer(self.cmd, &info).vk("vkBeginCommandBuffer")?;
+        }
+        Ok(self.cmd)
+    }
+
+    pub fn submit(&mut self, wait: &[vk::SemaphoreSubmitInfo], signal: &[vk::SemaphoreSubmitInfo]) -> Result<()> {
+        let cmds = [vk::CommandBufferSubmitInfo::default().command_buffer(self.cmd)];
+        let submit = vk::SubmitInfo2::default().command_buffer_infos(&cmds).wait_semaphore_infos(wait).signal_semaphore_infos(signal);
+        // SAFETY: the buffer is fully recorded; the fence is unsignalled (reset in wait()).
+        unsafe {
+            self.gpu.device.end_command_buffer(self.cmd).vk("vkEndCommandBuffer")?;
+            self.gpu.device.queue_submit2(self.gpu.queue, &[submit], self.fence).vk("vkQueueSubmit2")?;
+        }
+        self.submitted = true;
+        Ok(())
+    }
+
+    /// Blocks until the last submission of this slot has finished (no-op if none).
+    pub fn wait(&mut self) -> Result<()> {
+        if self.submitted {
+            // SAFETY: the fence belongs to this device and was submitted once.
+            unsafe {
+                self.gpu.device.wait_for_fences(&[self.fence], true, u64::MAX).vk("vkWaitForFences")?;
+                self.gpu.device.reset_fences(&[self.fence]).vk("vkResetFences")?;
+            }
+            self.submitted = false;
+        }
+        Ok(())
+    }
+}
+
+impl Drop for FrameSlot {
+    fn drop(&mut self) {
+        if let Err(e) = self.wait() {
+            log::error!("waiting for a frame at teardown failed: {e}");
+        }
+        // SAFETY: the fence is no longer in use after the wait.
+        unsafe { self.gpu.device.destroy_fence(self.fence, None) };
+    }
+}

@@ -1,0 +1,463 @@
+//! Instance, validation, device choice and the queue: the `Gpu` that every other object
+//! holds an `Arc` of. Its `Drop` tears down in the one safe order: wait idle, check the
+//! allocator for leaks, drop the allocator, the device, the debug messenger, the instance.
+
+use std::ffi::{c_void, CStr, CString};
+use std::mem::ManuallyDrop;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard};
+
+use ash::vk;
+use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+use gpu_allocator::AllocatorDebugSettings;
+
+use crate::error::{Error, Result, VkContext};
+
+const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
+
+/// Formats the renderer renders to or samples, with what it needs of each.
+const REQUIRED_FORMATS: &[(vk::Format, vk::FormatFeatureFlags)] = &[
+    (
+        vk::Format::D32_SFLOAT,
+        vk::FormatFeatureFlags::from_raw(
+            vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT.as_raw() | vk::FormatFeatureFlags::SAMPLED_IMAGE.as_raw(),
+        ),
+    ),
+    (vk::Format::R32_SFLOAT, COLOR_SAMPLED),
+    (vk::Format::R16_SFLOAT, COLOR_SAMPLED),
+    (vk::Format::R16G16_SFLOAT, COLOR_SAMPLED),
+    (vk::Format::R8G8B8A8_UNORM, COLOR_SAMPLED),
+    (vk::Format::R32G32B32A32_SFLOAT, vk::FormatFeatureFlags::SAMPLED_IMAGE),
+];
+const COLOR_SAMPLED: vk::FormatFeatureFlags =
+    vk::FormatFeatureFlags::from_raw(vk::FormatFeatureFlags::COLOR_ATTACHMENT.as_raw() | vk::FormatFeatureFlags::SAMPLED_IMAGE.as_raw());
+
+/// How to create the `Gpu`.
+#[derive(Clone, Debug, Default)]
+pub struct GpuOptions {
+    /// Khronos validation with synchronization validation; every message is counted.
+    pub validate: bool,
+    /// A device index or a case-insensitive part of its name.
+    pub device: Option<String>,
+    /// Instance extensions a window surface needs (empty when headless).
+    pub surface_extensions: Vec<&'static CStr>,
+}
+
+/// What `--device` resolved to, for reports.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct DeviceChoice {
+    pub index: usize,
+    pub name: String,
+    pub device_type: String,
+    pub driver: String,
+    pub api_version: String,
+}
+
+/// Counts validation messages; shared with the debug callback through a raw pointer.
+#[derive(Debug, Default)]
+pub struct MessageCounter {
+    count: AtomicUsize,
+}
+
+impl MessageCounter {
+    pub fn count(&self) -> usize {
+        self.count.load(Ordering::SeqCst)
+    }
+    fn bump(&self) {
+        self.count.fetch_add(1, Ordering::SeqCst);
+    }
+}
+
+pub struct Gpu {
+    pub device: ash::Device,
+    pub push_descriptor: ash::khr::push_descriptor::Device,
+    pub physical: vk::PhysicalDevice,
+    pub queue: vk::Queue,
+    pub queue_family: u32,
+    pub properties: vk::PhysicalDeviceProperties,
+    pub timestamp_valid_bits: u32,
+    pub choice: DeviceChoice,
+    allocator: ManuallyDrop<Mutex<Allocator>>,
+    debug_device: Option<ash::ext::debug_utils::Device>,
+    debug: DebugMessenger,
+    messages: Arc<MessageCounter>,
+    pub instance: ash::Instance,
+    pub entry: ash::Entry,
+}
+
+struct Candidate {
+    index: usize,
+    physical: vk::PhysicalDevice,
+    properties: vk::PhysicalDeviceProperties,
+    driver: String,
+    name: String,
+    queue_family: Option<(u32, u32)>,
+    missing: Vec<String>,
+}
+
+impl Gpu {
+    pub fn new(options: &GpuOptions) -> Result<Arc<Gpu>> {
+        // SAFETY: loading the system's Vulkan loader runs its initialisation code; the
+        // loader is the one this process is meant to use.
+        let entry = unsafe { ash::Entry::load() }.map_err(|e| Error::Loader(e.to_string()))?;
+        let messages = Arc::new(MessageCounter::default());
+
+        let mut layers: Vec<*const i8> = Vec::new();
+        let mut extensions: Vec<*const i8> = options.surface_extensions.iter().map(|e| e.as_ptr()).collect();
+        if options.validate {
+            // SAFETY: plain enumeration with no pointers kept.
+            let available = unsafe { entry.enumerate_instance_layer_properties() }.vk("vkEnumerateInstanceLayerProperties")?;
+            let found = available.iter().any(|l| l.layer_name_as_c_str().is_ok_and(|n| n == VALIDATION_LAYER));
+            if !found {
+                return Err(Error::NoValidationLayer);
+            }
+            layers.push(VALIDATION_LAYER.as_ptr());
+            extensions.push(ash::ext::debug_utils::NAME.as_ptr());
+            extensions.push(ash::ext::validation_features::NAME.as_ptr());
+        }
+
+        let app_info = vk::ApplicationInfo::default()
+            .application_name(c"deinterleaved-ssao")
+            .engine_name(c"deinterleaved-ssao")
+            .api_version(vk::API_VERSION_1_3);
+        let enabled_features = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
+        let mut validation_features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&enabled_features);
+        let user_data = Arc::as_ptr(&messages) as *mut c_void;
+        let mut messenger_info = messenger_create_info(user_data);
+        let mut instance_info =
+            vk::InstanceCreateInfo::default().application_info(&app_info).enabled_layer_names(&layers).enabled_extension_names(&extensions);
+        if options.validate {
+            // Chained here as well, so that instance creation and destruction are checked.
+            instance_info = instance_info.push_next(&mut validation_features).push_next(&mut messenger_info);
+        }
+        // SAFETY: every pointer in instance_info refers to locals that outlive the call;
+        // `messages` is kept alive by the returned Gpu, which outlives the instance.
+        let instance = unsafe { entry.create_instance(&instance_info, None) }.vk("vkCreateInstance")?;
+
+        let debug = if options.validate {
+            let loader = ash::ext::debug_utils::Instance::new(&entry, &instance);
+            let info = messenger_create_info(user_data);
+            // SAFETY: the instance is live; the callback's user data outlives the messenger.
+            match unsafe { loader.create_debug_utils_messenger(&info, None) } {
+                Ok(m) => Some((loader, m)),
+                Err(e) => {
+                    // SAFETY: nothing was created from the instance yet.
+                    unsafe { instance.destroy_instance(None) };
+                    return Err(Error::Vulkan { call: "vkCreateDebugUtilsMessengerEXT", result: e });
+                }
+            }
+        } else {
+            None
+        };
+
+        // From here on a failure must still destroy the instance: build a partial owner.
+        let partial = PartialInstance { entry, instance, debug };
+        let (physical, candidate) = choose_device(&partial.instance, options)?;
+        let (queue_family, timestamp_valid_bits) = candidate.queue_family.expect("a supported device has a queue");
+
+        let priorities = [1.0f32];
+        let queue_infos = [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
+        let mut device_extensions = vec![ash::khr::push_descriptor::NAME.as_ptr()];
+        if !options.surface_extensions.is_empty() {
+            device_extensions.push(ash::khr::swapchain::NAME.as_ptr());
+        }
+        let mut features13 = vk::PhysicalDeviceVulkan13Features::default().synchronization2(true).dynamic_rendering(true);
+        let device_info = vk::DeviceCreateInfo::default()
+            .queue_create_infos(&queue_infos)
+            .enabled_extension_names(&device_extensions)
+            .push_next(&mut features13);
+        // SAFETY: the physical device came from this instance and supports every
+        // extension and feature requested (checked by choose_device).
+        let device = unsafe { partial.instance.create_device(physical, &device_info, None) }.vk("vkCreateDevice")?;
+        // SAFETY: queue family and index 0 were requested at device creation.
+        let queue = unsafe { device.get_device_queue(queue_family, 0) };
+        let push_descriptor = ash::khr::push_descriptor::Device::new(&partial.instance, &device);
+
+        let allocator = Allocator::new(&AllocatorCreateDesc {
+            instance: partial.instance.clone(),
+            device: device.clone(),
+            physical_device: physical,
+            debug_settings: {
+                let mut d = AllocatorDebugSettings::default();
+                d.log_leaks_on_shutdown = true;
+                d
+            },
+            buffer_device_address: false,
+            allocation_sizes: Default::default(),
+        });
+        let allocator = match allocator {
+            Ok(a) => a,
+            Err(e) => {
+                // SAFETY: nothing was created from the device yet.
+                unsafe { device.destroy_device(None) };
+                return Err(e.into());
+            }
+        };
+
+        let (entry, instance, debug) = partial.into_parts();
+        let debug_device = options.validate.then(|| ash::ext::debug_utils::Device::new(&instance, &device));
+        let choice = DeviceChoice {
+            index: candidate.index,
+            name: candidate.name.clone(),
+            device_type: format!("{:?}", candidate.properties.device_type),
+            driver: candidate.driver.clone(),
+            api_version: version_string(candidate.properties.api_version),
+        };
+        log::info!("device {}: {} ({}), Vulkan {}", choice.index, choice.name, choice.driver, choice.api_version);
+        Ok(Arc::new(Gpu {
+            device,
+            push_descriptor,
+            physical,
+            queue,
+            queue_family,
+            properties: candidate.properties,
+            timestamp_valid_bits,
+            choice,
+            allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            debug_device,
+            debug,
+            messages,
+            instance,
+            entry,
+        }))
+    }
+
+    pub fn allocator(&self) -> MutexGuard<'_, Allocator> {
+        // A poisoned lock only means another thread panicked mid-allocation; the
+        // allocator's own state is still consistent, so keep going.
+        self.allocator.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// The validation-message counter; it keeps counting until the Gpu is gone, so
+    /// messages from device destruction (leaked objects) are counted too.
+    pub fn messages(&self) -> Arc<MessageCounter> {
+        self.messages.clone()
+    }
+
+    pub fn validating(&self) -> bool {
+        self.debug.is_some()
+    }
+
+    /// Names a handle in validation messages (a no-op without validation).
+    pub fn name<H: vk::Handle>(&self, handle: H, name: &str) {
+        if let (Some(debug), Ok(name)) = (&self.debug_device, CString::new(name)) {
+            let info = vk::DebugUtilsObjectNameInfoEXT::default().object_handle(handle).object_name(&name);
+            // SAFETY: the handle belongs to this device; the name outlives the call.
+            // A failure to name is harmless, so its result is ignored on purpose.
+            let _ = unsafe { debug.set_debug_utils_object_name(&info) };
+        }
+    }
+
+    pub fn wait_idle(&self) -> Result<()> {
+        // SAFETY: the device is live; no other thread records or submits.
+        unsafe { self.device.device_wait_idle() }.vk("vkDeviceWaitIdle")
+    }
+
+    pub fn max_image_size(&self) -> u32 {
+        let l = &self.properties.limits;
+        l.max_image_dimension2_d.min(l.max_framebuffer_width).min(l.max_framebuffer_height)
+    }
+}
+
+impl Drop for Gpu {
+    fn drop(&mut self) {
+        // SAFETY: this is the last owner: every object created from the device holds an
+        // Arc<Gpu> and is gone, so nothing uses the device, allocator or instance after.
+        unsafe {
+            let _ = self.device.device_wait_idle();
+            let report = self.allocator().generate_report();
+            if !report.allocations.is_empty() {
+                for a in &report.allocations {
+                    log::error!("leaked GPU allocation {:?} ({} bytes)", a.name, a.size);
+                }
+                self.messages.bump();
+            }
+            ManuallyDrop::drop(&mut self.allocator);
+            self.device.destroy_device(None);
+            if let Some((loader, messenger)) = self.debug.take() {
+                loader.destroy_debug_utils_messenger(messenger, None);
+            }
+            self.instance.destroy_instance(None);
+        }
+    }
+}
+
+/// The instance before the device exists: destroys what it holds if set-up fails.
+struct PartialInstance {
+    entry: ash::Entry,
+    instance: ash::Instance,
+    debug: DebugMessenger,
+}
+
+type DebugMessenger = Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>;
+
+impl PartialInstance {
+    /// Hands the handles to the finished `Gpu`, which destroys them from then on.
+    fn into_parts(self) -> (ash::Entry, ash::Instance, DebugMessenger) {
+        let this = ManuallyDrop::new(self);
+        // SAFETY: `this` is never dropped, so each field is moved out exactly once.
+        unsafe { (std::ptr::read(&this.entry), std::ptr::read(&this.instance), std::ptr::read(&this.debug)) }
+    }
+}
+
+impl Drop for PartialInstance {
+    fn drop(&mut self) {
+        // SAFETY: only reached on a failed set-up, when no device exists any more.
+        unsafe {
+            if let Some((loader, messenger)) = self.debug.take() {
+                loader.destroy_debug_utils_messenger(messenger, None);
+            }
+            self.instance.destroy_instance(None);
+        }
+    }
+}
+
+fn messenger_create_info<'a>(user_data: *mut c_void) -> vk::DebugUtilsMessengerCreateInfoEXT<'a> {
+    vk::DebugUtilsMessengerCreateInfoEXT::default()
+        .message_severity(
+            vk::DebugUtilsMessageSeverityFlagsEXT::ERROR
+                | vk::DebugUtilsMessageSeverityFlagsEXT::WARNING
+                | vk::DebugUtilsMessageSeverityFlagsEXT::INFO,
+        )
+        .message_type(
+            vk::DebugUtilsMessageTypeFlagsEXT::GENERAL
+                | vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION
+                | vk::DebugUtilsMessageTypeFlagsEXT::PERFORMANCE,
+        )
+        .pfn_user_callback(Some(debug_callback))
+        .user_data(user_data)
+}
+
+unsafe extern "system" fn debug_callback(
+    severity: vk::DebugUtilsMessageSeverityFlagsEXT,
+    kind: vk::DebugUtilsMessageTypeFlagsEXT,
+    data: *const vk::DebugUtilsMessengerCallbackDataEXT<'_>,
+    user_data: *mut c_void,
+) -> vk::Bool32 {
+    // SAFETY: the layer passes a valid callback struct for the duration of the call.
+    let message = unsafe { data.as_ref() }
+        .and_then(|d| (!d.p_message.is_null()).then(|| unsafe { CStr::from_ptr(d.p_message) }))
+        .map(|m| m.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let counted = severity.intersects(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR | vk::DebugUtilsMessageSeverityFlagsEXT::WARNING);
+    if counted {
+        log::error!("[validation {kind:?} {severity:?}] {message}");
+        // SAFETY: user_data is the Arc<MessageCounter> owned by the Gpu (or by the
+        // instance set-up), which outlives the messenger.
+        if let Some(counter) = unsafe { (user_data as *const MessageCounter).as_ref() } {
+            counter.bump();
+        }
+    } else {
+        log::debug!("[vulkan {kind:?}] {message}");
+    }
+    vk::FALSE
+}
+
+fn version_string(v: u32) -> String {
+    format!("{}.{}.{}", vk::api_version_major(v), vk::api_version_minor(v), vk::api_version_patch(v))
+}
+
+fn type_rank(t: vk::PhysicalDeviceType) -> u32 {
+    match t {
+        vk::PhysicalDeviceType::DISCRETE_GPU => 0,
+        vk::PhysicalDeviceType::INTEGRATED_GPU => 1,
+        vk::PhysicalDeviceType::VIRTUAL_GPU => 2,
+        vk::PhysicalDeviceType::CPU => 3,
+        _ => 4,
+    }
+}
+
+fn choose_device(instance: &ash::Instance, options: &GpuOptions) -> Result<(vk::PhysicalDevice, Candidate)> {
+    // SAFETY: plain enumeration on a live instance.
+    let physicals = unsafe { instance.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
+    if physicals.is_empty() {
+        return Err(Error::NoDevice);
+    }
+    let candidates: Vec<Candidate> = physicals.iter().enumerate().map(|(i, &p)| inspect(instance, i, p)).collect();
+    let chosen = match &options.device {
+        Some(wanted) => {
+            let by_index = wanted.parse::<usize>().ok().and_then(|i| candidates.iter().find(|c| c.index == i));
+            let lower = wanted.to_lowercase();
+            let by_name = || candidates.iter().find(|c| c.name.to_lowercase().contains(&lower));
+            by_index.or_else(by_name).ok_or_else(|| Error::DeviceNotFound {
+                wanted: wanted.clone(),
+                available: candidates.iter().map(|c| format!("{}: {}", c.index, c.name)).collect::<Vec<_>>().join(", "),
+            })?
+        }
+        None => candidates
+            .iter()
+            .filter(|c| c.missing.is_empty())
+            .min_by_key(|c| (type_rank(c.properties.device_type), c.index))
+            .unwrap_or(&candidates[0]),
+    };
+    if !chosen.missing.is_empty() {
+        return Err(Error::DeviceUnsupported { name: chosen.name.clone(), missing: chosen.missing.join("; ") });
+    }
+    let index = chosen.index;
+    let c = candidates.into_iter().find(|c| c.index == index).expect("chosen is a candidate");
+    Ok((c.physical, c))
+}
+
+fn inspect(instance: &ash::Instance, index: usize, physical: vk::PhysicalDevice) -> Candidate {
+    let mut driver_props = vk::PhysicalDeviceDriverProperties::default();
+    let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut driver_props);
+    // SAFETY: physical comes from this instance; props2's chain points at live locals.
+    unsafe { instance.get_physical_device_properties2(physical, &mut props2) };
+    let properties = props2.properties;
+    let name = properties.device_name_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let driver = format!(
+        "{} {}",
+        driver_props.driver_name_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
+        driver_props.driver_info_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
+    )
+    .trim()
+    .to_string();
+
+    let mut missing = Vec::new();
+    if properties.api_version < vk::API_VERSION_1_3 {
+        missing.push(format!("Vulkan 1.3 (it has {})", version_string(properties.api_version)));
+    }
+    // SAFETY: as above.
+    let families = unsafe { instance.get_physical_device_queue_family_properties(physical) };
+    let graphics = families.iter().enumerate().find(|(_, f)| f.queue_flags.contains(vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE));
+    let queue_family = match graphics {
+        None => {
+            missing.push("a graphics+compute queue".into());
+            None
+        }
+        Some((i, f)) if f.timestamp_valid_bits == 0 => {
+            missing.push(format!("timestamp queries on the graphics queue (family {i} has timestampValidBits = 0)"));
+            None
+        }
+        Some((i, f)) => Some((i as u32, f.timestamp_valid_bits)),
+    };
+    if properties.limits.max_color_attachments < 8 {
+        missing.push(format!("8 colour attachments (it has {})", properties.limits.max_color_attachments));
+    }
+    if properties.limits.timestamp_period <= 0.0 {
+        missing.push("a timestamp period".into());
+    }
+    let mut f13 = vk::PhysicalDeviceVulkan13Features::default();
+    let mut features2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut f13);
+    // SAFETY: as above.
+    unsafe { instance.get_physical_device_features2(physical, &mut features2) };
+    if f13.synchronization2 == vk::FALSE {
+        missing.push("the synchronization2 feature".into());
+    }
+    if f13.dynamic_rendering == vk::FALSE {
+        missing.push("the dynamicRendering feature".into());
+    }
+    // SAFETY: as above.
+    let extensions = unsafe { instance.enumerate_device_extension_properties(physical) }.unwrap_or_default();
+    if !extensions.iter().any(|e| e.extension_name_as_c_str().is_ok_and(|n| n == ash::khr::push_descriptor::NAME)) {
+        missing.push("the VK_KHR_push_descriptor extension".into());
+    }
+    for &(format, needed) in REQUIRED_FORMATS {
+        // SAFETY: as above.
+        let props = unsafe { instance.get_physical_device_format_properties(physical, format) };
+        if !props.optimal_tiling_features.contains(needed) {
+            missing.push(format!("{format:?} with {needed:?}"));
+        }
+    }
+    Candidate { index, physical, properties, driver, name, queue_family, missing }
+}

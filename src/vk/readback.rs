@@ -1,0 +1,55 @@
+//! Image to host memory, for tests, PNGs and screenshots.
+
+use std::sync::Arc;
+
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+
+use super::commands::CommandPool;
+use super::memory::{Buffer, Image};
+use super::sync::{Barriers, State};
+use super::Gpu;
+use crate::error::Result;
+
+pub fn texel_size(format: vk::Format) -> u32 {
+    match format {
+        vk::Format::R8G8B8A8_UNORM | vk::Format::B8G8R8A8_UNORM | vk::Format::B8G8R8A8_SRGB | vk::Format::R8G8B8A8_SRGB => 4,
+        vk::Format::R32_SFLOAT | vk::Format::D32_SFLOAT | vk::Format::R16G16_SFLOAT => 4,
+        vk::Format::R16_SFLOAT => 2,
+        vk::Format::R32G32B32A32_SFLOAT => 16,
+        other => panic!("no texel size known for {other:?}"),
+    }
+}
+
+/// Copies one layer of `image` into host memory, tightly packed, row by row. The image is
+/// left in `TransferSrc`.
+pub fn read_layer(gpu: &Arc<Gpu>, pool: &CommandPool, image: &Image, layer: u32) -> Result<Vec<u8>> {
+    let texel = texel_size(image.desc.format);
+    let size = u64::from(image.desc.width) * u64::from(image.desc.height) * u64::from(texel);
+    let buffer = Buffer::new(gpu, "readback", size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?;
+    pool.run_once(|cmd| {
+        Barriers::new().each_layer(image, layer..layer + 1, State::TransferSrc, false).record(&gpu.device, cmd);
+        let region = vk::BufferImageCopy::default()
+            .image_subresource(vk::ImageSubresourceLayers {
+                aspect_mask: image.aspect,
+                mip_level: 0,
+                base_array_layer: layer,
+                layer_count: 1,
+            })
+            .image_extent(vk::Extent3D { width: image.desc.width, height: image.desc.height, depth: 1 });
+        // SAFETY: cmd is recording; the image is in TRANSFER_SRC_OPTIMAL (barrier above)
+        // and the buffer holds exactly one tightly packed layer.
+        unsafe {
+            gpu.device.cmd_copy_image_to_buffer(cmd, image.raw, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, buffer.raw, &[region]);
+        }
+        Barriers::new().buffer(&buffer, State::TransferDst, State::HostRead).record(&gpu.device, cmd);
+        Ok(())
+    })?;
+    Ok(buffer.mapped().to_vec())
+}
+
+/// `read_layer` as f32 values (R32F or D32 images).
+pub fn read_f32(gpu: &Arc<Gpu>, pool: &CommandPool, image: &Image, layer: u32) -> Result<Vec<f32>> {
+    let bytes = read_layer(gpu, pool, image, layer)?;
+    Ok(bytemuck::pod_collect_to_vec(&bytes))
+}
