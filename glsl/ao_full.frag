@@ -27,5 +27,5 @@ void main() {
         ? textureLod(jitter_tex, (vec2(g_center) + 0.5) * 0.25, 0.0)
         : vec4(1.0, 0.0, 1.0, 1.0);
     float ao = estimate_ao(p, n, jitter, pc.radius * pc.radius_to_screen / z);
-    out_ao_z = vec2(ao, z);
+    out_ao_z = quantize_f16(vec2(ao, z));
 }

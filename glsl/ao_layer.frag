@@ -25,5 +25,5 @@ void main() {
     ivec2 px = full_pixel(g_q);
     float z = texelFetch(layer_z_tex, g_q, 0).r;
     vec3 n = texelFetch(normal_tex, px, 0).xyz * 2.0 - 1.0;
-    out_ao = estimate_ao(view_pos(px, z), n, pc.jitter, pc.radius * pc.radius_to_screen * 0.25 / z);
+    out_ao = quantize_f16(estimate_ao(view_pos(px, z), n, pc.jitter, pc.radius * pc.radius_to_screen * 0.25 / z));
 }

@@ -18,5 +18,5 @@ void main() {
         sum += wa * a.r + wb * b.r;
         weight_sum += wa + wb;
     }
-    out_ao_z = vec2(sum / weight_sum, centre.g);
+    out_ao_z = vec2(quantize_f16(sum / weight_sum), centre.g);
 }

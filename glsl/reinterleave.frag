@@ -9,5 +9,5 @@ void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
     int layer = (px.y & 3) * 4 + (px.x & 3);
     float ao = texelFetch(ao_array, ivec3(px >> 2, layer), 0).r;
-    out_ao_z = vec2(ao, texelFetch(view_z_tex, px, 0).r);
+    out_ao_z = quantize_f16(vec2(ao, texelFetch(view_z_tex, px, 0).r));
 }

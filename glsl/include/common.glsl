@@ -32,3 +32,8 @@ vec3 view_pos(ivec2 px, float z) {
     vec2 ndc = (vec2(px) + 0.5) * pc.inv_full_size * 2.0 - 1.0;
     return vec3(ndc * pc.tan_half * z, z);
 }
+
+// Values bound for a 16-bit float target are truncated here, explicitly: GPUs may round
+// f32 to f16 either to nearest or toward zero, and the CPU reference must match exactly.
+float quantize_f16(float x) { return uintBitsToFloat(floatBitsToUint(x) & 0xFFFFE000u); }
+vec2 quantize_f16(vec2 v) { return vec2(quantize_f16(v.x), quantize_f16(v.y)); }

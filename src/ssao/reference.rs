@@ -3,10 +3,10 @@
 //! path's quarter-resolution snapping), re-interleave, blur, power. It starts from the
 //! GPU's hardware depth, the one input the CPU cannot reproduce bit for bit.
 //!
-//! Intermediate formats are modelled: RGBA8 normals, R16F AO layers, RG16F (AO, z).
+//! Intermediate formats are modelled: RGBA8 normals, R16F AO layers, RG16F (AO, z); the
+//! shaders truncate to f16 themselves, so the result does not hang on a GPU's rounding.
 
 use glam::{Vec2, Vec3};
-use half::f16;
 
 use super::jitter::{self, JitterTable};
 use super::params::{Mode, PassConstants};
@@ -47,8 +47,9 @@ impl<T: Copy> Grid<T> {
     }
 }
 
-fn f16_round(x: f32) -> f32 {
-    f16::from_f32(x).to_f32()
+/// `quantize_f16` of glsl/include/common.glsl: drop the mantissa bits f16 lacks.
+pub fn quantize_f16(x: f32) -> f32 {
+    f32::from_bits(x.to_bits() & 0xFFFF_E000)
 }
 
 pub fn view_pos(c: &PassConstants, x: i32, y: i32, z: f32) -> Vec3 {
@@ -215,7 +216,7 @@ pub fn blur(ao_z: &Grid<[f32; 2]>, c: &PassConstants, axis: (i32, i32)) -> Grid<
             sum += wa * a[0] + wb * b[0];
             weight_sum += wa + wb;
         }
-        [f16_round(sum / weight_sum), centre[1]]
+        [quantize_f16(sum / weight_sum), centre[1]]
     })
 }
 
@@ -242,12 +243,12 @@ pub fn run(mode: Mode, depth: &Grid<f32>, c: &PassConstants, blur_on: bool) -> R
             let layers = ao_layers(&deinterleave(&view_z), &normals, c, &table);
             let layers: Vec<Grid<f32>> = layers
                 .into_iter()
-                .map(|g| Grid { width: g.width, height: g.height, data: g.data.into_iter().map(f16_round).collect() })
+                .map(|g| Grid { width: g.width, height: g.height, data: g.data.into_iter().map(quantize_f16).collect() })
                 .collect();
             reinterleave(&layers, depth.width, depth.height)
         }
     };
-    let ao_z = Grid::from_fn(depth.width, depth.height, |x, y| [f16_round(ao.at(x, y)), f16_round(view_z.at(x, y))]);
+    let ao_z = Grid::from_fn(depth.width, depth.height, |x, y| [quantize_f16(ao.at(x, y)), quantize_f16(view_z.at(x, y))]);
     let blurred = if blur_on { blur(&blur(&ao_z, c, (1, 0)), c, (0, 1)) } else { ao_z.clone() };
     let ao = Grid { width: depth.width, height: depth.height, data: blurred.data.iter().map(|v| v[0].powf(c.power)).collect() };
     Reference { view_z, normals, ao_z, ao }

@@ -1,0 +1,117 @@
+//! The test harness: a lavapipe device with validation and synchronization validation on.
+//! Any validation message fails the test; so does a missing Vulkan device (never a skip).
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use deinterleaved_ssao::scene::{self, Camera, Scene};
+use deinterleaved_ssao::ssao::reference::Grid;
+use deinterleaved_ssao::ssao::{AoParams, FrameSettings, Mode, Renderer, Show};
+use deinterleaved_ssao::vk::{readback, Gpu, GpuOptions, Image};
+
+/// The device the suite runs on: lavapipe, unless DSSAO_TEST_DEVICE names another.
+pub fn test_device() -> String {
+    std::env::var("DSSAO_TEST_DEVICE").unwrap_or_else(|_| "llvmpipe".into())
+}
+
+/// Runs `f` with a validated device; fails if validation said anything, including at
+/// device destruction (leaked objects).
+pub fn with_gpu<T>(f: impl FnOnce(&Arc<Gpu>) -> T) -> T {
+    let _ = env_logger::builder().is_test(true).try_init();
+    let options = GpuOptions { validate: true, device: Some(test_device()), surface_extensions: Vec::new() };
+    let gpu = match Gpu::new(&options) {
+        Ok(g) => g,
+        Err(e) => panic!("no usable Vulkan device for the tests ({}): {e}", test_device()),
+    };
+    let messages = gpu.messages();
+    let value = f(&gpu);
+    assert_eq!(Arc::strong_count(&gpu), 1, "a Vulkan object outlived its test");
+    drop(gpu);
+    assert_eq!(messages.count(), 0, "validation reported {} message(s); see the log", messages.count());
+    value
+}
+
+pub fn shared_scenes() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/scenes")
+}
+
+/// A third-party scene from ../shared/scenes, or None (printed plainly) when absent.
+pub fn shared_scene(relative: &str) -> Option<PathBuf> {
+    let path = shared_scenes().join(relative);
+    if path.exists() {
+        Some(path)
+    } else {
+        println!("NOT RUN: {} is absent (the shared scenes are not beside this checkout)", path.display());
+        None
+    }
+}
+
+pub fn default_scene() -> Scene {
+    scene::load(&scene::default_scene_path()).expect("the default scene loads")
+}
+
+/// The camera the README uses for Sibenik (the OGRE SSAO sample's view).
+pub fn sibenik_camera(scene: &Scene) -> Camera {
+    Camera::look_at(glam::Vec3::new(27.0, 9.0, -2.0), glam::Vec3::new(-6.0, 2.0, 1.0), 45.0, scene.radius())
+}
+
+pub fn settings(mode: Mode, camera: Camera, params: AoParams) -> FrameSettings {
+    FrameSettings { mode, show: Show::Ao, params, camera, poison: true }
+}
+
+pub fn read_f32(r: &Renderer, image: &Image, layer: u32) -> Grid<f32> {
+    let data = readback::read_f32(&r.gpu, &r.pool, image, layer).expect("readback");
+    Grid { width: image.desc.width, height: image.desc.height, data }
+}
+
+pub fn read_rgba8(r: &Renderer, image: &Image) -> Grid<[u8; 4]> {
+    let bytes = readback::read_layer(&r.gpu, &r.pool, image, 0).expect("readback");
+    Grid { width: image.desc.width, height: image.desc.height, data: bytes.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect() }
+}
+
+/// An RG16F image as (r, g) pairs.
+pub fn read_rg16f(r: &Renderer, image: &Image) -> Grid<[f32; 2]> {
+    let bytes = readback::read_layer(&r.gpu, &r.pool, image, 0).expect("readback");
+    let data = bytes
+        .chunks_exact(4)
+        .map(|c| [half::f16::from_le_bytes([c[0], c[1]]).to_f32(), half::f16::from_le_bytes([c[2], c[3]]).to_f32()])
+        .collect();
+    Grid { width: image.desc.width, height: image.desc.height, data }
+}
+
+/// Errors of `got` (0..255 per channel) against `want` (0..1), in 1/255 units.
+pub struct Errors {
+    pub max: f32,
+    pub mean: f32,
+    /// Share of pixels more than 2/255 off.
+    pub over_2: f32,
+}
+
+pub fn errors(got: &Grid<[u8; 4]>, want: &Grid<f32>) -> Errors {
+    assert_eq!((got.width, got.height), (want.width, want.height));
+    let mut max = 0f32;
+    let mut sum = 0f64;
+    let mut over = 0usize;
+    for (i, (g, w)) in got.data.iter().zip(&want.data).enumerate() {
+        // AO-only output is grey with opaque alpha; the poison is magenta with alpha 0.
+        assert!(g[0] == g[1] && g[1] == g[2] && g[3] == 255, "pixel {i} = {g:?} was not written as AO");
+        assert!(w.is_finite(), "reference pixel {i} is {w}");
+        let e = (g[0] as f32 - w * 255.0).abs();
+        max = max.max(e);
+        sum += e as f64;
+        if e > 2.0 {
+            over += 1;
+        }
+    }
+    let n = got.data.len();
+    Errors { max, mean: (sum / n as f64) as f32, over_2: over as f32 / n as f32 }
+}
+
+/// |got - want| x 16 as a grey PNG, for looking at where a comparison failed.
+pub fn save_error_image(got: &Grid<[u8; 4]>, want: &Grid<f32>, path: &Path) {
+    let pixels: Vec<u8> = got.data.iter().zip(&want.data).map(|(g, w)| ((g[0] as f32 - w * 255.0).abs() * 16.0).min(255.0) as u8).collect();
+    if let Some(img) = image::GrayImage::from_raw(got.width, got.height, pixels) {
+        let _ = img.save(path);
+    }
+}

@@ -1,0 +1,132 @@
+//! The GPU output of each mode against the CPU reference, at odd sizes, blur on and off,
+//! with every intermediate image poisoned (NaN) before the frame.
+//!
+//! Tolerance, per pixel of the 8-bit output against the reference in f32: no pixel more
+//! than 2/255 off, mean error within 0.5/255 (the output's own quantisation is up to
+//! 0.5/255 of that). Intermediate checks: view z within 1e-5 relative, normals within
+//! 1/255 on 99.9% of pixels, deinterleaved depth layers bit-exact.
+
+mod common;
+
+use common::*;
+use deinterleaved_ssao::scene::Camera;
+use deinterleaved_ssao::ssao::reference::{self, Grid};
+use deinterleaved_ssao::ssao::{AoParams, Mode, Renderer};
+
+const MEAN_TOL: f32 = 0.5;
+const MAX_TOL: f32 = 2.0;
+
+fn check(mode: Mode, width: u32, height: u32, params: AoParams, scene: &deinterleaved_ssao::scene::Scene, camera: Camera) {
+    with_gpu(|gpu| {
+        let r = Renderer::new(gpu, scene, width, height).expect("renderer");
+        let s = settings(mode, camera, params.clone());
+        r.render(&s).expect("render");
+        let depth = read_f32(&r, &r.targets.depth, 0);
+        let c = r.constants(&s);
+        let want = reference::run(mode, &depth, &c, params.blur);
+
+        let view_z = read_f32(&r, &r.targets.view_z, 0);
+        for (i, (g, w)) in view_z.data.iter().zip(&want.view_z.data).enumerate() {
+            assert!((g - w).abs() <= w.abs() * 1e-5, "view z at {i}: GPU {g}, reference {w}");
+        }
+        if mode == Mode::Deinterleaved {
+            let normals = read_rgba8(&r, &r.targets.normals);
+            let off = normals.data.iter().zip(&want.normals.data).filter(|(g, w)| g.iter().zip(w.iter()).any(|(a, b)| a.abs_diff(*b) > 1)).count();
+            assert!(off as f32 <= normals.data.len() as f32 * 0.001, "{off} normals differ by more than 1/255");
+            // The deinterleaved depth is an exact copy of view z, layer by layer.
+            let layers = reference::deinterleave(&view_z);
+            for (i, layer) in layers.iter().enumerate() {
+                assert_eq!(&read_f32(&r, &r.targets.layer_z, i as u32), layer, "depth layer {i}");
+            }
+        }
+        let got = read_rgba8(&r, &r.targets.output);
+        let e = errors(&got, &want.ao);
+        println!(
+            "{} {width}x{height} blur {}: max {:.2}/255, mean {:.4}/255, {:.4}% of pixels over 2/255",
+            mode.name(),
+            params.blur,
+            e.max,
+            e.mean,
+            e.over_2 * 100.0
+        );
+        if e.mean > MEAN_TOL || e.max > MAX_TOL {
+            let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("error-{}-{width}x{height}.png", mode.name()));
+            save_error_image(&got, &want.ao, &path);
+            println!("per-pixel error (x16) written to {}", path.display());
+        }
+        assert!(e.mean <= MEAN_TOL, "mean error {}/255", e.mean);
+        assert!(e.max <= MAX_TOL, "max error {}/255", e.max);
+        drop(r);
+    });
+}
+
+fn no_blur() -> AoParams {
+    AoParams { blur: false, ..AoParams::default() }
+}
+
+#[test]
+fn full_matches_reference_odd_size_blur_off() {
+    let scene = default_scene();
+    check(Mode::Full, 641, 359, no_blur(), &scene, scene.default_camera());
+}
+
+#[test]
+fn full_matches_reference_odd_size_blur_on() {
+    let scene = default_scene();
+    check(Mode::Full, 333, 187, AoParams::default(), &scene, scene.default_camera());
+}
+
+#[test]
+fn deinterleaved_matches_reference_odd_size_blur_off() {
+    let scene = default_scene();
+    check(Mode::Deinterleaved, 641, 359, no_blur(), &scene, scene.default_camera());
+}
+
+#[test]
+fn deinterleaved_matches_reference_odd_size_blur_on() {
+    let scene = default_scene();
+    check(Mode::Deinterleaved, 333, 187, AoParams::default(), &scene, scene.default_camera());
+}
+
+#[test]
+fn both_modes_match_reference_at_tiny_sizes() {
+    let scene = default_scene();
+    for (w, h) in [(1, 1), (2, 3), (7, 5), (13, 6)] {
+        for mode in Mode::ALL {
+            check(mode, w, h, AoParams::default(), &scene, scene.default_camera());
+        }
+    }
+}
+
+#[test]
+fn both_modes_match_reference_without_randomization_and_with_other_parameters() {
+    let scene = default_scene();
+    let params = AoParams { randomize: false, radius: 0.7, bias: 0.05, power: 1.3, sharpness: 2.0, ..AoParams::default() };
+    for mode in Mode::ALL {
+        check(mode, 203, 117, params.clone(), &scene, scene.default_camera());
+    }
+}
+
+#[test]
+fn deinterleaved_matches_reference_on_sibenik() {
+    let Some(path) = shared_scene("sibenik/sibenik.gltf") else { return };
+    let scene = deinterleaved_ssao::scene::load(&path).expect("sibenik loads");
+    for mode in [Mode::Full, Mode::Deinterleaved] {
+        check(mode, 321, 179, AoParams::default(), &scene, sibenik_camera(&scene));
+    }
+}
+
+#[test]
+fn deinterleave_then_reinterleave_is_the_identity() {
+    for (w, h) in [(1, 1), (3, 2), (4, 4), (7, 5), (17, 9), (64, 33)] {
+        let full = Grid::from_fn(w, h, |x, y| y * 1000 + x);
+        let layers = reference::deinterleave(&full);
+        assert_eq!(layers.len(), 16);
+        assert!(layers.iter().all(|l| (l.width, l.height) == (w.div_ceil(4), h.div_ceil(4))));
+        assert_eq!(reference::reinterleave(&layers, w, h), full, "{w}x{h}");
+        // Layer i holds (4*qx + i%4, 4*qy + i/4).
+        if w >= 8 && h >= 2 {
+            assert_eq!(layers[6].at(1, 0), full.at(4 + 2, 1));
+        }
+    }
+}
