@@ -19,7 +19,7 @@ struct Cli {
     #[arg(long, global = true)]
     validate: bool,
     /// The Vulkan device: its index or part of its name (default: prefer a discrete GPU).
-    #[arg(long, global = true, value_name = "NAME-or-INDEX")]
+    #[arg(long, global = true, value_name = "NAME-or-INDEX", overrides_with = "device")]
     device: Option<String>,
     /// More log output (repeat for more).
     #[arg(short, long, global = true, action = clap::ArgAction::Count)]

@@ -9,10 +9,9 @@ use crate::error::{Error, Result};
 use crate::scene::{Camera, Scene};
 use crate::ssao::{AoParams, Mode};
 use crate::vk::context::DeviceChoice;
-use crate::vk::timer::ScopeTime;
+use crate::vk::timer::{ScopeTime, FRAME};
 use crate::vk::Gpu;
 
-pub const FRAME: &str = "frame";
 pub const BEFORE_AO: [&str; 2] = ["depth pre-pass", "linear depth"];
 
 #[derive(Clone, Debug, serde::Serialize)]

@@ -66,8 +66,15 @@ pub fn load(path: &Path) -> Result<Scene> {
             return Err(err(format!("requires the glTF extension {ext}, which this renderer does not support")));
         }
     }
-    let gltf = gltf::Gltf::from_slice(&bytes).map_err(|e| err(format!("invalid glTF: {e}")))?;
+    let gltf = gltf::Gltf::from_slice(&bytes).map_err(|e| err(e.to_string()))?;
     let base = path.parent().unwrap_or(Path::new("."));
+    for buffer in gltf.document.buffers() {
+        if let gltf::buffer::Source::Uri(uri) = buffer.source() {
+            if !uri.starts_with("data:") && !base.join(uri).exists() {
+                return Err(err(format!("its buffer file {uri:?} is missing")));
+            }
+        }
+    }
     let buffers =
         gltf::import_buffers(&gltf.document, Some(base), gltf.blob.clone()).map_err(|e| err(format!("cannot load its buffers: {e}")))?;
 

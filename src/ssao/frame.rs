@@ -95,26 +95,21 @@ impl Renderer {
             self.poison(&mut rec);
         }
         let p = &self.passes;
-        rec.scope("frame", |rec| {
-            rec.scope("depth pre-pass", |rec| p.depth.record(rec, &t.depth, settings.camera.view_proj(aspect)));
-            rec.scope("linear depth", |rec| p.linearize.record(rec, &t.depth, &t.view_z, &c));
-            if settings.show == Show::Normals {
-                rec.scope("normals", |rec| p.normals.record(rec, &t.view_z, &t.normals, &c));
-                return;
-            }
-            if settings.show == Show::Diff {
-                let other = match settings.mode {
-                    Mode::Full => Mode::Deinterleaved,
-                    Mode::Deinterleaved => Mode::Full,
-                };
-                self.record_ao(rec, settings.mode, &t.ao[0], &jitter, settings.params.blur, &c);
-                self.record_ao(rec, other, &t.ao[1], &jitter, settings.params.blur, &c);
-            } else {
-                self.record_ao(rec, settings.mode, &t.ao[0], &jitter, settings.params.blur, &c);
-            }
-            let ao_b = (settings.show == Show::Diff).then_some(&t.ao[1]);
-            rec.scope("composite", |rec| p.composite.record(rec, &t.ao[0], ao_b, &t.view_z, &t.output, settings.show, &c));
-        });
+        // The frame, pass by pass.
+        rec.scope("depth pre-pass", |rec| p.depth.record(rec, &t.depth, settings.camera.view_proj(aspect)));
+        rec.scope("linear depth", |rec| p.linearize.record(rec, &t.depth, &t.view_z, &c));
+        if settings.show == Show::Normals {
+            rec.scope("normals", |rec| p.normals.record(rec, &t.view_z, &t.normals, &c));
+            return;
+        }
+        self.record_ao(&mut rec, settings.mode, &t.ao[0], &jitter, settings.params.blur, &c);
+        let ao_b = if settings.show == Show::Diff {
+            self.record_ao(&mut rec, settings.mode.other(), &t.ao[1], &jitter, settings.params.blur, &c);
+            Some(&t.ao[1])
+        } else {
+            None
+        };
+        rec.scope("composite", |rec| p.composite.record(rec, &t.ao[0], ao_b, &t.view_z, &t.output, settings.show, &c));
     }
 
     /// The AO stage of one mode, from linear depth to blurred AO in `out`.

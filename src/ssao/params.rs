@@ -18,6 +18,13 @@ pub enum Mode {
 
 impl Mode {
     pub const ALL: [Mode; 2] = [Mode::Full, Mode::Deinterleaved];
+    pub fn other(self) -> Mode {
+        match self {
+            Mode::Full => Mode::Deinterleaved,
+            Mode::Deinterleaved => Mode::Full,
+        }
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Mode::Full => "full",

@@ -132,7 +132,12 @@ impl Gpu {
         }
         // SAFETY: every pointer in instance_info refers to locals that outlive the call;
         // `messages` is kept alive by the returned Gpu, which outlives the instance.
-        let instance = unsafe { entry.create_instance(&instance_info, None) }.vk("vkCreateInstance")?;
+        let instance = match unsafe { entry.create_instance(&instance_info, None) } {
+            Ok(i) => i,
+            // The loader's answer when it found no driver at all.
+            Err(vk::Result::ERROR_INCOMPATIBLE_DRIVER) => return Err(Error::NoDevice),
+            Err(e) => return Err(Error::Vulkan { call: "vkCreateInstance", result: e }),
+        };
 
         let debug = if options.validate {
             let loader = ash::ext::debug_utils::Instance::new(&entry, &instance);
@@ -369,7 +374,7 @@ fn type_rank(t: vk::PhysicalDeviceType) -> u32 {
 
 fn choose_device(instance: &ash::Instance, options: &GpuOptions) -> Result<(vk::PhysicalDevice, Candidate)> {
     // SAFETY: plain enumeration on a live instance.
-    let physicals = unsafe { instance.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
+    let physicals = unsafe { instance.enumerate_physical_devices() }.map_err(|_| Error::NoDevice)?;
     if physicals.is_empty() {
         return Err(Error::NoDevice);
     }

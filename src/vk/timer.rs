@@ -1,6 +1,10 @@
 //! GPU timing with timestamp query pools: one pool per frame in flight, a pair of
 //! timestamps around every named scope, read back only after that frame's fence, so the
 //! queue never stalls on a query.
+//!
+//! A scope that begins (or a parent that ends) right after a scope ended shares that
+//! timestamp, so consecutive passes tile the frame with no gaps: their times add up to
+//! the frame exactly, and a command recorded between two scopes counts toward the next.
 
 use std::sync::Arc;
 
@@ -8,6 +12,9 @@ use ash::vk;
 
 use super::Gpu;
 use crate::error::{Error, Result, VkContext};
+
+/// The name of the whole-frame entry of `results()`.
+pub const FRAME: &str = "frame";
 
 /// A finished scope: name, depth of nesting, and GPU time in milliseconds.
 #[derive(Clone, Debug, serde::Serialize)]
@@ -24,6 +31,8 @@ pub struct GpuTimer {
     next: u32,
     scopes: Vec<(String, u32, u32, u32)>, // name, depth, begin query, end query
     open: Vec<usize>,
+    /// The last timestamp written, when it closed a scope.
+    last_end: Option<u32>,
     period_ns: f64,
     valid_mask: u64,
 }
@@ -44,6 +53,7 @@ impl GpuTimer {
             next: 0,
             scopes: Vec::new(),
             open: Vec::new(),
+            last_end: None,
             period_ns: f64::from(gpu.properties.limits.timestamp_period),
             valid_mask: if bits >= 64 { u64::MAX } else { (1u64 << bits) - 1 },
         })
@@ -56,6 +66,7 @@ impl GpuTimer {
         self.next = 0;
         self.scopes.clear();
         self.open.clear();
+        self.last_end = None;
     }
 
     fn stamp(&mut self, cmd: vk::CommandBuffer) -> u32 {
@@ -70,13 +81,20 @@ impl GpuTimer {
     }
 
     pub fn begin(&mut self, cmd: vk::CommandBuffer, name: impl Into<String>) {
-        let q = self.stamp(cmd);
-        self.scopes.push((name.into(), self.open.len() as u32, q, u32::MAX));
+        let q = match self.last_end.take() {
+            Some(q) => q,
+            None => self.stamp(cmd),
+        };
+        self.scopes.push((name.into(), self.open.len() as u32 + 1, q, u32::MAX));
         self.open.push(self.scopes.len() - 1);
     }
 
     pub fn end(&mut self, cmd: vk::CommandBuffer) {
-        let q = self.stamp(cmd);
+        let q = match self.last_end {
+            Some(q) => q,
+            None => self.stamp(cmd),
+        };
+        self.last_end = Some(q);
         let i = self.open.pop().expect("end() without begin()");
         self.scopes[i].3 = q;
     }
@@ -91,13 +109,14 @@ impl GpuTimer {
         // the results are available without WAIT.
         unsafe { self.gpu.device.get_query_pool_results(self.pool, 0, &mut ticks, vk::QueryResultFlags::TYPE_64) }
             .vk("vkGetQueryPoolResults")?;
-        Ok(self
-            .scopes
-            .iter()
-            .map(|(name, depth, b, e)| {
-                let delta = (ticks[*e as usize] & self.valid_mask).wrapping_sub(ticks[*b as usize] & self.valid_mask) & self.valid_mask;
-                ScopeTime { name: name.clone(), depth: *depth, ms: delta as f64 * self.period_ns * 1e-6 }
-            })
+        let ms = |b: u32, e: u32| {
+            let delta = (ticks[e as usize] & self.valid_mask).wrapping_sub(ticks[b as usize] & self.valid_mask) & self.valid_mask;
+            delta as f64 * self.period_ns * 1e-6
+        };
+        // The whole frame, first stamp to last, at depth 0; scopes from depth 1.
+        let frame = ScopeTime { name: FRAME.into(), depth: 0, ms: ms(0, self.next - 1) };
+        Ok(std::iter::once(frame)
+            .chain(self.scopes.iter().map(|(name, depth, b, e)| ScopeTime { name: name.clone(), depth: *depth, ms: ms(*b, *e) }))
             .collect())
     }
 }

@@ -1,0 +1,100 @@
+//! The binary as a user runs it: bad input gives one clear line and a non-zero exit,
+//! never a panic; a validated render and a short benchmark succeed.
+
+mod common;
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn run(args: &[&str], env: &[(&str, &str)]) -> Output {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_deinterleaved-ssao"));
+    cmd.args(["--device", &common::test_device()]).args(args).current_dir(env!("CARGO_MANIFEST_DIR"));
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    cmd.output().expect("the binary runs")
+}
+
+fn tmp(name: &str) -> String {
+    Path::new(env!("CARGO_TARGET_TMPDIR")).join(name).display().to_string()
+}
+
+/// Fails unless the run failed with an `error:` line naming `needle`, and no panic.
+fn assert_clear_error(args: &[&str], env: &[(&str, &str)], needle: &str) {
+    let out = run(args, env);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{args:?} succeeded");
+    assert!(!stderr.contains("panicked"), "{args:?} panicked: {stderr}");
+    let first = stderr.lines().find(|l| l.starts_with("error")).unwrap_or_else(|| panic!("{args:?}: no error line in {stderr:?}"));
+    assert!(first.contains(needle), "{args:?}: {first:?} should mention {needle:?}");
+    // clap adds a hint line to its own usage errors; the first line names the problem.
+    let own_error = !stderr.contains("For more information");
+    if own_error {
+        assert_eq!(stderr.lines().count(), 1, "{args:?}: one line expected, got {stderr:?}");
+    }
+}
+
+#[test]
+fn bad_input_gives_one_clear_error() {
+    let garbage = tmp("garbage.glb");
+    std::fs::write(&garbage, b"garbage \x00\x01\x02").expect("write");
+    let out = tmp("never.png");
+    assert_clear_error(&["render", "--scene", "no/such/scene.gltf", "--output", &out], &[], "no/such/scene.gltf");
+    assert_clear_error(&["render", "--scene", &garbage, "--output", &out], &[], "not a glTF");
+    assert_clear_error(&["render", "--size", "0x5", "--output", &out], &[], "at least 1");
+    assert_clear_error(&["render", "--size", "12x", "--output", &out], &[], "12x");
+    assert_clear_error(&["render", "--size", "100000x100", "--output", &out], &[], "100000x100");
+    assert_clear_error(&["render", "--bias", "0.9", "--output", &out], &[], "--bias 0.9 is out of range: allowed 0 to 0.5");
+    assert_clear_error(&["render", "--radius=-1", "--output", &out], &[], "--radius -1 is out of range");
+    assert_clear_error(&["render", "--fov", "0", "--output", &out], &[], "--fov 0 is out of range");
+    assert_clear_error(&["render", "--eye", "1,2", "--output", &out], &[], "x,y,z");
+    assert_clear_error(&["--device", "no-such-gpu", "render", "--output", &out], &[], "no-such-gpu");
+    assert_clear_error(&["bench", "--sizes", "64x64", "--modes", "fast"], &[], "fast");
+    assert!(!Path::new(&out).exists(), "a failed run wrote its output");
+}
+
+#[test]
+fn no_vulkan_driver_is_a_clear_error() {
+    let env = [("VK_DRIVER_FILES", "/nonexistent/icd.json"), ("VK_ICD_FILENAMES", "/nonexistent/icd.json")];
+    assert_clear_error(&["render", "--output", &tmp("none.png")], &env, "no Vulkan device");
+}
+
+#[test]
+fn validated_render_of_every_view_succeeds() {
+    for show in ["ao", "composite", "diff", "depth", "normals"] {
+        let png = tmp(&format!("render-{show}.png"));
+        let out = run(&["--validate", "render", "--size", "97x61", "--show", show, "--output", &png], &[]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "render --show {show} failed: {stderr}");
+        let img = image::open(&png).expect("a PNG was written");
+        assert_eq!((img.width(), img.height()), (97, 61));
+    }
+}
+
+#[test]
+fn validated_bench_writes_consistent_json() {
+    let json = tmp("bench.json");
+    let csv = tmp("bench.csv");
+    let svg = tmp("bench.svg");
+    let out = run(
+        &["--validate", "bench", "--sizes", "67x43,31x17", "--radii", "1,2", "--warmup", "2", "--frames", "5", "--json", &json, "--csv", &csv, "--plot", &svg],
+        &[],
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "bench failed: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains("full / deinterleaved"), "no ratio in the table:\n{stdout}");
+    let report: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).expect("json written")).expect("valid JSON");
+    let results = report["results"].as_array().expect("results");
+    assert_eq!(results.len(), 2 * 2 * 2, "sizes x radii x modes");
+    for r in results {
+        let passes = r["passes"].as_array().expect("passes");
+        let top: f64 = passes.iter().filter(|p| p["depth"] == 1).map(|p| p["mean_ms"].as_f64().expect("mean")).sum();
+        let frame = r["frame"]["mean_ms"].as_f64().expect("frame");
+        assert!((top - frame).abs() <= frame * 1e-6, "passes {top} ms do not add up to the frame {frame} ms");
+        assert_eq!(r["frame"]["samples"], 5);
+        assert!(r["gpu_memory_bytes"].as_u64().expect("memory") > 0);
+    }
+    assert_eq!(report["ratios"].as_array().expect("ratios").len(), 4);
+    assert!(std::fs::read_to_string(&csv).expect("csv").lines().count() > 8);
+    assert!(std::fs::read_to_string(&svg).expect("svg").contains("<svg"));
+}
