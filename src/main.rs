@@ -7,6 +7,7 @@ use std::sync::Arc;
 use anyhow::{bail, Context as _};
 use clap::{Args, Parser, Subcommand};
 use deinterleaved_ssao::scene;
+use deinterleaved_ssao::ssao::compare::agreement;
 use deinterleaved_ssao::ssao::params::parse_size;
 use deinterleaved_ssao::ssao::{FrameSettings, Mode, Renderer, Show};
 use deinterleaved_ssao::vk::{readback, Gpu, GpuOptions};
@@ -125,6 +126,11 @@ fn render(gpu: &Arc<Gpu>, args: &RenderArgs) -> anyhow::Result<()> {
     };
     write_png(&args.output, width, height, rgba)?;
     println!("wrote {} ({}x{}, {} mode, {:?})", args.output.display(), width, height, args.mode.name(), args.show);
+    if args.show == Show::Diff {
+        let power = settings.params.power;
+        let g = agreement(&renderer.read_final_ao(0, power)?, &renderer.read_final_ao(1, power)?);
+        println!("full vs deinterleaved: PSNR {:.2} dB, max difference {:.4}, mean {:.5}", g.psnr_db, g.max_diff, g.mean_diff);
+    }
     Ok(())
 }
 

@@ -77,7 +77,24 @@ fn validated_bench_writes_consistent_json() {
     let csv = tmp("bench.csv");
     let svg = tmp("bench.svg");
     let out = run(
-        &["--validate", "bench", "--sizes", "67x43,31x17", "--radii", "1,2", "--warmup", "2", "--frames", "5", "--json", &json, "--csv", &csv, "--plot", &svg],
+        &[
+            "--validate",
+            "bench",
+            "--sizes",
+            "67x43,31x17",
+            "--radii",
+            "1,2",
+            "--warmup",
+            "2",
+            "--frames",
+            "5",
+            "--json",
+            &json,
+            "--csv",
+            &csv,
+            "--plot",
+            &svg,
+        ],
         &[],
     );
     let stdout = String::from_utf8_lossy(&out.stdout);

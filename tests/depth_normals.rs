@@ -36,7 +36,12 @@ fn render_normals(r: &Renderer, camera: Camera) {
 
 #[test]
 fn frontal_plane_has_constant_depth_and_faces_the_camera() {
-    let plane = quad_scene([Vec3::new(-100.0, -100.0, -5.0), Vec3::new(100.0, -100.0, -5.0), Vec3::new(100.0, 100.0, -5.0), Vec3::new(-100.0, 100.0, -5.0)]);
+    let plane = quad_scene([
+        Vec3::new(-100.0, -100.0, -5.0),
+        Vec3::new(100.0, -100.0, -5.0),
+        Vec3::new(100.0, 100.0, -5.0),
+        Vec3::new(-100.0, 100.0, -5.0),
+    ]);
     for (w, h) in [(1, 1), (7, 5), (641, 359)] {
         with_gpu(|gpu| {
             let r = Renderer::new(gpu, &plane, w, h).expect("renderer");
@@ -56,7 +61,12 @@ fn frontal_plane_has_constant_depth_and_faces_the_camera() {
 #[test]
 fn ground_plane_depth_and_normal_are_analytic() {
     // y = -1 below a camera looking at the horizon: z = 1 / (ndc_y * tan(fov/2)).
-    let ground = quad_scene([Vec3::new(-2000.0, -1.0, 10.0), Vec3::new(2000.0, -1.0, 10.0), Vec3::new(2000.0, -1.0, -2000.0), Vec3::new(-2000.0, -1.0, -2000.0)]);
+    let ground = quad_scene([
+        Vec3::new(-2000.0, -1.0, 10.0),
+        Vec3::new(2000.0, -1.0, 10.0),
+        Vec3::new(2000.0, -1.0, -2000.0),
+        Vec3::new(-2000.0, -1.0, -2000.0),
+    ]);
     let (w, h) = (321u32, 181u32);
     with_gpu(|gpu| {
         let r = Renderer::new(gpu, &ground, w, h).expect("renderer");
@@ -99,7 +109,9 @@ fn shared_scenes_render_with_depth_inside_their_bounds() {
         let scene = deinterleaved_ssao::scene::load(&path).expect("loads");
         let camera = if is_sibenik { sibenik_camera(&scene) } else { scene.default_camera() };
         let farthest = (0..8)
-            .map(|i| Vec3::new([scene.min.x, scene.max.x][i & 1], [scene.min.y, scene.max.y][i >> 1 & 1], [scene.min.z, scene.max.z][i >> 2]))
+            .map(|i| {
+                Vec3::new([scene.min.x, scene.max.x][i & 1], [scene.min.y, scene.max.y][i >> 1 & 1], [scene.min.z, scene.max.z][i >> 2])
+            })
             .map(|corner| (corner - camera.eye).length())
             .fold(0.0, f32::max);
         with_gpu(|gpu| {

@@ -31,7 +31,12 @@ fn check(mode: Mode, width: u32, height: u32, params: AoParams, scene: &deinterl
         }
         if mode == Mode::Deinterleaved {
             let normals = read_rgba8(&r, &r.targets.normals);
-            let off = normals.data.iter().zip(&want.normals.data).filter(|(g, w)| g.iter().zip(w.iter()).any(|(a, b)| a.abs_diff(*b) > 1)).count();
+            let off = normals
+                .data
+                .iter()
+                .zip(&want.normals.data)
+                .filter(|(g, w)| g.iter().zip(w.iter()).any(|(a, b)| a.abs_diff(*b) > 1))
+                .count();
             assert!(off as f32 <= normals.data.len() as f32 * 0.001, "{off} normals differ by more than 1/255");
             // The deinterleaved depth is an exact copy of view z, layer by layer.
             let layers = reference::deinterleave(&view_z);

@@ -130,6 +130,9 @@ fn loads_the_shared_scenes() {
     }
 }
 
+/// Changes a copy of the default scene; false drops its .bin file.
+type Edit = dyn Fn(&mut Value, &mut Vec<u8>) -> bool;
+
 #[test]
 fn bad_scenes_give_one_clear_error() {
     let (gltf, bin) = generate::colonnade();
@@ -142,9 +145,23 @@ fn bad_scenes_give_one_clear_error() {
     std::fs::write(&garbage, b"\x00\xffthis is not a scene\x13\x37").expect("write");
     assert!(load_error(&garbage).contains("not a glTF"));
 
-    let cases: Vec<(&str, Box<dyn Fn(&mut Value, &mut Vec<u8>) -> bool>, &str)> = vec![
-        ("lines", Box::new(|g, _| { g["meshes"][0]["primitives"][0]["mode"] = json!(1); true }), "Lines"),
-        ("points", Box::new(|g, _| { g["meshes"][0]["primitives"][0]["mode"] = json!(0); true }), "Points"),
+    let cases: Vec<(&str, Box<Edit>, &str)> = vec![
+        (
+            "lines",
+            Box::new(|g, _| {
+                g["meshes"][0]["primitives"][0]["mode"] = json!(1);
+                true
+            }),
+            "Lines",
+        ),
+        (
+            "points",
+            Box::new(|g, _| {
+                g["meshes"][0]["primitives"][0]["mode"] = json!(0);
+                true
+            }),
+            "Points",
+        ),
         (
             "no position",
             Box::new(|g, _| {
@@ -153,7 +170,14 @@ fn bad_scenes_give_one_clear_error() {
             }),
             "POSITION",
         ),
-        ("truncated buffer", Box::new(|_, b| { b.truncate(b.len() / 2); true }), "buffer"),
+        (
+            "truncated buffer",
+            Box::new(|_, b| {
+                b.truncate(b.len() / 2);
+                true
+            }),
+            "buffer",
+        ),
         ("missing buffer", Box::new(|_, _| false), "buffer"),
         (
             "required extension",
@@ -173,7 +197,15 @@ fn bad_scenes_give_one_clear_error() {
             }),
             "index 500",
         ),
-        ("no scene", Box::new(|g, _| { g.as_object_mut().expect("root").remove("scene"); g["scenes"] = json!([]); true }), "no scene"),
+        (
+            "no scene",
+            Box::new(|g, _| {
+                g.as_object_mut().expect("root").remove("scene");
+                g["scenes"] = json!([]);
+                true
+            }),
+            "no scene",
+        ),
     ];
     for (name, edit, needle) in cases {
         let case_dir = dir.join(name.replace(' ', "-"));

@@ -85,6 +85,9 @@ impl RunResult {
     }
 }
 
+/// Formats one table cell of a run.
+type CellFn<'a> = dyn Fn(&RunResult) -> String + 'a;
+
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Ratio {
     pub width: u32,
@@ -194,7 +197,7 @@ impl Report {
                 }
                 let _ = writeln!(out, "{line}");
             }
-            let summary: [(&str, &dyn Fn(&RunResult) -> String); 5] = [
+            let summary: [(&str, &CellFn<'_>); 5] = [
                 ("AO stage", &|r| cell(Some(&r.ao_stage))),
                 ("AO pipeline (after z)", &|r| cell(Some(&r.ao_pipeline))),
                 ("frame", &|r| cell(Some(&r.frame))),

@@ -109,7 +109,7 @@ impl Renderer {
         } else {
             None
         };
-        rec.scope("composite", |rec| p.composite.record(rec, &t.ao[0], ao_b, &t.view_z, &t.output, settings.show, &c));
+        rec.scope("composite", |rec| p.composite.record(rec, (&t.ao[0], ao_b), &t.view_z, &t.output, settings.show, &c));
     }
 
     /// The AO stage of one mode, from linear depth to blurred AO in `out`.
@@ -156,6 +156,13 @@ impl Renderer {
             self.record(cmd, settings, None);
             Ok(())
         })
+    }
+
+    /// The final AO (power applied) of result `which` (0: the frame's mode, 1: the other
+    /// mode in a diff), from its RG16F image.
+    pub fn read_final_ao(&self, which: usize, power: f32) -> Result<Vec<f32>> {
+        let bytes = readback::read_layer(&self.gpu, &self.pool, &self.targets.ao[which], 0)?;
+        Ok(bytes.chunks_exact(4).map(|c| half::f16::from_le_bytes([c[0], c[1]]).to_f32().powf(power)).collect())
     }
 
     /// The output as RGBA8, row by row.

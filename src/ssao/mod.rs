@@ -1,5 +1,6 @@
 //! The technique: SSAO rendered the paper's two ways, from one shared estimator.
 
+pub mod compare;
 pub mod frame;
 pub mod jitter;
 pub mod params;

@@ -11,15 +11,17 @@ use glam::{Vec2, Vec3};
 use super::jitter::{self, JitterTable};
 use super::params::{Mode, PassConstants};
 
+/// The same f32 values as the literals of glsl/include/ao.glsl.
+const S: f32 = std::f32::consts::FRAC_1_SQRT_2;
 const DIRECTIONS: [Vec2; 8] = [
     Vec2::new(1.0, 0.0),
-    Vec2::new(0.70710678, 0.70710678),
+    Vec2::new(S, S),
     Vec2::new(0.0, 1.0),
-    Vec2::new(-0.70710678, 0.70710678),
+    Vec2::new(-S, S),
     Vec2::new(-1.0, 0.0),
-    Vec2::new(-0.70710678, -0.70710678),
+    Vec2::new(-S, -S),
     Vec2::new(0.0, -1.0),
-    Vec2::new(0.70710678, -0.70710678),
+    Vec2::new(S, -S),
 ];
 const NUM_STEPS: usize = 4;
 const BLUR_RADIUS: i32 = 3;
@@ -69,7 +71,8 @@ pub fn linearize(depth: &Grid<f32>, c: &PassConstants) -> Grid<f32> {
     })
 }
 
-fn shorter_difference(view_z: &Grid<f32>, c: &PassConstants, p: Vec3, x: i32, y: i32, axis: (i32, i32), extent: i32, coord: i32) -> Vec3 {
+fn shorter_difference(view_z: &Grid<f32>, c: &PassConstants, p: Vec3, (x, y): (i32, i32), axis: (i32, i32)) -> Vec3 {
+    let (extent, coord) = if axis.0 != 0 { (view_z.width as i32, x) } else { (view_z.height as i32, y) };
     let has_fwd = coord + 1 < extent;
     let has_back = coord > 0;
     let at = |dx: i32, dy: i32| view_pos(c, x + dx, y + dy, view_z.at(x + dx, y + dy));
@@ -90,8 +93,8 @@ fn shorter_difference(view_z: &Grid<f32>, c: &PassConstants, p: Vec3, x: i32, y:
 
 pub fn normal_at(view_z: &Grid<f32>, c: &PassConstants, x: i32, y: i32) -> Vec3 {
     let p = view_pos(c, x, y, view_z.at(x, y));
-    let dx = shorter_difference(view_z, c, p, x, y, (1, 0), view_z.width as i32, x);
-    let dy = shorter_difference(view_z, c, p, x, y, (0, 1), view_z.height as i32, y);
+    let dx = shorter_difference(view_z, c, p, (x, y), (1, 0));
+    let dy = shorter_difference(view_z, c, p, (x, y), (0, 1));
     let n = dy.cross(dx);
     let len2 = n.dot(n);
     if len2 > 0.0 {

@@ -17,12 +17,11 @@ impl CompositePass {
         Ok(Self(FullscreenPass::new(gpu, "composite", shaders::COMPOSITE_FRAG, 3, &[output_format])?))
     }
 
-    /// `ao_b` is read only for `Show::Diff`.
+    /// `ao_b` (the other mode's result) is read only for `Show::Diff`.
     pub fn record(
         &self,
         rec: &mut Recorder,
-        ao_a: &Image,
-        ao_b: Option<&Image>,
+        (ao_a, ao_b): (&Image, Option<&Image>),
         view_z: &Image,
         out: &Image,
         show: Show,

@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# The test suite: set up, then every test on lavapipe with the Khronos validation layer
+# and synchronization validation on. Any validation message fails a test; so does the
+# absence of a Vulkan device.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+. scripts/env.sh
+export DSSAO_TEST_DEVICE="${DSSAO_TEST_DEVICE:-llvmpipe}"
+cargo test --release --locked "$@"
