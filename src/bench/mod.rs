@@ -34,6 +34,13 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs) -> R
     for &(w, h) in &args.sizes {
         crate::ssao::targets::check_size(gpu, w, h)?;
     }
+    // A run can take minutes: refuse an output that could not be written before it starts.
+    for path in [&args.json, &args.csv, &args.plot].into_iter().flatten() {
+        let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+        if !dir.is_dir() {
+            return Err(crate::Error::InvalidParameter(format!("cannot write {}: {} is not a directory", path.display(), dir.display())));
+        }
+    }
     let total = (args.sizes.len() * radii.len() * args.modes.len()) as u64 * u64::from(args.warmup + args.frames);
     let progress = indicatif::ProgressBar::new(total).with_style(
         indicatif::ProgressStyle::with_template("{msg:>28} [{bar:30}] {pos}/{len} frames, {eta} left")
