@@ -153,3 +153,44 @@ pub struct BenchArgs {
     #[command(flatten)]
     pub ao: AoArgs,
 }
+
+fn parse_present_mode(s: &str) -> std::result::Result<ash::vk::PresentModeKHR, String> {
+    use ash::vk::PresentModeKHR as P;
+    match s {
+        "fifo" => Ok(P::FIFO),
+        "fifo-relaxed" => Ok(P::FIFO_RELAXED),
+        "mailbox" => Ok(P::MAILBOX),
+        "immediate" => Ok(P::IMMEDIATE),
+        other => Err(format!("{other:?} is not a present mode (fifo, fifo-relaxed, mailbox, immediate)")),
+    }
+}
+
+#[derive(Args, Clone, Debug)]
+pub struct ViewArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Initial window size.
+    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// fifo (default), fifo-relaxed, mailbox or immediate.
+    #[arg(long, default_value = "fifo", value_parser = parse_present_mode)]
+    pub present_mode: ash::vk::PresentModeKHR,
+    #[arg(long, value_enum, default_value = "deinterleaved")]
+    pub mode: Mode,
+    #[arg(long, value_enum, default_value = "ao")]
+    pub show: crate::ssao::Show,
+    /// Exit after this many frames (for scripted runs).
+    #[arg(long)]
+    pub frames: Option<u64>,
+    /// Write the last frame to this PNG on exit (without the overlay if --no-overlay).
+    #[arg(long)]
+    pub screenshot: Option<PathBuf>,
+    /// Do not draw the text overlay.
+    #[arg(long)]
+    pub no_overlay: bool,
+    /// Resize and minimise the window during a --frames run, as a test of recreation.
+    #[arg(long)]
+    pub exercise: bool,
+    #[command(flatten)]
+    pub ao: AoArgs,
+}

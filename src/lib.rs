@@ -31,6 +31,7 @@ pub mod cli;
 pub mod error;
 pub mod scene;
 pub mod ssao;
+pub mod viewer;
 pub mod vk;
 
 pub use error::{Error, Result};

@@ -6,11 +6,11 @@ use std::sync::Arc;
 
 use anyhow::{bail, Context as _};
 use clap::{Args, Parser, Subcommand};
-use deinterleaved_ssao::scene;
 use deinterleaved_ssao::ssao::compare::agreement;
 use deinterleaved_ssao::ssao::params::parse_size;
 use deinterleaved_ssao::ssao::{FrameSettings, Mode, Renderer, Show};
 use deinterleaved_ssao::vk::{readback, Gpu, GpuOptions};
+use deinterleaved_ssao::{scene, viewer};
 
 #[derive(Parser)]
 #[command(version, about = "Deinterleaved texturing for cache-efficient SSAO, on Vulkan")]
@@ -35,6 +35,8 @@ enum Command {
     Render(RenderArgs),
     /// Benchmark both modes with per-pass GPU times.
     Bench(Box<deinterleaved_ssao::cli::BenchArgs>),
+    /// Open a window: fly around, switch modes, read per-pass GPU times.
+    View(Box<deinterleaved_ssao::cli::ViewArgs>),
     /// Regenerate the default scene (scenes/colonnade.gltf).
     MakeScene {
         #[arg(long, default_value = "scenes")]
@@ -87,6 +89,13 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
             Ok(())
         }
         Command::Render(args) => with_gpu(cli, |gpu| render(gpu, args)),
+        Command::View(args) => {
+            let scene = args.scene.load()?;
+            let event_loop = viewer::new_event_loop()?;
+            let mut options = gpu_options(cli);
+            options.surface_extensions = viewer::surface_extensions(&event_loop)?;
+            with_gpu_options(&options, |gpu| viewer::run(gpu, event_loop, &scene, args).map_err(anyhow::Error::from))
+        }
         Command::Bench(args) => {
             let scene = args.scene.load()?;
             let camera = args.scene.camera(&scene)?;
@@ -98,7 +107,11 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
 /// Runs `f` with a device, then, once every Vulkan object is gone, fails if validation
 /// said anything (messages from device destruction, such as leaks, count too).
 fn with_gpu(cli: &Cli, f: impl FnOnce(&Arc<Gpu>) -> anyhow::Result<()>) -> anyhow::Result<()> {
-    let gpu = Gpu::new(&gpu_options(cli))?;
+    with_gpu_options(&gpu_options(cli), f)
+}
+
+fn with_gpu_options(options: &GpuOptions, f: impl FnOnce(&Arc<Gpu>) -> anyhow::Result<()>) -> anyhow::Result<()> {
+    let gpu = Gpu::new(options)?;
     let messages = gpu.messages();
     let result = f(&gpu);
     drop(gpu);

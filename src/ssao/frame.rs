@@ -53,6 +53,11 @@ pub struct Renderer {
 
 impl Renderer {
     pub fn new(gpu: &Arc<Gpu>, scene: &Scene, width: u32, height: u32) -> Result<Renderer> {
+        Renderer::with_output_format(gpu, scene, width, height, OUTPUT_FORMAT)
+    }
+
+    /// A renderer whose last pass writes `output_format` (a swapchain's, in the viewer).
+    pub fn with_output_format(gpu: &Arc<Gpu>, scene: &Scene, width: u32, height: u32, output_format: vk::Format) -> Result<Renderer> {
         let targets = Targets::new(gpu, width, height)?;
         let pool = CommandPool::new(gpu)?;
         let passes = Passes {
@@ -64,7 +69,7 @@ impl Renderer {
             ao_layers: ao_layers::AoLayersPass::new(gpu)?,
             reinterleave: reinterleave::ReinterleavePass::new(gpu)?,
             blur: blur::BlurPass::new(gpu)?,
-            composite: composite::CompositePass::new(gpu, OUTPUT_FORMAT)?,
+            composite: composite::CompositePass::new(gpu, output_format)?,
         };
         Ok(Renderer { passes, targets, sampler: Sampler::nearest(gpu, false)?, pool, gpu: gpu.clone() })
     }
@@ -81,8 +86,21 @@ impl Renderer {
         PassConstants::new(&settings.params, &settings.camera, self.width(), self.height())
     }
 
+    /// New targets for another size (waits for the GPU first).
+    pub fn resize(&mut self, width: u32, height: u32) -> Result<()> {
+        self.gpu.wait_idle()?;
+        self.targets = Targets::new(&self.gpu, width, height)?;
+        Ok(())
+    }
+
     /// Records one frame into `cmd`; the result lands in `targets.output`.
     pub fn record(&self, cmd: vk::CommandBuffer, settings: &FrameSettings, timer: Option<&mut GpuTimer>) {
+        self.record_to(cmd, settings, timer, &self.targets.output);
+    }
+
+    /// Records one frame whose last pass writes `output` (the targets' size, the format
+    /// the renderer was made for), leaving it a colour attachment.
+    pub fn record_to(&self, cmd: vk::CommandBuffer, settings: &FrameSettings, timer: Option<&mut GpuTimer>, output: &Image) {
         let t = &self.targets;
         let c = self.constants(settings);
         let jitter = jitter::table(settings.params.randomize);
@@ -109,7 +127,7 @@ impl Renderer {
         } else {
             None
         };
-        rec.scope("composite", |rec| p.composite.record(rec, (&t.ao[0], ao_b), &t.view_z, &t.output, settings.show, &c));
+        rec.scope("composite", |rec| p.composite.record(rec, (&t.ao[0], ao_b), &t.view_z, output, settings.show, &c));
     }
 
     /// The AO stage of one mode, from linear depth to blurred AO in `out`.

@@ -97,9 +97,28 @@ pub struct Image {
     pub layer_views: Vec<vk::ImageView>,
     allocation: Option<Allocation>,
     states: Vec<Cell<State>>,
+    /// False for images someone else owns (a swapchain's): only the view is ours.
+    owned: bool,
 }
 
 impl Image {
+    /// Wraps an image owned elsewhere (a swapchain image) with a view and state tracking.
+    pub fn borrowed(gpu: &Arc<Gpu>, raw: vk::Image, desc: ImageDesc) -> Result<Image> {
+        let mut image = Image {
+            gpu: gpu.clone(),
+            raw,
+            aspect: vk::ImageAspectFlags::COLOR,
+            view: vk::ImageView::null(),
+            layer_views: Vec::new(),
+            allocation: None,
+            states: vec![Cell::new(State::Undefined)],
+            owned: false,
+            desc,
+        };
+        image.view = image.create_view(vk::ImageViewType::TYPE_2D, 0, 1)?;
+        Ok(image)
+    }
+
     pub fn new(gpu: &Arc<Gpu>, desc: ImageDesc) -> Result<Image> {
         let aspect = if desc.format == vk::Format::D32_SFLOAT { vk::ImageAspectFlags::DEPTH } else { vk::ImageAspectFlags::COLOR };
         let info = vk::ImageCreateInfo::default()
@@ -123,6 +142,7 @@ impl Image {
             layer_views: Vec::new(),
             allocation: None,
             states: (0..desc.layers).map(|_| Cell::new(State::Undefined)).collect(),
+            owned: true,
             desc,
         };
         // SAFETY: raw was just created on this device.
@@ -211,8 +231,10 @@ impl Drop for Image {
                 log::error!("freeing an image's memory failed: {e}");
             }
         }
-        // SAFETY: as above.
-        unsafe { self.gpu.device.destroy_image(self.raw, None) };
+        if self.owned {
+            // SAFETY: as above.
+            unsafe { self.gpu.device.destroy_image(self.raw, None) };
+        }
     }
 }
 

@@ -7,6 +7,7 @@ pub mod memory;
 pub mod pipeline;
 pub mod readback;
 pub mod shaders;
+pub mod swapchain;
 pub mod sync;
 pub mod timer;
 

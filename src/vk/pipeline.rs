@@ -25,20 +25,40 @@ pub struct Pipeline {
 pub struct FullscreenDesc<'a> {
     pub name: &'a str,
     pub fragment: &'a [u32],
-    /// Number of combined image samplers, at bindings 0..n.
-    pub samplers: u32,
+    /// The descriptor type of each binding, 0..n.
+    pub bindings: &'a [vk::DescriptorType],
     pub color_formats: &'a [vk::Format],
+    /// Alpha-blend over what the attachment holds (text overlays) instead of replacing it.
+    pub blend: bool,
+}
+
+/// One binding's resource, pushed at record time.
+#[derive(Clone, Copy, Debug)]
+pub enum Descriptor {
+    /// A combined image sampler.
+    Image(vk::ImageView, vk::Sampler, vk::ImageLayout),
+    /// A whole storage buffer.
+    Buffer(vk::Buffer),
 }
 
 impl Pipeline {
     pub fn fullscreen(gpu: &Arc<Gpu>, desc: &FullscreenDesc) -> Result<Pipeline> {
         let stages = vk::ShaderStageFlags::FRAGMENT;
-        let mut p = Pipeline::with_layout(gpu, desc.samplers, stages, PASS_CONSTANTS_SIZE, vk::PipelineBindPoint::GRAPHICS)?;
-        let blend: Vec<_> = desc
-            .color_formats
-            .iter()
-            .map(|_| vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA))
-            .collect();
+        let mut p = Pipeline::with_layout(gpu, desc.bindings, stages, PASS_CONSTANTS_SIZE, vk::PipelineBindPoint::GRAPHICS)?;
+        let attachment = vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA);
+        let attachment = if desc.blend {
+            attachment
+                .blend_enable(true)
+                .src_color_blend_factor(vk::BlendFactor::SRC_ALPHA)
+                .dst_color_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+                .color_blend_op(vk::BlendOp::ADD)
+                .src_alpha_blend_factor(vk::BlendFactor::ZERO)
+                .dst_alpha_blend_factor(vk::BlendFactor::ONE)
+                .alpha_blend_op(vk::BlendOp::ADD)
+        } else {
+            attachment
+        };
+        let blend = vec![attachment; desc.color_formats.len()];
         p.raw = p.build_graphics(&GraphicsDesc {
             name: desc.name,
             vertex: super::shaders::FULLSCREEN_VERT,
@@ -53,7 +73,7 @@ impl Pipeline {
 
     /// The depth pre-pass: positions only, reversed-Z (greater passes), no fragment shader.
     pub fn scene_depth(gpu: &Arc<Gpu>) -> Result<Pipeline> {
-        let mut p = Pipeline::with_layout(gpu, 0, vk::ShaderStageFlags::VERTEX, 64, vk::PipelineBindPoint::GRAPHICS)?;
+        let mut p = Pipeline::with_layout(gpu, &[], vk::ShaderStageFlags::VERTEX, 64, vk::PipelineBindPoint::GRAPHICS)?;
         p.raw = p.build_graphics(&GraphicsDesc {
             name: "depth pre-pass",
             vertex: super::shaders::SCENE_VERT,
@@ -68,18 +88,16 @@ impl Pipeline {
 
     fn with_layout(
         gpu: &Arc<Gpu>,
-        samplers: u32,
+        types: &[vk::DescriptorType],
         stages: vk::ShaderStageFlags,
         push_size: u32,
         bind_point: vk::PipelineBindPoint,
     ) -> Result<Pipeline> {
-        let bindings: Vec<_> = (0..samplers)
-            .map(|i| {
-                vk::DescriptorSetLayoutBinding::default()
-                    .binding(i)
-                    .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-                    .descriptor_count(1)
-                    .stage_flags(stages)
+        let bindings: Vec<_> = types
+            .iter()
+            .enumerate()
+            .map(|(i, &ty)| {
+                vk::DescriptorSetLayoutBinding::default().binding(i as u32).descriptor_type(ty).descriptor_count(1).stage_flags(stages)
             })
             .collect();
         let info =
@@ -163,27 +181,38 @@ impl Pipeline {
         unsafe { self.gpu.device.cmd_bind_pipeline(cmd, self.bind_point, self.raw) };
     }
 
-    /// Binds `images` (view, sampler, layout) at bindings 0..n through a push descriptor.
-    pub fn push_images(&self, cmd: vk::CommandBuffer, images: &[(vk::ImageView, vk::Sampler, vk::ImageLayout)]) {
-        if images.is_empty() {
+    /// Binds `descriptors` at bindings 0..n through a push descriptor.
+    pub fn push_descriptors(&self, cmd: vk::CommandBuffer, descriptors: &[Descriptor]) {
+        if descriptors.is_empty() {
             return;
         }
-        let infos: Vec<[vk::DescriptorImageInfo; 1]> = images
+        let images: Vec<[vk::DescriptorImageInfo; 1]> = descriptors
             .iter()
-            .map(|&(view, sampler, layout)| [vk::DescriptorImageInfo { sampler, image_view: view, image_layout: layout }])
+            .map(|d| match *d {
+                Descriptor::Image(view, sampler, layout) => [vk::DescriptorImageInfo { sampler, image_view: view, image_layout: layout }],
+                Descriptor::Buffer(_) => [vk::DescriptorImageInfo::default()],
+            })
             .collect();
-        let writes: Vec<_> = infos
+        let buffers: Vec<[vk::DescriptorBufferInfo; 1]> = descriptors
+            .iter()
+            .map(|d| match *d {
+                Descriptor::Buffer(buffer) => [vk::DescriptorBufferInfo { buffer, offset: 0, range: vk::WHOLE_SIZE }],
+                Descriptor::Image(..) => [vk::DescriptorBufferInfo::default()],
+            })
+            .collect();
+        let writes: Vec<_> = descriptors
             .iter()
             .enumerate()
-            .map(|(i, info)| {
-                vk::WriteDescriptorSet::default()
-                    .dst_binding(i as u32)
-                    .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-                    .image_info(info)
+            .map(|(i, d)| {
+                let write = vk::WriteDescriptorSet::default().dst_binding(i as u32);
+                match d {
+                    Descriptor::Image(..) => write.descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER).image_info(&images[i]),
+                    Descriptor::Buffer(_) => write.descriptor_type(vk::DescriptorType::STORAGE_BUFFER).buffer_info(&buffers[i]),
+                }
             })
             .collect();
         // SAFETY: cmd is recording; the layout was created with the push-descriptor flag
-        // and has exactly these bindings; the views are live until the frame completes.
+        // and these bindings; the resources stay alive until the frame completes.
         unsafe { self.gpu.push_descriptor.cmd_push_descriptor_set(cmd, self.bind_point, self.layout, 0, &writes) };
     }
 

@@ -43,8 +43,9 @@ fn usage(state: State) -> Usage {
         State::ComputeStorageWrite => (S::COMPUTE_SHADER, A::SHADER_STORAGE_WRITE, L::GENERAL),
         State::TransferSrc => (S::COPY, A::TRANSFER_READ, L::TRANSFER_SRC_OPTIMAL),
         State::TransferDst => (S::COPY | S::CLEAR, A::TRANSFER_WRITE, L::TRANSFER_DST_OPTIMAL),
-        // Presentation is ordered by the semaphore; the barrier only changes the layout.
-        State::Present => (S::NONE, A::NONE, L::PRESENT_SRC_KHR),
+        // As a source, the stage chains with the acquire semaphore's wait (colour output);
+        // as a destination, the frame's semaphore signal (all commands) orders presenting.
+        State::Present => (S::COLOR_ATTACHMENT_OUTPUT, A::NONE, L::PRESENT_SRC_KHR),
         State::HostRead => (S::HOST, A::HOST_READ, L::UNDEFINED),
     };
     Usage { stage, access, layout }

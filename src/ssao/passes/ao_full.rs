@@ -11,6 +11,7 @@ use crate::ssao::params::PassConstants;
 use crate::ssao::targets::AO_Z_FORMAT;
 use crate::vk::commands::CommandPool;
 use crate::vk::memory::{upload, Sampler};
+use crate::vk::pipeline::Descriptor;
 use crate::vk::sync::State;
 use crate::vk::{shaders, Gpu, Image, ImageDesc};
 
@@ -35,7 +36,7 @@ impl AoFullPass {
 
     pub fn record(&self, rec: &mut Recorder, view_z: &Image, out: &Image, c: &PassConstants) {
         rec.prepare(&[view_z, &self.jitter], &[out]);
-        let jitter_input = (self.jitter.view, self.wrap.raw, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL);
+        let jitter_input = Descriptor::Image(self.jitter.view, self.wrap.raw, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL);
         self.pass.draw(rec, &[out.view], out.extent(), &[rec.input(view_z.view), jitter_input], c);
     }
 }

@@ -18,14 +18,14 @@ use ash::vk;
 
 use super::params::PassConstants;
 use crate::error::Result;
-use crate::vk::pipeline::{FullscreenDesc, Pipeline};
+use crate::vk::pipeline::{Descriptor, FullscreenDesc, Pipeline};
 use crate::vk::sync::{Barriers, State};
 use crate::vk::timer::GpuTimer;
 use crate::vk::{Gpu, Image};
 
 /// What every pass records with: the command buffer, the barrier batch, the timer.
 pub struct Recorder<'a> {
-    pub gpu: &'a Gpu,
+    pub gpu: &'a Arc<Gpu>,
     pub cmd: vk::CommandBuffer,
     pub barriers: Barriers,
     pub timer: Option<&'a mut GpuTimer>,
@@ -58,20 +58,28 @@ impl Recorder<'_> {
         self.barriers.record(&self.gpu.device, self.cmd);
     }
 
-    /// A sampled input for `push_images`.
-    pub fn input(&self, view: vk::ImageView) -> (vk::ImageView, vk::Sampler, vk::ImageLayout) {
-        (view, self.sampler, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
+    /// A sampled input (nearest, clamped) of a pass.
+    pub fn input(&self, view: vk::ImageView) -> Descriptor {
+        Descriptor::Image(view, self.sampler, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
     }
 }
 
 /// A pipeline that draws one triangle over its colour attachments.
 pub struct FullscreenPass {
     pipeline: Pipeline,
+    /// Keep what the attachment holds (blending passes draw over it).
+    load: bool,
 }
 
 impl FullscreenPass {
-    pub fn new(gpu: &Arc<Gpu>, name: &str, fragment: &[u32], samplers: u32, color_formats: &[vk::Format]) -> Result<Self> {
-        Ok(FullscreenPass { pipeline: Pipeline::fullscreen(gpu, &FullscreenDesc { name, fragment, samplers, color_formats })? })
+    /// A pass whose bindings are all sampled images.
+    pub fn new(gpu: &Arc<Gpu>, name: &str, fragment: &[u32], samplers: usize, color_formats: &[vk::Format]) -> Result<Self> {
+        let bindings = vec![vk::DescriptorType::COMBINED_IMAGE_SAMPLER; samplers];
+        FullscreenPass::with_desc(gpu, &FullscreenDesc { name, fragment, bindings: &bindings, color_formats, blend: false })
+    }
+
+    pub fn with_desc(gpu: &Arc<Gpu>, desc: &FullscreenDesc) -> Result<Self> {
+        Ok(FullscreenPass { pipeline: Pipeline::fullscreen(gpu, desc)?, load: desc.blend })
     }
 
     /// One draw into `attachments` (all of `extent`), reading `inputs`.
@@ -80,7 +88,7 @@ impl FullscreenPass {
         rec: &Recorder,
         attachments: &[vk::ImageView],
         extent: vk::Extent2D,
-        inputs: &[(vk::ImageView, vk::Sampler, vk::ImageLayout)],
+        inputs: &[Descriptor],
         constants: &PassConstants,
     ) {
         let colors: Vec<_> = attachments
@@ -89,8 +97,8 @@ impl FullscreenPass {
                 vk::RenderingAttachmentInfo::default()
                     .image_view(view)
                     .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-                    // Every texel is written by the full-screen triangle.
-                    .load_op(vk::AttachmentLoadOp::DONT_CARE)
+                    // Every texel is written by the full-screen triangle, unless it blends.
+                    .load_op(if self.load { vk::AttachmentLoadOp::LOAD } else { vk::AttachmentLoadOp::DONT_CARE })
                     .store_op(vk::AttachmentStoreOp::STORE)
             })
             .collect();
@@ -103,7 +111,7 @@ impl FullscreenPass {
             d.cmd_begin_rendering(rec.cmd, &info);
             set_viewport(d, rec.cmd, extent);
             self.pipeline.bind(rec.cmd);
-            self.pipeline.push_images(rec.cmd, inputs);
+            self.pipeline.push_descriptors(rec.cmd, inputs);
             self.pipeline.push_constants(rec.cmd, bytemuck::bytes_of(constants));
             d.cmd_draw(rec.cmd, 3, 1, 0, 0);
             d.cmd_end_rendering(rec.cmd);

@@ -1,0 +1,124 @@
+//! Keyboard and mouse: a fly camera and the keys that switch what the frame computes.
+
+use std::collections::HashSet;
+
+use glam::Vec3;
+use winit::keyboard::KeyCode;
+
+use crate::scene::Camera;
+use crate::ssao::{FrameSettings, Mode, Show};
+
+pub const HELP: &str = "\
+keys: W A S D move, Q E down/up, Shift faster, hold a mouse button and drag to look
+      M or 1/2: full / deinterleaved    B: blur on/off    R: randomize on/off
+      V: AO / composite / diff view     + -: radius up/down    O: overlay on/off
+      P: screenshot (PNG)               H: this help           Esc: quit";
+
+/// A fly camera: yaw and pitch about world up, speed scaled to the scene.
+pub struct FlyCamera {
+    pub camera: Camera,
+    yaw: f32,
+    pitch: f32,
+    speed: f32,
+    held: HashSet<KeyCode>,
+    pub looking: bool,
+}
+
+impl FlyCamera {
+    pub fn new(camera: Camera, scene_radius: f32) -> FlyCamera {
+        let f = camera.forward.normalize();
+        FlyCamera {
+            camera,
+            yaw: f.x.atan2(-f.z),
+            pitch: f.y.clamp(-1.0, 1.0).asin(),
+            speed: scene_radius * 0.25,
+            held: HashSet::new(),
+            looking: false,
+        }
+    }
+
+    pub fn key(&mut self, code: KeyCode, pressed: bool) {
+        if pressed {
+            self.held.insert(code);
+        } else {
+            self.held.remove(&code);
+        }
+    }
+
+    pub fn mouse_moved(&mut self, dx: f64, dy: f64) {
+        if self.looking {
+            self.yaw += dx as f32 * 0.003;
+            self.pitch = (self.pitch - dy as f32 * 0.003).clamp(-1.55, 1.55);
+            self.apply_orientation();
+        }
+    }
+
+    fn apply_orientation(&mut self) {
+        let (sy, cy) = self.yaw.sin_cos();
+        let (sp, cp) = self.pitch.sin_cos();
+        self.camera.forward = Vec3::new(sy * cp, sp, -cy * cp);
+        self.camera.up = Vec3::Y;
+    }
+
+    /// Moves by the held keys over `dt` seconds; true if the camera moved.
+    pub fn update(&mut self, dt: f32) -> bool {
+        let forward = self.camera.forward;
+        let right = forward.cross(Vec3::Y).normalize_or_zero();
+        let mut v = Vec3::ZERO;
+        for (key, dir) in [
+            (KeyCode::KeyW, forward),
+            (KeyCode::KeyS, -forward),
+            (KeyCode::KeyD, right),
+            (KeyCode::KeyA, -right),
+            (KeyCode::KeyE, Vec3::Y),
+            (KeyCode::KeyQ, -Vec3::Y),
+        ] {
+            if self.held.contains(&key) {
+                v += dir;
+            }
+        }
+        if v == Vec3::ZERO {
+            return false;
+        }
+        let fast = self.held.contains(&KeyCode::ShiftLeft) || self.held.contains(&KeyCode::ShiftRight);
+        self.camera.eye += v.normalize() * self.speed * dt * if fast { 4.0 } else { 1.0 };
+        true
+    }
+}
+
+/// What a key press asks of the viewer beyond the frame settings.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Action {
+    None,
+    Screenshot,
+    Help,
+    ToggleOverlay,
+    Quit,
+}
+
+/// Applies a pressed key to the settings; returns what else it asks for.
+pub fn apply_key(code: KeyCode, s: &mut FrameSettings) -> Action {
+    let p = &mut s.params;
+    match code {
+        KeyCode::KeyM => s.mode = s.mode.other(),
+        KeyCode::Digit1 => s.mode = Mode::Full,
+        KeyCode::Digit2 => s.mode = Mode::Deinterleaved,
+        KeyCode::KeyB => p.blur = !p.blur,
+        KeyCode::KeyR => p.randomize = !p.randomize,
+        KeyCode::KeyV => {
+            s.show = match s.show {
+                Show::Ao => Show::Composite,
+                Show::Composite => Show::Diff,
+                _ => Show::Ao,
+            }
+        }
+        KeyCode::Equal | KeyCode::NumpadAdd => p.radius = (p.radius * 1.25).min(crate::ssao::params::RADIUS_RANGE.1),
+        KeyCode::Minus | KeyCode::NumpadSubtract => p.radius = (p.radius / 1.25).max(crate::ssao::params::RADIUS_RANGE.0),
+        KeyCode::KeyP => return Action::Screenshot,
+        KeyCode::KeyH => return Action::Help,
+        KeyCode::KeyO => return Action::ToggleOverlay,
+        KeyCode::Escape => return Action::Quit,
+        _ => {}
+    }
+    Action::None
+}

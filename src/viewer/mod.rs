@@ -1,0 +1,410 @@
+//! The windowed viewer: winit's application handler, a swapchain that the last pass of
+//! the frame writes directly, two frames in flight (each with its command buffer,
+//! semaphore, fence and timestamp pool), live mode switching and on-screen GPU times.
+
+pub mod controls;
+pub mod overlay;
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Instant;
+
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+use winit::application::ApplicationHandler;
+use winit::event::{ElementState, MouseButton, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::keyboard::PhysicalKey;
+use winit::raw_window_handle::{HasDisplayHandle, HasWindowHandle};
+use winit::window::{Window, WindowId};
+
+use crate::cli::ViewArgs;
+use crate::error::{Error, Result, VkContext};
+use crate::scene::Scene;
+use crate::ssao::passes::Recorder;
+use crate::ssao::{FrameSettings, Renderer};
+use crate::vk::commands::FrameSlot;
+use crate::vk::swapchain::{Surface, Swapchain};
+use crate::vk::sync::{Barriers, State};
+use crate::vk::timer::{GpuTimer, ScopeTime};
+use crate::vk::{Buffer, Gpu, Image};
+use controls::{Action, FlyCamera};
+
+const FRAMES_IN_FLIGHT: usize = 2;
+
+/// The instance extensions the event loop's display needs for a surface.
+pub fn surface_extensions(event_loop: &EventLoop<()>) -> Result<Vec<&'static std::ffi::CStr>> {
+    let display = event_loop.display_handle().map_err(|e| Error::InvalidParameter(format!("no display: {e}")))?;
+    let names = ash_window::enumerate_required_extensions(display.as_raw()).vk("vkEnumerateInstanceExtensionProperties")?;
+    // SAFETY: ash-window returns pointers to its own static, NUL-terminated names.
+    Ok(names.iter().map(|&p| unsafe { std::ffi::CStr::from_ptr(p) }).collect())
+}
+
+pub fn new_event_loop() -> Result<EventLoop<()>> {
+    EventLoop::new().map_err(|e| Error::InvalidParameter(format!("cannot open a window: {e} (is DISPLAY set?)")))
+}
+
+/// Runs the viewer until the window closes (or `--frames` are done).
+pub fn run(gpu: &Arc<Gpu>, event_loop: EventLoop<()>, scene: &Scene, args: &ViewArgs) -> Result<()> {
+    let params = args.ao.params();
+    params.validate()?;
+    let camera = args.scene.camera(scene)?;
+    let settings = FrameSettings { mode: args.mode, show: args.show, params, camera, poison: false };
+    println!("{}", controls::HELP);
+    let mut app = App { gpu, scene, args, settings, window: None, error: None, frames: 0 };
+    event_loop.set_control_flow(ControlFlow::Poll);
+    event_loop.run_app(&mut app).map_err(|e| Error::InvalidParameter(format!("the event loop failed: {e}")))?;
+    match app.error {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}
+
+struct App<'a> {
+    gpu: &'a Arc<Gpu>,
+    scene: &'a Scene,
+    args: &'a ViewArgs,
+    settings: FrameSettings,
+    window: Option<WindowState>,
+    error: Option<Error>,
+    /// Iterations of the loop, drawn or not (a minimised window draws nothing).
+    frames: u64,
+}
+
+/// One frame in flight.
+struct InFlight {
+    slot: FrameSlot,
+    timer: GpuTimer,
+    acquired: vk::Semaphore,
+    gpu: Arc<Gpu>,
+    timed: bool,
+    /// A copy of the swapchain image this frame, when a screenshot was asked for.
+    screenshot: Option<(Buffer, vk::Extent2D, vk::Format, PathBuf)>,
+}
+
+impl Drop for InFlight {
+    fn drop(&mut self) {
+        if let Err(e) = self.slot.wait() {
+            log::error!("{e}");
+        }
+        // SAFETY: the slot's last submission, the semaphore's only waiter, has completed.
+        unsafe { self.gpu.device.destroy_semaphore(self.acquired, None) };
+    }
+}
+
+/// Everything that lives with the window, in teardown order.
+struct WindowState {
+    in_flight: Vec<InFlight>,
+    overlay: overlay::Overlay,
+    renderer: Renderer,
+    swapchain: Option<Swapchain>,
+    surface: Surface,
+    window: Window,
+    fly: FlyCamera,
+    needs_recreate: bool,
+    frame_index: usize,
+    smoothed: BTreeMap<String, f64>,
+    last_scopes: Vec<ScopeTime>,
+    show_overlay: bool,
+    screenshot_requested: Option<PathBuf>,
+    last_tick: Instant,
+    cursor: Option<(f64, f64)>,
+}
+
+impl ApplicationHandler for App<'_> {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.window.is_some() {
+            return;
+        }
+        match self.create_window(event_loop) {
+            Ok(w) => self.window = Some(w),
+            Err(e) => {
+                self.error = Some(e);
+                event_loop.exit();
+            }
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        let Some(w) = self.window.as_mut() else { return };
+        match event {
+            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::Resized(_) => w.needs_recreate = true,
+            WindowEvent::KeyboardInput { event, .. } => {
+                let PhysicalKey::Code(code) = event.physical_key else { return };
+                let pressed = event.state == ElementState::Pressed;
+                w.fly.key(code, pressed);
+                if pressed && !event.repeat {
+                    match controls::apply_key(code, &mut self.settings) {
+                        Action::Quit => event_loop.exit(),
+                        Action::Help => println!("{}", controls::HELP),
+                        Action::ToggleOverlay => w.show_overlay = !w.show_overlay,
+                        Action::Screenshot => w.screenshot_requested = Some(PathBuf::from(format!("screenshot-{}.png", self.frames))),
+                        Action::None => {}
+                    }
+                }
+            }
+            WindowEvent::MouseInput { state, button: MouseButton::Left | MouseButton::Right, .. } => {
+                w.fly.looking = state == ElementState::Pressed;
+            }
+            WindowEvent::CursorMoved { position, .. } => {
+                if let Some((x, y)) = w.cursor {
+                    w.fly.mouse_moved(position.x - x, position.y - y);
+                }
+                w.cursor = Some((position.x, position.y));
+            }
+            _ => {}
+        }
+    }
+
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        if self.window.is_none() {
+            return;
+        }
+        if let Err(e) = self.tick() {
+            self.error = Some(e);
+            event_loop.exit();
+            return;
+        }
+        self.frames += 1;
+        if self.args.frames.is_some_and(|n| self.frames >= n) {
+            event_loop.exit();
+        }
+    }
+
+    fn exiting(&mut self, _event_loop: &ActiveEventLoop) {
+        if let Some(w) = self.window.as_mut() {
+            if let Some(path) = self.args.screenshot.clone() {
+                // One more frame, captured, so the PNG is the final picture.
+                w.screenshot_requested = Some(path);
+                let result = w.draw(&self.settings, self.args).and_then(|_| w.finish_all());
+                if let Err(e) = result {
+                    self.error.get_or_insert(e);
+                }
+            } else if let Err(e) = w.finish_all() {
+                self.error.get_or_insert(e);
+            }
+        }
+        self.window = None;
+    }
+}
+
+impl App<'_> {
+    fn create_window(&mut self, event_loop: &ActiveEventLoop) -> Result<WindowState> {
+        let (w, h) = self.args.size;
+        let attributes = Window::default_attributes().with_title("deinterleaved-ssao").with_inner_size(winit::dpi::PhysicalSize::new(w, h));
+        let window = event_loop.create_window(attributes).map_err(|e| Error::InvalidParameter(format!("cannot create a window: {e}")))?;
+        let display = window.display_handle().map_err(|e| Error::InvalidParameter(e.to_string()))?.as_raw();
+        let handle = window.window_handle().map_err(|e| Error::InvalidParameter(e.to_string()))?.as_raw();
+        let surface = Surface::new(self.gpu, display, handle)?;
+        let size = window.inner_size();
+        let swapchain = Swapchain::new(self.gpu, &surface, (size.width, size.height), self.args.present_mode, None)?;
+        let format = swapchain.as_ref().map_or(crate::vk::swapchain::PREFERRED_FORMATS[0], |s| s.format);
+        let extent = swapchain.as_ref().map_or(vk::Extent2D { width: w, height: h }, |s| s.extent);
+        let renderer = Renderer::with_output_format(self.gpu, self.scene, extent.width, extent.height, format)?;
+        let overlay = overlay::Overlay::new(self.gpu, &renderer.pool, format, FRAMES_IN_FLIGHT)?;
+        let mut in_flight = Vec::new();
+        for _ in 0..FRAMES_IN_FLIGHT {
+            // SAFETY: a valid create info on a live device.
+            let acquired =
+                unsafe { self.gpu.device.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }.vk("vkCreateSemaphore")?;
+            in_flight.push(InFlight {
+                slot: FrameSlot::new(&renderer.pool)?,
+                timer: GpuTimer::new(self.gpu, 128)?,
+                acquired,
+                gpu: self.gpu.clone(),
+                timed: false,
+                screenshot: None,
+            });
+        }
+        Ok(WindowState {
+            in_flight,
+            overlay,
+            renderer,
+            swapchain,
+            surface,
+            fly: FlyCamera::new(self.settings.camera, self.scene.radius()),
+            window,
+            needs_recreate: false,
+            frame_index: 0,
+            smoothed: BTreeMap::new(),
+            last_scopes: Vec::new(),
+            show_overlay: !self.args.no_overlay,
+            screenshot_requested: None,
+            last_tick: Instant::now(),
+            cursor: None,
+        })
+    }
+
+    fn tick(&mut self) -> Result<()> {
+        let args = self.args;
+        let frames = self.frames;
+        let w = self.window.as_mut().expect("checked by the caller");
+        if args.exercise {
+            if let Some(n) = args.frames {
+                exercise(&w.window, frames, n);
+            }
+        }
+        let now = Instant::now();
+        let dt = (now - w.last_tick).as_secs_f32().min(0.1);
+        w.last_tick = now;
+        w.fly.update(dt);
+        self.settings.camera = w.fly.camera;
+        w.draw(&self.settings, args)
+    }
+}
+
+/// The scripted part of a test run: shrink at 1/3, minimise at 1/2, restore at 2/3.
+fn exercise(window: &Window, frame: u64, total: u64) {
+    let size = window.inner_size();
+    if frame == total / 3 {
+        let _ = window.request_inner_size(winit::dpi::PhysicalSize::new((size.width * 3 / 4).max(1), (size.height * 3 / 4).max(1)));
+    } else if frame == total / 2 {
+        window.set_minimized(true);
+    } else if frame == total * 2 / 3 {
+        window.set_minimized(false);
+    }
+}
+
+impl WindowState {
+    fn recreate(&mut self, args: &ViewArgs) -> Result<()> {
+        let size = self.window.inner_size();
+        self.renderer.gpu.wait_idle()?;
+        let old = self.swapchain.take();
+        self.swapchain = Swapchain::new(&self.renderer.gpu, &self.surface, (size.width, size.height), args.present_mode, old.as_ref())?;
+        drop(old);
+        if let Some(s) = &self.swapchain {
+            if (s.extent.width, s.extent.height) != (self.renderer.width(), self.renderer.height()) {
+                self.renderer.resize(s.extent.width, s.extent.height)?;
+            }
+        }
+        self.needs_recreate = false;
+        Ok(())
+    }
+
+    fn draw(&mut self, settings: &FrameSettings, args: &ViewArgs) -> Result<()> {
+        let size = self.window.inner_size();
+        if size.width == 0 || size.height == 0 {
+            return Ok(()); // minimised: nothing to draw, nothing to recreate yet
+        }
+        if self.needs_recreate || self.swapchain.is_none() {
+            self.recreate(args)?;
+        }
+        let Some(swapchain) = self.swapchain.as_ref() else { return Ok(()) };
+        let k = self.frame_index % FRAMES_IN_FLIGHT;
+        let f = &mut self.in_flight[k];
+        let cmd = f.slot.begin()?;
+        // This slot's previous frame has finished: its timings and screenshot are final.
+        if f.timed {
+            self.last_scopes = f.timer.results()?;
+            for s in &self.last_scopes {
+                let e = self.smoothed.entry(s.name.clone()).or_insert(s.ms);
+                *e += (s.ms - *e) * 0.1;
+            }
+            f.timed = false;
+        }
+        save_screenshot(f)?;
+        let Some((index, suboptimal)) = swapchain.acquire(f.acquired)? else {
+            self.needs_recreate = true;
+            return Ok(());
+        };
+        let target = &swapchain.images[index as usize];
+        self.renderer.record_to(cmd, settings, Some(&mut f.timer), target);
+        f.timed = true;
+        let lines = overlay_text(settings, &self.renderer, &self.last_scopes, &self.smoothed);
+        let mut rec = Recorder { gpu: &self.renderer.gpu, cmd, barriers: Barriers::new(), timer: None, sampler: vk::Sampler::null() };
+        if self.show_overlay {
+            self.overlay.set_text(k, &lines);
+            let scale = if target.desc.width >= 1600 { 2 } else { 1 };
+            self.overlay.record(&mut rec, k, target, scale, &self.renderer.constants(settings));
+        }
+        if let Some(path) = self.screenshot_requested.take() {
+            f.screenshot = Some(copy_for_screenshot(&mut rec, target, path)?);
+        }
+        rec.barriers.image(target, State::Present);
+        rec.barriers.record(&rec.gpu.device, cmd);
+        let wait = [vk::SemaphoreSubmitInfo::default().semaphore(f.acquired).stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)];
+        let signal = [vk::SemaphoreSubmitInfo::default()
+            .semaphore(swapchain.render_done[index as usize])
+            .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)];
+        f.slot.submit(&wait, &signal)?;
+        let fresh = swapchain.present(index)?;
+        if !fresh || suboptimal {
+            self.needs_recreate = true;
+        }
+        self.frame_index += 1;
+        if self.frame_index % 15 == 0 {
+            let total = self.smoothed.get("frame").copied().unwrap_or(0.0);
+            self.window.set_title(&format!("deinterleaved-ssao: {} {:?}, GPU frame {total:.3} ms", settings.mode.name(), settings.show));
+        }
+        Ok(())
+    }
+
+    /// Waits for every frame in flight and writes any screenshot still pending.
+    fn finish_all(&mut self) -> Result<()> {
+        for f in &mut self.in_flight {
+            f.slot.wait()?;
+            save_screenshot(f)?;
+        }
+        Ok(())
+    }
+}
+
+fn copy_for_screenshot(rec: &mut Recorder, target: &Image, path: PathBuf) -> Result<(Buffer, vk::Extent2D, vk::Format, PathBuf)> {
+    let extent = target.extent();
+    let size = u64::from(extent.width) * u64::from(extent.height) * 4;
+    let buffer = Buffer::new(rec.gpu, "screenshot", size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?;
+    rec.barriers.image(target, State::TransferSrc);
+    rec.barriers.record(&rec.gpu.device, rec.cmd);
+    let region = vk::BufferImageCopy::default()
+        .image_subresource(vk::ImageSubresourceLayers {
+            aspect_mask: vk::ImageAspectFlags::COLOR,
+            mip_level: 0,
+            base_array_layer: 0,
+            layer_count: 1,
+        })
+        .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
+    // SAFETY: cmd is recording; the image is in TRANSFER_SRC_OPTIMAL and the buffer holds it.
+    unsafe { rec.gpu.device.cmd_copy_image_to_buffer(rec.cmd, target.raw, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, buffer.raw, &[region]) };
+    rec.barriers.buffer(&buffer, State::TransferDst, State::HostRead);
+    Ok((buffer, extent, target.desc.format, path))
+}
+
+/// Writes the slot's screenshot (its frame has completed).
+fn save_screenshot(f: &mut InFlight) -> Result<()> {
+    let Some((buffer, extent, format, path)) = f.screenshot.take() else { return Ok(()) };
+    let mut rgba = buffer.mapped().to_vec();
+    if matches!(format, vk::Format::B8G8R8A8_UNORM | vk::Format::B8G8R8A8_SRGB) {
+        rgba.chunks_exact_mut(4).for_each(|p| p.swap(0, 2));
+    }
+    let img = image::RgbaImage::from_raw(extent.width, extent.height, rgba)
+        .ok_or_else(|| Error::Image { path: path.clone(), message: "size mismatch".into() })?;
+    img.save(&path).map_err(|e| Error::Image { path: path.clone(), message: e.to_string() })?;
+    println!("wrote {}", path.display());
+    Ok(())
+}
+
+fn overlay_text(s: &FrameSettings, r: &Renderer, scopes: &[ScopeTime], smoothed: &BTreeMap<String, f64>) -> Vec<String> {
+    let on = |b: bool| if b { "on" } else { "off" };
+    let p = &s.params;
+    let mut lines = vec![
+        format!(" {} | view {:?} | blur {} | randomize {} ", s.mode.name(), s.show, on(p.blur), on(p.randomize)),
+        format!(
+            " radius {:.2} m | bias {:.2} | power {:.1} | {}x{} | {} ",
+            p.radius,
+            p.bias,
+            p.power,
+            r.width(),
+            r.height(),
+            r.gpu.choice.name
+        ),
+        " GPU ms (smoothed)".to_string(),
+    ];
+    for scope in scopes.iter().filter(|sc| sc.depth <= 1) {
+        let ms = smoothed.get(&scope.name).copied().unwrap_or(scope.ms);
+        lines.push(format!("   {:<18}{:>8.3} ", scope.name, ms));
+    }
+    lines.push(" H: help ".to_string());
+    lines
+}
