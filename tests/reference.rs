@@ -58,11 +58,26 @@ fn check(mode: Mode, width: u32, height: u32, params: AoParams, scene: &deinterl
             let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("error-{}-{width}x{height}.png", mode.name()));
             save_error_image(&got, &want.ao, &path);
             println!("per-pixel error (x16) written to {}", path.display());
+            diagnose(&r, &got, &want, &view_z, mode);
         }
         assert!(e.mean <= MEAN_TOL, "mean error {}/255", e.mean);
         assert!(e.max <= MAX_TOL, "max error {}/255", e.max);
         drop(r);
     });
+}
+
+/// Prints what the GPU and the reference saw at the worst pixel.
+fn diagnose(r: &Renderer, got: &Grid<[u8; 4]>, want: &reference::Reference, view_z: &Grid<f32>, mode: Mode) {
+    let (i, _) = got.data.iter().zip(&want.ao.data).map(|(g, w)| (g[0] as f32 - w * 255.0).abs()).enumerate().fold((0, 0.0), |a, (i, e)| if e > a.1 { (i, e) } else { a });
+    let (x, y) = ((i as u32 % got.width) as i32, (i as u32 / got.width) as i32);
+    let ao_z = read_rg16f(r, &r.targets.ao[0]);
+    println!("worst pixel ({x}, {y}): GPU {:?}, reference {:.4}", got.at(x, y), want.ao.at(x, y) * 255.0);
+    println!("  GPU ao_z {:?}, reference ao_z (before blur) {:?}", ao_z.at(x, y), want.ao_z.at(x, y));
+    let zs: Vec<f32> = [(0, 0), (1, 0), (-1, 0), (0, 1), (0, -1)].iter().map(|(dx, dy)| view_z.clamped(x + dx, y + dy)).collect();
+    println!("  view z at the pixel and its 4 neighbours: {zs:?}");
+    if mode == Mode::Deinterleaved {
+        println!("  normal GPU {:?}, reference {:?}", read_rgba8(r, &r.targets.normals).at(x, y), want.normals.at(x, y));
+    }
 }
 
 fn no_blur() -> AoParams {

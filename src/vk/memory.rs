@@ -280,9 +280,11 @@ pub mod upload {
         let buffer = Buffer::new(gpu, name, data.len() as u64, usage | vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuOnly)?;
         pool.run_once(|cmd| {
             let region = vk::BufferCopy { src_offset: 0, dst_offset: 0, size: data.len() as u64 };
-            // SAFETY: cmd is recording; both buffers are live and large enough. The
-            // one-shot submit waits, so later submissions see the copy.
+            // SAFETY: cmd is recording; both buffers are live and large enough.
             unsafe { gpu.device.cmd_copy_buffer(cmd, staging.raw, buffer.raw, &[region]) };
+            // A fence orders the host, not device memory: later submissions need the
+            // copy made visible to them explicitly.
+            Barriers::new().buffer(&buffer, State::TransferDst, State::AnyRead).record(&gpu.device, cmd);
             Ok(())
         })?;
         Ok(buffer)

@@ -18,6 +18,8 @@ pub enum State {
     TransferDst,
     Present,
     HostRead,
+    /// Any later read by any stage: what a one-time upload hands over.
+    AnyRead,
 }
 
 struct Usage {
@@ -47,6 +49,7 @@ fn usage(state: State) -> Usage {
         // as a destination, the frame's semaphore signal (all commands) orders presenting.
         State::Present => (S::COLOR_ATTACHMENT_OUTPUT, A::NONE, L::PRESENT_SRC_KHR),
         State::HostRead => (S::HOST, A::HOST_READ, L::UNDEFINED),
+        State::AnyRead => (S::ALL_COMMANDS, A::MEMORY_READ, L::UNDEFINED),
     };
     Usage { stage, access, layout }
 }
