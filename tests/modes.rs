@@ -43,3 +43,28 @@ fn modes_agree_on_the_default_scene() {
     let scene = default_scene();
     modes_agree(&scene, scene.default_camera(), 641, 359, 40.0, 0.3);
 }
+
+#[test]
+fn a_centimetre_scene_with_units_per_metre_100_matches_the_metre_scene() {
+    let metres = default_scene();
+    let mut centimetres = metres.clone();
+    centimetres.positions.iter_mut().for_each(|p| *p *= 100.0);
+    centimetres.min *= 100.0;
+    centimetres.max *= 100.0;
+    let cam_m = metres.default_camera();
+    let cam_cm = Camera { eye: cam_m.eye * 100.0, near: cam_m.near * 100.0, far: cam_m.far * 100.0, ..cam_m };
+    let params_cm = AoParams { units_per_metre: 100.0, ..AoParams::default() };
+    let finals: Vec<Vec<f32>> = [(&metres, cam_m, AoParams::default()), (&centimetres, cam_cm, params_cm)]
+        .into_iter()
+        .map(|(scene, camera, params)| {
+            with_gpu(|gpu| {
+                let r = Renderer::new(gpu, scene, 203, 117).expect("renderer");
+                r.render(&settings(Mode::Deinterleaved, camera, params.clone())).expect("render");
+                r.read_final_ao(0, params.power).expect("readback")
+            })
+        })
+        .collect();
+    let g = agreement(&finals[0], &finals[1]);
+    println!("metres vs centimetres: PSNR {:.1} dB, max {:.4}", g.psnr_db, g.max_diff);
+    assert!(g.psnr_db > 50.0 && g.max_diff < 0.05, "PSNR {} dB, max {}", g.psnr_db, g.max_diff);
+}

@@ -68,7 +68,13 @@ fn check(mode: Mode, width: u32, height: u32, params: AoParams, scene: &deinterl
 
 /// Prints what the GPU and the reference saw at the worst pixel.
 fn diagnose(r: &Renderer, got: &Grid<[u8; 4]>, want: &reference::Reference, view_z: &Grid<f32>, mode: Mode) {
-    let (i, _) = got.data.iter().zip(&want.ao.data).map(|(g, w)| (g[0] as f32 - w * 255.0).abs()).enumerate().fold((0, 0.0), |a, (i, e)| if e > a.1 { (i, e) } else { a });
+    let (i, _) = got
+        .data
+        .iter()
+        .zip(&want.ao.data)
+        .map(|(g, w)| (g[0] as f32 - w * 255.0).abs())
+        .enumerate()
+        .fold((0, 0.0), |a, (i, e)| if e > a.1 { (i, e) } else { a });
     let (x, y) = ((i as u32 % got.width) as i32, (i as u32 / got.width) as i32);
     let ao_z = read_rg16f(r, &r.targets.ao[0]);
     println!("worst pixel ({x}, {y}): GPU {:?}, reference {:.4}", got.at(x, y), want.ao.at(x, y) * 255.0);
