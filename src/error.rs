@@ -29,6 +29,8 @@ pub enum Error {
     InvalidSize { width: u32, height: u32, reason: String },
     #[error("{0}")]
     InvalidParameter(String),
+    #[error("window system: {0}")]
+    Window(String),
     /// Shown as `context`; the I/O error is its source (anyhow's `{:#}` prints both).
     #[error("{context}")]
     Io { context: String, source: std::io::Error },

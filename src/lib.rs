@@ -11,6 +11,10 @@
 //! deinterleave, 16 layer passes, re-interleave) -> blur X -> blur Y -> composite.
 //! Each pass lives in its own file under `ssao/passes/` and owns its pipeline.
 //!
+//! Three front ends share it: `render` (one headless frame to a PNG), `bench` (both modes
+//! alternating, per-pass timestamp times, JSON/CSV/SVG) and `viewer` (a window whose last
+//! pass writes the swapchain image, with the times drawn over the frame).
+//!
 //! ## Ownership and teardown
 //! `vk::Gpu` owns the instance, device and allocator; every other Vulkan object holds an
 //! `Arc<Gpu>` and destroys its own handles on drop, so the device is destroyed last by

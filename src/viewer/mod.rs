@@ -35,14 +35,14 @@ const FRAMES_IN_FLIGHT: usize = 2;
 
 /// The instance extensions the event loop's display needs for a surface.
 pub fn surface_extensions(event_loop: &EventLoop<()>) -> Result<Vec<&'static std::ffi::CStr>> {
-    let display = event_loop.display_handle().map_err(|e| Error::InvalidParameter(format!("no display: {e}")))?;
+    let display = event_loop.display_handle().map_err(|e| Error::Window(format!("no display: {e}")))?;
     let names = ash_window::enumerate_required_extensions(display.as_raw()).vk("vkEnumerateInstanceExtensionProperties")?;
     // SAFETY: ash-window returns pointers to its own static, NUL-terminated names.
     Ok(names.iter().map(|&p| unsafe { std::ffi::CStr::from_ptr(p) }).collect())
 }
 
 pub fn new_event_loop() -> Result<EventLoop<()>> {
-    EventLoop::new().map_err(|e| Error::InvalidParameter(format!("cannot open a window: {e} (is DISPLAY set?)")))
+    EventLoop::new().map_err(|e| Error::Window(format!("cannot open a window: {e} (is DISPLAY or WAYLAND_DISPLAY set?)")))
 }
 
 /// Runs the viewer until the window closes (or `--frames` are done).
@@ -54,7 +54,7 @@ pub fn run(gpu: &Arc<Gpu>, event_loop: EventLoop<()>, scene: &Scene, args: &View
     println!("{}", controls::HELP);
     let mut app = App { gpu, scene, args, settings, window: None, error: None, frames: 0 };
     event_loop.set_control_flow(ControlFlow::Poll);
-    event_loop.run_app(&mut app).map_err(|e| Error::InvalidParameter(format!("the event loop failed: {e}")))?;
+    event_loop.run_app(&mut app).map_err(|e| Error::Window(format!("the event loop failed: {e}")))?;
     match app.error {
         Some(e) => Err(e),
         None => Ok(()),
@@ -194,9 +194,9 @@ impl App<'_> {
     fn create_window(&mut self, event_loop: &ActiveEventLoop) -> Result<WindowState> {
         let (w, h) = self.args.size;
         let attributes = Window::default_attributes().with_title("deinterleaved-ssao").with_inner_size(winit::dpi::PhysicalSize::new(w, h));
-        let window = event_loop.create_window(attributes).map_err(|e| Error::InvalidParameter(format!("cannot create a window: {e}")))?;
-        let display = window.display_handle().map_err(|e| Error::InvalidParameter(e.to_string()))?.as_raw();
-        let handle = window.window_handle().map_err(|e| Error::InvalidParameter(e.to_string()))?.as_raw();
+        let window = event_loop.create_window(attributes).map_err(|e| Error::Window(format!("cannot create a window: {e}")))?;
+        let display = window.display_handle().map_err(|e| Error::Window(e.to_string()))?.as_raw();
+        let handle = window.window_handle().map_err(|e| Error::Window(e.to_string()))?.as_raw();
         let surface = Surface::new(self.gpu, display, handle)?;
         let size = window.inner_size();
         let swapchain = Swapchain::new(self.gpu, &surface, (size.width, size.height), self.args.present_mode, None)?;
