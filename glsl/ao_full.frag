@@ -10,9 +10,9 @@ ivec2 g_center;
 
 float view_z_at(ivec2 px) { return texelFetch(view_z_tex, px, 0).r; }
 
-vec3 ao_sample_pos(vec2 offset) {
-    ivec2 px = clamp(g_center + ivec2(offset), ivec2(0), full_max());
-    return view_pos(px, texelFetch(view_z_tex, px, 0).r);
+vec3 ao_sample_pos(vec2 offset, out ivec2 pixel) {
+    pixel = clamp(g_center + ivec2(offset), ivec2(0), full_max());
+    return view_pos(pixel, texelFetch(view_z_tex, pixel, 0).r);
 }
 
 #include "normals.glsl"
@@ -26,6 +26,6 @@ void main() {
     vec4 jitter = (pc.flags & FLAG_RANDOMIZE) != 0
         ? textureLod(jitter_tex, (vec2(g_center) + 0.5) * 0.25, 0.0)
         : vec4(1.0, 0.0, 1.0, 1.0);
-    float ao = estimate_ao(p, n, jitter, pc.radius * pc.radius_to_screen / z);
+    float ao = estimate_ao(p, g_center, n, jitter, pc.radius * pc.radius_to_screen / z);
     out_ao_z = quantize_f16(vec2(ao, z));
 }

@@ -12,9 +12,10 @@ ivec2 g_layer_offset;
 
 ivec2 full_pixel(ivec2 q) { return min(q * 4 + g_layer_offset, full_max()); }
 
-vec3 ao_sample_pos(vec2 offset) {
+vec3 ao_sample_pos(vec2 offset, out ivec2 pixel) {
     ivec2 q = clamp(g_q + ivec2(offset), ivec2(0), ivec2(pc.quarter_size) - 1);
-    return view_pos(full_pixel(q), texelFetch(layer_z_tex, q, 0).r);
+    pixel = full_pixel(q);
+    return view_pos(pixel, texelFetch(layer_z_tex, q, 0).r);
 }
 
 #include "ao.glsl"
@@ -25,5 +26,5 @@ void main() {
     ivec2 px = full_pixel(g_q);
     float z = texelFetch(layer_z_tex, g_q, 0).r;
     vec3 n = texelFetch(normal_tex, px, 0).xyz * 2.0 - 1.0;
-    out_ao = quantize_f16(estimate_ao(view_pos(px, z), n, pc.jitter, pc.radius * pc.radius_to_screen * 0.25 / z));
+    out_ao = quantize_f16(estimate_ao(view_pos(px, z), px, n, pc.jitter, pc.radius * pc.radius_to_screen * 0.25 / z));
 }

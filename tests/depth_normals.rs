@@ -88,7 +88,9 @@ fn ground_plane_depth_and_normal_are_analytic() {
                 if want > 200.0 {
                     continue;
                 }
-                assert!((got - want).abs() <= want * 1e-4, "({x}, {y}): z {got}, want {want}");
+                // Rasterizers interpolate depth to different precision at grazing angles
+                // (lavapipe: 1e-5 here; an H100: 2.5e-4 at z = 157).
+                assert!((got - want).abs() <= want * 1e-3, "({x}, {y}): z {got}, want {want}");
                 // Interior rows only: the row next to the horizon mixes in the background.
                 if want < 50.0 && y + 1 < h as i32 {
                     let n = decode_normal(normals.at(x, y));

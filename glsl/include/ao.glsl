@@ -1,10 +1,11 @@
 // The AO estimator, shared by the full-resolution and the deinterleaved passes (and by
 // src/ssao/reference.rs, which mirrors it line for line): 8 directions x 4 steps of disk
 // sampling, HBAO-style, with bias, quadratic radius falloff and the 1/(1-bias) scale.
-// Needs `vec3 ao_sample_pos(vec2 offset)` from the includer: the view-space position of
-// the texel `offset` (whole texels of the pass's own resolution) away from the centre.
+// Needs `vec3 ao_sample_pos(vec2 offset, out ivec2 pixel)` from the includer: the
+// view-space position of the texel `offset` (whole texels of the pass's own resolution)
+// away from the centre, clamped to the image, and the full-resolution pixel it stands for.
 
-vec3 ao_sample_pos(vec2 offset);
+vec3 ao_sample_pos(vec2 offset, out ivec2 pixel);
 
 const int NUM_DIRECTIONS = 8;
 const int NUM_STEPS = 4;
@@ -21,14 +22,12 @@ vec2 rotate_direction(vec2 dir, vec2 cos_sin) {
 float ao_contribution(vec3 p, vec3 n, vec3 s) {
     vec3 v = s - p;
     float v_dot_v = dot(v, v);
-    // A clamped sample can land on the centre texel itself: it occludes nothing.
-    if (v_dot_v <= 0.0) return 0.0;
     float n_dot_v = dot(n, v) * inversesqrt(v_dot_v);
     return clamp(n_dot_v - pc.bias, 0.0, 1.0) * clamp(v_dot_v * pc.neg_inv_r2 + 1.0, 0.0, 1.0);
 }
 
-// `radius_px`: the radius in texels of the pass's resolution.
-float estimate_ao(vec3 p, vec3 n, vec4 jitter, float radius_px) {
+// `radius_px`: the radius in texels of the pass's resolution; `centre`: the full-res pixel.
+float estimate_ao(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) {
     if (radius_px < 1.0) return 1.0;
     float step_px = radius_px / float(NUM_STEPS + 1);
     float sum = 0.0;
@@ -38,7 +37,12 @@ float estimate_ao(vec3 p, vec3 n, vec4 jitter, float radius_px) {
         for (int s = 0; s < NUM_STEPS; ++s) {
             // floor(x + 0.5) rather than round(): GLSL leaves round()'s halves open.
             vec2 offset = floor(ray_px * dir + 0.5);
-            sum += ao_contribution(p, n, ao_sample_pos(offset));
+            ivec2 pixel;
+            vec3 sample_pos = ao_sample_pos(offset, pixel);
+            // A sample clamped back onto the centre pixel occludes nothing. Tested on the
+            // pixel, not on s == p: a compiler may round the two positions differently,
+            // and the direction of that rounding noise would count as occlusion.
+            if (pixel != centre) sum += ao_contribution(p, n, sample_pos);
             ray_px += step_px;
         }
     }

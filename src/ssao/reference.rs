@@ -120,16 +120,16 @@ pub fn decode_normal(e: [u8; 4]) -> Vec3 {
 fn ao_contribution(c: &PassConstants, p: Vec3, n: Vec3, s: Vec3) -> f32 {
     let v = s - p;
     let v_dot_v = v.dot(v);
-    if v_dot_v <= 0.0 {
-        return 0.0;
-    }
     let n_dot_v = n.dot(v) / v_dot_v.sqrt();
     (n_dot_v - c.bias).clamp(0.0, 1.0) * (v_dot_v * c.neg_inv_r2 + 1.0).clamp(0.0, 1.0)
 }
 
-/// The estimator of glsl/include/ao.glsl; `sample` gives the view position `offset`
-/// texels from the centre.
-pub fn estimate_ao(c: &PassConstants, p: Vec3, n: Vec3, jitter: [f32; 4], radius_px: f32, sample: impl Fn(Vec2) -> Vec3) -> f32 {
+/// A sample: its view position and the full-resolution pixel it stands for.
+type Sample = (Vec3, (i32, i32));
+
+/// The estimator of glsl/include/ao.glsl; `sample` gives the (clamped) sample `offset`
+/// texels from the centre pixel `centre`.
+pub fn estimate_ao(c: &PassConstants, (p, centre): Sample, n: Vec3, jitter: [f32; 4], radius_px: f32, sample: impl Fn(Vec2) -> Sample) -> f32 {
     if radius_px < 1.0 {
         return 1.0;
     }
@@ -140,7 +140,10 @@ pub fn estimate_ao(c: &PassConstants, p: Vec3, n: Vec3, jitter: [f32; 4], radius
         let mut ray_px = jitter[2] * step_px + 1.0;
         for _ in 0..NUM_STEPS {
             let offset = (ray_px * dir + 0.5).floor();
-            sum += ao_contribution(c, p, n, sample(offset));
+            let (s, pixel) = sample(offset);
+            if pixel != centre {
+                sum += ao_contribution(c, p, n, s);
+            }
             ray_px += step_px;
         }
     }
@@ -156,10 +159,10 @@ pub fn ao_full(view_z: &Grid<f32>, c: &PassConstants, table: &JitterTable) -> Gr
         let p = view_pos(c, x, y, z);
         let n = normal_at(view_z, c, x, y);
         let jitter = if randomize { table[jitter::index(x as u32, y as u32)] } else { [1.0, 0.0, 1.0, 1.0] };
-        estimate_ao(c, p, n, jitter, c.radius * c.radius_to_screen / z, |o| {
+        estimate_ao(c, (p, (x, y)), n, jitter, c.radius * c.radius_to_screen / z, |o| {
             let (sx, sy) = (x + o.x as i32, y + o.y as i32);
             let (sx, sy) = (sx.clamp(0, view_z.width as i32 - 1), sy.clamp(0, view_z.height as i32 - 1));
-            view_pos(c, sx, sy, view_z.at(sx, sy))
+            (view_pos(c, sx, sy, view_z.at(sx, sy)), (sx, sy))
         })
     })
 }
@@ -191,10 +194,10 @@ pub fn ao_layers(layer_z: &[Grid<f32>], normals: &Grid<[u8; 4]>, c: &PassConstan
                 let (px, py) = full_pixel(qx, qy);
                 let z = lz.at(qx, qy);
                 let n = decode_normal(normals.at(px, py));
-                estimate_ao(c, view_pos(c, px, py, z), n, table[i], c.radius * c.radius_to_screen * 0.25 / z, |o| {
+                estimate_ao(c, (view_pos(c, px, py, z), (px, py)), n, table[i], c.radius * c.radius_to_screen * 0.25 / z, |o| {
                     let (sx, sy) = ((qx + o.x as i32).clamp(0, lz.width as i32 - 1), (qy + o.y as i32).clamp(0, lz.height as i32 - 1));
                     let (fx, fy) = full_pixel(sx, sy);
-                    view_pos(c, fx, fy, lz.at(sx, sy))
+                    (view_pos(c, fx, fy, lz.at(sx, sy)), (fx, fy))
                 })
             })
         })
