@@ -150,6 +150,9 @@ pub struct BenchArgs {
     /// Write an SVG plot of AO time against radius and size (for sweeps).
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Do not time the 16 layer passes one by one (their timestamps serialise them).
+    #[arg(long)]
+    pub no_layer_times: bool,
     #[command(flatten)]
     pub ao: AoArgs,
 }

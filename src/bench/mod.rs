@@ -90,7 +90,9 @@ fn measure(
     let gpu = &renderer.gpu;
     let mut slots = Vec::new();
     for _ in 0..FRAMES_IN_FLIGHT {
-        slots.push((FrameSlot::new(&renderer.pool)?, GpuTimer::new(gpu, TIMESTAMPS_PER_FRAME)?, None::<(Mode, bool)>));
+        let mut timer = GpuTimer::new(gpu, TIMESTAMPS_PER_FRAME)?;
+        timer.detail = !args.no_layer_times;
+        slots.push((FrameSlot::new(&renderer.pool)?, timer, None::<(Mode, bool)>));
     }
     let modes = &args.modes;
     let per_mode = args.warmup + args.frames;

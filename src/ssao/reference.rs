@@ -54,9 +54,12 @@ pub fn quantize_f16(x: f32) -> f32 {
     f32::from_bits(x.to_bits() & 0xFFFF_E000)
 }
 
+/// `view_pos` of glsl/include/common.glsl, in the same folded form.
 pub fn view_pos(c: &PassConstants, x: i32, y: i32, z: f32) -> Vec3 {
-    let ndc = (Vec2::new(x as f32, y as f32) + 0.5) * Vec2::from(c.inv_full_size) * 2.0 - 1.0;
-    let xy = ndc * Vec2::from(c.tan_half) * z;
+    let (inv, tan) = (Vec2::from(c.inv_full_size), Vec2::from(c.tan_half));
+    let scale = 2.0 * inv * tan;
+    let bias = (inv - 1.0) * tan;
+    let xy = (Vec2::new(x as f32, y as f32) * scale + bias) * z;
     Vec3::new(xy.x, xy.y, z)
 }
 
@@ -129,7 +132,14 @@ type Sample = (Vec3, (i32, i32));
 
 /// The estimator of glsl/include/ao.glsl; `sample` gives the (clamped) sample `offset`
 /// texels from the centre pixel `centre`.
-pub fn estimate_ao(c: &PassConstants, (p, centre): Sample, n: Vec3, jitter: [f32; 4], radius_px: f32, sample: impl Fn(Vec2) -> Sample) -> f32 {
+pub fn estimate_ao(
+    c: &PassConstants,
+    (p, centre): Sample,
+    n: Vec3,
+    jitter: [f32; 4],
+    radius_px: f32,
+    sample: impl Fn(Vec2) -> Sample,
+) -> f32 {
     if radius_px < 1.0 {
         return 1.0;
     }

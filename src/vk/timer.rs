@@ -35,6 +35,8 @@ pub struct GpuTimer {
     last_end: Option<u32>,
     period_ns: f64,
     valid_mask: u64,
+    /// Whether fine-grained scopes (each of the 16 layer passes) are stamped too.
+    pub detail: bool,
 }
 
 impl GpuTimer {
@@ -56,6 +58,7 @@ impl GpuTimer {
             last_end: None,
             period_ns: f64::from(gpu.properties.limits.timestamp_period),
             valid_mask: if bits >= 64 { u64::MAX } else { (1u64 << bits) - 1 },
+            detail: true,
         })
     }
 

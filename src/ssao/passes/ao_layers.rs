@@ -27,7 +27,7 @@ impl AoLayersPass {
         for layer in 0..LAYERS {
             let constants = c.with_layer(layer as i32, jitter[layer as usize]);
             let inputs = [rec.input(layer_z.layer_view(layer)), rec.input(normals.view)];
-            rec.scope(&format!("ao layer {layer:02}"), |rec| {
+            rec.detail_scope(&format!("ao layer {layer:02}"), |rec| {
                 self.0.draw(rec, &[layer_ao.layer_view(layer)], layer_ao.extent(), &inputs, &constants);
             });
         }

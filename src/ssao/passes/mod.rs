@@ -46,6 +46,16 @@ impl Recorder<'_> {
         value
     }
 
+    /// A fine-grained scope: timed only when the timer asks for detail, since every
+    /// timestamp waits for the work before it.
+    pub fn detail_scope<T>(&mut self, name: &str, f: impl FnOnce(&mut Self) -> T) -> T {
+        if self.timer.as_ref().is_some_and(|t| t.detail) {
+            self.scope(name, f)
+        } else {
+            f(self)
+        }
+    }
+
     /// Moves `reads` to fragment-sampled and `writes` to colour attachments (discarding
     /// what they held), in one barrier.
     pub fn prepare(&mut self, reads: &[&Image], writes: &[&Image]) {
