@@ -1,31 +1,5 @@
 #version 450
 #include "common.glsl"
-// The paper's baseline: one full-resolution pass, per-pixel jitter from a 4x4 texture
-// (point sampling, wrap), normals inline.
-layout(set = 0, binding = 0) uniform sampler2D view_z_tex;
-layout(set = 0, binding = 1) uniform sampler2D jitter_tex;
-layout(location = 0) out vec2 out_ao_z;
-
-ivec2 g_center;
-
-float view_z_at(ivec2 px) { return texelFetch(view_z_tex, px, 0).r; }
-
-vec3 ao_sample_pos(vec2 offset, out ivec2 pixel) {
-    pixel = clamp(g_center + ivec2(offset), ivec2(0), full_max());
-    return view_pos(pixel, texelFetch(view_z_tex, pixel, 0).r);
-}
-
-#include "normals.glsl"
-#include "ao.glsl"
-
-void main() {
-    g_center = ivec2(gl_FragCoord.xy);
-    float z = view_z_at(g_center);
-    vec3 p = view_pos(g_center, z);
-    vec3 n = reconstruct_normal(g_center);
-    vec4 jitter = (pc.flags & FLAG_RANDOMIZE) != 0
-        ? textureLod(jitter_tex, (vec2(g_center) + 0.5) * 0.25, 0.0)
-        : vec4(1.0, 0.0, 1.0, 1.0);
-    float ao = estimate_ao(p, g_center, n, jitter, pc.radius * pc.radius_to_screen / z);
-    out_ao_z = quantize_f16(vec2(ao, z));
-}
+#include "pass/ao_full.glsl"
+layout(location = 0) out vec2 out_value;
+void main() { out_value = ao_full(ivec2(gl_FragCoord.xy)); }

@@ -122,6 +122,16 @@ fn parse_modes(s: &str) -> std::result::Result<Vec<Mode>, String> {
         .collect()
 }
 
+fn parse_backends(s: &str) -> std::result::Result<Vec<crate::ssao::Backend>, String> {
+    s.split(',')
+        .map(|m| match m.trim() {
+            "raster" => Ok(crate::ssao::Backend::Raster),
+            "compute" => Ok(crate::ssao::Backend::Compute),
+            other => Err(format!("{other:?} is not a backend (raster, compute)")),
+        })
+        .collect()
+}
+
 #[derive(Args, Clone, Debug)]
 pub struct BenchArgs {
     #[command(flatten)]
@@ -132,6 +142,9 @@ pub struct BenchArgs {
     /// Modes to measure; they alternate frame by frame.
     #[arg(long, default_value = "full,deinterleaved", value_parser = parse_modes)]
     pub modes: std::vec::Vec<Mode>,
+    /// Backends to measure (raster, compute); they alternate with the modes.
+    #[arg(long, default_value = "raster", value_parser = parse_backends)]
+    pub backends: std::vec::Vec<crate::ssao::Backend>,
     /// AO radii to sweep, in metres (default: --radius alone).
     #[arg(long, value_parser = parse_list::<f32>)]
     pub radii: Option<std::vec::Vec<f32>>,
@@ -180,6 +193,9 @@ pub struct ViewArgs {
     pub present_mode: ash::vk::PresentModeKHR,
     #[arg(long, value_enum, default_value = "deinterleaved")]
     pub mode: Mode,
+    /// raster or compute (the last pass into the swapchain is always raster).
+    #[arg(long, value_enum, default_value = "raster")]
+    pub backend: crate::ssao::Backend,
     #[arg(long, value_enum, default_value = "ao")]
     pub show: crate::ssao::Show,
     /// Exit after this many frames (for scripted runs).

@@ -8,7 +8,7 @@ use anyhow::{bail, Context as _};
 use clap::{Args, Parser, Subcommand};
 use deinterleaved_ssao::ssao::compare::agreement;
 use deinterleaved_ssao::ssao::params::parse_size;
-use deinterleaved_ssao::ssao::{FrameSettings, Mode, Renderer, Show};
+use deinterleaved_ssao::ssao::{Backend, FrameSettings, Mode, Renderer, Show};
 use deinterleaved_ssao::vk::{readback, Gpu, GpuOptions};
 use deinterleaved_ssao::{scene, viewer};
 
@@ -56,6 +56,9 @@ struct RenderArgs {
     show: Show,
     #[arg(long, value_enum, default_value = "deinterleaved")]
     mode: Mode,
+    /// raster (the paper's method) or compute: the same passes as compute dispatches.
+    #[arg(long, value_enum, default_value = "raster")]
+    backend: Backend,
     #[command(flatten)]
     ao: deinterleaved_ssao::cli::AoArgs,
 }
@@ -130,7 +133,7 @@ fn render(gpu: &Arc<Gpu>, args: &RenderArgs) -> anyhow::Result<()> {
     let camera = args.scene.camera(&scene)?;
     let (width, height) = args.size;
     let renderer = Renderer::new(gpu, &scene, width, height)?;
-    let settings = FrameSettings { mode: args.mode, show: args.show, params, camera, poison: false };
+    let settings = FrameSettings { mode: args.mode, backend: args.backend, show: args.show, params, camera, poison: false };
     renderer.render(&settings)?;
     let rgba = match args.show {
         Show::Depth => depth_to_grey(&readback::read_f32(gpu, &renderer.pool, &renderer.targets.view_z, 0)?, camera.far),

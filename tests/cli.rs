@@ -61,9 +61,11 @@ fn no_vulkan_driver_is_a_clear_error() {
 
 #[test]
 fn validated_render_of_every_view_succeeds() {
-    for show in ["ao", "composite", "diff", "depth", "normals"] {
-        let png = tmp(&format!("render-{show}.png"));
-        let out = run(&["--validate", "render", "--size", "97x61", "--show", show, "--output", &png], &[]);
+    for (show, backend) in
+        [("ao", "raster"), ("composite", "compute"), ("diff", "raster"), ("diff", "compute"), ("depth", "raster"), ("normals", "compute")]
+    {
+        let png = tmp(&format!("render-{show}-{backend}.png"));
+        let out = run(&["--validate", "render", "--size", "97x61", "--show", show, "--backend", backend, "--output", &png], &[]);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(out.status.success(), "render --show {show} failed: {stderr}");
         let img = image::open(&png).expect("a PNG was written");
@@ -80,6 +82,8 @@ fn validated_bench_writes_consistent_json() {
         &[
             "--validate",
             "bench",
+            "--backends",
+            "raster,compute",
             "--sizes",
             "67x43,31x17",
             "--radii",
@@ -102,7 +106,7 @@ fn validated_bench_writes_consistent_json() {
     assert!(stdout.contains("full / deinterleaved"), "no ratio in the table:\n{stdout}");
     let report: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).expect("json written")).expect("valid JSON");
     let results = report["results"].as_array().expect("results");
-    assert_eq!(results.len(), 2 * 2 * 2, "sizes x radii x modes");
+    assert_eq!(results.len(), 2 * 2 * 2 * 2, "sizes x radii x backends x modes");
     for r in results {
         let passes = r["passes"].as_array().expect("passes");
         let top: f64 = passes.iter().filter(|p| p["depth"] == 1).map(|p| p["mean_ms"].as_f64().expect("mean")).sum();
@@ -111,7 +115,7 @@ fn validated_bench_writes_consistent_json() {
         assert_eq!(r["frame"]["samples"], 5);
         assert!(r["gpu_memory_bytes"].as_u64().expect("memory") > 0);
     }
-    assert_eq!(report["ratios"].as_array().expect("ratios").len(), 4);
+    assert_eq!(report["ratios"].as_array().expect("ratios").len(), 8);
     assert!(std::fs::read_to_string(&csv).expect("csv").lines().count() > 8);
     assert!(std::fs::read_to_string(&svg).expect("svg").contains("<svg"));
 }

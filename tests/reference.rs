@@ -1,5 +1,6 @@
-//! The GPU output of each mode against the CPU reference, at odd sizes, blur on and off,
-//! with every intermediate image poisoned (NaN) before the frame.
+//! The GPU output of each mode, on both backends (raster and compute), against the CPU
+//! reference, at odd sizes, blur on and off, with every intermediate image poisoned (NaN)
+//! before the frame.
 //!
 //! Tolerance, per pixel of the 8-bit output against the reference in f32: mean error
 //! within 0.5/255 (the output's own quantisation is up to 0.5/255 of that), at most 0.01%
@@ -14,16 +15,31 @@ mod common;
 use common::*;
 use deinterleaved_ssao::scene::Camera;
 use deinterleaved_ssao::ssao::reference::{self, Grid};
-use deinterleaved_ssao::ssao::{AoParams, Mode, Renderer};
+use deinterleaved_ssao::ssao::{AoParams, Backend, FrameSettings, Mode, Renderer};
 
 const MEAN_TOL: f32 = 0.5;
 const OVER_2_TOL: f32 = 1e-4;
 const MAX_TOL: f32 = 8.0;
 
+/// Both backends, each against the reference.
 fn check(mode: Mode, width: u32, height: u32, params: AoParams, scene: &deinterleaved_ssao::scene::Scene, camera: Camera) {
+    for backend in [Backend::Raster, Backend::Compute] {
+        check_backend(backend, mode, width, height, params.clone(), scene, camera);
+    }
+}
+
+fn check_backend(
+    backend: Backend,
+    mode: Mode,
+    width: u32,
+    height: u32,
+    params: AoParams,
+    scene: &deinterleaved_ssao::scene::Scene,
+    camera: Camera,
+) {
     with_gpu(|gpu| {
         let r = Renderer::new(gpu, scene, width, height).expect("renderer");
-        let s = settings(mode, camera, params.clone());
+        let s = FrameSettings { backend, ..settings(mode, camera, params.clone()) };
         r.render(&s).expect("render");
         let depth = read_f32(&r, &r.targets.depth, 0);
         let c = r.constants(&s);
@@ -51,7 +67,8 @@ fn check(mode: Mode, width: u32, height: u32, params: AoParams, scene: &deinterl
         let got = read_rgba8(&r, &r.targets.output);
         let e = errors(&got, &want.ao);
         println!(
-            "{} {width}x{height} blur {}: max {:.2}/255, mean {:.4}/255, {:.4}% of pixels over 2/255",
+            "{} {} {width}x{height} blur {}: max {:.2}/255, mean {:.4}/255, {:.4}% of pixels over 2/255",
+            backend.name(),
             mode.name(),
             params.blur,
             e.max,
@@ -59,7 +76,11 @@ fn check(mode: Mode, width: u32, height: u32, params: AoParams, scene: &deinterl
             e.over_2 * 100.0
         );
         if e.mean > MEAN_TOL || e.over_2 > OVER_2_TOL || e.max > MAX_TOL {
-            let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("error-{}-{width}x{height}.png", mode.name()));
+            let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!(
+                "error-{}-{}-{width}x{height}.png",
+                backend.name(),
+                mode.name()
+            ));
             save_error_image(&got, &want.ao, &path);
             println!("per-pixel error (x16) written to {}", path.display());
             diagnose(&r, &got, &want, &view_z, mode);

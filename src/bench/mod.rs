@@ -12,7 +12,7 @@ use std::sync::Arc;
 use crate::cli::BenchArgs;
 use crate::error::Result;
 use crate::scene::{Camera, Scene};
-use crate::ssao::{FrameSettings, Mode, Renderer, Show};
+use crate::ssao::{Backend, FrameSettings, Mode, Renderer, Show};
 use crate::vk::commands::FrameSlot;
 use crate::vk::timer::{GpuTimer, ScopeTime};
 use crate::vk::Gpu;
@@ -21,8 +21,11 @@ use report::{Report, RunResult};
 const FRAMES_IN_FLIGHT: usize = 2;
 const TIMESTAMPS_PER_FRAME: u32 = 128;
 
-/// One frame's scope times, for one mode.
-type Samples = BTreeMap<Mode, Vec<Vec<ScopeTime>>>;
+/// What is measured: a backend and a mode.
+pub type Variant = (Backend, Mode);
+
+/// Every measured frame's scope times, per variant.
+type Samples = BTreeMap<Variant, Vec<Vec<ScopeTime>>>;
 
 pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs) -> Result<()> {
     let base = args.ao.params();
@@ -41,7 +44,8 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs) -> R
             return Err(crate::Error::InvalidParameter(format!("cannot write {}: {} is not a directory", path.display(), dir.display())));
         }
     }
-    let total = (args.sizes.len() * radii.len() * args.modes.len()) as u64 * u64::from(args.warmup + args.frames);
+    let variants: Vec<Variant> = args.backends.iter().flat_map(|&b| args.modes.iter().map(move |&m| (b, m))).collect();
+    let total = (args.sizes.len() * radii.len() * variants.len()) as u64 * u64::from(args.warmup + args.frames);
     let progress = indicatif::ProgressBar::new(total).with_style(
         indicatif::ProgressStyle::with_template("{msg:>28} [{bar:30}] {pos}/{len} frames, {eta} left")
             .expect("a valid template")
@@ -51,12 +55,15 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs) -> R
     let mut results = Vec::new();
     for &(width, height) in &args.sizes {
         let renderer = Renderer::new(gpu, scene, width, height)?;
+        for &backend in &args.backends {
+            renderer.check_backend(backend)?;
+        }
         for &radius in &radii {
             progress.set_message(format!("{width}x{height}, radius {radius} m"));
             let params = crate::ssao::AoParams { radius, ..base.clone() };
-            let samples = measure(&renderer, &params, camera, args, &progress)?;
-            for (mode, frames) in samples {
-                results.push(RunResult::new(width, height, radius, mode, renderer.targets.memory_for(mode), &frames));
+            let samples = measure(&renderer, &params, camera, &variants, args, &progress)?;
+            for ((backend, mode), frames) in samples {
+                results.push(RunResult::new((width, height), radius, (backend, mode), renderer.targets.memory_for(mode), &frames));
             }
         }
     }
@@ -79,11 +86,12 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs) -> R
     Ok(())
 }
 
-/// Warm-up and measured frames of every mode, interleaved: frame k runs mode k % n.
+/// Warm-up and measured frames of every variant, interleaved: frame k runs variant k % n.
 fn measure(
     renderer: &Renderer,
     params: &crate::ssao::AoParams,
     camera: Camera,
+    variants: &[Variant],
     args: &BenchArgs,
     progress: &indicatif::ProgressBar,
 ) -> Result<Samples> {
@@ -92,31 +100,30 @@ fn measure(
     for _ in 0..FRAMES_IN_FLIGHT {
         let mut timer = GpuTimer::new(gpu, TIMESTAMPS_PER_FRAME)?;
         timer.detail = !args.no_layer_times;
-        slots.push((FrameSlot::new(&renderer.pool)?, timer, None::<(Mode, bool)>));
+        slots.push((FrameSlot::new(&renderer.pool)?, timer, None::<(Variant, bool)>));
     }
-    let modes = &args.modes;
-    let per_mode = args.warmup + args.frames;
-    let mut samples: Samples = modes.iter().map(|&m| (m, Vec::new())).collect();
-    let collect = |slot: &(FrameSlot, GpuTimer, Option<(Mode, bool)>), samples: &mut Samples| -> Result<()> {
-        if let Some((mode, measured)) = slot.2 {
+    let per_variant = args.warmup + args.frames;
+    let mut samples: Samples = variants.iter().map(|&v| (v, Vec::new())).collect();
+    let collect = |slot: &(FrameSlot, GpuTimer, Option<(Variant, bool)>), samples: &mut Samples| -> Result<()> {
+        if let Some((variant, measured)) = slot.2 {
             let times = slot.1.results()?;
             if measured {
-                samples.get_mut(&mode).expect("mode listed").push(times);
+                samples.get_mut(&variant).expect("variant listed").push(times);
             }
         }
         Ok(())
     };
-    for k in 0..per_mode as usize * modes.len() {
-        let mode = modes[k % modes.len()];
-        let measured = k / modes.len() >= args.warmup as usize;
+    for k in 0..per_variant as usize * variants.len() {
+        let (backend, mode) = variants[k % variants.len()];
+        let measured = k / variants.len() >= args.warmup as usize;
         let slot = &mut slots[k % FRAMES_IN_FLIGHT];
         // begin() waits for this slot's previous frame, whose timings are then final.
         let cmd = slot.0.begin()?;
         collect(slot, &mut samples)?;
-        let settings = FrameSettings { mode, show: Show::Ao, params: params.clone(), camera, poison: false };
+        let settings = FrameSettings { mode, backend, show: Show::Ao, params: params.clone(), camera, poison: false };
         renderer.record(cmd, &settings, Some(&mut slot.1));
         slot.0.submit(&[], &[])?;
-        slot.2 = Some((mode, measured));
+        slot.2 = Some(((backend, mode), measured));
         progress.inc(1);
     }
     for slot in &mut slots {

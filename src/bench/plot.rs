@@ -7,7 +7,7 @@ use plotters::prelude::*;
 
 use super::report::Report;
 use crate::error::{Error, Result};
-use crate::ssao::Mode;
+use crate::ssao::{Backend, Mode};
 
 pub fn write_svg(report: &Report, path: &Path) -> Result<()> {
     let fail = |e: String| Error::Image { path: path.to_path_buf(), message: e };
@@ -29,11 +29,15 @@ pub fn write_svg(report: &Report, path: &Path) -> Result<()> {
     sizes.dedup();
     sizes.sort();
     sizes.dedup();
-    for (si, &(w, h)) in sizes.iter().enumerate() {
+    let mut backends: Vec<Backend> = r.iter().map(|x| x.backend).collect();
+    backends.sort();
+    backends.dedup();
+    let series = sizes.iter().flat_map(|&s| backends.iter().map(move |&b| (s, b)));
+    for (si, ((w, h), backend)) in series.enumerate() {
         for mode in Mode::ALL {
             let mut points: Vec<(f32, f64)> = r
                 .iter()
-                .filter(|x| x.mode == mode && (x.width, x.height) == (w, h))
+                .filter(|x| x.mode == mode && x.backend == backend && (x.width, x.height) == (w, h))
                 .map(|x| (x.radius_m, x.ao_pipeline.median_ms))
                 .collect();
             if points.is_empty() {
@@ -42,7 +46,7 @@ pub fn write_svg(report: &Report, path: &Path) -> Result<()> {
             points.sort_by(|a, b| a.0.total_cmp(&b.0));
             let color = Palette99::pick(si);
             let style = if mode == Mode::Full { color.stroke_width(2) } else { color.stroke_width(1) };
-            let label = format!("{} {w}x{h}", mode.name());
+            let label = format!("{} {} {w}x{h}", backend.name(), mode.name());
             chart
                 .draw_series(LineSeries::new(points.clone(), style))
                 .map_err(|e| fail(e.to_string()))?

@@ -7,7 +7,7 @@ use super::stats::Stats;
 use crate::cli::BenchArgs;
 use crate::error::{Error, Result};
 use crate::scene::{Camera, Scene};
-use crate::ssao::{AoParams, Mode};
+use crate::ssao::{AoParams, Backend, Mode};
 use crate::vk::context::DeviceChoice;
 use crate::vk::timer::{ScopeTime, FRAME};
 use crate::vk::Gpu;
@@ -28,6 +28,7 @@ pub struct RunResult {
     pub width: u32,
     pub height: u32,
     pub radius_m: f32,
+    pub backend: Backend,
     pub mode: Mode,
     pub gpu_memory_bytes: u64,
     pub passes: Vec<PassResult>,
@@ -52,7 +53,13 @@ pub fn ao_stage_name(mode: Mode) -> &'static str {
 }
 
 impl RunResult {
-    pub fn new(width: u32, height: u32, radius_m: f32, mode: Mode, gpu_memory_bytes: u64, frames: &[Vec<ScopeTime>]) -> RunResult {
+    pub fn new(
+        (width, height): (u32, u32),
+        radius_m: f32,
+        (backend, mode): (Backend, Mode),
+        gpu_memory_bytes: u64,
+        frames: &[Vec<ScopeTime>],
+    ) -> RunResult {
         let mut names: Vec<(String, u32)> = Vec::new();
         for frame in frames {
             for s in frame {
@@ -74,6 +81,7 @@ impl RunResult {
             width,
             height,
             radius_m,
+            backend,
             mode,
             gpu_memory_bytes,
             passes,
@@ -93,6 +101,7 @@ pub struct Ratio {
     pub width: u32,
     pub height: u32,
     pub radius_m: f32,
+    pub backend: Backend,
     /// full / deinterleaved, medians of the AO passes alone.
     pub ao_stage: f64,
     /// full / deinterleaved, medians of everything after the linear depth.
@@ -118,14 +127,14 @@ impl Report {
     pub fn new(gpu: &Gpu, scene: &Scene, camera: Camera, params: &AoParams, args: &BenchArgs, results: Vec<RunResult>) -> Report {
         let mut ratios = Vec::new();
         for full in results.iter().filter(|r| r.mode == Mode::Full) {
-            let twin = results
-                .iter()
-                .find(|r| r.mode == Mode::Deinterleaved && r.width == full.width && r.height == full.height && r.radius_m == full.radius_m);
-            if let Some(d) = twin {
+            let same =
+                |r: &&RunResult| (r.backend, r.width, r.height, r.radius_m) == (full.backend, full.width, full.height, full.radius_m);
+            if let Some(d) = results.iter().filter(same).find(|r| r.mode == Mode::Deinterleaved) {
                 ratios.push(Ratio {
                     width: full.width,
                     height: full.height,
                     radius_m: full.radius_m,
+                    backend: full.backend,
                     ao_stage: full.ao_stage.median_ms / d.ao_stage.median_ms,
                     ao_pipeline: full.ao_pipeline.median_ms / d.ao_pipeline.median_ms,
                 });
@@ -170,7 +179,7 @@ impl Report {
             let _ = writeln!(out, "\n{w}x{h}, radius {radius} m");
             let mut header = format!("{:<24}", "pass");
             for r in &runs {
-                let _ = write!(header, " | {:^26}", r.mode.name());
+                let _ = write!(header, " | {:^26}", format!("{} {}", r.backend.name(), r.mode.name()));
             }
             let _ = writeln!(out, "{header}");
             let cell = |s: Option<&Stats>| match s {
@@ -228,20 +237,22 @@ impl Report {
     }
 
     pub fn write_csv(&self, path: &Path) -> Result<()> {
-        let mut out = String::from("device,driver,scene,width,height,radius_m,mode,pass,depth,median_ms,min_ms,p95_ms,mean_ms,samples\n");
+        let mut out =
+            String::from("device,driver,scene,width,height,radius_m,backend,mode,pass,depth,median_ms,min_ms,p95_ms,mean_ms,samples\n");
         for r in &self.results {
             let summary = [("ao stage", 1, r.ao_stage), ("ao pipeline", 1, r.ao_pipeline)];
             let rows = r.passes.iter().map(|p| (p.name.as_str(), p.depth, p.stats)).chain(summary);
             for (name, depth, s) in rows {
                 let _ = writeln!(
                     out,
-                    "{:?},{:?},{:?},{},{},{},{},{:?},{},{:.6},{:.6},{:.6},{:.6},{}",
+                    "{:?},{:?},{:?},{},{},{},{},{},{:?},{},{:.6},{:.6},{:.6},{:.6},{}",
                     self.device.name,
                     self.device.driver,
                     self.scene,
                     r.width,
                     r.height,
                     r.radius_m,
+                    r.backend.name(),
                     r.mode.name(),
                     name,
                     depth,

@@ -5,7 +5,7 @@ use std::sync::Arc;
 use ash::vk;
 
 use super::jitter::{self, JitterTable};
-use super::params::{AoParams, Mode, PassConstants, Show};
+use super::params::{AoParams, Backend, Mode, PassConstants, Show};
 use super::passes::{ao_full, ao_layers, blur, composite, deinterleave, depth, linearize, normals, reinterleave, Recorder};
 use super::targets::{Targets, OUTPUT_FORMAT};
 use crate::error::Result;
@@ -21,6 +21,7 @@ use crate::vk::{Gpu, Image};
 #[derive(Clone, Debug)]
 pub struct FrameSettings {
     pub mode: Mode,
+    pub backend: Backend,
     pub show: Show,
     pub params: AoParams,
     pub camera: Camera,
@@ -86,6 +87,26 @@ impl Renderer {
         PassConstants::new(&settings.params, &settings.camera, self.width(), self.height())
     }
 
+    /// Fails when this device cannot run `backend`.
+    pub fn check_backend(&self, backend: Backend) -> Result<()> {
+        match (backend, &self.gpu.compute_unsupported) {
+            (Backend::Compute, Some(missing)) => Err(crate::Error::DeviceUnsupported {
+                name: self.gpu.choice.name.clone(),
+                missing: format!("{missing} (for --backend compute)"),
+            }),
+            _ => Ok(()),
+        }
+    }
+
+    /// Renders one frame and waits for it.
+    pub fn render(&self, settings: &FrameSettings) -> Result<()> {
+        self.check_backend(settings.backend)?;
+        self.pool.run_once(|cmd| {
+            self.record(cmd, settings, None);
+            Ok(())
+        })
+    }
+
     /// New targets for another size (waits for the GPU first).
     pub fn resize(&mut self, width: u32, height: u32) -> Result<()> {
         self.gpu.wait_idle()?;
@@ -105,7 +126,8 @@ impl Renderer {
         let c = self.constants(settings);
         let jitter = jitter::table(settings.params.randomize);
         let aspect = t.width as f32 / t.height as f32;
-        let mut rec = Recorder { gpu: &self.gpu, cmd, barriers: Barriers::new(), timer, sampler: self.sampler.raw };
+        let mut rec =
+            Recorder { gpu: &self.gpu, cmd, barriers: Barriers::new(), timer, sampler: self.sampler.raw, backend: settings.backend };
         if let Some(timer) = rec.timer.as_deref_mut() {
             timer.reset(cmd);
         }
@@ -166,14 +188,6 @@ impl Renderer {
             // SAFETY: cmd is recording; the image is in TRANSFER_DST_OPTIMAL (above).
             unsafe { self.gpu.device.cmd_clear_color_image(rec.cmd, image.raw, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &value, &[range]) };
         }
-    }
-
-    /// Renders one frame and waits for it.
-    pub fn render(&self, settings: &FrameSettings) -> Result<()> {
-        self.pool.run_once(|cmd| {
-            self.record(cmd, settings, None);
-            Ok(())
-        })
     }
 
     /// The final AO (power applied) of result `which` (0: the frame's mode, 1: the other

@@ -9,4 +9,4 @@ pub mod reference;
 pub mod targets;
 
 pub use frame::{FrameSettings, Renderer};
-pub use params::{AoParams, Mode, PassConstants, Show};
+pub use params::{AoParams, Backend, Mode, PassConstants, Show};

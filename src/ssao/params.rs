@@ -33,6 +33,25 @@ impl Mode {
     }
 }
 
+/// Which GPU units run the passes after the depth pre-pass.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Backend {
+    /// Full-screen triangles and colour attachments (the paper's method).
+    Raster,
+    /// Compute dispatches writing storage images: the same functions, other units.
+    Compute,
+}
+
+impl Backend {
+    pub fn name(self) -> &'static str {
+        match self {
+            Backend::Raster => "raster",
+            Backend::Compute => "compute",
+        }
+    }
+}
+
 /// What the last pass writes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]

@@ -35,7 +35,8 @@ impl Targets {
     pub fn new(gpu: &Arc<Gpu>, width: u32, height: u32) -> Result<Targets> {
         check_size(gpu, width, height)?;
         use vk::ImageUsageFlags as U;
-        let color = U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_SRC | U::TRANSFER_DST;
+        let storage = if gpu.compute_unsupported.is_none() { U::STORAGE } else { U::empty() };
+        let color = U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_SRC | U::TRANSFER_DST | storage;
         let (qw, qh) = (width.div_ceil(4), height.div_ceil(4));
         let full = |name: &str, format| Image::new(gpu, ImageDesc::new(name, format, width, height, color));
         Ok(Targets {

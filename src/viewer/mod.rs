@@ -50,7 +50,7 @@ pub fn run(gpu: &Arc<Gpu>, event_loop: EventLoop<()>, scene: &Scene, args: &View
     let params = args.ao.params();
     params.validate()?;
     let camera = args.scene.camera(scene)?;
-    let settings = FrameSettings { mode: args.mode, show: args.show, params, camera, poison: false };
+    let settings = FrameSettings { mode: args.mode, backend: args.backend, show: args.show, params, camera, poison: false };
     println!("{}", controls::HELP);
     let mut app = App { gpu, scene, args, settings, window: None, error: None, frames: 0 };
     event_loop.set_control_flow(ControlFlow::Poll);
@@ -313,7 +313,14 @@ impl WindowState {
         self.renderer.record_to(cmd, settings, Some(&mut f.timer), target);
         f.timed = true;
         let lines = overlay_text(settings, &self.renderer, &self.last_scopes, &self.smoothed);
-        let mut rec = Recorder { gpu: &self.renderer.gpu, cmd, barriers: Barriers::new(), timer: None, sampler: vk::Sampler::null() };
+        let mut rec = Recorder {
+            gpu: &self.renderer.gpu,
+            cmd,
+            barriers: Barriers::new(),
+            timer: None,
+            sampler: vk::Sampler::null(),
+            backend: crate::ssao::Backend::Raster,
+        };
         if self.show_overlay {
             self.overlay.set_text(k, &lines);
             let scale = if target.desc.width >= 1600 { 2 } else { 1 };

@@ -77,6 +77,9 @@ pub struct Gpu {
     pub properties: vk::PhysicalDeviceProperties,
     pub timestamp_valid_bits: u32,
     pub choice: DeviceChoice,
+    /// Why the compute backend cannot run here (None: it can): it needs storage images
+    /// of every intermediate format.
+    pub compute_unsupported: Option<String>,
     allocator: ManuallyDrop<Mutex<Allocator>>,
     debug_device: Option<ash::ext::debug_utils::Device>,
     debug: DebugMessenger,
@@ -167,9 +170,12 @@ impl Gpu {
             device_extensions.push(ash::khr::swapchain::NAME.as_ptr());
         }
         let mut features13 = vk::PhysicalDeviceVulkan13Features::default().synchronization2(true).dynamic_rendering(true);
+        let compute_unsupported = compute_support(&partial.instance, physical);
+        let features = vk::PhysicalDeviceFeatures::default().shader_storage_image_extended_formats(compute_unsupported.is_none());
         let device_info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queue_infos)
             .enabled_extension_names(&device_extensions)
+            .enabled_features(&features)
             .push_next(&mut features13);
         // SAFETY: the physical device came from this instance and supports every
         // extension and feature requested (checked by choose_device).
@@ -218,6 +224,7 @@ impl Gpu {
             properties: candidate.properties,
             timestamp_valid_bits,
             choice,
+            compute_unsupported,
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
             debug_device,
             debug,
@@ -401,6 +408,28 @@ fn choose_device(instance: &ash::Instance, options: &GpuOptions) -> Result<(vk::
     let index = chosen.index;
     let c = candidates.into_iter().find(|c| c.index == index).expect("chosen is a candidate");
     Ok((c.physical, c))
+}
+
+/// Formats the compute backend stores to, and the feature their GLSL format qualifiers need.
+const STORAGE_FORMATS: [vk::Format; 4] =
+    [vk::Format::R32_SFLOAT, vk::Format::R16_SFLOAT, vk::Format::R16G16_SFLOAT, vk::Format::R8G8B8A8_UNORM];
+
+fn compute_support(instance: &ash::Instance, physical: vk::PhysicalDevice) -> Option<String> {
+    // SAFETY: queries on a physical device of this instance.
+    let features = unsafe { instance.get_physical_device_features(physical) };
+    if features.shader_storage_image_extended_formats == vk::FALSE {
+        return Some("the shaderStorageImageExtendedFormats feature".into());
+    }
+    let missing: Vec<String> = STORAGE_FORMATS
+        .iter()
+        .filter(|&&f| {
+            // SAFETY: as above.
+            let props = unsafe { instance.get_physical_device_format_properties(physical, f) };
+            !props.optimal_tiling_features.contains(vk::FormatFeatureFlags::STORAGE_IMAGE)
+        })
+        .map(|f| format!("{f:?} storage images"))
+        .collect();
+    (!missing.is_empty()).then(|| missing.join(", "))
 }
 
 fn inspect(instance: &ash::Instance, index: usize, physical: vk::PhysicalDevice) -> Candidate {

@@ -39,6 +39,8 @@ pub enum Descriptor {
     Image(vk::ImageView, vk::Sampler, vk::ImageLayout),
     /// A whole storage buffer.
     Buffer(vk::Buffer),
+    /// A storage image (layout GENERAL), written by a compute pass.
+    StorageImage(vk::ImageView),
 }
 
 impl Pipeline {
@@ -68,6 +70,22 @@ impl Pipeline {
             blend: &blend,
             depth_format: None,
         })?;
+        Ok(p)
+    }
+
+    /// A compute pipeline over `bindings`, with the full-screen passes' push constants.
+    pub fn compute(gpu: &Arc<Gpu>, name: &str, code: &[u32], bindings: &[vk::DescriptorType]) -> Result<Pipeline> {
+        let mut p =
+            Pipeline::with_layout(gpu, bindings, vk::ShaderStageFlags::COMPUTE, PASS_CONSTANTS_SIZE, vk::PipelineBindPoint::COMPUTE)?;
+        let module = ShaderModule::new(gpu, code)?;
+        let stage = vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::COMPUTE).module(module.raw).name(c"main");
+        let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(p.layout);
+        // SAFETY: the stage and layout are live for the call.
+        let pipelines = unsafe { gpu.device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) }
+            .map_err(|(_, e)| e)
+            .vk("vkCreateComputePipelines")?;
+        p.raw = pipelines[0];
+        gpu.name(p.raw, name);
         Ok(p)
     }
 
@@ -176,6 +194,11 @@ impl Pipeline {
         Ok(pipelines[0])
     }
 
+    pub fn dispatch(&self, cmd: vk::CommandBuffer, groups: (u32, u32, u32)) {
+        // SAFETY: cmd is recording with this compute pipeline bound and its descriptors pushed.
+        unsafe { self.gpu.device.cmd_dispatch(cmd, groups.0, groups.1, groups.2) };
+    }
+
     pub fn bind(&self, cmd: vk::CommandBuffer) {
         // SAFETY: cmd is recording and the pipeline is live.
         unsafe { self.gpu.device.cmd_bind_pipeline(cmd, self.bind_point, self.raw) };
@@ -190,6 +213,9 @@ impl Pipeline {
             .iter()
             .map(|d| match *d {
                 Descriptor::Image(view, sampler, layout) => [vk::DescriptorImageInfo { sampler, image_view: view, image_layout: layout }],
+                Descriptor::StorageImage(view) => {
+                    [vk::DescriptorImageInfo { sampler: vk::Sampler::null(), image_view: view, image_layout: vk::ImageLayout::GENERAL }]
+                }
                 Descriptor::Buffer(_) => [vk::DescriptorImageInfo::default()],
             })
             .collect();
@@ -197,7 +223,7 @@ impl Pipeline {
             .iter()
             .map(|d| match *d {
                 Descriptor::Buffer(buffer) => [vk::DescriptorBufferInfo { buffer, offset: 0, range: vk::WHOLE_SIZE }],
-                Descriptor::Image(..) => [vk::DescriptorBufferInfo::default()],
+                Descriptor::Image(..) | Descriptor::StorageImage(_) => [vk::DescriptorBufferInfo::default()],
             })
             .collect();
         let writes: Vec<_> = descriptors
@@ -207,6 +233,7 @@ impl Pipeline {
                 let write = vk::WriteDescriptorSet::default().dst_binding(i as u32);
                 match d {
                     Descriptor::Image(..) => write.descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER).image_info(&images[i]),
+                    Descriptor::StorageImage(_) => write.descriptor_type(vk::DescriptorType::STORAGE_IMAGE).image_info(&images[i]),
                     Descriptor::Buffer(_) => write.descriptor_type(vk::DescriptorType::STORAGE_BUFFER).buffer_info(&buffers[i]),
                 }
             })

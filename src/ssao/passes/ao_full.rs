@@ -4,7 +4,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use super::{FullscreenPass, Recorder};
+use super::{Pass, Recorder};
 use crate::error::Result;
 use crate::ssao::jitter;
 use crate::ssao::params::PassConstants;
@@ -16,7 +16,7 @@ use crate::vk::sync::State;
 use crate::vk::{shaders, Gpu, Image, ImageDesc};
 
 pub struct AoFullPass {
-    pass: FullscreenPass,
+    pass: Pass,
     jitter: Image,
     wrap: Sampler,
 }
@@ -28,7 +28,7 @@ impl AoFullPass {
         let table = jitter::table(true);
         upload::image(gpu, pool, &jitter_image, bytemuck::cast_slice(&table), State::FragmentSampled)?;
         Ok(AoFullPass {
-            pass: FullscreenPass::new(gpu, "ao full", shaders::AO_FULL_FRAG, 2, &[AO_Z_FORMAT])?,
+            pass: Pass::new(gpu, "ao full", (shaders::AO_FULL_FRAG, shaders::AO_FULL_COMP), 2, AO_Z_FORMAT)?,
             jitter: jitter_image,
             wrap: Sampler::nearest(gpu, true)?,
         })
@@ -37,6 +37,6 @@ impl AoFullPass {
     pub fn record(&self, rec: &mut Recorder, view_z: &Image, out: &Image, c: &PassConstants) {
         rec.prepare(&[view_z, &self.jitter], &[out]);
         let jitter_input = Descriptor::Image(self.jitter.view, self.wrap.raw, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL);
-        self.pass.draw(rec, &[out.view], out.extent(), &[rec.input(view_z.view), jitter_input], c);
+        self.pass.run_into(rec, out, &[rec.input(view_z.view), jitter_input], c);
     }
 }

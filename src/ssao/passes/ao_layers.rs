@@ -5,30 +5,31 @@
 
 use std::sync::Arc;
 
-use super::{FullscreenPass, Recorder};
+use super::{Pass, Recorder};
 use crate::error::Result;
 use crate::ssao::jitter::JitterTable;
 use crate::ssao::params::PassConstants;
 use crate::ssao::targets::{LAYERS, LAYER_AO_FORMAT};
-use crate::vk::sync::State;
 use crate::vk::{shaders, Gpu, Image};
 
-pub struct AoLayersPass(FullscreenPass);
+pub struct AoLayersPass(Pass);
 
 impl AoLayersPass {
     pub fn new(gpu: &Arc<Gpu>) -> Result<Self> {
-        Ok(Self(FullscreenPass::new(gpu, "ao layer", shaders::AO_LAYER_FRAG, 2, &[LAYER_AO_FORMAT])?))
+        Ok(Self(Pass::new(gpu, "ao layer", (shaders::AO_LAYER_FRAG, shaders::AO_LAYER_COMP), 2, LAYER_AO_FORMAT)?))
     }
 
     pub fn record(&self, rec: &mut Recorder, layer_z: &Image, normals: &Image, layer_ao: &Image, jitter: &JitterTable, c: &PassConstants) {
-        rec.barriers.each_layer(layer_z, 0..LAYERS, State::FragmentSampled, false);
-        rec.barriers.each_layer(layer_ao, 0..LAYERS, State::ColorAttachment, true);
+        let (r, w) = (rec.read_state(), rec.write_state());
+        rec.barriers.each_layer(layer_z, 0..LAYERS, r, false);
+        rec.barriers.each_layer(layer_ao, 0..LAYERS, w, true);
         rec.prepare(&[normals], &[]);
         for layer in 0..LAYERS {
             let constants = c.with_layer(layer as i32, jitter[layer as usize]);
             let inputs = [rec.input(layer_z.layer_view(layer)), rec.input(normals.view)];
+            let out = layer_ao.layer_view(layer);
             rec.detail_scope(&format!("ao layer {layer:02}"), |rec| {
-                self.0.draw(rec, &[layer_ao.layer_view(layer)], layer_ao.extent(), &inputs, &constants);
+                self.0.run(rec, (&[out], out), layer_ao.extent(), &inputs, &constants);
             });
         }
     }

@@ -16,7 +16,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use super::params::PassConstants;
+use super::params::{Backend, PassConstants};
 use crate::error::Result;
 use crate::vk::pipeline::{Descriptor, FullscreenDesc, Pipeline};
 use crate::vk::sync::{Barriers, State};
@@ -31,6 +31,7 @@ pub struct Recorder<'a> {
     pub timer: Option<&'a mut GpuTimer>,
     /// Nearest, clamp to edge: every texelFetch input.
     pub sampler: vk::Sampler,
+    pub backend: Backend,
 }
 
 impl Recorder<'_> {
@@ -56,14 +57,31 @@ impl Recorder<'_> {
         }
     }
 
-    /// Moves `reads` to fragment-sampled and `writes` to colour attachments (discarding
+    /// The state a pass's inputs are read in, on this backend.
+    pub fn read_state(&self) -> State {
+        match self.backend {
+            Backend::Raster => State::FragmentSampled,
+            Backend::Compute => State::ComputeSampled,
+        }
+    }
+
+    /// The state a pass's outputs are written in, on this backend.
+    pub fn write_state(&self) -> State {
+        match self.backend {
+            Backend::Raster => State::ColorAttachment,
+            Backend::Compute => State::ComputeStorageWrite,
+        }
+    }
+
+    /// Moves `reads` to their read state and `writes` to their write state (discarding
     /// what they held), in one barrier.
     pub fn prepare(&mut self, reads: &[&Image], writes: &[&Image]) {
+        let (r, w) = (self.read_state(), self.write_state());
         for image in reads {
-            self.barriers.image(image, State::FragmentSampled);
+            self.barriers.image(image, r);
         }
         for image in writes {
-            self.barriers.discard(image, State::ColorAttachment);
+            self.barriers.discard(image, w);
         }
         self.barriers.record(&self.gpu.device, self.cmd);
     }
@@ -71,6 +89,66 @@ impl Recorder<'_> {
     /// A sampled input (nearest, clamped) of a pass.
     pub fn input(&self, view: vk::ImageView) -> Descriptor {
         Descriptor::Image(view, self.sampler, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
+    }
+}
+
+/// A pass with both backends: a full-screen draw and its compute twin (same GLSL
+/// function, glsl/NAME.frag and glsl/NAME.comp), picked per frame by `Recorder::backend`.
+pub struct Pass {
+    raster: Option<FullscreenPass>,
+    /// None where the device cannot run the compute backend.
+    compute: Option<Pipeline>,
+}
+
+impl Pass {
+    /// `samplers` sampled inputs at bindings 0..n; the compute twin writes binding n.
+    pub fn new(gpu: &Arc<Gpu>, name: &str, (fragment, compute): (&[u32], &[u32]), samplers: usize, format: vk::Format) -> Result<Pass> {
+        let raster = Some(FullscreenPass::new(gpu, name, fragment, samplers, &[format])?);
+        Ok(Pass { raster, compute: Pass::compute_pipeline(gpu, name, compute, samplers)? })
+    }
+
+    /// A pass whose raster form is drawn differently (the 8-attachment deinterleave).
+    pub fn compute_only(gpu: &Arc<Gpu>, name: &str, compute: &[u32], samplers: usize) -> Result<Pass> {
+        Ok(Pass { raster: None, compute: Pass::compute_pipeline(gpu, name, compute, samplers)? })
+    }
+
+    fn compute_pipeline(gpu: &Arc<Gpu>, name: &str, code: &[u32], samplers: usize) -> Result<Option<Pipeline>> {
+        if gpu.compute_unsupported.is_some() {
+            return Ok(None);
+        }
+        let mut bindings = vec![vk::DescriptorType::COMBINED_IMAGE_SAMPLER; samplers];
+        bindings.push(vk::DescriptorType::STORAGE_IMAGE);
+        Pipeline::compute(gpu, name, code, &bindings).map(Some)
+    }
+
+    /// Writes `out` (all of it: a single-layer view, or an array view for compute) from
+    /// `inputs`. `attachments` are the views the raster draw renders to.
+    pub fn run(
+        &self,
+        rec: &Recorder,
+        out: (&[vk::ImageView], vk::ImageView),
+        extent: vk::Extent2D,
+        inputs: &[Descriptor],
+        c: &PassConstants,
+    ) {
+        match (rec.backend, &self.compute, &self.raster) {
+            (Backend::Compute, Some(pipeline), _) => {
+                let mut descriptors = inputs.to_vec();
+                descriptors.push(Descriptor::StorageImage(out.1));
+                pipeline.bind(rec.cmd);
+                pipeline.push_descriptors(rec.cmd, &descriptors);
+                pipeline.push_constants(rec.cmd, bytemuck::bytes_of(c));
+                pipeline.dispatch(rec.cmd, (extent.width.div_ceil(8), extent.height.div_ceil(8), 1));
+            }
+            (Backend::Compute, None, _) => unreachable!("Renderer::check_backend refuses compute on this device"),
+            (Backend::Raster, _, Some(raster)) => raster.draw(rec, out.0, extent, inputs, c),
+            (Backend::Raster, _, None) => unreachable!("a compute-only pass has its own raster form"),
+        }
+    }
+
+    /// The common case: one output image, the same view for both backends.
+    pub fn run_into(&self, rec: &Recorder, out: &Image, inputs: &[Descriptor], c: &PassConstants) {
+        self.run(rec, (&[out.view], out.view), out.extent(), inputs, c);
     }
 }
 

@@ -3,21 +3,21 @@
 
 use std::sync::Arc;
 
-use super::{FullscreenPass, Recorder};
+use super::{Pass, Recorder};
 use crate::error::Result;
 use crate::ssao::params::PassConstants;
 use crate::ssao::targets::NORMAL_FORMAT;
 use crate::vk::{shaders, Gpu, Image};
 
-pub struct NormalsPass(FullscreenPass);
+pub struct NormalsPass(Pass);
 
 impl NormalsPass {
     pub fn new(gpu: &Arc<Gpu>) -> Result<Self> {
-        Ok(Self(FullscreenPass::new(gpu, "normals", shaders::NORMALS_FRAG, 1, &[NORMAL_FORMAT])?))
+        Ok(Self(Pass::new(gpu, "normals", (shaders::NORMALS_FRAG, shaders::NORMALS_COMP), 1, NORMAL_FORMAT)?))
     }
 
     pub fn record(&self, rec: &mut Recorder, view_z: &Image, normals: &Image, c: &PassConstants) {
         rec.prepare(&[view_z], &[normals]);
-        self.0.draw(rec, &[normals.view], normals.extent(), &[rec.input(view_z.view)], c);
+        self.0.run_into(rec, normals, &[rec.input(view_z.view)], c);
     }
 }

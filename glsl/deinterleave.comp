@@ -1,0 +1,14 @@
+#version 450
+#include "common.glsl"
+#include "pass/deinterleave.glsl"
+// The compute deinterleave: one thread per 4x4 block of the full-res depth, writing the
+// block's 16 texels to the 16 layers at once.
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(set = 0, binding = 1, r32f) uniform writeonly image2DArray out_layers;
+void main() {
+    ivec2 q = ivec2(gl_GlobalInvocationID.xy);
+    if (any(greaterThanEqual(q, imageSize(out_layers).xy))) return;
+    for (int layer = 0; layer < 16; ++layer) {
+        imageStore(out_layers, ivec3(q, layer), vec4(deinterleaved_z(q, layer)));
+    }
+}
