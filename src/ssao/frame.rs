@@ -162,7 +162,9 @@ impl Renderer {
             Mode::Deinterleaved => {
                 rec.scope("normals", |rec| p.normals.record(rec, &t.view_z, &t.normals, c));
                 rec.scope("deinterleave", |rec| p.deinterleave.record(rec, &t.view_z, &t.layer_z, c));
-                rec.scope("ao 16 layers", |rec| p.ao_layers.record(rec, &t.layer_z, &t.normals, &t.layer_ao, jitter, c));
+                rec.scope("ao 16 layers", |rec| {
+                    p.ao_layers.record(rec, (&t.layer_z, &t.normals), &t.layer_ao, (jitter, p.ao_full.jitter_texture()), c)
+                });
                 rec.scope("reinterleave", |rec| p.reinterleave.record(rec, &t.layer_ao, &t.view_z, out, c));
             }
         }

@@ -41,6 +41,10 @@ pub enum Backend {
     Raster,
     /// Compute dispatches writing storage images: the same functions, other units.
     Compute,
+    /// Compute, with the 16 layer passes as one dispatch over z = layer.
+    #[value(name = "compute-batched")]
+    #[serde(rename = "compute-batched")]
+    ComputeBatched,
 }
 
 impl Backend {
@@ -48,7 +52,12 @@ impl Backend {
         match self {
             Backend::Raster => "raster",
             Backend::Compute => "compute",
+            Backend::ComputeBatched => "compute-batched",
         }
+    }
+
+    pub fn is_compute(self) -> bool {
+        self != Backend::Raster
     }
 }
 

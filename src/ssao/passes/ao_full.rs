@@ -34,9 +34,13 @@ impl AoFullPass {
         })
     }
 
+    /// The 4x4 jitter table as a texture (point sampling, wrap); it stays read-only.
+    pub fn jitter_texture(&self) -> Descriptor {
+        Descriptor::Image(self.jitter.view, self.wrap.raw, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
+    }
+
     pub fn record(&self, rec: &mut Recorder, view_z: &Image, out: &Image, c: &PassConstants) {
         rec.prepare(&[view_z, &self.jitter], &[out]);
-        let jitter_input = Descriptor::Image(self.jitter.view, self.wrap.raw, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL);
-        self.pass.run_into(rec, out, &[rec.input(view_z.view), jitter_input], c);
+        self.pass.run_into(rec, out, &[rec.input(view_z.view), self.jitter_texture()], c);
     }
 }

@@ -8,28 +8,49 @@ use std::sync::Arc;
 use super::{Pass, Recorder};
 use crate::error::Result;
 use crate::ssao::jitter::JitterTable;
-use crate::ssao::params::PassConstants;
+use crate::ssao::params::{Backend, PassConstants};
 use crate::ssao::targets::{LAYERS, LAYER_AO_FORMAT};
+use crate::vk::pipeline::Descriptor;
 use crate::vk::{shaders, Gpu, Image};
 
-pub struct AoLayersPass(Pass);
+pub struct AoLayersPass {
+    per_layer: Pass,
+    /// The compute alternative: every layer in one dispatch (z = layer).
+    batched: Pass,
+}
 
 impl AoLayersPass {
     pub fn new(gpu: &Arc<Gpu>) -> Result<Self> {
-        Ok(Self(Pass::new(gpu, "ao layer", (shaders::AO_LAYER_FRAG, shaders::AO_LAYER_COMP), 2, LAYER_AO_FORMAT)?))
+        Ok(AoLayersPass {
+            per_layer: Pass::new(gpu, "ao layer", (shaders::AO_LAYER_FRAG, shaders::AO_LAYER_COMP), 2, LAYER_AO_FORMAT)?,
+            batched: Pass::compute_only(gpu, "ao layers batched", shaders::AO_LAYERS_BATCHED_COMP, 3)?,
+        })
     }
 
-    pub fn record(&self, rec: &mut Recorder, layer_z: &Image, normals: &Image, layer_ao: &Image, jitter: &JitterTable, c: &PassConstants) {
+    /// `jitter_texture`: the 4x4 table as a texture, read by the batched dispatch.
+    pub fn record(
+        &self,
+        rec: &mut Recorder,
+        (layer_z, normals): (&Image, &Image),
+        layer_ao: &Image,
+        (jitter, jitter_texture): (&JitterTable, Descriptor),
+        c: &PassConstants,
+    ) {
         let (r, w) = (rec.read_state(), rec.write_state());
         rec.barriers.each_layer(layer_z, 0..LAYERS, r, false);
         rec.barriers.each_layer(layer_ao, 0..LAYERS, w, true);
         rec.prepare(&[normals], &[]);
+        if rec.backend == Backend::ComputeBatched {
+            let inputs = [rec.input(layer_z.view), rec.input(normals.view), jitter_texture];
+            self.batched.run(rec, (&[], layer_ao.view, LAYERS), layer_ao.extent(), &inputs, c);
+            return;
+        }
         for layer in 0..LAYERS {
             let constants = c.with_layer(layer as i32, jitter[layer as usize]);
             let inputs = [rec.input(layer_z.layer_view(layer)), rec.input(normals.view)];
             let out = layer_ao.layer_view(layer);
             rec.detail_scope(&format!("ao layer {layer:02}"), |rec| {
-                self.0.run(rec, (&[out], out), layer_ao.extent(), &inputs, &constants);
+                self.per_layer.run(rec, (&[out], out, 1), layer_ao.extent(), &inputs, &constants);
             });
         }
     }

@@ -59,17 +59,19 @@ impl Recorder<'_> {
 
     /// The state a pass's inputs are read in, on this backend.
     pub fn read_state(&self) -> State {
-        match self.backend {
-            Backend::Raster => State::FragmentSampled,
-            Backend::Compute => State::ComputeSampled,
+        if self.backend.is_compute() {
+            State::ComputeSampled
+        } else {
+            State::FragmentSampled
         }
     }
 
     /// The state a pass's outputs are written in, on this backend.
     pub fn write_state(&self) -> State {
-        match self.backend {
-            Backend::Raster => State::ColorAttachment,
-            Backend::Compute => State::ComputeStorageWrite,
+        if self.backend.is_compute() {
+            State::ComputeStorageWrite
+        } else {
+            State::ColorAttachment
         }
     }
 
@@ -121,34 +123,35 @@ impl Pass {
         Pipeline::compute(gpu, name, code, &bindings).map(Some)
     }
 
-    /// Writes `out` (all of it: a single-layer view, or an array view for compute) from
-    /// `inputs`. `attachments` are the views the raster draw renders to.
+    /// Writes `out` from `inputs`: `out` is the views the raster draw renders to, the
+    /// storage view the compute dispatch writes (a single layer, or an array), and the
+    /// dispatch's depth (1, or 16 for one dispatch over every layer).
     pub fn run(
         &self,
         rec: &Recorder,
-        out: (&[vk::ImageView], vk::ImageView),
+        out: (&[vk::ImageView], vk::ImageView, u32),
         extent: vk::Extent2D,
         inputs: &[Descriptor],
         c: &PassConstants,
     ) {
-        match (rec.backend, &self.compute, &self.raster) {
-            (Backend::Compute, Some(pipeline), _) => {
+        match (rec.backend.is_compute(), &self.compute, &self.raster) {
+            (true, Some(pipeline), _) => {
                 let mut descriptors = inputs.to_vec();
                 descriptors.push(Descriptor::StorageImage(out.1));
                 pipeline.bind(rec.cmd);
                 pipeline.push_descriptors(rec.cmd, &descriptors);
                 pipeline.push_constants(rec.cmd, bytemuck::bytes_of(c));
-                pipeline.dispatch(rec.cmd, (extent.width.div_ceil(8), extent.height.div_ceil(8), 1));
+                pipeline.dispatch(rec.cmd, (extent.width.div_ceil(8), extent.height.div_ceil(8), out.2));
             }
-            (Backend::Compute, None, _) => unreachable!("Renderer::check_backend refuses compute on this device"),
-            (Backend::Raster, _, Some(raster)) => raster.draw(rec, out.0, extent, inputs, c),
-            (Backend::Raster, _, None) => unreachable!("a compute-only pass has its own raster form"),
+            (true, None, _) => unreachable!("Renderer::check_backend refuses compute on this device"),
+            (false, _, Some(raster)) => raster.draw(rec, out.0, extent, inputs, c),
+            (false, _, None) => unreachable!("a compute-only pass has its own raster form"),
         }
     }
 
     /// The common case: one output image, the same view for both backends.
     pub fn run_into(&self, rec: &Recorder, out: &Image, inputs: &[Descriptor], c: &PassConstants) {
-        self.run(rec, (&[out.view], out.view), out.extent(), inputs, c);
+        self.run(rec, (&[out.view], out.view, 1), out.extent(), inputs, c);
     }
 }
 

@@ -1,0 +1,17 @@
+#version 450
+#include "common.glsl"
+#include "pass/ao_layer.glsl"
+// All 16 layer passes in one dispatch (z = layer): each workgroup still reads one layer
+// only, with that layer's jitter, taken from the 4x4 jitter table.
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(set = 0, binding = 0) uniform sampler2DArray layer_z_array;
+layout(set = 0, binding = 2) uniform sampler2D jitter_tex;
+layout(set = 0, binding = 3, r16f) uniform writeonly image2DArray out_layers;
+float layer_z_at(ivec2 q) { return texelFetch(layer_z_array, ivec3(q, g_layer), 0).r; }
+void main() {
+    ivec3 q = ivec3(gl_GlobalInvocationID);
+    if (any(greaterThanEqual(q.xy, imageSize(out_layers).xy))) return;
+    g_layer = q.z;
+    g_jitter = (pc.flags & FLAG_RANDOMIZE) != 0 ? texelFetch(jitter_tex, ivec2(q.z & 3, q.z >> 2), 0) : vec4(1.0, 0.0, 1.0, 1.0);
+    imageStore(out_layers, q, vec4(ao_layer(q.xy)));
+}
