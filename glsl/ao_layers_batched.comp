@@ -1,7 +1,7 @@
 #version 450
 #include "common.glsl"
 #include "pass/ao_layer.glsl"
-// All 16 layer passes in one dispatch (z = layer): each workgroup still reads one layer
+// The compute default: all 16 layer passes in one dispatch (z = layer): each workgroup still reads one layer
 // only, with that layer's jitter, taken from the 4x4 jitter table.
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = 0) uniform sampler2DArray layer_z_array;

@@ -127,8 +127,8 @@ fn parse_backends(s: &str) -> std::result::Result<Vec<crate::ssao::Backend>, Str
         .map(|m| match m.trim() {
             "raster" => Ok(crate::ssao::Backend::Raster),
             "compute" => Ok(crate::ssao::Backend::Compute),
-            "compute-batched" => Ok(crate::ssao::Backend::ComputeBatched),
-            other => Err(format!("{other:?} is not a backend (raster, compute, compute-batched)")),
+            "compute-per-layer" => Ok(crate::ssao::Backend::ComputePerLayer),
+            other => Err(format!("{other:?} is not a backend (raster, compute, compute-per-layer)")),
         })
         .collect()
 }
@@ -143,7 +143,7 @@ pub struct BenchArgs {
     /// Modes to measure; they alternate frame by frame.
     #[arg(long, default_value = "full,deinterleaved", value_parser = parse_modes)]
     pub modes: std::vec::Vec<Mode>,
-    /// Backends to measure (raster, compute, compute-batched); they alternate with the modes.
+    /// Backends to measure (raster, compute, compute-per-layer); they alternate with the modes.
     #[arg(long, default_value = "raster", value_parser = parse_backends)]
     pub backends: std::vec::Vec<crate::ssao::Backend>,
     /// AO radii to sweep, in metres (default: --radius alone).

@@ -9,7 +9,9 @@
 //! `ssao::frame::Renderer::record` is the one place that lists the passes:
 //! depth pre-pass -> linear depth -> (full: AO | deinterleaved: normals, 2 x 8-MRT
 //! deinterleave, 16 layer passes, re-interleave) -> blur X -> blur Y -> composite.
-//! Each pass lives in its own file under `ssao/passes/` and owns its pipeline.
+//! Each pass lives in its own file under `ssao/passes/` and owns its pipelines: a
+//! full-screen draw and its compute twin, both compiled from the same GLSL function
+//! (`glsl/include/pass/`), picked per frame by the backend (`ssao::Backend`).
 //!
 //! Three front ends share it: `render` (one headless frame to a PNG), `bench` (both modes
 //! alternating, per-pass timestamp times, JSON/CSV/SVG) and `viewer` (a window whose last

@@ -1,4 +1,4 @@
-//! The GPU output of each mode, on every backend (raster, compute, compute-batched), against the CPU
+//! The GPU output of each mode, on every backend (raster, compute, compute-per-layer), against the CPU
 //! reference, at odd sizes, blur on and off, with every intermediate image poisoned (NaN)
 //! before the frame.
 //!
@@ -23,7 +23,7 @@ const MAX_TOL: f32 = 8.0;
 
 /// Both backends, each against the reference.
 fn check(mode: Mode, width: u32, height: u32, params: AoParams, scene: &deinterleaved_ssao::scene::Scene, camera: Camera) {
-    for backend in [Backend::Raster, Backend::Compute, Backend::ComputeBatched] {
+    for backend in [Backend::Raster, Backend::Compute, Backend::ComputePerLayer] {
         check_backend(backend, mode, width, height, params.clone(), scene, camera);
     }
 }

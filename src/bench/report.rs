@@ -220,8 +220,9 @@ impl Report {
                 }
                 let _ = writeln!(out, "{line}");
             }
-            if let Some(ratio) = self.ratios.iter().find(|q| (q.width, q.height, q.radius_m) == (w, h, radius)) {
-                let _ = writeln!(out, "full / deinterleaved: AO stage {:.2}x, AO pipeline {:.2}x", ratio.ao_stage, ratio.ao_pipeline);
+            for ratio in self.ratios.iter().filter(|q| (q.width, q.height, q.radius_m) == (w, h, radius)) {
+                let (backend, stage, pipeline) = (ratio.backend.name(), ratio.ao_stage, ratio.ao_pipeline);
+                let _ = writeln!(out, "{backend}: full / deinterleaved: AO stage {stage:.2}x, AO pipeline {pipeline:.2}x");
             }
         }
         out

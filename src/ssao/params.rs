@@ -39,12 +39,13 @@ impl Mode {
 pub enum Backend {
     /// Full-screen triangles and colour attachments (the paper's method).
     Raster,
-    /// Compute dispatches writing storage images: the same functions, other units.
+    /// Compute dispatches writing storage images: the same functions, other units. The
+    /// 16 layer passes are one dispatch over z = layer (measured fastest).
     Compute,
-    /// Compute, with the 16 layer passes as one dispatch over z = layer.
-    #[value(name = "compute-batched")]
-    #[serde(rename = "compute-batched")]
-    ComputeBatched,
+    /// Compute in the paper's shape: 16 separate layer dispatches.
+    #[value(name = "compute-per-layer")]
+    #[serde(rename = "compute-per-layer")]
+    ComputePerLayer,
 }
 
 impl Backend {
@@ -52,7 +53,7 @@ impl Backend {
         match self {
             Backend::Raster => "raster",
             Backend::Compute => "compute",
-            Backend::ComputeBatched => "compute-batched",
+            Backend::ComputePerLayer => "compute-per-layer",
         }
     }
 

@@ -6,11 +6,12 @@ use glam::Vec3;
 use winit::keyboard::KeyCode;
 
 use crate::scene::Camera;
-use crate::ssao::{FrameSettings, Mode, Show};
+use crate::ssao::{Backend, FrameSettings, Mode, Show};
 
 pub const HELP: &str = "\
 keys: W A S D move, Q E down/up, Shift faster, hold a mouse button and drag to look
       M or 1/2: full / deinterleaved    B: blur on/off    R: randomize on/off
+      C: raster / compute backend
       V: AO / composite / diff view     + -: radius up/down    O: overlay on/off
       P: screenshot (PNG)               H: this help           Esc: quit";
 
@@ -104,6 +105,12 @@ pub fn apply_key(code: KeyCode, s: &mut FrameSettings) -> Action {
         KeyCode::Digit1 => s.mode = Mode::Full,
         KeyCode::Digit2 => s.mode = Mode::Deinterleaved,
         KeyCode::KeyB => p.blur = !p.blur,
+        KeyCode::KeyC => {
+            s.backend = match s.backend {
+                Backend::Raster => Backend::Compute,
+                _ => Backend::Raster,
+            }
+        }
         KeyCode::KeyR => p.randomize = !p.randomize,
         KeyCode::KeyV => {
             s.show = match s.show {

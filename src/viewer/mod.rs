@@ -136,7 +136,12 @@ impl ApplicationHandler for App<'_> {
                 let pressed = event.state == ElementState::Pressed;
                 w.fly.key(code, pressed);
                 if pressed && !event.repeat {
-                    match controls::apply_key(code, &mut self.settings) {
+                    let action = controls::apply_key(code, &mut self.settings);
+                    if let Err(e) = w.renderer.check_backend(self.settings.backend) {
+                        println!("{e}");
+                        self.settings.backend = crate::ssao::Backend::Raster;
+                    }
+                    match action {
                         Action::Quit => event_loop.exit(),
                         Action::Help => println!("{}", controls::HELP),
                         Action::ToggleOverlay => w.show_overlay = !w.show_overlay,
@@ -203,6 +208,7 @@ impl App<'_> {
         let format = swapchain.as_ref().map_or(crate::vk::swapchain::PREFERRED_FORMATS[0], |s| s.format);
         let extent = swapchain.as_ref().map_or(vk::Extent2D { width: w, height: h }, |s| s.extent);
         let renderer = Renderer::with_output_format(self.gpu, self.scene, extent.width, extent.height, format)?;
+        renderer.check_backend(self.settings.backend)?;
         let overlay = overlay::Overlay::new(self.gpu, &renderer.pool, format, FRAMES_IN_FLIGHT)?;
         let mut in_flight = Vec::new();
         for _ in 0..FRAMES_IN_FLIGHT {
@@ -343,7 +349,8 @@ impl WindowState {
         self.frame_index += 1;
         if self.frame_index % 15 == 0 {
             let total = self.smoothed.get("frame").copied().unwrap_or(0.0);
-            self.window.set_title(&format!("deinterleaved-ssao: {} {:?}, GPU frame {total:.3} ms", settings.mode.name(), settings.show));
+            let (mode, backend) = (settings.mode.name(), settings.backend.name());
+            self.window.set_title(&format!("deinterleaved-ssao: {mode} ({backend}) {:?}, GPU frame {total:.3} ms", settings.show));
         }
         Ok(())
     }
@@ -396,7 +403,7 @@ fn overlay_text(s: &FrameSettings, r: &Renderer, scopes: &[ScopeTime], smoothed:
     let on = |b: bool| if b { "on" } else { "off" };
     let p = &s.params;
     let mut lines = vec![
-        format!(" {} | view {:?} | blur {} | randomize {} ", s.mode.name(), s.show, on(p.blur), on(p.randomize)),
+        format!(" {} | {} | view {:?} | blur {} | randomize {} ", s.mode.name(), s.backend.name(), s.show, on(p.blur), on(p.randomize)),
         format!(
             " radius {:.2} m | bias {:.2} | power {:.1} | {}x{} | {} ",
             p.radius,

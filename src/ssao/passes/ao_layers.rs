@@ -15,7 +15,8 @@ use crate::vk::{shaders, Gpu, Image};
 
 pub struct AoLayersPass {
     per_layer: Pass,
-    /// The compute alternative: every layer in one dispatch (z = layer).
+    /// The compute default: every layer in one dispatch (z = layer), each workgroup still
+    /// reading one layer with one jitter.
     batched: Pass,
 }
 
@@ -40,7 +41,7 @@ impl AoLayersPass {
         rec.barriers.each_layer(layer_z, 0..LAYERS, r, false);
         rec.barriers.each_layer(layer_ao, 0..LAYERS, w, true);
         rec.prepare(&[normals], &[]);
-        if rec.backend == Backend::ComputeBatched {
+        if rec.backend == Backend::Compute {
             let inputs = [rec.input(layer_z.view), rec.input(normals.view), jitter_texture];
             self.batched.run(rec, (&[], layer_ao.view, LAYERS), layer_ao.extent(), &inputs, c);
             return;

@@ -33,7 +33,7 @@ impl DeinterleavePass {
                     self.raster.draw(rec, &views, layers.extent(), &input, &c.with_layer(first as i32, c.jitter));
                 }
             }
-            Backend::Compute | Backend::ComputeBatched => self.compute.run(rec, (&[], layers.view, 1), layers.extent(), &input, c),
+            Backend::Compute | Backend::ComputePerLayer => self.compute.run(rec, (&[], layers.view, 1), layers.extent(), &input, c),
         }
     }
 }
