@@ -32,6 +32,16 @@ const REQUIRED_FORMATS: &[(vk::Format, vk::FormatFeatureFlags)] = &[
 const COLOR_SAMPLED: vk::FormatFeatureFlags =
     vk::FormatFeatureFlags::from_raw(vk::FormatFeatureFlags::COLOR_ATTACHMENT.as_raw() | vk::FormatFeatureFlags::SAMPLED_IMAGE.as_raw());
 
+/// The Vulkan loader, loaded once per process and never unloaded: some drivers do not
+/// survive being unloaded and reloaded many times in one process (a test suite's pattern).
+fn loader() -> Result<ash::Entry> {
+    static ENTRY: std::sync::OnceLock<std::result::Result<ash::Entry, String>> = std::sync::OnceLock::new();
+    // SAFETY: loading the system's Vulkan loader runs its initialisation code; the loader
+    // is the one this process is meant to use.
+    let entry = ENTRY.get_or_init(|| unsafe { ash::Entry::load() }.map_err(|e| e.to_string()));
+    entry.clone().map_err(Error::Loader)
+}
+
 /// How to create the `Gpu`.
 #[derive(Clone, Debug, Default)]
 pub struct GpuOptions {
@@ -100,9 +110,7 @@ struct Candidate {
 
 impl Gpu {
     pub fn new(options: &GpuOptions) -> Result<Arc<Gpu>> {
-        // SAFETY: loading the system's Vulkan loader runs its initialisation code; the
-        // loader is the one this process is meant to use.
-        let entry = unsafe { ash::Entry::load() }.map_err(|e| Error::Loader(e.to_string()))?;
+        let entry = loader()?;
         let messages = Arc::new(MessageCounter::default());
 
         let mut layers: Vec<*const i8> = Vec::new();
