@@ -112,27 +112,6 @@ fn parse_list<T: std::str::FromStr>(s: &str) -> std::result::Result<Vec<T>, Stri
     s.split(',').map(|p| p.trim().parse::<T>().map_err(|_| format!("{p:?} is not a number"))).collect()
 }
 
-fn parse_modes(s: &str) -> std::result::Result<Vec<Mode>, String> {
-    s.split(',')
-        .map(|m| match m.trim() {
-            "full" => Ok(Mode::Full),
-            "deinterleaved" => Ok(Mode::Deinterleaved),
-            other => Err(format!("{other:?} is not a mode (full, deinterleaved)")),
-        })
-        .collect()
-}
-
-fn parse_backends(s: &str) -> std::result::Result<Vec<crate::ssao::Backend>, String> {
-    s.split(',')
-        .map(|m| match m.trim() {
-            "raster" => Ok(crate::ssao::Backend::Raster),
-            "compute" => Ok(crate::ssao::Backend::Compute),
-            "compute-per-layer" => Ok(crate::ssao::Backend::ComputePerLayer),
-            other => Err(format!("{other:?} is not a backend (raster, compute, compute-per-layer)")),
-        })
-        .collect()
-}
-
 #[derive(Args, Clone, Debug)]
 pub struct BenchArgs {
     #[command(flatten)]
@@ -141,11 +120,11 @@ pub struct BenchArgs {
     #[arg(long, default_value = "1920x1080", value_parser = parse_sizes)]
     pub sizes: std::vec::Vec<(u32, u32)>,
     /// Modes to measure; they alternate frame by frame.
-    #[arg(long, default_value = "full,deinterleaved", value_parser = parse_modes)]
-    pub modes: std::vec::Vec<Mode>,
+    #[arg(long, value_enum, value_delimiter = ',', default_values_t = [Mode::Full, Mode::Deinterleaved])]
+    pub modes: Vec<Mode>,
     /// Backends to measure (raster, compute, compute-per-layer); they alternate with the modes.
-    #[arg(long, default_value = "raster", value_parser = parse_backends)]
-    pub backends: std::vec::Vec<crate::ssao::Backend>,
+    #[arg(long, value_enum, value_delimiter = ',', default_values_t = [crate::ssao::Backend::Raster])]
+    pub backends: Vec<crate::ssao::Backend>,
     /// AO radii to sweep, in metres (default: --radius alone).
     #[arg(long, value_parser = parse_list::<f32>)]
     pub radii: Option<std::vec::Vec<f32>>,
