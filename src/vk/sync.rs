@@ -13,6 +13,8 @@ pub enum State {
     DepthAttachment,
     FragmentSampled,
     ComputeSampled,
+    /// Sampled by fragment and compute shaders alike: a read-only table uploaded once.
+    ShaderSampled,
     ComputeStorageWrite,
     TransferSrc,
     TransferDst,
@@ -42,6 +44,7 @@ fn usage(state: State) -> Usage {
         ),
         State::FragmentSampled => (S::FRAGMENT_SHADER, A::SHADER_SAMPLED_READ, L::SHADER_READ_ONLY_OPTIMAL),
         State::ComputeSampled => (S::COMPUTE_SHADER, A::SHADER_SAMPLED_READ, L::SHADER_READ_ONLY_OPTIMAL),
+        State::ShaderSampled => (S::FRAGMENT_SHADER | S::COMPUTE_SHADER, A::SHADER_SAMPLED_READ, L::SHADER_READ_ONLY_OPTIMAL),
         State::ComputeStorageWrite => (S::COMPUTE_SHADER, A::SHADER_STORAGE_WRITE, L::GENERAL),
         State::TransferSrc => (S::COPY, A::TRANSFER_READ, L::TRANSFER_SRC_OPTIMAL),
         State::TransferDst => (S::COPY | S::CLEAR, A::TRANSFER_WRITE, L::TRANSFER_DST_OPTIMAL),
@@ -94,7 +97,8 @@ impl Barriers {
                 end += 1;
             }
             let (src, dst) = (usage(from), usage(to));
-            let read_only = |s: State| matches!(s, State::FragmentSampled | State::ComputeSampled | State::TransferSrc);
+            let read_only =
+                |s: State| matches!(s, State::FragmentSampled | State::ComputeSampled | State::ShaderSampled | State::TransferSrc);
             // Read to read in the same layout needs no barrier at all.
             if !(from == to && read_only(from)) {
                 self.images.push(

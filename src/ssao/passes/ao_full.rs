@@ -26,7 +26,8 @@ impl AoFullPass {
         let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST;
         let jitter_image = Image::new(gpu, ImageDesc::new("jitter 4x4", vk::Format::R32G32B32A32_SFLOAT, 4, 4, usage))?;
         let table = jitter::table(true);
-        upload::image(gpu, pool, &jitter_image, bytemuck::cast_slice(&table), State::FragmentSampled)?;
+        // Read by the full-res pass (either backend) and by the batched layer dispatch.
+        upload::image(gpu, pool, &jitter_image, bytemuck::cast_slice(&table), State::ShaderSampled)?;
         Ok(AoFullPass {
             pass: Pass::new(gpu, "ao full", (shaders::AO_FULL_FRAG, shaders::AO_FULL_COMP), 2, AO_Z_FORMAT)?,
             jitter: jitter_image,
@@ -40,7 +41,7 @@ impl AoFullPass {
     }
 
     pub fn record(&self, rec: &mut Recorder, view_z: &Image, out: &Image, c: &PassConstants) {
-        rec.prepare(&[view_z, &self.jitter], &[out]);
+        rec.prepare(&[view_z], &[out]);
         self.pass.run_into(rec, out, &[rec.input(view_z.view), self.jitter_texture()], c);
     }
 }
