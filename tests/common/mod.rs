@@ -42,7 +42,9 @@ pub fn shared_scene(relative: &str) -> Option<PathBuf> {
     if path.exists() {
         Some(path)
     } else {
-        println!("NOT RUN: {} is absent (the shared scenes are not beside this checkout)", path.display());
+        // Straight to stderr, past the test harness's capture, so a passing run still says so.
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), "NOT RUN: {} is absent (the shared scenes are not beside this checkout)", path.display());
         None
     }
 }
