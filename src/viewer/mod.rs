@@ -49,6 +49,9 @@ pub fn new_event_loop() -> Result<EventLoop<()>> {
 pub fn run(gpu: &Arc<Gpu>, event_loop: EventLoop<()>, scene: &Scene, args: &ViewArgs) -> Result<()> {
     let params = args.ao.params();
     params.validate()?;
+    if matches!(args.show, crate::ssao::Show::Depth | crate::ssao::Show::Normals) {
+        return Err(Error::InvalidParameter("the viewer shows --show ao, composite or diff (depth and normals are render-only)".into()));
+    }
     let camera = args.scene.camera(scene)?;
     let settings = FrameSettings { mode: args.mode, backend: args.backend, show: args.show, params, camera, poison: false };
     println!("{}", controls::HELP);
