@@ -2,7 +2,8 @@
 #include "common.glsl"
 #include "pass/blur.glsl"
 // The compute twin of blur.frag: the same function, written to a storage image.
-layout(local_size_x = 8, local_size_y = 8) in;
+// Workgroup size: specialisation constants 0 and 1 (the Gpu's --workgroup, 8x8 by default).
+layout(local_size_x_id = 0, local_size_y_id = 1) in;
 layout(set = 0, binding = 1, rg16f) uniform writeonly image2D out_image;
 void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);

@@ -22,6 +22,9 @@ struct Cli {
     /// The Vulkan device: its index or part of its name (default: prefer a discrete GPU).
     #[arg(long, global = true, value_name = "NAME-or-INDEX", overrides_with = "device")]
     device: Option<String>,
+    /// Workgroup shape of the compute backend's passes, WxH (default 8x8).
+    #[arg(long, global = true, value_parser = parse_size)]
+    workgroup: Option<(u32, u32)>,
     /// More log output (repeat for more).
     #[arg(short, long, global = true, action = clap::ArgAction::Count)]
     verbose: u8,
@@ -81,7 +84,7 @@ fn main() -> ExitCode {
 }
 
 fn gpu_options(cli: &Cli) -> GpuOptions {
-    GpuOptions { validate: cli.validate, device: cli.device.clone(), surface_extensions: Vec::new() }
+    GpuOptions { validate: cli.validate, device: cli.device.clone(), surface_extensions: Vec::new(), workgroup: cli.workgroup }
 }
 
 fn run(cli: &Cli) -> anyhow::Result<()> {

@@ -74,6 +74,22 @@ fn validated_render_of_every_view_succeeds() {
 }
 
 #[test]
+fn the_compute_workgroup_shape_changes_nothing_but_speed() {
+    let shapes = ["8x8", "16x4", "32x2", "3x5"];
+    let pngs: Vec<Vec<u8>> = shapes
+        .iter()
+        .map(|wg| {
+            let png = tmp(&format!("workgroup-{wg}.png"));
+            let out = run(&["--validate", "--workgroup", wg, "render", "--backend", "compute", "--size", "101x59", "--output", &png], &[]);
+            assert!(out.status.success(), "--workgroup {wg}: {}", String::from_utf8_lossy(&out.stderr));
+            image::open(&png).expect("PNG").to_rgba8().into_raw()
+        })
+        .collect();
+    assert!(pngs.iter().all(|p| *p == pngs[0]), "a workgroup shape changed the picture");
+    assert_clear_error(&["--workgroup", "64x64", "render", "--backend", "compute", "--output", &tmp("never.png")], &[], "does not fit");
+}
+
+#[test]
 fn validated_bench_writes_consistent_json() {
     let json = tmp("bench.json");
     let csv = tmp("bench.csv");

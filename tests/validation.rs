@@ -7,7 +7,8 @@ use deinterleaved_ssao::vk::{commands::CommandPool, Gpu, GpuOptions, Image, Imag
 
 fn validated_gpu() -> std::sync::Arc<Gpu> {
     let device = std::env::var("DSSAO_TEST_DEVICE").unwrap_or_else(|_| "llvmpipe".into());
-    Gpu::new(&GpuOptions { validate: true, device: Some(device), surface_extensions: vec![] }).expect("a validated Vulkan device")
+    Gpu::new(&GpuOptions { validate: true, device: Some(device), surface_extensions: vec![], workgroup: None })
+        .expect("a validated Vulkan device")
 }
 
 #[test]

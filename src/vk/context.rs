@@ -51,6 +51,8 @@ pub struct GpuOptions {
     pub device: Option<String>,
     /// Instance extensions a window surface needs (empty when headless).
     pub surface_extensions: Vec<&'static CStr>,
+    /// The compute passes' workgroup shape; None: 8x8.
+    pub workgroup: Option<(u32, u32)>,
 }
 
 /// What `--device` resolved to, for reports.
@@ -90,6 +92,8 @@ pub struct Gpu {
     /// Why the compute backend cannot run here (None: it can): it needs storage images
     /// of every intermediate format.
     pub compute_unsupported: Option<String>,
+    /// The compute passes' workgroup shape (x, y).
+    pub workgroup: (u32, u32),
     allocator: ManuallyDrop<Mutex<Allocator>>,
     debug_device: Option<ash::ext::debug_utils::Device>,
     debug: DebugMessenger,
@@ -170,6 +174,23 @@ impl Gpu {
         let partial = PartialInstance { entry, instance, debug };
         let (physical, candidate) = choose_device(&partial.instance, options)?;
         let (queue_family, timestamp_valid_bits) = candidate.queue_family.expect("a supported device has a queue");
+        let workgroup = options.workgroup.unwrap_or((8, 8));
+        let limits = &candidate.properties.limits;
+        let fits = workgroup.0 >= 1
+            && workgroup.1 >= 1
+            && workgroup.0 <= limits.max_compute_work_group_size[0]
+            && workgroup.1 <= limits.max_compute_work_group_size[1]
+            && workgroup.0 * workgroup.1 <= limits.max_compute_work_group_invocations;
+        if !fits {
+            return Err(Error::InvalidParameter(format!(
+                "--workgroup {}x{} does not fit the device (at most {}x{}, {} invocations)",
+                workgroup.0,
+                workgroup.1,
+                limits.max_compute_work_group_size[0],
+                limits.max_compute_work_group_size[1],
+                limits.max_compute_work_group_invocations
+            )));
+        }
 
         let priorities = [1.0f32];
         let queue_infos = [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
@@ -177,7 +198,10 @@ impl Gpu {
         if !options.surface_extensions.is_empty() {
             device_extensions.push(ash::khr::swapchain::NAME.as_ptr());
         }
-        let mut features13 = vk::PhysicalDeviceVulkan13Features::default().synchronization2(true).dynamic_rendering(true);
+        // maintenance4 (required in 1.3): the compute passes size their workgroups with
+        // specialisation constants (LocalSizeId).
+        let mut features13 =
+            vk::PhysicalDeviceVulkan13Features::default().synchronization2(true).dynamic_rendering(true).maintenance4(true);
         let compute_unsupported = compute_support(&partial.instance, physical);
         let features = vk::PhysicalDeviceFeatures::default().shader_storage_image_extended_formats(compute_unsupported.is_none());
         let device_info = vk::DeviceCreateInfo::default()
@@ -233,6 +257,7 @@ impl Gpu {
             timestamp_valid_bits,
             choice,
             compute_unsupported,
+            workgroup,
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
             debug_device,
             debug,
@@ -488,6 +513,9 @@ fn inspect(instance: &ash::Instance, index: usize, physical: vk::PhysicalDevice)
     }
     if f13.dynamic_rendering == vk::FALSE {
         missing.push("the dynamicRendering feature".into());
+    }
+    if f13.maintenance4 == vk::FALSE {
+        missing.push("the maintenance4 feature".into());
     }
     // SAFETY: as above.
     let extensions = unsafe { instance.enumerate_device_extension_properties(physical) }.unwrap_or_default();

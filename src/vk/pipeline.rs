@@ -78,7 +78,19 @@ impl Pipeline {
         let mut p =
             Pipeline::with_layout(gpu, bindings, vk::ShaderStageFlags::COMPUTE, PASS_CONSTANTS_SIZE, vk::PipelineBindPoint::COMPUTE)?;
         let module = ShaderModule::new(gpu, code)?;
-        let stage = vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::COMPUTE).module(module.raw).name(c"main");
+        // The workgroup shape, as specialisation constants 0 and 1 of every .comp.
+        let (wx, wy) = gpu.workgroup;
+        let entries = [
+            vk::SpecializationMapEntry { constant_id: 0, offset: 0, size: 4 },
+            vk::SpecializationMapEntry { constant_id: 1, offset: 4, size: 4 },
+        ];
+        let data: Vec<u8> = [wx, wy].iter().flat_map(|v| v.to_ne_bytes()).collect();
+        let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(&data);
+        let stage = vk::PipelineShaderStageCreateInfo::default()
+            .stage(vk::ShaderStageFlags::COMPUTE)
+            .module(module.raw)
+            .name(c"main")
+            .specialization_info(&specialization);
         let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(p.layout);
         // SAFETY: the stage and layout are live for the call.
         let pipelines = unsafe { gpu.device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) }

@@ -19,7 +19,7 @@ pub fn test_device() -> String {
 /// device destruction (leaked objects).
 pub fn with_gpu<T>(f: impl FnOnce(&Arc<Gpu>) -> T) -> T {
     let _ = env_logger::builder().is_test(true).try_init();
-    let options = GpuOptions { validate: true, device: Some(test_device()), surface_extensions: Vec::new() };
+    let options = GpuOptions { validate: true, device: Some(test_device()), surface_extensions: Vec::new(), workgroup: None };
     let gpu = match Gpu::new(&options) {
         Ok(g) => g,
         Err(e) => panic!("no usable Vulkan device for the tests ({}): {e}", test_device()),

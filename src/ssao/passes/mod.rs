@@ -141,7 +141,8 @@ impl Pass {
                 pipeline.bind(rec.cmd);
                 pipeline.push_descriptors(rec.cmd, &descriptors);
                 pipeline.push_constants(rec.cmd, bytemuck::bytes_of(c));
-                pipeline.dispatch(rec.cmd, (extent.width.div_ceil(8), extent.height.div_ceil(8), out.2));
+                let (wx, wy) = rec.gpu.workgroup;
+                pipeline.dispatch(rec.cmd, (extent.width.div_ceil(wx), extent.height.div_ceil(wy), out.2));
             }
             (true, None, _) => unreachable!("Renderer::check_backend refuses compute on this device"),
             (false, _, Some(raster)) => raster.draw(rec, out.0, extent, inputs, c),
