@@ -3,7 +3,7 @@
 #include "pass/ao_layer.glsl"
 // The compute default: all 16 layer passes in one dispatch (z = layer): each workgroup still reads one layer
 // only, with that layer's jitter, taken from the 4x4 jitter table.
-// Workgroup size: specialisation constants 0 and 1 (the Gpu's --workgroup, 8x8 by default).
+// Workgroup size: specialisation constants 0 and 1 (the Gpu's --workgroup, 16x16 by default).
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
 layout(set = 0, binding = 0) uniform sampler2DArray layer_z_array;
 layout(set = 0, binding = 2) uniform sampler2D jitter_tex;

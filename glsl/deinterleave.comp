@@ -3,7 +3,7 @@
 #include "pass/deinterleave.glsl"
 // The compute deinterleave: one thread per 4x4 block of the full-res depth, writing the
 // block's 16 texels to the 16 layers at once.
-// Workgroup size: specialisation constants 0 and 1 (the Gpu's --workgroup, 8x8 by default).
+// Workgroup size: specialisation constants 0 and 1 (the Gpu's --workgroup, 16x16 by default).
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
 layout(set = 0, binding = 1, r32f) uniform writeonly image2DArray out_layers;
 void main() {

@@ -2,7 +2,7 @@
 #include "common.glsl"
 #include "pass/reinterleave.glsl"
 // The compute twin of reinterleave.frag: the same function, written to a storage image.
-// Workgroup size: specialisation constants 0 and 1 (the Gpu's --workgroup, 8x8 by default).
+// Workgroup size: specialisation constants 0 and 1 (the Gpu's --workgroup, 16x16 by default).
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
 layout(set = 0, binding = 2, rg16f) uniform writeonly image2D out_image;
 void main() {

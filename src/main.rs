@@ -22,7 +22,7 @@ struct Cli {
     /// The Vulkan device: its index or part of its name (default: prefer a discrete GPU).
     #[arg(long, global = true, value_name = "NAME-or-INDEX", overrides_with = "device")]
     device: Option<String>,
-    /// Workgroup shape of the compute backend's passes, WxH (default 8x8).
+    /// Workgroup shape of the compute backend's passes, WxH (default 16x16).
     #[arg(long, global = true, value_parser = parse_size)]
     workgroup: Option<(u32, u32)>,
     /// More log output (repeat for more).

@@ -51,7 +51,7 @@ pub struct GpuOptions {
     pub device: Option<String>,
     /// Instance extensions a window surface needs (empty when headless).
     pub surface_extensions: Vec<&'static CStr>,
-    /// The compute passes' workgroup shape; None: 8x8.
+    /// The compute passes' workgroup shape; None: 16x16.
     pub workgroup: Option<(u32, u32)>,
 }
 
@@ -174,7 +174,9 @@ impl Gpu {
         let partial = PartialInstance { entry, instance, debug };
         let (physical, candidate) = choose_device(&partial.instance, options)?;
         let (queue_family, timestamp_valid_bits) = candidate.queue_family.expect("a supported device has a queue");
-        let workgroup = options.workgroup.unwrap_or((8, 8));
+        // 16x16 measured fastest on an H100 (docs/benchmarks.md): 8x8 groups starve the
+        // small full-screen passes.
+        let workgroup = options.workgroup.unwrap_or((16, 16));
         let limits = &candidate.properties.limits;
         let fits = workgroup.0 >= 1
             && workgroup.1 >= 1
