@@ -8,7 +8,7 @@ use glam::Vec3;
 use crate::error::{Error, Result};
 use crate::scene::{self, Camera, Scene};
 use crate::ssao::params::parse_size;
-use crate::ssao::{AoParams, Mode};
+use crate::ssao::{AoParams, Backend, FrameSettings, Mode, Show};
 
 #[derive(Args, Clone, Debug)]
 pub struct SceneArgs {
@@ -104,6 +104,34 @@ impl AoArgs {
     }
 }
 
+/// What one frame computes: shared by `render` and `view`.
+#[derive(Args, Clone, Debug)]
+pub struct FrameArgs {
+    #[arg(long, value_enum, default_value = "deinterleaved")]
+    pub mode: Mode,
+    /// raster (the paper's method), compute (the same passes as compute dispatches) or
+    /// compute-per-layer; the viewer draws the last pass into the swapchain either way.
+    #[arg(long, value_enum, default_value = "raster")]
+    pub backend: Backend,
+    #[arg(long, value_enum, default_value = "ao")]
+    pub show: Show,
+    #[command(flatten)]
+    pub ao: AoArgs,
+}
+
+impl FrameArgs {
+    /// The technique's parameters, refused with their allowed range when out of it.
+    pub fn validated(&self) -> Result<AoParams> {
+        let params = self.ao.params();
+        params.validate()?;
+        Ok(params)
+    }
+
+    pub fn settings(&self, params: AoParams, camera: Camera) -> FrameSettings {
+        FrameSettings { mode: self.mode, backend: self.backend, show: self.show, params, camera, poison: false }
+    }
+}
+
 fn parse_sizes(s: &str) -> std::result::Result<Vec<(u32, u32)>, String> {
     s.split(',').map(parse_size).collect()
 }
@@ -171,13 +199,8 @@ pub struct ViewArgs {
     /// fifo (default), fifo-relaxed, mailbox or immediate.
     #[arg(long, default_value = "fifo", value_parser = parse_present_mode)]
     pub present_mode: ash::vk::PresentModeKHR,
-    #[arg(long, value_enum, default_value = "deinterleaved")]
-    pub mode: Mode,
-    /// raster or compute (the last pass into the swapchain is always raster).
-    #[arg(long, value_enum, default_value = "raster")]
-    pub backend: crate::ssao::Backend,
-    #[arg(long, value_enum, default_value = "ao")]
-    pub show: crate::ssao::Show,
+    #[command(flatten)]
+    pub frame: FrameArgs,
     /// Exit after this many frames (for scripted runs).
     #[arg(long)]
     pub frames: Option<u64>,
@@ -190,6 +213,4 @@ pub struct ViewArgs {
     /// Resize and minimise the window during a --frames run, as a test of recreation.
     #[arg(long)]
     pub exercise: bool,
-    #[command(flatten)]
-    pub ao: AoArgs,
 }

@@ -8,7 +8,7 @@ use anyhow::{bail, Context as _};
 use clap::{Args, Parser, Subcommand};
 use deinterleaved_ssao::ssao::compare::agreement;
 use deinterleaved_ssao::ssao::params::parse_size;
-use deinterleaved_ssao::ssao::{Backend, FrameSettings, Mode, Renderer, Show};
+use deinterleaved_ssao::ssao::{Renderer, Show};
 use deinterleaved_ssao::vk::{readback, Gpu, GpuOptions};
 use deinterleaved_ssao::{scene, viewer};
 
@@ -55,15 +55,8 @@ struct RenderArgs {
     size: (u32, u32),
     #[arg(long, default_value = "out.png")]
     output: PathBuf,
-    #[arg(long, value_enum, default_value = "ao")]
-    show: Show,
-    #[arg(long, value_enum, default_value = "deinterleaved")]
-    mode: Mode,
-    /// raster (the paper's method) or compute: the same passes as compute dispatches.
-    #[arg(long, value_enum, default_value = "raster")]
-    backend: Backend,
     #[command(flatten)]
-    ao: deinterleaved_ssao::cli::AoArgs,
+    frame: deinterleaved_ssao::cli::FrameArgs,
 }
 
 fn main() -> ExitCode {
@@ -130,22 +123,21 @@ fn with_gpu_options(options: &GpuOptions, f: impl FnOnce(&Arc<Gpu>) -> anyhow::R
 }
 
 fn render(gpu: &Arc<Gpu>, args: &RenderArgs) -> anyhow::Result<()> {
-    let params = args.ao.params();
-    params.validate()?;
+    let params = args.frame.validated()?;
     let scene = args.scene.load()?;
     let camera = args.scene.camera(&scene)?;
     let (width, height) = args.size;
     let renderer = Renderer::new(gpu, &scene, width, height)?;
-    let settings = FrameSettings { mode: args.mode, backend: args.backend, show: args.show, params, camera, poison: false };
+    let settings = args.frame.settings(params, camera);
     renderer.render(&settings)?;
-    let rgba = match args.show {
+    let rgba = match settings.show {
         Show::Depth => depth_to_grey(&readback::read_f32(gpu, &renderer.pool, &renderer.targets.view_z, 0)?, camera.far),
         Show::Normals => readback::read_layer(gpu, &renderer.pool, &renderer.targets.normals, 0)?,
         _ => renderer.read_output()?,
     };
     write_png(&args.output, width, height, rgba)?;
-    println!("wrote {} ({}x{}, {} mode, {:?})", args.output.display(), width, height, args.mode.name(), args.show);
-    if args.show == Show::Diff {
+    println!("wrote {} ({}x{}, {} mode, {:?})", args.output.display(), width, height, settings.mode.name(), settings.show);
+    if settings.show == Show::Diff {
         let power = settings.params.power;
         let g = agreement(&renderer.read_final_ao(0, power)?, &renderer.read_final_ao(1, power)?);
         println!("full vs deinterleaved: PSNR {:.2} dB, max difference {:.4}, mean {:.5}", g.psnr_db, g.max_diff, g.mean_diff);

@@ -47,13 +47,12 @@ pub fn new_event_loop() -> Result<EventLoop<()>> {
 
 /// Runs the viewer until the window closes (or `--frames` are done).
 pub fn run(gpu: &Arc<Gpu>, event_loop: EventLoop<()>, scene: &Scene, args: &ViewArgs) -> Result<()> {
-    let params = args.ao.params();
-    params.validate()?;
-    if matches!(args.show, crate::ssao::Show::Depth | crate::ssao::Show::Normals) {
+    let params = args.frame.validated()?;
+    if matches!(args.frame.show, crate::ssao::Show::Depth | crate::ssao::Show::Normals) {
         return Err(Error::InvalidParameter("the viewer shows --show ao, composite or diff (depth and normals are render-only)".into()));
     }
     let camera = args.scene.camera(scene)?;
-    let settings = FrameSettings { mode: args.mode, backend: args.backend, show: args.show, params, camera, poison: false };
+    let settings = args.frame.settings(params, camera);
     println!("{}", controls::HELP);
     let mut app = App { gpu, scene, args, settings, window: None, error: None, frames: 0 };
     event_loop.set_control_flow(ControlFlow::Poll);
