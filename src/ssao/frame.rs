@@ -195,8 +195,8 @@ impl Renderer {
     /// The final AO (power applied) of result `which` (0: the frame's mode, 1: the other
     /// mode in a diff), from its RG16F image.
     pub fn read_final_ao(&self, which: usize, power: f32) -> Result<Vec<f32>> {
-        let bytes = readback::read_layer(&self.gpu, &self.pool, &self.targets.ao[which], 0)?;
-        Ok(bytes.chunks_exact(4).map(|c| half::f16::from_le_bytes([c[0], c[1]]).to_f32().powf(power)).collect())
+        let ao_z = readback::read_rg16f(&self.gpu, &self.pool, &self.targets.ao[which], 0)?;
+        Ok(ao_z.iter().map(|v| v[0].powf(power)).collect())
     }
 
     /// The output as RGBA8, row by row.

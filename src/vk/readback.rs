@@ -53,3 +53,10 @@ pub fn read_f32(gpu: &Arc<Gpu>, pool: &CommandPool, image: &Image, layer: u32) -
     let bytes = read_layer(gpu, pool, image, layer)?;
     Ok(bytemuck::pod_collect_to_vec(&bytes))
 }
+
+/// `read_layer` of an RG16F image as (r, g) pairs.
+pub fn read_rg16f(gpu: &Arc<Gpu>, pool: &CommandPool, image: &Image, layer: u32) -> Result<Vec<[f32; 2]>> {
+    let bytes = read_layer(gpu, pool, image, layer)?;
+    let half = |b: &[u8]| half::f16::from_le_bytes([b[0], b[1]]).to_f32();
+    Ok(bytes.chunks_exact(4).map(|c| [half(&c[0..2]), half(&c[2..4])]).collect())
+}

@@ -74,11 +74,7 @@ pub fn read_rgba8(r: &Renderer, image: &Image) -> Grid<[u8; 4]> {
 
 /// An RG16F image as (r, g) pairs.
 pub fn read_rg16f(r: &Renderer, image: &Image) -> Grid<[f32; 2]> {
-    let bytes = readback::read_layer(&r.gpu, &r.pool, image, 0).expect("readback");
-    let data = bytes
-        .chunks_exact(4)
-        .map(|c| [half::f16::from_le_bytes([c[0], c[1]]).to_f32(), half::f16::from_le_bytes([c[2], c[3]]).to_f32()])
-        .collect();
+    let data = readback::read_rg16f(&r.gpu, &r.pool, image, 0).expect("readback");
     Grid { width: image.desc.width, height: image.desc.height, data }
 }
 
