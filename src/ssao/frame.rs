@@ -46,6 +46,8 @@ struct Passes {
 /// everything that uses the device goes before the `Gpu` reference.
 pub struct Renderer {
     passes: Passes,
+    /// The randomized jitter table, drawn once.
+    jitter: JitterTable,
     pub targets: Targets,
     sampler: Sampler,
     pub pool: CommandPool,
@@ -61,18 +63,19 @@ impl Renderer {
     pub fn with_output_format(gpu: &Arc<Gpu>, scene: &Scene, width: u32, height: u32, output_format: vk::Format) -> Result<Renderer> {
         let targets = Targets::new(gpu, width, height)?;
         let pool = CommandPool::new(gpu)?;
+        let jitter = jitter::table(true);
         let passes = Passes {
             depth: depth::DepthPass::new(gpu, &pool, scene)?,
             linearize: linearize::LinearizePass::new(gpu)?,
             normals: normals::NormalsPass::new(gpu)?,
-            ao_full: ao_full::AoFullPass::new(gpu, &pool)?,
+            ao_full: ao_full::AoFullPass::new(gpu, &pool, &jitter)?,
             deinterleave: deinterleave::DeinterleavePass::new(gpu)?,
             ao_layers: ao_layers::AoLayersPass::new(gpu)?,
             reinterleave: reinterleave::ReinterleavePass::new(gpu)?,
             blur: blur::BlurPass::new(gpu)?,
             composite: composite::CompositePass::new(gpu, output_format)?,
         };
-        Ok(Renderer { passes, targets, sampler: Sampler::nearest(gpu, false)?, pool, gpu: gpu.clone() })
+        Ok(Renderer { passes, jitter, targets, sampler: Sampler::nearest(gpu, false)?, pool, gpu: gpu.clone() })
     }
 
     pub fn width(&self) -> u32 {
@@ -124,7 +127,7 @@ impl Renderer {
     pub fn record_to(&self, cmd: vk::CommandBuffer, settings: &FrameSettings, timer: Option<&mut GpuTimer>, output: &Image) {
         let t = &self.targets;
         let c = self.constants(settings);
-        let jitter = jitter::table(settings.params.randomize);
+        let jitter = if settings.params.randomize { &self.jitter } else { &jitter::UNRANDOMIZED };
         let aspect = t.width as f32 / t.height as f32;
         let mut rec =
             Recorder { gpu: &self.gpu, cmd, barriers: Barriers::new(), timer, sampler: self.sampler.raw, backend: settings.backend };
@@ -142,9 +145,9 @@ impl Renderer {
             rec.scope("normals", |rec| p.normals.record(rec, &t.view_z, &t.normals, &c));
             return;
         }
-        self.record_ao(&mut rec, settings.mode, &t.ao[0], &jitter, settings.params.blur, &c);
+        self.record_ao(&mut rec, settings.mode, &t.ao[0], jitter, settings.params.blur, &c);
         let ao_b = if settings.show == Show::Diff {
-            self.record_ao(&mut rec, settings.mode.other(), &t.ao[1], &jitter, settings.params.blur, &c);
+            self.record_ao(&mut rec, settings.mode.other(), &t.ao[1], jitter, settings.params.blur, &c);
             Some(&t.ao[1])
         } else {
             None

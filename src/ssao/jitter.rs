@@ -11,9 +11,12 @@ pub const SEED: u32 = 5489;
 
 pub type JitterTable = [[f32; 4]; 16];
 
+/// The table with randomization off: every entry (1, 0, 1, 1).
+pub const UNRANDOMIZED: JitterTable = [[1.0, 0.0, 1.0, 1.0]; 16];
+
 pub fn table(randomize: bool) -> JitterTable {
     if !randomize {
-        return [[1.0, 0.0, 1.0, 1.0]; 16];
+        return UNRANDOMIZED;
     }
     let mut mt = Mt::new(SEED);
     let mut next = || (f64::from(mt.next_u32()) / 4294967296.0) as f32;

@@ -320,7 +320,6 @@ impl WindowState {
         let target = &swapchain.images[index as usize];
         self.renderer.record_to(cmd, settings, Some(&mut f.timer), target);
         f.timed = true;
-        let lines = overlay_text(settings, &self.renderer, &self.last_scopes, &self.smoothed);
         let mut rec = Recorder {
             gpu: &self.renderer.gpu,
             cmd,
@@ -330,6 +329,7 @@ impl WindowState {
             backend: crate::ssao::Backend::Raster,
         };
         if self.show_overlay {
+            let lines = overlay_text(settings, &self.renderer, &self.last_scopes, &self.smoothed);
             self.overlay.set_text(k, &lines);
             let scale = if target.desc.width >= 1600 { 2 } else { 1 };
             self.overlay.record(&mut rec, k, target, scale, &self.renderer.constants(settings));

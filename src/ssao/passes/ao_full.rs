@@ -6,7 +6,7 @@ use ash::vk;
 
 use super::{Pass, Recorder};
 use crate::error::Result;
-use crate::ssao::jitter;
+use crate::ssao::jitter::JitterTable;
 use crate::ssao::params::PassConstants;
 use crate::ssao::targets::AO_Z_FORMAT;
 use crate::vk::commands::CommandPool;
@@ -22,12 +22,12 @@ pub struct AoFullPass {
 }
 
 impl AoFullPass {
-    pub fn new(gpu: &Arc<Gpu>, pool: &CommandPool) -> Result<Self> {
+    /// `table`: the randomized jitter table, uploaded as the 4x4 texture.
+    pub fn new(gpu: &Arc<Gpu>, pool: &CommandPool, table: &JitterTable) -> Result<Self> {
         let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST;
         let jitter_image = Image::new(gpu, ImageDesc::new("jitter 4x4", vk::Format::R32G32B32A32_SFLOAT, 4, 4, usage))?;
-        let table = jitter::table(true);
         // Read by the full-res pass (either backend) and by the batched layer dispatch.
-        upload::image(gpu, pool, &jitter_image, bytemuck::cast_slice(&table), State::ShaderSampled)?;
+        upload::image(gpu, pool, &jitter_image, bytemuck::cast_slice(table), State::ShaderSampled)?;
         Ok(AoFullPass {
             pass: Pass::new(gpu, "ao full", (shaders::AO_FULL_FRAG, shaders::AO_FULL_COMP), 2, AO_Z_FORMAT)?,
             jitter: jitter_image,
