@@ -48,7 +48,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs) -> R
     let total = (args.sizes.len() * radii.len() * variants.len()) as u64 * u64::from(args.warmup + args.frames);
     let progress = indicatif::ProgressBar::new(total).with_style(
         indicatif::ProgressStyle::with_template("{msg:>28} [{bar:30}] {pos}/{len} frames, {eta} left")
-            .expect("a valid template")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
             .progress_chars("=> "),
     );
 
@@ -108,7 +108,7 @@ fn measure(
         if let Some((variant, measured)) = slot.2 {
             let times = slot.1.results()?;
             if measured {
-                samples.get_mut(&variant).expect("variant listed").push(times);
+                samples.entry(variant).or_default().push(times);
             }
         }
         Ok(())

@@ -233,7 +233,8 @@ impl Report {
     }
 
     pub fn write_json(&self, path: &Path) -> Result<()> {
-        let text = serde_json::to_string_pretty(self).expect("the report serialises");
+        let text = serde_json::to_string_pretty(self)
+            .map_err(|e| Error::Io { context: format!("cannot write {}", path.display()), source: e.into() })?;
         write(path, text + "\n")
     }
 

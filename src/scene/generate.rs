@@ -186,7 +186,7 @@ pub fn write(dir: &Path) -> Result<PathBuf> {
     std::fs::create_dir_all(dir).map_err(io(format!("cannot create {}", dir.display())))?;
     let (gltf, bin) = colonnade();
     let path = dir.join(FILE_NAME);
-    let text = serde_json::to_string_pretty(&gltf).expect("JSON values serialise") + "\n";
+    let text = serde_json::to_string_pretty(&gltf).map_err(|e| io(format!("cannot write {}", path.display()))(e.into()))? + "\n";
     std::fs::write(&path, text).map_err(io(format!("cannot write {}", path.display())))?;
     let bin_path = dir.join(BIN_NAME);
     std::fs::write(&bin_path, bin).map_err(io(format!("cannot write {}", bin_path.display())))?;

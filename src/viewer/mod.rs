@@ -248,7 +248,7 @@ impl App<'_> {
     fn tick(&mut self) -> Result<()> {
         let args = self.args;
         let frames = self.frames;
-        let w = self.window.as_mut().expect("checked by the caller");
+        let Some(w) = self.window.as_mut() else { return Ok(()) };
         if args.exercise {
             if let Some(n) = args.frames {
                 exercise(&w.window, frames, n);

@@ -172,8 +172,8 @@ impl Gpu {
 
         // From here on a failure must still destroy the instance: build a partial owner.
         let partial = PartialInstance { entry, instance, debug };
-        let (physical, candidate) = choose_device(&partial.instance, options)?;
-        let (queue_family, timestamp_valid_bits) = candidate.queue_family.expect("a supported device has a queue");
+        let (candidate, (queue_family, timestamp_valid_bits)) = choose_device(&partial.instance, options)?;
+        let physical = candidate.physical;
         // 16x16 measured fastest on an H100 (docs/benchmarks.md): 8x8 groups starve the
         // small full-screen passes.
         let workgroup = options.workgroup.unwrap_or((16, 16));
@@ -414,13 +414,14 @@ fn type_rank(t: vk::PhysicalDeviceType) -> u32 {
     }
 }
 
-fn choose_device(instance: &ash::Instance, options: &GpuOptions) -> Result<(vk::PhysicalDevice, Candidate)> {
+/// The chosen device and its graphics queue family with that family's timestamp bits.
+fn choose_device(instance: &ash::Instance, options: &GpuOptions) -> Result<(Candidate, (u32, u32))> {
     // SAFETY: plain enumeration on a live instance.
     let physicals = unsafe { instance.enumerate_physical_devices() }.map_err(|_| Error::NoDevice)?;
     if physicals.is_empty() {
         return Err(Error::NoDevice);
     }
-    let candidates: Vec<Candidate> = physicals.iter().enumerate().map(|(i, &p)| inspect(instance, i, p)).collect();
+    let mut candidates: Vec<Candidate> = physicals.iter().enumerate().map(|(i, &p)| inspect(instance, i, p)).collect();
     let chosen = match &options.device {
         Some(wanted) => {
             let by_index = wanted.parse::<usize>().ok().and_then(|i| candidates.iter().find(|c| c.index == i));
@@ -440,9 +441,12 @@ fn choose_device(instance: &ash::Instance, options: &GpuOptions) -> Result<(vk::
     if !chosen.missing.is_empty() {
         return Err(Error::DeviceUnsupported { name: chosen.name.clone(), missing: chosen.missing.join("; ") });
     }
-    let index = chosen.index;
-    let c = candidates.into_iter().find(|c| c.index == index).expect("chosen is a candidate");
-    Ok((c.physical, c))
+    // Candidates are listed in enumeration order, so a candidate's index is its position.
+    let chosen = candidates.swap_remove(chosen.index);
+    match chosen.queue_family {
+        Some(queue) => Ok((chosen, queue)),
+        None => Err(Error::DeviceUnsupported { name: chosen.name.clone(), missing: "a graphics+compute queue with timestamps".into() }),
+    }
 }
 
 /// Formats the compute backend stores to, and the feature their GLSL format qualifiers need.

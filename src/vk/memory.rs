@@ -14,7 +14,8 @@ use crate::error::{Result, VkContext};
 pub struct Buffer {
     gpu: Arc<Gpu>,
     pub raw: vk::Buffer,
-    allocation: Option<Allocation>,
+    /// Bound at creation; taken (leaving the empty default) only to free it in `drop`.
+    allocation: Allocation,
     pub size: u64,
 }
 
@@ -25,7 +26,7 @@ impl Buffer {
         let raw = unsafe { gpu.device.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
         // SAFETY: raw was just created on this device.
         let requirements = unsafe { gpu.device.get_buffer_memory_requirements(raw) };
-        let mut buffer = Buffer { gpu: gpu.clone(), raw, allocation: None, size };
+        let mut buffer = Buffer { gpu: gpu.clone(), raw, allocation: Allocation::default(), size };
         let allocation = gpu.allocator().allocate(&AllocationCreateDesc {
             name,
             requirements,
@@ -35,28 +36,27 @@ impl Buffer {
         })?;
         // SAFETY: the allocation satisfies the buffer's requirements and is bound once.
         unsafe { gpu.device.bind_buffer_memory(raw, allocation.memory(), allocation.offset()) }.vk("vkBindBufferMemory")?;
-        buffer.allocation = Some(allocation);
+        buffer.allocation = allocation;
         gpu.name(raw, name);
         Ok(buffer)
     }
 
     /// The mapped bytes of a host-visible buffer.
     pub fn mapped(&self) -> &[u8] {
-        let a = self.allocation.as_ref().expect("bound at creation");
-        &a.mapped_slice().expect("buffer is host-visible")[..self.size as usize]
+        &self.allocation.mapped_slice().expect("buffer is host-visible")[..self.size as usize]
     }
 
     pub fn mapped_mut(&mut self) -> &mut [u8] {
         let size = self.size as usize;
-        let a = self.allocation.as_mut().expect("bound at creation");
-        &mut a.mapped_slice_mut().expect("buffer is host-visible")[..size]
+        &mut self.allocation.mapped_slice_mut().expect("buffer is host-visible")[..size]
     }
 }
 
 impl Drop for Buffer {
     fn drop(&mut self) {
-        if let Some(a) = self.allocation.take() {
-            if let Err(e) = self.gpu.allocator().free(a) {
+        let allocation = std::mem::take(&mut self.allocation);
+        if !allocation.is_null() {
+            if let Err(e) = self.gpu.allocator().free(allocation) {
                 log::error!("freeing a buffer's memory failed: {e}");
             }
         }
