@@ -11,7 +11,9 @@
 //! deinterleave, 16 layer passes, re-interleave) -> blur X -> blur Y -> composite.
 //! Each pass lives in its own file under `ssao/passes/` and owns its pipelines: a
 //! full-screen draw and its compute twin, both compiled from the same GLSL function
-//! (`glsl/include/pass/`), picked per frame by the backend (`ssao::Backend`).
+//! (`glsl/include/pass/`), picked per frame by the backend (`ssao::Backend`). The compute
+//! default fuses where shared memory saves fetches (normals with the deinterleave,
+//! re-interleave with both blur axes); the fused shaders call the same functions.
 //!
 //! Three front ends share it: `render` (one headless frame to a PNG), `bench` (both modes
 //! alternating, per-pass timestamp times, JSON/CSV/SVG) and `viewer` (a window whose last

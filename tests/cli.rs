@@ -75,7 +75,9 @@ fn validated_render_of_every_view_succeeds() {
 
 #[test]
 fn the_compute_workgroup_shape_changes_nothing_but_speed() {
-    let shapes = ["8x8", "16x4", "32x2", "3x5"];
+    // 1x1 and 2x7: workgroups narrower than a 4x4 block, which start past the image's
+    // edge and reach outside their shared-memory tiles.
+    let shapes = ["8x8", "16x4", "32x2", "3x5", "1x1", "2x7"];
     let pngs: Vec<Vec<u8>> = shapes
         .iter()
         .map(|wg| {
@@ -87,6 +89,7 @@ fn the_compute_workgroup_shape_changes_nothing_but_speed() {
         .collect();
     assert!(pngs.iter().all(|p| *p == pngs[0]), "a workgroup shape changed the picture");
     assert_clear_error(&["--workgroup", "64x64", "render", "--backend", "compute", "--output", &tmp("never.png")], &[], "does not fit");
+    assert_clear_error(&["--workgroup", "1024x1", "render", "--backend", "compute", "--output", &tmp("never.png")], &[], "shared memory");
 }
 
 #[test]

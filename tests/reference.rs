@@ -50,14 +50,17 @@ fn check_backend(
             assert!((g - w).abs() <= w.abs() * 1e-5, "view z at {i}: GPU {g}, reference {w}");
         }
         if mode == Mode::Deinterleaved {
-            let normals = read_rgba8(&r, &r.targets.normals);
-            let off = normals
-                .data
-                .iter()
-                .zip(&want.normals.data)
-                .filter(|(g, w)| g.iter().zip(w.iter()).any(|(a, b)| a.abs_diff(*b) > 1))
-                .count();
-            assert!(off as f32 <= normals.data.len() as f32 * 0.001, "{off} normals differ by more than 1/255");
+            // The compute default keeps its normals deinterleaved: compare them layer by
+            // layer, edge texels included.
+            let (got, wanted) = if backend == Backend::Compute {
+                let layers = (0..16).map(|i| read_rgba8_layer(&r, &r.targets.layer_normals, i));
+                (layers.flat_map(|l| l.data).collect(), reference::deinterleave(&want.normals).into_iter().flat_map(|l| l.data).collect())
+            } else {
+                (read_rgba8(&r, &r.targets.normals).data, want.normals.data.clone())
+            };
+            assert_eq!(got.len(), wanted.len());
+            let off = got.iter().zip(&wanted).filter(|(g, w)| g.iter().zip(w.iter()).any(|(a, b)| a.abs_diff(*b) > 1)).count();
+            assert!(off as f32 <= got.len() as f32 * 0.001, "{off} normals differ by more than 1/255");
             // The deinterleaved depth is an exact copy of view z, layer by layer.
             let layers = reference::deinterleave(&view_z);
             for (i, layer) in layers.iter().enumerate() {

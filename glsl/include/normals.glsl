@@ -24,3 +24,6 @@ vec3 reconstruct_normal(ivec2 px) {
     // A 1-pixel-wide image (or a degenerate patch) has no tangent: face the camera.
     return len2 > 0.0 ? n * inversesqrt(len2) : vec3(0.0, 0.0, -1.0);
 }
+
+// As the RGBA8 normal targets store it.
+vec4 encoded_normal(ivec2 px) { return vec4(reconstruct_normal(px) * 0.5 + 0.5, 1.0); }

@@ -63,7 +63,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs) -> R
             let params = crate::ssao::AoParams { radius, ..base.clone() };
             let samples = measure(&renderer, &params, camera, &variants, args, &progress)?;
             for ((backend, mode), frames) in samples {
-                results.push(RunResult::new((width, height), radius, (backend, mode), renderer.targets.memory_for(mode), &frames));
+                results.push(RunResult::new((width, height), radius, (backend, mode), renderer.targets.memory_for(mode, backend), &frames));
             }
         }
     }

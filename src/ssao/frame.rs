@@ -6,7 +6,8 @@ use ash::vk;
 
 use super::jitter::{self, JitterTable};
 use super::params::{AoParams, Backend, Mode, PassConstants, Show};
-use super::passes::{ao_full, ao_layers, blur, composite, deinterleave, depth, linearize, normals, reinterleave, Recorder};
+use super::passes::blur::{self, TileSource};
+use super::passes::{ao_full, ao_layers, composite, deinterleave, depth, linearize, normals, normals_deinterleave, reinterleave, Recorder};
 use super::targets::{Targets, OUTPUT_FORMAT};
 use crate::error::Result;
 use crate::scene::{Camera, Scene};
@@ -34,6 +35,7 @@ struct Passes {
     depth: depth::DepthPass,
     linearize: linearize::LinearizePass,
     normals: normals::NormalsPass,
+    normals_deinterleave: normals_deinterleave::NormalsDeinterleavePass,
     ao_full: ao_full::AoFullPass,
     deinterleave: deinterleave::DeinterleavePass,
     ao_layers: ao_layers::AoLayersPass,
@@ -68,6 +70,7 @@ impl Renderer {
             depth: depth::DepthPass::new(gpu, &pool, scene)?,
             linearize: linearize::LinearizePass::new(gpu)?,
             normals: normals::NormalsPass::new(gpu)?,
+            normals_deinterleave: normals_deinterleave::NormalsDeinterleavePass::new(gpu)?,
             ao_full: ao_full::AoFullPass::new(gpu, &pool, &jitter)?,
             deinterleave: deinterleave::DeinterleavePass::new(gpu)?,
             ao_layers: ao_layers::AoLayersPass::new(gpu)?,
@@ -158,20 +161,40 @@ impl Renderer {
     /// The AO stage of one mode, from linear depth to blurred AO in `out`.
     fn record_ao(&self, rec: &mut Recorder, mode: Mode, out: &Image, jitter: &JitterTable, blur_on: bool, c: &PassConstants) {
         let (t, p) = (&self.targets, &self.passes);
+        // The compute default blurs both axes in one dispatch through shared memory; the
+        // other backends keep one pass per axis.
+        let tiled_blur = blur_on && rec.backend == Backend::Compute;
+        let unblurred = if tiled_blur { &t.ao_tmp } else { out };
         match mode {
             Mode::Full => {
-                rec.scope("ao full-res", |rec| p.ao_full.record(rec, &t.view_z, out, c));
+                rec.scope("ao full-res", |rec| p.ao_full.record(rec, &t.view_z, unblurred, c));
             }
             Mode::Deinterleaved => {
-                rec.scope("normals", |rec| p.normals.record(rec, &t.view_z, &t.normals, c));
-                rec.scope("deinterleave", |rec| p.deinterleave.record(rec, &t.view_z, &t.layer_z, c));
+                // The compute default reconstructs the normals while it deinterleaves,
+                // into layers of their own.
+                let normals = if rec.backend == Backend::Compute {
+                    let layers = (&t.layer_z, &t.layer_normals);
+                    rec.scope("normals + deinterleave", |rec| p.normals_deinterleave.record(rec, &t.view_z, layers, c));
+                    &t.layer_normals
+                } else {
+                    rec.scope("normals", |rec| p.normals.record(rec, &t.view_z, &t.normals, c));
+                    rec.scope("deinterleave", |rec| p.deinterleave.record(rec, &t.view_z, &t.layer_z, c));
+                    &t.normals
+                };
                 rec.scope("ao 16 layers", |rec| {
-                    p.ao_layers.record(rec, (&t.layer_z, &t.normals), &t.layer_ao, (jitter, p.ao_full.jitter_texture()), c)
+                    p.ao_layers.record(rec, (&t.layer_z, normals), &t.layer_ao, (jitter, p.ao_full.jitter_texture()), c)
                 });
+                if tiled_blur {
+                    let source = TileSource::Layers { layer_ao: &t.layer_ao, view_z: &t.view_z };
+                    rec.scope("reinterleave + blur", |rec| p.blur.record_tiled(rec, source, out, c));
+                    return;
+                }
                 rec.scope("reinterleave", |rec| p.reinterleave.record(rec, &t.layer_ao, &t.view_z, out, c));
             }
         }
-        if blur_on {
+        if tiled_blur {
+            rec.scope("blur", |rec| p.blur.record_tiled(rec, TileSource::AoZ(unblurred), out, c));
+        } else if blur_on {
             rec.scope("blur x", |rec| p.blur.record(rec, out, &t.ao_tmp, blur::AXIS_X, c));
             rec.scope("blur y", |rec| p.blur.record(rec, &t.ao_tmp, out, blur::AXIS_Y, c));
         }

@@ -39,10 +39,13 @@ impl Mode {
 pub enum Backend {
     /// Full-screen triangles and colour attachments (the paper's method).
     Raster,
-    /// Compute dispatches writing storage images: the same functions, other units. The
-    /// 16 layer passes are one dispatch over z = layer (measured fastest).
+    /// Compute dispatches writing storage images: the same functions, other units, with
+    /// the fastest pass shapes measured: normals reconstructed while deinterleaving, the
+    /// 16 layer passes as one dispatch over z = layer, re-interleave and both blur axes
+    /// in one shared-memory pass.
     Compute,
-    /// Compute in the paper's shape: 16 separate layer dispatches.
+    /// Compute in the paper's shape: the raster path's passes one for one (2 x 8-layer
+    /// deinterleave, 16 separate layer dispatches, re-interleave, blur X, blur Y).
     #[value(name = "compute-per-layer")]
     #[serde(rename = "compute-per-layer")]
     ComputePerLayer,

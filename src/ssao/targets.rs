@@ -4,7 +4,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use super::params::Mode;
+use super::params::{Backend, Mode};
 use crate::error::{Error, Result};
 use crate::vk::{Gpu, Image, ImageDesc};
 
@@ -24,6 +24,8 @@ pub struct Targets {
     pub view_z: Image,
     pub normals: Image,
     pub layer_z: Image,
+    /// The compute default's normals, deinterleaved like the depth.
+    pub layer_normals: Image,
     pub layer_ao: Image,
     /// AO results: `ao[0]` is the frame's result, `ao[1]` the other mode's in a diff.
     pub ao: [Image; 2],
@@ -49,6 +51,7 @@ impl Targets {
             view_z: full("view z", VIEW_Z_FORMAT)?,
             normals: full("normals", NORMAL_FORMAT)?,
             layer_z: Image::new(gpu, ImageDesc::new("deinterleaved z", LAYER_Z_FORMAT, qw, qh, color).layers(LAYERS))?,
+            layer_normals: Image::new(gpu, ImageDesc::new("deinterleaved normals", NORMAL_FORMAT, qw, qh, color).layers(LAYERS))?,
             layer_ao: Image::new(gpu, ImageDesc::new("deinterleaved ao", LAYER_AO_FORMAT, qw, qh, color).layers(LAYERS))?,
             ao: [full("ao", AO_Z_FORMAT)?, full("ao (other mode)", AO_Z_FORMAT)?],
             ao_tmp: full("ao blur tmp", AO_Z_FORMAT)?,
@@ -56,20 +59,29 @@ impl Targets {
         })
     }
 
-    /// Bytes of GPU memory the images a mode uses take (the diff image aside).
-    pub fn memory_for(&self, mode: Mode) -> u64 {
-        let common = [&self.depth, &self.view_z, &self.ao[0], &self.ao_tmp, &self.output];
-        let deinterleaved = [&self.normals, &self.layer_z, &self.layer_ao];
-        let mut total: u64 = common.iter().map(|i| i.memory_size()).sum();
+    /// Bytes of GPU memory the images a mode uses on a backend take (the diff image aside).
+    pub fn memory_for(&self, mode: Mode, backend: Backend) -> u64 {
+        let mut used = vec![&self.depth, &self.view_z, &self.ao[0], &self.ao_tmp, &self.output];
         if mode == Mode::Deinterleaved {
-            total += deinterleaved.iter().map(|i| i.memory_size()).sum::<u64>();
+            let normals = if backend == Backend::Compute { &self.layer_normals } else { &self.normals };
+            used.extend([normals, &self.layer_z, &self.layer_ao]);
         }
-        total
+        used.iter().map(|i| i.memory_size()).sum()
     }
 
     /// Every colour image a pass writes, for poisoning.
-    pub fn color_images(&self) -> [&Image; 8] {
-        [&self.view_z, &self.normals, &self.layer_z, &self.layer_ao, &self.ao[0], &self.ao[1], &self.ao_tmp, &self.output]
+    pub fn color_images(&self) -> [&Image; 9] {
+        [
+            &self.view_z,
+            &self.normals,
+            &self.layer_z,
+            &self.layer_normals,
+            &self.layer_ao,
+            &self.ao[0],
+            &self.ao[1],
+            &self.ao_tmp,
+            &self.output,
+        ]
     }
 }
 

@@ -68,7 +68,12 @@ pub fn read_f32(r: &Renderer, image: &Image, layer: u32) -> Grid<f32> {
 }
 
 pub fn read_rgba8(r: &Renderer, image: &Image) -> Grid<[u8; 4]> {
-    let bytes = readback::read_layer(&r.gpu, &r.pool, image, 0).expect("readback");
+    read_rgba8_layer(r, image, 0)
+}
+
+/// One layer of an RGBA8 array image.
+pub fn read_rgba8_layer(r: &Renderer, image: &Image, layer: u32) -> Grid<[u8; 4]> {
+    let bytes = readback::read_layer(&r.gpu, &r.pool, image, layer).expect("readback");
     Grid { width: image.desc.width, height: image.desc.height, data: bytes.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect() }
 }
 

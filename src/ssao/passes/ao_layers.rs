@@ -16,7 +16,7 @@ use crate::vk::{shaders, Gpu, Image};
 pub struct AoLayersPass {
     per_layer: Pass,
     /// The compute default: every layer in one dispatch (z = layer), each workgroup still
-    /// reading one layer with one jitter.
+    /// reading one layer with one jitter (and the layer's normals).
     batched: Pass,
 }
 
@@ -28,7 +28,9 @@ impl AoLayersPass {
         })
     }
 
-    /// `jitter_texture`: the 4x4 table as a texture, read by the batched dispatch.
+    /// `normals`: the full-resolution normal image, or on the compute default (batched)
+    /// the normal layers. `jitter_texture`: the 4x4 table as a texture, read by the
+    /// batched dispatch.
     pub fn record(
         &self,
         rec: &mut Recorder,
@@ -43,7 +45,7 @@ impl AoLayersPass {
         rec.prepare(&[normals], &[]);
         if rec.backend == Backend::Compute {
             let inputs = [rec.input(layer_z.view), rec.input(normals.view), jitter_texture];
-            self.batched.run(rec, (&[], layer_ao.view, LAYERS), layer_ao.extent(), &inputs, c);
+            self.batched.dispatch(rec, &[layer_ao.view], (layer_ao.extent(), LAYERS), &inputs, c);
             return;
         }
         for layer in 0..LAYERS {

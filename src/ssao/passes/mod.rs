@@ -10,6 +10,7 @@ pub mod deinterleave;
 pub mod depth;
 pub mod linearize;
 pub mod normals;
+pub mod normals_deinterleave;
 pub mod reinterleave;
 
 use std::sync::Arc;
@@ -106,20 +107,26 @@ impl Pass {
     /// `samplers` sampled inputs at bindings 0..n; the compute twin writes binding n.
     pub fn new(gpu: &Arc<Gpu>, name: &str, (fragment, compute): (&[u32], &[u32]), samplers: usize, format: vk::Format) -> Result<Pass> {
         let raster = Some(FullscreenPass::new(gpu, name, fragment, samplers, &[format])?);
-        Ok(Pass { raster, compute: Pass::compute_pipeline(gpu, name, compute, samplers)? })
+        Ok(Pass { raster, compute: Pass::compute_pipeline(gpu, name, compute, samplers, 1)? })
     }
 
-    /// A pass whose raster form is drawn differently (the 8-attachment deinterleave).
+    /// A pass whose raster form is drawn differently (the 8-attachment deinterleave), or
+    /// that has none.
     pub fn compute_only(gpu: &Arc<Gpu>, name: &str, compute: &[u32], samplers: usize) -> Result<Pass> {
-        Ok(Pass { raster: None, compute: Pass::compute_pipeline(gpu, name, compute, samplers)? })
+        Pass::compute_writing(gpu, name, compute, samplers, 1)
     }
 
-    fn compute_pipeline(gpu: &Arc<Gpu>, name: &str, code: &[u32], samplers: usize) -> Result<Option<Pipeline>> {
+    /// A compute-only pass writing `outputs` storage images, at bindings after its inputs.
+    pub fn compute_writing(gpu: &Arc<Gpu>, name: &str, compute: &[u32], samplers: usize, outputs: usize) -> Result<Pass> {
+        Ok(Pass { raster: None, compute: Pass::compute_pipeline(gpu, name, compute, samplers, outputs)? })
+    }
+
+    fn compute_pipeline(gpu: &Arc<Gpu>, name: &str, code: &[u32], samplers: usize, outputs: usize) -> Result<Option<Pipeline>> {
         if gpu.compute_unsupported.is_some() {
             return Ok(None);
         }
         let mut bindings = vec![vk::DescriptorType::COMBINED_IMAGE_SAMPLER; samplers];
-        bindings.push(vk::DescriptorType::STORAGE_IMAGE);
+        bindings.extend(std::iter::repeat(vk::DescriptorType::STORAGE_IMAGE).take(outputs));
         Pipeline::compute(gpu, name, code, &bindings).map(Some)
     }
 
@@ -134,20 +141,30 @@ impl Pass {
         inputs: &[Descriptor],
         c: &PassConstants,
     ) {
-        match (rec.backend.is_compute(), &self.compute, &self.raster) {
-            (true, Some(pipeline), _) => {
-                let mut descriptors = inputs.to_vec();
-                descriptors.push(Descriptor::StorageImage(out.1));
-                pipeline.bind(rec.cmd);
-                pipeline.push_descriptors(rec.cmd, &descriptors);
-                pipeline.push_constants(rec.cmd, bytemuck::bytes_of(c));
-                let (wx, wy) = rec.gpu.workgroup;
-                pipeline.dispatch(rec.cmd, (extent.width.div_ceil(wx), extent.height.div_ceil(wy), out.2));
-            }
-            (true, None, _) => unreachable!("Renderer::check_backend refuses compute on this device"),
-            (false, _, Some(raster)) => raster.draw(rec, out.0, extent, inputs, c),
-            (false, _, None) => unreachable!("a compute-only pass has its own raster form"),
+        match (rec.backend.is_compute(), &self.raster) {
+            (true, _) => self.dispatch(rec, &[out.1], (extent, out.2), inputs, c),
+            (false, Some(raster)) => raster.draw(rec, out.0, extent, inputs, c),
+            (false, None) => unreachable!("a compute-only pass has its own raster form"),
         }
+    }
+
+    /// The compute form: threads over `extent` x `depth`, writing the storage views `outputs`.
+    pub fn dispatch(
+        &self,
+        rec: &Recorder,
+        outputs: &[vk::ImageView],
+        (extent, depth): (vk::Extent2D, u32),
+        inputs: &[Descriptor],
+        c: &PassConstants,
+    ) {
+        let Some(pipeline) = &self.compute else { unreachable!("Renderer::check_backend refuses compute on this device") };
+        let mut descriptors = inputs.to_vec();
+        descriptors.extend(outputs.iter().map(|&view| Descriptor::StorageImage(view)));
+        pipeline.bind(rec.cmd);
+        pipeline.push_descriptors(rec.cmd, &descriptors);
+        pipeline.push_constants(rec.cmd, bytemuck::bytes_of(c));
+        let (wx, wy) = rec.gpu.workgroup;
+        pipeline.dispatch(rec.cmd, (extent.width.div_ceil(wx), extent.height.div_ceil(wy), depth));
     }
 
     /// The common case: one output image, the same view for both backends.

@@ -1,0 +1,49 @@
+// Both blur axes in one compute dispatch. Each workgroup loads its tile of (AO, z) with a
+// BLUR_RADIUS apron into shared memory once (about 1.9 fetches a pixel at 16x16, against
+// 14 for two separate passes, and no intermediate image), blurs it along x, apron rows
+// included, into a second tile, then along y. The taps, their clamping to the image, the
+// order of the arithmetic and the f16 truncation of the x result are those of the two
+// separate passes, so the result is the same to the bit.
+//
+// Needs `vec2 tile_source(ivec2 px)` from the includer: the unblurred (AO, z) of the
+// full-resolution pixel px (inside the image). The workgroup size is specialisation
+// constants 0 and 1, which size the tiles too (the device checks they fit its shared memory).
+
+#include "blur.glsl"
+
+vec2 tile_source(ivec2 px);
+
+layout(local_size_x_id = 0, local_size_y_id = 1) in;
+
+const uint TILE_X = gl_WorkGroupSize.x;
+const uint TILE_Y = gl_WorkGroupSize.y;
+const uint APRON_X = TILE_X + 2 * BLUR_RADIUS;
+const uint APRON_Y = TILE_Y + 2 * BLUR_RADIUS;
+shared vec2 s_source[APRON_X * APRON_Y];  // APRON_X x APRON_Y, row-major
+shared vec2 s_blurred_x[TILE_X * APRON_Y]; // TILE_X x APRON_Y
+
+// Every invocation of the workgroup must call this (it has barriers), including those
+// past the image's edge, which then discard the result.
+vec2 blur_tile() {
+    uint threads = TILE_X * TILE_Y;
+    uint t = gl_LocalInvocationIndex;
+    ivec2 origin = ivec2(gl_WorkGroupID.xy * gl_WorkGroupSize.xy) - BLUR_RADIUS;
+    for (uint i = t; i < APRON_X * APRON_Y; i += threads) {
+        ivec2 local = ivec2(i % APRON_X, i / APRON_X);
+        s_source[i] = tile_source(clamp(origin + local, ivec2(0), full_max()));
+    }
+    memoryBarrierShared();
+    barrier();
+    for (uint i = t; i < TILE_X * APRON_Y; i += threads) {
+        uint x = i % TILE_X, row = i / TILE_X;
+        vec2 taps[BLUR_TAPS];
+        for (int r = 0; r < BLUR_TAPS; ++r) taps[r] = s_source[row * APRON_X + x + r];
+        s_blurred_x[i] = blur_taps(taps);
+    }
+    memoryBarrierShared();
+    barrier();
+    uvec2 l = gl_LocalInvocationID.xy;
+    vec2 taps[BLUR_TAPS];
+    for (int r = 0; r < BLUR_TAPS; ++r) taps[r] = s_blurred_x[(l.y + r) * TILE_X + l.x];
+    return blur_taps(taps);
+}
