@@ -88,7 +88,8 @@ impl RunResult {
             ao_pipeline,
             ao_stage,
             frame,
-            unattributed_mean_ms: frame.mean_ms - attributed,
+            // Rounding noise of the means, not time: the scopes share their timestamps.
+            unattributed_mean_ms: if (frame.mean_ms - attributed).abs() < 5e-4 { 0.0 } else { frame.mean_ms - attributed },
         }
     }
 }
