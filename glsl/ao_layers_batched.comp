@@ -12,8 +12,6 @@ layout(set = 0, binding = 1) uniform sampler2DArray layer_normals;
 layout(set = 0, binding = 2) uniform sampler2D jitter_tex;
 layout(set = 0, binding = 3, r16f) uniform writeonly image2DArray out_layers;
 float layer_z_at(ivec2 q) { return texelFetch(layer_z_array, ivec3(q, g_layer), 0).r; }
-// Nearest sampling at the texel's centre fetches exactly that texel.
-float layer_z_at(vec2 q) { return textureLod(layer_z_array, vec3((q + 0.5) / pc.quarter_size, float(g_layer)), 0.0).r; }
 vec3 layer_normal(ivec2 q, ivec2 px) { return texelFetch(layer_normals, ivec3(q, g_layer), 0).xyz * 2.0 - 1.0; }
 void main() {
     ivec3 q = ivec3(gl_GlobalInvocationID);

@@ -1,13 +1,11 @@
 // The AO estimator, shared by the full-resolution and the deinterleaved passes (and by
 // src/ssao/reference.rs, which mirrors it line for line): 8 directions x 4 steps of disk
 // sampling, HBAO-style, with bias, quadratic radius falloff and the 1/(1-bias) scale.
-// Needs `vec3 ao_sample_pos(vec2 offset, out vec2 pixel)` from the includer: the
+// Needs `vec3 ao_sample_pos(vec2 offset, out ivec2 pixel)` from the includer: the
 // view-space position of the texel `offset` (whole texels of the pass's own resolution)
 // away from the centre, clamped to the image, and the full-resolution pixel it stands for.
-// Sample coordinates stay in float (whole numbers, exact): on GH100-class GPUs float<->int
-// conversions run at 1/8 of the FP32 rate, and each sample would need four.
 
-vec3 ao_sample_pos(vec2 offset, out vec2 pixel);
+vec3 ao_sample_pos(vec2 offset, out ivec2 pixel);
 
 const int NUM_DIRECTIONS = 8;
 const int NUM_STEPS = 4;
@@ -29,7 +27,7 @@ float ao_contribution(vec3 p, vec3 n, vec3 s) {
 }
 
 // `radius_px`: the radius in texels of the pass's resolution; `centre`: the full-res pixel.
-float estimate_ao(vec3 p, vec2 centre, vec3 n, vec4 jitter, float radius_px) {
+float estimate_ao(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) {
     if (radius_px < 1.0) return 1.0;
     float step_px = radius_px / float(NUM_STEPS + 1);
     float sum = 0.0;
@@ -39,7 +37,7 @@ float estimate_ao(vec3 p, vec2 centre, vec3 n, vec4 jitter, float radius_px) {
         for (int s = 0; s < NUM_STEPS; ++s) {
             // floor(x + 0.5) rather than round(): GLSL leaves round()'s halves open.
             vec2 offset = floor(ray_px * dir + 0.5);
-            vec2 pixel;
+            ivec2 pixel;
             vec3 sample_pos = ao_sample_pos(offset, pixel);
             // A sample clamped back onto the centre pixel occludes nothing. Tested on the
             // pixel, not on s == p: a compiler may round the two positions differently,

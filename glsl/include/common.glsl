@@ -30,12 +30,11 @@ ivec2 full_max() { return ivec2(pc.full_size) - 1; }
 
 // ((px + 0.5) / size * 2 - 1) * tan_half * z, folded to one multiply-add per axis: the AO
 // passes call this for every sample, and on some GPUs they are arithmetic-bound.
-vec3 view_pos(vec2 px, float z) {
+vec3 view_pos(ivec2 px, float z) {
     vec2 scale = 2.0 * pc.inv_full_size * pc.tan_half;
     vec2 bias = (pc.inv_full_size - 1.0) * pc.tan_half;
-    return vec3((px * scale + bias) * z, z);
+    return vec3((vec2(px) * scale + bias) * z, z);
 }
-vec3 view_pos(ivec2 px, float z) { return view_pos(vec2(px), z); }
 
 // Values bound for a 16-bit float target are truncated here, explicitly: GPUs may round
 // f32 to f16 either to nearest or toward zero, and the CPU reference must match exactly.

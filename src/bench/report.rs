@@ -88,8 +88,7 @@ impl RunResult {
             ao_pipeline,
             ao_stage,
             frame,
-            // Rounding noise of the means, not time: the scopes share their timestamps.
-            unattributed_mean_ms: if (frame.mean_ms - attributed).abs() < 5e-4 { 0.0 } else { frame.mean_ms - attributed },
+            unattributed_mean_ms: frame.mean_ms - attributed,
         }
     }
 }

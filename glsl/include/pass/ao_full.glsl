@@ -7,10 +7,9 @@ ivec2 g_center;
 
 float view_z_at(ivec2 px) { return texelFetch(view_z_tex, px, 0).r; }
 
-vec3 ao_sample_pos(vec2 offset, out vec2 pixel) {
-    pixel = clamp(vec2(g_center) + offset, vec2(0.0), vec2(full_max()));
-    // Nearest sampling at the texel's centre fetches exactly that texel.
-    return view_pos(pixel, textureLod(view_z_tex, (pixel + 0.5) * pc.inv_full_size, 0.0).r);
+vec3 ao_sample_pos(vec2 offset, out ivec2 pixel) {
+    pixel = clamp(g_center + ivec2(offset), ivec2(0), full_max());
+    return view_pos(pixel, texelFetch(view_z_tex, pixel, 0).r);
 }
 
 #include "normals.glsl"
@@ -24,6 +23,6 @@ vec2 ao_full(ivec2 px) {
     vec4 jitter = (pc.flags & FLAG_RANDOMIZE) != 0
         ? textureLod(jitter_tex, (vec2(g_center) + 0.5) * 0.25, 0.0)
         : vec4(1.0, 0.0, 1.0, 1.0);
-    float ao = estimate_ao(p, vec2(g_center), n, jitter, pc.radius * pc.radius_to_screen / z);
+    float ao = estimate_ao(p, g_center, n, jitter, pc.radius * pc.radius_to_screen / z);
     return quantize_f16(vec2(ao, z));
 }

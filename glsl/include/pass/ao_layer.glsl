@@ -6,8 +6,6 @@
 // jitter through g_layer, g_jitter.
 
 float layer_z_at(ivec2 q);
-// The same, at a texel given in float (a whole number).
-float layer_z_at(vec2 q);
 vec3 layer_normal(ivec2 q, ivec2 px);
 int g_layer;
 vec4 g_jitter;
@@ -16,9 +14,9 @@ ivec2 g_layer_offset;
 
 ivec2 full_pixel(ivec2 q) { return min(q * 4 + g_layer_offset, full_max()); }
 
-vec3 ao_sample_pos(vec2 offset, out vec2 pixel) {
-    vec2 q = clamp(vec2(g_q) + offset, vec2(0.0), pc.quarter_size - 1.0);
-    pixel = min(q * 4.0 + vec2(g_layer_offset), vec2(full_max()));
+vec3 ao_sample_pos(vec2 offset, out ivec2 pixel) {
+    ivec2 q = clamp(g_q + ivec2(offset), ivec2(0), ivec2(pc.quarter_size) - 1);
+    pixel = full_pixel(q);
     return view_pos(pixel, layer_z_at(q));
 }
 
@@ -30,5 +28,5 @@ float ao_layer(ivec2 q) {
     ivec2 px = full_pixel(g_q);
     float z = layer_z_at(g_q);
     vec3 n = layer_normal(g_q, px);
-    return quantize_f16(estimate_ao(view_pos(px, z), vec2(px), n, g_jitter, pc.radius * pc.radius_to_screen * 0.25 / z));
+    return quantize_f16(estimate_ao(view_pos(px, z), px, n, g_jitter, pc.radius * pc.radius_to_screen * 0.25 / z));
 }
