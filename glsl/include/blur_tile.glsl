@@ -35,15 +35,15 @@ vec2 blur_tile() {
     memoryBarrierShared();
     barrier();
     for (uint i = t; i < TILE_X * APRON_Y; i += threads) {
-        uint x = i % TILE_X, row = i / TILE_X;
-        vec2 taps[BLUR_TAPS];
-        for (int r = 0; r < BLUR_TAPS; ++r) taps[r] = s_source[row * APRON_X + x + r];
-        s_blurred_x[i] = blur_taps(taps);
+        uint centre = (i / TILE_X) * APRON_X + i % TILE_X + BLUR_RADIUS;
+        BlurSum s = blur_start(s_source[centre]);
+        for (int r = 1; r <= BLUR_RADIUS; ++r) blur_add(s, r, s_source[centre + r], s_source[centre - r]);
+        s_blurred_x[i] = blur_result(s);
     }
     memoryBarrierShared();
     barrier();
-    uvec2 l = gl_LocalInvocationID.xy;
-    vec2 taps[BLUR_TAPS];
-    for (int r = 0; r < BLUR_TAPS; ++r) taps[r] = s_blurred_x[(l.y + r) * TILE_X + l.x];
-    return blur_taps(taps);
+    uint centre = (gl_LocalInvocationID.y + BLUR_RADIUS) * TILE_X + gl_LocalInvocationID.x;
+    BlurSum s = blur_start(s_blurred_x[centre]);
+    for (int r = 1; r <= BLUR_RADIUS; ++r) blur_add(s, r, s_blurred_x[centre + r * TILE_X], s_blurred_x[centre - r * TILE_X]);
+    return blur_result(s);
 }
