@@ -6,7 +6,7 @@
 use std::sync::Arc;
 
 use super::{Pass, Recorder};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::ssao::params::PassConstants;
 use crate::ssao::targets::AO_Z_FORMAT;
 use crate::vk::{shaders, Gpu, Image};
@@ -40,14 +40,7 @@ fn tile_bytes((wx, wy): (u32, u32)) -> u32 {
 
 impl BlurPass {
     pub fn new(gpu: &Arc<Gpu>) -> Result<Self> {
-        let limit = gpu.properties.limits.max_compute_shared_memory_size;
-        if gpu.compute_unsupported.is_none() && tile_bytes(gpu.workgroup) > limit {
-            let (wx, wy) = gpu.workgroup;
-            return Err(Error::InvalidParameter(format!(
-                "--workgroup {wx}x{wy}: the tiled blur would need {} bytes of shared memory, the device has {limit}",
-                tile_bytes(gpu.workgroup)
-            )));
-        }
+        super::check_shared_memory(gpu, "the tiled blur", tile_bytes(gpu.workgroup))?;
         Ok(BlurPass {
             per_axis: Pass::new(gpu, "blur", (shaders::BLUR_FRAG, shaders::BLUR_COMP), 1, AO_Z_FORMAT)?,
             tiled: Pass::compute_only(gpu, "blur tiled", shaders::BLUR_TILED_COMP, 1)?,

@@ -18,7 +18,7 @@ use std::sync::Arc;
 use ash::vk;
 
 use super::params::{Backend, PassConstants};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::vk::pipeline::{Descriptor, FullscreenDesc, Pipeline};
 use crate::vk::sync::{Barriers, State};
 use crate::vk::timer::GpuTimer;
@@ -93,6 +93,19 @@ impl Recorder<'_> {
     pub fn input(&self, view: vk::ImageView) -> Descriptor {
         Descriptor::Image(view, self.sampler, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
     }
+}
+
+/// Refuses a workgroup shape for which `pass`'s shared-memory tile (`bytes`) would not
+/// fit the device.
+pub fn check_shared_memory(gpu: &Gpu, pass: &str, bytes: u32) -> Result<()> {
+    let limit = gpu.properties.limits.max_compute_shared_memory_size;
+    if gpu.compute_unsupported.is_none() && bytes > limit {
+        let (wx, wy) = gpu.workgroup;
+        return Err(Error::InvalidParameter(format!(
+            "--workgroup {wx}x{wy}: {pass} would need {bytes} bytes of shared memory, the device has {limit}"
+        )));
+    }
+    Ok(())
 }
 
 /// A pass with both backends: a full-screen draw and its compute twin (same GLSL
