@@ -86,7 +86,7 @@ fn check_backend(
             ));
             save_error_image(&got, &want.ao, &path);
             println!("per-pixel error (x16) written to {}", path.display());
-            diagnose(&r, &got, &want, &view_z, mode);
+            diagnose(&r, &got, &want, &view_z, (backend, mode));
         }
         assert!(e.mean <= MEAN_TOL, "mean error {}/255", e.mean);
         assert!(e.over_2 <= OVER_2_TOL, "{}% of pixels over 2/255", e.over_2 * 100.0);
@@ -96,7 +96,7 @@ fn check_backend(
 }
 
 /// Prints what the GPU and the reference saw at the worst pixel.
-fn diagnose(r: &Renderer, got: &Grid<[u8; 4]>, want: &reference::Reference, view_z: &Grid<f32>, mode: Mode) {
+fn diagnose(r: &Renderer, got: &Grid<[u8; 4]>, want: &reference::Reference, view_z: &Grid<f32>, (backend, mode): (Backend, Mode)) {
     let (i, _) = got
         .data
         .iter()
@@ -111,7 +111,13 @@ fn diagnose(r: &Renderer, got: &Grid<[u8; 4]>, want: &reference::Reference, view
     let zs: Vec<f32> = [(0, 0), (1, 0), (-1, 0), (0, 1), (0, -1)].iter().map(|(dx, dy)| view_z.clamped(x + dx, y + dy)).collect();
     println!("  view z at the pixel and its 4 neighbours: {zs:?}");
     if mode == Mode::Deinterleaved {
-        println!("  normal GPU {:?}, reference {:?}", read_rgba8(r, &r.targets.normals).at(x, y), want.normals.at(x, y));
+        // The compute default keeps its normals in layers only.
+        let normal = if backend == Backend::Compute {
+            read_rgba8_layer(r, &r.targets.layer_normals, ((y & 3) * 4 + (x & 3)) as u32).at(x >> 2, y >> 2)
+        } else {
+            read_rgba8(r, &r.targets.normals).at(x, y)
+        };
+        println!("  normal GPU {normal:?}, reference {:?}", want.normals.at(x, y));
     }
 }
 

@@ -95,10 +95,10 @@ impl Renderer {
 
     /// Fails when this device cannot run `backend`.
     pub fn check_backend(&self, backend: Backend) -> Result<()> {
-        match (backend, &self.gpu.compute_unsupported) {
-            (Backend::Compute, Some(missing)) => Err(crate::Error::DeviceUnsupported {
+        match (backend.is_compute(), &self.gpu.compute_unsupported) {
+            (true, Some(missing)) => Err(crate::Error::DeviceUnsupported {
                 name: self.gpu.choice.name.clone(),
-                missing: format!("{missing} (for --backend compute)"),
+                missing: format!("{missing} (for --backend {})", backend.name()),
             }),
             _ => Ok(()),
         }

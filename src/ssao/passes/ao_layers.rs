@@ -53,7 +53,7 @@ impl AoLayersPass {
             let inputs = [rec.input(layer_z.layer_view(layer)), rec.input(normals.view)];
             let out = layer_ao.layer_view(layer);
             rec.detail_scope(&format!("ao layer {layer:02}"), |rec| {
-                self.per_layer.run(rec, (&[out], out, 1), layer_ao.extent(), &inputs, &constants);
+                self.per_layer.run(rec, (&[out], out), layer_ao.extent(), &inputs, &constants);
             });
         }
     }

@@ -143,19 +143,18 @@ impl Pass {
         Pipeline::compute(gpu, name, code, &bindings).map(Some)
     }
 
-    /// Writes `out` from `inputs`: `out` is the views the raster draw renders to, the
-    /// storage view the compute dispatch writes (a single layer, or an array), and the
-    /// dispatch's depth (1, or 16 for one dispatch over every layer).
+    /// Writes `out` from `inputs`: `out` is the views the raster draw renders to and the
+    /// storage view the compute dispatch writes.
     pub fn run(
         &self,
         rec: &Recorder,
-        out: (&[vk::ImageView], vk::ImageView, u32),
+        out: (&[vk::ImageView], vk::ImageView),
         extent: vk::Extent2D,
         inputs: &[Descriptor],
         c: &PassConstants,
     ) {
         match (rec.backend.is_compute(), &self.raster) {
-            (true, _) => self.dispatch(rec, &[out.1], (extent, out.2), inputs, c),
+            (true, _) => self.dispatch(rec, &[out.1], (extent, 1), inputs, c),
             (false, Some(raster)) => raster.draw(rec, out.0, extent, inputs, c),
             (false, None) => unreachable!("a compute-only pass has its own raster form"),
         }
@@ -182,7 +181,7 @@ impl Pass {
 
     /// The common case: one output image, the same view for both backends.
     pub fn run_into(&self, rec: &Recorder, out: &Image, inputs: &[Descriptor], c: &PassConstants) {
-        self.run(rec, (&[out.view], out.view, 1), out.extent(), inputs, c);
+        self.run(rec, (&[out.view], out.view), out.extent(), inputs, c);
     }
 }
 
