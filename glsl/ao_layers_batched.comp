@@ -1,22 +1,22 @@
 #version 450
 #include "common.glsl"
-#include "pass/ao_layer.glsl"
-// The compute default: all 16 layer passes in one dispatch (z = layer): each workgroup still reads one layer
-// only, with that layer's jitter, taken from the 4x4 jitter table, and the normals come
+// The fused compute schedule's layer passes: every layer in one dispatch (z = layer). Each
+// workgroup still reads one layer only, with that layer's jitter, and the normals come
 // deinterleaved too (normals_deinterleave.comp), so that neighbouring threads read
 // neighbouring texels for them as well.
-// Workgroup size: specialisation constants 0 and 1 (the Gpu's --workgroup, 16x16 by default).
+// Workgroup size: specialisation constants 0 and 1, set by the renderer.
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
 layout(set = 0, binding = 0) uniform sampler2DArray layer_z_array;
 layout(set = 0, binding = 1) uniform sampler2DArray layer_normals;
 layout(set = 0, binding = 2) uniform sampler2D jitter_tex;
 layout(set = 0, binding = 3, r16f) uniform writeonly image2DArray out_layers;
+#include "layer_ao.glsl"
 float layer_z_at(ivec2 q) { return texelFetch(layer_z_array, ivec3(q, g_layer), 0).r; }
 vec3 layer_normal(ivec2 q, ivec2 px) { return texelFetch(layer_normals, ivec3(q, g_layer), 0).xyz * 2.0 - 1.0; }
 void main() {
     ivec3 q = ivec3(gl_GlobalInvocationID);
     if (any(greaterThanEqual(q.xy, imageSize(out_layers).xy))) return;
     g_layer = q.z;
-    g_jitter = (pc.flags & FLAG_RANDOMIZE) != 0 ? texelFetch(jitter_tex, ivec2(q.z & 3, q.z >> 2), 0) : vec4(1.0, 0.0, 1.0, 1.0);
-    imageStore(out_layers, q, vec4(ao_layer(q.xy)));
+    g_jitter = layer_jitter(jitter_tex, q.xy);
+    imageStore(out_layers, q, vec4(layer_ao(q.xy)));
 }

@@ -109,8 +109,12 @@ impl AoArgs {
 pub struct FrameArgs {
     #[arg(long, value_enum, default_value = "deinterleaved")]
     pub mode: Mode,
-    /// raster (the paper's method), compute (the same passes as compute dispatches) or
-    /// compute-per-layer; the viewer draws the last pass into the swapchain either way.
+    /// The mode `--show diff` compares with (default: full, or deinterleaved for full).
+    #[arg(long, value_enum)]
+    pub against: Option<Mode>,
+    /// raster (the paper's method), compute (the same passes as compute dispatches, fused
+    /// where shared memory saves fetches) or compute-per-layer (compute in the paper's
+    /// shape); the viewer draws the last pass into the swapchain either way.
     #[arg(long, value_enum, default_value = "raster")]
     pub backend: Backend,
     #[arg(long, value_enum, default_value = "ao")]
@@ -128,7 +132,8 @@ impl FrameArgs {
     }
 
     pub fn settings(&self, params: AoParams, camera: Camera) -> FrameSettings {
-        FrameSettings { mode: self.mode, backend: self.backend, show: self.show, params, camera, poison: false }
+        let against = self.against.unwrap_or(self.mode.default_against());
+        FrameSettings { mode: self.mode, against, backend: self.backend, show: self.show, params, camera, poison: false }
     }
 }
 
@@ -150,9 +155,12 @@ pub struct BenchArgs {
     /// Modes to measure; they alternate frame by frame.
     #[arg(long, value_enum, value_delimiter = ',', default_values_t = [Mode::Full, Mode::Deinterleaved])]
     pub modes: Vec<Mode>,
+    /// The mode every other mode's speed-up is computed against.
+    #[arg(long, value_enum, default_value = "full")]
+    pub baseline: Mode,
     /// Backends to measure (raster, compute, compute-per-layer); they alternate with the modes.
-    #[arg(long, value_enum, value_delimiter = ',', default_values_t = [crate::ssao::Backend::Raster])]
-    pub backends: Vec<crate::ssao::Backend>,
+    #[arg(long, value_enum, value_delimiter = ',', default_values_t = [Backend::Raster])]
+    pub backends: Vec<Backend>,
     /// AO radii to sweep, in metres (default: --radius alone).
     #[arg(long, value_parser = parse_list::<f32>)]
     pub radii: Option<std::vec::Vec<f32>>,

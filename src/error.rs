@@ -36,6 +36,9 @@ pub enum Error {
     Io { context: String, source: std::io::Error },
     #[error("cannot write {path}: {message}")]
     Image { path: PathBuf, message: String },
+    /// A bug: two parts of this program disagree (a shader and the pass that binds it).
+    #[error("internal error: {0}")]
+    Internal(String),
 }
 
 impl Error {

@@ -6,18 +6,33 @@
 //! paper's method), measured with timestamp queries and checked against a CPU reference.
 //!
 //! ## A frame
-//! `ssao::frame::Renderer::record` is the one place that lists the passes:
-//! depth pre-pass -> linear depth -> (full: AO | deinterleaved: normals, 2 x 8-MRT
-//! deinterleave, 16 layer passes, re-interleave) -> blur X -> blur Y -> composite.
-//! Each pass lives in its own file under `ssao/passes/` and owns its pipelines: a
-//! full-screen draw and its compute twin, both compiled from the same GLSL function
-//! (`glsl/include/pass/`), picked per frame by the backend (`ssao::Backend`). The compute
-//! default fuses where shared memory saves fetches (normals with the deinterleave,
-//! re-interleave with both blur axes); the fused shaders call the same functions.
+//! `ssao::frame::Renderer::record_to` is the one place that lists the passes: depth pre-pass
+//! -> linear depth -> the AO stage of the mode -> composite. `Renderer::record_ao` is the one
+//! place that picks, for a (mode, backend), which passes run in which shape on which units:
+//! full resolution (AO, blur) or deinterleaved (normals, deinterleave in draws of up to 8
+//! attachments, one pass per layer, re-interleave, blur), per pass on raster or compute
+//! units, or in the fused compute schedule (normals with the deinterleave, every layer in
+//! one dispatch, re-interleave with both blur axes through shared memory).
 //!
-//! Three front ends share it: `render` (one headless frame to a PNG), `bench` (both modes
-//! alternating, per-pass timestamp times, JSON/CSV/SVG) and `viewer` (a window whose last
-//! pass writes the swapchain image, with the times drawn over the frame).
+//! The interleave geometry (factor, layers, layer size, which layer and texel a pixel is,
+//! the jitter entry of a pixel) is `ssao::interleave::Interleave`, the only place the factor
+//! is spelled; the GLSL gets it as specialisation constants (`glsl/include/interleave.glsl`).
+//!
+//! ## Passes and shaders
+//! build.rs compiles `glsl/`, reflects every SPIR-V module and generates `shaders`: per
+//! program its code, its reflected bindings, and a struct with one field per GLSL binding.
+//! A pass (one file each under `ssao/passes/`) fills that struct once; `vk::record::Recorder`
+//! turns it into both the barriers and the descriptors, so a binding the shader lacks fails
+//! to compile. A pass function in `glsl/include/pass/` is built twice, as a full-screen
+//! fragment shader and as its compute twin (`vk::pass::TwinPass`); the fused compute shaders
+//! call the same functions.
+//!
+//! `vk/` knows nothing of SSAO: the renderer's device needs (formats, 8 attachments, storage
+//! formats, workgroup shape) are `ssao::device`'s, handed to `vk::Gpu` as `Requirements`.
+//!
+//! Three front ends share it: `render` (one headless frame to a PNG), `bench` (modes and
+//! backends alternating, per-pass timestamp times, JSON/CSV/SVG) and `viewer` (a window
+//! whose last pass writes the swapchain image, with the times drawn over the frame).
 //!
 //! ## Ownership and teardown
 //! `vk::Gpu` owns the instance, device and allocator; every other Vulkan object holds an
@@ -26,18 +41,20 @@
 //! a leak, then destroys allocator, device, debug messenger and instance in that order.
 //!
 //! ## Synchronization
-//! Images remember the state of each layer; passes ask `vk::sync::Barriers` for the state
-//! they need next and the resource-state table turns the pair into a synchronization2
-//! barrier. Validation with synchronization validation is the tests' oracle.
+//! Images remember the state of each layer; a pass declares what it reads and writes and
+//! `vk::sync::Barriers` turns each layer's (current, needed) state pair through the
+//! resource-state table into a synchronization2 barrier, batched until the pass records.
+//! Validation with synchronization validation is the tests' oracle.
 //!
 //! ## `unsafe`
-//! Confined to `vk/` and the pass files' command recording; every block is small and
-//! says with a `SAFETY:` comment why it holds.
+//! Confined to `vk/`; every block is small and says with a `SAFETY:` comment why it holds
+//! (`clippy::undocumented_unsafe_blocks` is denied).
 
 pub mod bench;
 pub mod cli;
 pub mod error;
 pub mod scene;
+pub mod shaders;
 pub mod ssao;
 pub mod viewer;
 pub mod vk;

@@ -1,4 +1,4 @@
-//! The command line: `render`, `bench`, `make-scene`. anyhow lives here only.
+//! The command line: `render`, `bench`, `view`, `make-scene`. anyhow lives here only.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -8,7 +8,7 @@ use anyhow::{bail, Context as _};
 use clap::{Args, Parser, Subcommand};
 use deinterleaved_ssao::ssao::compare::agreement;
 use deinterleaved_ssao::ssao::params::parse_size;
-use deinterleaved_ssao::ssao::{Renderer, Show};
+use deinterleaved_ssao::ssao::{Renderer, RendererOptions, Show};
 use deinterleaved_ssao::vk::{readback, Gpu, GpuOptions};
 use deinterleaved_ssao::{scene, viewer};
 
@@ -77,7 +77,16 @@ fn main() -> ExitCode {
 }
 
 fn gpu_options(cli: &Cli) -> GpuOptions {
-    GpuOptions { validate: cli.validate, device: cli.device.clone(), surface_extensions: Vec::new(), workgroup: cli.workgroup }
+    GpuOptions {
+        validate: cli.validate,
+        device: cli.device.clone(),
+        surface_extensions: Vec::new(),
+        requirements: deinterleaved_ssao::ssao::device::requirements(),
+    }
+}
+
+fn renderer_options(cli: &Cli) -> RendererOptions {
+    RendererOptions { workgroup: cli.workgroup.unwrap_or(RendererOptions::default().workgroup), ..RendererOptions::default() }
 }
 
 fn run(cli: &Cli) -> anyhow::Result<()> {
@@ -87,18 +96,22 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
             println!("wrote {}", path.display());
             Ok(())
         }
-        Command::Render(args) => with_gpu(cli, |gpu| render(gpu, args)),
+        Command::Render(args) => with_gpu(cli, |gpu| render(gpu, args, &renderer_options(cli))),
         Command::View(args) => {
             let scene = args.scene.load()?;
             let event_loop = viewer::new_event_loop()?;
             let mut options = gpu_options(cli);
             options.surface_extensions = viewer::surface_extensions(&event_loop)?;
-            with_gpu_options(&options, |gpu| viewer::run(gpu, event_loop, &scene, args).map_err(anyhow::Error::from))
+            with_gpu_options(&options, |gpu| {
+                viewer::run(gpu, event_loop, &scene, args, &renderer_options(cli)).map_err(anyhow::Error::from)
+            })
         }
         Command::Bench(args) => {
             let scene = args.scene.load()?;
             let camera = args.scene.camera(&scene)?;
-            with_gpu(cli, |gpu| deinterleaved_ssao::bench::run(gpu, &scene, camera, args).map_err(anyhow::Error::from))
+            with_gpu(cli, |gpu| {
+                deinterleaved_ssao::bench::run(gpu, &scene, camera, args, &renderer_options(cli)).map_err(anyhow::Error::from)
+            })
         }
     }
 }
@@ -122,12 +135,12 @@ fn with_gpu_options(options: &GpuOptions, f: impl FnOnce(&Arc<Gpu>) -> anyhow::R
     Ok(())
 }
 
-fn render(gpu: &Arc<Gpu>, args: &RenderArgs) -> anyhow::Result<()> {
+fn render(gpu: &Arc<Gpu>, args: &RenderArgs, options: &RendererOptions) -> anyhow::Result<()> {
     let params = args.frame.validated()?;
     let scene = args.scene.load()?;
     let camera = args.scene.camera(&scene)?;
     let (width, height) = args.size;
-    let renderer = Renderer::new(gpu, &scene, width, height)?;
+    let renderer = Renderer::with_options(gpu, &scene, width, height, options)?;
     let settings = args.frame.settings(params, camera);
     renderer.render(&settings)?;
     let rgba = match settings.show {
@@ -140,7 +153,8 @@ fn render(gpu: &Arc<Gpu>, args: &RenderArgs) -> anyhow::Result<()> {
     if settings.show == Show::Diff {
         let power = settings.params.power;
         let g = agreement(&renderer.read_final_ao(0, power)?, &renderer.read_final_ao(1, power)?);
-        println!("full vs deinterleaved: PSNR {:.2} dB, max difference {:.4}, mean {:.5}", g.psnr_db, g.max_diff, g.mean_diff);
+        let (a, b) = (settings.against.name(), settings.mode.name());
+        println!("{a} vs {b}: PSNR {:.2} dB, max difference {:.4}, mean {:.5}", g.psnr_db, g.max_diff, g.mean_diff);
     }
     Ok(())
 }

@@ -1,6 +1,7 @@
-//! The two modes agree as the paper says ("looks very close"): a PSNR floor and a bound on
-//! the largest difference, with blur on, on Sibenik at 1920x1080 and on the default scene.
-//! They differ because deinterleaved samples snap to quarter-resolution texels.
+//! Every mode agrees with the full-resolution baseline as the paper says ("looks very
+//! close"): a PSNR floor and a bound on the largest difference, with blur on, on Sibenik at
+//! 1920x1080 and on the default scene. Deinterleaved modes differ because their samples
+//! snap to layer texels.
 
 mod common;
 
@@ -13,21 +14,24 @@ fn modes_agree(scene: &Scene, camera: Camera, width: u32, height: u32, min_psnr:
     with_gpu(|gpu| {
         let r = Renderer::new(gpu, scene, width, height).expect("renderer");
         let params = AoParams::default();
-        let mut finals = Vec::new();
-        for mode in Mode::ALL {
+        let final_ao = |mode| {
             r.render(&settings(mode, camera, params.clone())).expect("render");
-            finals.push(r.read_final_ao(0, params.power).expect("readback"));
+            r.read_final_ao(0, params.power).expect("readback")
+        };
+        let full = final_ao(Mode::Full);
+        for mode in Mode::ALL.into_iter().filter(|&m| m != Mode::Full) {
+            let g = agreement(&full, &final_ao(mode));
+            println!(
+                "{}: {width}x{height}: PSNR {:.2} dB, max |full - {}| {:.4}, mean {:.5}",
+                scene.path.display(),
+                g.psnr_db,
+                mode.name(),
+                g.max_diff,
+                g.mean_diff
+            );
+            assert!(g.psnr_db >= min_psnr, "{}: PSNR {} dB below {min_psnr}", mode.name(), g.psnr_db);
+            assert!(g.max_diff <= max_diff, "{}: max difference {} above {max_diff}", mode.name(), g.max_diff);
         }
-        let g = agreement(&finals[0], &finals[1]);
-        println!(
-            "{}: {width}x{height}: PSNR {:.2} dB, max |full - deinterleaved| {:.4}, mean {:.5}",
-            scene.path.display(),
-            g.psnr_db,
-            g.max_diff,
-            g.mean_diff
-        );
-        assert!(g.psnr_db >= min_psnr, "PSNR {} dB below {min_psnr}", g.psnr_db);
-        assert!(g.max_diff <= max_diff, "max difference {} above {max_diff}", g.max_diff);
     });
 }
 

@@ -1,5 +1,5 @@
-//! The GPU output of each mode, on every backend (raster, compute, compute-per-layer), against the CPU
-//! reference, at odd sizes, blur on and off, with every intermediate image poisoned (NaN)
+//! The GPU output of each mode, on every backend (raster, compute, compute-per-layer), against
+//! the CPU reference, at odd sizes, blur on and off, with every intermediate image poisoned (NaN)
 //! before the frame.
 //!
 //! Tolerance, per pixel of the 8-bit output against the reference in f32: mean error
@@ -15,15 +15,15 @@ mod common;
 use common::*;
 use deinterleaved_ssao::scene::Camera;
 use deinterleaved_ssao::ssao::reference::{self, Grid};
-use deinterleaved_ssao::ssao::{AoParams, Backend, FrameSettings, Mode, Renderer};
+use deinterleaved_ssao::ssao::{AoParams, Backend, FrameSettings, Interleave, Mode, Renderer};
 
 const MEAN_TOL: f32 = 0.5;
 const OVER_2_TOL: f32 = 1e-4;
 const MAX_TOL: f32 = 8.0;
 
-/// Both backends, each against the reference.
+/// Every backend, each against the reference.
 fn check(mode: Mode, width: u32, height: u32, params: AoParams, scene: &deinterleaved_ssao::scene::Scene, camera: Camera) {
-    for backend in [Backend::Raster, Backend::Compute, Backend::ComputePerLayer] {
+    for backend in [Backend::Raster, Backend::FusedCompute, Backend::ComputePerPass] {
         check_backend(backend, mode, width, height, params.clone(), scene, camera);
     }
 }
@@ -49,12 +49,16 @@ fn check_backend(
         for (i, (g, w)) in view_z.data.iter().zip(&want.view_z.data).enumerate() {
             assert!((g - w).abs() <= w.abs() * 1e-5, "view z at {i}: GPU {g}, reference {w}");
         }
-        if mode == Mode::Deinterleaved {
-            // The compute default keeps its normals deinterleaved: compare them layer by
-            // layer, edge texels included.
-            let (got, wanted) = if backend == Backend::Compute {
-                let layers = (0..16).map(|i| read_rgba8_layer(&r, &r.targets.layer_normals, i));
-                (layers.flat_map(|l| l.data).collect(), reference::deinterleave(&want.normals).into_iter().flat_map(|l| l.data).collect())
+        if let Some(il) = mode.interleave() {
+            let lt = r.targets.layers(il).expect("layer targets");
+            // The fused compute schedule keeps its normals deinterleaved: compare them layer
+            // by layer, edge texels included.
+            let (got, wanted) = if backend == Backend::FusedCompute {
+                let layers = (0..il.layers()).map(|i| read_rgba8_layer(&r, &lt.normals, i));
+                (
+                    layers.flat_map(|l| l.data).collect(),
+                    reference::deinterleave(&want.normals, il).into_iter().flat_map(|l| l.data).collect(),
+                )
             } else {
                 (read_rgba8(&r, &r.targets.normals).data, want.normals.data.clone())
             };
@@ -62,9 +66,9 @@ fn check_backend(
             let off = got.iter().zip(&wanted).filter(|(g, w)| g.iter().zip(w.iter()).any(|(a, b)| a.abs_diff(*b) > 1)).count();
             assert!(off as f32 <= got.len() as f32 * 0.001, "{off} normals differ by more than 1/255");
             // The deinterleaved depth is an exact copy of view z, layer by layer.
-            let layers = reference::deinterleave(&view_z);
+            let layers = reference::deinterleave(&view_z, il);
             for (i, layer) in layers.iter().enumerate() {
-                assert_eq!(&read_f32(&r, &r.targets.layer_z, i as u32), layer, "depth layer {i}");
+                assert_eq!(&read_f32(&r, &lt.z, i as u32), layer, "depth layer {i}");
             }
         }
         let got = read_rgba8(&r, &r.targets.output);
@@ -110,10 +114,12 @@ fn diagnose(r: &Renderer, got: &Grid<[u8; 4]>, want: &reference::Reference, view
     println!("  GPU ao_z {:?}, reference ao_z (before blur) {:?}", ao_z.at(x, y), want.ao_z.at(x, y));
     let zs: Vec<f32> = [(0, 0), (1, 0), (-1, 0), (0, 1), (0, -1)].iter().map(|(dx, dy)| view_z.clamped(x + dx, y + dy)).collect();
     println!("  view z at the pixel and its 4 neighbours: {zs:?}");
-    if mode == Mode::Deinterleaved {
-        // The compute default keeps its normals in layers only.
-        let normal = if backend == Backend::Compute {
-            read_rgba8_layer(r, &r.targets.layer_normals, ((y & 3) * 4 + (x & 3)) as u32).at(x >> 2, y >> 2)
+    if let Some(il) = mode.interleave() {
+        // The fused compute schedule keeps its normals in layers only.
+        let normal = if backend == Backend::FusedCompute {
+            let (qx, qy) = il.texel_of(x as u32, y as u32);
+            read_rgba8_layer(r, &r.targets.layers(il).expect("layer targets").normals, il.layer_of(x as u32, y as u32))
+                .at(qx as i32, qy as i32)
         } else {
             read_rgba8(r, &r.targets.normals).at(x, y)
         };
@@ -179,15 +185,16 @@ fn deinterleaved_matches_reference_on_sibenik() {
 
 #[test]
 fn deinterleave_then_reinterleave_is_the_identity() {
-    for (w, h) in [(1, 1), (3, 2), (4, 4), (7, 5), (17, 9), (64, 33)] {
-        let full = Grid::from_fn(w, h, |x, y| y * 1000 + x);
-        let layers = reference::deinterleave(&full);
-        assert_eq!(layers.len(), 16);
-        assert!(layers.iter().all(|l| (l.width, l.height) == (w.div_ceil(4), h.div_ceil(4))));
-        assert_eq!(reference::reinterleave(&layers, w, h), full, "{w}x{h}");
-        // Layer i holds (4*qx + i%4, 4*qy + i/4).
-        if w >= 8 && h >= 2 {
-            assert_eq!(layers[6].at(1, 0), full.at(4 + 2, 1));
+    for il in Interleave::all() {
+        for (w, h) in [(1, 1), (3, 2), (4, 4), (7, 5), (17, 9), (64, 33)] {
+            let full = Grid::from_fn(w, h, |x, y| y * 1000 + x);
+            let layers = reference::deinterleave(&full, il);
+            assert_eq!(layers.len() as u32, il.layers());
+            assert!(layers.iter().all(|l| (l.width, l.height) == il.layer_size(w, h)));
+            assert_eq!(reference::reinterleave(&layers, w, h, il), full, "{il} {w}x{h}");
         }
     }
+    // Factor 4: layer i holds (4*qx + i%4, 4*qy + i/4).
+    let full = Grid::from_fn(17, 9, |x, y| y * 1000 + x);
+    assert_eq!(reference::deinterleave(&full, Interleave::finest())[6].at(1, 0), full.at(4 + 2, 1));
 }

@@ -7,8 +7,7 @@ use deinterleaved_ssao::vk::{commands::CommandPool, Gpu, GpuOptions, Image, Imag
 
 fn validated_gpu() -> std::sync::Arc<Gpu> {
     let device = std::env::var("DSSAO_TEST_DEVICE").unwrap_or_else(|_| "llvmpipe".into());
-    Gpu::new(&GpuOptions { validate: true, device: Some(device), surface_extensions: vec![], workgroup: None })
-        .expect("a validated Vulkan device")
+    Gpu::new(&GpuOptions { validate: true, device: Some(device), ..Default::default() }).expect("a validated Vulkan device")
 }
 
 #[test]
@@ -26,7 +25,7 @@ fn synchronization_validation_catches_a_missing_barrier() {
             // the image is live and in TRANSFER_DST_OPTIMAL.
             unsafe {
                 for _ in 0..2 {
-                    gpu.device.cmd_clear_color_image(cmd, image.raw, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &value, &[image.range(0, 1)]);
+                    gpu.device.cmd_clear_color_image(cmd, image.raw, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &value, &[image.range(0..1)]);
                 }
             }
             Ok(())

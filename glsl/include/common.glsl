@@ -8,7 +8,7 @@ layout(push_constant) uniform Push {
     vec2 full_size;
     vec2 inv_full_size;
     vec2 tan_half;         // tan(fov/2) on x and y
-    vec2 quarter_size;     // ceil(full_size / 4)
+    vec2 layer_size;       // a layer pass's layer size (src/ssao/interleave.rs)
     vec4 jitter;           // the per-pass jitter of a deinterleaved layer pass
     float radius;          // R, in view units
     float neg_inv_r2;      // -1 / R^2

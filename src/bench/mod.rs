@@ -1,6 +1,7 @@
-//! The headless benchmark: both modes in one run, alternating frame by frame so that
-//! clock and thermal drift hit both alike; per-pass GPU times from timestamp queries,
-//! read from each frame-in-flight's pool only after its fence, so the queue never waits.
+//! The headless benchmark: every requested mode and backend in one run, alternating frame
+//! by frame so that clock and thermal drift hit them alike; per-pass GPU times from
+//! timestamp queries, read from each frame-in-flight's pool only after its fence, so the
+//! queue never waits.
 
 pub mod plot;
 pub mod report;
@@ -12,7 +13,7 @@ use std::sync::Arc;
 use crate::cli::BenchArgs;
 use crate::error::Result;
 use crate::scene::{Camera, Scene};
-use crate::ssao::{Backend, FrameSettings, Mode, Renderer, Show};
+use crate::ssao::{Backend, FrameSettings, Mode, Renderer, RendererOptions, Show};
 use crate::vk::commands::FrameSlot;
 use crate::vk::timer::{GpuTimer, ScopeTime};
 use crate::vk::Gpu;
@@ -24,10 +25,10 @@ const TIMESTAMPS_PER_FRAME: u32 = 128;
 /// What is measured: a backend and a mode.
 pub type Variant = (Backend, Mode);
 
-/// Every measured frame's scope times, per variant.
-type Samples = BTreeMap<Variant, Vec<Vec<ScopeTime>>>;
+/// Every measured frame's scope times, and the GPU memory its images take, per variant.
+type Samples = BTreeMap<Variant, (Vec<Vec<ScopeTime>>, u64)>;
 
-pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs) -> Result<()> {
+pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, options: &RendererOptions) -> Result<()> {
     let base = args.ao.params();
     base.validate()?;
     let radii = args.radii.clone().unwrap_or_else(|| vec![base.radius]);
@@ -54,7 +55,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs) -> R
 
     let mut results = Vec::new();
     for &(width, height) in &args.sizes {
-        let renderer = Renderer::new(gpu, scene, width, height)?;
+        let renderer = Renderer::with_options(gpu, scene, width, height, options)?;
         for &backend in &args.backends {
             renderer.check_backend(backend)?;
         }
@@ -62,8 +63,8 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs) -> R
             progress.set_message(format!("{width}x{height}, radius {radius} m"));
             let params = crate::ssao::AoParams { radius, ..base.clone() };
             let samples = measure(&renderer, &params, camera, &variants, args, &progress)?;
-            for ((backend, mode), frames) in samples {
-                results.push(RunResult::new((width, height), radius, (backend, mode), renderer.targets.memory_for(mode, backend), &frames));
+            for ((backend, mode), (frames, memory)) in samples {
+                results.push(RunResult::new((width, height), radius, (backend, mode), memory, &frames));
             }
         }
     }
@@ -103,12 +104,12 @@ fn measure(
         slots.push((FrameSlot::new(&renderer.pool)?, timer, None::<(Variant, bool)>));
     }
     let per_variant = args.warmup + args.frames;
-    let mut samples: Samples = variants.iter().map(|&v| (v, Vec::new())).collect();
+    let mut samples: Samples = variants.iter().map(|&v| (v, (Vec::new(), 0))).collect();
     let collect = |slot: &(FrameSlot, GpuTimer, Option<(Variant, bool)>), samples: &mut Samples| -> Result<()> {
         if let Some((variant, measured)) = slot.2 {
             let times = slot.1.results()?;
             if measured {
-                samples.entry(variant).or_default().push(times);
+                samples.entry(variant).or_default().0.push(times);
             }
         }
         Ok(())
@@ -120,8 +121,9 @@ fn measure(
         // begin() waits for this slot's previous frame, whose timings are then final.
         let cmd = slot.0.begin()?;
         collect(slot, &mut samples)?;
-        let settings = FrameSettings { mode, backend, show: Show::Ao, params: params.clone(), camera, poison: false };
-        renderer.record(cmd, &settings, Some(&mut slot.1));
+        let settings = FrameSettings { mode, against: mode, backend, show: Show::Ao, params: params.clone(), camera, poison: false };
+        let footprint = renderer.record(cmd, &settings, Some(&mut slot.1))?;
+        samples.entry((backend, mode)).or_default().1 = footprint.memory_bytes;
         slot.0.submit(&[], &[])?;
         slot.2 = Some(((backend, mode), measured));
         progress.inc(1);

@@ -32,9 +32,12 @@ pub fn write_svg(report: &Report, path: &Path) -> Result<()> {
     let mut backends: Vec<Backend> = r.iter().map(|x| x.backend).collect();
     backends.sort();
     backends.dedup();
+    let mut modes: Vec<Mode> = r.iter().map(|x| x.mode).collect();
+    modes.sort();
+    modes.dedup();
     let series = sizes.iter().flat_map(|&s| backends.iter().map(move |&b| (s, b)));
     for (si, ((w, h), backend)) in series.enumerate() {
-        for mode in Mode::ALL {
+        for &mode in &modes {
             let mut points: Vec<(f32, f64)> = r
                 .iter()
                 .filter(|x| x.mode == mode && x.backend == backend && (x.width, x.height) == (w, h))
@@ -45,7 +48,7 @@ pub fn write_svg(report: &Report, path: &Path) -> Result<()> {
             }
             points.sort_by(|a, b| a.0.total_cmp(&b.0));
             let color = Palette99::pick(si);
-            let style = if mode == Mode::Full { color.stroke_width(2) } else { color.stroke_width(1) };
+            let style = if mode == report.baseline { color.stroke_width(2) } else { color.stroke_width(1) };
             let label = format!("{} {} {w}x{h}", backend.name(), mode.name());
             chart
                 .draw_series(LineSeries::new(points.clone(), style))
@@ -53,7 +56,7 @@ pub fn write_svg(report: &Report, path: &Path) -> Result<()> {
                 .label(label)
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
             let marker = move |p: (f32, f64)| -> DynElement<SVGBackend, (f32, f64)> {
-                if mode == Mode::Full {
+                if mode == report.baseline {
                     Circle::new(p, 4, color.filled()).into_dyn()
                 } else {
                     TriangleMarker::new(p, 5, color.filled()).into_dyn()

@@ -7,12 +7,11 @@ use super::stats::Stats;
 use crate::cli::BenchArgs;
 use crate::error::{Error, Result};
 use crate::scene::{Camera, Scene};
+use crate::ssao::frame::{ao_stage_scope, BEFORE_AO};
 use crate::ssao::{AoParams, Backend, Mode};
 use crate::vk::context::DeviceChoice;
 use crate::vk::timer::{ScopeTime, FRAME};
 use crate::vk::Gpu;
-
-pub const BEFORE_AO: [&str; 2] = ["depth pre-pass", "linear depth"];
 
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct PassResult {
@@ -30,6 +29,7 @@ pub struct RunResult {
     pub radius_m: f32,
     pub backend: Backend,
     pub mode: Mode,
+    /// GPU memory of every image this variant's frame reads or writes.
     pub gpu_memory_bytes: u64,
     pub passes: Vec<PassResult>,
     /// Everything after the linear depth, per frame.
@@ -43,13 +43,6 @@ pub struct RunResult {
 
 fn scope_ms(frame: &[ScopeTime], name: &str) -> f64 {
     frame.iter().filter(|s| s.name == name).map(|s| s.ms).sum()
-}
-
-pub fn ao_stage_name(mode: Mode) -> &'static str {
-    match mode {
-        Mode::Full => "ao full-res",
-        Mode::Deinterleaved => "ao 16 layers",
-    }
 }
 
 impl RunResult {
@@ -75,7 +68,8 @@ impl RunResult {
             .collect();
         let frame = Stats::of(&series(&|fr| scope_ms(fr, FRAME)));
         let ao_pipeline = Stats::of(&series(&|fr| scope_ms(fr, FRAME) - BEFORE_AO.iter().map(|n| scope_ms(fr, n)).sum::<f64>()));
-        let ao_stage = Stats::of(&series(&|fr| scope_ms(fr, ao_stage_name(mode))));
+        let stage = ao_stage_scope(mode);
+        let ao_stage = Stats::of(&series(&|fr| scope_ms(fr, &stage)));
         let attributed: f64 = passes.iter().filter(|p| p.depth == 1).map(|p| p.stats.mean_ms).sum();
         RunResult {
             width,
@@ -96,15 +90,18 @@ impl RunResult {
 /// Formats one table cell of a run.
 type CellFn<'a> = dyn Fn(&RunResult) -> String + 'a;
 
+/// How much faster a mode runs than the baseline mode, on one backend, size and radius.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Ratio {
     pub width: u32,
     pub height: u32,
     pub radius_m: f32,
     pub backend: Backend,
-    /// full / deinterleaved, medians of the AO passes alone.
+    pub baseline: Mode,
+    pub mode: Mode,
+    /// baseline / mode, medians of the AO passes alone.
     pub ao_stage: f64,
-    /// full / deinterleaved, medians of everything after the linear depth.
+    /// baseline / mode, medians of everything after the linear depth.
     pub ao_pipeline: f64,
 }
 
@@ -119,6 +116,8 @@ pub struct Report {
     pub warmup_frames: u32,
     pub measured_frames: u32,
     pub git_commit: String,
+    /// The mode every other mode's ratios are against.
+    pub baseline: Mode,
     pub results: Vec<RunResult>,
     pub ratios: Vec<Ratio>,
 }
@@ -126,17 +125,19 @@ pub struct Report {
 impl Report {
     pub fn new(gpu: &Gpu, scene: &Scene, camera: Camera, params: &AoParams, args: &BenchArgs, results: Vec<RunResult>) -> Report {
         let mut ratios = Vec::new();
-        for full in results.iter().filter(|r| r.mode == Mode::Full) {
+        for base in results.iter().filter(|r| r.mode == args.baseline) {
             let same =
-                |r: &&RunResult| (r.backend, r.width, r.height, r.radius_m) == (full.backend, full.width, full.height, full.radius_m);
-            if let Some(d) = results.iter().filter(same).find(|r| r.mode == Mode::Deinterleaved) {
+                |r: &&RunResult| (r.backend, r.width, r.height, r.radius_m) == (base.backend, base.width, base.height, base.radius_m);
+            for other in results.iter().filter(same).filter(|r| r.mode != args.baseline) {
                 ratios.push(Ratio {
-                    width: full.width,
-                    height: full.height,
-                    radius_m: full.radius_m,
-                    backend: full.backend,
-                    ao_stage: full.ao_stage.median_ms / d.ao_stage.median_ms,
-                    ao_pipeline: full.ao_pipeline.median_ms / d.ao_pipeline.median_ms,
+                    width: base.width,
+                    height: base.height,
+                    radius_m: base.radius_m,
+                    backend: base.backend,
+                    baseline: base.mode,
+                    mode: other.mode,
+                    ao_stage: base.ao_stage.median_ms / other.ao_stage.median_ms,
+                    ao_pipeline: base.ao_pipeline.median_ms / other.ao_pipeline.median_ms,
                 });
             }
         }
@@ -150,6 +151,7 @@ impl Report {
             warmup_frames: args.warmup,
             measured_frames: args.frames,
             git_commit: env!("GIT_COMMIT").to_string(),
+            baseline: args.baseline,
             results,
             ratios,
         }
@@ -220,9 +222,9 @@ impl Report {
                 }
                 let _ = writeln!(out, "{line}");
             }
-            for ratio in self.ratios.iter().filter(|q| (q.width, q.height, q.radius_m) == (w, h, radius)) {
-                let (backend, stage, pipeline) = (ratio.backend.name(), ratio.ao_stage, ratio.ao_pipeline);
-                let _ = writeln!(out, "{backend}: full / deinterleaved: AO stage {stage:.2}x, AO pipeline {pipeline:.2}x");
+            for q in self.ratios.iter().filter(|q| (q.width, q.height, q.radius_m) == (w, h, radius)) {
+                let (backend, base, mode) = (q.backend.name(), q.baseline.name(), q.mode.name());
+                let _ = writeln!(out, "{backend}: {base} / {mode}: AO stage {:.2}x, AO pipeline {:.2}x", q.ao_stage, q.ao_pipeline);
             }
         }
         out

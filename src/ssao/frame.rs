@@ -1,27 +1,37 @@
-//! The renderer and `record()`, the one place where a frame's sequence of passes is read.
+//! The renderer and its frame. `record_to` is the one place that lists a frame's passes;
+//! `record_ao` is the one place that picks, for a mode and a backend, which passes run, in
+//! which shape and on which units. No pass decides that for itself.
 
 use std::sync::Arc;
 
 use ash::vk;
 
-use super::jitter::{self, JitterTable};
-use super::params::{AoParams, Backend, Mode, PassConstants, Show};
-use super::passes::blur::{self, TileSource};
-use super::passes::{ao_full, ao_layers, composite, deinterleave, depth, linearize, normals, normals_deinterleave, reinterleave, Recorder};
-use super::targets::{Targets, OUTPUT_FORMAT};
-use crate::error::Result;
+use super::device::{self, DEFAULT_WORKGROUP};
+use super::interleave::{Interleave, JITTER_SIZE};
+use super::jitter::JitterTable;
+use super::params::{AoParams, Backend, Mode, PassConstants, Schedule, Show};
+use super::passes::ao_layers::{AoLayersPass, LayerInputs};
+use super::passes::blur::{Axis, BlurPass};
+use super::passes::{
+    ao_full, composite, deinterleave, depth, linearize, normals, normals_deinterleave, reinterleave, reinterleave_blur, Builder,
+};
+use super::targets::{Targets, JITTER_FORMAT, OUTPUT_FORMAT};
+use crate::error::{Error, Result};
 use crate::scene::{Camera, Scene};
 use crate::vk::commands::CommandPool;
 use crate::vk::memory::Sampler;
-use crate::vk::readback;
-use crate::vk::sync::{Barriers, State};
+use crate::vk::pass::Units;
+use crate::vk::record::Recorder;
+use crate::vk::sync::State;
 use crate::vk::timer::GpuTimer;
-use crate::vk::{Gpu, Image};
+use crate::vk::{readback, upload, Gpu, Image, ImageDesc};
 
 /// What one frame computes.
 #[derive(Clone, Debug)]
 pub struct FrameSettings {
     pub mode: Mode,
+    /// The mode that `Show::Diff` compares `mode` with.
+    pub against: Mode,
     pub backend: Backend,
     pub show: Show,
     pub params: AoParams,
@@ -31,54 +41,124 @@ pub struct FrameSettings {
     pub poison: bool,
 }
 
+/// How a renderer is built.
+#[derive(Clone, Copy, Debug)]
+pub struct RendererOptions {
+    /// The format the last pass writes (a swapchain's, in the viewer).
+    pub output_format: vk::Format,
+    /// The compute passes' workgroup shape.
+    pub workgroup: (u32, u32),
+}
+
+impl Default for RendererOptions {
+    fn default() -> Self {
+        RendererOptions { output_format: OUTPUT_FORMAT, workgroup: DEFAULT_WORKGROUP }
+    }
+}
+
+/// What a recorded frame used.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FrameFootprint {
+    /// GPU memory of every image the frame's passes read or wrote.
+    pub memory_bytes: u64,
+}
+
+/// The timer scope of a mode's AO passes (the "AO stage" of the benchmark).
+pub fn ao_stage_scope(mode: Mode) -> String {
+    match mode.interleave() {
+        None => "ao full-res".into(),
+        Some(il) => format!("ao {} layers", il.layers()),
+    }
+}
+
+/// The timer scopes before the AO pipeline begins.
+pub const BEFORE_AO: [&str; 2] = ["depth pre-pass", "linear depth"];
+
+/// The passes over one interleave factor's layers.
+struct LayeredPasses {
+    interleave: Interleave,
+    deinterleave: deinterleave::DeinterleavePass,
+    normals_deinterleave: normals_deinterleave::NormalsDeinterleavePass,
+    ao_layers: AoLayersPass,
+    reinterleave: reinterleave::ReinterleavePass,
+    reinterleave_blur: reinterleave_blur::ReinterleaveBlurPass,
+}
+
 struct Passes {
     depth: depth::DepthPass,
     linearize: linearize::LinearizePass,
     normals: normals::NormalsPass,
-    normals_deinterleave: normals_deinterleave::NormalsDeinterleavePass,
     ao_full: ao_full::AoFullPass,
-    deinterleave: deinterleave::DeinterleavePass,
-    ao_layers: ao_layers::AoLayersPass,
-    reinterleave: reinterleave::ReinterleavePass,
-    blur: blur::BlurPass,
+    blur: BlurPass,
     composite: composite::CompositePass,
+    layered: Vec<LayeredPasses>,
 }
 
 /// Owns the passes and targets for one scene and size. Fields drop in declaration order:
 /// everything that uses the device goes before the `Gpu` reference.
 pub struct Renderer {
     passes: Passes,
-    /// The randomized jitter table, drawn once.
+    /// The randomized jitter table, drawn once, and as a texture.
     jitter: JitterTable,
+    jitter_texture: Image,
     pub targets: Targets,
-    sampler: Sampler,
     pub pool: CommandPool,
     pub gpu: Arc<Gpu>,
 }
 
 impl Renderer {
     pub fn new(gpu: &Arc<Gpu>, scene: &Scene, width: u32, height: u32) -> Result<Renderer> {
-        Renderer::with_output_format(gpu, scene, width, height, OUTPUT_FORMAT)
+        Renderer::with_options(gpu, scene, width, height, &RendererOptions::default())
     }
 
-    /// A renderer whose last pass writes `output_format` (a swapchain's, in the viewer).
-    pub fn with_output_format(gpu: &Arc<Gpu>, scene: &Scene, width: u32, height: u32, output_format: vk::Format) -> Result<Renderer> {
-        let targets = Targets::new(gpu, width, height)?;
+    pub fn with_options(gpu: &Arc<Gpu>, scene: &Scene, width: u32, height: u32, options: &RendererOptions) -> Result<Renderer> {
+        let compute = gpu.storage_unsupported.is_none();
+        if compute {
+            device::check_workgroup(gpu, options.workgroup)?;
+        }
+        let mut interleaves: Vec<Interleave> = Mode::ALL.iter().filter_map(|m| m.interleave()).collect();
+        interleaves.sort();
+        interleaves.dedup();
+        let targets = Targets::new(gpu, width, height, &interleaves)?;
         let pool = CommandPool::new(gpu)?;
-        let jitter = jitter::table(true);
+        let jitter = JitterTable::randomized();
+        let jitter_texture = Image::new(
+            gpu,
+            ImageDesc::new(
+                "jitter",
+                JITTER_FORMAT,
+                JITTER_SIZE,
+                JITTER_SIZE,
+                vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST,
+            ),
+        )?;
+        // Read by the full-res pass and by the layer passes, on either units.
+        upload::image(gpu, &pool, &jitter_texture, bytemuck::cast_slice(&jitter.0), State::ShaderSampled)?;
+        let sampler = Arc::new(Sampler::nearest(gpu)?);
+        let b = Builder { gpu, sampler: &sampler, workgroup: compute.then_some(options.workgroup) };
+        let layered = interleaves
+            .iter()
+            .map(|&il| {
+                Ok(LayeredPasses {
+                    interleave: il,
+                    deinterleave: deinterleave::DeinterleavePass::new(&b, il)?,
+                    normals_deinterleave: normals_deinterleave::NormalsDeinterleavePass::new(&b, il)?,
+                    ao_layers: AoLayersPass::new(&b, il)?,
+                    reinterleave: reinterleave::ReinterleavePass::new(&b, il)?,
+                    reinterleave_blur: reinterleave_blur::ReinterleaveBlurPass::new(&b, il)?,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
         let passes = Passes {
             depth: depth::DepthPass::new(gpu, &pool, scene)?,
-            linearize: linearize::LinearizePass::new(gpu)?,
-            normals: normals::NormalsPass::new(gpu)?,
-            normals_deinterleave: normals_deinterleave::NormalsDeinterleavePass::new(gpu)?,
-            ao_full: ao_full::AoFullPass::new(gpu, &pool, &jitter)?,
-            deinterleave: deinterleave::DeinterleavePass::new(gpu)?,
-            ao_layers: ao_layers::AoLayersPass::new(gpu)?,
-            reinterleave: reinterleave::ReinterleavePass::new(gpu)?,
-            blur: blur::BlurPass::new(gpu)?,
-            composite: composite::CompositePass::new(gpu, output_format)?,
+            linearize: linearize::LinearizePass::new(&b)?,
+            normals: normals::NormalsPass::new(&b)?,
+            ao_full: ao_full::AoFullPass::new(&b)?,
+            blur: BlurPass::new(&b)?,
+            composite: composite::CompositePass::new(&b, options.output_format)?,
+            layered,
         };
-        Ok(Renderer { passes, jitter, targets, sampler: Sampler::nearest(gpu, false)?, pool, gpu: gpu.clone() })
+        Ok(Renderer { passes, jitter, jitter_texture, targets, pool, gpu: gpu.clone() })
     }
 
     pub fn width(&self) -> u32 {
@@ -95,8 +175,8 @@ impl Renderer {
 
     /// Fails when this device cannot run `backend`.
     pub fn check_backend(&self, backend: Backend) -> Result<()> {
-        match (backend.is_compute(), &self.gpu.compute_unsupported) {
-            (true, Some(missing)) => Err(crate::Error::DeviceUnsupported {
+        match (backend.units(), &self.gpu.storage_unsupported) {
+            (Units::Compute, Some(missing)) => Err(Error::DeviceUnsupported {
                 name: self.gpu.choice.name.clone(),
                 missing: format!("{missing} (for --backend {})", backend.name()),
             }),
@@ -107,33 +187,36 @@ impl Renderer {
     /// Renders one frame and waits for it.
     pub fn render(&self, settings: &FrameSettings) -> Result<()> {
         self.check_backend(settings.backend)?;
-        self.pool.run_once(|cmd| {
-            self.record(cmd, settings, None);
-            Ok(())
-        })
+        self.pool.run_once(|cmd| self.record(cmd, settings, None).map(|_| ()))
     }
 
     /// New targets for another size (waits for the GPU first).
     pub fn resize(&mut self, width: u32, height: u32) -> Result<()> {
         self.gpu.wait_idle()?;
-        self.targets = Targets::new(&self.gpu, width, height)?;
+        let interleaves: Vec<Interleave> = self.passes.layered.iter().map(|l| l.interleave).collect();
+        self.targets = Targets::new(&self.gpu, width, height, &interleaves)?;
         Ok(())
     }
 
     /// Records one frame into `cmd`; the result lands in `targets.output`.
-    pub fn record(&self, cmd: vk::CommandBuffer, settings: &FrameSettings, timer: Option<&mut GpuTimer>) {
-        self.record_to(cmd, settings, timer, &self.targets.output);
+    pub fn record(&self, cmd: vk::CommandBuffer, settings: &FrameSettings, timer: Option<&mut GpuTimer>) -> Result<FrameFootprint> {
+        self.record_to(cmd, settings, timer, &self.targets.output)
     }
 
-    /// Records one frame whose last pass writes `output` (the targets' size, the format
-    /// the renderer was made for), leaving it a colour attachment.
-    pub fn record_to(&self, cmd: vk::CommandBuffer, settings: &FrameSettings, timer: Option<&mut GpuTimer>, output: &Image) {
+    /// Records one frame whose last pass writes `output` (the targets' size, the format the
+    /// renderer was made for), leaving it a colour attachment or storage image.
+    pub fn record_to(
+        &self,
+        cmd: vk::CommandBuffer,
+        settings: &FrameSettings,
+        timer: Option<&mut GpuTimer>,
+        output: &Image,
+    ) -> Result<FrameFootprint> {
         let t = &self.targets;
         let c = self.constants(settings);
-        let jitter = if settings.params.randomize { &self.jitter } else { &jitter::UNRANDOMIZED };
+        let units = settings.backend.units();
         let aspect = t.width as f32 / t.height as f32;
-        let mut rec =
-            Recorder { gpu: &self.gpu, cmd, barriers: Barriers::new(), timer, sampler: self.sampler.raw, backend: settings.backend };
+        let mut rec = Recorder::new(&self.gpu, cmd, timer);
         if let Some(timer) = rec.timer.as_deref_mut() {
             timer.reset(cmd);
         }
@@ -142,83 +225,98 @@ impl Renderer {
         }
         let p = &self.passes;
         // The frame, pass by pass.
-        rec.scope("depth pre-pass", |rec| p.depth.record(rec, &t.depth, settings.camera.view_proj(aspect)));
-        rec.scope("linear depth", |rec| p.linearize.record(rec, &t.depth, &t.view_z, &c));
+        rec.scope(BEFORE_AO[0], |rec| p.depth.record(rec, &t.depth, settings.camera.view_proj(aspect)));
+        rec.scope(BEFORE_AO[1], |rec| p.linearize.record(rec, units, &t.depth, &t.view_z, &c));
         if settings.show == Show::Normals {
-            rec.scope("normals", |rec| p.normals.record(rec, &t.view_z, &t.normals, &c));
-            return;
+            rec.scope("normals", |rec| p.normals.record(rec, units, &t.view_z, &t.normals, &c));
+            return Ok(FrameFootprint { memory_bytes: rec.memory_used() });
         }
-        self.record_ao(&mut rec, settings.mode, &t.ao[0], jitter, settings.params.blur, &c);
-        let ao_b = if settings.show == Show::Diff {
-            self.record_ao(&mut rec, settings.mode.other(), &t.ao[1], jitter, settings.params.blur, &c);
+        self.record_ao(&mut rec, settings.mode, settings, &t.ao[0], &c)?;
+        let compared = if settings.show == Show::Diff {
+            self.record_ao(&mut rec, settings.against, settings, &t.ao[1], &c)?;
             Some(&t.ao[1])
         } else {
             None
         };
-        rec.scope("composite", |rec| p.composite.record(rec, (&t.ao[0], ao_b), &t.view_z, output, settings.show, &c));
+        // A swapchain image is no storage image: into one, the last pass draws.
+        let composite_units = if output.desc.usage.contains(vk::ImageUsageFlags::STORAGE) { units } else { Units::Raster };
+        let inputs = (&t.ao[0], compared, &t.view_z);
+        rec.scope("composite", |rec| p.composite.record(rec, composite_units, inputs, output, settings.show, &c));
+        Ok(FrameFootprint { memory_bytes: rec.memory_used() })
     }
 
-    /// The AO stage of one mode, from linear depth to blurred AO in `out`.
-    fn record_ao(&self, rec: &mut Recorder, mode: Mode, out: &Image, jitter: &JitterTable, blur_on: bool, c: &PassConstants) {
+    /// The AO stage of `mode` (with the settings' backend and parameters), from linear depth
+    /// to blurred AO in `out`.
+    fn record_ao(&self, rec: &mut Recorder, mode: Mode, settings: &FrameSettings, out: &Image, c: &PassConstants) -> Result<()> {
         let (t, p) = (&self.targets, &self.passes);
-        // The compute default blurs both axes in one dispatch through shared memory; the
-        // other backends keep one pass per axis.
-        let tiled_blur = blur_on && rec.backend == Backend::Compute;
-        let unblurred = if tiled_blur { &t.ao_tmp } else { out };
-        match mode {
-            Mode::Full => {
-                rec.scope("ao full-res", |rec| p.ao_full.record(rec, &t.view_z, unblurred, c));
-            }
-            Mode::Deinterleaved => {
-                // The compute default reconstructs the normals while it deinterleaves,
-                // into layers of their own.
-                let normals = if rec.backend == Backend::Compute {
-                    let layers = (&t.layer_z, &t.layer_normals);
-                    rec.scope("normals + deinterleave", |rec| p.normals_deinterleave.record(rec, &t.view_z, layers, c));
-                    &t.layer_normals
-                } else {
-                    rec.scope("normals", |rec| p.normals.record(rec, &t.view_z, &t.normals, c));
-                    rec.scope("deinterleave", |rec| p.deinterleave.record(rec, &t.view_z, &t.layer_z, c));
-                    &t.normals
-                };
-                rec.scope("ao 16 layers", |rec| {
-                    p.ao_layers.record(rec, (&t.layer_z, normals), &t.layer_ao, (jitter, p.ao_full.jitter_texture()), c)
-                });
-                if tiled_blur {
-                    let source = TileSource::Layers { layer_ao: &t.layer_ao, view_z: &t.view_z };
-                    rec.scope("reinterleave + blur", |rec| p.blur.record_tiled(rec, source, out, c));
-                    return;
+        let backend = settings.backend;
+        let units = backend.units();
+        let blur = settings.params.blur;
+        let stage = ao_stage_scope(mode);
+        match (mode.interleave(), backend.schedule()) {
+            (None, Schedule::PerPass) => {
+                rec.scope(&stage, |rec| p.ao_full.record(rec, units, (&t.view_z, &self.jitter_texture), out, c));
+                if blur {
+                    self.record_blur_axes(rec, units, out, c);
                 }
-                rec.scope("reinterleave", |rec| p.reinterleave.record(rec, &t.layer_ao, &t.view_z, out, c));
+            }
+            (None, Schedule::FusedCompute) => {
+                let unblurred = if blur { &t.ao_tmp } else { out };
+                rec.scope(&stage, |rec| p.ao_full.record(rec, units, (&t.view_z, &self.jitter_texture), unblurred, c));
+                if blur {
+                    rec.scope("blur", |rec| p.blur.record_tiled(rec, unblurred, out, c));
+                }
+            }
+            (Some(il), Schedule::PerPass) => {
+                let (l, lp, lc) = (t.layers(il)?, self.layered(il)?, c.for_interleave(il));
+                let jitter = if c.randomize() { self.jitter } else { JitterTable::uniform() };
+                rec.scope("normals", |rec| p.normals.record(rec, units, &t.view_z, &t.normals, c));
+                rec.scope("deinterleave", |rec| lp.deinterleave.record(rec, units, &t.view_z, &l.z, &lc));
+                let inputs = LayerInputs { layer_z: &l.z, normals: &t.normals, jitter: &self.jitter_texture };
+                rec.scope(&stage, |rec| lp.ao_layers.record_per_layer(rec, units, &inputs, &l.ao, &jitter, &lc));
+                rec.scope("reinterleave", |rec| lp.reinterleave.record(rec, units, (&l.ao, &t.view_z), out, &lc));
+                if blur {
+                    self.record_blur_axes(rec, units, out, c);
+                }
+            }
+            (Some(il), Schedule::FusedCompute) => {
+                let (l, lp, lc) = (t.layers(il)?, self.layered(il)?, c.for_interleave(il));
+                rec.scope("normals + deinterleave", |rec| lp.normals_deinterleave.record(rec, &t.view_z, (&l.z, &l.normals), &lc));
+                let inputs = LayerInputs { layer_z: &l.z, normals: &l.normals, jitter: &self.jitter_texture };
+                rec.scope(&stage, |rec| lp.ao_layers.record_batched(rec, &inputs, &l.ao, &lc));
+                if blur {
+                    rec.scope("reinterleave + blur", |rec| lp.reinterleave_blur.record(rec, (&l.ao, &t.view_z), out, &lc));
+                } else {
+                    rec.scope("reinterleave", |rec| lp.reinterleave.record(rec, units, (&l.ao, &t.view_z), out, &lc));
+                }
             }
         }
-        if tiled_blur {
-            rec.scope("blur", |rec| p.blur.record_tiled(rec, TileSource::AoZ(unblurred), out, c));
-        } else if blur_on {
-            rec.scope("blur x", |rec| p.blur.record(rec, out, &t.ao_tmp, blur::AXIS_X, c));
-            rec.scope("blur y", |rec| p.blur.record(rec, &t.ao_tmp, out, blur::AXIS_Y, c));
-        }
+        Ok(())
+    }
+
+    /// The blur in the paper's shape: X from `ao` into the temporary, Y back into `ao`.
+    fn record_blur_axes(&self, rec: &mut Recorder, units: Units, ao: &Image, c: &PassConstants) {
+        let (tmp, blur) = (&self.targets.ao_tmp, &self.passes.blur);
+        rec.scope("blur x", |rec| blur.record_axis(rec, units, ao, tmp, Axis::X, c));
+        rec.scope("blur y", |rec| blur.record_axis(rec, units, tmp, ao, Axis::Y, c));
+    }
+
+    fn layered(&self, interleave: Interleave) -> Result<&LayeredPasses> {
+        self.passes
+            .layered
+            .iter()
+            .find(|l| l.interleave == interleave)
+            .ok_or_else(|| Error::Internal(format!("no {interleave} passes were built for this renderer")))
     }
 
     fn poison(&self, rec: &mut Recorder) {
-        let images = self.targets.color_images();
-        for image in images {
-            rec.barriers.discard(image, State::TransferDst);
-        }
-        rec.barriers.record(&self.gpu.device, rec.cmd);
-        for image in images {
-            let value = if std::ptr::eq(image, &self.targets.output) {
-                vk::ClearColorValue { float32: [1.0, 0.0, 1.0, 0.0] }
-            } else {
-                vk::ClearColorValue { float32: [f32::NAN; 4] }
-            };
-            let range = image.range(0, image.desc.layers);
-            // SAFETY: cmd is recording; the image is in TRANSFER_DST_OPTIMAL (above).
-            unsafe { self.gpu.device.cmd_clear_color_image(rec.cmd, image.raw, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &value, &[range]) };
+        for image in self.targets.color_images() {
+            let value = if std::ptr::eq(image, &self.targets.output) { [1.0, 0.0, 1.0, 0.0] } else { [f32::NAN; 4] };
+            rec.clear(image, vk::ClearColorValue { float32: value });
         }
     }
 
-    /// The final AO (power applied) of result `which` (0: the frame's mode, 1: the other
+    /// The final AO (power applied) of result `which` (0: the frame's mode, 1: the compared
     /// mode in a diff), from its RG16F image.
     pub fn read_final_ao(&self, which: usize, power: f32) -> Result<Vec<f32>> {
         let ao_z = readback::read_rg16f(&self.gpu, &self.pool, &self.targets.ao[which], 0)?;

@@ -1,5 +1,6 @@
-//! The 4x4 jitter table, the same in both modes: entry `i` is used by full-res pixels with
-//! `(y&3)*4 + (x&3) == i` and by layer `i` of the deinterleaved path.
+//! The jitter table, the same in every mode: entry `interleave::jitter_index(x, y)` is used
+//! by full-res pixel (x, y), so in the paper's 4x4 deinterleaving layer `i` has the single
+//! entry `i`.
 //!
 //! Entries are `(cos a, sin a, r2, r3)` with `a = 2*pi*r1/8` and r1, r2, r3 drawn in that
 //! order from a 32-bit Mersenne Twister (mt19937) with its default seed 5489, each as
@@ -7,27 +8,37 @@
 
 use rand_mt::Mt;
 
+use super::interleave::JITTER_ENTRIES;
+
 pub const SEED: u32 = 5489;
 
-pub type JitterTable = [[f32; 4]; 16];
+/// One entry: rotation (cos, sin), first-step offset, and a spare random number.
+pub type Jitter = [f32; 4];
 
-/// The table with randomization off: every entry (1, 0, 1, 1).
-pub const UNRANDOMIZED: JitterTable = [[1.0, 0.0, 1.0, 1.0]; 16];
+/// The jitter of every pixel with randomization off.
+pub const UNRANDOMIZED: Jitter = [1.0, 0.0, 1.0, 1.0];
 
-pub fn table(randomize: bool) -> JitterTable {
-    if !randomize {
-        return UNRANDOMIZED;
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JitterTable(pub [Jitter; JITTER_ENTRIES]);
+
+impl JitterTable {
+    /// The seeded table.
+    pub fn randomized() -> JitterTable {
+        let mut mt = Mt::new(SEED);
+        let mut next = || (f64::from(mt.next_u32()) / 4294967296.0) as f32;
+        JitterTable(std::array::from_fn(|_| {
+            let (r1, r2, r3) = (next(), next(), next());
+            let a = 2.0 * std::f32::consts::PI * r1 / 8.0;
+            [a.cos(), a.sin(), r2, r3]
+        }))
     }
-    let mut mt = Mt::new(SEED);
-    let mut next = || (f64::from(mt.next_u32()) / 4294967296.0) as f32;
-    std::array::from_fn(|_| {
-        let (r1, r2, r3) = (next(), next(), next());
-        let a = 2.0 * std::f32::consts::PI * r1 / 8.0;
-        [a.cos(), a.sin(), r2, r3]
-    })
-}
 
-/// The table entry of full-res pixel (x, y).
-pub fn index(x: u32, y: u32) -> usize {
-    ((y & 3) * 4 + (x & 3)) as usize
+    /// Every entry `UNRANDOMIZED`.
+    pub fn uniform() -> JitterTable {
+        JitterTable([UNRANDOMIZED; JITTER_ENTRIES])
+    }
+
+    pub fn entry(&self, index: usize) -> Jitter {
+        self.0[index]
+    }
 }

@@ -1,12 +1,16 @@
-//! The technique: SSAO rendered the paper's two ways, from one shared estimator.
+//! The technique: SSAO from one shared estimator, in every mode (full resolution, or
+//! deinterleaved by an interleave factor), on raster or compute units, per pass or fused.
 
 pub mod compare;
+pub mod device;
 pub mod frame;
+pub mod interleave;
 pub mod jitter;
 pub mod params;
 pub mod passes;
 pub mod reference;
 pub mod targets;
 
-pub use frame::{FrameSettings, Renderer};
-pub use params::{AoParams, Backend, Mode, PassConstants, Show};
+pub use frame::{FrameSettings, Renderer, RendererOptions};
+pub use interleave::Interleave;
+pub use params::{AoParams, Backend, Mode, PassConstants, Schedule, Show};

@@ -3,27 +3,25 @@
 
 use bytemuck::{Pod, Zeroable};
 
+use super::interleave::Interleave;
 use crate::error::{Error, Result};
 use crate::scene::Camera;
+use crate::vk::pass::Units;
 
-/// How AO is computed.
+/// How AO is computed. Every mode runs the same estimator (glsl/include/ao.glsl); they
+/// differ in how its samples are laid out in memory.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum Mode {
     /// One full-resolution pass with per-pixel jitter from a 4x4 texture (the baseline).
     Full,
-    /// Deinterleave, 16 quarter-resolution passes, re-interleave (the paper's method).
+    /// Deinterleave into 4x4 layers, one quarter-resolution pass per layer, re-interleave
+    /// (the paper's method).
     Deinterleaved,
 }
 
 impl Mode {
     pub const ALL: [Mode; 2] = [Mode::Full, Mode::Deinterleaved];
-    pub fn other(self) -> Mode {
-        match self {
-            Mode::Full => Mode::Deinterleaved,
-            Mode::Deinterleaved => Mode::Full,
-        }
-    }
 
     pub fn name(self) -> &'static str {
         match self {
@@ -31,37 +29,77 @@ impl Mode {
             Mode::Deinterleaved => "deinterleaved",
         }
     }
+
+    /// The interleave geometry of a deinterleaved mode (None: full resolution).
+    pub fn interleave(self) -> Option<Interleave> {
+        match self {
+            Mode::Full => None,
+            Mode::Deinterleaved => Some(Interleave::finest()),
+        }
+    }
+
+    /// The mode a `--show diff` of this mode compares with when none is named: the
+    /// baseline, or for the baseline itself the paper's method.
+    pub fn default_against(self) -> Mode {
+        if self == Mode::Full {
+            Mode::Deinterleaved
+        } else {
+            Mode::Full
+        }
+    }
 }
 
-/// Which GPU units run the passes after the depth pre-pass.
+/// How the passes after the depth pre-pass are cut: the same work in either shape.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Schedule {
+    /// The paper's shape, pass for pass: normals, deinterleave in draws of up to 8
+    /// attachments, one pass per layer, re-interleave, blur X, blur Y.
+    PerPass,
+    /// Fused through shared memory (compute only), in the shapes measured fastest: normals
+    /// reconstructed while deinterleaving, every layer pass in one dispatch over z,
+    /// re-interleave and both blur axes in one dispatch.
+    FusedCompute,
+}
+
+/// What runs the passes after the depth pre-pass, and in which shape.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, clap::ValueEnum)]
-#[serde(rename_all = "lowercase")]
 pub enum Backend {
-    /// Full-screen triangles and colour attachments (the paper's method).
+    /// Full-screen triangles and colour attachments, per pass (the paper's method).
+    #[serde(rename = "raster")]
     Raster,
-    /// Compute dispatches writing storage images: the same functions, other units, with
-    /// the fastest pass shapes measured: normals reconstructed while deinterleaving, the
-    /// 16 layer passes as one dispatch over z = layer, re-interleave and both blur axes
-    /// in one shared-memory pass.
-    Compute,
-    /// Compute in the paper's shape: the raster path's passes one for one (2 x 8-layer
-    /// deinterleave, 16 separate layer dispatches, re-interleave, blur X, blur Y).
+    /// Compute dispatches running the same functions, fused where shared memory saves
+    /// fetches (the fastest shapes measured).
+    #[value(name = "compute")]
+    #[serde(rename = "compute")]
+    FusedCompute,
+    /// Compute dispatches in the paper's shape, pass for pass (the raster path's passes one
+    /// for one).
     #[value(name = "compute-per-layer")]
     #[serde(rename = "compute-per-layer")]
-    ComputePerLayer,
+    ComputePerPass,
 }
 
 impl Backend {
     pub fn name(self) -> &'static str {
         match self {
             Backend::Raster => "raster",
-            Backend::Compute => "compute",
-            Backend::ComputePerLayer => "compute-per-layer",
+            Backend::FusedCompute => "compute",
+            Backend::ComputePerPass => "compute-per-layer",
         }
     }
 
-    pub fn is_compute(self) -> bool {
-        self != Backend::Raster
+    pub fn units(self) -> Units {
+        match self {
+            Backend::Raster => Units::Raster,
+            Backend::FusedCompute | Backend::ComputePerPass => Units::Compute,
+        }
+    }
+
+    pub fn schedule(self) -> Schedule {
+        match self {
+            Backend::Raster | Backend::ComputePerPass => Schedule::PerPass,
+            Backend::FusedCompute => Schedule::FusedCompute,
+        }
     }
 }
 
@@ -73,7 +111,7 @@ pub enum Show {
     Ao,
     /// AO multiplied into a simple headlight shading of the scene.
     Composite,
-    /// |full - deinterleaved|, scaled 8x so it is visible.
+    /// |this mode - another|, scaled 8x so it is visible.
     Diff,
     /// Linear view depth, mapped to grey.
     Depth,
@@ -136,14 +174,16 @@ impl AoParams {
     }
 }
 
-/// The push constants of every full-screen pass; mirrors `Push` in glsl/include/common.glsl.
+/// The push constants of every full-screen and compute pass; mirrors `Push` in
+/// glsl/include/common.glsl (a test holds every shader's block to its size).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct PassConstants {
     pub full_size: [f32; 2],
     pub inv_full_size: [f32; 2],
     pub tan_half: [f32; 2],
-    pub quarter_size: [f32; 2],
+    /// The layer size of a layer pass's interleave (`for_interleave`).
+    pub layer_size: [f32; 2],
     pub jitter: [f32; 4],
     pub radius: f32,
     pub neg_inv_r2: f32,
@@ -161,8 +201,6 @@ pub struct PassConstants {
 
 pub const FLAG_RANDOMIZE: i32 = 1;
 
-const _: () = assert!(std::mem::size_of::<PassConstants>() == crate::vk::pipeline::PASS_CONSTANTS_SIZE as usize);
-
 impl PassConstants {
     pub fn new(params: &AoParams, camera: &Camera, width: u32, height: u32) -> PassConstants {
         let (w, h) = (width as f32, height as f32);
@@ -172,7 +210,7 @@ impl PassConstants {
             full_size: [w, h],
             inv_full_size: [1.0 / w, 1.0 / h],
             tan_half: [tan_y * w / h, tan_y],
-            quarter_size: [width.div_ceil(4) as f32, height.div_ceil(4) as f32],
+            layer_size: [w, h],
             jitter: [1.0, 0.0, 1.0, 1.0],
             radius: r,
             neg_inv_r2: -1.0 / (r * r),
@@ -187,6 +225,13 @@ impl PassConstants {
             mode: 0,
             flags: if params.randomize { FLAG_RANDOMIZE } else { 0 },
         }
+    }
+
+    /// The constants of the passes over `interleave`'s layers.
+    pub fn for_interleave(mut self, interleave: Interleave) -> PassConstants {
+        let (lw, lh) = interleave.layer_size(self.full_size[0] as u32, self.full_size[1] as u32);
+        self.layer_size = [lw as f32, lh as f32];
+        self
     }
 
     pub fn with_layer(mut self, layer: i32, jitter: [f32; 4]) -> PassConstants {

@@ -1,6 +1,6 @@
 //! The CPU reference of the whole chain, line for line with the GLSL (glsl/include/*.glsl
-//! and the pass shaders): linear depth, normals, AO both ways (with the deinterleaved
-//! path's quarter-resolution snapping), re-interleave, blur, power. It starts from the
+//! and the pass shaders): linear depth, normals, AO in every mode (with a deinterleaved
+//! mode's snapping of samples to layer texels), re-interleave, blur, power. It starts from the
 //! GPU's hardware depth, the one input the CPU cannot reproduce bit for bit.
 //!
 //! Intermediate formats are modelled: RGBA8 normals, R16F AO layers, RG16F (AO, z); the
@@ -8,7 +8,8 @@
 
 use glam::{Vec2, Vec3};
 
-use super::jitter::{self, JitterTable};
+use super::interleave::{jitter_index, Interleave};
+use super::jitter::{Jitter, JitterTable, UNRANDOMIZED};
 use super::params::{Mode, PassConstants};
 
 /// The same f32 values as the literals of glsl/include/ao.glsl.
@@ -136,7 +137,7 @@ pub fn estimate_ao(
     c: &PassConstants,
     (p, centre): Sample,
     n: Vec3,
-    jitter: [f32; 4],
+    jitter: Jitter,
     radius_px: f32,
     sample: impl Fn(Vec2) -> Sample,
 ) -> f32 {
@@ -168,7 +169,7 @@ pub fn ao_full(view_z: &Grid<f32>, c: &PassConstants, table: &JitterTable) -> Gr
         let z = view_z.at(x, y);
         let p = view_pos(c, x, y, z);
         let n = normal_at(view_z, c, x, y);
-        let jitter = if randomize { table[jitter::index(x as u32, y as u32)] } else { [1.0, 0.0, 1.0, 1.0] };
+        let jitter = if randomize { table.entry(jitter_index(x as u32, y as u32)) } else { UNRANDOMIZED };
         estimate_ao(c, (p, (x, y)), n, jitter, c.radius * c.radius_to_screen / z, |o| {
             let (sx, sy) = (x + o.x as i32, y + o.y as i32);
             let (sx, sy) = (sx.clamp(0, view_z.width as i32 - 1), sy.clamp(0, view_z.height as i32 - 1));
@@ -177,34 +178,53 @@ pub fn ao_full(view_z: &Grid<f32>, c: &PassConstants, table: &JitterTable) -> Gr
     })
 }
 
-pub fn quarter(width: u32, height: u32) -> (u32, u32) {
-    (width.div_ceil(4), height.div_ceil(4))
+/// Layer `l` holds the full-res texels `interleave.pixel_of(l, qx, qy)`, clamped to the edge.
+pub fn deinterleave<T: Copy>(full: &Grid<T>, interleave: Interleave) -> Vec<Grid<T>> {
+    let (lw, lh) = interleave.layer_size(full.width, full.height);
+    (0..interleave.layers())
+        .map(|l| {
+            Grid::from_fn(lw, lh, |qx, qy| {
+                let (x, y) = interleave.pixel_of(l, qx as u32, qy as u32);
+                full.clamped(x as i32, y as i32)
+            })
+        })
+        .collect()
 }
 
-/// Layer `i` holds the full-res texels (4*qx + i%4, 4*qy + i/4), clamped to the edge.
-pub fn deinterleave<T: Copy>(full: &Grid<T>) -> Vec<Grid<T>> {
-    let (qw, qh) = quarter(full.width, full.height);
-    (0..16).map(|i| Grid::from_fn(qw, qh, |qx, qy| full.clamped(qx * 4 + (i & 3), qy * 4 + (i >> 2)))).collect()
+/// Full-res pixel (x, y) reads its texel of its layer.
+pub fn reinterleave<T: Copy>(layers: &[Grid<T>], width: u32, height: u32, interleave: Interleave) -> Grid<T> {
+    Grid::from_fn(width, height, |x, y| {
+        let (qx, qy) = interleave.texel_of(x as u32, y as u32);
+        layers[interleave.layer_of(x as u32, y as u32) as usize].at(qx as i32, qy as i32)
+    })
 }
 
-/// Full-res pixel (x, y) reads layer (y&3)*4 + (x&3) at (x>>2, y>>2).
-pub fn reinterleave<T: Copy>(layers: &[Grid<T>], width: u32, height: u32) -> Grid<T> {
-    Grid::from_fn(width, height, |x, y| layers[((y & 3) * 4 + (x & 3)) as usize].at(x >> 2, y >> 2))
-}
-
-/// The 16 quarter-resolution passes.
-pub fn ao_layers(layer_z: &[Grid<f32>], normals: &Grid<[u8; 4]>, c: &PassConstants, table: &JitterTable) -> Vec<Grid<f32>> {
+/// The layer passes. A texel's jitter is that of the (unclamped) pixel it stands for.
+pub fn ao_layers(
+    layer_z: &[Grid<f32>],
+    normals: &Grid<[u8; 4]>,
+    c: &PassConstants,
+    table: &JitterTable,
+    interleave: Interleave,
+) -> Vec<Grid<f32>> {
     let (w, h) = (normals.width as i32, normals.height as i32);
-    (0..16)
-        .map(|i| {
-            let lz = &layer_z[i];
-            let (ox, oy) = ((i & 3) as i32, (i >> 2) as i32);
-            let full_pixel = |qx: i32, qy: i32| ((qx * 4 + ox).min(w - 1), (qy * 4 + oy).min(h - 1));
+    let randomize = c.randomize();
+    (0..interleave.layers())
+        .map(|l| {
+            let lz = &layer_z[l as usize];
+            let unclamped = |qx: i32, qy: i32| interleave.pixel_of(l, qx as u32, qy as u32);
+            let full_pixel = |qx: i32, qy: i32| {
+                let (x, y) = unclamped(qx, qy);
+                ((x as i32).min(w - 1), (y as i32).min(h - 1))
+            };
             Grid::from_fn(lz.width, lz.height, |qx, qy| {
                 let (px, py) = full_pixel(qx, qy);
                 let z = lz.at(qx, qy);
                 let n = decode_normal(normals.at(px, py));
-                estimate_ao(c, (view_pos(c, px, py, z), (px, py)), n, table[i], c.radius * c.radius_to_screen * 0.25 / z, |o| {
+                let (ux, uy) = unclamped(qx, qy);
+                let jitter = if randomize { table.entry(jitter_index(ux, uy)) } else { UNRANDOMIZED };
+                let radius_px = c.radius * c.radius_to_screen * (1.0 / interleave.factor() as f32) / z;
+                estimate_ao(c, (view_pos(c, px, py, z), (px, py)), n, jitter, radius_px, |o| {
                     let (sx, sy) = ((qx + o.x as i32).clamp(0, lz.width as i32 - 1), (qy + o.y as i32).clamp(0, lz.height as i32 - 1));
                     let (fx, fy) = full_pixel(sx, sy);
                     (view_pos(c, fx, fy, lz.at(sx, sy)), (fx, fy))
@@ -248,20 +268,20 @@ pub struct Reference {
 }
 
 pub fn run(mode: Mode, depth: &Grid<f32>, c: &PassConstants, blur_on: bool) -> Reference {
-    let table = jitter::table(c.randomize());
+    let table = if c.randomize() { JitterTable::randomized() } else { JitterTable::uniform() };
     let view_z = linearize(depth, c);
     let normals_f = normals(&view_z, c);
     let normals =
         Grid { width: normals_f.width, height: normals_f.height, data: normals_f.data.iter().map(|&n| encode_normal(n)).collect() };
-    let ao = match mode {
-        Mode::Full => ao_full(&view_z, c, &table),
-        Mode::Deinterleaved => {
-            let layers = ao_layers(&deinterleave(&view_z), &normals, c, &table);
+    let ao = match mode.interleave() {
+        None => ao_full(&view_z, c, &table),
+        Some(il) => {
+            let layers = ao_layers(&deinterleave(&view_z, il), &normals, c, &table, il);
             let layers: Vec<Grid<f32>> = layers
                 .into_iter()
                 .map(|g| Grid { width: g.width, height: g.height, data: g.data.into_iter().map(quantize_f16).collect() })
                 .collect();
-            reinterleave(&layers, depth.width, depth.height)
+            reinterleave(&layers, depth.width, depth.height, il)
         }
     };
     let ao_z = Grid::from_fn(depth.width, depth.height, |x, y| [quantize_f16(ao.at(x, y)), quantize_f16(view_z.at(x, y))]);

@@ -1,13 +1,15 @@
-//! Every image one frame needs, sized for W x H (full) and ceil(W/4) x ceil(H/4) (quarter).
+//! Every image one frame needs, sized for W x H (full resolution) and, per interleave
+//! factor the renderer's modes use, for that factor's layers.
 
 use std::sync::Arc;
 
 use ash::vk;
 
-use super::params::{Backend, Mode};
+use super::interleave::Interleave;
 use crate::error::{Error, Result};
 use crate::vk::{Gpu, Image, ImageDesc};
 
+pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 pub const VIEW_Z_FORMAT: vk::Format = vk::Format::R32_SFLOAT;
 pub const NORMAL_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 pub const LAYER_Z_FORMAT: vk::Format = vk::Format::R32_SFLOAT;
@@ -15,7 +17,17 @@ pub const LAYER_AO_FORMAT: vk::Format = vk::Format::R16_SFLOAT;
 /// AO and its view depth side by side: what the blur reads.
 pub const AO_Z_FORMAT: vk::Format = vk::Format::R16G16_SFLOAT;
 pub const OUTPUT_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
-pub const LAYERS: u32 = 16;
+pub const JITTER_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
+
+/// The layer arrays of one interleave factor.
+pub struct LayerTargets {
+    pub interleave: Interleave,
+    /// View depth, deinterleaved.
+    pub z: Image,
+    /// The fused compute schedule's normals, deinterleaved like the depth.
+    pub normals: Image,
+    pub ao: Image,
+}
 
 pub struct Targets {
     pub width: u32,
@@ -23,65 +35,69 @@ pub struct Targets {
     pub depth: Image,
     pub view_z: Image,
     pub normals: Image,
-    pub layer_z: Image,
-    /// The compute default's normals, deinterleaved like the depth.
-    pub layer_normals: Image,
-    pub layer_ao: Image,
-    /// AO results: `ao[0]` is the frame's result, `ao[1]` the other mode's in a diff.
+    /// One set per interleave factor, in `Interleave::all()` order.
+    pub layers: Vec<LayerTargets>,
+    /// AO results: `ao[0]` is the frame's result, `ao[1]` the compared mode's in a diff.
     pub ao: [Image; 2],
     pub ao_tmp: Image,
     pub output: Image,
 }
 
 impl Targets {
-    pub fn new(gpu: &Arc<Gpu>, width: u32, height: u32) -> Result<Targets> {
+    /// Targets for `width` x `height` with layer arrays for each of `interleaves`.
+    pub fn new(gpu: &Arc<Gpu>, width: u32, height: u32, interleaves: &[Interleave]) -> Result<Targets> {
         check_size(gpu, width, height)?;
         use vk::ImageUsageFlags as U;
-        let storage = if gpu.compute_unsupported.is_none() { U::STORAGE } else { U::empty() };
+        let storage = if gpu.storage_unsupported.is_none() { U::STORAGE } else { U::empty() };
         let color = U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_SRC | U::TRANSFER_DST | storage;
-        let (qw, qh) = (width.div_ceil(4), height.div_ceil(4));
         let full = |name: &str, format| Image::new(gpu, ImageDesc::new(name, format, width, height, color));
+        let layers = interleaves
+            .iter()
+            .map(|&il| {
+                let (lw, lh) = il.layer_size(width, height);
+                let array = |name: &str, format| {
+                    Image::new(gpu, ImageDesc::new(&format!("{name} {il}"), format, lw, lh, color).layers(il.layers()))
+                };
+                Ok(LayerTargets {
+                    interleave: il,
+                    z: array("deinterleaved z", LAYER_Z_FORMAT)?,
+                    normals: array("deinterleaved normals", NORMAL_FORMAT)?,
+                    ao: array("deinterleaved ao", LAYER_AO_FORMAT)?,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
         Ok(Targets {
             width,
             height,
             depth: Image::new(
                 gpu,
-                ImageDesc::new("depth", vk::Format::D32_SFLOAT, width, height, U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED | U::TRANSFER_SRC),
+                ImageDesc::new("depth", DEPTH_FORMAT, width, height, U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED | U::TRANSFER_SRC),
             )?,
             view_z: full("view z", VIEW_Z_FORMAT)?,
             normals: full("normals", NORMAL_FORMAT)?,
-            layer_z: Image::new(gpu, ImageDesc::new("deinterleaved z", LAYER_Z_FORMAT, qw, qh, color).layers(LAYERS))?,
-            layer_normals: Image::new(gpu, ImageDesc::new("deinterleaved normals", NORMAL_FORMAT, qw, qh, color).layers(LAYERS))?,
-            layer_ao: Image::new(gpu, ImageDesc::new("deinterleaved ao", LAYER_AO_FORMAT, qw, qh, color).layers(LAYERS))?,
-            ao: [full("ao", AO_Z_FORMAT)?, full("ao (other mode)", AO_Z_FORMAT)?],
+            layers,
+            ao: [full("ao", AO_Z_FORMAT)?, full("ao (compared mode)", AO_Z_FORMAT)?],
             ao_tmp: full("ao blur tmp", AO_Z_FORMAT)?,
             output: Image::new(gpu, ImageDesc::new("output", OUTPUT_FORMAT, width, height, color))?,
         })
     }
 
-    /// Bytes of GPU memory the images a mode uses on a backend take (the diff image aside).
-    pub fn memory_for(&self, mode: Mode, backend: Backend) -> u64 {
-        let mut used = vec![&self.depth, &self.view_z, &self.ao[0], &self.ao_tmp, &self.output];
-        if mode == Mode::Deinterleaved {
-            let normals = if backend == Backend::Compute { &self.layer_normals } else { &self.normals };
-            used.extend([normals, &self.layer_z, &self.layer_ao]);
-        }
-        used.iter().map(|i| i.memory_size()).sum()
+    /// The layer arrays of `interleave`.
+    pub fn layers(&self, interleave: Interleave) -> Result<&LayerTargets> {
+        self.layers
+            .iter()
+            .find(|l| l.interleave == interleave)
+            .ok_or_else(|| Error::Internal(format!("no {interleave} layer targets were made for this renderer")))
     }
 
     /// Every colour image a pass writes, for poisoning.
-    pub fn color_images(&self) -> [&Image; 9] {
-        [
-            &self.view_z,
-            &self.normals,
-            &self.layer_z,
-            &self.layer_normals,
-            &self.layer_ao,
-            &self.ao[0],
-            &self.ao[1],
-            &self.ao_tmp,
-            &self.output,
-        ]
+    pub fn color_images(&self) -> Vec<&Image> {
+        let mut images = vec![&self.view_z, &self.normals];
+        for l in &self.layers {
+            images.extend([&l.z, &l.normals, &l.ao]);
+        }
+        images.extend([&self.ao[0], &self.ao[1], &self.ao_tmp, &self.output]);
+        images
     }
 }
 

@@ -8,12 +8,19 @@ use winit::keyboard::KeyCode;
 use crate::scene::Camera;
 use crate::ssao::{Backend, FrameSettings, Mode, Show};
 
-pub const HELP: &str = "\
+/// The keys, as printed at start and on H.
+pub fn help() -> String {
+    let modes: Vec<String> = Mode::ALL.iter().enumerate().map(|(i, m)| format!("{} {}", i + 1, m.name())).collect();
+    format!(
+        "\
 keys: W A S D move, Q E down/up, Shift faster, hold a mouse button and drag to look
-      M or 1/2: full / deinterleaved    B: blur on/off    R: randomize on/off
-      C: raster / compute backend
+      M: next mode; a mode by number: {}
+      B: blur on/off    R: randomize on/off    C: raster / compute backend
       V: AO / composite / diff view     + -: radius up/down    O: overlay on/off
-      P: screenshot (PNG)               H: this help           Esc: quit";
+      P: screenshot (PNG)               H: this help           Esc: quit",
+        modes.join(", ")
+    )
+}
 
 /// A fly camera: yaw and pitch about world up, speed scaled to the scene.
 pub struct FlyCamera {
@@ -97,17 +104,35 @@ pub enum Action {
     Quit,
 }
 
+/// Switches to `mode`; a diff then compares with the mode it compared with before, unless
+/// that is `mode` itself.
+fn set_mode(s: &mut FrameSettings, mode: Mode) {
+    s.mode = mode;
+    if s.against == mode {
+        s.against = mode.default_against();
+    }
+}
+
 /// Applies a pressed key to the settings; returns what else it asks for.
 pub fn apply_key(code: KeyCode, s: &mut FrameSettings) -> Action {
     let p = &mut s.params;
     match code {
-        KeyCode::KeyM => s.mode = s.mode.other(),
-        KeyCode::Digit1 => s.mode = Mode::Full,
-        KeyCode::Digit2 => s.mode = Mode::Deinterleaved,
+        KeyCode::KeyM => {
+            let next = Mode::ALL.iter().position(|&m| m == s.mode).map_or(0, |i| (i + 1) % Mode::ALL.len());
+            set_mode(s, Mode::ALL[next]);
+        }
+        KeyCode::Digit1 | KeyCode::Digit2 | KeyCode::Digit3 | KeyCode::Digit4 | KeyCode::Digit5 | KeyCode::Digit6 => {
+            let index = [KeyCode::Digit1, KeyCode::Digit2, KeyCode::Digit3, KeyCode::Digit4, KeyCode::Digit5, KeyCode::Digit6]
+                .iter()
+                .position(|&k| k == code);
+            if let Some(&mode) = index.and_then(|i| Mode::ALL.get(i)) {
+                set_mode(s, mode);
+            }
+        }
         KeyCode::KeyB => p.blur = !p.blur,
         KeyCode::KeyC => {
             s.backend = match s.backend {
-                Backend::Raster => Backend::Compute,
+                Backend::Raster => Backend::FusedCompute,
                 _ => Backend::Raster,
             }
         }

@@ -11,7 +11,6 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use ash::vk;
-use gpu_allocator::MemoryLocation;
 use winit::application::ApplicationHandler;
 use winit::event::{ElementState, MouseButton, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
@@ -20,15 +19,15 @@ use winit::raw_window_handle::{HasDisplayHandle, HasWindowHandle};
 use winit::window::{Window, WindowId};
 
 use crate::cli::ViewArgs;
-use crate::error::{Error, Result, VkContext};
+use crate::error::{Error, Result};
 use crate::scene::Scene;
-use crate::ssao::passes::Recorder;
-use crate::ssao::{FrameSettings, Renderer};
-use crate::vk::commands::FrameSlot;
+use crate::ssao::{FrameSettings, Renderer, RendererOptions};
+use crate::vk::commands::{FrameSlot, Semaphore};
+use crate::vk::record::Recorder;
 use crate::vk::swapchain::{Surface, Swapchain};
-use crate::vk::sync::{Barriers, State};
+use crate::vk::sync::State;
 use crate::vk::timer::{GpuTimer, ScopeTime};
-use crate::vk::{Buffer, Gpu, Image};
+use crate::vk::{readback, Buffer, Gpu, Image};
 use controls::{Action, FlyCamera};
 
 const FRAMES_IN_FLIGHT: usize = 2;
@@ -36,9 +35,7 @@ const FRAMES_IN_FLIGHT: usize = 2;
 /// The instance extensions the event loop's display needs for a surface.
 pub fn surface_extensions(event_loop: &EventLoop<()>) -> Result<Vec<&'static std::ffi::CStr>> {
     let display = event_loop.display_handle().map_err(|e| Error::Window(format!("no display: {e}")))?;
-    let names = ash_window::enumerate_required_extensions(display.as_raw()).vk("vkEnumerateInstanceExtensionProperties")?;
-    // SAFETY: ash-window returns pointers to its own static, NUL-terminated names.
-    Ok(names.iter().map(|&p| unsafe { std::ffi::CStr::from_ptr(p) }).collect())
+    crate::vk::swapchain::surface_extensions(display.as_raw())
 }
 
 pub fn new_event_loop() -> Result<EventLoop<()>> {
@@ -46,15 +43,15 @@ pub fn new_event_loop() -> Result<EventLoop<()>> {
 }
 
 /// Runs the viewer until the window closes (or `--frames` are done).
-pub fn run(gpu: &Arc<Gpu>, event_loop: EventLoop<()>, scene: &Scene, args: &ViewArgs) -> Result<()> {
+pub fn run(gpu: &Arc<Gpu>, event_loop: EventLoop<()>, scene: &Scene, args: &ViewArgs, options: &RendererOptions) -> Result<()> {
     let params = args.frame.validated()?;
     if matches!(args.frame.show, crate::ssao::Show::Depth | crate::ssao::Show::Normals) {
         return Err(Error::InvalidParameter("the viewer shows --show ao, composite or diff (depth and normals are render-only)".into()));
     }
     let camera = args.scene.camera(scene)?;
     let settings = args.frame.settings(params, camera);
-    println!("{}", controls::HELP);
-    let mut app = App { gpu, scene, args, settings, window: None, error: None, frames: 0 };
+    println!("{}", controls::help());
+    let mut app = App { gpu, scene, args, options: *options, settings, window: None, error: None, frames: 0 };
     event_loop.set_control_flow(ControlFlow::Poll);
     event_loop.run_app(&mut app).map_err(|e| Error::Window(format!("the event loop failed: {e}")))?;
     match app.error {
@@ -67,6 +64,7 @@ struct App<'a> {
     gpu: &'a Arc<Gpu>,
     scene: &'a Scene,
     args: &'a ViewArgs,
+    options: RendererOptions,
     settings: FrameSettings,
     window: Option<WindowState>,
     error: Option<Error>,
@@ -78,8 +76,7 @@ struct App<'a> {
 struct InFlight {
     slot: FrameSlot,
     timer: GpuTimer,
-    acquired: vk::Semaphore,
-    gpu: Arc<Gpu>,
+    acquired: Semaphore,
     timed: bool,
     /// A copy of the swapchain image this frame, when a screenshot was asked for.
     screenshot: Option<(Buffer, vk::Extent2D, vk::Format, PathBuf)>,
@@ -87,11 +84,10 @@ struct InFlight {
 
 impl Drop for InFlight {
     fn drop(&mut self) {
+        // The semaphore (dropped after this) may still be waited on by the last submission.
         if let Err(e) = self.slot.wait() {
             log::error!("{e}");
         }
-        // SAFETY: the slot's last submission, the semaphore's only waiter, has completed.
-        unsafe { self.gpu.device.destroy_semaphore(self.acquired, None) };
     }
 }
 
@@ -145,7 +141,7 @@ impl ApplicationHandler for App<'_> {
                     }
                     match action {
                         Action::Quit => event_loop.exit(),
-                        Action::Help => println!("{}", controls::HELP),
+                        Action::Help => println!("{}", controls::help()),
                         Action::ToggleOverlay => w.show_overlay = !w.show_overlay,
                         Action::Screenshot => w.screenshot_requested = Some(PathBuf::from(format!("screenshot-{}.png", self.frames))),
                         Action::None => {}
@@ -209,19 +205,17 @@ impl App<'_> {
         let swapchain = Swapchain::new(self.gpu, &surface, (size.width, size.height), self.args.present_mode, None)?;
         let format = swapchain.as_ref().map_or(crate::vk::swapchain::PREFERRED_FORMATS[0], |s| s.format);
         let extent = swapchain.as_ref().map_or(vk::Extent2D { width: w, height: h }, |s| s.extent);
-        let renderer = Renderer::with_output_format(self.gpu, self.scene, extent.width, extent.height, format)?;
+        let options = RendererOptions { output_format: format, ..self.options };
+        let renderer = Renderer::with_options(self.gpu, self.scene, extent.width, extent.height, &options)?;
         renderer.check_backend(self.settings.backend)?;
         let overlay = overlay::Overlay::new(self.gpu, &renderer.pool, format, FRAMES_IN_FLIGHT)?;
         let mut in_flight = Vec::new();
         for _ in 0..FRAMES_IN_FLIGHT {
-            // SAFETY: a valid create info on a live device.
-            let acquired =
-                unsafe { self.gpu.device.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }.vk("vkCreateSemaphore")?;
+            let acquired = Semaphore::new(self.gpu)?;
             in_flight.push(InFlight {
                 slot: FrameSlot::new(&renderer.pool)?,
                 timer: GpuTimer::new(self.gpu, 128)?,
                 acquired,
-                gpu: self.gpu.clone(),
                 timed: false,
                 screenshot: None,
             });
@@ -313,33 +307,27 @@ impl WindowState {
             f.timed = false;
         }
         save_screenshot(f)?;
-        let Some((index, suboptimal)) = swapchain.acquire(f.acquired)? else {
+        let Some((index, suboptimal)) = swapchain.acquire(f.acquired.raw)? else {
             self.needs_recreate = true;
             return Ok(());
         };
         let target = &swapchain.images[index as usize];
-        self.renderer.record_to(cmd, settings, Some(&mut f.timer), target);
+        self.renderer.record_to(cmd, settings, Some(&mut f.timer), target)?;
         f.timed = true;
-        let mut rec = Recorder {
-            gpu: &self.renderer.gpu,
-            cmd,
-            barriers: Barriers::new(),
-            timer: None,
-            sampler: vk::Sampler::null(),
-            backend: crate::ssao::Backend::Raster,
-        };
+        let mut rec = Recorder::new(&self.renderer.gpu, cmd, None);
         if self.show_overlay {
             let lines = overlay_text(settings, &self.renderer, &self.last_scopes, &self.smoothed);
             self.overlay.set_text(k, &lines);
             let scale = if target.desc.width >= 1600 { 2 } else { 1 };
-            self.overlay.record(&mut rec, k, target, scale, &self.renderer.constants(settings));
+            self.overlay.record(&mut rec, k, target, scale);
         }
         if let Some(path) = self.screenshot_requested.take() {
             f.screenshot = Some(copy_for_screenshot(&mut rec, target, path)?);
         }
         rec.barriers.image(target, State::Present);
-        rec.barriers.record(&rec.gpu.device, cmd);
-        let wait = [vk::SemaphoreSubmitInfo::default().semaphore(f.acquired).stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)];
+        rec.flush();
+        let wait =
+            [vk::SemaphoreSubmitInfo::default().semaphore(f.acquired.raw).stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)];
         let signal = [vk::SemaphoreSubmitInfo::default()
             .semaphore(swapchain.render_done[index as usize])
             .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)];
@@ -368,23 +356,7 @@ impl WindowState {
 }
 
 fn copy_for_screenshot(rec: &mut Recorder, target: &Image, path: PathBuf) -> Result<(Buffer, vk::Extent2D, vk::Format, PathBuf)> {
-    let extent = target.extent();
-    let size = u64::from(extent.width) * u64::from(extent.height) * 4;
-    let buffer = Buffer::new(rec.gpu, "screenshot", size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?;
-    rec.barriers.image(target, State::TransferSrc);
-    rec.barriers.record(&rec.gpu.device, rec.cmd);
-    let region = vk::BufferImageCopy::default()
-        .image_subresource(vk::ImageSubresourceLayers {
-            aspect_mask: vk::ImageAspectFlags::COLOR,
-            mip_level: 0,
-            base_array_layer: 0,
-            layer_count: 1,
-        })
-        .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
-    // SAFETY: cmd is recording; the image is in TRANSFER_SRC_OPTIMAL and the buffer holds it.
-    unsafe { rec.gpu.device.cmd_copy_image_to_buffer(rec.cmd, target.raw, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, buffer.raw, &[region]) };
-    rec.barriers.buffer(&buffer, State::TransferDst, State::HostRead);
-    Ok((buffer, extent, target.desc.format, path))
+    Ok((readback::record_copy(rec, target, 0)?, target.extent(), target.desc.format, path))
 }
 
 /// Writes the slot's screenshot (its frame has completed).

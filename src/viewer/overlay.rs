@@ -7,20 +7,19 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use crate::error::Result;
-use crate::ssao::params::PassConstants;
-use crate::ssao::passes::{FullscreenPass, Recorder};
+use crate::shaders::overlay_frag;
 use crate::vk::commands::CommandPool;
-use crate::vk::memory::upload;
-use crate::vk::pipeline::{Descriptor, FullscreenDesc};
-use crate::vk::sync::State;
-use crate::vk::{shaders, Buffer, Gpu, Image};
+use crate::vk::pass::FullscreenPass;
+use crate::vk::pipeline::FullscreenDesc;
+use crate::vk::record::Recorder;
+use crate::vk::{upload, Buffer, Gpu, Image};
 
 /// The text grid of glsl/overlay.frag.
 pub const COLS: usize = 100;
 pub const ROWS: usize = 32;
 
 pub struct Overlay {
-    pass: FullscreenPass,
+    pass: FullscreenPass<overlay_frag::Program>,
     font: Buffer,
     /// One text buffer per frame in flight: a frame's text is never rewritten while the
     /// GPU may still read it.
@@ -29,9 +28,14 @@ pub struct Overlay {
 
 impl Overlay {
     pub fn new(gpu: &Arc<Gpu>, pool: &CommandPool, format: vk::Format, frames_in_flight: usize) -> Result<Overlay> {
-        let bindings = [vk::DescriptorType::STORAGE_BUFFER; 2];
-        let desc =
-            FullscreenDesc { name: "overlay", fragment: shaders::OVERLAY_FRAG, bindings: &bindings, color_formats: &[format], blend: true };
+        let desc = FullscreenDesc {
+            fragment: &overlay_frag::SHADER,
+            color_formats: &[format],
+            blend: true,
+            samples: vk::SampleCountFlags::TYPE_1,
+            constants: &[],
+            sampler: None,
+        };
         let glyphs: Vec<u8> = font8x8::legacy::BASIC_LEGACY.iter().flatten().copied().collect();
         let font = upload::buffer(gpu, pool, "font 8x8", &glyphs, vk::BufferUsageFlags::STORAGE_BUFFER)?;
         let texts = (0..frames_in_flight)
@@ -39,7 +43,7 @@ impl Overlay {
                 Buffer::new(gpu, "overlay text", (COLS * ROWS * 4) as u64, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::CpuToGpu)
             })
             .collect::<Result<Vec<_>>>()?;
-        Ok(Overlay { pass: FullscreenPass::with_desc(gpu, &desc)?, font, texts })
+        Ok(Overlay { pass: FullscreenPass::new(gpu, &desc)?, font, texts })
     }
 
     /// Lays `lines` out in frame slot `slot`'s grid (call once that slot's fence signalled).
@@ -54,10 +58,8 @@ impl Overlay {
     }
 
     /// Draws slot `slot`'s text over `target` (which holds the finished frame).
-    pub fn record(&self, rec: &mut Recorder, slot: usize, target: &Image, scale: i32, c: &PassConstants) {
-        rec.barriers.image(target, State::ColorAttachment);
-        rec.barriers.record(&rec.gpu.device, rec.cmd);
-        let inputs = [Descriptor::Buffer(self.font.raw), Descriptor::Buffer(self.texts[slot].raw)];
-        self.pass.draw(rec, &[target.view], target.extent(), &inputs, &c.with_mode(scale));
+    pub fn record(&self, rec: &mut Recorder, slot: usize, target: &Image, scale: i32) {
+        let bindings = overlay_frag::Bindings { font: self.font.storage(), text: self.texts[slot].storage() };
+        self.pass.run(rec, bindings, &[target.output()], bytemuck::bytes_of(&scale));
     }
 }

@@ -113,3 +113,24 @@ impl Drop for FrameSlot {
         unsafe { self.gpu.device.destroy_fence(self.fence, None) };
     }
 }
+
+/// A binary semaphore (a swapchain image's acquisition, say).
+pub struct Semaphore {
+    gpu: Arc<Gpu>,
+    pub raw: vk::Semaphore,
+}
+
+impl Semaphore {
+    pub fn new(gpu: &Arc<Gpu>) -> Result<Semaphore> {
+        // SAFETY: a valid create info on a live device.
+        let raw = unsafe { gpu.device.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }.vk("vkCreateSemaphore")?;
+        Ok(Semaphore { gpu: gpu.clone(), raw })
+    }
+}
+
+impl Drop for Semaphore {
+    fn drop(&mut self) {
+        // SAFETY: owners drop a semaphore only after the submissions that wait on it completed.
+        unsafe { self.gpu.device.destroy_semaphore(self.raw, None) };
+    }
+}

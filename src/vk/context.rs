@@ -15,23 +15,6 @@ use crate::error::{Error, Result, VkContext};
 
 const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
 
-/// Formats the renderer renders to or samples, with what it needs of each.
-const REQUIRED_FORMATS: &[(vk::Format, vk::FormatFeatureFlags)] = &[
-    (
-        vk::Format::D32_SFLOAT,
-        vk::FormatFeatureFlags::from_raw(
-            vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT.as_raw() | vk::FormatFeatureFlags::SAMPLED_IMAGE.as_raw(),
-        ),
-    ),
-    (vk::Format::R32_SFLOAT, COLOR_SAMPLED),
-    (vk::Format::R16_SFLOAT, COLOR_SAMPLED),
-    (vk::Format::R16G16_SFLOAT, COLOR_SAMPLED),
-    (vk::Format::R8G8B8A8_UNORM, COLOR_SAMPLED),
-    (vk::Format::R32G32B32A32_SFLOAT, vk::FormatFeatureFlags::SAMPLED_IMAGE),
-];
-const COLOR_SAMPLED: vk::FormatFeatureFlags =
-    vk::FormatFeatureFlags::from_raw(vk::FormatFeatureFlags::COLOR_ATTACHMENT.as_raw() | vk::FormatFeatureFlags::SAMPLED_IMAGE.as_raw());
-
 /// The Vulkan loader, loaded once per process and never unloaded: some drivers do not
 /// survive being unloaded and reloaded many times in one process (a test suite's pattern).
 fn loader() -> Result<ash::Entry> {
@@ -51,8 +34,21 @@ pub struct GpuOptions {
     pub device: Option<String>,
     /// Instance extensions a window surface needs (empty when headless).
     pub surface_extensions: Vec<&'static CStr>,
-    /// The compute passes' workgroup shape; None: 16x16.
-    pub workgroup: Option<(u32, u32)>,
+    /// What the application needs of a device; one that lacks any of it is not chosen.
+    pub requirements: Requirements,
+}
+
+/// What an application needs of a device, beyond Vulkan 1.3 with synchronization2, dynamic
+/// rendering, maintenance4, push descriptors and timestamps on a graphics+compute queue.
+#[derive(Clone, Debug, Default)]
+pub struct Requirements {
+    /// Formats with the optimal-tiling features each must have.
+    pub formats: Vec<(vk::Format, vk::FormatFeatureFlags)>,
+    /// Colour attachments one draw must be able to write.
+    pub color_attachments: u32,
+    /// Formats the application would like to write as storage images: where the device
+    /// cannot, `Gpu::storage_unsupported` says why and the device is still chosen.
+    pub storage_formats: Vec<vk::Format>,
 }
 
 /// What `--device` resolved to, for reports.
@@ -89,11 +85,9 @@ pub struct Gpu {
     pub properties: vk::PhysicalDeviceProperties,
     pub timestamp_valid_bits: u32,
     pub choice: DeviceChoice,
-    /// Why the compute backend cannot run here (None: it can): it needs storage images
-    /// of every intermediate format.
-    pub compute_unsupported: Option<String>,
-    /// The compute passes' workgroup shape (x, y).
-    pub workgroup: (u32, u32),
+    /// Why the requirements' storage formats cannot be written as storage images here
+    /// (None: they can).
+    pub storage_unsupported: Option<String>,
     allocator: ManuallyDrop<Mutex<Allocator>>,
     debug_device: Option<ash::ext::debug_utils::Device>,
     debug: DebugMessenger,
@@ -174,25 +168,6 @@ impl Gpu {
         let partial = PartialInstance { entry, instance, debug };
         let (candidate, (queue_family, timestamp_valid_bits)) = choose_device(&partial.instance, options)?;
         let physical = candidate.physical;
-        // 16x16 measured fastest on an H100 (docs/benchmarks.md): 8x8 groups starve the
-        // small full-screen passes.
-        let workgroup = options.workgroup.unwrap_or((16, 16));
-        let limits = &candidate.properties.limits;
-        let fits = workgroup.0 >= 1
-            && workgroup.1 >= 1
-            && workgroup.0 <= limits.max_compute_work_group_size[0]
-            && workgroup.1 <= limits.max_compute_work_group_size[1]
-            && workgroup.0 * workgroup.1 <= limits.max_compute_work_group_invocations;
-        if !fits {
-            return Err(Error::InvalidParameter(format!(
-                "--workgroup {}x{} does not fit the device (at most {}x{}, {} invocations)",
-                workgroup.0,
-                workgroup.1,
-                limits.max_compute_work_group_size[0],
-                limits.max_compute_work_group_size[1],
-                limits.max_compute_work_group_invocations
-            )));
-        }
 
         let priorities = [1.0f32];
         let queue_infos = [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
@@ -204,8 +179,8 @@ impl Gpu {
         // specialisation constants (LocalSizeId).
         let mut features13 =
             vk::PhysicalDeviceVulkan13Features::default().synchronization2(true).dynamic_rendering(true).maintenance4(true);
-        let compute_unsupported = compute_support(&partial.instance, physical);
-        let features = vk::PhysicalDeviceFeatures::default().shader_storage_image_extended_formats(compute_unsupported.is_none());
+        let storage_unsupported = storage_support(&partial.instance, physical, &options.requirements.storage_formats);
+        let features = vk::PhysicalDeviceFeatures::default().shader_storage_image_extended_formats(storage_unsupported.is_none());
         let device_info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queue_infos)
             .enabled_extension_names(&device_extensions)
@@ -258,8 +233,7 @@ impl Gpu {
             properties: candidate.properties,
             timestamp_valid_bits,
             choice,
-            compute_unsupported,
-            workgroup,
+            storage_unsupported,
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
             debug_device,
             debug,
@@ -421,7 +395,8 @@ fn choose_device(instance: &ash::Instance, options: &GpuOptions) -> Result<(Cand
     if physicals.is_empty() {
         return Err(Error::NoDevice);
     }
-    let mut candidates: Vec<Candidate> = physicals.iter().enumerate().map(|(i, &p)| inspect(instance, i, p)).collect();
+    let mut candidates: Vec<Candidate> =
+        physicals.iter().enumerate().map(|(i, &p)| inspect(instance, i, p, &options.requirements)).collect();
     let chosen = match &options.device {
         Some(wanted) => {
             let by_index = wanted.parse::<usize>().ok().and_then(|i| candidates.iter().find(|c| c.index == i));
@@ -449,17 +424,18 @@ fn choose_device(instance: &ash::Instance, options: &GpuOptions) -> Result<(Cand
     }
 }
 
-/// Formats the compute backend stores to, and the feature their GLSL format qualifiers need.
-const STORAGE_FORMATS: [vk::Format; 4] =
-    [vk::Format::R32_SFLOAT, vk::Format::R16_SFLOAT, vk::Format::R16G16_SFLOAT, vk::Format::R8G8B8A8_UNORM];
-
-fn compute_support(instance: &ash::Instance, physical: vk::PhysicalDevice) -> Option<String> {
+/// Why `formats` cannot be storage images here: each needs optimal-tiling storage support,
+/// and their GLSL format qualifiers need shaderStorageImageExtendedFormats.
+fn storage_support(instance: &ash::Instance, physical: vk::PhysicalDevice, formats: &[vk::Format]) -> Option<String> {
+    if formats.is_empty() {
+        return None;
+    }
     // SAFETY: queries on a physical device of this instance.
     let features = unsafe { instance.get_physical_device_features(physical) };
     if features.shader_storage_image_extended_formats == vk::FALSE {
         return Some("the shaderStorageImageExtendedFormats feature".into());
     }
-    let missing: Vec<String> = STORAGE_FORMATS
+    let missing: Vec<String> = formats
         .iter()
         .filter(|&&f| {
             // SAFETY: as above.
@@ -471,7 +447,7 @@ fn compute_support(instance: &ash::Instance, physical: vk::PhysicalDevice) -> Op
     (!missing.is_empty()).then(|| missing.join(", "))
 }
 
-fn inspect(instance: &ash::Instance, index: usize, physical: vk::PhysicalDevice) -> Candidate {
+fn inspect(instance: &ash::Instance, index: usize, physical: vk::PhysicalDevice, requirements: &Requirements) -> Candidate {
     let mut driver_props = vk::PhysicalDeviceDriverProperties::default();
     let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut driver_props);
     // SAFETY: physical comes from this instance; props2's chain points at live locals.
@@ -504,8 +480,8 @@ fn inspect(instance: &ash::Instance, index: usize, physical: vk::PhysicalDevice)
         }
         Some((i, f)) => Some((i as u32, f.timestamp_valid_bits)),
     };
-    if properties.limits.max_color_attachments < 8 {
-        missing.push(format!("8 colour attachments (it has {})", properties.limits.max_color_attachments));
+    if properties.limits.max_color_attachments < requirements.color_attachments {
+        missing.push(format!("{} colour attachments (it has {})", requirements.color_attachments, properties.limits.max_color_attachments));
     }
     if properties.limits.timestamp_period <= 0.0 {
         missing.push("a timestamp period".into());
@@ -528,7 +504,7 @@ fn inspect(instance: &ash::Instance, index: usize, physical: vk::PhysicalDevice)
     if !extensions.iter().any(|e| e.extension_name_as_c_str().is_ok_and(|n| n == ash::khr::push_descriptor::NAME)) {
         missing.push("the VK_KHR_push_descriptor extension".into());
     }
-    for &(format, needed) in REQUIRED_FORMATS {
+    for &(format, needed) in &requirements.formats {
         // SAFETY: as above.
         let props = unsafe { instance.get_physical_device_format_properties(physical, format) };
         if !props.optimal_tiling_features.contains(needed) {

@@ -1,13 +1,13 @@
 //! GPU memory through gpu-allocator, and the owned `Buffer`, `Image` and `Sampler`.
 
-use std::cell::Cell;
+use std::ops::Range;
 use std::sync::Arc;
 
 use ash::vk;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 use gpu_allocator::MemoryLocation;
 
-use super::sync::State;
+use super::sync::{LayerStates, Tracked};
 use super::Gpu;
 use crate::error::{Result, VkContext};
 
@@ -73,16 +73,32 @@ pub struct ImageDesc {
     pub width: u32,
     pub height: u32,
     pub layers: u32,
+    pub samples: vk::SampleCountFlags,
     pub usage: vk::ImageUsageFlags,
 }
 
 impl ImageDesc {
     pub fn new(name: &str, format: vk::Format, width: u32, height: u32, usage: vk::ImageUsageFlags) -> ImageDesc {
-        ImageDesc { name: name.into(), format, width, height, layers: 1, usage }
+        ImageDesc { name: name.into(), format, width, height, layers: 1, samples: vk::SampleCountFlags::TYPE_1, usage }
     }
+
     pub fn layers(mut self, layers: u32) -> ImageDesc {
         self.layers = layers;
         self
+    }
+
+    pub fn samples(mut self, samples: vk::SampleCountFlags) -> ImageDesc {
+        self.samples = samples;
+        self
+    }
+}
+
+/// The aspect a view of `format` shows: depth for depth formats, else colour.
+pub fn aspect_of(format: vk::Format) -> vk::ImageAspectFlags {
+    match format {
+        vk::Format::D16_UNORM | vk::Format::D32_SFLOAT | vk::Format::X8_D24_UNORM_PACK32 => vk::ImageAspectFlags::DEPTH,
+        vk::Format::D16_UNORM_S8_UINT | vk::Format::D24_UNORM_S8_UINT | vk::Format::D32_SFLOAT_S8_UINT => vk::ImageAspectFlags::DEPTH,
+        _ => vk::ImageAspectFlags::COLOR,
     }
 }
 
@@ -96,7 +112,7 @@ pub struct Image {
     pub view: vk::ImageView,
     pub layer_views: Vec<vk::ImageView>,
     allocation: Option<Allocation>,
-    states: Vec<Cell<State>>,
+    states: LayerStates,
     /// False for images someone else owns (a swapchain's): only the view is ours.
     owned: bool,
 }
@@ -111,7 +127,7 @@ impl Image {
             view: vk::ImageView::null(),
             layer_views: Vec::new(),
             allocation: None,
-            states: vec![Cell::new(State::Undefined)],
+            states: LayerStates::new(1),
             owned: false,
             desc,
         };
@@ -120,14 +136,14 @@ impl Image {
     }
 
     pub fn new(gpu: &Arc<Gpu>, desc: ImageDesc) -> Result<Image> {
-        let aspect = if desc.format == vk::Format::D32_SFLOAT { vk::ImageAspectFlags::DEPTH } else { vk::ImageAspectFlags::COLOR };
+        let aspect = aspect_of(desc.format);
         let info = vk::ImageCreateInfo::default()
             .image_type(vk::ImageType::TYPE_2D)
             .format(desc.format)
             .extent(vk::Extent3D { width: desc.width, height: desc.height, depth: 1 })
             .mip_levels(1)
             .array_layers(desc.layers)
-            .samples(vk::SampleCountFlags::TYPE_1)
+            .samples(desc.samples)
             .tiling(vk::ImageTiling::OPTIMAL)
             .usage(desc.usage)
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
@@ -141,7 +157,7 @@ impl Image {
             view: vk::ImageView::null(),
             layer_views: Vec::new(),
             allocation: None,
-            states: (0..desc.layers).map(|_| Cell::new(State::Undefined)).collect(),
+            states: LayerStates::new(desc.layers),
             owned: true,
             desc,
         };
@@ -175,18 +191,18 @@ impl Image {
             .image(self.raw)
             .view_type(view_type)
             .format(self.desc.format)
-            .subresource_range(self.range(base_layer, layers));
+            .subresource_range(self.range(base_layer..base_layer + layers));
         // SAFETY: the image is live and the range lies inside it.
         unsafe { self.gpu.device.create_image_view(&info, None) }.vk("vkCreateImageView")
     }
 
-    pub fn range(&self, base_layer: u32, layers: u32) -> vk::ImageSubresourceRange {
+    pub fn range(&self, layers: Range<u32>) -> vk::ImageSubresourceRange {
         vk::ImageSubresourceRange {
             aspect_mask: self.aspect,
             base_mip_level: 0,
             level_count: 1,
-            base_array_layer: base_layer,
-            layer_count: layers,
+            base_array_layer: layers.start,
+            layer_count: layers.end - layers.start,
         }
     }
 
@@ -203,16 +219,26 @@ impl Image {
         }
     }
 
-    pub fn state(&self, layer: u32) -> State {
-        self.states[layer as usize].get()
-    }
-
-    pub(crate) fn set_state(&self, layer: u32, state: State) {
-        self.states[layer as usize].set(state);
-    }
-
     pub fn memory_size(&self) -> u64 {
         self.allocation.as_ref().map_or(0, |a| a.size())
+    }
+}
+
+impl Tracked for Image {
+    fn raw(&self) -> vk::Image {
+        self.raw
+    }
+
+    fn layer_count(&self) -> u32 {
+        self.desc.layers
+    }
+
+    fn subresources(&self, layers: Range<u32>) -> vk::ImageSubresourceRange {
+        self.range(layers)
+    }
+
+    fn states(&self) -> &LayerStates {
+        &self.states
     }
 }
 
@@ -244,9 +270,9 @@ pub struct Sampler {
 }
 
 impl Sampler {
-    /// Nearest filtering; `repeat` wraps (the 4x4 jitter texture), otherwise clamps.
-    pub fn nearest(gpu: &Arc<Gpu>, repeat: bool) -> Result<Sampler> {
-        let mode = if repeat { vk::SamplerAddressMode::REPEAT } else { vk::SamplerAddressMode::CLAMP_TO_EDGE };
+    /// Nearest filtering, clamped to the edge: what every texelFetch input is bound with.
+    pub fn nearest(gpu: &Arc<Gpu>) -> Result<Sampler> {
+        let mode = vk::SamplerAddressMode::CLAMP_TO_EDGE;
         let info = vk::SamplerCreateInfo::default()
             .mag_filter(vk::Filter::NEAREST)
             .min_filter(vk::Filter::NEAREST)
@@ -265,52 +291,5 @@ impl Drop for Sampler {
     fn drop(&mut self) {
         // SAFETY: no recorded work that uses the sampler is pending.
         unsafe { self.gpu.device.destroy_sampler(self.raw, None) };
-    }
-}
-
-/// Device-local copies of host data, through a staging buffer and a one-shot submit.
-pub mod upload {
-    use super::*;
-    use crate::vk::commands::CommandPool;
-    use crate::vk::sync::Barriers;
-
-    pub fn buffer(gpu: &Arc<Gpu>, pool: &CommandPool, name: &str, data: &[u8], usage: vk::BufferUsageFlags) -> Result<Buffer> {
-        let mut staging = Buffer::new(gpu, "staging", data.len() as u64, vk::BufferUsageFlags::TRANSFER_SRC, MemoryLocation::CpuToGpu)?;
-        staging.mapped_mut().copy_from_slice(data);
-        let buffer = Buffer::new(gpu, name, data.len() as u64, usage | vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuOnly)?;
-        pool.run_once(|cmd| {
-            let region = vk::BufferCopy { src_offset: 0, dst_offset: 0, size: data.len() as u64 };
-            // SAFETY: cmd is recording; both buffers are live and large enough.
-            unsafe { gpu.device.cmd_copy_buffer(cmd, staging.raw, buffer.raw, &[region]) };
-            // A fence orders the host, not device memory: later submissions need the
-            // copy made visible to them explicitly.
-            Barriers::new().buffer(&buffer, State::TransferDst, State::AnyRead).record(&gpu.device, cmd);
-            Ok(())
-        })?;
-        Ok(buffer)
-    }
-
-    /// Fills layer 0 of `image` with `data` (tightly packed texels); leaves it `to`.
-    pub fn image(gpu: &Arc<Gpu>, pool: &CommandPool, image: &Image, data: &[u8], to: State) -> Result<()> {
-        let mut staging = Buffer::new(gpu, "staging", data.len() as u64, vk::BufferUsageFlags::TRANSFER_SRC, MemoryLocation::CpuToGpu)?;
-        staging.mapped_mut().copy_from_slice(data);
-        pool.run_once(|cmd| {
-            Barriers::new().discard(image, State::TransferDst).record(&gpu.device, cmd);
-            let region = vk::BufferImageCopy::default()
-                .image_subresource(vk::ImageSubresourceLayers {
-                    aspect_mask: image.aspect,
-                    mip_level: 0,
-                    base_array_layer: 0,
-                    layer_count: 1,
-                })
-                .image_extent(vk::Extent3D { width: image.desc.width, height: image.desc.height, depth: 1 });
-            // SAFETY: cmd is recording; the image is in TRANSFER_DST_OPTIMAL and the
-            // staging buffer holds one tightly packed layer.
-            unsafe {
-                gpu.device.cmd_copy_buffer_to_image(cmd, staging.raw, image.raw, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &[region]);
-            }
-            Barriers::new().image(image, to).record(&gpu.device, cmd);
-            Ok(())
-        })
     }
 }

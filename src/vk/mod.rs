@@ -1,15 +1,20 @@
-//! The Vulkan backend, one file per concept. Everything here owns its handles and destroys
-//! them on drop; every owner keeps an `Arc<Gpu>`, so the device outlives all of them.
+//! The Vulkan backend, one file per concept, with no knowledge of SSAO: everything here owns
+//! its handles and destroys them on drop, and every owner keeps an `Arc<Gpu>`, so the device
+//! outlives all of them. The dependency order is context <- memory <- sync (which knows
+//! images only through `sync::Tracked`), then upload, readback, pipeline, record, pass.
 
 pub mod commands;
 pub mod context;
 pub mod memory;
+pub mod pass;
 pub mod pipeline;
 pub mod readback;
-pub mod shaders;
+pub mod record;
+pub mod shader;
 pub mod swapchain;
 pub mod sync;
 pub mod timer;
+pub mod upload;
 
-pub use context::{DeviceChoice, Gpu, GpuOptions};
+pub use context::{DeviceChoice, Gpu, GpuOptions, Requirements};
 pub use memory::{Buffer, Image, ImageDesc};

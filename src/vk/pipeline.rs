@@ -1,16 +1,25 @@
-//! Graphics pipelines for dynamic rendering: full-screen passes and the depth pre-pass.
-//! Every pass binds its images through push descriptors, so no descriptor pool or set
-//! outlives a frame and a resize needs no descriptor rewrite.
+//! Pipelines built from reflected shaders (`vk::shader::Shader`): full-screen graphics
+//! pipelines and the scene's depth pre-pass (both dynamic rendering), and compute
+//! pipelines. The descriptor set layout is the shader's reflected bindings, so no binding
+//! count or type is written by hand; every binding is pushed at record time (push
+//! descriptors), so no descriptor pool or set outlives a frame and a resize needs no
+//! descriptor rewrite. Sampled bindings use an immutable sampler given at creation.
 
 use std::sync::Arc;
 
 use ash::vk;
 
+use super::memory::Sampler;
+use super::shader::{BindingInfo, BindingKind, Shader, ShaderStage};
 use super::Gpu;
-use crate::error::{Result, VkContext};
+use crate::error::{Error, Result, VkContext};
 
-/// The push-constant range shared by every full-screen pass (see glsl/include/common.glsl).
-pub const PASS_CONSTANTS_SIZE: u32 = 96;
+/// Specialisation constants: (constant id, value), every value 32 bits.
+pub type Constants<'a> = &'a [(u32, u32)];
+
+/// Specialisation constant ids of every compute shader's workgroup size (`local_size_x_id`,
+/// `local_size_y_id`).
+pub const WORKGROUP_CONSTANT_IDS: [u32; 2] = [0, 1];
 
 pub struct Pipeline {
     gpu: Arc<Gpu>,
@@ -19,24 +28,38 @@ pub struct Pipeline {
     set_layout: vk::DescriptorSetLayout,
     bind_point: vk::PipelineBindPoint,
     stages: vk::ShaderStageFlags,
+    push_constant_bytes: u32,
+    /// The shader whose bindings the layout holds (the fragment shader of a graphics pipeline).
+    pub shader: &'static Shader,
+    /// Kept alive as long as the layout that names it.
+    _sampler: Option<Arc<Sampler>>,
 }
 
 /// How a full-screen pass is built.
 pub struct FullscreenDesc<'a> {
-    pub name: &'a str,
-    pub fragment: &'a [u32],
-    /// The descriptor type of each binding, 0..n.
-    pub bindings: &'a [vk::DescriptorType],
+    pub fragment: &'static Shader,
     pub color_formats: &'a [vk::Format],
     /// Alpha-blend over what the attachment holds (text overlays) instead of replacing it.
     pub blend: bool,
+    pub samples: vk::SampleCountFlags,
+    pub constants: Constants<'a>,
+    /// The immutable sampler of every sampled binding (None: the shader samples nothing).
+    pub sampler: Option<&'a Arc<Sampler>>,
+}
+
+/// How a compute pass is built.
+pub struct ComputeDesc<'a> {
+    pub shader: &'static Shader,
+    pub workgroup: (u32, u32),
+    pub constants: Constants<'a>,
+    pub sampler: Option<&'a Arc<Sampler>>,
 }
 
 /// One binding's resource, pushed at record time.
 #[derive(Clone, Copy, Debug)]
 pub enum Descriptor {
-    /// A combined image sampler.
-    Image(vk::ImageView, vk::Sampler, vk::ImageLayout),
+    /// A combined image sampler (its sampler is the layout's immutable one).
+    Image(vk::ImageView, vk::ImageLayout),
     /// A whole storage buffer.
     Buffer(vk::Buffer),
     /// A storage image (layout GENERAL), written by a compute pass.
@@ -45,8 +68,14 @@ pub enum Descriptor {
 
 impl Pipeline {
     pub fn fullscreen(gpu: &Arc<Gpu>, desc: &FullscreenDesc) -> Result<Pipeline> {
-        let stages = vk::ShaderStageFlags::FRAGMENT;
-        let mut p = Pipeline::with_layout(gpu, desc.bindings, stages, PASS_CONSTANTS_SIZE, vk::PipelineBindPoint::GRAPHICS)?;
+        let shader = desc.fragment;
+        if shader.stage != ShaderStage::Fragment {
+            return Err(internal(shader, "is not a fragment shader"));
+        }
+        if shader.color_outputs as usize != desc.color_formats.len() {
+            return Err(internal(shader, &format!("writes {} colour outputs, not {}", shader.color_outputs, desc.color_formats.len())));
+        }
+        let mut p = Pipeline::with_layout(gpu, shader, vk::ShaderStageFlags::FRAGMENT, vk::PipelineBindPoint::GRAPHICS, desc.sampler)?;
         let attachment = vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA);
         let attachment = if desc.blend {
             attachment
@@ -62,29 +91,29 @@ impl Pipeline {
         };
         let blend = vec![attachment; desc.color_formats.len()];
         p.raw = p.build_graphics(&GraphicsDesc {
-            name: desc.name,
-            vertex: super::shaders::FULLSCREEN_VERT,
-            fragment: Some(desc.fragment),
+            vertex: &crate::shaders::fullscreen_vert::SHADER,
+            fragment: Some(shader),
             vertex_stride: None,
             color_formats: desc.color_formats,
             blend: &blend,
             depth_format: None,
+            samples: desc.samples,
+            constants: desc.constants,
         })?;
         Ok(p)
     }
 
-    /// A compute pipeline over `bindings`, with the full-screen passes' push constants.
-    pub fn compute(gpu: &Arc<Gpu>, name: &str, code: &[u32], bindings: &[vk::DescriptorType]) -> Result<Pipeline> {
-        let mut p =
-            Pipeline::with_layout(gpu, bindings, vk::ShaderStageFlags::COMPUTE, PASS_CONSTANTS_SIZE, vk::PipelineBindPoint::COMPUTE)?;
-        let module = ShaderModule::new(gpu, code)?;
-        // The workgroup shape, as specialisation constants 0 and 1 of every .comp.
-        let (wx, wy) = gpu.workgroup;
-        let entries = [
-            vk::SpecializationMapEntry { constant_id: 0, offset: 0, size: 4 },
-            vk::SpecializationMapEntry { constant_id: 1, offset: 4, size: 4 },
-        ];
-        let data: Vec<u8> = [wx, wy].iter().flat_map(|v| v.to_ne_bytes()).collect();
+    pub fn compute(gpu: &Arc<Gpu>, desc: &ComputeDesc) -> Result<Pipeline> {
+        let shader = desc.shader;
+        if shader.stage != ShaderStage::Compute {
+            return Err(internal(shader, "is not a compute shader"));
+        }
+        let mut p = Pipeline::with_layout(gpu, shader, vk::ShaderStageFlags::COMPUTE, vk::PipelineBindPoint::COMPUTE, desc.sampler)?;
+        let module = ShaderModule::new(gpu, shader.code)?;
+        let (wx, wy) = desc.workgroup;
+        let constants: Vec<(u32, u32)> =
+            [(WORKGROUP_CONSTANT_IDS[0], wx), (WORKGROUP_CONSTANT_IDS[1], wy)].into_iter().chain(desc.constants.iter().copied()).collect();
+        let (entries, data) = specialization(&constants);
         let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(&data);
         let stage = vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::COMPUTE)
@@ -97,37 +126,55 @@ impl Pipeline {
             .map_err(|(_, e)| e)
             .vk("vkCreateComputePipelines")?;
         p.raw = pipelines[0];
-        gpu.name(p.raw, name);
+        gpu.name(p.raw, shader.name);
         Ok(p)
     }
 
-    /// The depth pre-pass: positions only, reversed-Z (greater passes), no fragment shader.
-    pub fn scene_depth(gpu: &Arc<Gpu>) -> Result<Pipeline> {
-        let mut p = Pipeline::with_layout(gpu, &[], vk::ShaderStageFlags::VERTEX, 64, vk::PipelineBindPoint::GRAPHICS)?;
+    /// A scene's depth pre-pass: positions only (vertex shader `vertex`, a mat4 of push
+    /// constants), reversed-Z (greater passes), no fragment shader.
+    pub fn scene_depth(gpu: &Arc<Gpu>, vertex: &'static Shader, format: vk::Format, samples: vk::SampleCountFlags) -> Result<Pipeline> {
+        let mut p = Pipeline::with_layout(gpu, vertex, vk::ShaderStageFlags::VERTEX, vk::PipelineBindPoint::GRAPHICS, None)?;
         p.raw = p.build_graphics(&GraphicsDesc {
-            name: "depth pre-pass",
-            vertex: super::shaders::SCENE_VERT,
+            vertex,
             fragment: None,
             vertex_stride: Some(12),
             color_formats: &[],
             blend: &[],
-            depth_format: Some(vk::Format::D32_SFLOAT),
+            depth_format: Some(format),
+            samples,
+            constants: &[],
         })?;
         Ok(p)
     }
 
     fn with_layout(
         gpu: &Arc<Gpu>,
-        types: &[vk::DescriptorType],
+        shader: &'static Shader,
         stages: vk::ShaderStageFlags,
-        push_size: u32,
         bind_point: vk::PipelineBindPoint,
+        sampler: Option<&Arc<Sampler>>,
     ) -> Result<Pipeline> {
-        let bindings: Vec<_> = types
+        let samples_something = shader.bindings.iter().any(|b| matches!(b.kind, BindingKind::Sampled { .. }));
+        let immutable = match (samples_something, sampler) {
+            (true, Some(s)) => [s.raw],
+            (true, None) => return Err(internal(shader, "samples images but was given no sampler")),
+            (false, _) => [vk::Sampler::null()],
+        };
+        let bindings: Vec<_> = shader
+            .bindings
             .iter()
             .enumerate()
-            .map(|(i, &ty)| {
-                vk::DescriptorSetLayoutBinding::default().binding(i as u32).descriptor_type(ty).descriptor_count(1).stage_flags(stages)
+            .map(|(i, b)| {
+                let binding = vk::DescriptorSetLayoutBinding::default()
+                    .binding(i as u32)
+                    .descriptor_type(b.kind.descriptor_type())
+                    .descriptor_count(1)
+                    .stage_flags(stages);
+                if matches!(b.kind, BindingKind::Sampled { .. }) {
+                    binding.immutable_samplers(&immutable)
+                } else {
+                    binding
+                }
             })
             .collect();
         let info =
@@ -135,11 +182,21 @@ impl Pipeline {
         // SAFETY: valid create infos on a live device; the partly built Pipeline's Drop
         // destroys whatever was created if a later step fails.
         let set_layout = unsafe { gpu.device.create_descriptor_set_layout(&info, None) }.vk("vkCreateDescriptorSetLayout")?;
-        let mut p =
-            Pipeline { gpu: gpu.clone(), raw: vk::Pipeline::null(), layout: vk::PipelineLayout::null(), set_layout, bind_point, stages };
-        let ranges = [vk::PushConstantRange { stage_flags: stages, offset: 0, size: push_size }];
+        let mut p = Pipeline {
+            gpu: gpu.clone(),
+            raw: vk::Pipeline::null(),
+            layout: vk::PipelineLayout::null(),
+            set_layout,
+            bind_point,
+            stages,
+            push_constant_bytes: shader.push_constant_bytes,
+            shader,
+            _sampler: sampler.filter(|_| samples_something).cloned(),
+        };
+        let ranges = [vk::PushConstantRange { stage_flags: stages, offset: 0, size: shader.push_constant_bytes }];
+        let ranges = if shader.push_constant_bytes > 0 { &ranges[..] } else { &[] };
         let set_layouts = [set_layout];
-        let layout_info = vk::PipelineLayoutCreateInfo::default().set_layouts(&set_layouts).push_constant_ranges(&ranges);
+        let layout_info = vk::PipelineLayoutCreateInfo::default().set_layouts(&set_layouts).push_constant_ranges(ranges);
         // SAFETY: as above.
         p.layout = unsafe { gpu.device.create_pipeline_layout(&layout_info, None) }.vk("vkCreatePipelineLayout")?;
         Ok(p)
@@ -147,12 +204,20 @@ impl Pipeline {
 
     fn build_graphics(&self, d: &GraphicsDesc) -> Result<vk::Pipeline> {
         let device = &self.gpu.device;
-        let vs = ShaderModule::new(&self.gpu, d.vertex)?;
-        let fs = d.fragment.map(|code| ShaderModule::new(&self.gpu, code)).transpose()?;
+        let vs = ShaderModule::new(&self.gpu, d.vertex.code)?;
+        let fs = d.fragment.map(|shader| ShaderModule::new(&self.gpu, shader.code)).transpose()?;
+        let (entries, data) = specialization(d.constants);
+        let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(&data);
         let mut stages =
             vec![vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::VERTEX).module(vs.raw).name(c"main")];
         if let Some(fs) = &fs {
-            stages.push(vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::FRAGMENT).module(fs.raw).name(c"main"));
+            stages.push(
+                vk::PipelineShaderStageCreateInfo::default()
+                    .stage(vk::ShaderStageFlags::FRAGMENT)
+                    .module(fs.raw)
+                    .name(c"main")
+                    .specialization_info(&specialization),
+            );
         }
         let vertex_bindings: Vec<_> = d
             .vertex_stride
@@ -175,7 +240,7 @@ impl Pipeline {
             .cull_mode(vk::CullModeFlags::NONE)
             .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
             .line_width(1.0);
-        let multisample = vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
+        let multisample = vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(d.samples);
         let depth = vk::PipelineDepthStencilStateCreateInfo::default()
             .depth_test_enable(d.depth_format.is_some())
             .depth_write_enable(d.depth_format.is_some())
@@ -202,7 +267,7 @@ impl Pipeline {
         let pipelines = unsafe { device.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) }
             .map_err(|(_, e)| e)
             .vk("vkCreateGraphicsPipelines")?;
-        self.gpu.name(pipelines[0], d.name);
+        self.gpu.name(pipelines[0], d.fragment.unwrap_or(d.vertex).name);
         Ok(pipelines[0])
     }
 
@@ -216,6 +281,11 @@ impl Pipeline {
         unsafe { self.gpu.device.cmd_bind_pipeline(cmd, self.bind_point, self.raw) };
     }
 
+    /// The reflected bindings that `push_descriptors` fills, in order.
+    pub fn bindings(&self) -> &'static [BindingInfo] {
+        self.shader.bindings
+    }
+
     /// Binds `descriptors` at bindings 0..n through a push descriptor.
     pub fn push_descriptors(&self, cmd: vk::CommandBuffer, descriptors: &[Descriptor]) {
         if descriptors.is_empty() {
@@ -224,7 +294,9 @@ impl Pipeline {
         let images: Vec<[vk::DescriptorImageInfo; 1]> = descriptors
             .iter()
             .map(|d| match *d {
-                Descriptor::Image(view, sampler, layout) => [vk::DescriptorImageInfo { sampler, image_view: view, image_layout: layout }],
+                Descriptor::Image(view, layout) => {
+                    [vk::DescriptorImageInfo { sampler: vk::Sampler::null(), image_view: view, image_layout: layout }]
+                }
                 Descriptor::StorageImage(view) => {
                     [vk::DescriptorImageInfo { sampler: vk::Sampler::null(), image_view: view, image_layout: vk::ImageLayout::GENERAL }]
                 }
@@ -255,9 +327,14 @@ impl Pipeline {
         unsafe { self.gpu.push_descriptor.cmd_push_descriptor_set(cmd, self.bind_point, self.layout, 0, &writes) };
     }
 
+    /// Pushes `bytes` as the shader's push constants (nothing if it declares none).
     pub fn push_constants(&self, cmd: vk::CommandBuffer, bytes: &[u8]) {
+        if self.push_constant_bytes == 0 {
+            return;
+        }
+        let size = bytes.len().min(self.push_constant_bytes as usize);
         // SAFETY: cmd is recording; the range was declared with this size and stages.
-        unsafe { self.gpu.device.cmd_push_constants(cmd, self.layout, self.stages, 0, bytes) };
+        unsafe { self.gpu.device.cmd_push_constants(cmd, self.layout, self.stages, 0, &bytes[..size]) };
     }
 }
 
@@ -272,14 +349,30 @@ impl Drop for Pipeline {
     }
 }
 
+/// A shader and the pass that builds a pipeline from it disagree: a bug, not a user error.
+fn internal(shader: &Shader, what: &str) -> Error {
+    Error::Internal(format!("shader {} {what}", shader.name))
+}
+
 struct GraphicsDesc<'a> {
-    name: &'a str,
-    vertex: &'a [u32],
-    fragment: Option<&'a [u32]>,
+    vertex: &'static Shader,
+    fragment: Option<&'static Shader>,
     vertex_stride: Option<u32>,
     color_formats: &'a [vk::Format],
     blend: &'a [vk::PipelineColorBlendAttachmentState],
     depth_format: Option<vk::Format>,
+    samples: vk::SampleCountFlags,
+    constants: Constants<'a>,
+}
+
+/// The map entries and bytes of a specialisation info over 32-bit constants.
+fn specialization(constants: Constants) -> (Vec<vk::SpecializationMapEntry>, Vec<u8>) {
+    let entries = constants
+        .iter()
+        .enumerate()
+        .map(|(i, &(id, _))| vk::SpecializationMapEntry { constant_id: id, offset: 4 * i as u32, size: 4 })
+        .collect();
+    (entries, constants.iter().flat_map(|&(_, v)| v.to_ne_bytes()).collect())
 }
 
 /// A shader module that lives only while its pipeline is being created.

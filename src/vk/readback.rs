@@ -7,7 +7,8 @@ use gpu_allocator::MemoryLocation;
 
 use super::commands::CommandPool;
 use super::memory::{Buffer, Image};
-use super::sync::{Barriers, State};
+use super::record::Recorder;
+use super::sync::{Contents, State};
 use super::Gpu;
 use crate::error::Result;
 
@@ -21,29 +22,32 @@ pub fn texel_size(format: vk::Format) -> u32 {
     }
 }
 
-/// Copies one layer of `image` into host memory, tightly packed, row by row. The image is
-/// left in `TransferSrc`.
-pub fn read_layer(gpu: &Arc<Gpu>, pool: &CommandPool, image: &Image, layer: u32) -> Result<Vec<u8>> {
+/// Records a copy of one layer of `image` into a new host-visible buffer, tightly packed,
+/// row by row, readable by the host once the submission has completed. The image is left
+/// in `TransferSrc`.
+pub fn record_copy(rec: &mut Recorder, image: &Image, layer: u32) -> Result<Buffer> {
     let texel = texel_size(image.desc.format);
     let size = u64::from(image.desc.width) * u64::from(image.desc.height) * u64::from(texel);
-    let buffer = Buffer::new(gpu, "readback", size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?;
-    pool.run_once(|cmd| {
-        Barriers::new().each_layer(image, layer..layer + 1, State::TransferSrc, false).record(&gpu.device, cmd);
-        let region = vk::BufferImageCopy::default()
-            .image_subresource(vk::ImageSubresourceLayers {
-                aspect_mask: image.aspect,
-                mip_level: 0,
-                base_array_layer: layer,
-                layer_count: 1,
-            })
-            .image_extent(vk::Extent3D { width: image.desc.width, height: image.desc.height, depth: 1 });
-        // SAFETY: cmd is recording; the image is in TRANSFER_SRC_OPTIMAL (barrier above)
-        // and the buffer holds exactly one tightly packed layer.
-        unsafe {
-            gpu.device.cmd_copy_image_to_buffer(cmd, image.raw, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, buffer.raw, &[region]);
-        }
-        Barriers::new().buffer(&buffer, State::TransferDst, State::HostRead).record(&gpu.device, cmd);
-        Ok(())
+    let buffer = Buffer::new(rec.gpu, "readback", size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?;
+    rec.transition(image, layer..layer + 1, State::TransferSrc, Contents::Keep);
+    rec.flush();
+    let region = vk::BufferImageCopy::default()
+        .image_subresource(vk::ImageSubresourceLayers { aspect_mask: image.aspect, mip_level: 0, base_array_layer: layer, layer_count: 1 })
+        .image_extent(vk::Extent3D { width: image.desc.width, height: image.desc.height, depth: 1 });
+    // SAFETY: cmd is recording; the image is in TRANSFER_SRC_OPTIMAL (barrier above) and the
+    // buffer holds exactly one tightly packed layer.
+    unsafe { rec.gpu.device.cmd_copy_image_to_buffer(rec.cmd, image.raw, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, buffer.raw, &[region]) };
+    rec.barriers.buffer(buffer.raw, State::TransferDst, State::HostRead);
+    Ok(buffer)
+}
+
+/// Copies one layer of `image` into host memory (see `record_copy`) and waits for it.
+pub fn read_layer(gpu: &Arc<Gpu>, pool: &CommandPool, image: &Image, layer: u32) -> Result<Vec<u8>> {
+    let buffer = pool.run_once(|cmd| {
+        let mut rec = Recorder::new(gpu, cmd, None);
+        let buffer = record_copy(&mut rec, image, layer)?;
+        rec.flush();
+        Ok(buffer)
     })?;
     Ok(buffer.mapped().to_vec())
 }

@@ -9,6 +9,13 @@ use super::memory::{Image, ImageDesc};
 use super::Gpu;
 use crate::error::{Error, Result, VkContext};
 
+/// The instance extensions a surface on `display` needs.
+pub fn surface_extensions(display: winit::raw_window_handle::RawDisplayHandle) -> Result<Vec<&'static std::ffi::CStr>> {
+    let names = ash_window::enumerate_required_extensions(display).vk("vkEnumerateInstanceExtensionProperties")?;
+    // SAFETY: ash-window returns pointers to its own static, NUL-terminated names.
+    Ok(names.iter().map(|&p| unsafe { std::ffi::CStr::from_ptr(p) }).collect())
+}
+
 pub struct Surface {
     /// Keeps the instance alive for as long as the surface.
     _gpu: Arc<Gpu>,

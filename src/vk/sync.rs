@@ -1,10 +1,12 @@
 //! Synchronization2 barriers from a small resource-state table. Call sites name the state
-//! an image must be in next; the image remembers where it is, and the table turns the pair
-//! into stage, access and layout. No call site writes a stage or access mask by hand.
+//! an image must be in next; the image remembers where each of its layers is, and the table
+//! turns the pair into stage, access and layout. No call site writes a stage or access mask
+//! by hand.
+
+use std::cell::Cell;
+use std::ops::Range;
 
 use ash::vk;
-
-use super::memory::{Buffer, Image};
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub enum State {
@@ -22,6 +24,46 @@ pub enum State {
     HostRead,
     /// Any later read by any stage: what a one-time upload hands over.
     AnyRead,
+}
+
+impl State {
+    fn read_only(self) -> bool {
+        matches!(self, State::FragmentSampled | State::ComputeSampled | State::ShaderSampled | State::TransferSrc)
+    }
+}
+
+/// What to do with an image's contents when it changes state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Contents {
+    Keep,
+    /// What it held is not needed (it is about to be overwritten).
+    Discard,
+}
+
+/// The state each layer of an image was last left in.
+#[derive(Debug)]
+pub struct LayerStates(Vec<Cell<State>>);
+
+impl LayerStates {
+    pub fn new(layers: u32) -> LayerStates {
+        LayerStates((0..layers).map(|_| Cell::new(State::Undefined)).collect())
+    }
+
+    pub fn get(&self, layer: u32) -> State {
+        self.0[layer as usize].get()
+    }
+
+    fn set(&self, layer: u32, state: State) {
+        self.0[layer as usize].set(state);
+    }
+}
+
+/// An image whose layers' states are tracked (`vk::Image`).
+pub trait Tracked {
+    fn raw(&self) -> vk::Image;
+    fn layer_count(&self) -> u32;
+    fn subresources(&self, layers: Range<u32>) -> vk::ImageSubresourceRange;
+    fn states(&self) -> &LayerStates;
 }
 
 struct Usage {
@@ -70,53 +112,49 @@ impl Barriers {
     }
 
     /// Every layer of `image` to `to`, keeping its contents.
-    pub fn image(&mut self, image: &Image, to: State) -> &mut Self {
-        self.layers(image, 0..image.desc.layers, to, false)
+    pub fn image(&mut self, image: &impl Tracked, to: State) -> &mut Self {
+        self.layers(image, 0..image.layer_count(), to, Contents::Keep)
     }
 
     /// Every layer of `image` to `to`; what it held before is not needed.
-    pub fn discard(&mut self, image: &Image, to: State) -> &mut Self {
-        self.layers(image, 0..image.desc.layers, to, true)
+    pub fn discard(&mut self, image: &impl Tracked, to: State) -> &mut Self {
+        self.layers(image, 0..image.layer_count(), to, Contents::Discard)
     }
 
-    /// One barrier per layer in `layers`, each naming just its own layer.
-    pub fn each_layer(&mut self, image: &Image, layers: std::ops::Range<u32>, to: State, discard: bool) -> &mut Self {
-        for layer in layers {
-            self.layers(image, layer..layer + 1, to, discard);
-        }
-        self
-    }
-
-    fn layers(&mut self, image: &Image, layers: std::ops::Range<u32>, to: State, discard: bool) -> &mut Self {
-        // Consecutive layers in the same state share one barrier.
+    /// `layers` of `image` to `to`; consecutive layers in the same state share a barrier.
+    pub fn layers(&mut self, image: &impl Tracked, layers: Range<u32>, to: State, contents: Contents) -> &mut Self {
+        let states = image.states();
         let mut start = layers.start;
         while start < layers.end {
-            let from = image.state(start);
+            let from = states.get(start);
             let mut end = start + 1;
-            while end < layers.end && image.state(end) == from {
+            while end < layers.end && states.get(end) == from {
                 end += 1;
             }
             let (src, dst) = (usage(from), usage(to));
-            let read_only =
-                |s: State| matches!(s, State::FragmentSampled | State::ComputeSampled | State::ShaderSampled | State::TransferSrc);
-            // Read to read in the same layout needs no barrier at all.
-            if !(from == to && read_only(from)) {
-                self.images.push(
-                    vk::ImageMemoryBarrier2::default()
-                        .src_stage_mask(src.stage)
-                        .src_access_mask(src.access)
-                        .dst_stage_mask(dst.stage)
-                        .dst_access_mask(dst.access)
-                        .old_layout(if discard { vk::ImageLayout::UNDEFINED } else { src.layout })
-                        .new_layout(dst.layout)
-                        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-                        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-                        .image(image.raw)
-                        .subresource_range(image.range(start, end - start)),
-                );
+            // A read after a read in the same layout needs no barrier where the earlier
+            // state's stages already include the new one's (a table uploaded for every
+            // shader stage, sampled by one): the write before it is visible there already.
+            // The state stays the wider one.
+            if from.read_only() && to.read_only() && src.layout == dst.layout && src.stage.contains(dst.stage) {
+                start = end;
+                continue;
             }
+            self.images.push(
+                vk::ImageMemoryBarrier2::default()
+                    .src_stage_mask(src.stage)
+                    .src_access_mask(src.access)
+                    .dst_stage_mask(dst.stage)
+                    .dst_access_mask(dst.access)
+                    .old_layout(if contents == Contents::Discard { vk::ImageLayout::UNDEFINED } else { src.layout })
+                    .new_layout(dst.layout)
+                    .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                    .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                    .image(image.raw())
+                    .subresource_range(image.subresources(start..end)),
+            );
             for layer in start..end {
-                image.set_state(layer, to);
+                states.set(layer, to);
             }
             start = end;
         }
@@ -124,7 +162,7 @@ impl Barriers {
     }
 
     /// A buffer that a copy wrote, made visible to the host (or to `to`).
-    pub fn buffer(&mut self, buffer: &Buffer, from: State, to: State) -> &mut Self {
+    pub fn buffer(&mut self, buffer: vk::Buffer, from: State, to: State) -> &mut Self {
         let (src, dst) = (usage(from), usage(to));
         self.buffers.push(
             vk::BufferMemoryBarrier2::default()
@@ -134,7 +172,7 @@ impl Barriers {
                 .dst_access_mask(dst.access)
                 .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
                 .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-                .buffer(buffer.raw)
+                .buffer(buffer)
                 .offset(0)
                 .size(vk::WHOLE_SIZE),
         );

@@ -15,12 +15,21 @@ pub fn test_device() -> String {
     std::env::var("DSSAO_TEST_DEVICE").unwrap_or_else(|_| "llvmpipe".into())
 }
 
+/// The test device with validation on, required to run the renderer.
+pub fn test_gpu_options() -> GpuOptions {
+    GpuOptions {
+        validate: true,
+        device: Some(test_device()),
+        requirements: deinterleaved_ssao::ssao::device::requirements(),
+        ..Default::default()
+    }
+}
+
 /// Runs `f` with a validated device; fails if validation said anything, including at
 /// device destruction (leaked objects).
 pub fn with_gpu<T>(f: impl FnOnce(&Arc<Gpu>) -> T) -> T {
     let _ = env_logger::builder().is_test(true).try_init();
-    let options = GpuOptions { validate: true, device: Some(test_device()), surface_extensions: Vec::new(), workgroup: None };
-    let gpu = match Gpu::new(&options) {
+    let gpu = match Gpu::new(&test_gpu_options()) {
         Ok(g) => g,
         Err(e) => panic!("no usable Vulkan device for the tests ({}): {e}", test_device()),
     };
@@ -59,7 +68,7 @@ pub fn sibenik_camera(scene: &Scene) -> Camera {
 }
 
 pub fn settings(mode: Mode, camera: Camera, params: AoParams) -> FrameSettings {
-    FrameSettings { mode, backend: Backend::Raster, show: Show::Ao, params, camera, poison: true }
+    FrameSettings { mode, against: mode.default_against(), backend: Backend::Raster, show: Show::Ao, params, camera, poison: true }
 }
 
 pub fn read_f32(r: &Renderer, image: &Image, layer: u32) -> Grid<f32> {

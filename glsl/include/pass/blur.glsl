@@ -1,3 +1,5 @@
+#define PASS_OUTPUT vec2
+#define PASS_FORMAT rg16f
 // One axis of the blur per pass (pc.mode 0: x, 1: y), its taps fetched from the texture.
 layout(set = 0, binding = 0) uniform sampler2D ao_z_tex;
 

@@ -1,3 +1,5 @@
+#define PASS_OUTPUT vec4
+#define PASS_FORMAT rgba8
 // The last pass: power, then AO only, AO times a simple headlight shading, or the
 // visible difference of two AO results.
 layout(set = 0, binding = 0) uniform sampler2D ao_a_tex;

@@ -1,47 +1,25 @@
-//! The baseline: AO in one full-resolution pass, jitter per pixel from a 4x4 texture.
+//! The baseline: AO in one full-resolution pass, jitter per pixel from the 4x4 table.
 
-use std::sync::Arc;
-
-use ash::vk;
-
-use super::{Pass, Recorder};
+use super::Builder;
 use crate::error::Result;
-use crate::ssao::jitter::JitterTable;
+use crate::shaders::ao_full;
+use crate::ssao::interleave;
 use crate::ssao::params::PassConstants;
 use crate::ssao::targets::AO_Z_FORMAT;
-use crate::vk::commands::CommandPool;
-use crate::vk::memory::{upload, Sampler};
-use crate::vk::pipeline::Descriptor;
-use crate::vk::sync::State;
-use crate::vk::{shaders, Gpu, Image, ImageDesc};
+use crate::vk::pass::{TwinPass, Units};
+use crate::vk::record::Recorder;
+use crate::vk::Image;
 
-pub struct AoFullPass {
-    pass: Pass,
-    jitter: Image,
-    wrap: Sampler,
-}
+pub struct AoFullPass(TwinPass<ao_full::Program>);
 
 impl AoFullPass {
-    /// `table`: the randomized jitter table, uploaded as the 4x4 texture.
-    pub fn new(gpu: &Arc<Gpu>, pool: &CommandPool, table: &JitterTable) -> Result<Self> {
-        let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST;
-        let jitter_image = Image::new(gpu, ImageDesc::new("jitter 4x4", vk::Format::R32G32B32A32_SFLOAT, 4, 4, usage))?;
-        // Read by the full-res pass (either backend) and by the batched layer dispatch.
-        upload::image(gpu, pool, &jitter_image, bytemuck::cast_slice(table), State::ShaderSampled)?;
-        Ok(AoFullPass {
-            pass: Pass::new(gpu, "ao full", (shaders::AO_FULL_FRAG, shaders::AO_FULL_COMP), 2, AO_Z_FORMAT)?,
-            jitter: jitter_image,
-            wrap: Sampler::nearest(gpu, true)?,
-        })
+    pub fn new(b: &Builder) -> Result<Self> {
+        Ok(Self(b.twin(AO_Z_FORMAT, &interleave::jitter_constants())?))
     }
 
-    /// The 4x4 jitter table as a texture (point sampling, wrap); it stays read-only.
-    pub fn jitter_texture(&self) -> Descriptor {
-        Descriptor::Image(self.jitter.view, self.wrap.raw, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
-    }
-
-    pub fn record(&self, rec: &mut Recorder, view_z: &Image, out: &Image, c: &PassConstants) {
-        rec.prepare(&[view_z], &[out]);
-        self.pass.run_into(rec, out, &[rec.input(view_z.view), self.jitter_texture()], c);
+    /// `jitter`: the jitter table as a texture.
+    pub fn record(&self, rec: &mut Recorder, units: Units, (view_z, jitter): (&Image, &Image), out: &Image, c: &PassConstants) {
+        let inputs = ao_full::Inputs { view_z_tex: view_z.sampled(), jitter_tex: jitter.sampled() };
+        self.0.run(rec, units, inputs, out.output(), bytemuck::bytes_of(c));
     }
 }

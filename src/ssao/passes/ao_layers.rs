@@ -1,60 +1,74 @@
-//! The paper's method: 16 quarter-resolution AO passes, pass `i` reading only layer `i` of
-//! the deinterleaved depth with the single jitter value `i`, writing layer `i` of the AO
-//! array. Each layer gets its own barrier (naming that layer alone), all issued together
-//! before the first pass: the passes touch disjoint layers, so nothing orders them.
+//! The paper's method: one AO pass per layer at the layer's resolution, pass `i` reading
+//! only layer `i` of the deinterleaved depth, with the jitter of the pixels it stands for
+//! (with factor 4, the single entry `i`), writing layer `i` of the AO array. Each layer gets
+//! its own barrier (naming that layer alone), all issued together before the first pass: the
+//! passes touch disjoint layers, so nothing orders them. The fused compute schedule runs
+//! every layer in one dispatch over z instead, each workgroup still reading one layer.
 
-use std::sync::Arc;
-
-use super::{Pass, Recorder};
+use super::{built, Builder};
 use crate::error::Result;
+use crate::shaders::{ao_layer, ao_layers_batched_comp};
+use crate::ssao::interleave::{self, Interleave};
 use crate::ssao::jitter::JitterTable;
-use crate::ssao::params::{Backend, PassConstants};
-use crate::ssao::targets::{LAYERS, LAYER_AO_FORMAT};
-use crate::vk::pipeline::Descriptor;
-use crate::vk::{shaders, Gpu, Image};
+use crate::ssao::params::PassConstants;
+use crate::ssao::targets::LAYER_AO_FORMAT;
+use crate::vk::pass::{ComputePass, TwinPass, Units};
+use crate::vk::record::Recorder;
+use crate::vk::Image;
 
 pub struct AoLayersPass {
-    per_layer: Pass,
-    /// The compute default: every layer in one dispatch (z = layer), each workgroup still
-    /// reading one layer with one jitter (and the layer's normals).
-    batched: Pass,
+    interleave: Interleave,
+    per_layer: TwinPass<ao_layer::Program>,
+    batched: Option<ComputePass<ao_layers_batched_comp::Program>>,
+}
+
+/// What the layer passes read: the depth layers, the normals (the full-resolution image
+/// for the per-layer passes, the normal layers for the batched one) and the jitter texture.
+pub struct LayerInputs<'a> {
+    pub layer_z: &'a Image,
+    pub normals: &'a Image,
+    pub jitter: &'a Image,
 }
 
 impl AoLayersPass {
-    pub fn new(gpu: &Arc<Gpu>) -> Result<Self> {
+    pub fn new(b: &Builder, interleave: Interleave) -> Result<Self> {
+        let constants = interleave.constants();
         Ok(AoLayersPass {
-            per_layer: Pass::new(gpu, "ao layer", (shaders::AO_LAYER_FRAG, shaders::AO_LAYER_COMP), 2, LAYER_AO_FORMAT)?,
-            batched: Pass::compute_only(gpu, "ao layers batched", shaders::AO_LAYERS_BATCHED_COMP, 3)?,
+            interleave,
+            per_layer: b.twin(LAYER_AO_FORMAT, &constants)?,
+            batched: b.compute(&ao_layers_batched_comp::SHADER, &constants)?,
         })
     }
 
-    /// `normals`: the full-resolution normal image, or on the compute default (batched)
-    /// the normal layers. `jitter_texture`: the 4x4 table as a texture, read by the
-    /// batched dispatch.
-    pub fn record(
-        &self,
-        rec: &mut Recorder,
-        (layer_z, normals): (&Image, &Image),
-        layer_ao: &Image,
-        (jitter, jitter_texture): (&JitterTable, Descriptor),
-        c: &PassConstants,
-    ) {
-        let (r, w) = (rec.read_state(), rec.write_state());
-        rec.barriers.each_layer(layer_z, 0..LAYERS, r, false);
-        rec.barriers.each_layer(layer_ao, 0..LAYERS, w, true);
-        rec.prepare(&[normals], &[]);
-        if rec.backend == Backend::Compute {
-            let inputs = [rec.input(layer_z.view), rec.input(normals.view), jitter_texture];
-            self.batched.dispatch(rec, &[layer_ao.view], (layer_ao.extent(), LAYERS), &inputs, c);
-            return;
+    /// One pass per layer. `table`: the jitter a pass of a one-entry layer gets as a push
+    /// constant. `c`: the constants for this pass's interleave.
+    pub fn record_per_layer(&self, rec: &mut Recorder, units: Units, i: &LayerInputs, out: &Image, table: &JitterTable, c: &PassConstants) {
+        let bound: Vec<_> = (0..self.interleave.layers())
+            .map(|layer| {
+                let inputs = ao_layer::Inputs {
+                    layer_z_tex: i.layer_z.sampled_layer(layer),
+                    normal_tex: i.normals.sampled(),
+                    jitter_tex: i.jitter.sampled(),
+                };
+                self.per_layer.prepare(rec, units, inputs, out.output_layer(layer))
+            })
+            .collect();
+        rec.flush();
+        for (layer, b) in bound.iter().enumerate() {
+            let (ox, oy) = self.interleave.offset(layer as u32);
+            let constants = c.with_layer(layer as i32, table.entry(interleave::jitter_index(ox, oy)));
+            rec.detail_scope(&format!("ao layer {layer:02}"), |rec| self.per_layer.record(rec, b, bytemuck::bytes_of(&constants)));
         }
-        for layer in 0..LAYERS {
-            let constants = c.with_layer(layer as i32, jitter[layer as usize]);
-            let inputs = [rec.input(layer_z.layer_view(layer)), rec.input(normals.view)];
-            let out = layer_ao.layer_view(layer);
-            rec.detail_scope(&format!("ao layer {layer:02}"), |rec| {
-                self.per_layer.run(rec, (&[out], out), layer_ao.extent(), &inputs, &constants);
-            });
-        }
+    }
+
+    /// Every layer in one compute dispatch (z = layer), the normals deinterleaved too.
+    pub fn record_batched(&self, rec: &mut Recorder, i: &LayerInputs, out: &Image, c: &PassConstants) {
+        let bindings = ao_layers_batched_comp::Bindings {
+            layer_z_array: i.layer_z.sampled(),
+            layer_normals: i.normals.sampled(),
+            jitter_tex: i.jitter.sampled(),
+            out_layers: out.output(),
+        };
+        built(&self.batched).run(rec, bindings, (out.extent(), self.interleave.layers()), bytemuck::bytes_of(c));
     }
 }

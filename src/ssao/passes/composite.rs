@@ -1,41 +1,35 @@
-//! The last pass: power, then AO only, AO times shading, or the two modes' difference,
-//! into the output image (offscreen, or a swapchain image, which is always drawn by the
-//! raster pass: swapchain images are not storage images here).
-
-use std::sync::Arc;
+//! The last pass: power, then AO only, AO times shading, or two modes' difference, into the
+//! output image (offscreen, or a swapchain image).
 
 use ash::vk;
 
-use super::{Pass, Recorder};
+use super::Builder;
 use crate::error::Result;
-use crate::ssao::params::{Backend, PassConstants, Show};
-use crate::vk::{shaders, Gpu, Image};
+use crate::shaders::composite;
+use crate::ssao::interleave;
+use crate::ssao::params::{PassConstants, Show};
+use crate::vk::pass::{TwinPass, Units};
+use crate::vk::record::Recorder;
+use crate::vk::Image;
 
-pub struct CompositePass(Pass);
+pub struct CompositePass(TwinPass<composite::Program>);
 
 impl CompositePass {
-    pub fn new(gpu: &Arc<Gpu>, output_format: vk::Format) -> Result<Self> {
-        Ok(Self(Pass::new(gpu, "composite", (shaders::COMPOSITE_FRAG, shaders::COMPOSITE_COMP), 3, output_format)?))
+    pub fn new(b: &Builder, output_format: vk::Format) -> Result<Self> {
+        Ok(Self(b.twin(output_format, &interleave::jitter_constants())?))
     }
 
-    /// `ao_b` (the other mode's result) is read only for `Show::Diff`.
+    /// `ao_b` (the compared mode's result) is read only for `Show::Diff`.
     pub fn record(
         &self,
         rec: &mut Recorder,
-        (ao_a, ao_b): (&Image, Option<&Image>),
-        view_z: &Image,
+        units: Units,
+        (ao_a, ao_b, view_z): (&Image, Option<&Image>, &Image),
         out: &Image,
         show: Show,
         c: &PassConstants,
     ) {
-        let backend = rec.backend;
-        if !out.desc.usage.contains(vk::ImageUsageFlags::STORAGE) {
-            rec.backend = Backend::Raster;
-        }
-        let b = ao_b.unwrap_or(ao_a);
-        rec.prepare(&[ao_a, b, view_z], &[out]);
-        let inputs = [rec.input(ao_a.view), rec.input(b.view), rec.input(view_z.view)];
-        self.0.run_into(rec, out, &inputs, &c.with_mode(show.shader_mode()));
-        rec.backend = backend;
+        let inputs = composite::Inputs { ao_a_tex: ao_a.sampled(), ao_b_tex: ao_b.unwrap_or(ao_a).sampled(), view_z_tex: view_z.sampled() };
+        self.0.run(rec, units, inputs, out.output(), bytemuck::bytes_of(&c.with_mode(show.shader_mode())));
     }
 }

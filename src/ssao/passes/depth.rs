@@ -5,61 +5,38 @@ use std::sync::Arc;
 use ash::vk;
 use glam::Mat4;
 
-use super::{set_viewport, Recorder};
 use crate::error::Result;
-use crate::scene::{DrawRange, Scene};
+use crate::scene::Scene;
+use crate::shaders::scene_vert;
+use crate::ssao::targets::DEPTH_FORMAT;
 use crate::vk::commands::CommandPool;
-use crate::vk::memory::upload;
-use crate::vk::pipeline::Pipeline;
-use crate::vk::sync::State;
-use crate::vk::{Buffer, Gpu, Image};
+use crate::vk::pass::{DepthOnlyPass, Geometry};
+use crate::vk::record::Recorder;
+use crate::vk::{upload, Buffer, Gpu, Image};
 
 pub struct DepthPass {
-    pipeline: Pipeline,
+    pass: DepthOnlyPass,
     vertices: Buffer,
     indices: Buffer,
-    draws: Vec<DrawRange>,
+    /// (first index, index count) of every draw.
+    draws: Vec<(u32, u32)>,
 }
 
 impl DepthPass {
     pub fn new(gpu: &Arc<Gpu>, pool: &CommandPool, scene: &Scene) -> Result<DepthPass> {
         let positions: Vec<[f32; 3]> = scene.positions.iter().map(|p| p.to_array()).collect();
         Ok(DepthPass {
-            pipeline: Pipeline::scene_depth(gpu)?,
+            pass: DepthOnlyPass::new(gpu, &scene_vert::SHADER, DEPTH_FORMAT, vk::SampleCountFlags::TYPE_1)?,
             vertices: upload::buffer(gpu, pool, "vertices", bytemuck::cast_slice(&positions), vk::BufferUsageFlags::VERTEX_BUFFER)?,
             indices: upload::buffer(gpu, pool, "indices", bytemuck::cast_slice(&scene.indices), vk::BufferUsageFlags::INDEX_BUFFER)?,
-            draws: scene.draws.clone(),
+            // The loader checked every range against the index list.
+            draws: scene.draws.iter().map(|d| (d.first_index, d.index_count)).collect(),
         })
     }
 
     pub fn record(&self, rec: &mut Recorder, depth: &Image, view_proj: Mat4) {
-        rec.barriers.discard(depth, State::DepthAttachment);
-        rec.barriers.record(&rec.gpu.device, rec.cmd);
-        let attachment = vk::RenderingAttachmentInfo::default()
-            .image_view(depth.view)
-            .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::CLEAR)
-            .store_op(vk::AttachmentStoreOp::STORE)
-            .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } });
-        let extent = depth.extent();
-        let info = vk::RenderingInfo::default()
-            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
-            .layer_count(1)
-            .depth_attachment(&attachment);
-        let d = &rec.gpu.device;
-        // SAFETY: cmd is recording; the depth image is in DEPTH_ATTACHMENT_OPTIMAL; the
-        // buffers are live and every draw range lies inside the index buffer.
-        unsafe {
-            d.cmd_begin_rendering(rec.cmd, &info);
-            set_viewport(d, rec.cmd, extent);
-            self.pipeline.bind(rec.cmd);
-            self.pipeline.push_constants(rec.cmd, bytemuck::bytes_of(&view_proj.to_cols_array()));
-            d.cmd_bind_vertex_buffers(rec.cmd, 0, &[self.vertices.raw], &[0]);
-            d.cmd_bind_index_buffer(rec.cmd, self.indices.raw, 0, vk::IndexType::UINT32);
-            for draw in &self.draws {
-                d.cmd_draw_indexed(rec.cmd, draw.index_count, 1, draw.first_index, 0, 0);
-            }
-            d.cmd_end_rendering(rec.cmd);
-        }
+        let geometry = Geometry { vertices: &self.vertices, indices: &self.indices, draws: &self.draws };
+        // Reversed-Z: the far plane is 0.
+        self.pass.record(rec, depth, 0.0, &geometry, bytemuck::bytes_of(&view_proj.to_cols_array()));
     }
 }

@@ -1,23 +1,24 @@
 //! Normals reconstructed from linear depth, written once (RGBA8, N * 0.5 + 0.5) for the
-//! 16 layer passes to share.
+//! layer passes to share.
 
-use std::sync::Arc;
-
-use super::{Pass, Recorder};
+use super::Builder;
 use crate::error::Result;
+use crate::shaders::normals;
+use crate::ssao::interleave;
 use crate::ssao::params::PassConstants;
 use crate::ssao::targets::NORMAL_FORMAT;
-use crate::vk::{shaders, Gpu, Image};
+use crate::vk::pass::{TwinPass, Units};
+use crate::vk::record::Recorder;
+use crate::vk::Image;
 
-pub struct NormalsPass(Pass);
+pub struct NormalsPass(TwinPass<normals::Program>);
 
 impl NormalsPass {
-    pub fn new(gpu: &Arc<Gpu>) -> Result<Self> {
-        Ok(Self(Pass::new(gpu, "normals", (shaders::NORMALS_FRAG, shaders::NORMALS_COMP), 1, NORMAL_FORMAT)?))
+    pub fn new(b: &Builder) -> Result<Self> {
+        Ok(Self(b.twin(NORMAL_FORMAT, &interleave::jitter_constants())?))
     }
 
-    pub fn record(&self, rec: &mut Recorder, view_z: &Image, normals: &Image, c: &PassConstants) {
-        rec.prepare(&[view_z], &[normals]);
-        self.0.run_into(rec, normals, &[rec.input(view_z.view)], c);
+    pub fn record(&self, rec: &mut Recorder, units: Units, view_z: &Image, normals: &Image, c: &PassConstants) {
+        self.0.run(rec, units, normals::Inputs { view_z_tex: view_z.sampled() }, normals.output(), bytemuck::bytes_of(c));
     }
 }

@@ -1,27 +1,33 @@
-//! The compute default's deinterleave: normals reconstructed through a shared-memory tile
-//! of view z, and depth and normal written straight to their layers (one thread per 4x4
-//! block). It replaces the normals and deinterleave passes there; the full-resolution
-//! normal image is not written.
+//! The fused compute schedule's deinterleave: normals reconstructed through a shared-memory
+//! tile of view z, and depth and normal written straight to their layers (one thread per
+//! n x n block of pixels). It replaces the normals and deinterleave passes there; the
+//! full-resolution normal image is not written.
 
-use std::sync::Arc;
-
-use super::{Pass, Recorder};
+use super::{built, Builder};
 use crate::error::Result;
+use crate::shaders::normals_deinterleave_comp;
+use crate::ssao::interleave::Interleave;
 use crate::ssao::params::PassConstants;
-use crate::vk::{shaders, Gpu, Image};
+use crate::vk::pass::ComputePass;
+use crate::vk::record::Recorder;
+use crate::vk::Image;
 
-pub struct NormalsDeinterleavePass(Pass);
+pub struct NormalsDeinterleavePass(Option<ComputePass<normals_deinterleave_comp::Program>>);
 
 impl NormalsDeinterleavePass {
-    pub fn new(gpu: &Arc<Gpu>) -> Result<Self> {
-        // Mirrors glsl/normals_deinterleave.comp: the group's 4x4 blocks of R32F and an apron.
-        let (wx, wy) = gpu.workgroup;
-        super::check_shared_memory(gpu, "the deinterleave", (wx * 4 + 2) * (wy * 4 + 2) * 4)?;
-        Ok(Self(Pass::compute_writing(gpu, "normals + deinterleave", shaders::NORMALS_DEINTERLEAVE_COMP, 1, 2)?))
+    pub fn new(b: &Builder, interleave: Interleave) -> Result<Self> {
+        // Mirrors glsl/normals_deinterleave.comp: the group's blocks of R32F and an apron.
+        let n = interleave.factor();
+        b.check_shared_memory("the deinterleave", |(wx, wy)| (wx * n + 2) * (wy * n + 2) * 4)?;
+        Ok(Self(b.compute(&normals_deinterleave_comp::SHADER, &interleave.constants())?))
     }
 
     pub fn record(&self, rec: &mut Recorder, view_z: &Image, (layer_z, layer_normals): (&Image, &Image), c: &PassConstants) {
-        rec.prepare(&[view_z], &[layer_z, layer_normals]);
-        self.0.dispatch(rec, &[layer_z.view, layer_normals.view], (layer_z.extent(), 1), &[rec.input(view_z.view)], c);
+        let bindings = normals_deinterleave_comp::Bindings {
+            view_z_tex: view_z.sampled(),
+            out_layer_z: layer_z.output(),
+            out_layer_normals: layer_normals.output(),
+        };
+        built(&self.0).run(rec, bindings, (layer_z.extent(), 1), bytemuck::bytes_of(c));
     }
 }

@@ -1,22 +1,25 @@
-//! The 16 AO layers back to full resolution, paired with view depth for the blur.
+//! The AO layers back to full resolution, paired with view depth for the blur.
 
-use std::sync::Arc;
-
-use super::{Pass, Recorder};
+use super::Builder;
 use crate::error::Result;
+use crate::shaders::reinterleave;
+use crate::ssao::interleave::Interleave;
 use crate::ssao::params::PassConstants;
 use crate::ssao::targets::AO_Z_FORMAT;
-use crate::vk::{shaders, Gpu, Image};
+use crate::vk::pass::{TwinPass, Units};
+use crate::vk::record::Recorder;
+use crate::vk::Image;
 
-pub struct ReinterleavePass(Pass);
+pub struct ReinterleavePass(TwinPass<reinterleave::Program>);
 
 impl ReinterleavePass {
-    pub fn new(gpu: &Arc<Gpu>) -> Result<Self> {
-        Ok(Self(Pass::new(gpu, "reinterleave", (shaders::REINTERLEAVE_FRAG, shaders::REINTERLEAVE_COMP), 2, AO_Z_FORMAT)?))
+    pub fn new(b: &Builder, interleave: Interleave) -> Result<Self> {
+        Ok(Self(b.twin(AO_Z_FORMAT, &interleave.constants())?))
     }
 
-    pub fn record(&self, rec: &mut Recorder, layer_ao: &Image, view_z: &Image, out: &Image, c: &PassConstants) {
-        rec.prepare(&[layer_ao, view_z], &[out]);
-        self.0.run_into(rec, out, &[rec.input(layer_ao.view), rec.input(view_z.view)], c);
+    /// `layer_ao`: the AO layers (any single-channel array of the interleave's layers).
+    pub fn record(&self, rec: &mut Recorder, units: Units, (layer_ao, view_z): (&Image, &Image), out: &Image, c: &PassConstants) {
+        let inputs = reinterleave::Inputs { ao_array: layer_ao.sampled(), view_z_tex: view_z.sampled() };
+        self.0.run(rec, units, inputs, out.output(), bytemuck::bytes_of(c));
     }
 }

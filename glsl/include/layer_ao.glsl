@@ -1,0 +1,43 @@
+// AO of one texel of one layer of the deinterleaved path: it reads that layer of the depth
+// array only, so neighbouring pixels fetch neighbouring texels. The includer binds the
+// layer's depth and defines `float layer_z_at(ivec2 q)` and `vec3 layer_normal(ivec2 q,
+// ivec2 px)` (the normal of full-res pixel px, which texel q of the layer stands for), and
+// says which layer and jitter through g_layer and g_jitter.
+
+#include "interleave.glsl"
+
+float layer_z_at(ivec2 q);
+vec3 layer_normal(ivec2 q, ivec2 px);
+int g_layer;
+vec4 g_jitter;
+ivec2 g_q;
+ivec2 g_layer_offset;
+
+ivec2 full_pixel(ivec2 q) { return min(q * INTERLEAVE + g_layer_offset, full_max()); }
+
+vec3 ao_sample_pos(vec2 offset, out ivec2 pixel) {
+    ivec2 q = clamp(g_q + ivec2(offset), ivec2(0), ivec2(pc.layer_size) - 1);
+    pixel = full_pixel(q);
+    return view_pos(pixel, layer_z_at(q));
+}
+
+#include "ao.glsl"
+
+float layer_ao(ivec2 q) {
+    g_q = q;
+    g_layer_offset = layer_offset(g_layer);
+    ivec2 px = full_pixel(g_q);
+    float z = layer_z_at(g_q);
+    vec3 n = layer_normal(g_q, px);
+    // The radius in texels of the layer, whose texels are INTERLEAVE pixels apart.
+    float radius_px = pc.radius * pc.radius_to_screen * (1.0 / float(INTERLEAVE)) / z;
+    return quantize_f16(estimate_ao(view_pos(px, z), px, n, g_jitter, radius_px));
+}
+
+// The jitter of texel q of the layer: the layer's one entry where a layer is one entry of
+// the table (the paper's case), else the entry of the full-resolution pixel it stands for.
+vec4 layer_jitter(sampler2D jitter_tex, ivec2 q) {
+    if ((pc.flags & FLAG_RANDOMIZE) == 0) return vec4(1.0, 0.0, 1.0, 1.0);
+    ivec2 entry = INTERLEAVE == JITTER_SIZE ? layer_offset(g_layer) : jitter_texel(layer_pixel(q, g_layer));
+    return texelFetch(jitter_tex, entry, 0);
+}

@@ -1,0 +1,24 @@
+//! Every shader of `glsl/`, compiled, reflected and embedded by build.rs: per program its
+//! SPIR-V, its reflected layout, and the struct a pass fills to bind it (see build.rs).
+
+include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
+
+#[cfg(test)]
+mod tests {
+    /// Every full-screen and compute pass of the renderer shares one push-constant block
+    /// (glsl/include/common.glsl, `ssao::PassConstants`); the depth pre-pass's vertex
+    /// shader has its own (a matrix), and so has the viewer's text overlay (its scale).
+    #[test]
+    fn every_push_constant_block_is_the_pass_constants() {
+        let pass = std::mem::size_of::<crate::ssao::PassConstants>() as u32;
+        for shader in super::ALL {
+            let expected = match shader.name {
+                "scene.vert" => 64,
+                "overlay.frag" => 4,
+                "fullscreen.vert" => 0,
+                _ => pass,
+            };
+            assert_eq!(shader.push_constant_bytes, expected, "{}", shader.name);
+        }
+    }
+}

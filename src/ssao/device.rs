@@ -1,0 +1,67 @@
+//! What the renderer needs of a Vulkan device, and the shape of its compute workgroups.
+
+use ash::vk;
+
+use super::interleave::MAX_ATTACHMENTS;
+use super::targets::{
+    AO_Z_FORMAT, DEPTH_FORMAT, JITTER_FORMAT, LAYER_AO_FORMAT, LAYER_Z_FORMAT, NORMAL_FORMAT, OUTPUT_FORMAT, VIEW_Z_FORMAT,
+};
+use crate::error::{Error, Result};
+use crate::vk::{Gpu, Requirements};
+
+/// 16x16 measured fastest on an H100 (docs/benchmarks.md): 8x8 groups starve the small
+/// full-screen passes.
+pub const DEFAULT_WORKGROUP: (u32, u32) = (16, 16);
+
+const COLOR_SAMPLED: vk::FormatFeatureFlags =
+    vk::FormatFeatureFlags::from_raw(vk::FormatFeatureFlags::COLOR_ATTACHMENT.as_raw() | vk::FormatFeatureFlags::SAMPLED_IMAGE.as_raw());
+const DEPTH_SAMPLED: vk::FormatFeatureFlags = vk::FormatFeatureFlags::from_raw(
+    vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT.as_raw() | vk::FormatFeatureFlags::SAMPLED_IMAGE.as_raw(),
+);
+
+/// The formats the renderer draws to and samples; the deinterleave's draws of
+/// `MAX_ATTACHMENTS` colour attachments; and the formats its compute passes write (without
+/// which the device still renders, on the raster backend only).
+pub fn requirements() -> Requirements {
+    let mut formats = vec![(DEPTH_FORMAT, DEPTH_SAMPLED), (JITTER_FORMAT, vk::FormatFeatureFlags::SAMPLED_IMAGE)];
+    for f in [VIEW_Z_FORMAT, LAYER_Z_FORMAT, LAYER_AO_FORMAT, AO_Z_FORMAT, NORMAL_FORMAT, OUTPUT_FORMAT] {
+        if !formats.iter().any(|(g, _)| *g == f) {
+            formats.push((f, COLOR_SAMPLED));
+        }
+    }
+    let mut storage_formats = Vec::new();
+    for f in [VIEW_Z_FORMAT, LAYER_Z_FORMAT, LAYER_AO_FORMAT, AO_Z_FORMAT, NORMAL_FORMAT, OUTPUT_FORMAT] {
+        if !storage_formats.contains(&f) {
+            storage_formats.push(f);
+        }
+    }
+    Requirements { formats, color_attachments: MAX_ATTACHMENTS, storage_formats }
+}
+
+/// Refuses a workgroup shape the device cannot run.
+pub fn check_workgroup(gpu: &Gpu, (wx, wy): (u32, u32)) -> Result<()> {
+    let limits = &gpu.properties.limits;
+    let fits = wx >= 1
+        && wy >= 1
+        && wx <= limits.max_compute_work_group_size[0]
+        && wy <= limits.max_compute_work_group_size[1]
+        && wx * wy <= limits.max_compute_work_group_invocations;
+    if fits {
+        return Ok(());
+    }
+    Err(Error::InvalidParameter(format!(
+        "--workgroup {wx}x{wy} does not fit the device (at most {}x{}, {} invocations)",
+        limits.max_compute_work_group_size[0], limits.max_compute_work_group_size[1], limits.max_compute_work_group_invocations
+    )))
+}
+
+/// Refuses a workgroup shape for which `pass`'s shared-memory tile (`bytes`) would not fit.
+pub fn check_shared_memory(gpu: &Gpu, (wx, wy): (u32, u32), pass: &str, bytes: u32) -> Result<()> {
+    let limit = gpu.properties.limits.max_compute_shared_memory_size;
+    if bytes > limit {
+        return Err(Error::InvalidParameter(format!(
+            "--workgroup {wx}x{wy}: {pass} would need {bytes} bytes of shared memory, the device has {limit}"
+        )));
+    }
+    Ok(())
+}

@@ -1,0 +1,13 @@
+// The numbers the interleave geometry is built from. Included by `ssao::interleave` and by
+// build.rs (which builds the deinterleave's draw variants from them), so nothing else spells
+// them.
+
+/// The interleave factors a mode can use: factor n splits an image into n x n layers.
+pub const FACTORS: [u32; 2] = [2, 4];
+
+/// The jitter table is JITTER_SIZE x JITTER_SIZE entries, tiled over the full-resolution image.
+pub const JITTER_SIZE: u32 = 4;
+
+/// Colour attachments one deinterleave draw writes at most (the paper's 8-MRT draws; every
+/// Vulkan device offers 8).
+pub const MAX_ATTACHMENTS: u32 = 8;

@@ -1,0 +1,27 @@
+//! The fused compute schedule's re-interleave and blur, one dispatch: the blur's
+//! shared-memory tile is loaded straight from the AO layers (and view z), so the
+//! re-interleaved image is never written.
+
+use super::{blur, built, Builder};
+use crate::error::Result;
+use crate::shaders::reinterleave_blur_comp;
+use crate::ssao::interleave::Interleave;
+use crate::ssao::params::PassConstants;
+use crate::vk::pass::ComputePass;
+use crate::vk::record::Recorder;
+use crate::vk::Image;
+
+pub struct ReinterleaveBlurPass(Option<ComputePass<reinterleave_blur_comp::Program>>);
+
+impl ReinterleaveBlurPass {
+    pub fn new(b: &Builder, interleave: Interleave) -> Result<Self> {
+        b.check_shared_memory("the tiled blur", blur::tile_bytes)?;
+        Ok(Self(b.compute(&reinterleave_blur_comp::SHADER, &interleave.constants())?))
+    }
+
+    pub fn record(&self, rec: &mut Recorder, (layer_ao, view_z): (&Image, &Image), out: &Image, c: &PassConstants) {
+        let bindings =
+            reinterleave_blur_comp::Bindings { ao_array: layer_ao.sampled(), view_z_tex: view_z.sampled(), out_image: out.output() };
+        built(&self.0).run(rec, bindings, (out.extent(), 1), bytemuck::bytes_of(c));
+    }
+}

@@ -1,0 +1,332 @@
+//! Passes over whole images, typed by their program (`crate::shaders`): a full-screen
+//! triangle into colour attachments, a compute dispatch over a grid, and a full-screen pass
+//! with its compute twin. Each binds what it is given through its program's generated
+//! binding struct, so its barriers and descriptors come from one declaration.
+//!
+//! Recording is two steps, `prepare` (declare: barriers batched, descriptors returned) and
+//! `draw`/`dispatch`, so that several passes' barriers can be issued as one (the layer
+//! passes); `run` does both for a single pass.
+
+use std::marker::PhantomData;
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::pipeline::{ComputeDesc, Descriptor, FullscreenDesc, Pipeline};
+use super::record::Recorder;
+use super::shader::{Output, Program, Shader, ShaderBindings, ShaderStage, TwinProgram, Use};
+use super::sync::Contents;
+use super::Gpu;
+use crate::error::{Error, Result};
+
+/// Which units run a pass.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Units {
+    /// A full-screen triangle into colour attachments.
+    Raster,
+    /// A compute dispatch writing storage images.
+    Compute,
+}
+
+/// A prepared pass: its descriptors, its attachments (raster) and the extent it covers.
+pub struct Bound {
+    descriptors: Vec<Descriptor>,
+    attachments: Vec<vk::ImageView>,
+    extent: vk::Extent2D,
+    units: Units,
+}
+
+/// Checks `uses` against the shader's reflected bindings. A mismatch is a bug in a pass
+/// (the generated structs rule out most), found by the first test that records it.
+fn check(shader: &Shader, uses: &[Use]) {
+    assert_eq!(uses.len(), shader.bindings.len(), "{}: {} resources for {} bindings", shader.name, uses.len(), shader.bindings.len());
+    for (u, b) in uses.iter().zip(shader.bindings) {
+        if let Err(e) = u.check(b) {
+            panic!("{}: {e}", shader.name);
+        }
+    }
+}
+
+fn extent_of(outputs: &[Output]) -> vk::Extent2D {
+    outputs.first().map_or(vk::Extent2D::default(), |o| o.image.extent())
+}
+
+fn member<P: Program>(shader: &'static Shader) -> Result<()> {
+    if P::SHADERS.iter().any(|s| s.name == shader.name) {
+        Ok(())
+    } else {
+        Err(Error::Internal(format!("shader {} is not a variant of this pass's program", shader.name)))
+    }
+}
+
+/// A full-screen triangle over its colour attachments.
+struct Fullscreen {
+    pipeline: Pipeline,
+    /// Keep what the attachments hold (a blending pass draws over it).
+    contents: Contents,
+}
+
+impl Fullscreen {
+    fn new(gpu: &Arc<Gpu>, desc: &FullscreenDesc) -> Result<Fullscreen> {
+        let contents = if desc.blend { Contents::Keep } else { Contents::Discard };
+        Ok(Fullscreen { pipeline: Pipeline::fullscreen(gpu, desc)?, contents })
+    }
+
+    fn prepare(&self, rec: &mut Recorder, uses: &[Use], outputs: &[Output]) -> Bound {
+        check(self.pipeline.shader, uses);
+        let descriptors = rec.declare(ShaderStage::Fragment, uses);
+        let attachments = rec.declare_attachments(outputs, self.contents);
+        Bound { descriptors, attachments, extent: extent_of(outputs), units: Units::Raster }
+    }
+
+    fn draw(&self, rec: &Recorder, bound: &Bound, push: &[u8]) {
+        let load = if self.contents == Contents::Keep { vk::AttachmentLoadOp::LOAD } else { vk::AttachmentLoadOp::DONT_CARE };
+        let colors: Vec<_> = bound
+            .attachments
+            .iter()
+            .map(|&view| {
+                vk::RenderingAttachmentInfo::default()
+                    .image_view(view)
+                    .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+                    // Every texel is written by the full-screen triangle, unless it blends.
+                    .load_op(load)
+                    .store_op(vk::AttachmentStoreOp::STORE)
+            })
+            .collect();
+        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent: bound.extent };
+        let info = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&colors);
+        let d = &rec.gpu.device;
+        // SAFETY: cmd is recording; the attachments are in COLOR_ATTACHMENT_OPTIMAL and the
+        // inputs in SHADER_READ_ONLY_OPTIMAL (declared in `prepare`, flushed since).
+        unsafe { d.cmd_begin_rendering(rec.cmd, &info) };
+        set_viewport(d, rec.cmd, bound.extent);
+        self.pipeline.bind(rec.cmd);
+        self.pipeline.push_descriptors(rec.cmd, &bound.descriptors);
+        self.pipeline.push_constants(rec.cmd, push);
+        // SAFETY: inside the rendering begun above, with a complete pipeline bound.
+        unsafe {
+            d.cmd_draw(rec.cmd, 3, 1, 0, 0);
+            d.cmd_end_rendering(rec.cmd);
+        }
+    }
+}
+
+/// A dispatch of one thread per grid cell.
+struct Compute {
+    pipeline: Pipeline,
+    workgroup: (u32, u32),
+}
+
+impl Compute {
+    fn new(gpu: &Arc<Gpu>, desc: &ComputeDesc) -> Result<Compute> {
+        Ok(Compute { pipeline: Pipeline::compute(gpu, desc)?, workgroup: desc.workgroup })
+    }
+
+    fn prepare(&self, rec: &mut Recorder, uses: &[Use], extent: vk::Extent2D) -> Bound {
+        check(self.pipeline.shader, uses);
+        let descriptors = rec.declare(ShaderStage::Compute, uses);
+        Bound { descriptors, attachments: Vec::new(), extent, units: Units::Compute }
+    }
+
+    /// Threads over the bound extent x `depth`.
+    fn dispatch(&self, rec: &Recorder, bound: &Bound, depth: u32, push: &[u8]) {
+        self.pipeline.bind(rec.cmd);
+        self.pipeline.push_descriptors(rec.cmd, &bound.descriptors);
+        self.pipeline.push_constants(rec.cmd, push);
+        let (wx, wy) = self.workgroup;
+        self.pipeline.dispatch(rec.cmd, (bound.extent.width.div_ceil(wx), bound.extent.height.div_ceil(wy), depth));
+    }
+}
+
+/// A full-screen pass of program `P`.
+pub struct FullscreenPass<P: Program> {
+    inner: Fullscreen,
+    _program: PhantomData<P>,
+}
+
+impl<P: Program> FullscreenPass<P> {
+    /// `desc.fragment` must be one of `P`'s shaders (its variant).
+    pub fn new(gpu: &Arc<Gpu>, desc: &FullscreenDesc) -> Result<Self> {
+        member::<P>(desc.fragment)?;
+        Ok(FullscreenPass { inner: Fullscreen::new(gpu, desc)?, _program: PhantomData })
+    }
+
+    pub fn prepare<'a>(&self, rec: &mut Recorder, bindings: P::Bindings<'a>, outputs: &[Output<'a>]) -> Bound {
+        self.inner.prepare(rec, &bindings.uses(), outputs)
+    }
+
+    pub fn draw(&self, rec: &Recorder, bound: &Bound, push: &[u8]) {
+        self.inner.draw(rec, bound, push);
+    }
+
+    /// Declares, issues the barriers and draws.
+    pub fn run<'a>(&self, rec: &mut Recorder, bindings: P::Bindings<'a>, outputs: &[Output<'a>], push: &[u8]) {
+        let bound = self.prepare(rec, bindings, outputs);
+        rec.flush();
+        self.draw(rec, &bound, push);
+    }
+}
+
+/// A compute pass of program `P`.
+pub struct ComputePass<P: Program> {
+    inner: Compute,
+    _program: PhantomData<P>,
+}
+
+impl<P: Program> ComputePass<P> {
+    /// `desc.shader` must be one of `P`'s shaders (its variant).
+    pub fn new(gpu: &Arc<Gpu>, desc: &ComputeDesc) -> Result<Self> {
+        member::<P>(desc.shader)?;
+        Ok(ComputePass { inner: Compute::new(gpu, desc)?, _program: PhantomData })
+    }
+
+    /// Declares the pass over `extent` (barriers batched, not yet issued).
+    pub fn prepare<'a>(&self, rec: &mut Recorder, bindings: P::Bindings<'a>, extent: vk::Extent2D) -> Bound {
+        self.inner.prepare(rec, &bindings.uses(), extent)
+    }
+
+    /// One thread per texel of the prepared extent x `depth`.
+    pub fn dispatch(&self, rec: &Recorder, bound: &Bound, depth: u32, push: &[u8]) {
+        self.inner.dispatch(rec, bound, depth, push);
+    }
+
+    /// Declares, issues the barriers and dispatches one thread per texel of `extent` x `depth`.
+    pub fn run<'a>(&self, rec: &mut Recorder, bindings: P::Bindings<'a>, (extent, depth): (vk::Extent2D, u32), push: &[u8]) {
+        let bound = self.prepare(rec, bindings, extent);
+        rec.flush();
+        self.dispatch(rec, &bound, depth, push);
+    }
+}
+
+/// How a twin pass is built: its output's format and what both forms share.
+pub struct TwinDesc<'a> {
+    pub format: vk::Format,
+    pub constants: super::pipeline::Constants<'a>,
+    pub sampler: Option<&'a Arc<super::memory::Sampler>>,
+    /// The compute form's workgroup; None where the device cannot run compute passes.
+    pub workgroup: Option<(u32, u32)>,
+}
+
+/// A pass function of program `P` as a full-screen draw and as its compute twin, recorded
+/// by whichever `Units` the caller names.
+pub struct TwinPass<P: TwinProgram> {
+    raster: Fullscreen,
+    compute: Option<Compute>,
+    _program: PhantomData<P>,
+}
+
+impl<P: TwinProgram> TwinPass<P> {
+    pub fn new(gpu: &Arc<Gpu>, desc: &TwinDesc) -> Result<Self> {
+        let raster = Fullscreen::new(
+            gpu,
+            &FullscreenDesc {
+                fragment: P::FRAGMENT,
+                color_formats: &[desc.format],
+                blend: false,
+                samples: vk::SampleCountFlags::TYPE_1,
+                constants: desc.constants,
+                sampler: desc.sampler,
+            },
+        )?;
+        let compute = desc
+            .workgroup
+            .map(|workgroup| {
+                Compute::new(gpu, &ComputeDesc { shader: P::COMPUTE, workgroup, constants: desc.constants, sampler: desc.sampler })
+            })
+            .transpose()?;
+        Ok(TwinPass { raster, compute, _program: PhantomData })
+    }
+
+    /// Declares the pass on `units`: the output is the draw's attachment, or the twin's
+    /// storage image after the inputs.
+    pub fn prepare<'a>(&self, rec: &mut Recorder, units: Units, inputs: P::Inputs<'a>, output: Output<'a>) -> Bound {
+        let mut uses = inputs.uses();
+        match (units, &self.compute) {
+            (Units::Raster, _) => self.raster.prepare(rec, &uses, &[output]),
+            (Units::Compute, Some(compute)) => {
+                uses.push(output.into());
+                compute.prepare(rec, &uses, output.image.extent())
+            }
+            (Units::Compute, None) => unreachable!("the renderer refuses compute units on a device without them"),
+        }
+    }
+
+    pub fn record(&self, rec: &Recorder, bound: &Bound, push: &[u8]) {
+        match (bound.units, &self.compute) {
+            (Units::Compute, Some(compute)) => compute.dispatch(rec, bound, 1, push),
+            _ => self.raster.draw(rec, bound, push),
+        }
+    }
+
+    /// Declares, issues the barriers and records.
+    pub fn run<'a>(&self, rec: &mut Recorder, units: Units, inputs: P::Inputs<'a>, output: Output<'a>, push: &[u8]) {
+        let bound = self.prepare(rec, units, inputs, output);
+        rec.flush();
+        self.record(rec, &bound, push);
+    }
+}
+
+/// Indexed triangles of one vertex buffer (positions) into a depth attachment, cleared
+/// first: a scene's depth pre-pass.
+pub struct DepthOnlyPass {
+    pipeline: Pipeline,
+}
+
+/// The geometry a depth-only pass draws: 32-bit indices, and (first index, index count) per
+/// draw, every range inside the index buffer.
+pub struct Geometry<'a> {
+    pub vertices: &'a super::Buffer,
+    pub indices: &'a super::Buffer,
+    pub draws: &'a [(u32, u32)],
+}
+
+impl DepthOnlyPass {
+    /// `vertex`: a vertex shader of one `vec3` position attribute.
+    pub fn new(gpu: &Arc<Gpu>, vertex: &'static Shader, format: vk::Format, samples: vk::SampleCountFlags) -> Result<Self> {
+        Ok(DepthOnlyPass { pipeline: Pipeline::scene_depth(gpu, vertex, format, samples)? })
+    }
+
+    /// Clears `depth` to `clear` and draws `geometry` into it.
+    pub fn record(&self, rec: &mut Recorder, depth: &super::Image, clear: f32, geometry: &Geometry, push: &[u8]) {
+        rec.transition(depth, 0..1, super::sync::State::DepthAttachment, Contents::Discard);
+        rec.flush();
+        let attachment = vk::RenderingAttachmentInfo::default()
+            .image_view(depth.view)
+            .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .store_op(vk::AttachmentStoreOp::STORE)
+            .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: clear, stencil: 0 } });
+        let extent = depth.extent();
+        let info = vk::RenderingInfo::default()
+            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+            .layer_count(1)
+            .depth_attachment(&attachment);
+        let d = &rec.gpu.device;
+        // SAFETY: cmd is recording; the depth image is in DEPTH_ATTACHMENT_OPTIMAL (above).
+        unsafe { d.cmd_begin_rendering(rec.cmd, &info) };
+        set_viewport(d, rec.cmd, extent);
+        self.pipeline.bind(rec.cmd);
+        self.pipeline.push_constants(rec.cmd, push);
+        // SAFETY: inside the rendering begun above; the buffers are live and, by `Geometry`'s
+        // contract, every draw range lies inside the index buffer.
+        unsafe {
+            d.cmd_bind_vertex_buffers(rec.cmd, 0, &[geometry.vertices.raw], &[0]);
+            d.cmd_bind_index_buffer(rec.cmd, geometry.indices.raw, 0, vk::IndexType::UINT32);
+            for &(first, count) in geometry.draws {
+                d.cmd_draw_indexed(rec.cmd, count, 1, first, 0, 0);
+            }
+            d.cmd_end_rendering(rec.cmd);
+        }
+    }
+}
+
+pub fn set_viewport(device: &ash::Device, cmd: vk::CommandBuffer, extent: vk::Extent2D) {
+    let viewport =
+        vk::Viewport { x: 0.0, y: 0.0, width: extent.width as f32, height: extent.height as f32, min_depth: 0.0, max_depth: 1.0 };
+    let scissor = vk::Rect2D { offset: vk::Offset2D::default(), extent };
+    // SAFETY: cmd is recording and the pipeline declares both states dynamic.
+    unsafe {
+        device.cmd_set_viewport(cmd, 0, &[viewport]);
+        device.cmd_set_scissor(cmd, 0, &[scissor]);
+    }
+}

@@ -1,0 +1,114 @@
+//! Recording a frame: the command buffer, the batch of barriers not yet issued, the timer,
+//! and the one step that turns what a pass uses into both its barriers and its descriptors.
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::memory::Image;
+use super::pipeline::Descriptor;
+use super::shader::{Output, ShaderStage, Use};
+use super::sync::{Barriers, Contents, State};
+use super::timer::GpuTimer;
+use super::Gpu;
+
+pub struct Recorder<'a> {
+    pub gpu: &'a Arc<Gpu>,
+    pub cmd: vk::CommandBuffer,
+    /// Barriers declared and not yet issued (`flush`).
+    pub barriers: Barriers,
+    pub timer: Option<&'a mut GpuTimer>,
+    /// Every image a pass used so far, with its memory: what the frame needs resident.
+    touched: Vec<(vk::Image, u64)>,
+}
+
+impl<'a> Recorder<'a> {
+    pub fn new(gpu: &'a Arc<Gpu>, cmd: vk::CommandBuffer, timer: Option<&'a mut GpuTimer>) -> Recorder<'a> {
+        Recorder { gpu, cmd, barriers: Barriers::new(), timer, touched: Vec::new() }
+    }
+
+    /// Runs `f` inside a named timer scope (when timing).
+    pub fn scope<T>(&mut self, name: &str, f: impl FnOnce(&mut Self) -> T) -> T {
+        if let Some(t) = self.timer.as_deref_mut() {
+            t.begin(self.cmd, name);
+        }
+        let value = f(self);
+        if let Some(t) = self.timer.as_deref_mut() {
+            t.end(self.cmd);
+        }
+        value
+    }
+
+    /// A fine-grained scope: timed only when the timer asks for detail, since every
+    /// timestamp waits for the work before it.
+    pub fn detail_scope<T>(&mut self, name: &str, f: impl FnOnce(&mut Self) -> T) -> T {
+        if self.timer.as_ref().is_some_and(|t| t.detail) {
+            self.scope(name, f)
+        } else {
+            f(self)
+        }
+    }
+
+    /// Moves every resource in `uses` into the state a `stage` shader needs for it (batched,
+    /// issued by `flush`), and returns the descriptors that bind them, in the same order.
+    /// Written images are discarded: a pass writes all of what it names.
+    pub fn declare(&mut self, stage: ShaderStage, uses: &[Use]) -> Vec<Descriptor> {
+        let read = match stage {
+            ShaderStage::Compute => State::ComputeSampled,
+            _ => State::FragmentSampled,
+        };
+        uses.iter()
+            .map(|u| match *u {
+                Use::Read(r) => {
+                    self.transition(r.image, r.layers.range(r.image), read, Contents::Keep);
+                    Descriptor::Image(r.layers.view(r.image), vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
+                }
+                Use::Write(o) => {
+                    self.transition(o.image, o.layers.range(o.image), State::ComputeStorageWrite, Contents::Discard);
+                    Descriptor::StorageImage(o.layers.view(o.image))
+                }
+                // Written by the host before the submission, which makes the writes visible.
+                Use::Buffer(b) => Descriptor::Buffer(b.buffer.raw),
+            })
+            .collect()
+    }
+
+    /// Moves `outputs` into the colour-attachment state (keeping or discarding what they
+    /// hold) and returns their views, in order.
+    pub fn declare_attachments(&mut self, outputs: &[Output], contents: Contents) -> Vec<vk::ImageView> {
+        outputs
+            .iter()
+            .map(|o| {
+                self.transition(o.image, o.layers.range(o.image), State::ColorAttachment, contents);
+                o.layers.view(o.image)
+            })
+            .collect()
+    }
+
+    /// Moves `layers` of `image` to `to` (batched), counting the image as used.
+    pub fn transition(&mut self, image: &Image, layers: std::ops::Range<u32>, to: State, contents: Contents) {
+        if !self.touched.iter().any(|&(raw, _)| raw == image.raw) {
+            self.touched.push((image.raw, image.memory_size()));
+        }
+        self.barriers.layers(image, layers, to, contents);
+    }
+
+    /// Fills every layer of `image` with `value` (what it held is discarded).
+    pub fn clear(&mut self, image: &Image, value: vk::ClearColorValue) {
+        self.barriers.discard(image, State::TransferDst);
+        self.flush();
+        let range = image.range(0..image.desc.layers);
+        // SAFETY: cmd is recording; the image is in TRANSFER_DST_OPTIMAL (barrier above).
+        unsafe { self.gpu.device.cmd_clear_color_image(self.cmd, image.raw, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &value, &[range]) };
+    }
+
+    /// Issues every barrier declared since the last flush, in one command.
+    pub fn flush(&mut self) {
+        self.barriers.record(&self.gpu.device, self.cmd);
+    }
+
+    /// Bytes of GPU memory of every image used so far.
+    pub fn memory_used(&self) -> u64 {
+        self.touched.iter().map(|&(_, bytes)| bytes).sum()
+    }
+}

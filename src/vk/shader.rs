@@ -1,0 +1,215 @@
+//! Shaders as build.rs embeds them (`crate::shaders`): SPIR-V with its reflected layout, and
+//! the binding structs a pass fills to say what it reads and writes.
+//!
+//! A pass names each resource once, in its program's binding struct (one field per GLSL
+//! binding, generated from the SPIR-V); that one declaration yields both the barrier that
+//! moves the resource into the state its use needs and the descriptor that binds it
+//! (`Recorder::declare`).
+
+use ash::vk;
+
+use super::memory::{Buffer, Image};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ShaderStage {
+    Vertex,
+    Fragment,
+    Compute,
+}
+
+impl ShaderStage {
+    pub fn flags(self) -> vk::ShaderStageFlags {
+        match self {
+            ShaderStage::Vertex => vk::ShaderStageFlags::VERTEX,
+            ShaderStage::Fragment => vk::ShaderStageFlags::FRAGMENT,
+            ShaderStage::Compute => vk::ShaderStageFlags::COMPUTE,
+        }
+    }
+}
+
+/// One descriptor binding, as reflected from the SPIR-V.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BindingKind {
+    /// A combined image sampler (`sampler2D`, or `sampler2DArray` when arrayed).
+    Sampled { arrayed: bool },
+    /// A storage image with the format its GLSL qualifier names.
+    Storage { arrayed: bool, format: vk::Format },
+    /// A storage buffer.
+    Buffer,
+}
+
+impl BindingKind {
+    pub fn descriptor_type(self) -> vk::DescriptorType {
+        match self {
+            BindingKind::Sampled { .. } => vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+            BindingKind::Storage { .. } => vk::DescriptorType::STORAGE_IMAGE,
+            BindingKind::Buffer => vk::DescriptorType::STORAGE_BUFFER,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BindingInfo {
+    pub name: &'static str,
+    pub kind: BindingKind,
+}
+
+/// A SPIR-V module and what reflection found in it. Bindings are numbered 0..n in set 0.
+#[derive(Debug)]
+pub struct Shader {
+    pub name: &'static str,
+    pub stage: ShaderStage,
+    pub code: &'static [u32],
+    pub bindings: &'static [BindingInfo],
+    /// The push-constant block's size (0: none).
+    pub push_constant_bytes: u32,
+    /// Colour attachments a fragment shader writes.
+    pub color_outputs: u32,
+}
+
+/// Which layers of an image a use names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Layers {
+    /// The whole image (an array view if it has several layers).
+    All,
+    /// One layer, through a single-layer view.
+    One(u32),
+}
+
+impl Layers {
+    pub fn range(self, image: &Image) -> std::ops::Range<u32> {
+        match self {
+            Layers::All => 0..image.desc.layers,
+            Layers::One(l) => l..l + 1,
+        }
+    }
+
+    pub fn view(self, image: &Image) -> vk::ImageView {
+        match self {
+            Layers::All => image.view,
+            Layers::One(l) => image.layer_view(l),
+        }
+    }
+
+    /// Whether the view is an array view.
+    pub fn arrayed(self, image: &Image) -> bool {
+        self == Layers::All && image.desc.layers > 1
+    }
+}
+
+/// An image a pass samples.
+#[derive(Clone, Copy)]
+pub struct Read<'a> {
+    pub image: &'a Image,
+    pub layers: Layers,
+}
+
+/// An image a pass writes in full: a colour attachment of a draw, or a storage image of a
+/// dispatch.
+#[derive(Clone, Copy)]
+pub struct Output<'a> {
+    pub image: &'a Image,
+    pub layers: Layers,
+}
+
+/// A storage buffer a pass reads, written by the host before the submission.
+#[derive(Clone, Copy)]
+pub struct BufferRead<'a> {
+    pub buffer: &'a Buffer,
+}
+
+/// One binding's resource.
+#[derive(Clone, Copy)]
+pub enum Use<'a> {
+    Read(Read<'a>),
+    Write(Output<'a>),
+    Buffer(BufferRead<'a>),
+}
+
+impl<'a> From<Read<'a>> for Use<'a> {
+    fn from(r: Read<'a>) -> Self {
+        Use::Read(r)
+    }
+}
+
+impl<'a> From<Output<'a>> for Use<'a> {
+    fn from(o: Output<'a>) -> Self {
+        Use::Write(o)
+    }
+}
+
+impl<'a> From<BufferRead<'a>> for Use<'a> {
+    fn from(b: BufferRead<'a>) -> Self {
+        Use::Buffer(b)
+    }
+}
+
+impl Use<'_> {
+    /// Whether this resource fits `binding`; the reason if not.
+    pub fn check(&self, binding: &BindingInfo) -> Result<(), String> {
+        let fits = match (self, binding.kind) {
+            (Use::Read(r), BindingKind::Sampled { arrayed }) => r.layers.arrayed(r.image) == arrayed,
+            (Use::Write(o), BindingKind::Storage { arrayed, format }) => {
+                o.layers.arrayed(o.image) == arrayed && o.image.desc.format == format
+            }
+            (Use::Buffer(_), BindingKind::Buffer) => true,
+            _ => false,
+        };
+        if fits {
+            return Ok(());
+        }
+        let what = match self {
+            Use::Read(r) => format!("sampled {:?} ({:?}, {:?})", r.image.desc.name, r.image.desc.format, r.layers),
+            Use::Write(o) => format!("written {:?} ({:?}, {:?})", o.image.desc.name, o.image.desc.format, o.layers),
+            Use::Buffer(_) => "a storage buffer".into(),
+        };
+        Err(format!("binding {:?} is {:?} in the shader, but the pass gave {what}", binding.name, binding.kind))
+    }
+}
+
+impl Image {
+    /// All of this image, sampled.
+    pub fn sampled(&self) -> Read<'_> {
+        Read { image: self, layers: Layers::All }
+    }
+
+    /// One layer of this array image, sampled through its single-layer view.
+    pub fn sampled_layer(&self, layer: u32) -> Read<'_> {
+        Read { image: self, layers: Layers::One(layer) }
+    }
+
+    /// All of this image, written.
+    pub fn output(&self) -> Output<'_> {
+        Output { image: self, layers: Layers::All }
+    }
+
+    /// One layer of this array image, written.
+    pub fn output_layer(&self, layer: u32) -> Output<'_> {
+        Output { image: self, layers: Layers::One(layer) }
+    }
+}
+
+impl Buffer {
+    pub fn storage(&self) -> BufferRead<'_> {
+        BufferRead { buffer: self }
+    }
+}
+
+/// A generated binding struct: its resources in binding order.
+pub trait ShaderBindings<'a> {
+    fn uses(self) -> Vec<Use<'a>>;
+}
+
+/// A program built from one GLSL file (several modules where it is compiled per define).
+pub trait Program {
+    type Bindings<'a>: ShaderBindings<'a>;
+    const SHADERS: &'static [Shader];
+}
+
+/// A pass function in its two forms: a full-screen fragment shader and a compute twin that
+/// writes the same value to a storage image bound after the inputs.
+pub trait TwinProgram {
+    type Inputs<'a>: ShaderBindings<'a>;
+    const FRAGMENT: &'static Shader;
+    const COMPUTE: &'static Shader;
+}
