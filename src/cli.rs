@@ -179,9 +179,13 @@ pub struct BenchArgs {
     /// Write an SVG plot of AO time against radius and size (for sweeps).
     #[arg(long)]
     pub plot: Option<PathBuf>,
-    /// Do not time the 16 layer passes one by one (their timestamps serialise them).
+    /// Do not time the layer passes one by one (their timestamps serialise them).
     #[arg(long)]
     pub no_layer_times: bool,
+    /// Read hardware counters (texture cache, L1/L2) per pass where the driver offers
+    /// VK_KHR_performance_query; says what it found otherwise.
+    #[arg(long)]
+    pub counters: bool,
     #[command(flatten)]
     pub ao: AoArgs,
 }

@@ -15,7 +15,7 @@ mod tests {
             let expected = match shader.name {
                 "scene.vert" => 64,
                 "overlay.frag" => 4,
-                "fullscreen.vert" => 0,
+                "fullscreen.vert" | "layered.vert" => 0,
                 _ => pass,
             };
             assert_eq!(shader.push_constant_bytes, expected, "{}", shader.name);

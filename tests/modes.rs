@@ -1,16 +1,27 @@
-//! Every mode agrees with the full-resolution baseline as the paper says ("looks very
-//! close"): a PSNR floor and a bound on the largest difference, with blur on, on Sibenik at
-//! 1920x1080 and on the default scene. Deinterleaved modes differ because their samples
-//! snap to layer texels.
+//! How close every mode is to the full-resolution baseline, with blur on, on Sibenik at
+//! 1920x1080 and on the default scene. The deinterleaved modes must look "very close", as
+//! the paper says (a PSNR floor and a bound on the largest difference); they differ because
+//! their samples snap to layer texels. The random mode is the baseline's image; the previous
+//! art (mixed resolution, mip chain) trades quality by design, so its floor only catches a
+//! broken mode. docs/strategies.md has the numbers.
 
 mod common;
 
 use common::*;
 use deinterleaved_ssao::scene::{Camera, Scene};
 use deinterleaved_ssao::ssao::compare::agreement;
-use deinterleaved_ssao::ssao::{AoParams, Mode, Renderer};
+use deinterleaved_ssao::ssao::{AoParams, Backend, FrameSettings, Mode, Renderer};
 
-fn modes_agree(scene: &Scene, camera: Camera, width: u32, height: u32, min_psnr: f64, max_diff: f32) {
+/// The least PSNR (dB) and the largest difference a mode may have against the baseline.
+fn floor(mode: Mode) -> (f64, f32) {
+    match mode {
+        Mode::Random => (90.0, 0.01),
+        Mode::MixedRes | Mode::Mip => (33.0, 0.4),
+        _ => (40.0, 0.3),
+    }
+}
+
+fn modes_agree(scene: &Scene, camera: Camera, width: u32, height: u32) {
     with_gpu(|gpu| {
         let r = Renderer::new(gpu, scene, width, height).expect("renderer");
         let params = AoParams::default();
@@ -29,6 +40,7 @@ fn modes_agree(scene: &Scene, camera: Camera, width: u32, height: u32, min_psnr:
                 g.max_diff,
                 g.mean_diff
             );
+            let (min_psnr, max_diff) = floor(mode);
             assert!(g.psnr_db >= min_psnr, "{}: PSNR {} dB below {min_psnr}", mode.name(), g.psnr_db);
             assert!(g.max_diff <= max_diff, "{}: max difference {} above {max_diff}", mode.name(), g.max_diff);
         }
@@ -39,13 +51,13 @@ fn modes_agree(scene: &Scene, camera: Camera, width: u32, height: u32, min_psnr:
 fn modes_agree_on_sibenik_at_1080p() {
     let Some(path) = shared_scene("sibenik/sibenik.gltf") else { return };
     let scene = deinterleaved_ssao::scene::load(&path).expect("sibenik loads");
-    modes_agree(&scene, sibenik_camera(&scene), 1920, 1080, 40.0, 0.3);
+    modes_agree(&scene, sibenik_camera(&scene), 1920, 1080);
 }
 
 #[test]
 fn modes_agree_on_the_default_scene() {
     let scene = default_scene();
-    modes_agree(&scene, scene.default_camera(), 641, 359, 40.0, 0.3);
+    modes_agree(&scene, scene.default_camera(), 641, 359);
 }
 
 #[test]
@@ -71,4 +83,37 @@ fn a_centimetre_scene_with_units_per_metre_100_matches_the_metre_scene() {
     let g = agreement(&finals[0], &finals[1]);
     println!("metres vs centimetres: PSNR {:.1} dB, max {:.4}", g.psnr_db, g.max_diff);
     assert!(g.psnr_db > 50.0 && g.max_diff < 0.05, "PSNR {} dB, max {}", g.psnr_db, g.max_diff);
+}
+
+/// The random mode visits the same directions as the baseline in another order, so its
+/// image is the baseline's up to float rounding: within 1/255 at every pixel of the 8-bit
+/// output, on raster and compute units.
+fn random_agrees_with_full(scene: &Scene, camera: Camera, width: u32, height: u32) {
+    with_gpu(|gpu| {
+        let r = Renderer::new(gpu, scene, width, height).expect("renderer");
+        for backend in [Backend::Raster, Backend::FusedCompute] {
+            let output = |mode| {
+                r.render(&FrameSettings { backend, ..settings(mode, camera, AoParams::default()) }).expect("render");
+                r.read_output().expect("readback")
+            };
+            let (full, random) = (output(Mode::Full), output(Mode::Random));
+            let worst = full.iter().zip(&random).map(|(a, b)| a.abs_diff(*b)).max().unwrap_or(0);
+            let differing = full.iter().zip(&random).filter(|(a, b)| a != b).count();
+            println!("{} {width}x{height}: random vs full: max {worst}/255, {differing} channel values differ", backend.name());
+            assert!(worst <= 1, "{}: random differs from full by {worst}/255", backend.name());
+        }
+    });
+}
+
+#[test]
+fn random_agrees_with_full_within_1_255_on_the_default_scene() {
+    let scene = default_scene();
+    random_agrees_with_full(&scene, scene.default_camera(), 641, 359);
+}
+
+#[test]
+fn random_agrees_with_full_within_1_255_on_sibenik() {
+    let Some(path) = shared_scene("sibenik/sibenik.gltf") else { return };
+    let scene = deinterleaved_ssao::scene::load(&path).expect("sibenik loads");
+    random_agrees_with_full(&scene, sibenik_camera(&scene), 1920, 1080);
 }

@@ -21,82 +21,76 @@ const MEAN_TOL: f32 = 0.5;
 const OVER_2_TOL: f32 = 1e-4;
 const MAX_TOL: f32 = 8.0;
 
-/// Every backend, each against the reference.
-fn check(mode: Mode, width: u32, height: u32, params: AoParams, scene: &deinterleaved_ssao::scene::Scene, camera: Camera) {
-    for backend in [Backend::Raster, Backend::FusedCompute, Backend::ComputePerPass] {
-        check_backend(backend, mode, width, height, params.clone(), scene, camera);
-    }
-}
+const BACKENDS: [Backend; 4] = [Backend::Raster, Backend::RasterLayered, Backend::FusedCompute, Backend::ComputePerPass];
 
-fn check_backend(
-    backend: Backend,
-    mode: Mode,
-    width: u32,
-    height: u32,
-    params: AoParams,
-    scene: &deinterleaved_ssao::scene::Scene,
-    camera: Camera,
-) {
+/// Every mode in `modes` on every backend, each against the reference, on one renderer.
+fn check(modes: &[Mode], width: u32, height: u32, params: AoParams, scene: &deinterleaved_ssao::scene::Scene, camera: Camera) {
     with_gpu(|gpu| {
         let r = Renderer::new(gpu, scene, width, height).expect("renderer");
-        let s = FrameSettings { backend, ..settings(mode, camera, params.clone()) };
-        r.render(&s).expect("render");
-        let depth = read_f32(&r, &r.targets.depth, 0);
-        let c = r.constants(&s);
-        let want = reference::run(mode, &depth, &c, params.blur);
-
-        let view_z = read_f32(&r, &r.targets.view_z, 0);
-        for (i, (g, w)) in view_z.data.iter().zip(&want.view_z.data).enumerate() {
-            assert!((g - w).abs() <= w.abs() * 1e-5, "view z at {i}: GPU {g}, reference {w}");
-        }
-        if let Some(il) = mode.interleave() {
-            let lt = r.targets.layers(il).expect("layer targets");
-            // The fused compute schedule keeps its normals deinterleaved: compare them layer
-            // by layer, edge texels included.
-            let (got, wanted) = if backend == Backend::FusedCompute {
-                let layers = (0..il.layers()).map(|i| read_rgba8_layer(&r, &lt.normals, i));
-                (
-                    layers.flat_map(|l| l.data).collect(),
-                    reference::deinterleave(&want.normals, il).into_iter().flat_map(|l| l.data).collect(),
-                )
-            } else {
-                (read_rgba8(&r, &r.targets.normals).data, want.normals.data.clone())
-            };
-            assert_eq!(got.len(), wanted.len());
-            let off = got.iter().zip(&wanted).filter(|(g, w)| g.iter().zip(w.iter()).any(|(a, b)| a.abs_diff(*b) > 1)).count();
-            assert!(off as f32 <= got.len() as f32 * 0.001, "{off} normals differ by more than 1/255");
-            // The deinterleaved depth is an exact copy of view z, layer by layer.
-            let layers = reference::deinterleave(&view_z, il);
-            for (i, layer) in layers.iter().enumerate() {
-                assert_eq!(&read_f32(&r, &lt.z, i as u32), layer, "depth layer {i}");
+        for &mode in modes {
+            for backend in BACKENDS {
+                check_backend(&r, backend, mode, params.clone(), camera);
             }
         }
-        let got = read_rgba8(&r, &r.targets.output);
-        let e = errors(&got, &want.ao);
-        println!(
-            "{} {} {width}x{height} blur {}: max {:.2}/255, mean {:.4}/255, {:.4}% of pixels over 2/255",
-            backend.name(),
-            mode.name(),
-            params.blur,
-            e.max,
-            e.mean,
-            e.over_2 * 100.0
-        );
-        if e.mean > MEAN_TOL || e.over_2 > OVER_2_TOL || e.max > MAX_TOL {
-            let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!(
-                "error-{}-{}-{width}x{height}.png",
-                backend.name(),
-                mode.name()
-            ));
-            save_error_image(&got, &want.ao, &path);
-            println!("per-pixel error (x16) written to {}", path.display());
-            diagnose(&r, &got, &want, &view_z, (backend, mode));
-        }
-        assert!(e.mean <= MEAN_TOL, "mean error {}/255", e.mean);
-        assert!(e.over_2 <= OVER_2_TOL, "{}% of pixels over 2/255", e.over_2 * 100.0);
-        assert!(e.max <= MAX_TOL, "max error {}/255", e.max);
-        drop(r);
     });
+}
+
+fn check_backend(r: &Renderer, backend: Backend, mode: Mode, params: AoParams, camera: Camera) {
+    let (width, height) = (r.width(), r.height());
+    let s = FrameSettings { backend, ..settings(mode, camera, params.clone()) };
+    r.render(&s).expect("render");
+    let depth = read_f32(r, &r.targets.depth, 0);
+    let c = r.constants(&s);
+    let want = reference::run(mode, &depth, &c, params.blur);
+
+    let view_z = read_f32(r, &r.targets.view_z, 0);
+    for (i, (g, w)) in view_z.data.iter().zip(&want.view_z.data).enumerate() {
+        assert!((g - w).abs() <= w.abs() * 1e-5, "view z at {i}: GPU {g}, reference {w}");
+    }
+    if let Some(il) = mode.interleave() {
+        let lt = r.targets.layers(il).expect("layer targets");
+        // The fused compute schedule keeps its normals deinterleaved: compare them layer
+        // by layer, edge texels included.
+        let (got, wanted) = if backend == Backend::FusedCompute {
+            let layers = (0..il.layers()).map(|i| read_rgba8_layer(r, &lt.normals, i));
+            (layers.flat_map(|l| l.data).collect(), reference::deinterleave(&want.normals, il).into_iter().flat_map(|l| l.data).collect())
+        } else {
+            (read_rgba8(r, &r.targets.normals).data, want.normals.data.clone())
+        };
+        assert_eq!(got.len(), wanted.len());
+        let off = got.iter().zip(&wanted).filter(|(g, w)| g.iter().zip(w.iter()).any(|(a, b)| a.abs_diff(*b) > 1)).count();
+        assert!(off as f32 <= got.len() as f32 * 0.001, "{off} normals differ by more than 1/255");
+        // The deinterleaved depth is an exact copy of view z, layer by layer.
+        let layers = reference::deinterleave(&view_z, il);
+        for (i, layer) in layers.iter().enumerate() {
+            assert_eq!(&read_f32(r, &lt.z, i as u32), layer, "depth layer {i}");
+        }
+    }
+    let got = read_rgba8(r, &r.targets.output);
+    let e = errors(&got, &want.ao);
+    println!(
+        "{} {} {width}x{height} blur {}: max {:.2}/255, mean {:.4}/255, {:.4}% of pixels over 2/255",
+        backend.name(),
+        mode.name(),
+        params.blur,
+        e.max,
+        e.mean,
+        e.over_2 * 100.0
+    );
+    if e.mean > MEAN_TOL || e.over_2 > OVER_2_TOL || e.max > MAX_TOL {
+        let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!(
+            "error-{}-{}-{width}x{height}.png",
+            backend.name(),
+            mode.name()
+        ));
+        save_error_image(&got, &want.ao, &path);
+        println!("per-pixel error (x16) written to {}", path.display());
+        diagnose(r, &got, &want, &view_z, (backend, mode));
+    }
+    let what = format!("{} {} {width}x{height}", backend.name(), mode.name());
+    assert!(e.mean <= MEAN_TOL, "{what}: mean error {}/255", e.mean);
+    assert!(e.over_2 <= OVER_2_TOL, "{what}: {}% of pixels over 2/255", e.over_2 * 100.0);
+    assert!(e.max <= MAX_TOL, "{what}: max error {}/255", e.max);
 }
 
 /// Prints what the GPU and the reference saw at the worst pixel.
@@ -132,55 +126,37 @@ fn no_blur() -> AoParams {
 }
 
 #[test]
-fn full_matches_reference_odd_size_blur_off() {
+fn every_mode_matches_reference_odd_size_blur_off() {
     let scene = default_scene();
-    check(Mode::Full, 641, 359, no_blur(), &scene, scene.default_camera());
+    check(&Mode::ALL, 641, 359, no_blur(), &scene, scene.default_camera());
 }
 
 #[test]
-fn full_matches_reference_odd_size_blur_on() {
+fn every_mode_matches_reference_odd_size_blur_on() {
     let scene = default_scene();
-    check(Mode::Full, 333, 187, AoParams::default(), &scene, scene.default_camera());
+    check(&Mode::ALL, 333, 187, AoParams::default(), &scene, scene.default_camera());
 }
 
 #[test]
-fn deinterleaved_matches_reference_odd_size_blur_off() {
-    let scene = default_scene();
-    check(Mode::Deinterleaved, 641, 359, no_blur(), &scene, scene.default_camera());
-}
-
-#[test]
-fn deinterleaved_matches_reference_odd_size_blur_on() {
-    let scene = default_scene();
-    check(Mode::Deinterleaved, 333, 187, AoParams::default(), &scene, scene.default_camera());
-}
-
-#[test]
-fn both_modes_match_reference_at_tiny_sizes() {
+fn every_mode_matches_reference_at_tiny_sizes() {
     let scene = default_scene();
     for (w, h) in [(1, 1), (2, 3), (7, 5), (13, 6)] {
-        for mode in Mode::ALL {
-            check(mode, w, h, AoParams::default(), &scene, scene.default_camera());
-        }
+        check(&Mode::ALL, w, h, AoParams::default(), &scene, scene.default_camera());
     }
 }
 
 #[test]
-fn both_modes_match_reference_without_randomization_and_with_other_parameters() {
+fn every_mode_matches_reference_without_randomization_and_with_other_parameters() {
     let scene = default_scene();
     let params = AoParams { randomize: false, radius: 0.7, bias: 0.05, power: 1.3, sharpness: 2.0, ..AoParams::default() };
-    for mode in Mode::ALL {
-        check(mode, 203, 117, params.clone(), &scene, scene.default_camera());
-    }
+    check(&Mode::ALL, 203, 117, params, &scene, scene.default_camera());
 }
 
 #[test]
-fn deinterleaved_matches_reference_on_sibenik() {
+fn every_mode_matches_reference_on_sibenik() {
     let Some(path) = shared_scene("sibenik/sibenik.gltf") else { return };
     let scene = deinterleaved_ssao::scene::load(&path).expect("sibenik loads");
-    for mode in [Mode::Full, Mode::Deinterleaved] {
-        check(mode, 321, 179, AoParams::default(), &scene, sibenik_camera(&scene));
-    }
+    check(&Mode::ALL, 321, 179, AoParams::default(), &scene, sibenik_camera(&scene));
 }
 
 #[test]

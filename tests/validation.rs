@@ -25,7 +25,13 @@ fn synchronization_validation_catches_a_missing_barrier() {
             // the image is live and in TRANSFER_DST_OPTIMAL.
             unsafe {
                 for _ in 0..2 {
-                    gpu.device.cmd_clear_color_image(cmd, image.raw, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &value, &[image.range(0..1)]);
+                    gpu.device.cmd_clear_color_image(
+                        cmd,
+                        image.raw,
+                        vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                        &value,
+                        &[image.range(&image.whole())],
+                    );
                 }
             }
             Ok(())

@@ -1,11 +1,15 @@
 // The AO estimator, shared by the full-resolution and the deinterleaved passes (and by
 // src/ssao/reference.rs, which mirrors it line for line): 8 directions x 4 steps of disk
 // sampling, HBAO-style, with bias, quadratic radius falloff and the 1/(1-bias) scale.
-// Needs `vec3 ao_sample_pos(vec2 offset, out ivec2 pixel)` from the includer: the
-// view-space position of the texel `offset` (whole texels of the pass's own resolution)
-// away from the centre, clamped to the image, and the full-resolution pixel it stands for.
+// Needs `vec3 ao_sample_pos(vec2 offset, float ray_px, out ivec2 pixel)` from the includer:
+// the view-space position of the texel `offset` (whole texels of the pass's own resolution,
+// `ray_px` along the direction) away from the centre, clamped to the image, and the
+// full-resolution pixel it stands for. A full-resolution mode with shuffled directions sets
+// g_first_direction (glsl/include/strategy.glsl).
 
-vec3 ao_sample_pos(vec2 offset, out ivec2 pixel);
+vec3 ao_sample_pos(vec2 offset, float ray_px, out ivec2 pixel);
+layout(constant_id = 5) const bool SHUFFLED_DIRECTIONS = false;
+int g_first_direction = 0;
 
 const int NUM_DIRECTIONS = 8;
 const int NUM_STEPS = 4;
@@ -32,13 +36,14 @@ float estimate_ao(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) {
     float step_px = radius_px / float(NUM_STEPS + 1);
     float sum = 0.0;
     for (int d = 0; d < NUM_DIRECTIONS; ++d) {
-        vec2 dir = rotate_direction(DIRECTIONS[d], jitter.xy);
+        int k = SHUFFLED_DIRECTIONS ? (d + g_first_direction) & (NUM_DIRECTIONS - 1) : d;
+        vec2 dir = rotate_direction(DIRECTIONS[k], jitter.xy);
         float ray_px = jitter.z * step_px + 1.0;
         for (int s = 0; s < NUM_STEPS; ++s) {
             // floor(x + 0.5) rather than round(): GLSL leaves round()'s halves open.
             vec2 offset = floor(ray_px * dir + 0.5);
             ivec2 pixel;
-            vec3 sample_pos = ao_sample_pos(offset, pixel);
+            vec3 sample_pos = ao_sample_pos(offset, ray_px, pixel);
             // A sample clamped back onto the centre pixel occludes nothing. Tested on the
             // pixel, not on s == p: a compiler may round the two positions differently,
             // and the direction of that rounding noise would count as occlusion.

@@ -1,5 +1,5 @@
 // Shared by every full-screen pass: the push-constant block (mirrors `PassConstants` in
-// src/ssao/params.rs, 96 bytes) and the view-space reconstruction.
+// src/ssao/params.rs) and the view-space reconstruction.
 //
 // View space here is x right, y down, z forward (z = linear view depth > 0): the camera's
 // right-handed view space turned 180 degrees about x, so pixel axes and view axes agree.
@@ -22,6 +22,7 @@ layout(push_constant) uniform Push {
     int layer;             // layer index (AO pass) or first layer (deinterleave)
     int mode;              // blur axis, or composite output
     int flags;
+    int max_mip_level;     // the depth mip chain's last level
 } pc;
 
 const int FLAG_RANDOMIZE = 1;

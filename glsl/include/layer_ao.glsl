@@ -15,7 +15,7 @@ ivec2 g_layer_offset;
 
 ivec2 full_pixel(ivec2 q) { return min(q * INTERLEAVE + g_layer_offset, full_max()); }
 
-vec3 ao_sample_pos(vec2 offset, out ivec2 pixel) {
+vec3 ao_sample_pos(vec2 offset, float ray_px, out ivec2 pixel) {
     ivec2 q = clamp(g_q + ivec2(offset), ivec2(0), ivec2(pc.layer_size) - 1);
     pixel = full_pixel(q);
     return view_pos(pixel, layer_z_at(q));

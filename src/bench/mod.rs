@@ -17,7 +17,7 @@ use crate::ssao::{Backend, FrameSettings, Mode, Renderer, RendererOptions, Show}
 use crate::vk::commands::FrameSlot;
 use crate::vk::timer::{GpuTimer, ScopeTime};
 use crate::vk::Gpu;
-use report::{Report, RunResult};
+use report::{QualityResult, Report, RunResult};
 
 const FRAMES_IN_FLIGHT: usize = 2;
 const TIMESTAMPS_PER_FRAME: u32 = 128;
@@ -54,6 +54,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, opti
     );
 
     let mut results = Vec::new();
+    let mut quality = Vec::new();
     for &(width, height) in &args.sizes {
         let renderer = Renderer::with_options(gpu, scene, width, height, options)?;
         for &backend in &args.backends {
@@ -66,11 +67,13 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, opti
             for ((backend, mode), (frames, memory)) in samples {
                 results.push(RunResult::new((width, height), radius, (backend, mode), memory, &frames));
             }
+            quality.extend(agreement_with_baseline(&renderer, &params, camera, args, radius)?);
         }
     }
     progress.finish_and_clear();
 
-    let report = Report::new(gpu, scene, camera, &base, args, results);
+    let counters = counters_note(gpu, args);
+    let report = Report::new(gpu, scene, camera, &base, args, (results, quality), counters);
     report.print_table();
     if let Some(path) = &args.json {
         report.write_json(path)?;
@@ -85,6 +88,46 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, opti
         println!("wrote {}", path.display());
     }
     Ok(())
+}
+
+/// How close each mode's final AO is to the baseline's (untimed frames on the first backend:
+/// every backend computes the same image).
+fn agreement_with_baseline(
+    renderer: &Renderer,
+    params: &crate::ssao::AoParams,
+    camera: Camera,
+    args: &BenchArgs,
+    radius_m: f32,
+) -> Result<Vec<QualityResult>> {
+    let (Some(&backend), true) = (args.backends.first(), args.modes.contains(&args.baseline)) else { return Ok(Vec::new()) };
+    let final_ao = |mode| -> Result<Vec<f32>> {
+        let settings = FrameSettings { mode, against: mode, backend, show: Show::Ao, params: params.clone(), camera, poison: false };
+        renderer.render(&settings)?;
+        renderer.read_final_ao(0, params.power)
+    };
+    let baseline = final_ao(args.baseline)?;
+    let mut out = Vec::new();
+    for &mode in args.modes.iter().filter(|&&m| m != args.baseline) {
+        let g = crate::ssao::compare::agreement(&baseline, &final_ao(mode)?);
+        let (width, height) = (renderer.width(), renderer.height());
+        out.push(QualityResult { width, height, radius_m, mode, baseline: args.baseline, agreement: g });
+    }
+    Ok(out)
+}
+
+/// What `--counters` found: hardware counters need VK_KHR_performance_query.
+fn counters_note(gpu: &Gpu, args: &BenchArgs) -> Option<String> {
+    if !args.counters {
+        return None;
+    }
+    Some(if gpu.has_device_extension(ash::khr::performance_query::NAME) {
+        format!("counters: {} offers VK_KHR_performance_query, but this benchmark does not read its counters yet", gpu.choice.name)
+    } else {
+        format!(
+            "counters: {} offers no VK_KHR_performance_query (it exposes no texture-cache or L1/L2 counters to Vulkan), so none were read",
+            gpu.choice.name
+        )
+    })
 }
 
 /// Warm-up and measured frames of every variant, interleaved: frame k runs variant k % n.

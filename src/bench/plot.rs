@@ -1,5 +1,6 @@
-//! An SVG plot of the AO pipeline's median time against radius, one line per mode and
-//! size: where the cache effect grows, the lines part.
+//! An SVG plot of the AO pipeline's median time against radius: one panel per resolution
+//! (rows) and backend (columns), one line per mode. Where a strategy's cache behaviour
+//! matters, its line rises with the radius; where the cache effect is gone, it stays flat.
 
 use std::path::Path;
 
@@ -9,68 +10,64 @@ use super::report::Report;
 use crate::error::{Error, Result};
 use crate::ssao::{Backend, Mode};
 
+const PANEL: (u32, u32) = (640, 420);
+
+fn sorted<T: Ord + Copy>(items: impl Iterator<Item = T>) -> Vec<T> {
+    let mut v: Vec<T> = items.collect();
+    v.sort();
+    v.dedup();
+    v
+}
+
 pub fn write_svg(report: &Report, path: &Path) -> Result<()> {
     let fail = |e: String| Error::Image { path: path.to_path_buf(), message: e };
     let r = &report.results;
-    let max_radius = r.iter().map(|x| x.radius_m).fold(0.0f32, f32::max).max(0.1);
-    let max_ms = r.iter().map(|x| x.ao_pipeline.median_ms).fold(0.0f64, f64::max).max(1e-3) * 1.1;
-    let root = SVGBackend::new(path, (900, 560)).into_drawing_area();
+    let sizes = sorted(r.iter().map(|x| (x.width, x.height)));
+    let backends: Vec<Backend> = sorted(r.iter().map(|x| x.backend));
+    let modes: Vec<Mode> = sorted(r.iter().map(|x| x.mode));
+    let (cols, rows) = (backends.len().max(1), sizes.len().max(1));
+    let root = SVGBackend::new(path, (PANEL.0 * cols as u32, PANEL.1 * rows as u32 + 40)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
-    let title = format!("AO pipeline time vs radius: {}", report.device.name);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 20))
-        .margin(15)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(0f32..max_radius * 1.05, 0f64..max_ms)
+    let root = root
+        .titled(&format!("AO pipeline time against radius: {}", report.device.name), ("sans-serif", 22))
         .map_err(|e| fail(e.to_string()))?;
-    chart.configure_mesh().x_desc("AO radius (m)").y_desc("AO pipeline, median (ms)").draw().map_err(|e| fail(e.to_string()))?;
-    let mut sizes: Vec<(u32, u32)> = r.iter().map(|x| (x.width, x.height)).collect();
-    sizes.dedup();
-    sizes.sort();
-    sizes.dedup();
-    let mut backends: Vec<Backend> = r.iter().map(|x| x.backend).collect();
-    backends.sort();
-    backends.dedup();
-    let mut modes: Vec<Mode> = r.iter().map(|x| x.mode).collect();
-    modes.sort();
-    modes.dedup();
-    let series = sizes.iter().flat_map(|&s| backends.iter().map(move |&b| (s, b)));
-    for (si, ((w, h), backend)) in series.enumerate() {
-        for &mode in &modes {
-            let mut points: Vec<(f32, f64)> = r
-                .iter()
-                .filter(|x| x.mode == mode && x.backend == backend && (x.width, x.height) == (w, h))
-                .map(|x| (x.radius_m, x.ao_pipeline.median_ms))
-                .collect();
+    let panels = root.split_evenly((rows, cols));
+    for (i, panel) in panels.iter().enumerate() {
+        let ((w, h), backend) = (sizes[i / cols], backends[i % cols]);
+        let here: Vec<_> = r.iter().filter(|x| x.backend == backend && (x.width, x.height) == (w, h)).collect();
+        let max_radius = here.iter().map(|x| x.radius_m).fold(0.0f32, f32::max).max(0.1);
+        let max_ms = here.iter().map(|x| x.ao_pipeline.median_ms).fold(0.0f64, f64::max).max(1e-3) * 1.15;
+        let mut chart = ChartBuilder::on(panel)
+            .caption(format!("{w}x{h}, {}", backend.name()), ("sans-serif", 16))
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(56)
+            .build_cartesian_2d(0f32..max_radius * 1.05, 0f64..max_ms)
+            .map_err(|e| fail(e.to_string()))?;
+        chart.configure_mesh().x_desc("AO radius (m)").y_desc("AO pipeline, median (ms)").draw().map_err(|e| fail(e.to_string()))?;
+        for (mi, &mode) in modes.iter().enumerate() {
+            let mut points: Vec<(f32, f64)> =
+                here.iter().filter(|x| x.mode == mode).map(|x| (x.radius_m, x.ao_pipeline.median_ms)).collect();
             if points.is_empty() {
                 continue;
             }
             points.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let color = Palette99::pick(si);
-            let style = if mode == report.baseline { color.stroke_width(2) } else { color.stroke_width(1) };
-            let label = format!("{} {} {w}x{h}", backend.name(), mode.name());
+            let color = Palette99::pick(mi);
+            let style = if mode == report.baseline { color.stroke_width(3) } else { color.stroke_width(2) };
             chart
                 .draw_series(LineSeries::new(points.clone(), style))
                 .map_err(|e| fail(e.to_string()))?
-                .label(label)
+                .label(mode.name())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
-            let marker = move |p: (f32, f64)| -> DynElement<SVGBackend, (f32, f64)> {
-                if mode == report.baseline {
-                    Circle::new(p, 4, color.filled()).into_dyn()
-                } else {
-                    TriangleMarker::new(p, 5, color.filled()).into_dyn()
-                }
-            };
-            chart.draw_series(points.into_iter().map(marker)).map_err(|e| fail(e.to_string()))?;
+            chart.draw_series(points.into_iter().map(|p| Circle::new(p, 3, color.filled()))).map_err(|e| fail(e.to_string()))?;
         }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperLeft)
+            .draw()
+            .map_err(|e| fail(e.to_string()))?;
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperLeft)
-        .draw()
-        .map_err(|e| fail(e.to_string()))?;
     root.present().map_err(|e| fail(e.to_string()))
 }

@@ -90,6 +90,19 @@ impl RunResult {
 /// Formats one table cell of a run.
 type CellFn<'a> = dyn Fn(&RunResult) -> String + 'a;
 
+/// How close a mode's final AO is to the baseline mode's.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct QualityResult {
+    pub width: u32,
+    pub height: u32,
+    pub radius_m: f32,
+    pub mode: Mode,
+    pub baseline: Mode,
+    /// PSNR (null in JSON where identical), largest and mean absolute difference.
+    #[serde(flatten)]
+    pub agreement: crate::ssao::compare::Agreement,
+}
+
 /// How much faster a mode runs than the baseline mode, on one backend, size and radius.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Ratio {
@@ -120,10 +133,21 @@ pub struct Report {
     pub baseline: Mode,
     pub results: Vec<RunResult>,
     pub ratios: Vec<Ratio>,
+    pub quality: Vec<QualityResult>,
+    /// What a reader of the numbers should know (the device, counters).
+    pub notes: Vec<String>,
 }
 
 impl Report {
-    pub fn new(gpu: &Gpu, scene: &Scene, camera: Camera, params: &AoParams, args: &BenchArgs, results: Vec<RunResult>) -> Report {
+    pub fn new(
+        gpu: &Gpu,
+        scene: &Scene,
+        camera: Camera,
+        params: &AoParams,
+        args: &BenchArgs,
+        (results, quality): (Vec<RunResult>, Vec<QualityResult>),
+        counters: Option<String>,
+    ) -> Report {
         let mut ratios = Vec::new();
         for base in results.iter().filter(|r| r.mode == args.baseline) {
             let same =
@@ -152,8 +176,10 @@ impl Report {
             measured_frames: args.frames,
             git_commit: env!("GIT_COMMIT").to_string(),
             baseline: args.baseline,
+            notes: notes(gpu, args, &ratios, counters),
             results,
             ratios,
+            quality,
         }
     }
 
@@ -163,7 +189,7 @@ impl Report {
         let _ = writeln!(out, "device: {} ({}), driver {}, Vulkan {}", d.name, d.device_type, d.driver, d.api_version);
         let _ = writeln!(
             out,
-            "scene: {} ({} triangles); {} warm-up + {} measured frames per mode; blur {}; times in ms (median / min / p95)",
+            "scene: {} ({} triangles); {} warm-up + {} measured frames per variant; blur {}; times in ms (median / min / p95)",
             self.scene,
             self.triangles,
             self.warmup_frames,
@@ -177,54 +203,30 @@ impl Report {
             }
         }
         for (w, h, radius) in groups {
-            let runs: Vec<&RunResult> = self.results.iter().filter(|r| (r.width, r.height, r.radius_m) == (w, h, radius)).collect();
-            let _ = writeln!(out, "\n{w}x{h}, radius {radius} m");
-            let mut header = format!("{:<24}", "pass");
-            for r in &runs {
-                let _ = write!(header, " | {:^26}", format!("{} {}", r.backend.name(), r.mode.name()));
-            }
-            let _ = writeln!(out, "{header}");
-            let cell = |s: Option<&Stats>| match s {
-                Some(s) => format!("{:>8.3} {:>8.3} {:>8.3}", s.median_ms, s.min_ms, s.p95_ms),
-                None => format!("{:>26}", "-"),
-            };
-            let mut names: Vec<(String, u32)> = Vec::new();
-            for r in &runs {
-                let mut at = 0;
-                for p in &r.passes {
-                    match names.iter().position(|(n, _)| *n == p.name) {
-                        Some(i) => at = i + 1,
-                        None => {
-                            names.insert(at, (p.name.clone(), p.depth));
-                            at += 1;
-                        }
-                    }
+            let here: Vec<&RunResult> = self.results.iter().filter(|r| (r.width, r.height, r.radius_m) == (w, h, radius)).collect();
+            let mut backends: Vec<Backend> = here.iter().map(|r| r.backend).collect();
+            backends.dedup();
+            // One table per backend: its modes side by side.
+            for backend in backends {
+                let runs: Vec<&RunResult> = here.iter().copied().filter(|r| r.backend == backend).collect();
+                let _ = writeln!(out, "\n{w}x{h}, radius {radius} m, {}", backend.name());
+                write_runs(&mut out, &runs);
+                for q in self.ratios.iter().filter(|q| (q.width, q.height, q.radius_m, q.backend) == (w, h, radius, backend)) {
+                    let (base, mode) = (q.baseline.name(), q.mode.name());
+                    let _ = writeln!(out, "{base} / {mode}: AO stage {:.2}x, AO pipeline {:.2}x", q.ao_stage, q.ao_pipeline);
                 }
             }
-            for (name, depth) in names.iter().filter(|(n, _)| n != FRAME) {
-                let mut line = format!("{:<24}", format!("{}{}", "  ".repeat(depth.saturating_sub(1) as usize), name));
-                for r in &runs {
-                    let _ = write!(line, " | {}", cell(r.passes.iter().find(|p| p.name == *name).map(|p| &p.stats)));
-                }
-                let _ = writeln!(out, "{line}");
-            }
-            let summary: [(&str, &CellFn<'_>); 5] = [
-                ("AO stage", &|r| cell(Some(&r.ao_stage))),
-                ("AO pipeline (after z)", &|r| cell(Some(&r.ao_pipeline))),
-                ("frame", &|r| cell(Some(&r.frame))),
-                ("unattributed (mean)", &|r| format!("{:>8.3}{:>18}", r.unattributed_mean_ms, "")),
-                ("GPU memory (MiB)", &|r| format!("{:>8.1}{:>18}", r.gpu_memory_bytes as f64 / 1048576.0, "")),
-            ];
-            for (label, f) in summary {
-                let mut line = format!("{label:<24}");
-                for r in &runs {
-                    let _ = write!(line, " | {}", f(r));
-                }
-                let _ = writeln!(out, "{line}");
-            }
-            for q in self.ratios.iter().filter(|q| (q.width, q.height, q.radius_m) == (w, h, radius)) {
-                let (backend, base, mode) = (q.backend.name(), q.baseline.name(), q.mode.name());
-                let _ = writeln!(out, "{backend}: {base} / {mode}: AO stage {:.2}x, AO pipeline {:.2}x", q.ao_stage, q.ao_pipeline);
+            for q in self.quality.iter().filter(|q| (q.width, q.height, q.radius_m) == (w, h, radius)) {
+                let g = &q.agreement;
+                let _ = writeln!(
+                    out,
+                    "quality, {} against {}: PSNR {:.1} dB, max difference {:.4}, mean {:.5}",
+                    q.mode.name(),
+                    q.baseline.name(),
+                    g.psnr_db,
+                    g.max_diff,
+                    g.mean_diff
+                );
             }
         }
         out
@@ -232,6 +234,9 @@ impl Report {
 
     pub fn print_table(&self) {
         print!("{}", self.table());
+        for note in &self.notes {
+            println!("\n{note}");
+        }
     }
 
     pub fn write_json(&self, path: &Path) -> Result<()> {
@@ -274,4 +279,72 @@ impl Report {
 
 fn write(path: &Path, text: String) -> Result<()> {
     std::fs::write(path, text).map_err(|source| Error::Io { context: format!("cannot write {}", path.display()), source })
+}
+
+/// The per-pass table of `runs` (one column each), then its summary rows.
+fn write_runs(out: &mut String, runs: &[&RunResult]) {
+    let mut header = format!("{:<24}", "pass");
+    for r in runs {
+        let _ = write!(header, " | {:^26}", r.mode.name());
+    }
+    let _ = writeln!(out, "{header}");
+    let cell = |s: Option<&Stats>| match s {
+        Some(s) => format!("{:>8.3} {:>8.3} {:>8.3}", s.median_ms, s.min_ms, s.p95_ms),
+        None => format!("{:>26}", "-"),
+    };
+    let mut names: Vec<(String, u32)> = Vec::new();
+    for r in runs {
+        let mut at = 0;
+        for p in &r.passes {
+            match names.iter().position(|(n, _)| *n == p.name) {
+                Some(i) => at = i + 1,
+                None => {
+                    names.insert(at, (p.name.clone(), p.depth));
+                    at += 1;
+                }
+            }
+        }
+    }
+    for (name, depth) in names.iter().filter(|(n, _)| n != FRAME) {
+        let mut line = format!("{:<24}", format!("{}{}", "  ".repeat(depth.saturating_sub(1) as usize), name));
+        for r in runs {
+            let _ = write!(line, " | {}", cell(r.passes.iter().find(|p| p.name == *name).map(|p| &p.stats)));
+        }
+        let _ = writeln!(out, "{line}");
+    }
+    let summary: [(&str, &CellFn<'_>); 5] = [
+        ("AO stage", &|r| cell(Some(&r.ao_stage))),
+        ("AO pipeline (after z)", &|r| cell(Some(&r.ao_pipeline))),
+        ("frame", &|r| cell(Some(&r.frame))),
+        ("unattributed (mean)", &|r| format!("{:>8.3}{:>18}", r.unattributed_mean_ms, "")),
+        ("GPU memory (MiB)", &|r| format!("{:>8.1}{:>18}", r.gpu_memory_bytes as f64 / 1048576.0, "")),
+    ];
+    for (label, f) in summary {
+        let mut line = format!("{label:<24}");
+        for r in runs {
+            let _ = write!(line, " | {}", f(r));
+        }
+        let _ = writeln!(out, "{line}");
+    }
+}
+
+/// What the numbers mean on this device, for a reader who did not choose it.
+fn notes(gpu: &Gpu, args: &BenchArgs, ratios: &[Ratio], counters: Option<String>) -> Vec<String> {
+    let mut notes = Vec::new();
+    if !args.modes.contains(&args.baseline) {
+        notes.push(format!("No speed-ups: the baseline mode {} was not among the measured modes.", args.baseline.name()));
+    }
+    if gpu.properties.device_type == ash::vk::PhysicalDeviceType::CPU {
+        let best = ratios.iter().map(|r| r.ao_stage).fold(0.0f64, f64::max);
+        notes.push(format!(
+            "This device is a CPU ({}): Vulkan runs on the processor, whose caches stand in for a GPU's texture cache. \
+             Deinterleaving helps where the samples of neighbouring pixels miss those caches; at small sizes the whole \
+             depth image fits in them, so there is little to gain (best AO-stage speed-up here {best:.2}x), and the gain grows \
+             with resolution and radius. These ratios do not predict a GPU's: docs/benchmarks.md and docs/strategies.md \
+             have GPU measurements.",
+            gpu.choice.name
+        ));
+    }
+    notes.extend(counters);
+    notes
 }

@@ -35,7 +35,8 @@ pub fn requirements() -> Requirements {
             storage_formats.push(f);
         }
     }
-    Requirements { formats, color_attachments: MAX_ATTACHMENTS, storage_formats }
+    // shaderOutputLayer: the raster-layered backend's one draw into every layer.
+    Requirements { formats, color_attachments: MAX_ATTACHMENTS, storage_formats, output_layer: true }
 }
 
 /// Refuses a workgroup shape the device cannot run.

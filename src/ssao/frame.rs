@@ -9,12 +9,12 @@ use ash::vk;
 use super::device::{self, DEFAULT_WORKGROUP};
 use super::interleave::{Interleave, JITTER_SIZE};
 use super::jitter::JitterTable;
-use super::params::{AoParams, Backend, Mode, PassConstants, Schedule, Show};
+use super::params::{AoParams, Backend, Layout, Mode, PassConstants, Schedule, Show, Taps};
+use super::passes::ao_full::{AoFullPass, FullResInputs};
 use super::passes::ao_layers::{AoLayersPass, LayerInputs};
 use super::passes::blur::{Axis, BlurPass};
-use super::passes::{
-    ao_full, composite, deinterleave, depth, linearize, normals, normals_deinterleave, reinterleave, reinterleave_blur, Builder,
-};
+use super::passes::downsample::DownsamplePass;
+use super::passes::{composite, deinterleave, depth, linearize, normals, normals_deinterleave, reinterleave, reinterleave_blur, Builder};
 use super::targets::{Targets, JITTER_FORMAT, OUTPUT_FORMAT};
 use crate::error::{Error, Result};
 use crate::scene::{Camera, Scene};
@@ -88,7 +88,9 @@ struct Passes {
     depth: depth::DepthPass,
     linearize: linearize::LinearizePass,
     normals: normals::NormalsPass,
-    ao_full: ao_full::AoFullPass,
+    downsample: DownsamplePass,
+    /// One per full-resolution layout a mode uses.
+    full_res: Vec<AoFullPass>,
     blur: BlurPass,
     composite: composite::CompositePass,
     layered: Vec<LayeredPasses>,
@@ -119,6 +121,12 @@ impl Renderer {
         let mut interleaves: Vec<Interleave> = Mode::ALL.iter().filter_map(|m| m.interleave()).collect();
         interleaves.sort();
         interleaves.dedup();
+        let mut full_res_layouts: Vec<Layout> = Vec::new();
+        for layout in Mode::ALL.map(Mode::layout) {
+            if matches!(layout, Layout::FullRes { .. }) && !full_res_layouts.contains(&layout) {
+                full_res_layouts.push(layout);
+            }
+        }
         let targets = Targets::new(gpu, width, height, &interleaves)?;
         let pool = CommandPool::new(gpu)?;
         let jitter = JitterTable::randomized();
@@ -153,7 +161,8 @@ impl Renderer {
             depth: depth::DepthPass::new(gpu, &pool, scene)?,
             linearize: linearize::LinearizePass::new(&b)?,
             normals: normals::NormalsPass::new(&b)?,
-            ao_full: ao_full::AoFullPass::new(&b)?,
+            downsample: DownsamplePass::new(&b)?,
+            full_res: full_res_layouts.into_iter().map(|l| AoFullPass::new(&b, l)).collect::<Result<_>>()?,
             blur: BlurPass::new(&b)?,
             composite: composite::CompositePass::new(&b, options.output_format)?,
             layered,
@@ -170,17 +179,24 @@ impl Renderer {
     }
 
     pub fn constants(&self, settings: &FrameSettings) -> PassConstants {
-        PassConstants::new(&settings.params, &settings.camera, self.width(), self.height())
+        let mut c = PassConstants::new(&settings.params, &settings.camera, self.width(), self.height());
+        c.max_mip_level = self.targets.z_mips.desc.levels as i32 - 1;
+        c
     }
 
     /// Fails when this device cannot run `backend`.
     pub fn check_backend(&self, backend: Backend) -> Result<()> {
-        match (backend.units(), &self.gpu.storage_unsupported) {
-            (Units::Compute, Some(missing)) => Err(Error::DeviceUnsupported {
+        let missing = match (backend.units(), backend.schedule()) {
+            (Units::Compute, _) => self.gpu.storage_unsupported.clone(),
+            (_, Schedule::LayeredDraw) => (!self.gpu.output_layer).then(|| "the shaderOutputLayer feature".to_string()),
+            _ => None,
+        };
+        match missing {
+            Some(missing) => Err(Error::DeviceUnsupported {
                 name: self.gpu.choice.name.clone(),
                 missing: format!("{missing} (for --backend {})", backend.name()),
             }),
-            _ => Ok(()),
+            None => Ok(()),
         }
     }
 
@@ -253,33 +269,37 @@ impl Renderer {
         let units = backend.units();
         let blur = settings.params.blur;
         let stage = ao_stage_scope(mode);
-        match (mode.interleave(), backend.schedule()) {
-            (None, Schedule::PerPass) => {
-                rec.scope(&stage, |rec| p.ao_full.record(rec, units, (&t.view_z, &self.jitter_texture), out, c));
-                if blur {
-                    self.record_blur_axes(rec, units, out, c);
+        match (mode.layout(), backend.schedule()) {
+            (layout @ Layout::FullRes { taps, .. }, schedule) => {
+                let taps = self.record_taps(rec, units, taps, c);
+                let inputs = FullResInputs { view_z: &t.view_z, jitter: &self.jitter_texture, taps };
+                let fused = schedule == Schedule::FusedCompute;
+                let unblurred = if blur && fused { &t.ao_tmp } else { out };
+                let pass = self.full_res(layout)?;
+                rec.scope(&stage, |rec| pass.record(rec, units, &inputs, unblurred, c));
+                match (blur, fused) {
+                    (true, true) => rec.scope("blur", |rec| p.blur.record_tiled(rec, unblurred, out, c)),
+                    (true, false) => self.record_blur_axes(rec, units, out, c),
+                    (false, _) => {}
                 }
             }
-            (None, Schedule::FusedCompute) => {
-                let unblurred = if blur { &t.ao_tmp } else { out };
-                rec.scope(&stage, |rec| p.ao_full.record(rec, units, (&t.view_z, &self.jitter_texture), unblurred, c));
-                if blur {
-                    rec.scope("blur", |rec| p.blur.record_tiled(rec, unblurred, out, c));
-                }
-            }
-            (Some(il), Schedule::PerPass) => {
+            (Layout::Deinterleaved(il), schedule @ (Schedule::PerPass | Schedule::LayeredDraw)) => {
                 let (l, lp, lc) = (t.layers(il)?, self.layered(il)?, c.for_interleave(il));
-                let jitter = if c.randomize() { self.jitter } else { JitterTable::uniform() };
                 rec.scope("normals", |rec| p.normals.record(rec, units, &t.view_z, &t.normals, c));
                 rec.scope("deinterleave", |rec| lp.deinterleave.record(rec, units, &t.view_z, &l.z, &lc));
                 let inputs = LayerInputs { layer_z: &l.z, normals: &t.normals, jitter: &self.jitter_texture };
-                rec.scope(&stage, |rec| lp.ao_layers.record_per_layer(rec, units, &inputs, &l.ao, &jitter, &lc));
+                if schedule == Schedule::LayeredDraw {
+                    rec.scope(&stage, |rec| lp.ao_layers.record_layered(rec, &inputs, &l.ao, &lc));
+                } else {
+                    let jitter = if c.randomize() { self.jitter } else { JitterTable::uniform() };
+                    rec.scope(&stage, |rec| lp.ao_layers.record_per_layer(rec, units, &inputs, &l.ao, &jitter, &lc));
+                }
                 rec.scope("reinterleave", |rec| lp.reinterleave.record(rec, units, (&l.ao, &t.view_z), out, &lc));
                 if blur {
                     self.record_blur_axes(rec, units, out, c);
                 }
             }
-            (Some(il), Schedule::FusedCompute) => {
+            (Layout::Deinterleaved(il), Schedule::FusedCompute) => {
                 let (l, lp, lc) = (t.layers(il)?, self.layered(il)?, c.for_interleave(il));
                 rec.scope("normals + deinterleave", |rec| lp.normals_deinterleave.record(rec, &t.view_z, (&l.z, &l.normals), &lc));
                 let inputs = LayerInputs { layer_z: &l.z, normals: &l.normals, jitter: &self.jitter_texture };
@@ -292,6 +312,38 @@ impl Renderer {
             }
         }
         Ok(())
+    }
+
+    /// What a full-resolution mode's taps read, built first where it is not the linear
+    /// depth itself: the half-resolution depth (one pass), or the mip chain (level 0 a copy
+    /// of the linear depth, then one pass per level: each level is a subsample of the one
+    /// above, and a level is a render target of its own size on the raster units).
+    fn record_taps(&self, rec: &mut Recorder, units: Units, taps: Taps, c: &PassConstants) -> &Image {
+        let (t, down) = (&self.targets, &self.passes.downsample);
+        match taps {
+            Taps::FullRes => &t.view_z,
+            Taps::HalfRes => {
+                rec.scope("half-res depth", |rec| down.record(rec, units, t.view_z.sampled(), t.half_z.output(), c));
+                &t.half_z
+            }
+            Taps::MipChain => {
+                rec.scope("depth mips", |rec| {
+                    rec.copy_to_level(&t.view_z, &t.z_mips, 0);
+                    for level in 1..t.z_mips.desc.levels {
+                        down.record(rec, units, t.z_mips.sampled_level(level - 1), t.z_mips.output_level(level), c);
+                    }
+                });
+                &t.z_mips
+            }
+        }
+    }
+
+    fn full_res(&self, layout: Layout) -> Result<&AoFullPass> {
+        self.passes
+            .full_res
+            .iter()
+            .find(|p| p.layout == layout)
+            .ok_or_else(|| Error::Internal(format!("no pass was built for the layout {layout:?}")))
     }
 
     /// The blur in the paper's shape: X from `ao` into the temporary, Y back into `ao`.

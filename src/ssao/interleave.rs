@@ -37,6 +37,11 @@ impl Interleave {
         FACTORS.into_iter().map(Interleave)
     }
 
+    /// The smallest factor: the paper's Figures 4-7.
+    pub fn coarsest() -> Interleave {
+        Interleave(FACTORS[0])
+    }
+
     /// The largest factor: the paper's sample (one layer per jitter table entry).
     pub fn finest() -> Interleave {
         Interleave(FACTORS[FACTORS.len() - 1])

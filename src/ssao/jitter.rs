@@ -8,7 +8,7 @@
 
 use rand_mt::Mt;
 
-use super::interleave::JITTER_ENTRIES;
+use super::interleave::{JITTER_ENTRIES, JITTER_SIZE};
 
 pub const SEED: u32 = 5489;
 
@@ -41,4 +41,12 @@ impl JitterTable {
     pub fn entry(&self, index: usize) -> Jitter {
         self.0[index]
     }
+}
+
+/// The random mode's first direction for jitter table entry `index` (glsl/include/
+/// strategy.glsl): entry (x, y) of the 4x4 table starts at direction (3x + 2y) mod 8, so
+/// that no pixel's n-th direction shares a sector with any of its 8 neighbours'.
+pub fn first_direction(index: usize) -> usize {
+    let (x, y) = (index % JITTER_SIZE as usize, index / JITTER_SIZE as usize);
+    (3 * x + 2 * y) % 8
 }

@@ -8,33 +8,113 @@ use crate::error::{Error, Result};
 use crate::scene::Camera;
 use crate::vk::pass::Units;
 
-/// How AO is computed. Every mode runs the same estimator (glsl/include/ao.glsl); they
-/// differ in how its samples are laid out in memory.
+/// How AO is computed. Every mode runs the same estimator (glsl/include/ao.glsl) with the
+/// same jitter per pixel; they differ in where its samples come from in memory, which is
+/// what the texture cache sees: the cache strategies the whitepaper names.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, clap::ValueEnum)]
-#[serde(rename_all = "lowercase")]
 pub enum Mode {
-    /// One full-resolution pass with per-pixel jitter from a 4x4 texture (the baseline).
+    /// One full-resolution pass, per-pixel jitter from the 4x4 table, sectored directions
+    /// (the baseline).
+    #[serde(rename = "full")]
     Full,
-    /// Deinterleave into 4x4 layers, one quarter-resolution pass per layer, re-interleave
-    /// (the paper's method).
+    /// As full, but each table entry visits its 8 directions from another start, so that
+    /// neighbouring pixels' n-th samples fall into different sectors (the paper's Figure 3a
+    /// against 3b); the same image.
+    #[serde(rename = "random")]
+    Random,
+    /// As full, the centre at full resolution and the taps from a half-resolution depth
+    /// (the paper's "previous art").
+    #[value(name = "mixed-res")]
+    #[serde(rename = "mixed-res")]
+    MixedRes,
+    /// As full, each tap from the level of SAO's depth mip chain its distance calls for
+    /// (McGuire et al. 2012).
+    #[serde(rename = "mip")]
+    Mip,
+    /// Deinterleave into 2x2 half-resolution layers, one pass per layer, re-interleave
+    /// (the paper's Figures 4-7).
+    #[value(name = "deinterleaved-2x2")]
+    #[serde(rename = "deinterleaved-2x2")]
+    Deinterleaved2x2,
+    /// Deinterleave into 4x4 quarter-resolution layers, one pass per layer, re-interleave
+    /// (the paper's method, as its sample).
+    #[serde(rename = "deinterleaved")]
     Deinterleaved,
 }
 
+/// Where a full-resolution mode's taps come from (glsl/include/strategy.glsl's TAPS).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Taps {
+    FullRes = 0,
+    HalfRes = 1,
+    MipChain = 2,
+}
+
+/// In which order a pixel visits its directions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Order {
+    /// Direction n of every pixel lies in the same eighth of the circle.
+    Sectored,
+    /// Each jitter entry starts at its own direction (`jitter::first_direction`).
+    Shuffled,
+}
+
+/// How a mode lays out its work.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Layout {
+    /// One full-resolution pass.
+    FullRes { taps: Taps, order: Order },
+    /// Deinterleaved by this factor: one pass per layer.
+    Deinterleaved(Interleave),
+}
+
+/// Specialisation constant ids of glsl/include/strategy.glsl.
+pub const TAPS_CONSTANT_ID: u32 = 4;
+pub const SHUFFLED_CONSTANT_ID: u32 = 5;
+
+impl Layout {
+    /// The specialisation constants of a full-resolution layout's AO pass.
+    pub fn constants(self) -> Vec<(u32, u32)> {
+        let mut c = crate::ssao::interleave::jitter_constants().to_vec();
+        if let Layout::FullRes { taps, order } = self {
+            c.push((TAPS_CONSTANT_ID, taps as u32));
+            c.push((SHUFFLED_CONSTANT_ID, u32::from(order == Order::Shuffled)));
+        }
+        c
+    }
+}
+
 impl Mode {
-    pub const ALL: [Mode; 2] = [Mode::Full, Mode::Deinterleaved];
+    pub const ALL: [Mode; 6] = [Mode::Full, Mode::Random, Mode::MixedRes, Mode::Mip, Mode::Deinterleaved2x2, Mode::Deinterleaved];
 
     pub fn name(self) -> &'static str {
         match self {
             Mode::Full => "full",
+            Mode::Random => "random",
+            Mode::MixedRes => "mixed-res",
+            Mode::Mip => "mip",
+            Mode::Deinterleaved2x2 => "deinterleaved-2x2",
             Mode::Deinterleaved => "deinterleaved",
+        }
+    }
+
+    pub fn layout(self) -> Layout {
+        let full = |taps, order| Layout::FullRes { taps, order };
+        match self {
+            Mode::Full => full(Taps::FullRes, Order::Sectored),
+            Mode::Random => full(Taps::FullRes, Order::Shuffled),
+            Mode::MixedRes => full(Taps::HalfRes, Order::Sectored),
+            Mode::Mip => full(Taps::MipChain, Order::Sectored),
+            Mode::Deinterleaved2x2 => Layout::Deinterleaved(Interleave::coarsest()),
+            Mode::Deinterleaved => Layout::Deinterleaved(Interleave::finest()),
         }
     }
 
     /// The interleave geometry of a deinterleaved mode (None: full resolution).
     pub fn interleave(self) -> Option<Interleave> {
-        match self {
-            Mode::Full => None,
-            Mode::Deinterleaved => Some(Interleave::finest()),
+        match self.layout() {
+            Layout::Deinterleaved(il) => Some(il),
+            Layout::FullRes { .. } => None,
         }
     }
 
@@ -49,12 +129,15 @@ impl Mode {
     }
 }
 
-/// How the passes after the depth pre-pass are cut: the same work in either shape.
+/// How the passes after the depth pre-pass are cut: the same work in every shape.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Schedule {
     /// The paper's shape, pass for pass: normals, deinterleave in draws of up to 8
     /// attachments, one pass per layer, re-interleave, blur X, blur Y.
     PerPass,
+    /// As per pass, but every layer pass in one instanced draw that writes `gl_Layer`
+    /// (raster only; Vulkan 1.2's shaderOutputLayer): gl_ssao's single-pass variant.
+    LayeredDraw,
     /// Fused through shared memory (compute only), in the shapes measured fastest: normals
     /// reconstructed while deinterleaving, every layer pass in one dispatch over z,
     /// re-interleave and both blur axes in one dispatch.
@@ -67,6 +150,11 @@ pub enum Backend {
     /// Full-screen triangles and colour attachments, per pass (the paper's method).
     #[serde(rename = "raster")]
     Raster,
+    /// As raster, but a deinterleaved mode's layer passes as one instanced draw into the
+    /// layered AO array (needs shaderOutputLayer).
+    #[value(name = "raster-layered")]
+    #[serde(rename = "raster-layered")]
+    RasterLayered,
     /// Compute dispatches running the same functions, fused where shared memory saves
     /// fetches (the fastest shapes measured).
     #[value(name = "compute")]
@@ -83,6 +171,7 @@ impl Backend {
     pub fn name(self) -> &'static str {
         match self {
             Backend::Raster => "raster",
+            Backend::RasterLayered => "raster-layered",
             Backend::FusedCompute => "compute",
             Backend::ComputePerPass => "compute-per-layer",
         }
@@ -90,7 +179,7 @@ impl Backend {
 
     pub fn units(self) -> Units {
         match self {
-            Backend::Raster => Units::Raster,
+            Backend::Raster | Backend::RasterLayered => Units::Raster,
             Backend::FusedCompute | Backend::ComputePerPass => Units::Compute,
         }
     }
@@ -98,6 +187,7 @@ impl Backend {
     pub fn schedule(self) -> Schedule {
         match self {
             Backend::Raster | Backend::ComputePerPass => Schedule::PerPass,
+            Backend::RasterLayered => Schedule::LayeredDraw,
             Backend::FusedCompute => Schedule::FusedCompute,
         }
     }
@@ -197,6 +287,8 @@ pub struct PassConstants {
     pub layer: i32,
     pub mode: i32,
     pub flags: i32,
+    /// The last level of the depth mip chain.
+    pub max_mip_level: i32,
 }
 
 pub const FLAG_RANDOMIZE: i32 = 1;
@@ -224,6 +316,7 @@ impl PassConstants {
             layer: 0,
             mode: 0,
             flags: if params.randomize { FLAG_RANDOMIZE } else { 0 },
+            max_mip_level: 0,
         }
     }
 

@@ -9,8 +9,8 @@
 use glam::{Vec2, Vec3};
 
 use super::interleave::{jitter_index, Interleave};
-use super::jitter::{Jitter, JitterTable, UNRANDOMIZED};
-use super::params::{Mode, PassConstants};
+use super::jitter::{first_direction, Jitter, JitterTable, UNRANDOMIZED};
+use super::params::{Layout, Mode, Order, PassConstants, Taps};
 
 /// The same f32 values as the literals of glsl/include/ao.glsl.
 const S: f32 = std::f32::consts::FRAC_1_SQRT_2;
@@ -132,26 +132,28 @@ fn ao_contribution(c: &PassConstants, p: Vec3, n: Vec3, s: Vec3) -> f32 {
 type Sample = (Vec3, (i32, i32));
 
 /// The estimator of glsl/include/ao.glsl; `sample` gives the (clamped) sample `offset`
-/// texels from the centre pixel `centre`.
+/// texels from the centre pixel `centre`, `ray_px` along its direction; the directions are
+/// visited from `first_direction` on (0: the sectored order).
 pub fn estimate_ao(
     c: &PassConstants,
     (p, centre): Sample,
     n: Vec3,
-    jitter: Jitter,
+    (jitter, first_direction): (Jitter, usize),
     radius_px: f32,
-    sample: impl Fn(Vec2) -> Sample,
+    sample: impl Fn(Vec2, f32) -> Sample,
 ) -> f32 {
     if radius_px < 1.0 {
         return 1.0;
     }
     let step_px = radius_px / (NUM_STEPS + 1) as f32;
     let mut sum = 0.0;
-    for d in DIRECTIONS {
+    for k in 0..DIRECTIONS.len() {
+        let d = DIRECTIONS[(k + first_direction) % DIRECTIONS.len()];
         let dir = Vec2::new(d.x * jitter[0] - d.y * jitter[1], d.x * jitter[1] + d.y * jitter[0]);
         let mut ray_px = jitter[2] * step_px + 1.0;
         for _ in 0..NUM_STEPS {
             let offset = (ray_px * dir + 0.5).floor();
-            let (s, pixel) = sample(offset);
+            let (s, pixel) = sample(offset, ray_px);
             if pixel != centre {
                 sum += ao_contribution(c, p, n, s);
             }
@@ -162,18 +164,60 @@ pub fn estimate_ao(
     (1.0 - 2.0 * sum).clamp(0.0, 1.0)
 }
 
-/// The baseline: per-pixel jitter, full-resolution samples, normals inline.
-pub fn ao_full(view_z: &Grid<f32>, c: &PassConstants, table: &JitterTable) -> Grid<f32> {
+/// glsl/include/pass/downsample.glsl: texel q of the coarser level is texel
+/// (2q.x + (q.y & 1), 2q.y + (q.x & 1)) of `finer`, clamped to it.
+pub fn downsample(finer: &Grid<f32>) -> Grid<f32> {
+    Grid::from_fn((finer.width / 2).max(1), (finer.height / 2).max(1), |x, y| finer.clamped(2 * x + (y & 1), 2 * y + (x & 1)))
+}
+
+/// The depth mip chain: level 0 is `view_z`, every next level its downsample.
+pub fn mips(view_z: &Grid<f32>, levels: u32) -> Vec<Grid<f32>> {
+    let mut chain = vec![view_z.clone()];
+    for _ in 1..levels {
+        let next = downsample(chain.last().unwrap_or(view_z));
+        chain.push(next);
+    }
+    chain
+}
+
+/// Where a full-resolution mode's taps read depth.
+pub enum TapSource<'a> {
+    FullRes,
+    HalfRes(&'a Grid<f32>),
+    /// SAO's chain: each tap at `tap_level` of its distance.
+    Mips(&'a [Grid<f32>]),
+}
+
+/// glsl/include/strategy.glsl's `tap_level`: floor(log2(distance)) - 3, clamped.
+pub fn tap_level(ray_px: f32, max_level: i32) -> usize {
+    let n = ray_px as i32;
+    let msb = if n > 0 { 31 - n.leading_zeros() as i32 } else { -1 };
+    (msb - 3).clamp(0, max_level) as usize
+}
+
+/// A full-resolution mode: per-pixel jitter, taps from `taps`, normals inline, directions in
+/// `order`.
+pub fn ao_full(view_z: &Grid<f32>, c: &PassConstants, table: &JitterTable, taps: &TapSource, order: Order) -> Grid<f32> {
     let randomize = c.randomize();
+    let tap_z = |sx: i32, sy: i32, ray_px: f32| match taps {
+        TapSource::FullRes => view_z.at(sx, sy),
+        TapSource::HalfRes(half) => half.clamped(sx >> 1, sy >> 1),
+        TapSource::Mips(chain) => {
+            let level = tap_level(ray_px, c.max_mip_level);
+            chain[level].clamped(sx >> level, sy >> level)
+        }
+    };
     Grid::from_fn(view_z.width, view_z.height, |x, y| {
         let z = view_z.at(x, y);
         let p = view_pos(c, x, y, z);
         let n = normal_at(view_z, c, x, y);
-        let jitter = if randomize { table.entry(jitter_index(x as u32, y as u32)) } else { UNRANDOMIZED };
-        estimate_ao(c, (p, (x, y)), n, jitter, c.radius * c.radius_to_screen / z, |o| {
+        let index = jitter_index(x as u32, y as u32);
+        let jitter = if randomize { table.entry(index) } else { UNRANDOMIZED };
+        let first = if randomize && order == Order::Shuffled { first_direction(index) } else { 0 };
+        estimate_ao(c, (p, (x, y)), n, (jitter, first), c.radius * c.radius_to_screen / z, |o, ray_px| {
             let (sx, sy) = (x + o.x as i32, y + o.y as i32);
             let (sx, sy) = (sx.clamp(0, view_z.width as i32 - 1), sy.clamp(0, view_z.height as i32 - 1));
-            (view_pos(c, sx, sy, view_z.at(sx, sy)), (sx, sy))
+            (view_pos(c, sx, sy, tap_z(sx, sy, ray_px)), (sx, sy))
         })
     })
 }
@@ -224,7 +268,7 @@ pub fn ao_layers(
                 let (ux, uy) = unclamped(qx, qy);
                 let jitter = if randomize { table.entry(jitter_index(ux, uy)) } else { UNRANDOMIZED };
                 let radius_px = c.radius * c.radius_to_screen * (1.0 / interleave.factor() as f32) / z;
-                estimate_ao(c, (view_pos(c, px, py, z), (px, py)), n, jitter, radius_px, |o| {
+                estimate_ao(c, (view_pos(c, px, py, z), (px, py)), n, (jitter, 0), radius_px, |o, _| {
                     let (sx, sy) = ((qx + o.x as i32).clamp(0, lz.width as i32 - 1), (qy + o.y as i32).clamp(0, lz.height as i32 - 1));
                     let (fx, fy) = full_pixel(sx, sy);
                     (view_pos(c, fx, fy, lz.at(sx, sy)), (fx, fy))
@@ -273,9 +317,23 @@ pub fn run(mode: Mode, depth: &Grid<f32>, c: &PassConstants, blur_on: bool) -> R
     let normals_f = normals(&view_z, c);
     let normals =
         Grid { width: normals_f.width, height: normals_f.height, data: normals_f.data.iter().map(|&n| encode_normal(n)).collect() };
-    let ao = match mode.interleave() {
-        None => ao_full(&view_z, c, &table),
-        Some(il) => {
+    let ao = match mode.layout() {
+        Layout::FullRes { taps, order } => {
+            let (half, chain);
+            let source = match taps {
+                Taps::FullRes => TapSource::FullRes,
+                Taps::HalfRes => {
+                    half = downsample(&view_z);
+                    TapSource::HalfRes(&half)
+                }
+                Taps::MipChain => {
+                    chain = mips(&view_z, c.max_mip_level as u32 + 1);
+                    TapSource::Mips(&chain)
+                }
+            };
+            ao_full(&view_z, c, &table, &source, order)
+        }
+        Layout::Deinterleaved(il) => {
             let layers = ao_layers(&deinterleave(&view_z, il), &normals, c, &table, il);
             let layers: Vec<Grid<f32>> = layers
                 .into_iter()

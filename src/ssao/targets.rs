@@ -18,6 +18,8 @@ pub const LAYER_AO_FORMAT: vk::Format = vk::Format::R16_SFLOAT;
 pub const AO_Z_FORMAT: vk::Format = vk::Format::R16G16_SFLOAT;
 pub const OUTPUT_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 pub const JITTER_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
+/// Levels of the depth mip chain: SAO's MAX_MIP_LEVEL of 5, fewer where the image is small.
+pub const MIP_LEVELS: u32 = 6;
 
 /// The layer arrays of one interleave factor.
 pub struct LayerTargets {
@@ -34,6 +36,10 @@ pub struct Targets {
     pub height: u32,
     pub depth: Image,
     pub view_z: Image,
+    /// The mixed-resolution mode's taps: view depth at half resolution (mip level 1's size).
+    pub half_z: Image,
+    /// The mip mode's taps: view depth and its SAO mip chain.
+    pub z_mips: Image,
     pub normals: Image,
     /// One set per interleave factor, in `Interleave::all()` order.
     pub layers: Vec<LayerTargets>,
@@ -74,6 +80,8 @@ impl Targets {
                 ImageDesc::new("depth", DEPTH_FORMAT, width, height, U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED | U::TRANSFER_SRC),
             )?,
             view_z: full("view z", VIEW_Z_FORMAT)?,
+            half_z: Image::new(gpu, ImageDesc::new("half-res z", VIEW_Z_FORMAT, (width / 2).max(1), (height / 2).max(1), color))?,
+            z_mips: Image::new(gpu, ImageDesc::new("z mips", VIEW_Z_FORMAT, width, height, color).levels(MIP_LEVELS))?,
             normals: full("normals", NORMAL_FORMAT)?,
             layers,
             ao: [full("ao", AO_Z_FORMAT)?, full("ao (compared mode)", AO_Z_FORMAT)?],
@@ -92,7 +100,7 @@ impl Targets {
 
     /// Every colour image a pass writes, for poisoning.
     pub fn color_images(&self) -> Vec<&Image> {
-        let mut images = vec![&self.view_z, &self.normals];
+        let mut images = vec![&self.view_z, &self.half_z, &self.z_mips, &self.normals];
         for l in &self.layers {
             images.extend([&l.z, &l.normals, &l.ao]);
         }

@@ -35,6 +35,7 @@ impl Overlay {
             samples: vk::SampleCountFlags::TYPE_1,
             constants: &[],
             sampler: None,
+            layered: false,
         };
         let glyphs: Vec<u8> = font8x8::legacy::BASIC_LEGACY.iter().flatten().copied().collect();
         let font = upload::buffer(gpu, pool, "font 8x8", &glyphs, vk::BufferUsageFlags::STORAGE_BUFFER)?;

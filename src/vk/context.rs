@@ -49,6 +49,9 @@ pub struct Requirements {
     /// Formats the application would like to write as storage images: where the device
     /// cannot, `Gpu::storage_unsupported` says why and the device is still chosen.
     pub storage_formats: Vec<vk::Format>,
+    /// Enable shaderOutputLayer (and shaderOutputViewportIndex, which the GLSL extension
+    /// for `gl_Layer` in a vertex shader also needs) where the device has them.
+    pub output_layer: bool,
 }
 
 /// What `--device` resolved to, for reports.
@@ -88,6 +91,8 @@ pub struct Gpu {
     /// Why the requirements' storage formats cannot be written as storage images here
     /// (None: they can).
     pub storage_unsupported: Option<String>,
+    /// Whether vertex shaders may write `gl_Layer` (asked for, and offered).
+    pub output_layer: bool,
     allocator: ManuallyDrop<Mutex<Allocator>>,
     debug_device: Option<ash::ext::debug_utils::Device>,
     debug: DebugMessenger,
@@ -104,6 +109,8 @@ struct Candidate {
     name: String,
     queue_family: Option<(u32, u32)>,
     missing: Vec<String>,
+    /// shaderOutputLayer and shaderOutputViewportIndex.
+    output_layer: bool,
 }
 
 impl Gpu {
@@ -180,11 +187,15 @@ impl Gpu {
         let mut features13 =
             vk::PhysicalDeviceVulkan13Features::default().synchronization2(true).dynamic_rendering(true).maintenance4(true);
         let storage_unsupported = storage_support(&partial.instance, physical, &options.requirements.storage_formats);
+        let output_layer = options.requirements.output_layer && candidate.output_layer;
+        let mut features12 =
+            vk::PhysicalDeviceVulkan12Features::default().shader_output_layer(output_layer).shader_output_viewport_index(output_layer);
         let features = vk::PhysicalDeviceFeatures::default().shader_storage_image_extended_formats(storage_unsupported.is_none());
         let device_info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queue_infos)
             .enabled_extension_names(&device_extensions)
             .enabled_features(&features)
+            .push_next(&mut features12)
             .push_next(&mut features13);
         // SAFETY: the physical device came from this instance and supports every
         // extension and feature requested (checked by choose_device).
@@ -234,6 +245,7 @@ impl Gpu {
             timestamp_valid_bits,
             choice,
             storage_unsupported,
+            output_layer,
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
             debug_device,
             debug,
@@ -272,6 +284,13 @@ impl Gpu {
     pub fn wait_idle(&self) -> Result<()> {
         // SAFETY: the device is live; no other thread records or submits.
         unsafe { self.device.device_wait_idle() }.vk("vkDeviceWaitIdle")
+    }
+
+    /// Whether the device offers the extension `name` (enabled or not).
+    pub fn has_device_extension(&self, name: &CStr) -> bool {
+        // SAFETY: plain enumeration on this instance's physical device.
+        let extensions = unsafe { self.instance.enumerate_device_extension_properties(self.physical) }.unwrap_or_default();
+        extensions.iter().any(|e| e.extension_name_as_c_str().is_ok_and(|n| n == name))
     }
 
     pub fn max_image_size(&self) -> u32 {
@@ -486,8 +505,9 @@ fn inspect(instance: &ash::Instance, index: usize, physical: vk::PhysicalDevice,
     if properties.limits.timestamp_period <= 0.0 {
         missing.push("a timestamp period".into());
     }
+    let mut f12 = vk::PhysicalDeviceVulkan12Features::default();
     let mut f13 = vk::PhysicalDeviceVulkan13Features::default();
-    let mut features2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut f13);
+    let mut features2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut f12).push_next(&mut f13);
     // SAFETY: as above.
     unsafe { instance.get_physical_device_features2(physical, &mut features2) };
     if f13.synchronization2 == vk::FALSE {
@@ -511,5 +531,6 @@ fn inspect(instance: &ash::Instance, index: usize, physical: vk::PhysicalDevice,
             missing.push(format!("{format:?} with {needed:?}"));
         }
     }
-    Candidate { index, physical, properties, driver, name, queue_family, missing }
+    let output_layer = f12.shader_output_layer == vk::TRUE && f12.shader_output_viewport_index == vk::TRUE;
+    Candidate { index, physical, properties, driver, name, queue_family, missing, output_layer }
 }

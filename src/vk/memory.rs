@@ -1,13 +1,12 @@
 //! GPU memory through gpu-allocator, and the owned `Buffer`, `Image` and `Sampler`.
 
-use std::ops::Range;
 use std::sync::Arc;
 
 use ash::vk;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 use gpu_allocator::MemoryLocation;
 
-use super::sync::{LayerStates, Tracked};
+use super::sync::{Part, SubresourceStates, Tracked};
 use super::Gpu;
 use crate::error::{Result, VkContext};
 
@@ -73,17 +72,25 @@ pub struct ImageDesc {
     pub width: u32,
     pub height: u32,
     pub layers: u32,
+    /// Mip levels (level k is `max(1, size >> k)`).
+    pub levels: u32,
     pub samples: vk::SampleCountFlags,
     pub usage: vk::ImageUsageFlags,
 }
 
 impl ImageDesc {
     pub fn new(name: &str, format: vk::Format, width: u32, height: u32, usage: vk::ImageUsageFlags) -> ImageDesc {
-        ImageDesc { name: name.into(), format, width, height, layers: 1, samples: vk::SampleCountFlags::TYPE_1, usage }
+        ImageDesc { name: name.into(), format, width, height, layers: 1, levels: 1, samples: vk::SampleCountFlags::TYPE_1, usage }
     }
 
     pub fn layers(mut self, layers: u32) -> ImageDesc {
         self.layers = layers;
+        self
+    }
+
+    /// `levels` mip levels, at most as many as the size allows.
+    pub fn levels(mut self, levels: u32) -> ImageDesc {
+        self.levels = levels.clamp(1, 32 - self.width.max(self.height).max(1).leading_zeros());
         self
     }
 
@@ -102,17 +109,19 @@ pub fn aspect_of(format: vk::Format) -> vk::ImageAspectFlags {
     }
 }
 
-/// A 2D (array) image with a view of all layers and, for arrays, one 2D view per layer.
-/// It remembers the state each layer was last left in, so barriers know their source.
+/// A 2D (array) image with a view of everything, and where it has several, one 2D view per
+/// layer and one view per mip level. It remembers the state each (level, layer) was last
+/// left in, so barriers know their source.
 pub struct Image {
     gpu: Arc<Gpu>,
     pub raw: vk::Image,
     pub desc: ImageDesc,
     pub aspect: vk::ImageAspectFlags,
     pub view: vk::ImageView,
-    pub layer_views: Vec<vk::ImageView>,
+    layer_views: Vec<vk::ImageView>,
+    level_views: Vec<vk::ImageView>,
     allocation: Option<Allocation>,
-    states: LayerStates,
+    states: SubresourceStates,
     /// False for images someone else owns (a swapchain's): only the view is ours.
     owned: bool,
 }
@@ -126,12 +135,13 @@ impl Image {
             aspect: vk::ImageAspectFlags::COLOR,
             view: vk::ImageView::null(),
             layer_views: Vec::new(),
+            level_views: Vec::new(),
             allocation: None,
-            states: LayerStates::new(1),
+            states: SubresourceStates::new(1, 1),
             owned: false,
             desc,
         };
-        image.view = image.create_view(vk::ImageViewType::TYPE_2D, 0, 1)?;
+        image.view = image.create_view(vk::ImageViewType::TYPE_2D, &image.whole())?;
         Ok(image)
     }
 
@@ -141,7 +151,7 @@ impl Image {
             .image_type(vk::ImageType::TYPE_2D)
             .format(desc.format)
             .extent(vk::Extent3D { width: desc.width, height: desc.height, depth: 1 })
-            .mip_levels(1)
+            .mip_levels(desc.levels)
             .array_layers(desc.layers)
             .samples(desc.samples)
             .tiling(vk::ImageTiling::OPTIMAL)
@@ -156,8 +166,9 @@ impl Image {
             aspect,
             view: vk::ImageView::null(),
             layer_views: Vec::new(),
+            level_views: Vec::new(),
             allocation: None,
-            states: LayerStates::new(desc.layers),
+            states: SubresourceStates::new(desc.levels, desc.layers),
             owned: true,
             desc,
         };
@@ -175,47 +186,73 @@ impl Image {
         image.allocation = Some(allocation);
         gpu.name(raw, &image.desc.name);
 
-        let view_type = if image.desc.layers > 1 { vk::ImageViewType::TYPE_2D_ARRAY } else { vk::ImageViewType::TYPE_2D };
-        image.view = image.create_view(view_type, 0, image.desc.layers)?;
-        if image.desc.layers > 1 {
-            for layer in 0..image.desc.layers {
-                let v = image.create_view(vk::ImageViewType::TYPE_2D, layer, 1)?;
+        let (layers, levels) = (image.desc.layers, image.desc.levels);
+        let array = |n: u32| if n > 1 { vk::ImageViewType::TYPE_2D_ARRAY } else { vk::ImageViewType::TYPE_2D };
+        image.view = image.create_view(array(layers), &image.whole())?;
+        if layers > 1 {
+            for layer in 0..layers {
+                let v = image.create_view(vk::ImageViewType::TYPE_2D, &Part { levels: 0..levels, layers: layer..layer + 1 })?;
                 image.layer_views.push(v);
+            }
+        }
+        if levels > 1 {
+            for level in 0..levels {
+                let v = image.create_view(array(layers), &Part { levels: level..level + 1, layers: 0..layers })?;
+                image.level_views.push(v);
             }
         }
         Ok(image)
     }
 
-    fn create_view(&self, view_type: vk::ImageViewType, base_layer: u32, layers: u32) -> Result<vk::ImageView> {
+    fn create_view(&self, view_type: vk::ImageViewType, part: &Part) -> Result<vk::ImageView> {
         let info = vk::ImageViewCreateInfo::default()
             .image(self.raw)
             .view_type(view_type)
             .format(self.desc.format)
-            .subresource_range(self.range(base_layer..base_layer + layers));
+            .subresource_range(self.range(part));
         // SAFETY: the image is live and the range lies inside it.
         unsafe { self.gpu.device.create_image_view(&info, None) }.vk("vkCreateImageView")
     }
 
-    pub fn range(&self, layers: Range<u32>) -> vk::ImageSubresourceRange {
+    pub fn range(&self, part: &Part) -> vk::ImageSubresourceRange {
         vk::ImageSubresourceRange {
             aspect_mask: self.aspect,
-            base_mip_level: 0,
-            level_count: 1,
-            base_array_layer: layers.start,
-            layer_count: layers.end - layers.start,
+            base_mip_level: part.levels.start,
+            level_count: part.levels.end - part.levels.start,
+            base_array_layer: part.layers.start,
+            layer_count: part.layers.end - part.layers.start,
         }
+    }
+
+    /// All levels and layers.
+    pub fn whole(&self) -> Part {
+        Part { levels: 0..self.desc.levels, layers: 0..self.desc.layers }
     }
 
     pub fn extent(&self) -> vk::Extent2D {
         vk::Extent2D { width: self.desc.width, height: self.desc.height }
     }
 
-    /// The view of one layer (the whole-image view for a single-layer image).
+    /// The size of mip level `level`.
+    pub fn level_extent(&self, level: u32) -> vk::Extent2D {
+        vk::Extent2D { width: (self.desc.width >> level).max(1), height: (self.desc.height >> level).max(1) }
+    }
+
+    /// The view of one layer, all its levels (the whole-image view for a single-layer image).
     pub fn layer_view(&self, layer: u32) -> vk::ImageView {
         if self.desc.layers == 1 {
             self.view
         } else {
             self.layer_views[layer as usize]
+        }
+    }
+
+    /// The view of one mip level, all its layers (the whole-image view for one level).
+    pub fn level_view(&self, level: u32) -> vk::ImageView {
+        if self.desc.levels == 1 {
+            self.view
+        } else {
+            self.level_views[level as usize]
         }
     }
 
@@ -229,15 +266,15 @@ impl Tracked for Image {
         self.raw
     }
 
-    fn layer_count(&self) -> u32 {
-        self.desc.layers
+    fn whole(&self) -> Part {
+        Image::whole(self)
     }
 
-    fn subresources(&self, layers: Range<u32>) -> vk::ImageSubresourceRange {
-        self.range(layers)
+    fn subresources(&self, part: &Part) -> vk::ImageSubresourceRange {
+        self.range(part)
     }
 
-    fn states(&self) -> &LayerStates {
+    fn states(&self) -> &SubresourceStates {
         &self.states
     }
 }
@@ -246,7 +283,7 @@ impl Drop for Image {
     fn drop(&mut self) {
         // SAFETY: the GPU no longer uses the image or its views (see Buffer's drop).
         unsafe {
-            for &v in self.layer_views.iter().chain(std::iter::once(&self.view)) {
+            for &v in self.layer_views.iter().chain(&self.level_views).chain(std::iter::once(&self.view)) {
                 if v != vk::ImageView::null() {
                     self.gpu.device.destroy_image_view(v, None);
                 }

@@ -33,6 +33,8 @@ pub struct Bound {
     descriptors: Vec<Descriptor>,
     attachments: Vec<vk::ImageView>,
     extent: vk::Extent2D,
+    /// Layers a layered draw renders (1 otherwise).
+    layers: u32,
     units: Units,
 }
 
@@ -48,7 +50,7 @@ fn check(shader: &Shader, uses: &[Use]) {
 }
 
 fn extent_of(outputs: &[Output]) -> vk::Extent2D {
-    outputs.first().map_or(vk::Extent2D::default(), |o| o.image.extent())
+    outputs.first().map_or(vk::Extent2D::default(), |o| o.part.extent(o.image))
 }
 
 fn member<P: Program>(shader: &'static Shader) -> Result<()> {
@@ -64,19 +66,22 @@ struct Fullscreen {
     pipeline: Pipeline,
     /// Keep what the attachments hold (a blending pass draws over it).
     contents: Contents,
+    layered: bool,
 }
 
 impl Fullscreen {
     fn new(gpu: &Arc<Gpu>, desc: &FullscreenDesc) -> Result<Fullscreen> {
         let contents = if desc.blend { Contents::Keep } else { Contents::Discard };
-        Ok(Fullscreen { pipeline: Pipeline::fullscreen(gpu, desc)?, contents })
+        Ok(Fullscreen { pipeline: Pipeline::fullscreen(gpu, desc)?, contents, layered: desc.layered })
     }
 
     fn prepare(&self, rec: &mut Recorder, uses: &[Use], outputs: &[Output]) -> Bound {
         check(self.pipeline.shader, uses);
+        let layers = outputs.first().map_or(1, |o| o.part.layer_count(o.image));
+        assert!(self.layered || layers == 1, "{}: a draw of one triangle into {layers} layers", self.pipeline.shader.name);
         let descriptors = rec.declare(ShaderStage::Fragment, uses);
         let attachments = rec.declare_attachments(outputs, self.contents);
-        Bound { descriptors, attachments, extent: extent_of(outputs), units: Units::Raster }
+        Bound { descriptors, attachments, extent: extent_of(outputs), layers, units: Units::Raster }
     }
 
     fn draw(&self, rec: &Recorder, bound: &Bound, push: &[u8]) {
@@ -94,7 +99,7 @@ impl Fullscreen {
             })
             .collect();
         let area = vk::Rect2D { offset: vk::Offset2D::default(), extent: bound.extent };
-        let info = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&colors);
+        let info = vk::RenderingInfo::default().render_area(area).layer_count(bound.layers).color_attachments(&colors);
         let d = &rec.gpu.device;
         // SAFETY: cmd is recording; the attachments are in COLOR_ATTACHMENT_OPTIMAL and the
         // inputs in SHADER_READ_ONLY_OPTIMAL (declared in `prepare`, flushed since).
@@ -103,9 +108,10 @@ impl Fullscreen {
         self.pipeline.bind(rec.cmd);
         self.pipeline.push_descriptors(rec.cmd, &bound.descriptors);
         self.pipeline.push_constants(rec.cmd, push);
-        // SAFETY: inside the rendering begun above, with a complete pipeline bound.
+        // SAFETY: inside the rendering begun above, with a complete pipeline bound; a layered
+        // pipeline's instance i writes layer i, inside the rendering's layer count.
         unsafe {
-            d.cmd_draw(rec.cmd, 3, 1, 0, 0);
+            d.cmd_draw(rec.cmd, 3, bound.layers, 0, 0);
             d.cmd_end_rendering(rec.cmd);
         }
     }
@@ -125,7 +131,7 @@ impl Compute {
     fn prepare(&self, rec: &mut Recorder, uses: &[Use], extent: vk::Extent2D) -> Bound {
         check(self.pipeline.shader, uses);
         let descriptors = rec.declare(ShaderStage::Compute, uses);
-        Bound { descriptors, attachments: Vec::new(), extent, units: Units::Compute }
+        Bound { descriptors, attachments: Vec::new(), extent, layers: 1, units: Units::Compute }
     }
 
     /// Threads over the bound extent x `depth`.
@@ -226,6 +232,7 @@ impl<P: TwinProgram> TwinPass<P> {
                 samples: vk::SampleCountFlags::TYPE_1,
                 constants: desc.constants,
                 sampler: desc.sampler,
+                layered: false,
             },
         )?;
         let compute = desc
@@ -245,7 +252,7 @@ impl<P: TwinProgram> TwinPass<P> {
             (Units::Raster, _) => self.raster.prepare(rec, &uses, &[output]),
             (Units::Compute, Some(compute)) => {
                 uses.push(output.into());
-                compute.prepare(rec, &uses, output.image.extent())
+                compute.prepare(rec, &uses, output.part.extent(output.image))
             }
             (Units::Compute, None) => unreachable!("the renderer refuses compute units on a device without them"),
         }
@@ -288,7 +295,7 @@ impl DepthOnlyPass {
 
     /// Clears `depth` to `clear` and draws `geometry` into it.
     pub fn record(&self, rec: &mut Recorder, depth: &super::Image, clear: f32, geometry: &Geometry, push: &[u8]) {
-        rec.transition(depth, 0..1, super::sync::State::DepthAttachment, Contents::Discard);
+        rec.transition(depth, &depth.whole(), super::sync::State::DepthAttachment, Contents::Discard);
         rec.flush();
         let attachment = vk::RenderingAttachmentInfo::default()
             .image_view(depth.view)

@@ -45,6 +45,9 @@ pub struct FullscreenDesc<'a> {
     pub constants: Constants<'a>,
     /// The immutable sampler of every sampled binding (None: the shader samples nothing).
     pub sampler: Option<&'a Arc<Sampler>>,
+    /// One triangle per layer of a layered attachment, instance i into layer i
+    /// (glsl/layered.vert; needs shaderOutputLayer), instead of one triangle.
+    pub layered: bool,
 }
 
 /// How a compute pass is built.
@@ -90,8 +93,10 @@ impl Pipeline {
             attachment
         };
         let blend = vec![attachment; desc.color_formats.len()];
+        // The two vertex shaders of every full-screen pass: part of this machinery.
+        let vertex = if desc.layered { &crate::shaders::layered_vert::SHADER } else { &crate::shaders::fullscreen_vert::SHADER };
         p.raw = p.build_graphics(&GraphicsDesc {
-            vertex: &crate::shaders::fullscreen_vert::SHADER,
+            vertex,
             fragment: Some(shader),
             vertex_stride: None,
             color_formats: desc.color_formats,

@@ -8,7 +8,7 @@ use gpu_allocator::MemoryLocation;
 use super::commands::CommandPool;
 use super::memory::{Buffer, Image};
 use super::record::Recorder;
-use super::sync::{Contents, State};
+use super::sync::{Contents, Part, State};
 use super::Gpu;
 use crate::error::Result;
 
@@ -29,7 +29,7 @@ pub fn record_copy(rec: &mut Recorder, image: &Image, layer: u32) -> Result<Buff
     let texel = texel_size(image.desc.format);
     let size = u64::from(image.desc.width) * u64::from(image.desc.height) * u64::from(texel);
     let buffer = Buffer::new(rec.gpu, "readback", size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?;
-    rec.transition(image, layer..layer + 1, State::TransferSrc, Contents::Keep);
+    rec.transition(image, &Part { levels: 0..1, layers: layer..layer + 1 }, State::TransferSrc, Contents::Keep);
     rec.flush();
     let region = vk::BufferImageCopy::default()
         .image_subresource(vk::ImageSubresourceLayers { aspect_mask: image.aspect, mip_level: 0, base_array_layer: layer, layer_count: 1 })

@@ -8,7 +8,7 @@ use ash::vk;
 use super::memory::Image;
 use super::pipeline::Descriptor;
 use super::shader::{Output, ShaderStage, Use};
-use super::sync::{Barriers, Contents, State};
+use super::sync::{Barriers, Contents, Part, State};
 use super::timer::GpuTimer;
 use super::Gpu;
 
@@ -60,12 +60,12 @@ impl<'a> Recorder<'a> {
         uses.iter()
             .map(|u| match *u {
                 Use::Read(r) => {
-                    self.transition(r.image, r.layers.range(r.image), read, Contents::Keep);
-                    Descriptor::Image(r.layers.view(r.image), vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
+                    self.transition(r.image, &r.part.part(r.image), read, Contents::Keep);
+                    Descriptor::Image(r.part.view(r.image), vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
                 }
                 Use::Write(o) => {
-                    self.transition(o.image, o.layers.range(o.image), State::ComputeStorageWrite, Contents::Discard);
-                    Descriptor::StorageImage(o.layers.view(o.image))
+                    self.transition(o.image, &o.part.part(o.image), State::ComputeStorageWrite, Contents::Discard);
+                    Descriptor::StorageImage(o.part.view(o.image))
                 }
                 // Written by the host before the submission, which makes the writes visible.
                 Use::Buffer(b) => Descriptor::Buffer(b.buffer.raw),
@@ -79,27 +79,53 @@ impl<'a> Recorder<'a> {
         outputs
             .iter()
             .map(|o| {
-                self.transition(o.image, o.layers.range(o.image), State::ColorAttachment, contents);
-                o.layers.view(o.image)
+                self.transition(o.image, &o.part.part(o.image), State::ColorAttachment, contents);
+                o.part.view(o.image)
             })
             .collect()
     }
 
-    /// Moves `layers` of `image` to `to` (batched), counting the image as used.
-    pub fn transition(&mut self, image: &Image, layers: std::ops::Range<u32>, to: State, contents: Contents) {
+    /// Moves `part` of `image` to `to` (batched), counting the image as used.
+    pub fn transition(&mut self, image: &Image, part: &Part, to: State, contents: Contents) {
         if !self.touched.iter().any(|&(raw, _)| raw == image.raw) {
             self.touched.push((image.raw, image.memory_size()));
         }
-        self.barriers.layers(image, layers, to, contents);
+        self.barriers.part(image, part, to, contents);
     }
 
     /// Fills every layer of `image` with `value` (what it held is discarded).
     pub fn clear(&mut self, image: &Image, value: vk::ClearColorValue) {
         self.barriers.discard(image, State::TransferDst);
         self.flush();
-        let range = image.range(0..image.desc.layers);
+        let range = image.range(&image.whole());
         // SAFETY: cmd is recording; the image is in TRANSFER_DST_OPTIMAL (barrier above).
         unsafe { self.gpu.device.cmd_clear_color_image(self.cmd, image.raw, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &value, &[range]) };
+    }
+
+    /// Copies level 0 of single-layer `src` into level `level` of `dst` (the same size and
+    /// format), replacing what that level held.
+    pub fn copy_to_level(&mut self, src: &Image, dst: &Image, level: u32) {
+        self.transition(src, &Part { levels: 0..1, layers: 0..1 }, State::TransferSrc, Contents::Keep);
+        self.transition(dst, &Part { levels: level..level + 1, layers: 0..1 }, State::TransferDst, Contents::Discard);
+        self.flush();
+        let layer = |aspect_mask, mip_level| vk::ImageSubresourceLayers { aspect_mask, mip_level, base_array_layer: 0, layer_count: 1 };
+        let e = dst.level_extent(level);
+        let region = vk::ImageCopy::default()
+            .src_subresource(layer(src.aspect, 0))
+            .dst_subresource(layer(dst.aspect, level))
+            .extent(vk::Extent3D { width: e.width, height: e.height, depth: 1 });
+        // SAFETY: cmd is recording; both images are in their transfer layouts (above) and the
+        // region lies inside both (the caller's contract: equal sizes).
+        unsafe {
+            self.gpu.device.cmd_copy_image(
+                self.cmd,
+                src.raw,
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                dst.raw,
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &[region],
+            )
+        };
     }
 
     /// Issues every barrier declared since the last flush, in one command.

@@ -9,6 +9,7 @@
 use ash::vk;
 
 use super::memory::{Buffer, Image};
+use super::sync::Part;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ShaderStage {
@@ -67,33 +68,54 @@ pub struct Shader {
     pub color_outputs: u32,
 }
 
-/// Which layers of an image a use names.
+/// Which part of an image a use names.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Layers {
+pub enum Subresource {
     /// The whole image (an array view if it has several layers).
     All,
-    /// One layer, through a single-layer view.
-    One(u32),
+    /// One layer with all its levels, through a single-layer view.
+    Layer(u32),
+    /// One mip level with all its layers, through a single-level view.
+    Level(u32),
 }
 
-impl Layers {
-    pub fn range(self, image: &Image) -> std::ops::Range<u32> {
+impl Subresource {
+    pub fn part(self, image: &Image) -> Part {
+        let (levels, layers) = (image.desc.levels, image.desc.layers);
         match self {
-            Layers::All => 0..image.desc.layers,
-            Layers::One(l) => l..l + 1,
+            Subresource::All => image.whole(),
+            Subresource::Layer(l) => Part { levels: 0..levels, layers: l..l + 1 },
+            Subresource::Level(k) => Part { levels: k..k + 1, layers: 0..layers },
         }
     }
 
     pub fn view(self, image: &Image) -> vk::ImageView {
         match self {
-            Layers::All => image.view,
-            Layers::One(l) => image.layer_view(l),
+            Subresource::All => image.view,
+            Subresource::Layer(l) => image.layer_view(l),
+            Subresource::Level(k) => image.level_view(k),
         }
     }
 
     /// Whether the view is an array view.
     pub fn arrayed(self, image: &Image) -> bool {
-        self == Layers::All && image.desc.layers > 1
+        !matches!(self, Subresource::Layer(_)) && image.desc.layers > 1
+    }
+
+    /// The size of the part's (first) level.
+    pub fn extent(self, image: &Image) -> vk::Extent2D {
+        match self {
+            Subresource::Level(k) => image.level_extent(k),
+            _ => image.extent(),
+        }
+    }
+
+    /// Layers a draw into this part renders (a layered draw writes `gl_Layer`).
+    pub fn layer_count(self, image: &Image) -> u32 {
+        match self {
+            Subresource::Layer(_) => 1,
+            _ => image.desc.layers,
+        }
     }
 }
 
@@ -101,7 +123,7 @@ impl Layers {
 #[derive(Clone, Copy)]
 pub struct Read<'a> {
     pub image: &'a Image,
-    pub layers: Layers,
+    pub part: Subresource,
 }
 
 /// An image a pass writes in full: a colour attachment of a draw, or a storage image of a
@@ -109,7 +131,7 @@ pub struct Read<'a> {
 #[derive(Clone, Copy)]
 pub struct Output<'a> {
     pub image: &'a Image,
-    pub layers: Layers,
+    pub part: Subresource,
 }
 
 /// A storage buffer a pass reads, written by the host before the submission.
@@ -148,9 +170,9 @@ impl Use<'_> {
     /// Whether this resource fits `binding`; the reason if not.
     pub fn check(&self, binding: &BindingInfo) -> Result<(), String> {
         let fits = match (self, binding.kind) {
-            (Use::Read(r), BindingKind::Sampled { arrayed }) => r.layers.arrayed(r.image) == arrayed,
+            (Use::Read(r), BindingKind::Sampled { arrayed }) => r.part.arrayed(r.image) == arrayed,
             (Use::Write(o), BindingKind::Storage { arrayed, format }) => {
-                o.layers.arrayed(o.image) == arrayed && o.image.desc.format == format
+                o.part.arrayed(o.image) == arrayed && o.image.desc.format == format
             }
             (Use::Buffer(_), BindingKind::Buffer) => true,
             _ => false,
@@ -159,8 +181,8 @@ impl Use<'_> {
             return Ok(());
         }
         let what = match self {
-            Use::Read(r) => format!("sampled {:?} ({:?}, {:?})", r.image.desc.name, r.image.desc.format, r.layers),
-            Use::Write(o) => format!("written {:?} ({:?}, {:?})", o.image.desc.name, o.image.desc.format, o.layers),
+            Use::Read(r) => format!("sampled {:?} ({:?}, {:?})", r.image.desc.name, r.image.desc.format, r.part),
+            Use::Write(o) => format!("written {:?} ({:?}, {:?})", o.image.desc.name, o.image.desc.format, o.part),
             Use::Buffer(_) => "a storage buffer".into(),
         };
         Err(format!("binding {:?} is {:?} in the shader, but the pass gave {what}", binding.name, binding.kind))
@@ -170,22 +192,32 @@ impl Use<'_> {
 impl Image {
     /// All of this image, sampled.
     pub fn sampled(&self) -> Read<'_> {
-        Read { image: self, layers: Layers::All }
+        Read { image: self, part: Subresource::All }
     }
 
     /// One layer of this array image, sampled through its single-layer view.
     pub fn sampled_layer(&self, layer: u32) -> Read<'_> {
-        Read { image: self, layers: Layers::One(layer) }
+        Read { image: self, part: Subresource::Layer(layer) }
     }
 
-    /// All of this image, written.
+    /// One mip level of this image, sampled through its single-level view.
+    pub fn sampled_level(&self, level: u32) -> Read<'_> {
+        Read { image: self, part: Subresource::Level(level) }
+    }
+
+    /// All of this single-level image, written.
     pub fn output(&self) -> Output<'_> {
-        Output { image: self, layers: Layers::All }
+        Output { image: self, part: Subresource::All }
     }
 
     /// One layer of this array image, written.
     pub fn output_layer(&self, layer: u32) -> Output<'_> {
-        Output { image: self, layers: Layers::One(layer) }
+        Output { image: self, part: Subresource::Layer(layer) }
+    }
+
+    /// One mip level of this image, written.
+    pub fn output_level(&self, level: u32) -> Output<'_> {
+        Output { image: self, part: Subresource::Level(level) }
     }
 }
 

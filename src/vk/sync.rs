@@ -40,30 +40,41 @@ pub enum Contents {
     Discard,
 }
 
-/// The state each layer of an image was last left in.
+/// A part of an image: some of its mip levels, times some of its array layers.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Part {
+    pub levels: Range<u32>,
+    pub layers: Range<u32>,
+}
+
+/// The state each (mip level, array layer) of an image was last left in.
 #[derive(Debug)]
-pub struct LayerStates(Vec<Cell<State>>);
+pub struct SubresourceStates {
+    layers: u32,
+    states: Vec<Cell<State>>,
+}
 
-impl LayerStates {
-    pub fn new(layers: u32) -> LayerStates {
-        LayerStates((0..layers).map(|_| Cell::new(State::Undefined)).collect())
+impl SubresourceStates {
+    pub fn new(levels: u32, layers: u32) -> SubresourceStates {
+        SubresourceStates { layers, states: (0..levels * layers).map(|_| Cell::new(State::Undefined)).collect() }
     }
 
-    pub fn get(&self, layer: u32) -> State {
-        self.0[layer as usize].get()
+    pub fn get(&self, level: u32, layer: u32) -> State {
+        self.states[(level * self.layers + layer) as usize].get()
     }
 
-    fn set(&self, layer: u32, state: State) {
-        self.0[layer as usize].set(state);
+    fn set(&self, level: u32, layer: u32, state: State) {
+        self.states[(level * self.layers + layer) as usize].set(state);
     }
 }
 
-/// An image whose layers' states are tracked (`vk::Image`).
+/// An image whose subresources' states are tracked (`vk::Image`).
 pub trait Tracked {
     fn raw(&self) -> vk::Image;
-    fn layer_count(&self) -> u32;
-    fn subresources(&self, layers: Range<u32>) -> vk::ImageSubresourceRange;
-    fn states(&self) -> &LayerStates;
+    /// All its levels and layers.
+    fn whole(&self) -> Part;
+    fn subresources(&self, part: &Part) -> vk::ImageSubresourceRange;
+    fn states(&self) -> &SubresourceStates;
 }
 
 struct Usage {
@@ -111,24 +122,32 @@ impl Barriers {
         Barriers::default()
     }
 
-    /// Every layer of `image` to `to`, keeping its contents.
+    /// All of `image` to `to`, keeping its contents.
     pub fn image(&mut self, image: &impl Tracked, to: State) -> &mut Self {
-        self.layers(image, 0..image.layer_count(), to, Contents::Keep)
+        self.part(image, &image.whole(), to, Contents::Keep)
     }
 
-    /// Every layer of `image` to `to`; what it held before is not needed.
+    /// All of `image` to `to`; what it held before is not needed.
     pub fn discard(&mut self, image: &impl Tracked, to: State) -> &mut Self {
-        self.layers(image, 0..image.layer_count(), to, Contents::Discard)
+        self.part(image, &image.whole(), to, Contents::Discard)
     }
 
-    /// `layers` of `image` to `to`; consecutive layers in the same state share a barrier.
-    pub fn layers(&mut self, image: &impl Tracked, layers: Range<u32>, to: State, contents: Contents) -> &mut Self {
+    /// `part` of `image` to `to`. Within a level, consecutive layers in the same state share
+    /// a barrier.
+    pub fn part(&mut self, image: &impl Tracked, part: &Part, to: State, contents: Contents) -> &mut Self {
+        for level in part.levels.clone() {
+            self.level(image, level, part.layers.clone(), to, contents);
+        }
+        self
+    }
+
+    fn level(&mut self, image: &impl Tracked, level: u32, layers: Range<u32>, to: State, contents: Contents) {
         let states = image.states();
         let mut start = layers.start;
         while start < layers.end {
-            let from = states.get(start);
+            let from = states.get(level, start);
             let mut end = start + 1;
-            while end < layers.end && states.get(end) == from {
+            while end < layers.end && states.get(level, end) == from {
                 end += 1;
             }
             let (src, dst) = (usage(from), usage(to));
@@ -151,14 +170,13 @@ impl Barriers {
                     .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
                     .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
                     .image(image.raw())
-                    .subresource_range(image.subresources(start..end)),
+                    .subresource_range(image.subresources(&Part { levels: level..level + 1, layers: start..end })),
             );
             for layer in start..end {
-                states.set(layer, to);
+                states.set(level, layer, to);
             }
             start = end;
         }
-        self
     }
 
     /// A buffer that a copy wrote, made visible to the host (or to `to`).

@@ -1,19 +1,33 @@
-// The paper's baseline: one full-resolution pass, per-pixel jitter from the 4x4 jitter
-// texture (the entry of pixel px is texel px mod 4: the point-sampled, wrapped lookup of
-// the original sample), normals inline.
+// The full-resolution modes: one pass, per-pixel jitter from the 4x4 jitter texture (the
+// entry of pixel px is texel px mod 4: the point-sampled, wrapped lookup of the original
+// sample), normals inline. Where the taps come from and in which order a pixel visits its
+// directions is the mode's (glsl/include/strategy.glsl); `tap_z_tex` is the half-resolution
+// depth or the mip chain where the mode reads one (the linear depth again otherwise).
 #define PASS_OUTPUT vec2
 #define PASS_FORMAT rg16f
 #include "interleave.glsl"
+#include "strategy.glsl"
 layout(set = 0, binding = 0) uniform sampler2D view_z_tex;
 layout(set = 0, binding = 1) uniform sampler2D jitter_tex;
+layout(set = 0, binding = 2) uniform sampler2D tap_z_tex;
 
 ivec2 g_center;
 
 float view_z_at(ivec2 px) { return texelFetch(view_z_tex, px, 0).r; }
 
-vec3 ao_sample_pos(vec2 offset, out ivec2 pixel) {
+float tap_z(ivec2 pixel, float ray_px) {
+    if (TAPS == TAPS_HALF) return texelFetch(tap_z_tex, min(pixel >> 1, level_max(1)), 0).r;
+    if (TAPS == TAPS_MIPS) {
+        int level = tap_level(ray_px);
+        return texelFetch(tap_z_tex, min(pixel >> level, level_max(level)), level).r;
+    }
+    return texelFetch(view_z_tex, pixel, 0).r;
+}
+
+// As SAO: the tap's position is its own pixel's, at the depth its level holds there.
+vec3 ao_sample_pos(vec2 offset, float ray_px, out ivec2 pixel) {
     pixel = clamp(g_center + ivec2(offset), ivec2(0), full_max());
-    return view_pos(pixel, texelFetch(view_z_tex, pixel, 0).r);
+    return view_pos(pixel, tap_z(pixel, ray_px));
 }
 
 #include "normals.glsl"
@@ -24,7 +38,9 @@ vec2 ao_full(ivec2 px) {
     float z = view_z_at(g_center);
     vec3 p = view_pos(g_center, z);
     vec3 n = reconstruct_normal(g_center);
-    vec4 jitter = (pc.flags & FLAG_RANDOMIZE) != 0 ? texelFetch(jitter_tex, jitter_texel(g_center), 0) : vec4(1.0, 0.0, 1.0, 1.0);
+    bool randomize = (pc.flags & FLAG_RANDOMIZE) != 0;
+    vec4 jitter = randomize ? texelFetch(jitter_tex, jitter_texel(g_center), 0) : vec4(1.0, 0.0, 1.0, 1.0);
+    if (SHUFFLED_DIRECTIONS && randomize) g_first_direction = first_direction(jitter_texel(g_center));
     float ao = estimate_ao(p, g_center, n, jitter, pc.radius * pc.radius_to_screen / z);
     return quantize_f16(vec2(ao, z));
 }

@@ -2,23 +2,25 @@
 //! only layer `i` of the deinterleaved depth, with the jitter of the pixels it stands for
 //! (with factor 4, the single entry `i`), writing layer `i` of the AO array. Each layer gets
 //! its own barrier (naming that layer alone), all issued together before the first pass: the
-//! passes touch disjoint layers, so nothing orders them. The fused compute schedule runs
-//! every layer in one dispatch over z instead, each workgroup still reading one layer.
+//! passes touch disjoint layers, so nothing orders them. The raster-layered schedule draws
+//! every layer pass as one instanced draw writing `gl_Layer`, and the fused compute schedule
+//! runs every layer in one dispatch over z, each workgroup still reading one layer.
 
 use super::{built, Builder};
 use crate::error::Result;
-use crate::shaders::{ao_layer, ao_layers_batched_comp};
+use crate::shaders::{ao_layer, ao_layers_batched_comp, ao_layers_layered_frag};
 use crate::ssao::interleave::{self, Interleave};
 use crate::ssao::jitter::JitterTable;
 use crate::ssao::params::PassConstants;
 use crate::ssao::targets::LAYER_AO_FORMAT;
-use crate::vk::pass::{ComputePass, TwinPass, Units};
+use crate::vk::pass::{ComputePass, FullscreenPass, TwinPass, Units};
 use crate::vk::record::Recorder;
 use crate::vk::Image;
 
 pub struct AoLayersPass {
     interleave: Interleave,
     per_layer: TwinPass<ao_layer::Program>,
+    layered: Option<FullscreenPass<ao_layers_layered_frag::Program>>,
     batched: Option<ComputePass<ao_layers_batched_comp::Program>>,
 }
 
@@ -36,6 +38,7 @@ impl AoLayersPass {
         Ok(AoLayersPass {
             interleave,
             per_layer: b.twin(LAYER_AO_FORMAT, &constants)?,
+            layered: b.layered(&ao_layers_layered_frag::SHADER, LAYER_AO_FORMAT, &constants)?,
             batched: b.compute(&ao_layers_batched_comp::SHADER, &constants)?,
         })
     }
@@ -59,6 +62,16 @@ impl AoLayersPass {
             let constants = c.with_layer(layer as i32, table.entry(interleave::jitter_index(ox, oy)));
             rec.detail_scope(&format!("ao layer {layer:02}"), |rec| self.per_layer.record(rec, b, bytemuck::bytes_of(&constants)));
         }
+    }
+
+    /// Every layer in one instanced draw into the layered AO array (one barrier for it all).
+    pub fn record_layered(&self, rec: &mut Recorder, i: &LayerInputs, out: &Image, c: &PassConstants) {
+        let bindings = ao_layers_layered_frag::Bindings {
+            layer_z_array: i.layer_z.sampled(),
+            normal_tex: i.normals.sampled(),
+            jitter_tex: i.jitter.sampled(),
+        };
+        built(&self.layered).run(rec, bindings, &[out.output()], bytemuck::bytes_of(c));
     }
 
     /// Every layer in one compute dispatch (z = layer), the normals deinterleaved too.

@@ -8,6 +8,7 @@ pub mod blur;
 pub mod composite;
 pub mod deinterleave;
 pub mod depth;
+pub mod downsample;
 pub mod linearize;
 pub mod normals;
 pub mod normals_deinterleave;
@@ -54,15 +55,39 @@ impl Builder<'_> {
         formats: &[vk::Format],
         constants: Constants,
     ) -> Result<FullscreenPass<P>> {
-        let desc = FullscreenDesc {
+        FullscreenPass::new(self.gpu, &self.fullscreen_desc(fragment, formats, constants, false))
+    }
+
+    /// A raster-only pass drawing one triangle into every layer of its attachment, or None
+    /// where the device cannot write `gl_Layer` from a vertex shader.
+    pub fn layered<P: Program>(
+        &self,
+        fragment: &'static Shader,
+        format: vk::Format,
+        constants: Constants,
+    ) -> Result<Option<FullscreenPass<P>>> {
+        if !self.gpu.output_layer {
+            return Ok(None);
+        }
+        FullscreenPass::new(self.gpu, &self.fullscreen_desc(fragment, &[format], constants, true)).map(Some)
+    }
+
+    fn fullscreen_desc<'a>(
+        &'a self,
+        fragment: &'static Shader,
+        formats: &'a [vk::Format],
+        constants: Constants<'a>,
+        layered: bool,
+    ) -> FullscreenDesc<'a> {
+        FullscreenDesc {
             fragment,
             color_formats: formats,
             blend: false,
             samples: vk::SampleCountFlags::TYPE_1,
             constants,
             sampler: Some(self.sampler),
-        };
-        FullscreenPass::new(self.gpu, &desc)
+            layered,
+        }
     }
 
     /// Refuses a shared-memory tile of `bytes` for `pass` that this device cannot hold.
@@ -74,11 +99,11 @@ impl Builder<'_> {
     }
 }
 
-/// A compute-only pass the renderer never records where it was not built (it refuses the
-/// compute backends there first).
+/// A pass the renderer never records where it was not built: it refuses the backends that
+/// need it on such a device first (`Renderer::check_backend`).
 fn built<T>(pass: &Option<T>) -> &T {
     match pass {
         Some(p) => p,
-        None => unreachable!("Renderer::check_backend refuses compute on this device"),
+        None => unreachable!("Renderer::check_backend refuses this backend on this device"),
     }
 }
