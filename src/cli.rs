@@ -226,3 +226,55 @@ pub struct ViewArgs {
     #[arg(long)]
     pub exercise: bool,
 }
+
+/// The reference's own settings: rays per pixel.
+fn parse_spp(s: &str) -> std::result::Result<u32, String> {
+    match s.parse::<u32>() {
+        Ok(n) if (1..=65536).contains(&n) => Ok(n),
+        _ => Err(format!("{s:?} is not a number of rays from 1 to 65536")),
+    }
+}
+
+#[derive(Args, Clone, Debug)]
+pub struct TruthArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// AO radius in metres (0.01 to 100).
+    #[arg(long, default_value_t = 2.0)]
+    pub radius: f32,
+    /// Scene units per metre (1e-4 to 1e4).
+    #[arg(long, default_value_t = 1.0)]
+    pub units_per_metre: f32,
+    /// Hemisphere rays per pixel.
+    #[arg(long, default_value = "256", value_parser = parse_spp)]
+    pub spp: u32,
+    /// Output prefix: PREFIX.png (16-bit grey), PREFIX.f32 (raw little-endian f32, row by
+    /// row; NaN where the pixel sees no surface) and PREFIX.json.
+    #[arg(long, default_value = "truth")]
+    pub output: PathBuf,
+}
+
+#[derive(Args, Clone, Debug)]
+pub struct QualityArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// Hemisphere rays per pixel of the reference.
+    #[arg(long, default_value = "256", value_parser = parse_spp)]
+    pub spp: u32,
+    /// Modes to compare; the first is also the baseline of the "vs" column.
+    #[arg(long, value_enum, value_delimiter = ',', default_values_t = [Mode::Full, Mode::Deinterleaved])]
+    pub modes: Vec<Mode>,
+    #[arg(long, value_enum, value_delimiter = ',', default_values_t = [Backend::Raster])]
+    pub backends: Vec<Backend>,
+    #[arg(long, default_value = "quality.json")]
+    pub json: PathBuf,
+    /// The PNG panel: reference and modes above, their fitted errors below.
+    #[arg(long, default_value = "quality.png")]
+    pub panel: PathBuf,
+    #[command(flatten)]
+    pub ao: AoArgs,
+}

@@ -53,9 +53,11 @@
 pub mod bench;
 pub mod cli;
 pub mod error;
+pub mod quality;
 pub mod scene;
 pub mod shaders;
 pub mod ssao;
+pub mod truth;
 pub mod viewer;
 pub mod vk;
 

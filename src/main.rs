@@ -10,7 +10,7 @@ use deinterleaved_ssao::ssao::compare::agreement;
 use deinterleaved_ssao::ssao::params::parse_size;
 use deinterleaved_ssao::ssao::{Renderer, RendererOptions, Show};
 use deinterleaved_ssao::vk::{readback, Gpu, GpuOptions};
-use deinterleaved_ssao::{scene, viewer};
+use deinterleaved_ssao::{quality, scene, viewer};
 
 #[derive(Parser)]
 #[command(version, about = "Deinterleaved texturing for cache-efficient SSAO, on Vulkan")]
@@ -40,6 +40,10 @@ enum Command {
     Bench(Box<deinterleaved_ssao::cli::BenchArgs>),
     /// Open a window: fly around, switch modes, read per-pass GPU times.
     View(Box<deinterleaved_ssao::cli::ViewArgs>),
+    /// Ray-trace the reference AO of a view on the CPU (cached on disk).
+    Truth(Box<deinterleaved_ssao::cli::TruthArgs>),
+    /// Compare modes with the ray-traced reference: a table, JSON and a PNG panel.
+    Quality(Box<deinterleaved_ssao::cli::QualityArgs>),
     /// Regenerate the default scene (scenes/colonnade.gltf).
     MakeScene {
         #[arg(long, default_value = "scenes")]
@@ -97,6 +101,23 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
             Ok(())
         }
         Command::Render(args) => with_gpu(cli, |gpu| render(gpu, args, &renderer_options(cli))),
+        Command::Truth(args) => truth(args),
+        Command::Quality(args) => {
+            let scene = args.scene.load()?;
+            let camera = args.scene.camera(&scene)?;
+            let request = quality::QualityRequest {
+                size: args.size,
+                spp: args.spp,
+                modes: args.modes.clone(),
+                backends: args.backends.clone(),
+                params: args.ao.params(),
+                json: Some(args.json.clone()),
+                panel: Some(args.panel.clone()),
+            };
+            with_gpu(cli, |gpu| {
+                quality::run(gpu, &scene, camera, &request, &renderer_options(cli)).map(|_| ()).map_err(anyhow::Error::from)
+            })
+        }
         Command::View(args) => {
             let scene = args.scene.load()?;
             let event_loop = viewer::new_event_loop()?;
@@ -156,6 +177,41 @@ fn render(gpu: &Arc<Gpu>, args: &RenderArgs, options: &RendererOptions) -> anyho
         let (a, b) = (settings.against.name(), settings.mode.name());
         println!("{a} vs {b}: PSNR {:.2} dB, max difference {:.4}, mean {:.5}", g.psnr_db, g.max_diff, g.mean_diff);
     }
+    Ok(())
+}
+
+/// The reference of a view: PNG (16-bit), raw f32 and a JSON header.
+fn truth(args: &deinterleaved_ssao::cli::TruthArgs) -> anyhow::Result<()> {
+    let scene = args.scene.load()?;
+    let camera = args.scene.camera(&scene)?;
+    let params = deinterleaved_ssao::ssao::AoParams { radius: args.radius, units_per_metre: args.units_per_metre, ..Default::default() };
+    params.validate()?;
+    let (width, height) = args.size;
+    let truth_params = deinterleaved_ssao::truth::TruthParams { width, height, radius: args.radius * args.units_per_metre, spp: args.spp };
+    let t = deinterleaved_ssao::truth::cached(&scene, &camera, &truth_params)?;
+    let with = |ext: &str| {
+        let mut p = args.output.clone().into_os_string();
+        p.push(ext);
+        PathBuf::from(p)
+    };
+    let pixels: Vec<u16> = t.ao.iter().map(|&v| (v.clamp(0.0, 1.0) * 65535.0).round() as u16).collect();
+    let png = with(".png");
+    let img = image::ImageBuffer::<image::Luma<u16>, _>::from_raw(width, height, pixels).context("image size mismatch")?;
+    img.save(&png).with_context(|| format!("cannot write {}", png.display()))?;
+    let raw: Vec<f32> = t.ao.iter().zip(&t.view_z).map(|(&a, z)| if z.is_nan() { f32::NAN } else { a }).collect();
+    let f32_path = with(".f32");
+    std::fs::write(&f32_path, bytemuck::cast_slice::<f32, u8>(&raw)).with_context(|| format!("cannot write {}", f32_path.display()))?;
+    let json = with(".json");
+    std::fs::write(&json, serde_json::to_string_pretty(&t)? + "\n").with_context(|| format!("cannot write {}", json.display()))?;
+    println!(
+        "wrote {}, {} and {} ({width}x{height}, {} rays per pixel, {:.1} M rays/s with {} threads)",
+        png.display(),
+        f32_path.display(),
+        json.display(),
+        args.spp,
+        t.rays_per_second * 1e-6,
+        t.threads
+    );
     Ok(())
 }
 

@@ -138,3 +138,41 @@ fn validated_bench_writes_consistent_json() {
     assert!(std::fs::read_to_string(&csv).expect("csv").lines().count() > 8);
     assert!(std::fs::read_to_string(&svg).expect("svg").contains("<svg"));
 }
+
+#[test]
+fn quality_and_truth_write_their_files_under_validation() {
+    let cache = tmp("cli-truth-cache");
+    let env = [("DSSAO_TRUTH_CACHE", cache.as_str())];
+    let (json, panel) = (tmp("quality.json"), tmp("quality.png"));
+    let out = run(
+        &[
+            "--validate",
+            "quality",
+            "--size",
+            "161x91",
+            "--spp",
+            "16",
+            "--modes",
+            "full,deinterleaved-2x2",
+            "--json",
+            &json,
+            "--panel",
+            &panel,
+        ],
+        &env,
+    );
+    assert!(out.status.success(), "quality failed: {}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("deinterleaved-2x2") && stdout.contains("PSNR fit"), "{stdout}");
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).expect("json")).expect("valid JSON");
+    assert_eq!(report["rows"].as_array().map(Vec::len), Some(4), "2 modes x blur on and off");
+    let img = image::open(&panel).expect("the panel is a PNG");
+    assert_eq!((img.width(), img.height()), (161 * 3, 2 * (91 + 14)));
+
+    let prefix = tmp("truth");
+    let out = run(&["truth", "--size", "33x17", "--spp", "8", "--output", &prefix], &env);
+    assert!(out.status.success(), "truth failed: {}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(std::fs::metadata(format!("{prefix}.f32")).map(|m| m.len()).unwrap_or(0), 33 * 17 * 4);
+    assert_eq!(image::open(format!("{prefix}.png")).map(|i| i.color()).ok(), Some(image::ColorType::L16));
+    assert_clear_error(&["truth", "--spp", "0"], &env, "spp");
+}

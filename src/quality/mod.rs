@@ -1,0 +1,178 @@
+//! `quality`: every requested mode x backend against the ray-traced reference (`truth`),
+//! blur on and off, power 1, and against the baseline mode: a table, a JSON report and a
+//! PNG panel of the images and their errors.
+
+pub mod metrics;
+pub mod panel;
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use crate::error::{Error, Result};
+use crate::scene::{Camera, Scene};
+use crate::ssao::compare::{agreement, Agreement};
+use crate::ssao::{AoParams, Backend, FrameSettings, Mode, Renderer, RendererOptions, Show};
+use crate::truth::{self, Truth, TruthParams};
+use crate::vk::context::DeviceChoice;
+use crate::vk::Gpu;
+use metrics::Comparison;
+
+/// What to compare.
+pub struct QualityRequest {
+    pub size: (u32, u32),
+    pub spp: u32,
+    pub modes: Vec<Mode>,
+    pub backends: Vec<Backend>,
+    /// The technique's parameters; the power is forced to 1 (raw AO).
+    pub params: AoParams,
+    pub json: Option<PathBuf>,
+    pub panel: Option<PathBuf>,
+}
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct QualityRow {
+    pub mode: Mode,
+    pub backend: Backend,
+    pub blur: bool,
+    pub against_reference: Comparison,
+    /// Against the first mode requested (the baseline), the same backend and blur.
+    pub against_baseline: Agreement,
+}
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct QualityReport {
+    pub device: DeviceChoice,
+    pub scene: String,
+    pub camera: Camera,
+    pub params: AoParams,
+    pub reference: Truth,
+    /// Share of pixels the reference covers (the others are left out of every number).
+    pub covered: f64,
+    pub baseline: Mode,
+    pub rows: Vec<QualityRow>,
+}
+
+impl QualityReport {
+    pub fn table(&self) -> String {
+        let mut out = String::new();
+        let t = &self.reference;
+        let _ = writeln!(
+            out,
+            "reference: {} rays per pixel, radius {} units, {}x{}, {:.1}% of pixels covered ({:.1} M rays/s when traced)",
+            t.params.spp,
+            t.params.radius,
+            t.params.width,
+            t.params.height,
+            self.covered * 100.0,
+            t.rays_per_second * 1e-6
+        );
+        let _ = writeln!(out, "device: {}; power 1; fitted: gain * ao + offset by least squares\n", self.device.name);
+        let _ = writeln!(
+            out,
+            "{:<18} {:<18} {:<4} | {:>9} {:>8} | {:>6} {:>7} {:>9} {:>8} {:>6} | {:>11}",
+            "mode",
+            "backend",
+            "blur",
+            "PSNR raw",
+            "MAE raw",
+            "gain",
+            "offset",
+            "PSNR fit",
+            "MAE fit",
+            "SSIM",
+            format!("vs {}", self.baseline.name())
+        );
+        for r in &self.rows {
+            let (c, b) = (&r.against_reference, &r.against_baseline);
+            let _ = writeln!(
+                out,
+                "{:<18} {:<18} {:<4} | {:>7.2}dB {:>8.4} | {:>6.3} {:>7.3} {:>7.2}dB {:>8.4} {:>6.3} | {:>9.2}dB",
+                r.mode.name(),
+                r.backend.name(),
+                if r.blur { "on" } else { "off" },
+                c.raw.psnr_db,
+                c.raw.mae,
+                c.gain,
+                c.offset,
+                c.fitted.psnr_db,
+                c.fitted.mae,
+                c.ssim,
+                b.psnr_db
+            );
+        }
+        out
+    }
+}
+
+/// Traces (or reads from the cache) the reference, renders every mode x backend x blur and
+/// compares them; prints the table, writes the JSON and the panel.
+pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, request: &QualityRequest, options: &RendererOptions) -> Result<QualityReport> {
+    let (width, height) = request.size;
+    let params = AoParams { power: 1.0, ..request.params.clone() };
+    params.validate()?;
+    if request.modes.is_empty() || request.backends.is_empty() {
+        return Err(Error::InvalidParameter("quality needs at least one mode and one backend".into()));
+    }
+    let renderer = Renderer::with_options(gpu, scene, width, height, options)?;
+    for &b in &request.backends {
+        renderer.check_backend(b)?;
+    }
+    let truth_params = TruthParams { width, height, radius: params.radius * params.units_per_metre, spp: request.spp };
+    let reference = truth::cached(scene, &camera, &truth_params)?;
+    let covered: Vec<bool> = (0..reference.ao.len()).map(|i| reference.covered(i)).collect();
+    let baseline = request.modes[0];
+    let mut rows = Vec::new();
+    let mut panel_columns = Vec::new();
+    for &blur in &[true, false] {
+        for &backend in &request.backends {
+            let render = |mode| -> Result<Vec<f32>> {
+                let p = AoParams { blur, ..params.clone() };
+                let settings = FrameSettings { mode, against: mode, backend, show: Show::Ao, params: p, camera, poison: false };
+                renderer.render(&settings)?;
+                renderer.read_final_ao(0, 1.0)
+            };
+            let base = render(baseline)?;
+            for &mode in &request.modes {
+                let ao = if mode == baseline { base.clone() } else { render(mode)? };
+                let against_reference = metrics::compare(&ao, &reference.ao, &covered, (width, height));
+                rows.push(QualityRow { mode, backend, blur, against_reference, against_baseline: agreement(&base, &ao) });
+                if blur && backend == request.backends[0] {
+                    let fit = |a: f32| (against_reference.gain * f64::from(a) + against_reference.offset) as f32;
+                    let error: Vec<f32> = ao.iter().zip(&reference.ao).map(|(&a, &r)| fit(a) - r).collect();
+                    panel_columns.push((format!("{} ({})", mode.name(), backend.name()), ao, error));
+                }
+            }
+        }
+    }
+    let covered_share = covered.iter().filter(|&&c| c).count() as f64 / covered.len().max(1) as f64;
+    let report = QualityReport {
+        device: gpu.choice.clone(),
+        scene: scene.path.display().to_string(),
+        camera,
+        params,
+        reference,
+        covered: covered_share,
+        baseline,
+        rows,
+    };
+    print!("{}", report.table());
+    if let Some(path) = &request.json {
+        let text = serde_json::to_string_pretty(&report)
+            .map_err(|e| Error::Io { context: format!("cannot write {}", path.display()), source: e.into() })?;
+        std::fs::write(path, text + "\n").map_err(|source| Error::Io { context: format!("cannot write {}", path.display()), source })?;
+        println!("wrote {}", path.display());
+    }
+    if let Some(path) = &request.panel {
+        let title = format!("reference, {} rays/px", request.spp);
+        let mut columns = vec![panel::Column { title, ao: &report.reference.ao, error: None }];
+        columns.extend(panel_columns.iter().map(|(title, ao, error)| panel::Column {
+            title: title.clone(),
+            ao,
+            error: Some(error.clone()),
+        }));
+        panel::write(path, (width, height), &covered, &columns)?;
+        println!("wrote {}", path.display());
+    }
+    Ok(report)
+}

@@ -1,0 +1,223 @@
+//! The BVH (obvhs's compressed wide BVH8) over a scene's triangles, primary rays with the
+//! renderer's camera, and the AO integral per pixel, parallel over rows (rayon).
+
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::{Duration, Instant};
+
+use glam::{Mat4, Vec3};
+use glam_bvh::Vec3A;
+use obvhs::cwbvh::builder::build_cwbvh_from_tris;
+use obvhs::cwbvh::CwBvh;
+use obvhs::ray::{Ray, RayHit};
+use obvhs::triangle::Triangle;
+use obvhs::BvhBuildParams;
+use rayon::prelude::*;
+
+use crate::scene::{Camera, Scene};
+
+/// What a reference depends on besides the scene and camera.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct TruthParams {
+    pub width: u32,
+    pub height: u32,
+    /// The AO radius in scene units (metres times units per metre).
+    pub radius: f32,
+    /// Hemisphere rays per pixel.
+    pub spp: u32,
+}
+
+/// A scene's triangles in a BVH.
+pub struct Tracer {
+    bvh: CwBvh,
+    triangles: Vec<Triangle>,
+    /// Origins move this far along the normal before hemisphere rays, against self-hits.
+    offset_scale: f32,
+}
+
+fn v3a(v: Vec3) -> Vec3A {
+    Vec3A::new(v.x, v.y, v.z)
+}
+
+fn v3(v: Vec3A) -> Vec3 {
+    Vec3::new(v.x, v.y, v.z)
+}
+
+/// The closest hit of a ray: distance and triangle.
+#[derive(Clone, Copy, Debug)]
+pub struct Hit {
+    pub t: f32,
+    pub triangle: usize,
+}
+
+/// One pixel of a traced frame.
+#[derive(Clone, Copy, Debug)]
+pub struct PixelTruth {
+    /// Linear view depth of the primary hit (None: the ray left the scene).
+    pub view_z: Option<f32>,
+    /// Reference obscurance, 1 = unoccluded (1 where the ray hit nothing).
+    pub ao: f32,
+}
+
+impl Tracer {
+    pub fn new(scene: &Scene) -> Tracer {
+        let triangles: Vec<Triangle> = scene
+            .indices
+            .chunks_exact(3)
+            .map(|t| Triangle {
+                v0: v3a(scene.positions[t[0] as usize]),
+                v1: v3a(scene.positions[t[1] as usize]),
+                v2: v3a(scene.positions[t[2] as usize]),
+            })
+            .collect();
+        // The medium preset: the slow one's better tree traced Sibenik's AO only 4% faster.
+        let bvh = build_cwbvh_from_tris(&triangles, BvhBuildParams::medium_build(), &mut Duration::default());
+        // The triangles in the BVH's order: a leaf's triangles are then adjacent in memory.
+        let triangles = bvh.primitive_indices.iter().map(|&i| triangles[i as usize]).collect();
+        Tracer { bvh, triangles, offset_scale: scene.radius().max(1e-6) * 1e-6 }
+    }
+
+    pub fn triangle_count(&self) -> usize {
+        self.triangles.len()
+    }
+
+    /// The closest hit along `dir` from `origin` within `t_max`.
+    pub fn closest(&self, origin: Vec3, dir: Vec3, t_max: f32) -> Option<Hit> {
+        let ray = Ray::new(v3a(origin), v3a(dir), 0.0, t_max);
+        let mut hit = RayHit::none();
+        let found = self.bvh.ray_traverse(ray, &mut hit, |ray, id| self.triangles[id].intersect(ray));
+        (found && hit.t < t_max).then_some(Hit { t: hit.t, triangle: hit.primitive_id as usize })
+    }
+
+    /// The unit geometric normal of `triangle`, facing against `toward` (a ray direction).
+    pub fn facing_normal(&self, triangle: usize, toward: Vec3) -> Vec3 {
+        let t = &self.triangles[triangle];
+        let n = v3((t.v1 - t.v0).cross(t.v2 - t.v0)).normalize_or_zero();
+        if n.dot(toward) > 0.0 {
+            -n
+        } else {
+            n
+        }
+    }
+
+    /// The obscurance at `p` with normal `n`: 1 - the mean falloff of `spp` cosine-weighted
+    /// rays that hit within `radius`; `rotation` offsets the sequence (per pixel).
+    pub fn ao_at(&self, p: Vec3, n: Vec3, radius: f32, spp: u32, rotation: (f32, f32)) -> f32 {
+        let origin = p + n * (self.offset_scale + radius * 1e-4);
+        let (t, b) = orthonormal_basis(n);
+        let mut occlusion = 0.0f64;
+        for i in 0..spp {
+            let (u1, u2) = r2(i, rotation);
+            // Malley: uniform on the disk, projected up to the hemisphere.
+            let r = u1.sqrt();
+            let phi = std::f32::consts::TAU * u2;
+            let dir = t * (r * phi.cos()) + b * (r * phi.sin()) + n * (1.0 - u1).max(0.0).sqrt();
+            if let Some(hit) = self.closest(origin, dir, radius) {
+                occlusion += f64::from(1.0 - (hit.t * hit.t) / (radius * radius));
+            }
+        }
+        (1.0 - occlusion / f64::from(spp.max(1))) as f32
+    }
+
+    /// Every pixel of a `params.width` x `params.height` frame of `camera`, with `progress`
+    /// advanced per row; returns the pixels row by row and the rays traced per second.
+    pub fn trace(&self, camera: &Camera, params: &TruthParams, progress: &indicatif::ProgressBar) -> (Vec<PixelTruth>, f64) {
+        let (w, h) = (params.width, params.height);
+        let rays = PrimaryRays::new(camera, w, h);
+        let traced = AtomicU64::new(0);
+        let start = Instant::now();
+        let rows: Vec<Vec<PixelTruth>> = (0..h)
+            .into_par_iter()
+            .map(|y| {
+                let row = (0..w)
+                    .map(|x| {
+                        let dir = rays.direction(x, y);
+                        let Some(hit) = self.closest(camera.eye, dir, f32::INFINITY) else {
+                            return PixelTruth { view_z: None, ao: 1.0 };
+                        };
+                        let p = camera.eye + dir * hit.t;
+                        let n = self.facing_normal(hit.triangle, dir);
+                        let ao = self.ao_at(p, n, params.radius, params.spp, pixel_rotation(x, y));
+                        PixelTruth { view_z: Some(hit.t * dir.dot(camera.forward.normalize())), ao }
+                    })
+                    .collect();
+                traced.fetch_add(u64::from(w) * u64::from(params.spp + 1), Ordering::Relaxed);
+                progress.inc(1);
+                row
+            })
+            .collect();
+        let rate = traced.load(Ordering::Relaxed) as f64 / start.elapsed().as_secs_f64().max(1e-9);
+        (rows.into_iter().flatten().collect(), rate)
+    }
+}
+
+/// The world-space ray of every pixel's centre, as the renderer projects it (view space x
+/// right, y up, -z forward; image rows top to bottom).
+pub struct PrimaryRays {
+    camera_to_world: Mat4,
+    tan_half: (f32, f32),
+    size: (f32, f32),
+}
+
+impl PrimaryRays {
+    pub fn new(camera: &Camera, width: u32, height: u32) -> PrimaryRays {
+        let tan_y = camera.tan_half_fov_y();
+        let aspect = width as f32 / height as f32;
+        PrimaryRays { camera_to_world: camera.view().inverse(), tan_half: (tan_y * aspect, tan_y), size: (width as f32, height as f32) }
+    }
+
+    /// The unit direction of pixel (x, y)'s centre.
+    pub fn direction(&self, x: u32, y: u32) -> Vec3 {
+        let ndc_x = (x as f32 + 0.5) / self.size.0 * 2.0 - 1.0;
+        let ndc_y = (y as f32 + 0.5) / self.size.1 * 2.0 - 1.0;
+        let view = Vec3::new(ndc_x * self.tan_half.0, -ndc_y * self.tan_half.1, -1.0);
+        self.camera_to_world.transform_vector3(view).normalize()
+    }
+}
+
+/// The R2 sequence (Roberts 2018), point `i`, rotated by `rotation` (Cranley-Patterson).
+fn r2(i: u32, rotation: (f32, f32)) -> (f32, f32) {
+    const G: f64 = 1.324_717_957_244_746;
+    let (a1, a2) = (1.0 / G, 1.0 / (G * G));
+    let i = f64::from(i);
+    (((0.5 + a1 * i + f64::from(rotation.0)) % 1.0) as f32, ((0.5 + a2 * i + f64::from(rotation.1)) % 1.0) as f32)
+}
+
+/// A pixel's rotation of the sequence, from a hash of its coordinates (PCG).
+pub fn pixel_rotation(x: u32, y: u32) -> (f32, f32) {
+    let hash = |v: u32| {
+        let state = v.wrapping_mul(747_796_405).wrapping_add(2_891_336_453);
+        let word = ((state >> ((state >> 28) + 4)) ^ state).wrapping_mul(277_803_737);
+        (word >> 22) ^ word
+    };
+    let a = hash(x.wrapping_mul(73_856_093) ^ y.wrapping_mul(19_349_663));
+    let b = hash(a);
+    (a as f32 / 4_294_967_296.0, b as f32 / 4_294_967_296.0)
+}
+
+/// Two unit vectors completing `n` to an orthonormal basis (Duff et al. 2017).
+fn orthonormal_basis(n: Vec3) -> (Vec3, Vec3) {
+    let sign = 1.0f32.copysign(n.z);
+    let a = -1.0 / (sign + n.z);
+    let b = n.x * n.y * a;
+    (Vec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x), Vec3::new(b, sign + n.y * n.y * a, -n.y))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_sequence_is_deterministic_and_in_the_unit_square() {
+        for i in 0..1000 {
+            let (u, v) = r2(i, pixel_rotation(i, 7));
+            assert!((0.0..1.0).contains(&u) && (0.0..1.0).contains(&v));
+            assert_eq!((u, v), r2(i, pixel_rotation(i, 7)));
+        }
+        let n = Vec3::new(0.3, -0.5, 0.8).normalize();
+        let (t, b) = orthonormal_basis(n);
+        for (a, c) in [(t, b), (t, n), (b, n)] {
+            assert!(a.dot(c).abs() < 1e-6);
+        }
+        assert!((t.length() - 1.0).abs() < 1e-6 && (b.length() - 1.0).abs() < 1e-6);
+    }
+}
