@@ -24,6 +24,13 @@ pub struct SceneArgs {
     /// Vertical field of view in degrees.
     #[arg(long)]
     pub fov: Option<f32>,
+    /// Follow buffer URIs out of the scene's folder (absolute paths, `..`); refused otherwise.
+    #[arg(long)]
+    pub allow_outside_paths: bool,
+}
+
+fn fmt_vec3(v: Vec3) -> String {
+    format!("{},{},{}", v.x, v.y, v.z)
 }
 
 fn parse_vec3(s: &str) -> Result<Vec3, String> {
@@ -38,7 +45,8 @@ fn parse_vec3(s: &str) -> Result<Vec3, String> {
 impl SceneArgs {
     pub fn load(&self) -> Result<Scene> {
         let path = self.scene.clone().unwrap_or_else(scene::default_scene_path);
-        scene::load(&path)
+        let options = scene::LoadOptions { allow_outside: self.allow_outside_paths, ..Default::default() };
+        scene::load_with(&path, &options).map(|l| l.scene)
     }
 
     pub fn camera(&self, scene: &Scene) -> Result<Camera> {
@@ -56,6 +64,12 @@ impl SceneArgs {
                 return Err(Error::InvalidParameter("--eye and --target are the same point".into()));
             }
             camera = Camera::look_at(eye, target, camera.fov_y_deg, scene.radius());
+            if let Err(why) = camera.sees(scene.min, scene.max) {
+                return Err(Error::InvalidParameter(format!("--eye {} --target {}: {why}", fmt_vec3(eye), fmt_vec3(target))));
+            }
+        } else if let Err(why) = camera.sees(scene.min, scene.max) {
+            log::warn!("{}: the scene's camera sees nothing ({why}); the view is framed from the bounds instead", scene.path.display());
+            camera = Camera::framing(scene.min, scene.max);
         }
         Ok(camera)
     }
@@ -167,8 +181,8 @@ pub struct BenchArgs {
     /// Frames per mode before measuring.
     #[arg(long, default_value_t = 10)]
     pub warmup: u32,
-    /// Frames per mode measured.
-    #[arg(long, default_value_t = 100)]
+    /// Frames per mode measured (at least 1).
+    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u32).range(1..))]
     pub frames: u32,
     /// Write the results as JSON.
     #[arg(long)]
@@ -213,8 +227,8 @@ pub struct ViewArgs {
     pub present_mode: ash::vk::PresentModeKHR,
     #[command(flatten)]
     pub frame: FrameArgs,
-    /// Exit after this many frames (for scripted runs).
-    #[arg(long)]
+    /// Exit after this many frames (for scripted runs; at least 1).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     pub frames: Option<u64>,
     /// Write the last frame to this PNG on exit (without the overlay if --no-overlay).
     #[arg(long)]
@@ -225,6 +239,10 @@ pub struct ViewArgs {
     /// Resize and minimise the window during a --frames run, as a test of recreation.
     #[arg(long)]
     pub exercise: bool,
+    /// A soak run: resize every few frames, switch modes and backends, reload the scene,
+    /// and print the process's memory and live Vulkan objects every 500 frames.
+    #[arg(long)]
+    pub soak: bool,
 }
 
 /// The reference's own settings: rays per pixel.

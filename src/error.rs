@@ -11,7 +11,7 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 pub enum Error {
     #[error("cannot load the Vulkan library: {0}")]
     Loader(String),
-    #[error("Vulkan call {call} failed: {result}")]
+    #[error("{}", vulkan_message(call, *result))]
     Vulkan { call: &'static str, result: vk::Result },
     #[error("GPU memory allocation failed: {0}")]
     Allocation(#[from] gpu_allocator::AllocationError),
@@ -47,13 +47,94 @@ impl Error {
     }
 }
 
-/// Attaches the name of the Vulkan call to a raw `vk::Result`.
+/// What a failed Vulkan call means to the person who ran the program.
+fn vulkan_message(call: &str, result: vk::Result) -> String {
+    match result {
+        vk::Result::ERROR_DEVICE_LOST => format!(
+            "the GPU was lost during {call} (VK_ERROR_DEVICE_LOST): its driver reset it after a fault or a hang, so this run cannot go on"
+        ),
+        vk::Result::ERROR_OUT_OF_DEVICE_MEMORY => {
+            format!("the GPU ran out of memory in {call} (VK_ERROR_OUT_OF_DEVICE_MEMORY); a smaller --size needs less")
+        }
+        vk::Result::ERROR_OUT_OF_HOST_MEMORY => format!("the driver ran out of memory in {call} (VK_ERROR_OUT_OF_HOST_MEMORY)"),
+        vk::Result::TIMEOUT => format!("the GPU did not finish its work within {call}'s time limit: it seems to have hung"),
+        other => format!("Vulkan call {call} failed: {other}"),
+    }
+}
+
+/// Attaches the name of the Vulkan call to a raw `vk::Result`. Every checked Vulkan result
+/// passes through here, which is also where the tests inject failures (`inject`).
 pub trait VkContext<T> {
     fn vk(self, call: &'static str) -> Result<T>;
 }
 
 impl<T> VkContext<T> for std::result::Result<T, vk::Result> {
     fn vk(self, call: &'static str) -> Result<T> {
-        self.map_err(|result| Error::Vulkan { call, result })
+        let result = match inject::failure() {
+            Some(injected) => Err(injected),
+            None => self,
+        };
+        result.map_err(|result| {
+            let e = Error::Vulkan { call, result };
+            if result == vk::Result::ERROR_DEVICE_LOST {
+                let _ = DEVICE_LOST.set(e.to_string());
+            }
+            e
+        })
+    }
+}
+
+/// The first device loss of the process, whatever returned it, and the first error met
+/// while tearing down, where no error can be returned: either still fails the run
+/// (`unreported_failure`).
+static DEVICE_LOST: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+static TEARDOWN: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+
+/// What went wrong that no caller was told: a device loss, or a failure while tearing down.
+pub fn unreported_failure() -> Option<&'static str> {
+    DEVICE_LOST.get().or(TEARDOWN.get()).map(String::as_str)
+}
+
+/// Keeps an error met while tearing down, where it cannot be returned, for the binary to
+/// report once (`unreported_failure`).
+pub fn log_teardown(what: &str, e: &Error) {
+    log::debug!("{what}: {e}");
+    let _ = TEARDOWN.set(e.to_string());
+}
+
+/// Failures a driver will not produce on demand, made on demand: with
+/// `DSSAO_FAIL_VULKAN_CALL=N:device-lost` (or `N:out-of-memory`) the N-th checked Vulkan call
+/// of the process fails so, once, whatever the driver said; `N:panic` panics there instead
+/// (a stand-in for a bug, to test what the binary does with one).
+mod inject {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    use std::sync::OnceLock;
+
+    use ash::vk;
+
+    static CALLS: AtomicU64 = AtomicU64::new(0);
+
+    fn plan() -> Option<(u64, vk::Result)> {
+        static PLAN: OnceLock<Option<(u64, vk::Result)>> = OnceLock::new();
+        *PLAN.get_or_init(|| {
+            let value = std::env::var("DSSAO_FAIL_VULKAN_CALL").ok()?;
+            let (n, kind) = value.split_once(':')?;
+            let result = match kind {
+                "device-lost" => vk::Result::ERROR_DEVICE_LOST,
+                "out-of-memory" => vk::Result::ERROR_OUT_OF_DEVICE_MEMORY,
+                "panic" => vk::Result::ERROR_UNKNOWN,
+                _ => return None,
+            };
+            Some((n.parse().ok()?, result))
+        })
+    }
+
+    pub fn failure() -> Option<vk::Result> {
+        let (n, result) = plan()?;
+        let now = CALLS.fetch_add(1, Ordering::Relaxed) + 1 == n;
+        if now && result == vk::Result::ERROR_UNKNOWN {
+            panic!("a panic injected by DSSAO_FAIL_VULKAN_CALL");
+        }
+        now.then_some(result)
     }
 }

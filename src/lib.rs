@@ -53,6 +53,7 @@
 pub mod bench;
 pub mod cli;
 pub mod error;
+pub mod output;
 pub mod quality;
 pub mod scene;
 pub mod shaders;

@@ -10,7 +10,7 @@ use deinterleaved_ssao::ssao::compare::agreement;
 use deinterleaved_ssao::ssao::params::parse_size;
 use deinterleaved_ssao::ssao::{Renderer, RendererOptions, Show};
 use deinterleaved_ssao::vk::{readback, Gpu, GpuOptions};
-use deinterleaved_ssao::{quality, scene, viewer};
+use deinterleaved_ssao::{output, quality, scene, viewer};
 
 #[derive(Parser)]
 #[command(version, about = "Deinterleaved texturing for cache-efficient SSAO, on Vulkan")]
@@ -64,6 +64,18 @@ struct RenderArgs {
 }
 
 fn main() -> ExitCode {
+    // A bug must still end in one line and a failure, not a backtrace: say what and where,
+    // and ask for a report.
+    std::panic::set_hook(Box::new(|info| {
+        let message = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_default();
+        let place = info.location().map(|l| format!(" at {}:{}", l.file(), l.line())).unwrap_or_default();
+        eprintln!("error: internal error: {message}{place}; please report it with the command that led to it");
+    }));
     let cli = Cli::parse();
     let level = match cli.verbose {
         0 => "warn",
@@ -71,12 +83,14 @@ fn main() -> ExitCode {
         _ => "debug",
     };
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or(level)).format_timestamp(None).init();
-    match run(&cli) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
+    match std::panic::catch_unwind(|| run(&cli)) {
+        Ok(Ok(())) => ExitCode::SUCCESS,
+        Ok(Err(e)) => {
             eprintln!("error: {e:#}");
             ExitCode::FAILURE
         }
+        // The hook has said what happened.
+        Err(_) => ExitCode::from(101),
     }
 }
 
@@ -103,6 +117,7 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
         Command::Render(args) => with_gpu(cli, |gpu| render(gpu, args, &renderer_options(cli))),
         Command::Truth(args) => truth(args),
         Command::Quality(args) => {
+            output::check_png(&args.panel, "--panel")?;
             let scene = args.scene.load()?;
             let camera = args.scene.camera(&scene)?;
             let request = quality::QualityRequest {
@@ -123,9 +138,7 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
             let event_loop = viewer::new_event_loop()?;
             let mut options = gpu_options(cli);
             options.surface_extensions = viewer::surface_extensions(&event_loop)?;
-            with_gpu_options(&options, |gpu| {
-                viewer::run(gpu, event_loop, &scene, args, &renderer_options(cli)).map_err(anyhow::Error::from)
-            })
+            with_gpu_options(&options, |gpu| viewer::run(gpu, event_loop, scene, args, &renderer_options(cli)).map_err(anyhow::Error::from))
         }
         Command::Bench(args) => {
             let scene = args.scene.load()?;
@@ -149,6 +162,9 @@ fn with_gpu_options(options: &GpuOptions, f: impl FnOnce(&Arc<Gpu>) -> anyhow::R
     let result = f(&gpu);
     drop(gpu);
     result?;
+    if let Some(failure) = deinterleaved_ssao::error::unreported_failure() {
+        bail!("{failure}");
+    }
     let count = messages.count();
     if count > 0 {
         bail!("{count} validation message(s); see the log above");
@@ -157,6 +173,7 @@ fn with_gpu_options(options: &GpuOptions, f: impl FnOnce(&Arc<Gpu>) -> anyhow::R
 }
 
 fn render(gpu: &Arc<Gpu>, args: &RenderArgs, options: &RendererOptions) -> anyhow::Result<()> {
+    output::check_png(&args.output, "--output")?;
     let params = args.frame.validated()?;
     let scene = args.scene.load()?;
     let camera = args.scene.camera(&scene)?;
@@ -197,12 +214,12 @@ fn truth(args: &deinterleaved_ssao::cli::TruthArgs) -> anyhow::Result<()> {
     let pixels: Vec<u16> = t.ao.iter().map(|&v| (v.clamp(0.0, 1.0) * 65535.0).round() as u16).collect();
     let png = with(".png");
     let img = image::ImageBuffer::<image::Luma<u16>, _>::from_raw(width, height, pixels).context("image size mismatch")?;
-    img.save(&png).with_context(|| format!("cannot write {}", png.display()))?;
+    output::save_png(&img, &png)?;
     let raw: Vec<f32> = t.ao.iter().zip(&t.view_z).map(|(&a, z)| if z.is_nan() { f32::NAN } else { a }).collect();
     let f32_path = with(".f32");
-    std::fs::write(&f32_path, bytemuck::cast_slice::<f32, u8>(&raw)).with_context(|| format!("cannot write {}", f32_path.display()))?;
+    output::write(&f32_path, bytemuck::cast_slice::<f32, u8>(&raw))?;
     let json = with(".json");
-    std::fs::write(&json, serde_json::to_string_pretty(&t)? + "\n").with_context(|| format!("cannot write {}", json.display()))?;
+    output::write(&json, (serde_json::to_string_pretty(&t)? + "\n").as_bytes())?;
     println!(
         "wrote {}, {} and {} ({width}x{height}, {} rays per pixel, {:.1} M rays/s with {} threads)",
         png.display(),
@@ -232,5 +249,5 @@ fn depth_to_grey(z: &[f32], far: f32) -> Vec<u8> {
 
 fn write_png(path: &Path, width: u32, height: u32, rgba: Vec<u8>) -> anyhow::Result<()> {
     let img = image::RgbaImage::from_raw(width, height, rgba).context("image size mismatch")?;
-    img.save(path).with_context(|| format!("cannot write {}", path.display()))
+    Ok(output::save_png(&img, path)?)
 }

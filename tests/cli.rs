@@ -176,3 +176,46 @@ fn quality_and_truth_write_their_files_under_validation() {
     assert_eq!(image::open(format!("{prefix}.png")).map(|i| i.color()).ok(), Some(image::ColorType::L16));
     assert_clear_error(&["truth", "--spp", "0"], &env, "spp");
 }
+
+/// A failure at any checked Vulkan call of a render (made there by DSSAO_FAIL_VULKAN_CALL)
+/// ends the run with one line and a non-zero exit: no panic, no hang, no second message.
+#[test]
+fn a_lost_or_full_gpu_at_any_call_is_one_clear_error() {
+    let png = tmp("lost.png");
+    let render = |plan: &str| run(&["render", "--size", "64x36", "--output", &png], &[("DSSAO_FAIL_VULKAN_CALL", plan)]);
+    let mut failed = 0;
+    for n in (1..400).step_by(7).chain(330..360) {
+        for (kind, needle) in [("device-lost", "the GPU was lost"), ("out-of-memory", "ran out of memory")] {
+            let out = render(&format!("{n}:{kind}"));
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            if out.status.success() {
+                // Past the render's last call: nothing failed.
+                assert!(stderr.trim().is_empty(), "call {n} {kind}: {stderr}");
+                continue;
+            }
+            failed += 1;
+            assert_eq!(stderr.lines().count(), 1, "call {n} {kind}: one line expected, got {stderr:?}");
+            assert!(stderr.starts_with("error: ") && stderr.contains(needle), "call {n} {kind}: {stderr:?}");
+        }
+    }
+    assert!(failed > 80, "only {failed} injected failures hit a call");
+    let out = render("40:panic");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "an injected panic must fail the run");
+    assert!(stderr.starts_with("error: internal error:") && stderr.contains("please report"), "{stderr:?}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr:?}");
+}
+
+#[test]
+fn impossible_requests_are_refused_before_anything_runs() {
+    let jpg = tmp("refused.jpg");
+    let _ = std::fs::remove_file(&jpg);
+    assert_clear_error(&["render", "--output", &jpg], &[], "only PNG");
+    assert!(!Path::new(&jpg).exists(), "a refused write leaves no file");
+    assert_clear_error(&["render", "--size", "16384x16384", "--output", &tmp("huge.png")], &[], "GiB of GPU memory");
+    assert_clear_error(&["render", "--eye", "1e7,0,0", "--output", &tmp("far.png")], &[], "beyond the far plane");
+    assert_clear_error(&["render", "--eye", "0,2,30", "--target", "0,2,60", "--output", &tmp("behind.png")], &[], "behind the camera");
+    assert_clear_error(&["bench", "--frames", "0"], &[], "--frames");
+    let out = run(&["render", "--output", &tmp("missing-dir/x.png")], &[]);
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("cannot write"));
+}

@@ -5,7 +5,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use deinterleaved_ssao::scene::{self, generate};
+use deinterleaved_ssao::scene::{self, generate, LoadOptions};
 use deinterleaved_ssao::Error;
 use glam::Vec3;
 use serde_json::{json, Value};
@@ -130,12 +130,38 @@ fn loads_the_shared_scenes() {
     }
 }
 
-/// Changes a copy of the default scene; false drops its .bin file.
+/// Loads `path` (which must load) and returns its warnings.
+fn load_warnings(path: &Path, options: &LoadOptions) -> (scene::Scene, Vec<String>) {
+    match scene::load_with(path, options) {
+        Ok(l) => (l.scene, l.warnings),
+        Err(e) => panic!("{} should load: {e}", path.display()),
+    }
+}
+
+/// An edit of a copy of the default scene's JSON and binary; false: write no binary.
 type Edit = dyn Fn(&mut Value, &mut Vec<u8>) -> bool;
+
+fn edited(dir: &Path, name: &str, edit: &Edit) -> PathBuf {
+    let (gltf, bin) = generate::colonnade();
+    let case_dir = dir.join(name.replace(' ', "-"));
+    std::fs::create_dir_all(&case_dir).expect("dir");
+    let (mut g, mut b) = (gltf, bin);
+    let keep_bin = edit(&mut g, &mut b);
+    write_scene(&case_dir, &g, keep_bin.then_some(&b[..]))
+}
+
+/// Sets the field at JSON `pointer` (its parent must exist).
+fn set(pointer: &'static str, value: Value) -> Box<Edit> {
+    Box::new(move |g, _| {
+        let (parent, key) = pointer.rsplit_once('/').expect("a pointer");
+        let object = g.pointer_mut(parent).and_then(Value::as_object_mut).unwrap_or_else(|| panic!("{parent} is an object"));
+        object.insert(key.to_string(), value.clone());
+        true
+    })
+}
 
 #[test]
 fn bad_scenes_give_one_clear_error() {
-    let (gltf, bin) = generate::colonnade();
     let dir = tmp_dir("bad");
 
     let missing = dir.join("no-such-scene.gltf");
@@ -145,31 +171,9 @@ fn bad_scenes_give_one_clear_error() {
     std::fs::write(&garbage, b"\x00\xffthis is not a scene\x13\x37").expect("write");
     assert!(load_error(&garbage).contains("not a glTF"));
 
+    let big: u64 = 1 << 40;
     let cases: Vec<(&str, Box<Edit>, &str)> = vec![
-        (
-            "lines",
-            Box::new(|g, _| {
-                g["meshes"][0]["primitives"][0]["mode"] = json!(1);
-                true
-            }),
-            "Lines",
-        ),
-        (
-            "points",
-            Box::new(|g, _| {
-                g["meshes"][0]["primitives"][0]["mode"] = json!(0);
-                true
-            }),
-            "Points",
-        ),
-        (
-            "no position",
-            Box::new(|g, _| {
-                g["meshes"][0]["primitives"][0]["attributes"].as_object_mut().expect("attributes").remove("POSITION");
-                true
-            }),
-            "POSITION",
-        ),
+        ("only lines", set("/meshes/0/primitives/0/mode", json!(1)), "no triangles"),
         (
             "truncated buffer",
             Box::new(|_, b| {
@@ -178,7 +182,7 @@ fn bad_scenes_give_one_clear_error() {
             }),
             "buffer",
         ),
-        ("missing buffer", Box::new(|_, _| false), "buffer"),
+        ("missing buffer", Box::new(|_, _| false), "missing"),
         (
             "required extension",
             Box::new(|g, _| {
@@ -206,15 +210,146 @@ fn bad_scenes_give_one_clear_error() {
             }),
             "no scene",
         ),
+        ("stride smaller than the element", set("/bufferViews/0/byteStride", json!(4)), "byteStride 4 is smaller"),
+        ("float indices", set("/accessors/2/componentType", json!(5126)), "must be SCALAR"),
+        ("attribute without accessor", set("/meshes/0/primitives/0/attributes/POSITION", json!(99)), "accessor 99 does not exist"),
+        ("position of the wrong element type", set("/accessors/0/type", json!("VEC2")), "must be VEC3 of FLOAT"),
+        ("position of the wrong component type", set("/accessors/0/componentType", json!(5123)), "must be VEC3 of FLOAT"),
+        ("offset near 2^64", set("/accessors/0/byteOffset", json!(u64::MAX - 100)), "overflow"),
+        ("count near 2^64", set("/accessors/0/count", json!(u64::MAX / 2)), "budget"),
+        ("view past the buffer", set("/bufferViews/2/byteOffset", json!(u64::MAX - 10)), "overflow"),
+        (
+            "huge sparse accessor",
+            Box::new(move |g, _| {
+                let sparse = json!({"count": 1, "indices": {"bufferView": 2, "componentType": 5123}, "values": {"bufferView": 0}});
+                g["accessors"][0] = json!({"componentType": 5126, "type": "VEC3", "count": big, "sparse": sparse});
+                true
+            }),
+            "budget",
+        ),
+        ("huge buffer", set("/buffers/0/byteLength", json!(1u64 << 40)), "more than"),
+        ("percent-encoding that is not UTF-8", set("/buffers/0/uri", json!("%FF%FE.bin")), "UTF-8"),
+        ("absolute buffer path", set("/buffers/0/uri", json!("/dev/zero")), "outside"),
+        ("buffer path up and out", set("/buffers/0/uri", json!("../../colonnade.bin")), "outside"),
+        ("buffer on the web", set("/buffers/0/uri", json!("https://example.com/colonnade.bin")), "https"),
+        (
+            "two nodes children of each other",
+            Box::new(|g, _| {
+                g["nodes"][0]["children"] = json!([1]);
+                g["nodes"][1]["children"] = json!([0]);
+                true
+            }),
+            "reached twice",
+        ),
+        ("a node its own child", set("/nodes/5/children", json!([5])), "reached twice"),
+        (
+            "a hierarchy deeper than the limit",
+            Box::new(|g, _| {
+                let n = g["nodes"].as_array().expect("nodes").len();
+                for i in 0..300 {
+                    g["nodes"].as_array_mut().expect("nodes").push(json!({"children": [n + i + 1]}));
+                }
+                g["nodes"].as_array_mut().expect("nodes").push(json!({"mesh": 0}));
+                g["scenes"][0]["nodes"] = json!([n]);
+                true
+            }),
+            "deeper than",
+        ),
+        ("a transform that is not finite", set("/nodes/0/scale", json!([1e39, 1.0, 1.0])), "not finite"),
     ];
     for (name, edit, needle) in cases {
-        let case_dir = dir.join(name.replace(' ', "-"));
-        std::fs::create_dir_all(&case_dir).expect("dir");
-        let (mut g, mut b) = (gltf.clone(), bin.clone());
-        let keep_bin = edit(&mut g, &mut b);
-        let path = write_scene(&case_dir, &g, keep_bin.then_some(&b[..]));
+        let path = edited(&dir, name, edit.as_ref());
         let message = load_error(&path);
         println!("{name}: {message}");
         assert!(message.contains(needle), "{name}: {message:?} should mention {needle:?}");
+        assert!(!message.contains("root:"), "{name}: no file contents in the message: {message:?}");
     }
+}
+
+#[test]
+fn files_that_are_not_regular_are_refused_without_reading_them() {
+    let dir = tmp_dir("fifo");
+    let fifo = dir.join("scene.gltf");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status().map(|s| s.success()).unwrap_or(false);
+    assert!(made, "mkfifo is needed for this test");
+    assert!(load_error(&fifo).contains("not a regular file"));
+    let bin_fifo: Box<Edit> = Box::new(|_, _| false);
+    let path = edited(&dir, "buffer fifo", bin_fifo.as_ref());
+    let made = std::process::Command::new("mkfifo").arg(path.with_file_name(generate::BIN_NAME)).status().map(|s| s.success());
+    assert!(made.unwrap_or(false));
+    assert!(load_error(&path).contains("not a regular file"));
+}
+
+#[test]
+fn valid_files_with_what_is_not_drawn_load_with_a_warning() {
+    let dir = tmp_dir("warnings");
+    let with_primitive = |extra: Value| -> Box<Edit> {
+        Box::new(move |g, _| {
+            let mut p = g["meshes"][0]["primitives"][0].clone();
+            for (k, v) in extra.as_object().expect("object") {
+                if v.is_null() {
+                    p.as_object_mut().expect("primitive").remove(k);
+                    p["attributes"].as_object_mut().expect("attributes").remove("POSITION");
+                } else {
+                    p[k] = v.clone();
+                }
+            }
+            g["meshes"][0]["primitives"].as_array_mut().expect("primitives").push(p);
+            true
+        })
+    };
+    let harmless = ["KHR_texture_transform", "KHR_materials_unlit", "KHR_lights_punctual"];
+    let cases: Vec<(&str, Box<Edit>, &str)> = vec![
+        ("a lines primitive", with_primitive(json!({"mode": 1})), "Lines"),
+        ("a points primitive", with_primitive(json!({"mode": 0})), "Points"),
+        ("a primitive without positions", with_primitive(json!({"indices": null})), "POSITION"),
+        (
+            "harmless required extensions",
+            Box::new(move |g, _| {
+                g["extensionsUsed"] = json!(harmless);
+                g["extensionsRequired"] = json!(harmless);
+                true
+            }),
+            "KHR_lights_punctual",
+        ),
+        ("a camera with znear 0", set("/cameras/0/perspective/znear", json!(0.0)), "znear 0"),
+        ("a camera with yfov 0", set("/cameras/0/perspective/yfov", json!(0.0)), "camera 0 ignored"),
+        ("a camera with yfov 180 degrees", set("/cameras/0/perspective/yfov", json!(std::f64::consts::PI)), "camera 0 ignored"),
+        ("a camera with yfov 1e30", set("/cameras/0/perspective/yfov", json!(1e30)), "camera 0 ignored"),
+    ];
+    for (name, edit, needle) in cases {
+        let path = edited(&dir, name, edit.as_ref());
+        let (scene, warnings) = load_warnings(&path, &LoadOptions::default());
+        println!("{name}: {warnings:?}");
+        assert!(warnings.iter().any(|w| w.contains(needle)), "{name}: {warnings:?} should mention {needle:?}");
+        assert!(scene.triangle_count() > 0);
+        if name.contains("yfov") {
+            assert!(scene.camera.is_none(), "{name}: the broken camera is not used");
+        }
+        if name.contains("znear") {
+            assert!(scene.camera.is_some_and(|c| c.near > 0.0), "{name}: znear repaired");
+        }
+    }
+}
+
+#[test]
+fn buffer_uris_are_percent_decoded_and_outside_paths_need_a_flag() {
+    let dir = tmp_dir("uris");
+    let spaced: Box<Edit> = Box::new(|g, _| {
+        g["buffers"][0]["uri"] = json!("my%20mesh.bin");
+        true
+    });
+    let path = edited(&dir, "spaced", spaced.as_ref());
+    std::fs::rename(path.with_file_name(generate::BIN_NAME), path.with_file_name("my mesh.bin")).expect("rename");
+    assert!(scene::load(&path).is_ok(), "my%20mesh.bin names \"my mesh.bin\"");
+
+    let up: Box<Edit> = Box::new(|g, _| {
+        g["buffers"][0]["uri"] = json!("../shared.bin");
+        true
+    });
+    let path = edited(&dir, "up", up.as_ref());
+    std::fs::rename(path.with_file_name(generate::BIN_NAME), dir.join("shared.bin")).expect("rename");
+    assert!(load_error(&path).contains("outside"));
+    let open = LoadOptions { allow_outside: true, ..LoadOptions::default() };
+    assert!(scene::load_with(&path, &open).is_ok(), "followed with allow_outside");
 }

@@ -63,7 +63,13 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, opti
         for &radius in &radii {
             progress.set_message(format!("{width}x{height}, radius {radius} m"));
             let params = crate::ssao::AoParams { radius, ..base.clone() };
+            let owners = crate::vk::live::count();
             let samples = measure(&renderer, &params, camera, &variants, args, &progress)?;
+            log::info!(
+                "bench {width}x{height}, radius {radius}: {owners} Vulkan owners before the frames, {} after; resident {} KiB",
+                crate::vk::live::count(),
+                crate::vk::live::resident_kib()
+            );
             for ((backend, mode), (frames, memory)) in samples {
                 results.push(RunResult::new((width, height), radius, (backend, mode), memory, &frames));
             }

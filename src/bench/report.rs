@@ -278,7 +278,7 @@ impl Report {
 }
 
 fn write(path: &Path, text: String) -> Result<()> {
-    std::fs::write(path, text).map_err(|source| Error::Io { context: format!("cannot write {}", path.display()), source })
+    crate::output::write(path, text.as_bytes())
 }
 
 /// The per-pass table of `runs` (one column each), then its summary rows.

@@ -160,7 +160,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, request: &QualityReque
     if let Some(path) = &request.json {
         let text = serde_json::to_string_pretty(&report)
             .map_err(|e| Error::Io { context: format!("cannot write {}", path.display()), source: e.into() })?;
-        std::fs::write(path, text + "\n").map_err(|source| Error::Io { context: format!("cannot write {}", path.display()), source })?;
+        crate::output::write(path, (text + "\n").as_bytes())?;
         println!("wrote {}", path.display());
     }
     if let Some(path) = &request.panel {

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use image::{Rgb, RgbImage};
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 
 /// The error that saturates the colour scale.
 pub const ERROR_SCALE: f32 = 0.25;
@@ -78,5 +78,5 @@ pub fn write(path: &Path, (width, height): (u32, u32), covered: &[bool], columns
             }
         }
     }
-    img.save(path).map_err(|e| Error::Image { path: path.to_path_buf(), message: e.to_string() })
+    crate::output::save_png(&img, path)
 }

@@ -42,6 +42,25 @@ impl Camera {
         ((r * 1e-3).max(1e-4), (r * 100.0).min(60000.0))
     }
 
+    /// Whether the box `min`..`max` lies at least partly inside the view's depth range and
+    /// in front of it; why not otherwise.
+    pub fn sees(&self, min: Vec3, max: Vec3) -> Result<(), String> {
+        let nearest = self.eye.clamp(min, max);
+        let distance = (nearest - self.eye).length();
+        if !distance.is_finite() || distance > self.far {
+            return Err(format!("the scene is {distance} units away, beyond the far plane at {}", self.far));
+        }
+        let forward = self.forward.normalize_or_zero();
+        let ahead = (0..8)
+            .map(|i| Vec3::new([min.x, max.x][i & 1], [min.y, max.y][i >> 1 & 1], [min.z, max.z][i >> 2]))
+            .map(|corner| (corner - self.eye).dot(forward))
+            .fold(f32::MIN, f32::max);
+        if ahead < self.near {
+            return Err("the scene is behind the camera".into());
+        }
+        Ok(())
+    }
+
     pub fn view(&self) -> Mat4 {
         Mat4::look_to_rh(self.eye, self.forward, self.up)
     }

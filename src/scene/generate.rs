@@ -187,8 +187,8 @@ pub fn write(dir: &Path) -> Result<PathBuf> {
     let (gltf, bin) = colonnade();
     let path = dir.join(FILE_NAME);
     let text = serde_json::to_string_pretty(&gltf).map_err(|e| io(format!("cannot write {}", path.display()))(e.into()))? + "\n";
-    std::fs::write(&path, text).map_err(io(format!("cannot write {}", path.display())))?;
+    crate::output::write(&path, text.as_bytes())?;
     let bin_path = dir.join(BIN_NAME);
-    std::fs::write(&bin_path, bin).map_err(io(format!("cannot write {}", bin_path.display())))?;
+    crate::output::write(&bin_path, &bin)?;
     Ok(path)
 }

@@ -1,26 +1,33 @@
-//! glTF 2.0 loading (`.gltf` with external or embedded buffers, `.glb`). Every node of the
-//! default scene is visited with its full transform hierarchy and every triangle
-//! primitive is baked into one world-space vertex and index list with per-draw ranges.
-//! Textures are not decoded: AO needs geometry only.
+//! glTF 2.0 loading (`.gltf` with external or embedded buffers, `.glb`) that validates
+//! before it trusts: the JSON is parsed, then every buffer, view, accessor and node is
+//! checked here (`accessor.rs`, `files.rs`) before anything is read, so a hostile file gets
+//! one clear error, never a panic, a hang, an abort or a read outside the scene's folder.
+//!
+//! Every node of the default scene is visited with its transform hierarchy (a node reached
+//! twice, by a cycle or a second parent, is refused) and every triangle primitive is baked
+//! into one world-space vertex and index list with per-draw ranges. What the renderer does
+//! not draw (lines, points, primitives without positions) is skipped with a warning naming
+//! it. Textures are not decoded: AO needs geometry only.
 
 use std::path::{Path, PathBuf};
 
 use glam::{Mat3, Mat4, Vec3};
+use gltf::json::mesh::{Mode, Semantic};
+use gltf::json::validation::Checked;
+use gltf::json::Root;
 
+use super::accessor::{read_indices, read_vec3};
+use super::files::{parse_uri, read_regular_file, Files, Folder, Source};
 use super::Camera;
 use crate::error::{Error, Result};
 
-/// Required extensions that change nothing about geometry, so they can be ignored.
-const HARMLESS_REQUIRED: &[&str] = &[
-    "KHR_materials_emissive_strength",
-    "KHR_materials_ior",
-    "KHR_materials_specular",
-    "KHR_materials_transmission",
-    "KHR_materials_unlit",
-    "KHR_materials_volume",
-    "KHR_texture_transform",
-    "KHR_lights_punctual",
-];
+/// Required extensions that change nothing about geometry, so a renderer of depth may
+/// ignore them (materials, textures, lights).
+const HARMLESS_REQUIRED_PREFIXES: &[&str] =
+    &["KHR_materials_", "KHR_texture_", "EXT_texture_", "KHR_lights_", "EXT_lights_", "MSFT_texture_"];
+
+/// Nodes deeper than this are refused (a real hierarchy is a few dozen deep).
+pub const MAX_DEPTH: usize = 256;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct DrawRange {
@@ -56,32 +63,73 @@ impl Scene {
     }
 }
 
-pub fn load(path: &Path) -> Result<Scene> {
-    let err = |m: String| Error::scene(path, m);
-    let bytes = std::fs::read(path).map_err(|e| err(format!("cannot read the scene: {e}")))?;
-    let unvalidated = gltf::Gltf::from_slice_without_validation(&bytes).map_err(|e| err(format!("not a glTF 2.0 file: {e}")))?;
-    for ext in unvalidated.document.extensions_required() {
-        let supported = gltf::json::extensions::ENABLED_EXTENSIONS.contains(&ext) || HARMLESS_REQUIRED.contains(&ext);
-        if !supported {
-            return Err(err(format!("requires the glTF extension {ext}, which this renderer does not support")));
-        }
-    }
-    let gltf = gltf::Gltf::from_slice(&bytes).map_err(|e| err(e.to_string()))?;
-    let base = path.parent().unwrap_or(Path::new("."));
-    for buffer in gltf.document.buffers() {
-        if let gltf::buffer::Source::Uri(uri) = buffer.source() {
-            if !uri.starts_with("data:") && !base.join(uri).exists() {
-                return Err(err(format!("its buffer file {uri:?} is missing")));
-            }
-        }
-    }
-    let buffers =
-        gltf::import_buffers(&gltf.document, Some(base), gltf.blob.clone()).map_err(|e| err(format!("cannot load its buffers: {e}")))?;
+/// How much a scene may hold, and where its files may be.
+#[derive(Clone, Copy, Debug)]
+pub struct LoadOptions {
+    /// Follow buffer URIs out of the scene's folder (absolute paths, `..`).
+    pub allow_outside: bool,
+    /// Bytes of the scene file and all its buffers together.
+    pub max_bytes: u64,
+    pub max_triangles: u64,
+}
 
-    let document = &gltf.document;
-    let scene = document.default_scene().or_else(|| document.scenes().next()).ok_or_else(|| err("has no scene".into()))?;
+impl Default for LoadOptions {
+    fn default() -> Self {
+        LoadOptions { allow_outside: false, max_bytes: 2 << 30, max_triangles: 50_000_000 }
+    }
+}
+
+/// A loaded scene and what was skipped on the way.
+pub struct Loaded {
+    pub scene: Scene,
+    pub warnings: Vec<String>,
+}
+
+pub fn load(path: &Path) -> Result<Scene> {
+    load_with(path, &LoadOptions::default()).map(|l| l.scene)
+}
+
+/// Loads `path`, logging a warning for everything skipped.
+pub fn load_with(path: &Path, options: &LoadOptions) -> Result<Loaded> {
+    let err = |m: String| Error::scene(path, m);
+    let len = std::fs::metadata(path).map_err(|e| err(format!("cannot read the scene: {e}")))?.len();
+    if len > options.max_bytes {
+        return Err(err(format!("is {len} bytes, more than the {} a scene may have", options.max_bytes)));
+    }
+    let bytes = read_regular_file(path, len).map_err(|m| err(format!("cannot read the scene: {m}")))?;
+    let folder = Folder { base: path.parent().unwrap_or(Path::new(".")).to_path_buf(), allow_outside: options.allow_outside };
+    let loaded = parse(&bytes, &folder, options).map_err(err)?;
+    let mut scene = loaded.scene;
+    scene.path = path.to_path_buf();
+    for w in &loaded.warnings {
+        log::warn!("{}: {w}", path.display());
+    }
+    log::info!(
+        "{}: {} triangles, {} draws, bounds {:?}..{:?}",
+        path.display(),
+        scene.triangle_count(),
+        scene.draws.len(),
+        scene.min,
+        scene.max
+    );
+    Ok(Loaded { scene, warnings: loaded.warnings })
+}
+
+/// Loads a scene from its bytes, its external buffers from `files`.
+pub fn parse(bytes: &[u8], files: &dyn Files, options: &LoadOptions) -> Result<Loaded, String> {
+    let gltf = gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| format!("not a glTF 2.0 file: {e}"))?;
+    let blob = gltf.blob;
+    let root = gltf.document.into_json();
+    let mut warnings = Vec::new();
+    for ext in &root.extensions_required {
+        if !HARMLESS_REQUIRED_PREFIXES.iter().any(|p| ext.starts_with(p)) {
+            return Err(format!("requires the glTF extension {ext}, which this renderer does not support"));
+        }
+        warnings.push(format!("required extension {ext} ignored: it does not change geometry"));
+    }
+    let buffers = load_buffers(&root, blob, files, options.max_bytes.saturating_sub(bytes.len() as u64))?;
     let mut out = Scene {
-        path: path.to_path_buf(),
+        path: PathBuf::new(),
         positions: Vec::new(),
         normals: Vec::new(),
         indices: Vec::new(),
@@ -90,83 +138,152 @@ pub fn load(path: &Path) -> Result<Scene> {
         max: Vec3::splat(f32::MIN),
         camera: None,
     };
+    let scene_index = root.scene.map_or(0, |s| s.value());
+    let scene = root.scenes.get(scene_index).ok_or("has no scene")?;
     let mut cameras = Vec::new();
-    let mut stack: Vec<(gltf::Node, Mat4)> = scene.nodes().map(|n| (n, Mat4::IDENTITY)).collect();
-    while let Some((node, parent)) = stack.pop() {
-        let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
-        if let Some(mesh) = node.mesh() {
-            for primitive in mesh.primitives() {
-                add_primitive(&mut out, &primitive, &buffers, world).map_err(|m| {
-                    err(format!("mesh {} ({:?}), primitive {}: {m}", mesh.index(), mesh.name().unwrap_or(""), primitive.index()))
-                })?;
+    let mut visited = vec![false; root.nodes.len()];
+    let mut stack: Vec<(usize, Mat4, usize)> = scene.nodes.iter().map(|n| (n.value(), Mat4::IDENTITY, 0)).collect();
+    let budget = Budget { triangles: options.max_triangles, elements: options.max_bytes / 12 };
+    while let Some((index, parent, depth)) = stack.pop() {
+        let node = root.nodes.get(index).ok_or_else(|| format!("node {index} does not exist"))?;
+        if std::mem::replace(&mut visited[index], true) {
+            return Err(format!("node {index} is reached twice (a cycle, or a node with two parents)"));
+        }
+        if depth >= MAX_DEPTH {
+            return Err(format!("its node hierarchy is deeper than {MAX_DEPTH}"));
+        }
+        let world = parent * node_transform(node).ok_or_else(|| format!("node {index}'s transform is not finite"))?;
+        if let Some(mesh) = node.mesh {
+            let m =
+                root.meshes.get(mesh.value()).ok_or_else(|| format!("node {index} names mesh {}, which does not exist", mesh.value()))?;
+            for (p, primitive) in m.primitives.iter().enumerate() {
+                let what = format!("mesh {} ({:?}), primitive {p}", mesh.value(), m.name.as_deref().unwrap_or(""));
+                let added = add_primitive(&mut out, &root, &buffers, primitive, world, &budget).map_err(|e| format!("{what}: {e}"))?;
+                if let Some(skipped) = added {
+                    warnings.push(format!("{what} skipped: {skipped}"));
+                }
             }
         }
-        if let Some(camera) = node.camera() {
-            if let gltf::camera::Projection::Perspective(p) = camera.projection() {
-                cameras.push((world, p.yfov().to_degrees(), p.znear()));
-            }
+        if let Some(c) = node.camera {
+            cameras.push((c.value(), world));
         }
-        stack.extend(node.children().map(|c| (c, world)));
+        for child in node.children.iter().flatten() {
+            stack.push((child.value(), world, depth + 1));
+        }
     }
     if out.indices.is_empty() {
-        return Err(err("has no triangles to draw".into()));
+        return Err("has no triangles to draw".into());
     }
     let radius = out.radius();
-    out.camera = cameras.first().map(|&(world, fov_y_deg, znear)| {
-        let (_, far) = Camera::planes(radius);
-        Camera {
-            eye: world.transform_point3(Vec3::ZERO),
-            forward: world.transform_vector3(Vec3::NEG_Z).normalize_or(Vec3::NEG_Z),
-            up: world.transform_vector3(Vec3::Y).normalize_or(Vec3::Y),
-            fov_y_deg,
-            near: znear,
-            far,
+    for (c, world) in cameras {
+        match camera(&root, c, world, radius) {
+            Ok((camera, notes)) => {
+                warnings.extend(notes);
+                out.camera = Some(camera);
+                break;
+            }
+            Err(why) => warnings.push(format!("camera {c} ignored: {why}")),
         }
-    });
-    log::info!("{}: {} triangles, {} draws, bounds {:?}..{:?}", path.display(), out.triangle_count(), out.draws.len(), out.min, out.max);
-    Ok(out)
+    }
+    Ok(Loaded { scene: out, warnings })
 }
 
-fn add_primitive(out: &mut Scene, primitive: &gltf::Primitive, buffers: &[gltf::buffer::Data], world: Mat4) -> Result<(), String> {
-    use gltf::mesh::Mode;
-    let mode = primitive.mode();
-    if matches!(mode, Mode::Points | Mode::Lines | Mode::LineLoop | Mode::LineStrip) {
-        return Err(format!("its mode is {mode:?}; only triangles can be drawn"));
+struct Budget {
+    triangles: u64,
+    /// Elements one accessor may hold.
+    elements: u64,
+}
+
+/// Every buffer's bytes: the GLB's binary chunk, a data: URI, or a file; no more than
+/// `max_bytes` together.
+fn load_buffers(root: &Root, mut blob: Option<Vec<u8>>, files: &dyn Files, max_bytes: u64) -> Result<Vec<Vec<u8>>, String> {
+    let mut total = 0u64;
+    let mut buffers = Vec::with_capacity(root.buffers.len());
+    for (i, b) in root.buffers.iter().enumerate() {
+        let len = b.byte_length.0;
+        total = total.saturating_add(len);
+        if total > max_bytes {
+            return Err(format!("its buffers hold more than the {max_bytes} bytes a scene may have"));
+        }
+        let mut data = match &b.uri {
+            None => blob.take().ok_or_else(|| format!("buffer {i} has no URI and there is no (unused) GLB binary chunk"))?,
+            Some(uri) => match parse_uri(uri, max_bytes).map_err(|e| format!("buffer {i}: {e}"))? {
+                Source::Data(bytes) => bytes,
+                Source::File(path) => files.read(&path, len).map_err(|e| format!("its buffer file {e}"))?,
+            },
+        };
+        if (data.len() as u64) < len {
+            return Err(format!("buffer {i} has {} bytes, fewer than its byteLength {len}", data.len()));
+        }
+        data.truncate(len as usize);
+        buffers.push(data);
     }
-    let position_accessor = primitive.get(&gltf::Semantic::Positions).ok_or("has no POSITION attribute")?;
-    for (semantic, accessor) in primitive.attributes() {
-        check_accessor(&accessor, buffers).map_err(|m| format!("attribute {semantic:?}: {m}"))?;
-    }
-    if let Some(indices) = primitive.indices() {
-        check_accessor(&indices, buffers).map_err(|m| format!("indices: {m}"))?;
-    }
-    let reader = primitive.reader(|b| buffers.get(b.index()).map(|d| d.0.as_slice()));
-    let positions: Vec<Vec3> = reader.read_positions().ok_or("cannot read POSITION")?.map(Vec3::from).collect();
-    if positions.len() != position_accessor.count() {
-        return Err("POSITION is shorter than its accessor says".into());
-    }
-    let normal_matrix = Mat3::from_mat4(world).inverse().transpose();
-    let normals: Vec<Option<Vec3>> = match reader.read_normals() {
-        Some(n) => n.map(|n| Some((normal_matrix * Vec3::from(n)).normalize_or_zero())).collect(),
-        None => vec![None; positions.len()],
+    Ok(buffers)
+}
+
+/// A node's local transform (composed by the gltf crate, as glTF defines it), if finite.
+fn node_transform(node: &gltf::json::Node) -> Option<Mat4> {
+    let transform = match node.matrix {
+        Some(matrix) => gltf::scene::Transform::Matrix { matrix: bytemuck::cast(matrix) },
+        None => gltf::scene::Transform::Decomposed {
+            translation: node.translation.unwrap_or([0.0; 3]),
+            rotation: node.rotation.map_or([0.0, 0.0, 0.0, 1.0], |q| q.0),
+            scale: node.scale.unwrap_or([1.0; 3]),
+        },
     };
-    let local: Vec<u32> = match reader.read_indices() {
-        Some(i) => i.into_u32().collect(),
+    let m = Mat4::from_cols_array_2d(&transform.matrix());
+    m.is_finite().then_some(m)
+}
+
+/// Adds a primitive's triangles; `Ok(Some(why))` if it was skipped, an error if it is broken.
+fn add_primitive(
+    out: &mut Scene,
+    root: &Root,
+    buffers: &[Vec<u8>],
+    primitive: &gltf::json::mesh::Primitive,
+    world: Mat4,
+    budget: &Budget,
+) -> Result<Option<String>, String> {
+    let mode = match primitive.mode {
+        Checked::Valid(m) => m,
+        Checked::Invalid => return Ok(Some("its mode is not a glTF primitive mode".into())),
+    };
+    if matches!(mode, Mode::Points | Mode::Lines | Mode::LineLoop | Mode::LineStrip) {
+        return Ok(Some(format!("its mode is {mode:?}; only triangles are drawn")));
+    }
+    let Some(position) = primitive.attributes.get(&Checked::Valid(Semantic::Positions)) else {
+        return Ok(Some("it has no POSITION attribute".into()));
+    };
+    let positions = read_vec3(root, buffers, position.value(), budget.elements).map_err(|e| format!("POSITION: {e}"))?;
+    let normals = match primitive.attributes.get(&Checked::Valid(Semantic::Normals)) {
+        Some(n) => read_vec3(root, buffers, n.value(), budget.elements).map_err(|e| format!("NORMAL: {e}"))?,
+        None => Vec::new(),
+    };
+    if !normals.is_empty() && normals.len() != positions.len() {
+        return Err(format!("NORMAL has {} elements and POSITION {}", normals.len(), positions.len()));
+    }
+    let local = match primitive.indices {
+        Some(i) => read_indices(root, buffers, i.value(), budget.elements).map_err(|e| format!("indices: {e}"))?,
         None => (0..positions.len() as u32).collect(),
     };
     if let Some(bad) = local.iter().find(|&&i| i as usize >= positions.len()) {
         return Err(format!("index {bad} is past its {} vertices", positions.len()));
     }
-    let triangles = match mode {
+    let triangles: Vec<u32> = match mode {
         Mode::TriangleStrip => (2..local.len())
             .flat_map(|i| if i % 2 == 0 { [local[i - 2], local[i - 1], local[i]] } else { [local[i - 1], local[i - 2], local[i]] })
             .collect(),
         Mode::TriangleFan => (2..local.len()).flat_map(|i| [local[0], local[i - 1], local[i]]).collect(),
         _ => local,
     };
+    let whole = triangles.len() / 3 * 3;
+    if (out.indices.len() + whole) as u64 / 3 > budget.triangles {
+        return Err(format!("the scene has more than the {} triangles it may have", budget.triangles));
+    }
+    let normal_matrix = Mat3::from_mat4(world).inverse().transpose();
     let base = out.positions.len() as u32;
     for p in &positions {
-        let w = world.transform_point3(*p);
+        let w = world.transform_point3(Vec3::from(*p));
         if !w.is_finite() {
             return Err("has a position that is not a finite number".into());
         }
@@ -174,30 +291,41 @@ fn add_primitive(out: &mut Scene, primitive: &gltf::Primitive, buffers: &[gltf::
         out.max = out.max.max(w);
         out.positions.push(w);
     }
-    out.normals.extend(normals);
+    if normals.is_empty() {
+        out.normals.resize(out.normals.len() + positions.len(), None);
+    } else {
+        out.normals.extend(normals.iter().map(|n| Some((normal_matrix * Vec3::from(*n)).normalize_or_zero())));
+    }
     let first_index = out.indices.len() as u32;
-    let whole = triangles.len() / 3 * 3;
     out.indices.extend(triangles[..whole].iter().map(|i| i + base));
     if whole > 0 {
         out.draws.push(DrawRange { first_index, index_count: whole as u32 });
     }
-    Ok(())
+    Ok(None)
 }
 
-/// Every byte an accessor reads must lie inside its buffer view and buffer: the reader
-/// itself would index out of bounds otherwise.
-fn check_accessor(accessor: &gltf::Accessor, buffers: &[gltf::buffer::Data]) -> Result<(), String> {
-    let Some(view) = accessor.view() else { return Ok(()) };
-    let element = accessor.size();
-    let stride = view.stride().unwrap_or(element);
-    let count = accessor.count();
-    let needed = if count == 0 { 0 } else { accessor.offset() + stride * (count - 1) + element };
-    if needed > view.length() {
-        return Err(format!("needs {needed} bytes but its buffer view has {}", view.length()));
+/// The glTF camera `index` placed by `world`, with notes on what was repaired; or why it
+/// cannot be used.
+fn camera(root: &Root, index: usize, world: Mat4, scene_radius: f32) -> Result<(Camera, Vec<String>), String> {
+    let c = root.cameras.get(index).ok_or("it does not exist")?;
+    let p = c.perspective.as_ref().ok_or("it is not a perspective camera")?;
+    let fov = p.yfov.to_degrees();
+    if !(fov.is_finite() && (1.0..=170.0).contains(&fov)) {
+        return Err(format!("its yfov {} rad is not between 1 and 170 degrees", p.yfov));
     }
-    let buffer_len = buffers.get(view.buffer().index()).map_or(0, |d| d.0.len());
-    if view.offset() + view.length() > buffer_len {
-        return Err(format!("its buffer view ends at byte {} but the buffer has {buffer_len}", view.offset() + view.length()));
+    let (near, far) = Camera::planes(scene_radius);
+    let mut notes = Vec::new();
+    let near = if p.znear.is_finite() && p.znear > 0.0 && p.znear < far {
+        p.znear
+    } else {
+        notes.push(format!("camera {index}: znear {} is not a positive distance before the far plane; {near} is used", p.znear));
+        near
+    };
+    let eye = world.transform_point3(Vec3::ZERO);
+    let forward = world.transform_vector3(Vec3::NEG_Z).normalize_or(Vec3::NEG_Z);
+    let up = world.transform_vector3(Vec3::Y).normalize_or(Vec3::Y);
+    if !eye.is_finite() || forward.cross(up).length_squared() < 1e-12 {
+        return Err("its placement is degenerate".into());
     }
-    Ok(())
+    Ok((Camera { eye, forward, up, fov_y_deg: fov, near, far }, notes))
 }

@@ -1,12 +1,14 @@
 //! Scenes: glTF loading (every node of the default scene, transforms baked into world
 //! space), the camera, and the generator of the project's own default scene.
 
+mod accessor;
 pub mod camera;
+pub mod files;
 pub mod generate;
 pub mod load;
 
 pub use camera::Camera;
-pub use load::{load, DrawRange, Scene};
+pub use load::{load, load_with, DrawRange, LoadOptions, Loaded, Scene};
 
 /// The project's default scene, relative to the crate root.
 pub const DEFAULT_SCENE: &str = "scenes/colonnade.gltf";

@@ -99,6 +99,7 @@ struct Passes {
 /// Owns the passes and targets for one scene and size. Fields drop in declaration order:
 /// everything that uses the device goes before the `Gpu` reference.
 pub struct Renderer {
+    options: RendererOptions,
     passes: Passes,
     /// The randomized jitter table, drawn once, and as a texture.
     jitter: JitterTable,
@@ -167,7 +168,16 @@ impl Renderer {
             composite: composite::CompositePass::new(&b, options.output_format)?,
             layered,
         };
-        Ok(Renderer { passes, jitter, jitter_texture, targets, pool, gpu: gpu.clone() })
+        Ok(Renderer { options: *options, passes, jitter, jitter_texture, targets, pool, gpu: gpu.clone() })
+    }
+
+    /// The format the last pass writes.
+    pub fn output_format(&self) -> vk::Format {
+        self.options.output_format
+    }
+
+    pub fn workgroup(&self) -> (u32, u32) {
+        self.options.workgroup
     }
 
     pub fn width(&self) -> u32 {
@@ -385,7 +395,7 @@ impl Drop for Renderer {
     fn drop(&mut self) {
         // Owned objects may still be in use by the last submitted frame.
         if let Err(e) = self.gpu.wait_idle() {
-            log::error!("{e}");
+            crate::error::log_teardown("waiting before the renderer goes", &e);
         }
     }
 }

@@ -22,72 +22,128 @@ pub const JITTER_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 pub const MIP_LEVELS: u32 = 6;
 
 /// The layer arrays of one interleave factor.
-pub struct LayerTargets {
+pub struct LayerTargets<I = Image> {
     pub interleave: Interleave,
     /// View depth, deinterleaved.
-    pub z: Image,
+    pub z: I,
     /// The fused compute schedule's normals, deinterleaved like the depth.
-    pub normals: Image,
-    pub ao: Image,
+    pub normals: I,
+    pub ao: I,
 }
 
-pub struct Targets {
+/// Every image of a frame: `Targets<ImageDesc>` is the plan (what `memory_estimate` sums),
+/// `Targets<Image>` the images made from it.
+pub struct Targets<I = Image> {
     pub width: u32,
     pub height: u32,
-    pub depth: Image,
-    pub view_z: Image,
+    pub depth: I,
+    pub view_z: I,
     /// The mixed-resolution mode's taps: view depth at half resolution (mip level 1's size).
-    pub half_z: Image,
+    pub half_z: I,
     /// The mip mode's taps: view depth and its SAO mip chain.
-    pub z_mips: Image,
-    pub normals: Image,
+    pub z_mips: I,
+    pub normals: I,
     /// One set per interleave factor, in `Interleave::all()` order.
-    pub layers: Vec<LayerTargets>,
+    pub layers: Vec<LayerTargets<I>>,
     /// AO results: `ao[0]` is the frame's result, `ao[1]` the compared mode's in a diff.
-    pub ao: [Image; 2],
-    pub ao_tmp: Image,
-    pub output: Image,
+    pub ao: [I; 2],
+    pub ao_tmp: I,
+    pub output: I,
 }
 
-impl Targets {
-    /// Targets for `width` x `height` with layer arrays for each of `interleaves`.
-    pub fn new(gpu: &Arc<Gpu>, width: u32, height: u32, interleaves: &[Interleave]) -> Result<Targets> {
-        check_size(gpu, width, height)?;
+impl Targets<ImageDesc> {
+    /// The images for `width` x `height` with layer arrays for each of `interleaves`;
+    /// `storage`: whether compute passes write them.
+    pub fn plan(width: u32, height: u32, interleaves: &[Interleave], storage: bool) -> Targets<ImageDesc> {
         use vk::ImageUsageFlags as U;
-        let storage = if gpu.storage_unsupported.is_none() { U::STORAGE } else { U::empty() };
+        let storage = if storage { U::STORAGE } else { U::empty() };
         let color = U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_SRC | U::TRANSFER_DST | storage;
-        let full = |name: &str, format| Image::new(gpu, ImageDesc::new(name, format, width, height, color));
+        let full = |name: &str, format| ImageDesc::new(name, format, width, height, color);
         let layers = interleaves
             .iter()
             .map(|&il| {
                 let (lw, lh) = il.layer_size(width, height);
-                let array = |name: &str, format| {
-                    Image::new(gpu, ImageDesc::new(&format!("{name} {il}"), format, lw, lh, color).layers(il.layers()))
-                };
-                Ok(LayerTargets {
+                let array = |name: &str, format| ImageDesc::new(&format!("{name} {il}"), format, lw, lh, color).layers(il.layers());
+                LayerTargets {
                     interleave: il,
-                    z: array("deinterleaved z", LAYER_Z_FORMAT)?,
-                    normals: array("deinterleaved normals", NORMAL_FORMAT)?,
-                    ao: array("deinterleaved ao", LAYER_AO_FORMAT)?,
-                })
+                    z: array("deinterleaved z", LAYER_Z_FORMAT),
+                    normals: array("deinterleaved normals", NORMAL_FORMAT),
+                    ao: array("deinterleaved ao", LAYER_AO_FORMAT),
+                }
             })
-            .collect::<Result<Vec<_>>>()?;
-        Ok(Targets {
+            .collect();
+        Targets {
             width,
             height,
-            depth: Image::new(
-                gpu,
-                ImageDesc::new("depth", DEPTH_FORMAT, width, height, U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED | U::TRANSFER_SRC),
-            )?,
-            view_z: full("view z", VIEW_Z_FORMAT)?,
-            half_z: Image::new(gpu, ImageDesc::new("half-res z", VIEW_Z_FORMAT, (width / 2).max(1), (height / 2).max(1), color))?,
-            z_mips: Image::new(gpu, ImageDesc::new("z mips", VIEW_Z_FORMAT, width, height, color).levels(MIP_LEVELS))?,
-            normals: full("normals", NORMAL_FORMAT)?,
+            depth: ImageDesc::new("depth", DEPTH_FORMAT, width, height, U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED | U::TRANSFER_SRC),
+            view_z: full("view z", VIEW_Z_FORMAT),
+            half_z: ImageDesc::new("half-res z", VIEW_Z_FORMAT, (width / 2).max(1), (height / 2).max(1), color),
+            z_mips: full("z mips", VIEW_Z_FORMAT).levels(MIP_LEVELS),
+            normals: full("normals", NORMAL_FORMAT),
             layers,
-            ao: [full("ao", AO_Z_FORMAT)?, full("ao (compared mode)", AO_Z_FORMAT)?],
-            ao_tmp: full("ao blur tmp", AO_Z_FORMAT)?,
-            output: Image::new(gpu, ImageDesc::new("output", OUTPUT_FORMAT, width, height, color))?,
+            ao: [full("ao", AO_Z_FORMAT), full("ao (compared mode)", AO_Z_FORMAT)],
+            ao_tmp: full("ao blur tmp", AO_Z_FORMAT),
+            output: full("output", OUTPUT_FORMAT),
+        }
+    }
+
+    /// Bytes the images take, before the device's alignment and padding.
+    pub fn memory_estimate(&self) -> u64 {
+        self.all().map(ImageDesc::bytes).sum()
+    }
+}
+
+impl<I> Targets<I> {
+    fn all(&self) -> impl Iterator<Item = &I> {
+        [&self.depth, &self.view_z, &self.half_z, &self.z_mips, &self.normals, &self.ao[0], &self.ao[1], &self.ao_tmp, &self.output]
+            .into_iter()
+            .chain(self.layers.iter().flat_map(|l| [&l.z, &l.normals, &l.ao]))
+    }
+
+    fn map<J>(self, mut f: impl FnMut(I) -> Result<J>) -> Result<Targets<J>> {
+        let layers = self
+            .layers
+            .into_iter()
+            .map(|l| Ok(LayerTargets { interleave: l.interleave, z: f(l.z)?, normals: f(l.normals)?, ao: f(l.ao)? }))
+            .collect::<Result<Vec<_>>>()?;
+        let [a0, a1] = self.ao;
+        Ok(Targets {
+            width: self.width,
+            height: self.height,
+            depth: f(self.depth)?,
+            view_z: f(self.view_z)?,
+            half_z: f(self.half_z)?,
+            z_mips: f(self.z_mips)?,
+            normals: f(self.normals)?,
+            layers,
+            ao: [f(a0)?, f(a1)?],
+            ao_tmp: f(self.ao_tmp)?,
+            output: f(self.output)?,
         })
+    }
+}
+
+impl Targets {
+    /// The images for `width` x `height` with layer arrays for each of `interleaves`,
+    /// refused up front when they could not fit the device's memory.
+    pub fn new(gpu: &Arc<Gpu>, width: u32, height: u32, interleaves: &[Interleave]) -> Result<Targets> {
+        check_size(gpu, width, height)?;
+        let plan = Targets::plan(width, height, interleaves, gpu.storage_unsupported.is_none());
+        let (needed, available) = (plan.memory_estimate(), gpu.device_local_bytes());
+        if needed > available {
+            let gib = |b: u64| b as f64 / f64::from(1u32 << 30);
+            return Err(Error::InvalidSize {
+                width,
+                height,
+                reason: format!(
+                    "its images need about {:.1} GiB of GPU memory, and the device {:?} has {:.1} GiB",
+                    gib(needed),
+                    gpu.choice.name,
+                    gib(available)
+                ),
+            });
+        }
+        plan.map(|desc| Image::new(gpu, desc))
     }
 
     /// The layer arrays of `interleave`.

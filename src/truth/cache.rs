@@ -122,7 +122,7 @@ fn store(base: &Path, truth: &Truth) -> Result<()> {
     let mut values = truth.ao.clone();
     values.extend_from_slice(&truth.view_z);
     // Data first, header last: a header marks a complete entry.
-    std::fs::write(base.with_extension("f32"), bytemuck::cast_slice::<f32, u8>(&values)).map_err(io)?;
+    crate::output::write(&base.with_extension("f32"), bytemuck::cast_slice::<f32, u8>(&values))?;
     let header = serde_json::to_string_pretty(truth).map_err(|e| io(e.into()))?;
-    std::fs::write(base.with_extension("json"), header).map_err(io)
+    crate::output::write(&base.with_extension("json"), header.as_bytes())
 }

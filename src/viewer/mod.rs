@@ -22,7 +22,7 @@ use crate::cli::ViewArgs;
 use crate::error::{Error, Result};
 use crate::scene::Scene;
 use crate::ssao::{FrameSettings, Renderer, RendererOptions};
-use crate::vk::commands::{FrameSlot, Semaphore};
+use crate::vk::commands::{CommandPool, FrameSlot, Semaphore};
 use crate::vk::record::Recorder;
 use crate::vk::swapchain::{Surface, Swapchain};
 use crate::vk::sync::State;
@@ -43,12 +43,15 @@ pub fn new_event_loop() -> Result<EventLoop<()>> {
 }
 
 /// Runs the viewer until the window closes (or `--frames` are done).
-pub fn run(gpu: &Arc<Gpu>, event_loop: EventLoop<()>, scene: &Scene, args: &ViewArgs, options: &RendererOptions) -> Result<()> {
+pub fn run(gpu: &Arc<Gpu>, event_loop: EventLoop<()>, scene: Scene, args: &ViewArgs, options: &RendererOptions) -> Result<()> {
     let params = args.frame.validated()?;
+    if let Some(path) = &args.screenshot {
+        crate::output::check_png(path, "--screenshot")?;
+    }
     if matches!(args.frame.show, crate::ssao::Show::Depth | crate::ssao::Show::Normals) {
         return Err(Error::InvalidParameter("the viewer shows --show ao, composite or diff (depth and normals are render-only)".into()));
     }
-    let camera = args.scene.camera(scene)?;
+    let camera = args.scene.camera(&scene)?;
     let settings = args.frame.settings(params, camera);
     println!("{}", controls::help());
     let mut app = App { gpu, scene, args, options: *options, settings, window: None, error: None, frames: 0 };
@@ -62,7 +65,7 @@ pub fn run(gpu: &Arc<Gpu>, event_loop: EventLoop<()>, scene: &Scene, args: &View
 
 struct App<'a> {
     gpu: &'a Arc<Gpu>,
-    scene: &'a Scene,
+    scene: Scene,
     args: &'a ViewArgs,
     options: RendererOptions,
     settings: FrameSettings,
@@ -86,7 +89,7 @@ impl Drop for InFlight {
     fn drop(&mut self) {
         // The semaphore (dropped after this) may still be waited on by the last submission.
         if let Err(e) = self.slot.wait() {
-            log::error!("{e}");
+            crate::error::log_teardown("waiting for a frame in flight", &e);
         }
     }
 }
@@ -94,6 +97,9 @@ impl Drop for InFlight {
 /// Everything that lives with the window, in teardown order.
 struct WindowState {
     in_flight: Vec<InFlight>,
+    /// The frames' command buffers: the window's own, so that a new renderer (a reloaded
+    /// scene) leaves them be.
+    _pool: CommandPool,
     overlay: overlay::Overlay,
     renderer: Renderer,
     swapchain: Option<Swapchain>,
@@ -206,14 +212,15 @@ impl App<'_> {
         let format = swapchain.as_ref().map_or(crate::vk::swapchain::PREFERRED_FORMATS[0], |s| s.format);
         let extent = swapchain.as_ref().map_or(vk::Extent2D { width: w, height: h }, |s| s.extent);
         let options = RendererOptions { output_format: format, ..self.options };
-        let renderer = Renderer::with_options(self.gpu, self.scene, extent.width, extent.height, &options)?;
+        let renderer = Renderer::with_options(self.gpu, &self.scene, extent.width, extent.height, &options)?;
         renderer.check_backend(self.settings.backend)?;
-        let overlay = overlay::Overlay::new(self.gpu, &renderer.pool, format, FRAMES_IN_FLIGHT)?;
+        let pool = CommandPool::new(self.gpu)?;
+        let overlay = overlay::Overlay::new(self.gpu, &pool, format, FRAMES_IN_FLIGHT)?;
         let mut in_flight = Vec::new();
         for _ in 0..FRAMES_IN_FLIGHT {
             let acquired = Semaphore::new(self.gpu)?;
             in_flight.push(InFlight {
-                slot: FrameSlot::new(&renderer.pool)?,
+                slot: FrameSlot::new(&pool)?,
                 timer: GpuTimer::new(self.gpu, 128)?,
                 acquired,
                 timed: false,
@@ -222,6 +229,7 @@ impl App<'_> {
         }
         Ok(WindowState {
             in_flight,
+            _pool: pool,
             overlay,
             renderer,
             swapchain,
@@ -241,12 +249,13 @@ impl App<'_> {
 
     fn tick(&mut self) -> Result<()> {
         let args = self.args;
+        if args.soak {
+            self.soak_step()?;
+        }
         let frames = self.frames;
         let Some(w) = self.window.as_mut() else { return Ok(()) };
-        if args.exercise {
-            if let Some(n) = args.frames {
-                exercise(&w.window, frames, n);
-            }
+        if let (true, Some(n)) = (args.exercise, args.frames) {
+            exercise(&w.window, frames, n);
         }
         let now = Instant::now();
         let dt = (now - w.last_tick).as_secs_f32().min(0.1);
@@ -254,6 +263,40 @@ impl App<'_> {
         w.fly.update(dt);
         self.settings.camera = w.fly.camera;
         w.draw(&self.settings, args)
+    }
+}
+
+impl App<'_> {
+    /// One frame of a soak run: every few frames a resize, a mode or backend switch, a scene
+    /// reload; every 500 (and the last) a line of what the process holds.
+    fn soak_step(&mut self) -> Result<()> {
+        let frame = self.frames;
+        let Some(w) = self.window.as_mut() else { return Ok(()) };
+        if frame % 7 == 3 {
+            let (bw, bh) = self.args.size;
+            let size = if frame / 7 % 2 == 0 { (bw * 3 / 4, bh * 3 / 4) } else { (bw, bh) };
+            let _ = w.window.request_inner_size(winit::dpi::PhysicalSize::new(size.0.max(1), size.1.max(1)));
+        }
+        if frame % 13 == 5 {
+            controls::apply_key(winit::keyboard::KeyCode::KeyM, &mut self.settings);
+        }
+        if frame % 29 == 11 && w.renderer.check_backend(crate::ssao::Backend::FusedCompute).is_ok() {
+            controls::apply_key(winit::keyboard::KeyCode::KeyC, &mut self.settings);
+        }
+        if frame % 97 == 41 {
+            self.scene = self.args.scene.load()?;
+            w.reload(&self.scene)?;
+        }
+        let last = self.args.frames.is_some_and(|n| frame + 1 == n);
+        if frame % 500 == 0 || last {
+            let resident = crate::vk::live::resident_kib();
+            let allocations = self.gpu.allocator().generate_report().allocations.len();
+            println!(
+                "soak: frame {frame}, resident {resident} KiB, Vulkan owners {}, GPU allocations {allocations}",
+                crate::vk::live::count()
+            );
+        }
+        Ok(())
     }
 }
 
@@ -270,6 +313,15 @@ fn exercise(window: &Window, frame: u64, total: u64) {
 }
 
 impl WindowState {
+    /// A new renderer for `scene`, the same size and output.
+    fn reload(&mut self, scene: &Scene) -> Result<()> {
+        self.finish_all()?;
+        let options = RendererOptions { output_format: self.renderer.output_format(), workgroup: self.renderer.workgroup() };
+        let (width, height) = (self.renderer.width(), self.renderer.height());
+        self.renderer = Renderer::with_options(&self.renderer.gpu, scene, width, height, &options)?;
+        Ok(())
+    }
+
     fn recreate(&mut self, args: &ViewArgs) -> Result<()> {
         let size = self.window.inner_size();
         self.renderer.gpu.wait_idle()?;
@@ -368,7 +420,7 @@ fn save_screenshot(f: &mut InFlight) -> Result<()> {
     }
     let img = image::RgbaImage::from_raw(extent.width, extent.height, rgba)
         .ok_or_else(|| Error::Image { path: path.clone(), message: "size mismatch".into() })?;
-    img.save(&path).map_err(|e| Error::Image { path: path.clone(), message: e.to_string() })?;
+    crate::output::save_png(&img, &path)?;
     println!("wrote {}", path.display());
     Ok(())
 }

@@ -4,10 +4,12 @@ use std::sync::Arc;
 
 use ash::vk;
 
+use super::live::Live;
 use super::Gpu;
 use crate::error::{Result, VkContext};
 
 pub struct CommandPool {
+    _live: Live,
     gpu: Arc<Gpu>,
     pub raw: vk::CommandPool,
 }
@@ -19,7 +21,7 @@ impl CommandPool {
             .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
         // SAFETY: a valid create info on a live device.
         let raw = unsafe { gpu.device.create_command_pool(&info, None) }.vk("vkCreateCommandPool")?;
-        Ok(CommandPool { gpu: gpu.clone(), raw })
+        Ok(CommandPool { _live: Live::new(), gpu: gpu.clone(), raw })
     }
 
     pub fn allocate(&self) -> Result<vk::CommandBuffer> {
@@ -49,8 +51,13 @@ impl Drop for CommandPool {
     }
 }
 
+/// The longest a frame may take before the GPU is taken to have hung (a 4K frame on a
+/// 2-core CPU rasterizer takes a few seconds).
+pub const FENCE_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(120);
+
 /// One command buffer and the fence that says when the GPU is done with it.
 pub struct FrameSlot {
+    _live: Live,
     gpu: Arc<Gpu>,
     pub cmd: vk::CommandBuffer,
     pub fence: vk::Fence,
@@ -63,7 +70,7 @@ impl FrameSlot {
         let cmd = pool.allocate()?;
         // SAFETY: a valid create info on a live device.
         let fence = unsafe { gpu.device.create_fence(&vk::FenceCreateInfo::default(), None) }.vk("vkCreateFence")?;
-        Ok(FrameSlot { gpu, cmd, fence, submitted: false })
+        Ok(FrameSlot { _live: Live::new(), gpu, cmd, fence, submitted: false })
     }
 
     /// Waits for the previous use of this slot, then starts recording.
@@ -82,23 +89,29 @@ impl FrameSlot {
         let cmds = [vk::CommandBufferSubmitInfo::default().command_buffer(self.cmd)];
         let submit = vk::SubmitInfo2::default().command_buffer_infos(&cmds).wait_semaphore_infos(wait).signal_semaphore_infos(signal);
         // SAFETY: the buffer is fully recorded; the fence is unsignalled (reset in wait()).
-        unsafe {
-            self.gpu.device.end_command_buffer(self.cmd).vk("vkEndCommandBuffer")?;
-            self.gpu.device.queue_submit2(self.gpu.queue, &[submit], self.fence).vk("vkQueueSubmit2")?;
+        unsafe { self.gpu.device.end_command_buffer(self.cmd) }.vk("vkEndCommandBuffer")?;
+        // SAFETY: as above.
+        if let Err(e) = unsafe { self.gpu.device.queue_submit2(self.gpu.queue, &[submit], self.fence) }.vk("vkQueueSubmit2") {
+            // Whether any of it reached the GPU is unknown: let the queue drain before the
+            // caller frees what the commands use.
+            let _ = self.gpu.wait_idle();
+            return Err(e);
         }
         self.submitted = true;
         Ok(())
     }
 
-    /// Blocks until the last submission of this slot has finished (no-op if none).
+    /// Blocks until the last submission of this slot has finished (no-op if none), at most
+    /// `FENCE_TIMEOUT`: a GPU that hangs ends the run with an error instead of hanging it.
     pub fn wait(&mut self) -> Result<()> {
-        if self.submitted {
+        // Whatever the wait answers, the submission is not waited for twice: after an error
+        // the fence's state is unknown, and waiting again could block for ever.
+        if std::mem::take(&mut self.submitted) {
             // SAFETY: the fence belongs to this device and was submitted once.
             unsafe {
-                self.gpu.device.wait_for_fences(&[self.fence], true, u64::MAX).vk("vkWaitForFences")?;
+                self.gpu.device.wait_for_fences(&[self.fence], true, FENCE_TIMEOUT.as_nanos() as u64).vk("vkWaitForFences")?;
                 self.gpu.device.reset_fences(&[self.fence]).vk("vkResetFences")?;
             }
-            self.submitted = false;
         }
         Ok(())
     }
@@ -107,7 +120,7 @@ impl FrameSlot {
 impl Drop for FrameSlot {
     fn drop(&mut self) {
         if let Err(e) = self.wait() {
-            log::error!("waiting for a frame at teardown failed: {e}");
+            crate::error::log_teardown("waiting for a frame at teardown", &e);
         }
         // SAFETY: the fence is no longer in use after the wait.
         unsafe { self.gpu.device.destroy_fence(self.fence, None) };
@@ -116,6 +129,7 @@ impl Drop for FrameSlot {
 
 /// A binary semaphore (a swapchain image's acquisition, say).
 pub struct Semaphore {
+    _live: Live,
     gpu: Arc<Gpu>,
     pub raw: vk::Semaphore,
 }
@@ -124,7 +138,7 @@ impl Semaphore {
     pub fn new(gpu: &Arc<Gpu>) -> Result<Semaphore> {
         // SAFETY: a valid create info on a live device.
         let raw = unsafe { gpu.device.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }.vk("vkCreateSemaphore")?;
-        Ok(Semaphore { gpu: gpu.clone(), raw })
+        Ok(Semaphore { _live: Live::new(), gpu: gpu.clone(), raw })
     }
 }
 

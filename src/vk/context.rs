@@ -286,6 +286,18 @@ impl Gpu {
         unsafe { self.device.device_wait_idle() }.vk("vkDeviceWaitIdle")
     }
 
+    /// Bytes of the device's largest device-local memory heap.
+    pub fn device_local_bytes(&self) -> u64 {
+        // SAFETY: a query on this instance's physical device.
+        let memory = unsafe { self.instance.get_physical_device_memory_properties(self.physical) };
+        memory.memory_heaps[..memory.memory_heap_count as usize]
+            .iter()
+            .filter(|h| h.flags.contains(vk::MemoryHeapFlags::DEVICE_LOCAL))
+            .map(|h| h.size)
+            .max()
+            .unwrap_or(0)
+    }
+
     /// Whether the device offers the extension `name` (enabled or not).
     pub fn has_device_extension(&self, name: &CStr) -> bool {
         // SAFETY: plain enumeration on this instance's physical device.

@@ -6,11 +6,13 @@ use ash::vk;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 use gpu_allocator::MemoryLocation;
 
+use super::live::Live;
 use super::sync::{Part, SubresourceStates, Tracked};
 use super::Gpu;
 use crate::error::{Result, VkContext};
 
 pub struct Buffer {
+    _live: Live,
     gpu: Arc<Gpu>,
     pub raw: vk::Buffer,
     /// Bound at creation; taken (leaving the empty default) only to free it in `drop`.
@@ -25,17 +27,18 @@ impl Buffer {
         let raw = unsafe { gpu.device.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
         // SAFETY: raw was just created on this device.
         let requirements = unsafe { gpu.device.get_buffer_memory_requirements(raw) };
-        let mut buffer = Buffer { gpu: gpu.clone(), raw, allocation: Allocation::default(), size };
-        let allocation = gpu.allocator().allocate(&AllocationCreateDesc {
+        let mut buffer = Buffer { _live: Live::new(), gpu: gpu.clone(), raw, allocation: Allocation::default(), size };
+        // Owned by the buffer before it is bound, so that a failed bind frees it too.
+        buffer.allocation = gpu.allocator().allocate(&AllocationCreateDesc {
             name,
             requirements,
             location,
             linear: true,
             allocation_scheme: AllocationScheme::GpuAllocatorManaged,
         })?;
-        // SAFETY: the allocation satisfies the buffer's requirements and is bound once.
-        unsafe { gpu.device.bind_buffer_memory(raw, allocation.memory(), allocation.offset()) }.vk("vkBindBufferMemory")?;
-        buffer.allocation = allocation;
+        // SAFETY: the allocation satisfies the buffer's requirements, is bound once, and its
+        // memory outlives the buffer (both go in Drop, the buffer first).
+        unsafe { gpu.device.bind_buffer_memory(raw, buffer.allocation.memory(), buffer.allocation.offset()) }.vk("vkBindBufferMemory")?;
         gpu.name(raw, name);
         Ok(buffer)
     }
@@ -98,6 +101,25 @@ impl ImageDesc {
         self.samples = samples;
         self
     }
+
+    /// Bytes of its texels, every layer, level and sample.
+    pub fn bytes(&self) -> u64 {
+        let texel = u64::from(texel_size(self.format));
+        let per_layer: u64 = (0..self.levels).map(|k| u64::from((self.width >> k).max(1)) * u64::from((self.height >> k).max(1))).sum();
+        per_layer * texel * u64::from(self.layers) * u64::from(self.samples.as_raw())
+    }
+}
+
+/// Bytes of one texel of `format` (those this renderer uses; 16, the widest, otherwise).
+pub fn texel_size(format: vk::Format) -> u32 {
+    match format {
+        vk::Format::R8G8B8A8_UNORM | vk::Format::B8G8R8A8_UNORM | vk::Format::B8G8R8A8_SRGB | vk::Format::R8G8B8A8_SRGB => 4,
+        vk::Format::R32_SFLOAT | vk::Format::D32_SFLOAT | vk::Format::R16G16_SFLOAT | vk::Format::D24_UNORM_S8_UINT => 4,
+        vk::Format::R16_SFLOAT | vk::Format::D16_UNORM => 2,
+        vk::Format::R8_UNORM => 1,
+        vk::Format::R16G16B16A16_SFLOAT => 8,
+        _ => 16,
+    }
 }
 
 /// The aspect a view of `format` shows: depth for depth formats, else colour.
@@ -113,6 +135,7 @@ pub fn aspect_of(format: vk::Format) -> vk::ImageAspectFlags {
 /// layer and one view per mip level. It remembers the state each (level, layer) was last
 /// left in, so barriers know their source.
 pub struct Image {
+    _live: Live,
     gpu: Arc<Gpu>,
     pub raw: vk::Image,
     pub desc: ImageDesc,
@@ -130,6 +153,7 @@ impl Image {
     /// Wraps an image owned elsewhere (a swapchain image) with a view and state tracking.
     pub fn borrowed(gpu: &Arc<Gpu>, raw: vk::Image, desc: ImageDesc) -> Result<Image> {
         let mut image = Image {
+            _live: Live::new(),
             gpu: gpu.clone(),
             raw,
             aspect: vk::ImageAspectFlags::COLOR,
@@ -161,6 +185,7 @@ impl Image {
         // SAFETY: a valid create info on a live device.
         let raw = unsafe { gpu.device.create_image(&info, None) }.vk("vkCreateImage")?;
         let mut image = Image {
+            _live: Live::new(),
             gpu: gpu.clone(),
             raw,
             aspect,
@@ -174,16 +199,17 @@ impl Image {
         };
         // SAFETY: raw was just created on this device.
         let requirements = unsafe { gpu.device.get_image_memory_requirements(raw) };
-        let allocation = gpu.allocator().allocate(&AllocationCreateDesc {
+        // Owned by the image before it is bound, so that a failed bind frees it too.
+        let allocation = image.allocation.insert(gpu.allocator().allocate(&AllocationCreateDesc {
             name: &image.desc.name,
             requirements,
             location: MemoryLocation::GpuOnly,
             linear: false,
             allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-        })?;
-        // SAFETY: the allocation satisfies the image's requirements and is bound once.
+        })?);
+        // SAFETY: the allocation satisfies the image's requirements, is bound once, and its
+        // memory outlives the image (see Drop).
         unsafe { gpu.device.bind_image_memory(raw, allocation.memory(), allocation.offset()) }.vk("vkBindImageMemory")?;
-        image.allocation = Some(allocation);
         gpu.name(raw, &image.desc.name);
 
         let (layers, levels) = (image.desc.layers, image.desc.levels);
@@ -302,6 +328,7 @@ impl Drop for Image {
 }
 
 pub struct Sampler {
+    _live: Live,
     gpu: Arc<Gpu>,
     pub raw: vk::Sampler,
 }
@@ -320,7 +347,7 @@ impl Sampler {
             .max_lod(0.0);
         // SAFETY: a valid create info on a live device.
         let raw = unsafe { gpu.device.create_sampler(&info, None) }.vk("vkCreateSampler")?;
-        Ok(Sampler { gpu: gpu.clone(), raw })
+        Ok(Sampler { _live: Live::new(), gpu: gpu.clone(), raw })
     }
 }
 

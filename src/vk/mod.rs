@@ -5,6 +5,7 @@
 
 pub mod commands;
 pub mod context;
+pub mod live;
 pub mod memory;
 pub mod pass;
 pub mod pipeline;

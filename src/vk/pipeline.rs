@@ -9,6 +9,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
+use super::live::Live;
 use super::memory::Sampler;
 use super::shader::{BindingInfo, BindingKind, Shader, ShaderStage};
 use super::Gpu;
@@ -22,6 +23,7 @@ pub type Constants<'a> = &'a [(u32, u32)];
 pub const WORKGROUP_CONSTANT_IDS: [u32; 2] = [0, 1];
 
 pub struct Pipeline {
+    _live: Live,
     gpu: Arc<Gpu>,
     pub raw: vk::Pipeline,
     pub layout: vk::PipelineLayout,
@@ -188,6 +190,7 @@ impl Pipeline {
         // destroys whatever was created if a later step fails.
         let set_layout = unsafe { gpu.device.create_descriptor_set_layout(&info, None) }.vk("vkCreateDescriptorSetLayout")?;
         let mut p = Pipeline {
+            _live: Live::new(),
             gpu: gpu.clone(),
             raw: vk::Pipeline::null(),
             layout: vk::PipelineLayout::null(),

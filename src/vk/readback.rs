@@ -6,21 +6,11 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use super::commands::CommandPool;
-use super::memory::{Buffer, Image};
+use super::memory::{texel_size, Buffer, Image};
 use super::record::Recorder;
 use super::sync::{Contents, Part, State};
 use super::Gpu;
 use crate::error::Result;
-
-pub fn texel_size(format: vk::Format) -> u32 {
-    match format {
-        vk::Format::R8G8B8A8_UNORM | vk::Format::B8G8R8A8_UNORM | vk::Format::B8G8R8A8_SRGB | vk::Format::R8G8B8A8_SRGB => 4,
-        vk::Format::R32_SFLOAT | vk::Format::D32_SFLOAT | vk::Format::R16G16_SFLOAT => 4,
-        vk::Format::R16_SFLOAT => 2,
-        vk::Format::R32G32B32A32_SFLOAT => 16,
-        other => panic!("no texel size known for {other:?}"),
-    }
-}
 
 /// Records a copy of one layer of `image` into a new host-visible buffer, tightly packed,
 /// row by row, readable by the host once the submission has completed. The image is left

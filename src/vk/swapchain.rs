@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
+use super::live::Live;
 use super::memory::{Image, ImageDesc};
 use super::Gpu;
 use crate::error::{Error, Result, VkContext};
@@ -17,6 +18,7 @@ pub fn surface_extensions(display: winit::raw_window_handle::RawDisplayHandle) -
 }
 
 pub struct Surface {
+    _live: Live,
     /// Keeps the instance alive for as long as the surface.
     _gpu: Arc<Gpu>,
     pub loader: ash::khr::surface::Instance,
@@ -35,7 +37,7 @@ impl Surface {
         let loader = ash::khr::surface::Instance::new(&gpu.entry, &gpu.instance);
         // SAFETY: the surface and queue family belong to this instance and device.
         let supported = unsafe { loader.get_physical_device_surface_support(gpu.physical, gpu.queue_family, raw) }.unwrap_or(false);
-        let surface = Surface { _gpu: gpu.clone(), loader, raw };
+        let surface = Surface { _live: Live::new(), _gpu: gpu.clone(), loader, raw };
         if !supported {
             return Err(Error::DeviceUnsupported {
                 name: gpu.choice.name.clone(),
@@ -54,6 +56,7 @@ impl Drop for Surface {
 }
 
 pub struct Swapchain {
+    _live: Live,
     gpu: Arc<Gpu>,
     loader: ash::khr::swapchain::Device,
     pub raw: vk::SwapchainKHR,
@@ -133,8 +136,16 @@ impl Swapchain {
         // SAFETY: a valid create info; the old swapchain (if any) is retired by this call
         // and destroyed by its owner afterwards.
         let raw = unsafe { loader.create_swapchain(&info, None) }.vk("vkCreateSwapchainKHR")?;
-        let mut swapchain =
-            Swapchain { gpu: gpu.clone(), loader, raw, images: Vec::new(), render_done: Vec::new(), format: format.format, extent };
+        let mut swapchain = Swapchain {
+            _live: Live::new(),
+            gpu: gpu.clone(),
+            loader,
+            raw,
+            images: Vec::new(),
+            render_done: Vec::new(),
+            format: format.format,
+            extent,
+        };
         // SAFETY: raw was just created.
         let raw_images = unsafe { swapchain.loader.get_swapchain_images(raw) }.vk("vkGetSwapchainImagesKHR")?;
         for (i, image) in raw_images.into_iter().enumerate() {
@@ -175,7 +186,7 @@ impl Drop for Swapchain {
     fn drop(&mut self) {
         // Presentation may still wait on the semaphores: the device must be idle first.
         if let Err(e) = self.gpu.wait_idle() {
-            log::error!("{e}");
+            crate::error::log_teardown("waiting before the swapchain goes", &e);
         }
         self.images.clear();
         // SAFETY: the device is idle, so nothing uses the semaphores or the swapchain.

@@ -10,6 +10,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
+use super::live::Live;
 use super::Gpu;
 use crate::error::{Error, Result, VkContext};
 
@@ -25,6 +26,7 @@ pub struct ScopeTime {
 }
 
 pub struct GpuTimer {
+    _live: Live,
     gpu: Arc<Gpu>,
     pool: vk::QueryPool,
     capacity: u32,
@@ -49,6 +51,7 @@ impl GpuTimer {
         let pool = unsafe { gpu.device.create_query_pool(&info, None) }.vk("vkCreateQueryPool")?;
         let bits = gpu.timestamp_valid_bits;
         Ok(GpuTimer {
+            _live: Live::new(),
             gpu: gpu.clone(),
             pool,
             capacity,
