@@ -235,11 +235,14 @@ fn reflect(name: &str, kind: shaderc::ShaderKind, words: &[u32]) -> Result<Refle
         if info.name.is_empty() {
             return Err(format!("binding {binding} has no name (give a buffer block an instance name)"));
         }
-        let arrayed = images.get(&binding).map(|(arrayed, _)| *arrayed).unwrap_or(false);
+        let image = images.get(&binding).copied().unwrap_or_default();
+        let arrayed = image.arrayed;
         let (kind, field_type) = match info.ty {
-            rspirv_reflect::DescriptorType::COMBINED_IMAGE_SAMPLER => (format!("Sampled {{ arrayed: {arrayed} }}"), "Read"),
+            rspirv_reflect::DescriptorType::COMBINED_IMAGE_SAMPLER => {
+                (format!("Sampled {{ arrayed: {arrayed}, multisampled: {} }}", image.multisampled), "Read")
+            }
             rspirv_reflect::DescriptorType::STORAGE_IMAGE => {
-                let format = images.get(&binding).and_then(|(_, f)| vk_format(*f)).ok_or_else(|| {
+                let format = vk_format(image.format).ok_or_else(|| {
                     format!("storage image {:?} has a format qualifier this build does not map to a Vulkan format", info.name)
                 })?;
                 (format!("Storage {{ arrayed: {arrayed}, format: ash::vk::Format::{format} }}"), "Output")
@@ -277,8 +280,23 @@ fn without_execution_mode_ids(words: &[u32]) -> Vec<u32> {
     out
 }
 
-/// For every image binding: whether it is arrayed, and its format qualifier.
-fn image_types_by_binding(module: &Module) -> BTreeMap<u32, (bool, spirv::ImageFormat)> {
+/// What a pass must bind to an image binding.
+#[derive(Clone, Copy)]
+struct ImageType {
+    arrayed: bool,
+    multisampled: bool,
+    /// The format qualifier (of a storage image).
+    format: spirv::ImageFormat,
+}
+
+impl Default for ImageType {
+    fn default() -> Self {
+        ImageType { arrayed: false, multisampled: false, format: spirv::ImageFormat::Unknown }
+    }
+}
+
+/// Every image binding's type.
+fn image_types_by_binding(module: &Module) -> BTreeMap<u32, ImageType> {
     let defs: BTreeMap<u32, &rspirv_reflect::rspirv::dr::Instruction> =
         module.types_global_values.iter().filter_map(|i| i.result_id.map(|id| (id, i))).collect();
     let mut bindings = BTreeMap::new();
@@ -297,12 +315,13 @@ fn image_types_by_binding(module: &Module) -> BTreeMap<u32, (bool, spirv::ImageF
                     ty = inner.and_then(|id| defs.get(&id));
                 }
                 spirv::Op::TypeImage => {
-                    let arrayed = matches!(t.operands.get(3), Some(Operand::LiteralBit32(1)));
+                    // OpTypeImage: sampled type, dim, depth, arrayed, multisampled, sampled, format.
+                    let flag = |i: usize| matches!(t.operands.get(i), Some(Operand::LiteralBit32(1)));
                     let format = match t.operands.get(6) {
                         Some(Operand::ImageFormat(f)) => *f,
                         _ => spirv::ImageFormat::Unknown,
                     };
-                    bindings.insert(binding, (arrayed, format));
+                    bindings.insert(binding, ImageType { arrayed: flag(3), multisampled: flag(4), format });
                     break;
                 }
                 _ => break,

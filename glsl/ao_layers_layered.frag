@@ -11,7 +11,7 @@ layout(location = 0) flat in int v_layer;
 layout(location = 0) out float out_ao;
 #include "layer_ao.glsl"
 float layer_z_at(ivec2 q) { return texelFetch(layer_z_array, ivec3(q, g_layer), 0).r; }
-vec3 layer_normal(ivec2 q, ivec2 px) { return texelFetch(normal_tex, px, 0).xyz * 2.0 - 1.0; }
+vec3 layer_normal(ivec2 q, ivec2 px) { return decode_normal(texelFetch(normal_tex, px, 0)); }
 void main() {
     ivec2 q = ivec2(gl_FragCoord.xy);
     g_layer = v_layer;

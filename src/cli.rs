@@ -8,7 +8,7 @@ use glam::Vec3;
 use crate::error::{Error, Result};
 use crate::scene::{self, Camera, Scene};
 use crate::ssao::params::parse_size;
-use crate::ssao::{AoParams, Backend, FrameSettings, Mode, Show};
+use crate::ssao::{AoParams, Backend, FrameSettings, Mode, MsaaAo, Normals, RendererOptions, Show};
 
 #[derive(Args, Clone, Debug)]
 pub struct SceneArgs {
@@ -24,6 +24,10 @@ pub struct SceneArgs {
     /// Vertical field of view in degrees.
     #[arg(long)]
     pub fov: Option<f32>,
+    /// An orthographic view YMAG scene units from the centre to the top edge (glTF's ymag),
+    /// from the same eye, instead of the perspective one.
+    #[arg(long, value_name = "YMAG")]
+    pub ortho: Option<f32>,
     /// Follow buffer URIs out of the scene's folder (absolute paths, `..`); refused otherwise.
     #[arg(long)]
     pub allow_outside_paths: bool,
@@ -70,6 +74,15 @@ impl SceneArgs {
         } else if let Err(why) = camera.sees(scene.min, scene.max) {
             log::warn!("{}: the scene's camera sees nothing ({why}); the view is framed from the bounds instead", scene.path.display());
             camera = Camera::framing(scene.min, scene.max);
+        }
+        if let Some(ymag) = self.ortho {
+            if !(ymag.is_finite() && ymag > 0.0 && ymag <= camera.far) {
+                return Err(Error::InvalidParameter(format!(
+                    "--ortho {ymag}: the half height must be a positive number of scene units, at most the far plane's {}",
+                    camera.far
+                )));
+            }
+            camera.ortho = Some(ymag);
         }
         Ok(camera)
     }
@@ -133,6 +146,17 @@ pub struct FrameArgs {
     pub backend: Backend,
     #[arg(long, value_enum, default_value = "ao")]
     pub show: Show,
+    /// MSAA samples of the depth pre-pass (1, 2, 4 or 8); the AO pipeline runs per sample
+    /// and the last pass resolves, as the original sample does with 2.
+    #[arg(long, default_value_t = 1, value_parser = parse_msaa)]
+    pub msaa: u32,
+    /// With MSAA: per-sample (every sample's own AO) or sample0 (sample 0's AO for all).
+    #[arg(long, value_enum, default_value = "per-sample")]
+    pub msaa_ao: MsaaAo,
+    /// Normals for the AO: depth (reconstructed) or gbuffer (the scene's, from the depth
+    /// pre-pass).
+    #[arg(long, value_enum, default_value = "depth")]
+    pub normals: Normals,
     #[command(flatten)]
     pub ao: AoArgs,
 }
@@ -145,10 +169,32 @@ impl FrameArgs {
         Ok(params)
     }
 
+    /// `base` with this frame's MSAA and normals.
+    pub fn renderer_options(&self, base: &RendererOptions) -> RendererOptions {
+        RendererOptions { samples: self.msaa, normals: self.normals, ..*base }
+    }
+
     pub fn settings(&self, params: AoParams, camera: Camera) -> FrameSettings {
         let against = self.against.unwrap_or(self.mode.default_against());
-        FrameSettings { mode: self.mode, against, backend: self.backend, show: self.show, params, camera, poison: false }
+        FrameSettings {
+            against,
+            backend: self.backend,
+            show: self.show,
+            msaa_ao: self.msaa_ao,
+            ..FrameSettings::new(self.mode, params, camera)
+        }
     }
+}
+
+fn parse_msaa(s: &str) -> std::result::Result<u32, String> {
+    match s.trim().parse::<u32>() {
+        Ok(n) if crate::ssao::params::SAMPLE_COUNTS.contains(&n) => Ok(n),
+        _ => Err(format!("{s:?} is not an MSAA sample count (1, 2, 4 or 8)")),
+    }
+}
+
+fn parse_msaa_list(s: &str) -> std::result::Result<Vec<u32>, String> {
+    s.split(',').map(parse_msaa).collect()
 }
 
 fn parse_sizes(s: &str) -> std::result::Result<Vec<(u32, u32)>, String> {
@@ -175,6 +221,15 @@ pub struct BenchArgs {
     /// Backends to measure (raster, compute, compute-per-layer); they alternate with the modes.
     #[arg(long, value_enum, value_delimiter = ',', default_values_t = [Backend::Raster])]
     pub backends: Vec<Backend>,
+    /// MSAA sample counts to measure, each on a renderer of its own (1, 2, 4, 8).
+    #[arg(long, default_value = "1", value_parser = parse_msaa_list)]
+    pub msaa: std::vec::Vec<u32>,
+    /// With MSAA, which AO to measure: per-sample, sample0, or both.
+    #[arg(long, value_enum, value_delimiter = ',', default_values_t = [MsaaAo::PerSample])]
+    pub msaa_ao: Vec<MsaaAo>,
+    /// Normals for the AO: depth (reconstructed) or gbuffer (the depth pre-pass's).
+    #[arg(long, value_enum, default_value = "depth")]
+    pub normals: Normals,
     /// AO radii to sweep, in metres (default: --radius alone).
     #[arg(long, value_parser = parse_list::<f32>)]
     pub radii: Option<std::vec::Vec<f32>>,
@@ -288,6 +343,9 @@ pub struct QualityArgs {
     pub modes: Vec<Mode>,
     #[arg(long, value_enum, value_delimiter = ',', default_values_t = [Backend::Raster])]
     pub backends: Vec<Backend>,
+    /// Normals for the AO: depth, gbuffer, or both (depth,gbuffer) side by side.
+    #[arg(long, value_enum, value_delimiter = ',', default_values_t = [Normals::Depth])]
+    pub normals: Vec<Normals>,
     #[arg(long, default_value = "quality.json")]
     pub json: PathBuf,
     /// The PNG panel: reference and modes above, their fitted errors below.

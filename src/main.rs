@@ -125,6 +125,7 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
                 spp: args.spp,
                 modes: args.modes.clone(),
                 backends: args.backends.clone(),
+                normals: args.normals.clone(),
                 params: args.ao.params(),
                 json: Some(args.json.clone()),
                 panel: Some(args.panel.clone()),
@@ -144,7 +145,8 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
             let scene = args.scene.load()?;
             let camera = args.scene.camera(&scene)?;
             with_gpu(cli, |gpu| {
-                deinterleaved_ssao::bench::run(gpu, &scene, camera, args, &renderer_options(cli)).map_err(anyhow::Error::from)
+                let options = RendererOptions { normals: args.normals, ..renderer_options(cli) };
+                deinterleaved_ssao::bench::run(gpu, &scene, camera, args, &options).map_err(anyhow::Error::from)
             })
         }
     }
@@ -178,7 +180,7 @@ fn render(gpu: &Arc<Gpu>, args: &RenderArgs, options: &RendererOptions) -> anyho
     let scene = args.scene.load()?;
     let camera = args.scene.camera(&scene)?;
     let (width, height) = args.size;
-    let renderer = Renderer::with_options(gpu, &scene, width, height, options)?;
+    let renderer = Renderer::with_options(gpu, &scene, width, height, &args.frame.renderer_options(options))?;
     let settings = args.frame.settings(params, camera);
     renderer.render(&settings)?;
     let rgba = match settings.show {

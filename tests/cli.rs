@@ -219,3 +219,27 @@ fn impossible_requests_are_refused_before_anything_runs() {
     let out = run(&["render", "--output", &tmp("missing-dir/x.png")], &[]);
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("cannot write"));
 }
+
+/// MSAA, an orthographic view and G-buffer normals from the command line, validated; a
+/// sample count lavapipe lacks (2) or no MSAA count at all is one clear line.
+#[test]
+fn msaa_ortho_and_gbuffer_render_under_validation() {
+    let msaa = |n: &str, extra: &[&str]| {
+        let png = tmp(&format!("msaa-{n}{}.png", extra.join("")));
+        let mut args = vec!["--validate", "render", "--size", "97x61", "--msaa", n, "--show", "composite", "--output", &png];
+        args.extend_from_slice(extra);
+        let out = run(&args, &[]);
+        assert!(out.status.success(), "--msaa {n} {extra:?}: {}", String::from_utf8_lossy(&out.stderr));
+        image::open(&png).expect("PNG").to_rgba8().into_raw()
+    };
+    let (one, four) = (msaa("1", &[]), msaa("4", &[]));
+    // Antialiasing shows at the silhouettes: some pixels are between one sample's values.
+    assert_ne!(one, four, "4x MSAA changed nothing");
+    msaa("4", &["--msaa-ao", "sample0", "--backend", "compute"]);
+    msaa("4", &["--normals", "gbuffer", "--mode", "full"]);
+    msaa("1", &["--ortho", "8", "--normals", "gbuffer", "--backend", "compute"]);
+    let out = tmp("never.png");
+    assert_clear_error(&["render", "--msaa", "2", "--output", &out], &[], "2x MSAA");
+    assert_clear_error(&["render", "--msaa", "3", "--output", &out], &[], "3");
+    assert_clear_error(&["render", "--ortho", "0", "--output", &out], &[], "--ortho 0");
+}

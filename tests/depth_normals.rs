@@ -6,7 +6,7 @@ mod common;
 use common::*;
 use deinterleaved_ssao::scene::{Camera, DrawRange, Scene};
 use deinterleaved_ssao::ssao::reference::decode_normal;
-use deinterleaved_ssao::ssao::{AoParams, Mode, Renderer, Show};
+use deinterleaved_ssao::ssao::{AoParams, Mode, Normals, Renderer, RendererOptions, Show};
 use glam::Vec3;
 
 fn quad_scene(corners: [Vec3; 4]) -> Scene {
@@ -26,7 +26,7 @@ fn quad_scene(corners: [Vec3; 4]) -> Scene {
 
 /// Camera at the origin looking down -z, 60 degree vertical field of view.
 fn origin_camera() -> Camera {
-    Camera { eye: Vec3::ZERO, forward: Vec3::NEG_Z, up: Vec3::Y, fov_y_deg: 60.0, near: 0.01, far: 1000.0 }
+    Camera { eye: Vec3::ZERO, forward: Vec3::NEG_Z, up: Vec3::Y, fov_y_deg: 60.0, ortho: None, near: 0.01, far: 1000.0 }
 }
 
 fn render_normals(r: &Renderer, camera: Camera) {
@@ -127,4 +127,94 @@ fn shared_scenes_render_with_depth_inside_their_bounds() {
             }
         });
     }
+}
+
+/// The ground plane of `ground_plane_depth_and_normal_are_analytic`, with or without a
+/// NORMAL of its own.
+fn ground(normal: Option<Vec3>) -> Scene {
+    let mut s = quad_scene([
+        Vec3::new(-2000.0, -1.0, 10.0),
+        Vec3::new(2000.0, -1.0, 10.0),
+        Vec3::new(2000.0, -1.0, -2000.0),
+        Vec3::new(-2000.0, -1.0, -2000.0),
+    ]);
+    s.normals = vec![normal; 4];
+    s
+}
+
+/// G-buffer normals, given or (without NORMAL) the flat face normal, are the plane's: up
+/// in the world, (0, -1, 0) in the AO passes' view space (y down).
+#[test]
+fn gbuffer_normals_of_a_plane_are_analytic_given_or_flat() {
+    let (w, h) = (161u32, 91u32);
+    for normal in [Some(Vec3::Y), None] {
+        with_gpu(|gpu| {
+            let options = RendererOptions { normals: Normals::Gbuffer, ..RendererOptions::default() };
+            let r = Renderer::with_options(gpu, &ground(normal), w, h, &options).expect("renderer");
+            render_normals(&r, origin_camera());
+            let z = read_f32(&r, &r.targets.view_z, 0);
+            let normals = read_rgba8(&r, &r.targets.normals);
+            let mut checked = 0;
+            for y in 0..h as i32 {
+                for x in 0..w as i32 {
+                    let n = decode_normal(normals.at(x, y));
+                    let want = if z.at(x, y) < origin_camera().far { Vec3::new(0.0, -1.0, 0.0) } else { Vec3::new(0.0, 0.0, -1.0) };
+                    assert!((n - want).length() < 0.02, "NORMAL {normal:?}: ({x}, {y}) has normal {n:?}, want {want:?}");
+                    checked += usize::from(z.at(x, y) < origin_camera().far);
+                }
+            }
+            assert!(checked > (w * h / 3) as usize, "only {checked} pixels on the plane");
+        });
+    }
+}
+
+/// With MSAA every sample's linear depth is the plane's at that sample's position (the
+/// standard 4x positions, where the device uses them).
+#[test]
+fn msaa_samples_have_the_depth_of_their_positions() {
+    const STANDARD_4X: [(f32, f32); 4] = [(0.375, 0.125), (0.875, 0.375), (0.125, 0.625), (0.625, 0.875)];
+    let (w, h) = (97u32, 61u32);
+    with_gpu(|gpu| {
+        assert!(gpu.properties.limits.standard_sample_locations == ash::vk::TRUE, "the test device uses standard sample positions");
+        let options = RendererOptions { samples: 4, ..RendererOptions::default() };
+        let r = Renderer::with_options(gpu, &ground(None), w, h, &options).expect("renderer");
+        let camera = origin_camera();
+        render_normals(&r, camera);
+        let tan = camera.tan_half_fov_y();
+        for (s, (_, sy)) in STANDARD_4X.iter().enumerate() {
+            let z = read_f32(&r, &r.targets.view_z, s as u32);
+            for y in 0..h as i32 {
+                let ndc_y = (y as f32 + sy) / h as f32 * 2.0 - 1.0;
+                let want = 1.0 / (ndc_y * tan);
+                if ndc_y <= 0.0 || want > 200.0 {
+                    continue;
+                }
+                for x in 0..w as i32 {
+                    let got = z.at(x, y);
+                    assert!((got - want).abs() <= want * 1e-3, "sample {s} at ({x}, {y}): z {got}, want {want}");
+                }
+            }
+        }
+    });
+}
+
+/// A sample count the device cannot render or sample is refused with the limit it lacks.
+#[test]
+fn unsupported_sample_counts_are_refused_by_name() {
+    with_gpu(|gpu| {
+        let l = &gpu.properties.limits;
+        for samples in [2u32, 8] {
+            let flag = ash::vk::SampleCountFlags::from_raw(samples);
+            let supported = l.framebuffer_depth_sample_counts.contains(flag) && l.sampled_image_depth_sample_counts.contains(flag);
+            let options = RendererOptions { samples, ..RendererOptions::default() };
+            match Renderer::with_options(gpu, &ground(None), 33, 17, &options) {
+                Ok(_) => assert!(supported, "{samples}x was accepted, but the device does not offer it"),
+                Err(e) => {
+                    let message = e.to_string();
+                    assert!(!supported, "{samples}x was refused on a device that offers it: {message}");
+                    assert!(message.contains(&format!("{samples}x MSAA")) && message.contains("SampleCounts"), "{message}");
+                }
+            }
+        }
+    });
 }

@@ -17,7 +17,7 @@ use deinterleaved_ssao::ssao::passes::reinterleave::ReinterleavePass;
 use deinterleaved_ssao::ssao::passes::Builder;
 use deinterleaved_ssao::ssao::reference::{self, Grid};
 use deinterleaved_ssao::ssao::targets::Targets;
-use deinterleaved_ssao::ssao::{AoParams, Interleave, PassConstants};
+use deinterleaved_ssao::ssao::{AoParams, Interleave, Normals, PassConstants};
 use deinterleaved_ssao::vk::commands::CommandPool;
 use deinterleaved_ssao::vk::memory::Sampler;
 use deinterleaved_ssao::vk::pass::Units;
@@ -44,24 +44,25 @@ fn round_trip(il: Interleave, how: Deinterleave, (w, h): (u32, u32)) {
         let pool = CommandPool::new(gpu).expect("pool");
         let sampler = Arc::new(Sampler::nearest(gpu).expect("sampler"));
         let b = Builder { gpu, sampler: &sampler, workgroup: Some(DEFAULT_WORKGROUP) };
-        let t = Targets::new(gpu, w, h, &[il]).expect("targets");
+        let t = Targets::new(gpu, w, h, &[il], (1, Normals::Depth)).expect("targets");
         let layers = t.layers(il).expect("layer targets");
         let depth = depth_image(w, h);
         upload::image(gpu, &pool, &t.view_z, bytemuck::cast_slice(&depth.data), State::ShaderSampled).expect("upload");
         let camera = Camera::framing(glam::Vec3::splat(-1.0), glam::Vec3::splat(1.0));
         let c = PassConstants::new(&AoParams::default(), &camera, w, h).for_interleave(il);
         let deinterleave = DeinterleavePass::new(&b, il).expect("deinterleave");
-        let fused = NormalsDeinterleavePass::new(&b, il).expect("normals + deinterleave");
+        let fused = NormalsDeinterleavePass::new(&b, il, Normals::Depth).expect("normals + deinterleave");
         let reinterleave = ReinterleavePass::new(&b, il).expect("reinterleave");
         pool.run_once(|cmd| {
             let mut rec = Recorder::new(gpu, cmd, None);
+            let view_z = t.view_z.sampled_layer(0);
             match how {
-                Deinterleave::Draws => deinterleave.record(&mut rec, Units::Raster, &t.view_z, &layers.z, &c),
-                Deinterleave::Dispatches => deinterleave.record(&mut rec, Units::Compute, &t.view_z, &layers.z, &c),
-                Deinterleave::FusedWithNormals => fused.record(&mut rec, &t.view_z, (&layers.z, &layers.normals), &c),
+                Deinterleave::Draws => deinterleave.record(&mut rec, Units::Raster, view_z, &layers.z, &c),
+                Deinterleave::Dispatches => deinterleave.record(&mut rec, Units::Compute, view_z, &layers.z, &c),
+                Deinterleave::FusedWithNormals => fused.record(&mut rec, (view_z, t.normals.sampled()), (&layers.z, &layers.normals), &c),
             }
             // The depth layers stand in for AO layers: the re-interleave reads any layers.
-            reinterleave.record(&mut rec, Units::Raster, (&layers.z, &t.view_z), &t.ao[0], &c);
+            reinterleave.record(&mut rec, Units::Raster, (&layers.z, view_z), t.ao[0].output_layer(0), &c);
             Ok(())
         })
         .expect("submit");

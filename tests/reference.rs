@@ -1,21 +1,25 @@
-//! The GPU output of each mode, on every backend (raster, compute, compute-per-layer), against
-//! the CPU reference, at odd sizes, blur on and off, with every intermediate image poisoned (NaN)
-//! before the frame.
+//! The GPU output of each mode, on every backend (raster, raster-layered, compute,
+//! compute-per-layer), against the CPU reference, at odd sizes, blur on and off, with every
+//! intermediate image poisoned (NaN) before the frame; perspective and orthographic;
+//! normals reconstructed or from the G-buffer; one sample or MSAA, each sample's AO
+//! against the reference of that sample's linear depth and the resolved output against
+//! the average of the samples' references.
 //!
 //! Tolerance, per pixel of the 8-bit output against the reference in f32: mean error
 //! within 0.5/255 (the output's own quantisation is up to 0.5/255 of that), at most 0.01%
 //! of pixels more than 2/255 off, none more than 8/255. The rare pixel past 2/255 is a
 //! sample offset `floor(ray * dir + 0.5)` that a GPU's fused multiply-add puts on the
 //! other side of a half-texel (seen on an H100: one pixel at 2.4/255 of 230k; lavapipe
-//! stays within 0.8/255 everywhere). Intermediate checks: view z within 1e-5 relative, normals within
-//! 1/255 on 99.9% of pixels, deinterleaved depth layers bit-exact.
+//! stays within 0.8/255 everywhere). A sample's own AO (f16) is held to the same bounds.
+//! Intermediate checks: view z within 1e-5 relative, normals within 1/255 on 99.9% of
+//! pixels, deinterleaved depth layers bit-exact.
 
 mod common;
 
 use common::*;
 use deinterleaved_ssao::scene::Camera;
 use deinterleaved_ssao::ssao::reference::{self, Grid};
-use deinterleaved_ssao::ssao::{AoParams, Backend, FrameSettings, Interleave, Mode, Renderer};
+use deinterleaved_ssao::ssao::{AoParams, Backend, FrameSettings, Interleave, Mode, MsaaAo, Normals, Renderer, RendererOptions};
 
 const MEAN_TOL: f32 = 0.5;
 const OVER_2_TOL: f32 = 1e-4;
@@ -23,102 +27,143 @@ const MAX_TOL: f32 = 8.0;
 
 const BACKENDS: [Backend; 4] = [Backend::Raster, Backend::RasterLayered, Backend::FusedCompute, Backend::ComputePerPass];
 
+/// How the renderer is built and which samples get their AO.
+#[derive(Clone, Copy)]
+struct Case {
+    samples: u32,
+    normals: Normals,
+    msaa_ao: MsaaAo,
+}
+
+const ONE_SAMPLE: Case = Case { samples: 1, normals: Normals::Depth, msaa_ao: MsaaAo::PerSample };
+
 /// Every mode in `modes` on every backend, each against the reference, on one renderer.
 fn check(modes: &[Mode], width: u32, height: u32, params: AoParams, scene: &deinterleaved_ssao::scene::Scene, camera: Camera) {
+    check_case(ONE_SAMPLE, modes, (width, height), params, scene, camera);
+}
+
+fn check_case(
+    case: Case,
+    modes: &[Mode],
+    (width, height): (u32, u32),
+    params: AoParams,
+    scene: &deinterleaved_ssao::scene::Scene,
+    camera: Camera,
+) {
     with_gpu(|gpu| {
-        let r = Renderer::new(gpu, scene, width, height).expect("renderer");
+        let options = RendererOptions { samples: case.samples, normals: case.normals, ..RendererOptions::default() };
+        let r = Renderer::with_options(gpu, scene, width, height, &options).expect("renderer");
         for &mode in modes {
             for backend in BACKENDS {
-                check_backend(&r, backend, mode, params.clone(), camera);
+                check_backend(&r, case, backend, mode, params.clone(), camera);
             }
         }
     });
 }
 
-fn check_backend(r: &Renderer, backend: Backend, mode: Mode, params: AoParams, camera: Camera) {
+fn check_backend(r: &Renderer, case: Case, backend: Backend, mode: Mode, params: AoParams, camera: Camera) {
     let (width, height) = (r.width(), r.height());
-    let s = FrameSettings { backend, ..settings(mode, camera, params.clone()) };
+    let s = FrameSettings { backend, msaa_ao: case.msaa_ao, ..settings(mode, camera, params.clone()) };
     r.render(&s).expect("render");
-    let depth = read_f32(r, &r.targets.depth, 0);
     let c = r.constants(&s);
-    let want = reference::run(mode, &depth, &c, params.blur);
-
-    let view_z = read_f32(r, &r.targets.view_z, 0);
-    for (i, (g, w)) in view_z.data.iter().zip(&want.view_z.data).enumerate() {
-        assert!((g - w).abs() <= w.abs() * 1e-5, "view z at {i}: GPU {g}, reference {w}");
-    }
-    if let Some(il) = mode.interleave() {
-        let lt = r.targets.layers(il).expect("layer targets");
-        // The fused compute schedule keeps its normals deinterleaved: compare them layer
-        // by layer, edge texels included.
-        let (got, wanted) = if backend == Backend::FusedCompute {
-            let layers = (0..il.layers()).map(|i| read_rgba8_layer(r, &lt.normals, i));
-            (layers.flat_map(|l| l.data).collect(), reference::deinterleave(&want.normals, il).into_iter().flat_map(|l| l.data).collect())
-        } else {
-            (read_rgba8(r, &r.targets.normals).data, want.normals.data.clone())
-        };
-        assert_eq!(got.len(), wanted.len());
-        let off = got.iter().zip(&wanted).filter(|(g, w)| g.iter().zip(w.iter()).any(|(a, b)| a.abs_diff(*b) > 1)).count();
-        assert!(off as f32 <= got.len() as f32 * 0.001, "{off} normals differ by more than 1/255");
-        // The deinterleaved depth is an exact copy of view z, layer by layer.
-        let layers = reference::deinterleave(&view_z, il);
-        for (i, layer) in layers.iter().enumerate() {
-            assert_eq!(&read_f32(r, &lt.z, i as u32), layer, "depth layer {i}");
-        }
-    }
-    let got = read_rgba8(r, &r.targets.output);
-    let e = errors(&got, &want.ao);
-    println!(
-        "{} {} {width}x{height} blur {}: max {:.2}/255, mean {:.4}/255, {:.4}% of pixels over 2/255",
+    let what = format!(
+        "{} {} {width}x{height} blur {} {}x {} {:?}",
         backend.name(),
         mode.name(),
         params.blur,
-        e.max,
-        e.mean,
-        e.over_2 * 100.0
+        case.samples,
+        case.normals.name(),
+        case.msaa_ao
     );
-    if e.mean > MEAN_TOL || e.over_2 > OVER_2_TOL || e.max > MAX_TOL {
-        let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!(
-            "error-{}-{}-{width}x{height}.png",
-            backend.name(),
-            mode.name()
-        ));
-        save_error_image(&got, &want.ao, &path);
-        println!("per-pixel error (x16) written to {}", path.display());
-        diagnose(r, &got, &want, &view_z, (backend, mode));
+    if r.samples() == 1 {
+        let depth = read_f32(r, &r.targets.depth, 0);
+        let want = reference::linearize(&depth, &c);
+        let view_z = read_f32(r, &r.targets.view_z, 0);
+        for (i, (g, w)) in view_z.data.iter().zip(&want.data).enumerate() {
+            assert!((g - w).abs() <= w.abs() * 1e-5, "{what}: view z at {i}: GPU {g}, reference {w}");
+        }
     }
-    let what = format!("{} {} {width}x{height}", backend.name(), mode.name());
+    // The intermediates (normals, layers) hold the last sample's; with G-buffer normals and
+    // MSAA, only that sample's normals can be read back, so only it is checked.
+    let ao_samples = r.ao_samples(case.msaa_ao);
+    let last = ao_samples - 1;
+    let gbuffer = (case.normals == Normals::Gbuffer).then(|| read_rgba8(r, &r.targets.normals));
+    let checked = if gbuffer.is_some() && r.samples() > 1 { last..ao_samples } else { 0..ao_samples };
+    let mut resolved: Option<Grid<f32>> = None;
+    for sample in checked.clone() {
+        let view_z = read_f32(r, &r.targets.view_z, sample);
+        let want = reference::run_from_view_z(mode, view_z.clone(), gbuffer.as_ref(), &c.for_sample(sample), params.blur);
+        if sample == last {
+            check_intermediates(r, backend, mode, &want, &view_z, &what);
+        }
+        let got = r.read_final_ao_sample(0, sample, params.power).expect("readback");
+        let e = errors_f32(&got, &want.ao.data);
+        println!("{what} sample {sample}: max {:.2}/255, mean {:.4}/255, {:.4}% over 2/255", e.max, e.mean, e.over_2 * 100.0);
+        assert_within(&e, &format!("{what} sample {sample}"));
+        let sum = resolved.get_or_insert_with(|| Grid { width, height, data: vec![0.0; want.ao.data.len()] });
+        sum.data.iter_mut().zip(&want.ao.data).for_each(|(s, w)| *s += w);
+    }
+    // The output resolves every sample; with sample0, each takes sample 0's AO.
+    if checked.len() as u32 == ao_samples {
+        let mut want = resolved.expect("at least one sample");
+        want.data.iter_mut().for_each(|v| *v /= ao_samples as f32);
+        let got = read_rgba8(r, &r.targets.output);
+        let e = errors(&got, &want);
+        println!("{what} output: max {:.2}/255, mean {:.4}/255, {:.4}% of pixels over 2/255", e.max, e.mean, e.over_2 * 100.0);
+        if !within(&e) {
+            let name = format!("error-{}-{}-{width}x{height}-{}x.png", backend.name(), mode.name(), case.samples);
+            let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+            save_error_image(&got, &want, &path);
+            println!("per-pixel error (x16) written to {}", path.display());
+        }
+        assert_within(&e, &format!("{what} output"));
+    }
+}
+
+/// The last sample's normals and deinterleaved depth, against the reference's.
+fn check_intermediates(r: &Renderer, backend: Backend, mode: Mode, want: &reference::Reference, view_z: &Grid<f32>, what: &str) {
+    let Some(il) = mode.interleave() else { return };
+    let lt = r.targets.layers(il).expect("layer targets");
+    // The fused compute schedule keeps its normals deinterleaved: compare them layer by
+    // layer, edge texels included.
+    let (got, wanted) = if backend == Backend::FusedCompute {
+        let layers = (0..il.layers()).map(|i| read_rgba8_layer(r, &lt.normals, i));
+        (layers.flat_map(|l| l.data).collect(), reference::deinterleave(&want.normals, il).into_iter().flat_map(|l| l.data).collect())
+    } else {
+        (read_rgba8(r, &r.targets.normals).data, want.normals.data.clone())
+    };
+    assert_eq!(got.len(), wanted.len());
+    let off =
+        got.iter().zip(&wanted).filter(|(g, w): &(&[u8; 4], &[u8; 4])| g.iter().zip(w.iter()).any(|(a, b)| a.abs_diff(*b) > 1)).count();
+    assert!(off as f32 <= got.len() as f32 * 0.001, "{what}: {off} normals differ by more than 1/255");
+    // The deinterleaved depth is an exact copy of view z, layer by layer.
+    for (i, layer) in reference::deinterleave(view_z, il).iter().enumerate() {
+        assert_eq!(&read_f32(r, &lt.z, i as u32), layer, "{what}: depth layer {i}");
+    }
+}
+
+fn within(e: &Errors) -> bool {
+    e.mean <= MEAN_TOL && e.over_2 <= OVER_2_TOL && e.max <= MAX_TOL
+}
+
+fn assert_within(e: &Errors, what: &str) {
     assert!(e.mean <= MEAN_TOL, "{what}: mean error {}/255", e.mean);
     assert!(e.over_2 <= OVER_2_TOL, "{what}: {}% of pixels over 2/255", e.over_2 * 100.0);
     assert!(e.max <= MAX_TOL, "{what}: max error {}/255", e.max);
 }
 
-/// Prints what the GPU and the reference saw at the worst pixel.
-fn diagnose(r: &Renderer, got: &Grid<[u8; 4]>, want: &reference::Reference, view_z: &Grid<f32>, (backend, mode): (Backend, Mode)) {
-    let (i, _) = got
-        .data
-        .iter()
-        .zip(&want.ao.data)
-        .map(|(g, w)| (g[0] as f32 - w * 255.0).abs())
-        .enumerate()
-        .fold((0, 0.0), |a, (i, e)| if e > a.1 { (i, e) } else { a });
-    let (x, y) = ((i as u32 % got.width) as i32, (i as u32 / got.width) as i32);
-    let ao_z = read_rg16f(r, &r.targets.ao[0]);
-    println!("worst pixel ({x}, {y}): GPU {:?}, reference {:.4}", got.at(x, y), want.ao.at(x, y) * 255.0);
-    println!("  GPU ao_z {:?}, reference ao_z (before blur) {:?}", ao_z.at(x, y), want.ao_z.at(x, y));
-    let zs: Vec<f32> = [(0, 0), (1, 0), (-1, 0), (0, 1), (0, -1)].iter().map(|(dx, dy)| view_z.clamped(x + dx, y + dy)).collect();
-    println!("  view z at the pixel and its 4 neighbours: {zs:?}");
-    if let Some(il) = mode.interleave() {
-        // The fused compute schedule keeps its normals in layers only.
-        let normal = if backend == Backend::FusedCompute {
-            let (qx, qy) = il.texel_of(x as u32, y as u32);
-            read_rgba8_layer(r, &r.targets.layers(il).expect("layer targets").normals, il.layer_of(x as u32, y as u32))
-                .at(qx as i32, qy as i32)
-        } else {
-            read_rgba8(r, &r.targets.normals).at(x, y)
-        };
-        println!("  normal GPU {normal:?}, reference {:?}", want.normals.at(x, y));
+/// `errors` of AO values against the reference's, both 0..1.
+fn errors_f32(got: &[f32], want: &[f32]) -> Errors {
+    assert_eq!(got.len(), want.len());
+    let (mut max, mut sum, mut over) = (0f32, 0f64, 0usize);
+    for (i, (g, w)) in got.iter().zip(want).enumerate() {
+        assert!(g.is_finite() && w.is_finite(), "AO at {i}: GPU {g}, reference {w}");
+        let e = (g - w).abs() * 255.0;
+        max = max.max(e);
+        sum += f64::from(e);
+        over += usize::from(e > 2.0);
     }
+    Errors { max, mean: (sum / got.len() as f64) as f32, over_2: over as f32 / got.len() as f32 }
 }
 
 fn no_blur() -> AoParams {
@@ -173,4 +218,65 @@ fn deinterleave_then_reinterleave_is_the_identity() {
     // Factor 4: layer i holds (4*qx + i%4, 4*qy + i/4).
     let full = Grid::from_fn(17, 9, |x, y| y * 1000 + x);
     assert_eq!(reference::deinterleave(&full, Interleave::finest())[6].at(1, 0), full.at(4 + 2, 1));
+}
+
+/// The original sample's default is MSAA with per-sample AO: lavapipe offers 4 samples.
+#[test]
+fn every_mode_matches_reference_per_msaa_sample() {
+    let scene = default_scene();
+    let case = Case { samples: 4, ..ONE_SAMPLE };
+    check_case(case, &Mode::ALL, (203, 117), AoParams::default(), &scene, scene.default_camera());
+    check_case(case, &[Mode::Full, Mode::Deinterleaved], (75, 43), no_blur(), &scene, scene.default_camera());
+}
+
+#[test]
+fn msaa_sample0_ao_applies_to_every_sample() {
+    let scene = default_scene();
+    let case = Case { samples: 4, msaa_ao: MsaaAo::Sample0, ..ONE_SAMPLE };
+    check_case(case, &[Mode::Full, Mode::Mip, Mode::Deinterleaved], (131, 77), AoParams::default(), &scene, scene.default_camera());
+}
+
+/// The orthographic view that shows what the default camera shows at the scene's centre.
+fn orthographic(scene: &deinterleaved_ssao::scene::Scene) -> Camera {
+    let camera = scene.default_camera();
+    camera.orthographic_at((scene.centre() - camera.eye).dot(camera.forward))
+}
+
+#[test]
+fn every_mode_matches_reference_orthographic() {
+    let scene = default_scene();
+    check(&Mode::ALL, 333, 187, AoParams::default(), &scene, orthographic(&scene));
+    check(&Mode::ALL, 141, 83, no_blur(), &scene, orthographic(&scene));
+}
+
+#[test]
+fn every_mode_matches_reference_with_gbuffer_normals() {
+    let scene = default_scene();
+    let case = Case { normals: Normals::Gbuffer, ..ONE_SAMPLE };
+    check_case(case, &Mode::ALL, (333, 187), AoParams::default(), &scene, scene.default_camera());
+    check_case(case, &Mode::ALL, (141, 83), no_blur(), &scene, orthographic(&scene));
+}
+
+#[test]
+fn gbuffer_normals_with_msaa_match_reference() {
+    let scene = default_scene();
+    let case = Case { samples: 4, normals: Normals::Gbuffer, ..ONE_SAMPLE };
+    check_case(
+        case,
+        &[Mode::Full, Mode::Deinterleaved2x2, Mode::Deinterleaved],
+        (141, 83),
+        AoParams::default(),
+        &scene,
+        scene.default_camera(),
+    );
+}
+
+#[test]
+fn msaa_and_gbuffer_match_reference_on_sibenik() {
+    let Some(path) = shared_scene("sibenik/sibenik.gltf") else { return };
+    let scene = deinterleaved_ssao::scene::load(&path).expect("sibenik loads");
+    let case = Case { samples: 4, ..ONE_SAMPLE };
+    check_case(case, &[Mode::Full, Mode::Deinterleaved], (161, 91), AoParams::default(), &scene, sibenik_camera(&scene));
+    let case = Case { normals: Normals::Gbuffer, ..ONE_SAMPLE };
+    check_case(case, &[Mode::Full, Mode::Deinterleaved], (161, 91), AoParams::default(), &scene, sibenik_camera(&scene));
 }

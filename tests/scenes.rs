@@ -353,3 +353,57 @@ fn buffer_uris_are_percent_decoded_and_outside_paths_need_a_flag() {
     let open = LoadOptions { allow_outside: true, ..LoadOptions::default() };
     assert!(scene::load_with(&path, &open).is_ok(), "followed with allow_outside");
 }
+
+/// A glTF orthographic camera becomes an orthographic view of its ymag and far plane; a
+/// broken one is ignored with a warning.
+#[test]
+fn orthographic_cameras_load_with_their_extent() {
+    let dir = tmp_dir("ortho");
+    let ortho = |ymag: f64| -> Box<Edit> {
+        Box::new(move |g, _| {
+            g["cameras"][0] = json!({ "type": "orthographic", "orthographic": { "xmag": 16.0, "ymag": ymag, "znear": 0.5, "zfar": 40.0 } });
+            true
+        })
+    };
+    let path = edited(&dir, "ortho", ortho(9.0).as_ref());
+    let (scene, warnings) = load_warnings(&path, &LoadOptions::default());
+    let camera = scene.camera.expect("the orthographic camera is used");
+    assert_eq!(camera.ortho, Some(9.0));
+    assert_eq!((camera.near, camera.far), (0.5, 40.0));
+    assert!(warnings.iter().any(|w| w.contains("xmag")), "{warnings:?}");
+    let path = edited(&dir, "ortho-broken", ortho(-1.0).as_ref());
+    let (scene, warnings) = load_warnings(&path, &LoadOptions::default());
+    assert!(scene.camera.is_none() && warnings.iter().any(|w| w.contains("ymag")), "{warnings:?}");
+}
+
+/// A mirroring node transform reverses its triangles' winding, so that counter-clockwise
+/// stays the front face (what G-buffer normals of back faces rely on).
+#[test]
+fn mirrored_nodes_keep_counter_clockwise_front_faces() {
+    let dir = tmp_dir("mirror");
+    let plain = edited(&dir, "plain", &|_, _| true);
+    let mirrored = edited(&dir, "mirrored", &|g, _| {
+        for node in g["nodes"].as_array_mut().expect("nodes") {
+            if node.get("mesh").is_some() {
+                node["scale"] = json!([-1.0, 1.0, 1.0]);
+                node.as_object_mut().expect("node").remove("matrix");
+            }
+        }
+        true
+    });
+    let (a, _) = load_warnings(&plain, &LoadOptions::default());
+    let (b, _) = load_warnings(&mirrored, &LoadOptions::default());
+    assert_eq!(a.indices.len(), b.indices.len());
+    assert_ne!(a.positions, b.positions, "the mirror applied");
+    let winding = |s: &scene::Scene, t: usize| {
+        let [p0, p1, p2] = [0, 1, 2].map(|k| s.positions[s.indices[3 * t + k] as usize]);
+        let n = (p1 - p0).cross(p2 - p0);
+        // The triangle's geometric normal agrees with its vertex normals: front is CCW.
+        s.normals[s.indices[3 * t] as usize].map(|vn| n.dot(vn))
+    };
+    for t in 0..b.triangle_count() {
+        if let (Some(x), Some(y)) = (winding(&a, t), winding(&b, t)) {
+            assert!(x.signum() == y.signum() || x.abs() < 1e-9, "triangle {t}: winding against its normals changed ({x} vs {y})");
+        }
+    }
+}

@@ -7,34 +7,62 @@
 layout(push_constant) uniform Push {
     vec2 full_size;
     vec2 inv_full_size;
-    vec2 tan_half;         // tan(fov/2) on x and y
+    vec2 tan_half;         // tan(fov/2) on x and y; orthographic: the half extents (xmag, ymag)
     vec2 layer_size;       // a layer pass's layer size (src/ssao/interleave.rs)
     vec4 jitter;           // the per-pass jitter of a deinterleaved layer pass
     float radius;          // R, in view units
     float neg_inv_r2;      // -1 / R^2
-    float radius_to_screen;// 0.5 * H / tan(fovy/2): view units at z = 1 to pixels
+    float radius_to_screen;// 0.5 * H / tan_half.y: view units (at z = 1 in perspective) to pixels
     float bias;
     float ao_scale;        // 1 / (1 - bias)
     float power;
     float sharpness;       // blur sharpness per view unit
     float near_z;
-    float far_z;           // background depth
+    float far_z;           // background depth (orthographic: the far plane)
     int layer;             // layer index (AO pass) or first layer (deinterleave)
     int mode;              // blur axis, or composite output
     int flags;
     int max_mip_level;     // the depth mip chain's last level
+    int sample_index;      // the MSAA sample a per-sample pass works on
+    int samples;           // MSAA samples the composite resolves
 } pc;
 
 const int FLAG_RANDOMIZE = 1;
+const int FLAG_AO_SAMPLE0 = 2; // MSAA: every sample's AO is sample 0's
+const int FLAG_ORTHO = 4;      // orthographic projection
+
+bool orthographic() { return (pc.flags & FLAG_ORTHO) != 0; }
 
 ivec2 full_max() { return ivec2(pc.full_size) - 1; }
 
+// A normal as the RGBA8 normal targets store it (n * 0.5 + 0.5), not renormalized.
+vec3 decode_normal(vec4 e) { return e.xyz * 2.0 - 1.0; }
+
 // ((px + 0.5) / size * 2 - 1) * tan_half * z, folded to one multiply-add per axis: the AO
-// passes call this for every sample, and on some GPUs they are arithmetic-bound.
+// passes call this for every sample, and on some GPUs they are arithmetic-bound. An
+// orthographic view has no division by depth: x and y are the pixel's alone.
 vec3 view_pos(ivec2 px, float z) {
     vec2 scale = 2.0 * pc.inv_full_size * pc.tan_half;
     vec2 bias = (pc.inv_full_size - 1.0) * pc.tan_half;
-    return vec3((vec2(px) * scale + bias) * z, z);
+    vec2 xy = vec2(px) * scale + bias;
+    return vec3(orthographic() ? xy : xy * z, z);
+}
+
+// The AO radius in pixels of a pass whose texels are 1/scale pixels apart, at view depth z:
+// perspective shrinks it with depth, an orthographic view keeps it the same everywhere.
+float screen_radius(float scale, float z) {
+    float r = pc.radius * pc.radius_to_screen * scale;
+    return orthographic() ? r : r / z;
+}
+
+// The direction from the eye to a view position (orthographic: the view axis).
+vec3 view_dir(vec3 p) { return orthographic() ? vec3(0.0, 0.0, 1.0) : normalize(p); }
+
+// Hardware depth to view depth. Perspective (reversed, infinite far): d = near / z.
+// Orthographic (reversed): d = (far - z) / (far - near). Background (d = 0): far_z.
+float linear_depth(float d) {
+    if (d <= 0.0) return pc.far_z;
+    return orthographic() ? pc.far_z - d * (pc.far_z - pc.near_z) : min(pc.near_z / d, pc.far_z);
 }
 
 // Values bound for a 16-bit float target are truncated here, explicitly: GPUs may round

@@ -30,7 +30,7 @@ float layer_ao(ivec2 q) {
     float z = layer_z_at(g_q);
     vec3 n = layer_normal(g_q, px);
     // The radius in texels of the layer, whose texels are INTERLEAVE pixels apart.
-    float radius_px = pc.radius * pc.radius_to_screen * (1.0 / float(INTERLEAVE)) / z;
+    float radius_px = screen_radius(1.0 / float(INTERLEAVE), z);
     return quantize_f16(estimate_ao(view_pos(px, z), px, n, g_jitter, radius_px));
 }
 

@@ -13,7 +13,7 @@ use std::sync::Arc;
 use crate::cli::BenchArgs;
 use crate::error::Result;
 use crate::scene::{Camera, Scene};
-use crate::ssao::{Backend, FrameSettings, Mode, Renderer, RendererOptions, Show};
+use crate::ssao::{Backend, FrameSettings, Mode, MsaaAo, Renderer, RendererOptions};
 use crate::vk::commands::FrameSlot;
 use crate::vk::timer::{GpuTimer, ScopeTime};
 use crate::vk::Gpu;
@@ -22,8 +22,8 @@ use report::{QualityResult, Report, RunResult};
 const FRAMES_IN_FLIGHT: usize = 2;
 const TIMESTAMPS_PER_FRAME: u32 = 128;
 
-/// What is measured: a backend and a mode.
-pub type Variant = (Backend, Mode);
+/// What is measured: a backend, a mode, and (with MSAA) which samples get their own AO.
+pub type Variant = (Backend, Mode, MsaaAo);
 
 /// Every measured frame's scope times, and the GPU memory its images take, per variant.
 type Samples = BTreeMap<Variant, (Vec<Vec<ScopeTime>>, u64)>;
@@ -45,8 +45,14 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, opti
             return Err(crate::Error::InvalidParameter(format!("cannot write {}: {} is not a directory", path.display(), dir.display())));
         }
     }
-    let variants: Vec<Variant> = args.backends.iter().flat_map(|&b| args.modes.iter().map(move |&m| (b, m))).collect();
-    let total = (args.sizes.len() * radii.len() * variants.len()) as u64 * u64::from(args.warmup + args.frames);
+    // With one sample there is one way to run the AO.
+    let variants_of = |samples: u32| -> Vec<Variant> {
+        let msaa_ao: &[MsaaAo] = if samples > 1 { &args.msaa_ao } else { &[MsaaAo::PerSample] };
+        let per_backend = |b| args.modes.iter().flat_map(move |&m| msaa_ao.iter().map(move |&a| (b, m, a)));
+        args.backends.iter().flat_map(|&b| per_backend(b)).collect()
+    };
+    let variant_count: usize = args.msaa.iter().map(|&n| variants_of(n).len()).sum();
+    let total = (args.sizes.len() * radii.len() * variant_count) as u64 * u64::from(args.warmup + args.frames);
     let progress = indicatif::ProgressBar::new(total).with_style(
         indicatif::ProgressStyle::with_template("{msg:>28} [{bar:30}] {pos}/{len} frames, {eta} left")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
@@ -55,13 +61,15 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, opti
 
     let mut results = Vec::new();
     let mut quality = Vec::new();
-    for &(width, height) in &args.sizes {
-        let renderer = Renderer::with_options(gpu, scene, width, height, options)?;
+    for (&(width, height), &msaa) in args.sizes.iter().flat_map(|s| args.msaa.iter().map(move |m| (s, m))) {
+        let renderer = Renderer::with_options(gpu, scene, width, height, &RendererOptions { samples: msaa, ..*options })?;
         for &backend in &args.backends {
             renderer.check_backend(backend)?;
         }
+        let variants = variants_of(msaa);
         for &radius in &radii {
-            progress.set_message(format!("{width}x{height}, radius {radius} m"));
+            let msaa_note = if msaa > 1 { format!(", {msaa}x MSAA") } else { String::new() };
+            progress.set_message(format!("{width}x{height}{msaa_note}, radius {radius} m"));
             let params = crate::ssao::AoParams { radius, ..base.clone() };
             let owners = crate::vk::live::count();
             let samples = measure(&renderer, &params, camera, &variants, args, &progress)?;
@@ -70,8 +78,8 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, opti
                 crate::vk::live::count(),
                 crate::vk::live::resident_kib()
             );
-            for ((backend, mode), (frames, memory)) in samples {
-                results.push(RunResult::new((width, height), radius, (backend, mode), memory, &frames));
+            for (variant, (frames, memory)) in samples {
+                results.push(RunResult::new((width, height, msaa), radius, variant, memory, &frames));
             }
             quality.extend(agreement_with_baseline(&renderer, &params, camera, args, radius)?);
         }
@@ -79,7 +87,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, opti
     progress.finish_and_clear();
 
     let counters = counters_note(gpu, args);
-    let report = Report::new(gpu, scene, camera, &base, args, (results, quality), counters);
+    let report = Report::new(gpu, (scene, camera, options.normals), &base, args, (results, quality), counters);
     report.print_table();
     if let Some(path) = &args.json {
         report.write_json(path)?;
@@ -107,7 +115,7 @@ fn agreement_with_baseline(
 ) -> Result<Vec<QualityResult>> {
     let (Some(&backend), true) = (args.backends.first(), args.modes.contains(&args.baseline)) else { return Ok(Vec::new()) };
     let final_ao = |mode| -> Result<Vec<f32>> {
-        let settings = FrameSettings { mode, against: mode, backend, show: Show::Ao, params: params.clone(), camera, poison: false };
+        let settings = FrameSettings { backend, ..FrameSettings::new(mode, params.clone(), camera) };
         renderer.render(&settings)?;
         renderer.read_final_ao(0, params.power)
     };
@@ -116,7 +124,7 @@ fn agreement_with_baseline(
     for &mode in args.modes.iter().filter(|&&m| m != args.baseline) {
         let g = crate::ssao::compare::agreement(&baseline, &final_ao(mode)?);
         let (width, height) = (renderer.width(), renderer.height());
-        out.push(QualityResult { width, height, radius_m, mode, baseline: args.baseline, agreement: g });
+        out.push(QualityResult { width, height, samples: renderer.samples(), radius_m, mode, baseline: args.baseline, agreement: g });
     }
     Ok(out)
 }
@@ -164,17 +172,17 @@ fn measure(
         Ok(())
     };
     for k in 0..per_variant as usize * variants.len() {
-        let (backend, mode) = variants[k % variants.len()];
+        let variant @ (backend, mode, msaa_ao) = variants[k % variants.len()];
         let measured = k / variants.len() >= args.warmup as usize;
         let slot = &mut slots[k % FRAMES_IN_FLIGHT];
         // begin() waits for this slot's previous frame, whose timings are then final.
         let cmd = slot.0.begin()?;
         collect(slot, &mut samples)?;
-        let settings = FrameSettings { mode, against: mode, backend, show: Show::Ao, params: params.clone(), camera, poison: false };
+        let settings = FrameSettings { backend, msaa_ao, ..FrameSettings::new(mode, params.clone(), camera) };
         let footprint = renderer.record(cmd, &settings, Some(&mut slot.1))?;
-        samples.entry((backend, mode)).or_default().1 = footprint.memory_bytes;
+        samples.entry(variant).or_default().1 = footprint.memory_bytes;
         slot.0.submit(&[], &[])?;
-        slot.2 = Some(((backend, mode), measured));
+        slot.2 = Some((variant, measured));
         progress.inc(1);
     }
     for slot in &mut slots {

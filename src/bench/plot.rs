@@ -1,6 +1,7 @@
 //! An SVG plot of the AO pipeline's median time against radius: one panel per resolution
 //! (rows) and backend (columns), one line per mode. Where a strategy's cache behaviour
 //! matters, its line rises with the radius; where the cache effect is gone, it stays flat.
+//! With MSAA, the fewest samples measured are plotted (per-sample AO).
 
 use std::path::Path;
 
@@ -8,7 +9,7 @@ use plotters::prelude::*;
 
 use super::report::Report;
 use crate::error::{Error, Result};
-use crate::ssao::{Backend, Mode};
+use crate::ssao::{Backend, Mode, MsaaAo};
 
 const PANEL: (u32, u32) = (640, 420);
 
@@ -21,9 +22,10 @@ fn sorted<T: Ord + Copy>(items: impl Iterator<Item = T>) -> Vec<T> {
 
 pub fn write_svg(report: &Report, path: &Path) -> Result<()> {
     let fail = |e: String| Error::Image { path: path.to_path_buf(), message: e };
-    let r = &report.results;
-    let sizes = sorted(r.iter().map(|x| (x.width, x.height)));
-    let backends: Vec<Backend> = sorted(r.iter().map(|x| x.backend));
+    let fewest = report.results.iter().map(|x| x.setup.samples).min().unwrap_or(1);
+    let r: Vec<_> = report.results.iter().filter(|x| x.setup.samples == fewest && x.setup.msaa_ao == MsaaAo::PerSample).collect();
+    let sizes = sorted(r.iter().map(|x| (x.setup.width, x.setup.height)));
+    let backends: Vec<Backend> = sorted(r.iter().map(|x| x.setup.backend));
     let modes: Vec<Mode> = sorted(r.iter().map(|x| x.mode));
     let (cols, rows) = (backends.len().max(1), sizes.len().max(1));
     let root = SVGBackend::new(path, (PANEL.0 * cols as u32, PANEL.1 * rows as u32 + 40)).into_drawing_area();
@@ -34,8 +36,8 @@ pub fn write_svg(report: &Report, path: &Path) -> Result<()> {
     let panels = root.split_evenly((rows, cols));
     for (i, panel) in panels.iter().enumerate() {
         let ((w, h), backend) = (sizes[i / cols], backends[i % cols]);
-        let here: Vec<_> = r.iter().filter(|x| x.backend == backend && (x.width, x.height) == (w, h)).collect();
-        let max_radius = here.iter().map(|x| x.radius_m).fold(0.0f32, f32::max).max(0.1);
+        let here: Vec<_> = r.iter().copied().filter(|x| x.setup.backend == backend && (x.setup.width, x.setup.height) == (w, h)).collect();
+        let max_radius = here.iter().map(|x| x.setup.radius_m).fold(0.0f32, f32::max).max(0.1);
         let max_ms = here.iter().map(|x| x.ao_pipeline.median_ms).fold(0.0f64, f64::max).max(1e-3) * 1.15;
         let mut chart = ChartBuilder::on(panel)
             .caption(format!("{w}x{h}, {}", backend.name()), ("sans-serif", 16))
@@ -47,7 +49,7 @@ pub fn write_svg(report: &Report, path: &Path) -> Result<()> {
         chart.configure_mesh().x_desc("AO radius (m)").y_desc("AO pipeline, median (ms)").draw().map_err(|e| fail(e.to_string()))?;
         for (mi, &mode) in modes.iter().enumerate() {
             let mut points: Vec<(f32, f64)> =
-                here.iter().filter(|x| x.mode == mode).map(|x| (x.radius_m, x.ao_pipeline.median_ms)).collect();
+                here.iter().filter(|x| x.mode == mode).map(|x| (x.setup.radius_m, x.ao_pipeline.median_ms)).collect();
             if points.is_empty() {
                 continue;
             }

@@ -8,7 +8,7 @@ use crate::cli::BenchArgs;
 use crate::error::{Error, Result};
 use crate::scene::{Camera, Scene};
 use crate::ssao::frame::{ao_stage_scope, BEFORE_AO};
-use crate::ssao::{AoParams, Backend, Mode};
+use crate::ssao::{AoParams, Backend, Mode, MsaaAo, Normals};
 use crate::vk::context::DeviceChoice;
 use crate::vk::timer::{ScopeTime, FRAME};
 use crate::vk::Gpu;
@@ -22,12 +22,23 @@ pub struct PassResult {
     pub stats: Stats,
 }
 
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct RunResult {
+/// What a measurement ran on, beside its mode.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Setup {
     pub width: u32,
     pub height: u32,
+    /// MSAA samples per pixel.
+    pub samples: u32,
+    /// With MSAA: whether every sample got its own AO.
+    pub msaa_ao: MsaaAo,
     pub radius_m: f32,
     pub backend: Backend,
+}
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct RunResult {
+    #[serde(flatten)]
+    pub setup: Setup,
     pub mode: Mode,
     /// GPU memory of every image this variant's frame reads or writes.
     pub gpu_memory_bytes: u64,
@@ -41,15 +52,34 @@ pub struct RunResult {
     pub unattributed_mean_ms: f64,
 }
 
+/// What one table holds: size, MSAA samples and radius.
+type Group = (u32, u32, u32, f32);
+
+impl RunResult {
+    fn group(&self) -> Group {
+        let s = &self.setup;
+        (s.width, s.height, s.samples, s.radius_m)
+    }
+}
+
+/// A column's heading: the mode, and with MSAA which samples got their own AO.
+fn column_name(mode: Mode, msaa_ao: MsaaAo, samples: u32) -> String {
+    if samples > 1 && msaa_ao == MsaaAo::Sample0 {
+        format!("{} sample0", mode.name())
+    } else {
+        mode.name().to_string()
+    }
+}
+
 fn scope_ms(frame: &[ScopeTime], name: &str) -> f64 {
     frame.iter().filter(|s| s.name == name).map(|s| s.ms).sum()
 }
 
 impl RunResult {
     pub fn new(
-        (width, height): (u32, u32),
+        (width, height, samples): (u32, u32, u32),
         radius_m: f32,
-        (backend, mode): (Backend, Mode),
+        (backend, mode, msaa_ao): (Backend, Mode, MsaaAo),
         gpu_memory_bytes: u64,
         frames: &[Vec<ScopeTime>],
     ) -> RunResult {
@@ -72,10 +102,7 @@ impl RunResult {
         let ao_stage = Stats::of(&series(&|fr| scope_ms(fr, &stage)));
         let attributed: f64 = passes.iter().filter(|p| p.depth == 1).map(|p| p.stats.mean_ms).sum();
         RunResult {
-            width,
-            height,
-            radius_m,
-            backend,
+            setup: Setup { width, height, samples, msaa_ao, radius_m, backend },
             mode,
             gpu_memory_bytes,
             passes,
@@ -95,6 +122,7 @@ type CellFn<'a> = dyn Fn(&RunResult) -> String + 'a;
 pub struct QualityResult {
     pub width: u32,
     pub height: u32,
+    pub samples: u32,
     pub radius_m: f32,
     pub mode: Mode,
     pub baseline: Mode,
@@ -106,10 +134,8 @@ pub struct QualityResult {
 /// How much faster a mode runs than the baseline mode, on one backend, size and radius.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Ratio {
-    pub width: u32,
-    pub height: u32,
-    pub radius_m: f32,
-    pub backend: Backend,
+    #[serde(flatten)]
+    pub setup: Setup,
     pub baseline: Mode,
     pub mode: Mode,
     /// baseline / mode, medians of the AO passes alone.
@@ -125,6 +151,8 @@ pub struct Report {
     pub scene: String,
     pub triangles: usize,
     pub camera: Camera,
+    /// Where the AO passes' normals came from.
+    pub normals: Normals,
     pub params: AoParams,
     pub warmup_frames: u32,
     pub measured_frames: u32,
@@ -141,8 +169,7 @@ pub struct Report {
 impl Report {
     pub fn new(
         gpu: &Gpu,
-        scene: &Scene,
-        camera: Camera,
+        (scene, camera, normals): (&Scene, Camera, Normals),
         params: &AoParams,
         args: &BenchArgs,
         (results, quality): (Vec<RunResult>, Vec<QualityResult>),
@@ -150,14 +177,10 @@ impl Report {
     ) -> Report {
         let mut ratios = Vec::new();
         for base in results.iter().filter(|r| r.mode == args.baseline) {
-            let same =
-                |r: &&RunResult| (r.backend, r.width, r.height, r.radius_m) == (base.backend, base.width, base.height, base.radius_m);
+            let same = |r: &&RunResult| r.setup == base.setup;
             for other in results.iter().filter(same).filter(|r| r.mode != args.baseline) {
                 ratios.push(Ratio {
-                    width: base.width,
-                    height: base.height,
-                    radius_m: base.radius_m,
-                    backend: base.backend,
+                    setup: base.setup,
                     baseline: base.mode,
                     mode: other.mode,
                     ao_stage: base.ao_stage.median_ms / other.ao_stage.median_ms,
@@ -171,6 +194,7 @@ impl Report {
             scene: scene.path.display().to_string(),
             triangles: scene.triangle_count(),
             camera,
+            normals,
             params: params.clone(),
             warmup_frames: args.warmup,
             measured_frames: args.frames,
@@ -189,34 +213,38 @@ impl Report {
         let _ = writeln!(out, "device: {} ({}), driver {}, Vulkan {}", d.name, d.device_type, d.driver, d.api_version);
         let _ = writeln!(
             out,
-            "scene: {} ({} triangles); {} warm-up + {} measured frames per variant; blur {}; times in ms (median / min / p95)",
+            "scene: {} ({} triangles); {} warm-up + {} measured frames per variant; blur {}; normals from {}; times in ms (median / min / p95)",
             self.scene,
             self.triangles,
             self.warmup_frames,
             self.measured_frames,
-            if self.params.blur { "on" } else { "off" }
+            if self.params.blur { "on" } else { "off" },
+            self.normals.name()
         );
-        let mut groups: Vec<(u32, u32, f32)> = Vec::new();
+        let mut groups: Vec<Group> = Vec::new();
         for r in &self.results {
-            if !groups.contains(&(r.width, r.height, r.radius_m)) {
-                groups.push((r.width, r.height, r.radius_m));
+            if !groups.contains(&r.group()) {
+                groups.push(r.group());
             }
         }
-        for (w, h, radius) in groups {
-            let here: Vec<&RunResult> = self.results.iter().filter(|r| (r.width, r.height, r.radius_m) == (w, h, radius)).collect();
-            let mut backends: Vec<Backend> = here.iter().map(|r| r.backend).collect();
+        for group @ (w, h, samples, radius) in groups {
+            let here: Vec<&RunResult> = self.results.iter().filter(|r| r.group() == group).collect();
+            let mut backends: Vec<Backend> = here.iter().map(|r| r.setup.backend).collect();
             backends.dedup();
+            let msaa = if samples > 1 { format!(", {samples}x MSAA") } else { String::new() };
             // One table per backend: its modes side by side.
             for backend in backends {
-                let runs: Vec<&RunResult> = here.iter().copied().filter(|r| r.backend == backend).collect();
-                let _ = writeln!(out, "\n{w}x{h}, radius {radius} m, {}", backend.name());
+                let runs: Vec<&RunResult> = here.iter().copied().filter(|r| r.setup.backend == backend).collect();
+                let _ = writeln!(out, "\n{w}x{h}{msaa}, radius {radius} m, {}", backend.name());
                 write_runs(&mut out, &runs);
-                for q in self.ratios.iter().filter(|q| (q.width, q.height, q.radius_m, q.backend) == (w, h, radius, backend)) {
-                    let (base, mode) = (q.baseline.name(), q.mode.name());
+                for q in self.ratios.iter().filter(|q| {
+                    (q.setup.width, q.setup.height, q.setup.samples, q.setup.radius_m, q.setup.backend) == (w, h, samples, radius, backend)
+                }) {
+                    let (base, mode) = (q.baseline.name(), column_name(q.mode, q.setup.msaa_ao, samples));
                     let _ = writeln!(out, "{base} / {mode}: AO stage {:.2}x, AO pipeline {:.2}x", q.ao_stage, q.ao_pipeline);
                 }
             }
-            for q in self.quality.iter().filter(|q| (q.width, q.height, q.radius_m) == (w, h, radius)) {
+            for q in self.quality.iter().filter(|q| (q.width, q.height, q.samples, q.radius_m) == (w, h, samples, radius)) {
                 let g = &q.agreement;
                 let _ = writeln!(
                     out,
@@ -246,22 +274,25 @@ impl Report {
     }
 
     pub fn write_csv(&self, path: &Path) -> Result<()> {
-        let mut out =
-            String::from("device,driver,scene,width,height,radius_m,backend,mode,pass,depth,median_ms,min_ms,p95_ms,mean_ms,samples\n");
+        let mut out = String::from(
+            "device,driver,scene,width,height,msaa,msaa_ao,radius_m,backend,mode,pass,depth,median_ms,min_ms,p95_ms,mean_ms,samples\n",
+        );
         for r in &self.results {
             let summary = [("ao stage", 1, r.ao_stage), ("ao pipeline", 1, r.ao_pipeline)];
             let rows = r.passes.iter().map(|p| (p.name.as_str(), p.depth, p.stats)).chain(summary);
             for (name, depth, s) in rows {
                 let _ = writeln!(
                     out,
-                    "{:?},{:?},{:?},{},{},{},{},{},{:?},{},{:.6},{:.6},{:.6},{:.6},{}",
+                    "{:?},{:?},{:?},{},{},{},{},{},{},{},{:?},{},{:.6},{:.6},{:.6},{:.6},{}",
                     self.device.name,
                     self.device.driver,
                     self.scene,
-                    r.width,
-                    r.height,
-                    r.radius_m,
-                    r.backend.name(),
+                    r.setup.width,
+                    r.setup.height,
+                    r.setup.samples,
+                    r.setup.msaa_ao.name(),
+                    r.setup.radius_m,
+                    r.setup.backend.name(),
                     r.mode.name(),
                     name,
                     depth,
@@ -285,7 +316,7 @@ fn write(path: &Path, text: String) -> Result<()> {
 fn write_runs(out: &mut String, runs: &[&RunResult]) {
     let mut header = format!("{:<24}", "pass");
     for r in runs {
-        let _ = write!(header, " | {:^26}", r.mode.name());
+        let _ = write!(header, " | {:^26}", column_name(r.mode, r.setup.msaa_ao, r.setup.samples));
     }
     let _ = writeln!(out, "{header}");
     let cell = |s: Option<&Stats>| match s {

@@ -12,7 +12,7 @@ use std::sync::Arc;
 use crate::error::{Error, Result};
 use crate::scene::{Camera, Scene};
 use crate::ssao::compare::{agreement, Agreement};
-use crate::ssao::{AoParams, Backend, FrameSettings, Mode, Renderer, RendererOptions, Show};
+use crate::ssao::{AoParams, Backend, FrameSettings, Mode, Normals, Renderer, RendererOptions};
 use crate::truth::{self, Truth, TruthParams};
 use crate::vk::context::DeviceChoice;
 use crate::vk::Gpu;
@@ -24,6 +24,8 @@ pub struct QualityRequest {
     pub spp: u32,
     pub modes: Vec<Mode>,
     pub backends: Vec<Backend>,
+    /// Where the AO passes' normals come from: each on a renderer of its own.
+    pub normals: Vec<Normals>,
     /// The technique's parameters; the power is forced to 1 (raw AO).
     pub params: AoParams,
     pub json: Option<PathBuf>,
@@ -34,6 +36,7 @@ pub struct QualityRequest {
 pub struct QualityRow {
     pub mode: Mode,
     pub backend: Backend,
+    pub normals: Normals,
     pub blur: bool,
     pub against_reference: Comparison,
     /// Against the first mode requested (the baseline), the same backend and blur.
@@ -70,9 +73,10 @@ impl QualityReport {
         let _ = writeln!(out, "device: {}; power 1; fitted: gain * ao + offset by least squares\n", self.device.name);
         let _ = writeln!(
             out,
-            "{:<18} {:<18} {:<4} | {:>9} {:>8} | {:>6} {:>7} {:>9} {:>8} {:>6} | {:>11}",
+            "{:<18} {:<18} {:<7} {:<4} | {:>9} {:>8} | {:>6} {:>7} {:>9} {:>8} {:>6} | {:>11}",
             "mode",
             "backend",
+            "normals",
             "blur",
             "PSNR raw",
             "MAE raw",
@@ -87,9 +91,10 @@ impl QualityReport {
             let (c, b) = (&r.against_reference, &r.against_baseline);
             let _ = writeln!(
                 out,
-                "{:<18} {:<18} {:<4} | {:>7.2}dB {:>8.4} | {:>6.3} {:>7.3} {:>7.2}dB {:>8.4} {:>6.3} | {:>9.2}dB",
+                "{:<18} {:<18} {:<7} {:<4} | {:>7.2}dB {:>8.4} | {:>6.3} {:>7.3} {:>7.2}dB {:>8.4} {:>6.3} | {:>9.2}dB",
                 r.mode.name(),
                 r.backend.name(),
+                r.normals.name(),
                 if r.blur { "on" } else { "off" },
                 c.raw.psnr_db,
                 c.raw.mae,
@@ -111,12 +116,8 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, request: &QualityReque
     let (width, height) = request.size;
     let params = AoParams { power: 1.0, ..request.params.clone() };
     params.validate()?;
-    if request.modes.is_empty() || request.backends.is_empty() {
-        return Err(Error::InvalidParameter("quality needs at least one mode and one backend".into()));
-    }
-    let renderer = Renderer::with_options(gpu, scene, width, height, options)?;
-    for &b in &request.backends {
-        renderer.check_backend(b)?;
+    if request.modes.is_empty() || request.backends.is_empty() || request.normals.is_empty() {
+        return Err(Error::InvalidParameter("quality needs at least one mode, backend and kind of normals".into()));
     }
     let truth_params = TruthParams { width, height, radius: params.radius * params.units_per_metre, spp: request.spp };
     let reference = truth::cached(scene, &camera, &truth_params)?;
@@ -124,23 +125,31 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, request: &QualityReque
     let baseline = request.modes[0];
     let mut rows = Vec::new();
     let mut panel_columns = Vec::new();
-    for &blur in &[true, false] {
-        for &backend in &request.backends {
-            let render = |mode| -> Result<Vec<f32>> {
-                let p = AoParams { blur, ..params.clone() };
-                let settings = FrameSettings { mode, against: mode, backend, show: Show::Ao, params: p, camera, poison: false };
-                renderer.render(&settings)?;
-                renderer.read_final_ao(0, 1.0)
-            };
-            let base = render(baseline)?;
-            for &mode in &request.modes {
-                let ao = if mode == baseline { base.clone() } else { render(mode)? };
-                let against_reference = metrics::compare(&ao, &reference.ao, &covered, (width, height));
-                rows.push(QualityRow { mode, backend, blur, against_reference, against_baseline: agreement(&base, &ao) });
-                if blur && backend == request.backends[0] {
-                    let fit = |a: f32| (against_reference.gain * f64::from(a) + against_reference.offset) as f32;
-                    let error: Vec<f32> = ao.iter().zip(&reference.ao).map(|(&a, &r)| fit(a) - r).collect();
-                    panel_columns.push((format!("{} ({})", mode.name(), backend.name()), ao, error));
+    for &normals in &request.normals {
+        let renderer = Renderer::with_options(gpu, scene, width, height, &RendererOptions { normals, ..*options })?;
+        for &b in &request.backends {
+            renderer.check_backend(b)?;
+        }
+        // The panel names the normals where there is more than one kind.
+        let label = if request.normals.len() > 1 { format!(", {} normals", normals.name()) } else { String::new() };
+        for &blur in &[true, false] {
+            for &backend in &request.backends {
+                let render = |mode| -> Result<Vec<f32>> {
+                    let p = AoParams { blur, ..params.clone() };
+                    let settings = FrameSettings { backend, ..FrameSettings::new(mode, p, camera) };
+                    renderer.render(&settings)?;
+                    renderer.read_final_ao(0, 1.0)
+                };
+                let base = render(baseline)?;
+                for &mode in &request.modes {
+                    let ao = if mode == baseline { base.clone() } else { render(mode)? };
+                    let against_reference = metrics::compare(&ao, &reference.ao, &covered, (width, height));
+                    rows.push(QualityRow { mode, backend, normals, blur, against_reference, against_baseline: agreement(&base, &ao) });
+                    if blur && backend == request.backends[0] {
+                        let fit = |a: f32| (against_reference.gain * f64::from(a) + against_reference.offset) as f32;
+                        let error: Vec<f32> = ao.iter().zip(&reference.ao).map(|(&a, &r)| fit(a) - r).collect();
+                        panel_columns.push((format!("{} ({}{label})", mode.name(), backend.name()), ao, error));
+                    }
                 }
             }
         }

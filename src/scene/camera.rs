@@ -1,16 +1,23 @@
 //! The camera: from the glTF, framed from the scene's bounds, or given on the command line.
-//! Projection is reversed-Z with an infinite far plane (d = near / z), which keeps D32's
-//! precision where it matters and makes the linear depth a single division.
+//! Perspective is reversed-Z with an infinite far plane (d = near / z), which keeps D32's
+//! precision where it matters and makes the linear depth a single division; orthographic
+//! is reversed-Z between near and far (d = (far - z) / (far - near)).
 
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec3, Vec4};
+
+/// The field of view of a framed view, and of an orthographic camera's perspective twin.
+pub const DEFAULT_FOV_DEG: f32 = 40.0;
 
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Camera {
     pub eye: Vec3,
     pub forward: Vec3,
     pub up: Vec3,
-    /// Vertical field of view, degrees.
+    /// Vertical field of view, degrees (of the perspective view; kept while orthographic).
     pub fov_y_deg: f32,
+    /// Orthographic: half the view's height in scene units (glTF's ymag); None: perspective.
+    #[serde(default)]
+    pub ortho: Option<f32>,
     pub near: f32,
     /// The depth the background is given (and beyond which nothing is occluded).
     pub far: f32,
@@ -21,7 +28,7 @@ impl Camera {
     pub fn framing(min: Vec3, max: Vec3) -> Camera {
         let center = (min + max) * 0.5;
         let radius = ((max - min).length() * 0.5).max(1e-3);
-        let fov_y_deg = 40.0f32;
+        let fov_y_deg = DEFAULT_FOV_DEG;
         let distance = radius / (fov_y_deg.to_radians() * 0.5).sin();
         let dir = Vec3::new(0.55, 0.45, 1.0).normalize();
         let eye = center + dir * distance;
@@ -33,7 +40,7 @@ impl Camera {
         let forward = (target - eye).try_normalize().unwrap_or(Vec3::NEG_Z);
         let up = if forward.cross(Vec3::Y).length_squared() < 1e-6 { Vec3::Z } else { Vec3::Y };
         let (near, far) = Camera::planes(scene_radius);
-        Camera { eye, forward, up, fov_y_deg, near, far }
+        Camera { eye, forward, up, fov_y_deg, ortho: None, near, far }
     }
 
     pub fn planes(scene_radius: f32) -> (f32, f32) {
@@ -65,11 +72,31 @@ impl Camera {
         Mat4::look_to_rh(self.eye, self.forward, self.up)
     }
 
-    /// Vulkan clip space (y down) with reversed infinite depth.
+    /// Vulkan clip space (y down) with reversed depth: infinite in perspective.
     pub fn projection(&self, aspect: f32) -> Mat4 {
+        if let Some(ymag) = self.ortho {
+            let range = self.far - self.near;
+            return Mat4::from_cols(
+                Vec4::new(1.0 / (ymag * aspect), 0.0, 0.0, 0.0),
+                Vec4::new(0.0, -1.0 / ymag, 0.0, 0.0),
+                Vec4::new(0.0, 0.0, 1.0 / range, 0.0),
+                Vec4::new(0.0, 0.0, self.far / range, 1.0),
+            );
+        }
         let mut p = Mat4::perspective_infinite_reverse_rh(self.fov_y_deg.to_radians(), aspect, self.near);
         p.y_axis.y = -p.y_axis.y;
         p
+    }
+
+    /// The view's vertical half extent at view depth 1 (perspective: tan(fov/2)) or
+    /// everywhere (orthographic: ymag).
+    pub fn half_extent_y(&self) -> f32 {
+        self.ortho.unwrap_or_else(|| self.tan_half_fov_y())
+    }
+
+    /// The orthographic view that shows what this perspective one shows at `distance`.
+    pub fn orthographic_at(&self, distance: f32) -> Camera {
+        Camera { ortho: Some(self.tan_half_fov_y() * distance.max(self.near)), ..*self }
     }
 
     pub fn view_proj(&self, aspect: f32) -> Mat4 {

@@ -17,8 +17,8 @@ use gltf::json::validation::Checked;
 use gltf::json::Root;
 
 use super::accessor::{read_indices, read_vec3};
+use super::camera::{Camera, DEFAULT_FOV_DEG};
 use super::files::{parse_uri, read_regular_file, Files, Folder, Source};
-use super::Camera;
 use crate::error::{Error, Result};
 
 /// Required extensions that change nothing about geometry, so a renderer of depth may
@@ -55,6 +55,11 @@ impl Scene {
 
     pub fn radius(&self) -> f32 {
         (self.max - self.min).length() * 0.5
+    }
+
+    /// The centre of the bounds.
+    pub fn centre(&self) -> Vec3 {
+        (self.min + self.max) * 0.5
     }
 
     /// The glTF's own camera, or a view framed from the bounds.
@@ -297,7 +302,13 @@ fn add_primitive(
         out.normals.extend(normals.iter().map(|n| Some((normal_matrix * Vec3::from(*n)).normalize_or_zero())));
     }
     let first_index = out.indices.len() as u32;
-    out.indices.extend(triangles[..whole].iter().map(|i| i + base));
+    // A mirroring transform turns the front faces' winding (glTF: clockwise is then front);
+    // swapping two corners keeps counter-clockwise the front, as G-buffer normals assume.
+    let mirrored = world.determinant() < 0.0;
+    for t in triangles[..whole].chunks_exact(3) {
+        let t = if mirrored { [t[0], t[2], t[1]] } else { [t[0], t[1], t[2]] };
+        out.indices.extend(t.iter().map(|i| i + base));
+    }
     if whole > 0 {
         out.draws.push(DrawRange { first_index, index_count: whole as u32 });
     }
@@ -308,18 +319,38 @@ fn add_primitive(
 /// cannot be used.
 fn camera(root: &Root, index: usize, world: Mat4, scene_radius: f32) -> Result<(Camera, Vec<String>), String> {
     let c = root.cameras.get(index).ok_or("it does not exist")?;
-    let p = c.perspective.as_ref().ok_or("it is not a perspective camera")?;
-    let fov = p.yfov.to_degrees();
-    if !(fov.is_finite() && (1.0..=170.0).contains(&fov)) {
-        return Err(format!("its yfov {} rad is not between 1 and 170 degrees", p.yfov));
-    }
-    let (near, far) = Camera::planes(scene_radius);
     let mut notes = Vec::new();
-    let near = if p.znear.is_finite() && p.znear > 0.0 && p.znear < far {
-        p.znear
+    // glTF's ymag is the half height; the image's aspect sets the width, whatever xmag says.
+    let (fov, ortho, znear, zfar) = match (&c.perspective, &c.orthographic) {
+        (Some(p), _) => {
+            let fov = p.yfov.to_degrees();
+            if !(fov.is_finite() && (1.0..=170.0).contains(&fov)) {
+                return Err(format!("its yfov {} rad is not between 1 and 170 degrees", p.yfov));
+            }
+            (fov, None, p.znear, None)
+        }
+        (None, Some(o)) => {
+            if !(o.ymag.is_finite() && o.ymag > 0.0) {
+                return Err(format!("its ymag {} is not a positive size", o.ymag));
+            }
+            if o.xmag.is_finite() && o.xmag > 0.0 {
+                notes.push(format!("camera {index}: orthographic; xmag {} is not used, the image's aspect sets the width", o.xmag));
+            }
+            (DEFAULT_FOV_DEG, Some(o.ymag), o.znear, Some(o.zfar))
+        }
+        (None, None) => return Err("it has neither a perspective nor an orthographic projection".into()),
+    };
+    let (near, far) = Camera::planes(scene_radius);
+    let near = if znear.is_finite() && znear > 0.0 && znear < far {
+        znear
     } else {
-        notes.push(format!("camera {index}: znear {} is not a positive distance before the far plane; {near} is used", p.znear));
+        notes.push(format!("camera {index}: znear {znear} is not a positive distance before the far plane; {near} is used"));
         near
+    };
+    // An orthographic depth is spread over [near, far]: its own far plane keeps it precise.
+    let far = match zfar {
+        Some(z) if z.is_finite() && z > near && z < far => z,
+        _ => far,
     };
     let eye = world.transform_point3(Vec3::ZERO);
     let forward = world.transform_vector3(Vec3::NEG_Z).normalize_or(Vec3::NEG_Z);
@@ -327,5 +358,5 @@ fn camera(root: &Root, index: usize, world: Mat4, scene_radius: f32) -> Result<(
     if !eye.is_finite() || forward.cross(up).length_squared() < 1e-12 {
         return Err("its placement is degenerate".into());
     }
-    Ok((Camera { eye, forward, up, fov_y_deg: fov, near, far }, notes))
+    Ok((Camera { eye, forward, up, fov_y_deg: fov, ortho, near, far }, notes))
 }

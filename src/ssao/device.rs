@@ -3,6 +3,7 @@
 use ash::vk;
 
 use super::interleave::MAX_ATTACHMENTS;
+use super::params::{Normals, SAMPLE_COUNTS};
 use super::targets::{
     AO_Z_FORMAT, DEPTH_FORMAT, JITTER_FORMAT, LAYER_AO_FORMAT, LAYER_Z_FORMAT, NORMAL_FORMAT, OUTPUT_FORMAT, VIEW_Z_FORMAT,
 };
@@ -37,6 +38,40 @@ pub fn requirements() -> Requirements {
     }
     // shaderOutputLayer: the raster-layered backend's one draw into every layer.
     Requirements { formats, color_attachments: MAX_ATTACHMENTS, storage_formats, output_layer: true }
+}
+
+/// Refuses an MSAA sample count the device cannot render and sample: the depth pre-pass
+/// (and, with G-buffer normals, its normal target) at that count, read back per sample.
+pub fn check_samples(gpu: &Gpu, samples: u32, normals: Normals) -> Result<()> {
+    if !SAMPLE_COUNTS.contains(&samples) {
+        return Err(Error::InvalidParameter(format!("--msaa {samples}: the sample count must be one of 1, 2, 4 or 8")));
+    }
+    let l = &gpu.properties.limits;
+    let wanted = vk::SampleCountFlags::from_raw(samples);
+    let mut needs = vec![
+        ("framebufferDepthSampleCounts", l.framebuffer_depth_sample_counts),
+        ("sampledImageDepthSampleCounts", l.sampled_image_depth_sample_counts),
+    ];
+    if normals == Normals::Gbuffer {
+        needs.push(("framebufferColorSampleCounts", l.framebuffer_color_sample_counts));
+        needs.push(("sampledImageColorSampleCounts", l.sampled_image_color_sample_counts));
+    }
+    let missing: Vec<String> = needs
+        .iter()
+        .filter(|(_, counts)| !counts.contains(wanted))
+        .map(|(limit, counts)| format!("{limit} has no {samples} (it offers {})", sample_counts(*counts)))
+        .collect();
+    if missing.is_empty() {
+        return Ok(());
+    }
+    Err(Error::DeviceUnsupported { name: gpu.choice.name.clone(), missing: format!("{samples}x MSAA: {}", missing.join("; ")) })
+}
+
+/// "1, 4" for a mask of sample counts.
+fn sample_counts(counts: vk::SampleCountFlags) -> String {
+    let offered: Vec<String> =
+        SAMPLE_COUNTS.iter().filter(|&&n| counts.contains(vk::SampleCountFlags::from_raw(n))).map(u32::to_string).collect();
+    offered.join(", ")
 }
 
 /// Refuses a workgroup shape the device cannot run.

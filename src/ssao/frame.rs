@@ -9,11 +9,12 @@ use ash::vk;
 use super::device::{self, DEFAULT_WORKGROUP};
 use super::interleave::{Interleave, JITTER_SIZE};
 use super::jitter::JitterTable;
-use super::params::{AoParams, Backend, Layout, Mode, PassConstants, Schedule, Show, Taps};
+use super::params::{AoParams, Backend, Layout, Mode, MsaaAo, Normals, PassConstants, Schedule, Show, Taps, FLAG_AO_SAMPLE0};
 use super::passes::ao_full::{AoFullPass, FullResInputs};
 use super::passes::ao_layers::{AoLayersPass, LayerInputs};
 use super::passes::blur::{Axis, BlurPass};
 use super::passes::downsample::DownsamplePass;
+use super::passes::normals::NormalsInputs;
 use super::passes::{composite, deinterleave, depth, linearize, normals, normals_deinterleave, reinterleave, reinterleave_blur, Builder};
 use super::targets::{Targets, JITTER_FORMAT, OUTPUT_FORMAT};
 use crate::error::{Error, Result};
@@ -22,6 +23,7 @@ use crate::vk::commands::CommandPool;
 use crate::vk::memory::Sampler;
 use crate::vk::pass::Units;
 use crate::vk::record::Recorder;
+use crate::vk::shader::{Output, Read};
 use crate::vk::sync::State;
 use crate::vk::timer::GpuTimer;
 use crate::vk::{readback, upload, Gpu, Image, ImageDesc};
@@ -39,6 +41,24 @@ pub struct FrameSettings {
     /// Fill every intermediate image with NaN (and the output with magenta) first, so a
     /// texel that no pass wrote cannot pass for a correct one.
     pub poison: bool,
+    /// With MSAA: AO for every sample, or sample 0's for all.
+    pub msaa_ao: MsaaAo,
+}
+
+impl FrameSettings {
+    /// `mode` as AO only, on the raster backend, compared (in a diff) with its default.
+    pub fn new(mode: Mode, params: AoParams, camera: Camera) -> FrameSettings {
+        FrameSettings {
+            mode,
+            against: mode.default_against(),
+            backend: Backend::Raster,
+            show: Show::Ao,
+            params,
+            camera,
+            poison: false,
+            msaa_ao: MsaaAo::PerSample,
+        }
+    }
 }
 
 /// How a renderer is built.
@@ -48,11 +68,15 @@ pub struct RendererOptions {
     pub output_format: vk::Format,
     /// The compute passes' workgroup shape.
     pub workgroup: (u32, u32),
+    /// MSAA samples of the depth pre-pass (1, 2, 4 or 8); the AO pipeline runs per sample.
+    pub samples: u32,
+    /// Where the AO passes' normals come from.
+    pub normals: Normals,
 }
 
 impl Default for RendererOptions {
     fn default() -> Self {
-        RendererOptions { output_format: OUTPUT_FORMAT, workgroup: DEFAULT_WORKGROUP }
+        RendererOptions { output_format: OUTPUT_FORMAT, workgroup: DEFAULT_WORKGROUP, samples: 1, normals: Normals::Depth }
     }
 }
 
@@ -119,6 +143,8 @@ impl Renderer {
         if compute {
             device::check_workgroup(gpu, options.workgroup)?;
         }
+        device::check_samples(gpu, options.samples, options.normals)?;
+        let msaa = (options.samples, options.normals);
         let mut interleaves: Vec<Interleave> = Mode::ALL.iter().filter_map(|m| m.interleave()).collect();
         interleaves.sort();
         interleaves.dedup();
@@ -128,7 +154,7 @@ impl Renderer {
                 full_res_layouts.push(layout);
             }
         }
-        let targets = Targets::new(gpu, width, height, &interleaves)?;
+        let targets = Targets::new(gpu, width, height, &interleaves, msaa)?;
         let pool = CommandPool::new(gpu)?;
         let jitter = JitterTable::randomized();
         let jitter_texture = Image::new(
@@ -151,7 +177,7 @@ impl Renderer {
                 Ok(LayeredPasses {
                     interleave: il,
                     deinterleave: deinterleave::DeinterleavePass::new(&b, il)?,
-                    normals_deinterleave: normals_deinterleave::NormalsDeinterleavePass::new(&b, il)?,
+                    normals_deinterleave: normals_deinterleave::NormalsDeinterleavePass::new(&b, il, options.normals)?,
                     ao_layers: AoLayersPass::new(&b, il)?,
                     reinterleave: reinterleave::ReinterleavePass::new(&b, il)?,
                     reinterleave_blur: reinterleave_blur::ReinterleaveBlurPass::new(&b, il)?,
@@ -159,11 +185,11 @@ impl Renderer {
             })
             .collect::<Result<Vec<_>>>()?;
         let passes = Passes {
-            depth: depth::DepthPass::new(gpu, &pool, scene)?,
-            linearize: linearize::LinearizePass::new(&b)?,
-            normals: normals::NormalsPass::new(&b)?,
+            depth: depth::DepthPass::new(gpu, &pool, scene, options.normals, vk::SampleCountFlags::from_raw(options.samples))?,
+            linearize: linearize::LinearizePass::new(&b, options.samples)?,
+            normals: normals::NormalsPass::new(&b, options.normals, options.samples)?,
             downsample: DownsamplePass::new(&b)?,
-            full_res: full_res_layouts.into_iter().map(|l| AoFullPass::new(&b, l)).collect::<Result<_>>()?,
+            full_res: full_res_layouts.into_iter().map(|l| AoFullPass::new(&b, l, options.normals)).collect::<Result<_>>()?,
             blur: BlurPass::new(&b)?,
             composite: composite::CompositePass::new(&b, options.output_format)?,
             layered,
@@ -176,8 +202,25 @@ impl Renderer {
         self.options.output_format
     }
 
+    pub fn options(&self) -> &RendererOptions {
+        &self.options
+    }
+
     pub fn workgroup(&self) -> (u32, u32) {
         self.options.workgroup
+    }
+
+    /// MSAA samples per pixel.
+    pub fn samples(&self) -> u32 {
+        self.options.samples
+    }
+
+    /// Samples that get their own AO pipeline under `msaa_ao`.
+    pub fn ao_samples(&self, msaa_ao: MsaaAo) -> u32 {
+        match msaa_ao {
+            MsaaAo::PerSample => self.options.samples,
+            MsaaAo::Sample0 => 1,
+        }
     }
 
     pub fn width(&self) -> u32 {
@@ -191,6 +234,10 @@ impl Renderer {
     pub fn constants(&self, settings: &FrameSettings) -> PassConstants {
         let mut c = PassConstants::new(&settings.params, &settings.camera, self.width(), self.height());
         c.max_mip_level = self.targets.z_mips.desc.levels as i32 - 1;
+        c.samples = self.options.samples as i32;
+        if settings.msaa_ao == MsaaAo::Sample0 {
+            c.flags |= FLAG_AO_SAMPLE0;
+        }
         c
     }
 
@@ -220,7 +267,7 @@ impl Renderer {
     pub fn resize(&mut self, width: u32, height: u32) -> Result<()> {
         self.gpu.wait_idle()?;
         let interleaves: Vec<Interleave> = self.passes.layered.iter().map(|l| l.interleave).collect();
-        self.targets = Targets::new(&self.gpu, width, height, &interleaves)?;
+        self.targets = Targets::new(&self.gpu, width, height, &interleaves, (self.options.samples, self.options.normals))?;
         Ok(())
     }
 
@@ -250,53 +297,79 @@ impl Renderer {
             self.poison(&mut rec);
         }
         let p = &self.passes;
-        // The frame, pass by pass.
-        rec.scope(BEFORE_AO[0], |rec| p.depth.record(rec, &t.depth, settings.camera.view_proj(aspect)));
-        rec.scope(BEFORE_AO[1], |rec| p.linearize.record(rec, units, &t.depth, &t.view_z, &c));
+        // The frame, pass by pass; with MSAA, everything after the depth pre-pass runs once
+        // per sample (each sample's linear depth, normals and AO into its own layer), and
+        // the composite resolves.
+        let gbuffer_target = match self.options.normals {
+            Normals::Depth => None,
+            Normals::Gbuffer => Some(t.gbuffer.as_ref().unwrap_or(&t.normals)),
+        };
+        rec.scope(BEFORE_AO[0], |rec| p.depth.record(rec, &t.depth, gbuffer_target, &settings.camera, aspect));
+        rec.scope(BEFORE_AO[1], |rec| {
+            for s in 0..self.samples() {
+                p.linearize.record(rec, units, &t.depth, t.view_z.output_layer(s), &c.for_sample(s));
+            }
+        });
         if settings.show == Show::Normals {
-            rec.scope("normals", |rec| p.normals.record(rec, units, &t.view_z, &t.normals, &c));
+            self.record_normals(&mut rec, units, &c);
             return Ok(FrameFootprint { memory_bytes: rec.memory_used() });
         }
-        self.record_ao(&mut rec, settings.mode, settings, &t.ao[0], &c)?;
-        let compared = if settings.show == Show::Diff {
-            self.record_ao(&mut rec, settings.against, settings, &t.ao[1], &c)?;
-            Some(&t.ao[1])
-        } else {
-            None
-        };
+        for s in 0..self.ao_samples(settings.msaa_ao) {
+            let c = c.for_sample(s);
+            self.record_ao(&mut rec, settings.mode, settings, t.ao[0].output_layer(s), &c)?;
+            if settings.show == Show::Diff {
+                self.record_ao(&mut rec, settings.against, settings, t.ao[1].output_layer(s), &c)?;
+            }
+        }
+        let compared = (settings.show == Show::Diff).then(|| t.ao[1].sampled());
         // A swapchain image is no storage image: into one, the last pass draws.
         let composite_units = if output.desc.usage.contains(vk::ImageUsageFlags::STORAGE) { units } else { Units::Raster };
-        let inputs = (&t.ao[0], compared, &t.view_z);
-        rec.scope("composite", |rec| p.composite.record(rec, composite_units, inputs, output, settings.show, &c));
+        let inputs = (t.ao[0].sampled(), compared, t.view_z.sampled());
+        rec.scope("composite", |rec| p.composite.record(rec, composite_units, inputs, output.output(), settings.show, &c));
         Ok(FrameFootprint { memory_bytes: rec.memory_used() })
     }
 
-    /// The AO stage of `mode` (with the settings' backend and parameters), from linear depth
-    /// to blurred AO in `out`.
-    fn record_ao(&self, rec: &mut Recorder, mode: Mode, settings: &FrameSettings, out: &Image, c: &PassConstants) -> Result<()> {
+    /// The full-resolution normals of sample `c.sample_index` into `targets.normals`, where a
+    /// pass writes them.
+    fn record_normals(&self, rec: &mut Recorder, units: Units, c: &PassConstants) {
+        let (t, normals) = (&self.targets, &self.passes.normals);
+        let inputs = NormalsInputs { view_z: t.view_z.sampled_layer(c.sample_index as u32), gbuffer: t.gbuffer.as_ref() };
+        if let Some(scope) = normals.scope() {
+            rec.scope(scope, |rec| normals.record(rec, units, inputs, &t.normals, c));
+        }
+    }
+
+    /// The AO stage of `mode` (with the settings' backend and parameters) for sample
+    /// `c.sample_index`, from its linear depth to blurred AO in `out`.
+    fn record_ao(&self, rec: &mut Recorder, mode: Mode, settings: &FrameSettings, out: Output, c: &PassConstants) -> Result<()> {
         let (t, p) = (&self.targets, &self.passes);
         let backend = settings.backend;
         let units = backend.units();
         let blur = settings.params.blur;
         let stage = ao_stage_scope(mode);
+        let view_z = t.view_z.sampled_layer(c.sample_index as u32);
+        let gbuffer = self.options.normals == Normals::Gbuffer;
         match (mode.layout(), backend.schedule()) {
             (layout @ Layout::FullRes { taps, .. }, schedule) => {
-                let taps = self.record_taps(rec, units, taps, c);
-                let inputs = FullResInputs { view_z: &t.view_z, jitter: &self.jitter_texture, taps };
+                if gbuffer {
+                    self.record_normals(rec, units, c);
+                }
+                let taps = self.record_taps(rec, units, taps, view_z, c);
+                let inputs = FullResInputs { view_z, jitter: &self.jitter_texture, taps, normals: t.normals.sampled() };
                 let fused = schedule == Schedule::FusedCompute;
-                let unblurred = if blur && fused { &t.ao_tmp } else { out };
+                let unblurred = if blur && fused { t.ao_tmp.output() } else { out };
                 let pass = self.full_res(layout)?;
                 rec.scope(&stage, |rec| pass.record(rec, units, &inputs, unblurred, c));
                 match (blur, fused) {
-                    (true, true) => rec.scope("blur", |rec| p.blur.record_tiled(rec, unblurred, out, c)),
+                    (true, true) => rec.scope("blur", |rec| p.blur.record_tiled(rec, t.ao_tmp.sampled(), out, c)),
                     (true, false) => self.record_blur_axes(rec, units, out, c),
                     (false, _) => {}
                 }
             }
             (Layout::Deinterleaved(il), schedule @ (Schedule::PerPass | Schedule::LayeredDraw)) => {
                 let (l, lp, lc) = (t.layers(il)?, self.layered(il)?, c.for_interleave(il));
-                rec.scope("normals", |rec| p.normals.record(rec, units, &t.view_z, &t.normals, c));
-                rec.scope("deinterleave", |rec| lp.deinterleave.record(rec, units, &t.view_z, &l.z, &lc));
+                self.record_normals(rec, units, c);
+                rec.scope("deinterleave", |rec| lp.deinterleave.record(rec, units, view_z, &l.z, &lc));
                 let inputs = LayerInputs { layer_z: &l.z, normals: &t.normals, jitter: &self.jitter_texture };
                 if schedule == Schedule::LayeredDraw {
                     rec.scope(&stage, |rec| lp.ao_layers.record_layered(rec, &inputs, &l.ao, &lc));
@@ -304,20 +377,24 @@ impl Renderer {
                     let jitter = if c.randomize() { self.jitter } else { JitterTable::uniform() };
                     rec.scope(&stage, |rec| lp.ao_layers.record_per_layer(rec, units, &inputs, &l.ao, &jitter, &lc));
                 }
-                rec.scope("reinterleave", |rec| lp.reinterleave.record(rec, units, (&l.ao, &t.view_z), out, &lc));
+                rec.scope("reinterleave", |rec| lp.reinterleave.record(rec, units, (&l.ao, view_z), out, &lc));
                 if blur {
                     self.record_blur_axes(rec, units, out, c);
                 }
             }
             (Layout::Deinterleaved(il), Schedule::FusedCompute) => {
                 let (l, lp, lc) = (t.layers(il)?, self.layered(il)?, c.for_interleave(il));
-                rec.scope("normals + deinterleave", |rec| lp.normals_deinterleave.record(rec, &t.view_z, (&l.z, &l.normals), &lc));
+                if gbuffer {
+                    self.record_normals(rec, units, c);
+                }
+                let nd = &lp.normals_deinterleave;
+                rec.scope(nd.scope(), |rec| nd.record(rec, (view_z, t.normals.sampled()), (&l.z, &l.normals), &lc));
                 let inputs = LayerInputs { layer_z: &l.z, normals: &l.normals, jitter: &self.jitter_texture };
                 rec.scope(&stage, |rec| lp.ao_layers.record_batched(rec, &inputs, &l.ao, &lc));
                 if blur {
-                    rec.scope("reinterleave + blur", |rec| lp.reinterleave_blur.record(rec, (&l.ao, &t.view_z), out, &lc));
+                    rec.scope("reinterleave + blur", |rec| lp.reinterleave_blur.record(rec, (&l.ao, view_z), out, &lc));
                 } else {
-                    rec.scope("reinterleave", |rec| lp.reinterleave.record(rec, units, (&l.ao, &t.view_z), out, &lc));
+                    rec.scope("reinterleave", |rec| lp.reinterleave.record(rec, units, (&l.ao, view_z), out, &lc));
                 }
             }
         }
@@ -328,22 +405,22 @@ impl Renderer {
     /// depth itself: the half-resolution depth (one pass), or the mip chain (level 0 a copy
     /// of the linear depth, then one pass per level: each level is a subsample of the one
     /// above, and a level is a render target of its own size on the raster units).
-    fn record_taps(&self, rec: &mut Recorder, units: Units, taps: Taps, c: &PassConstants) -> &Image {
+    fn record_taps<'a>(&'a self, rec: &mut Recorder, units: Units, taps: Taps, view_z: Read<'a>, c: &PassConstants) -> Read<'a> {
         let (t, down) = (&self.targets, &self.passes.downsample);
         match taps {
-            Taps::FullRes => &t.view_z,
+            Taps::FullRes => view_z,
             Taps::HalfRes => {
-                rec.scope("half-res depth", |rec| down.record(rec, units, t.view_z.sampled(), t.half_z.output(), c));
-                &t.half_z
+                rec.scope("half-res depth", |rec| down.record(rec, units, view_z, t.half_z.output(), c));
+                t.half_z.sampled()
             }
             Taps::MipChain => {
                 rec.scope("depth mips", |rec| {
-                    rec.copy_to_level(&t.view_z, &t.z_mips, 0);
+                    rec.copy_to_level((&t.view_z, c.sample_index as u32), &t.z_mips, 0);
                     for level in 1..t.z_mips.desc.levels {
                         down.record(rec, units, t.z_mips.sampled_level(level - 1), t.z_mips.output_level(level), c);
                     }
                 });
-                &t.z_mips
+                t.z_mips.sampled()
             }
         }
     }
@@ -357,10 +434,10 @@ impl Renderer {
     }
 
     /// The blur in the paper's shape: X from `ao` into the temporary, Y back into `ao`.
-    fn record_blur_axes(&self, rec: &mut Recorder, units: Units, ao: &Image, c: &PassConstants) {
+    fn record_blur_axes(&self, rec: &mut Recorder, units: Units, ao: Output, c: &PassConstants) {
         let (tmp, blur) = (&self.targets.ao_tmp, &self.passes.blur);
-        rec.scope("blur x", |rec| blur.record_axis(rec, units, ao, tmp, Axis::X, c));
-        rec.scope("blur y", |rec| blur.record_axis(rec, units, tmp, ao, Axis::Y, c));
+        rec.scope("blur x", |rec| blur.record_axis(rec, units, ao.read(), tmp.output(), Axis::X, c));
+        rec.scope("blur y", |rec| blur.record_axis(rec, units, tmp.sampled(), ao, Axis::Y, c));
     }
 
     fn layered(&self, interleave: Interleave) -> Result<&LayeredPasses> {
@@ -381,7 +458,12 @@ impl Renderer {
     /// The final AO (power applied) of result `which` (0: the frame's mode, 1: the compared
     /// mode in a diff), from its RG16F image.
     pub fn read_final_ao(&self, which: usize, power: f32) -> Result<Vec<f32>> {
-        let ao_z = readback::read_rg16f(&self.gpu, &self.pool, &self.targets.ao[which], 0)?;
+        self.read_final_ao_sample(which, 0, power)
+    }
+
+    /// As `read_final_ao`, of MSAA sample `sample`.
+    pub fn read_final_ao_sample(&self, which: usize, sample: u32, power: f32) -> Result<Vec<f32>> {
+        let ao_z = readback::read_rg16f(&self.gpu, &self.pool, &self.targets.ao[which], sample)?;
         Ok(ao_z.iter().map(|v| v[0].powf(power)).collect())
     }
 

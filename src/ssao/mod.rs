@@ -13,4 +13,4 @@ pub mod targets;
 
 pub use frame::{FrameSettings, Renderer, RendererOptions};
 pub use interleave::Interleave;
-pub use params::{AoParams, Backend, Mode, PassConstants, Schedule, Show};
+pub use params::{AoParams, Backend, Mode, MsaaAo, Normals, PassConstants, Schedule, Show};

@@ -193,6 +193,54 @@ impl Backend {
     }
 }
 
+/// Where the AO passes' normals come from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Normals {
+    /// Reconstructed from the linear depth (the original sample's way).
+    #[default]
+    Depth,
+    /// The scene's own (glTF NORMAL, or flat face normals where a primitive has none),
+    /// written by the depth pre-pass, as a deferred renderer's G-buffer holds them.
+    Gbuffer,
+}
+
+impl Normals {
+    pub fn name(self) -> &'static str {
+        match self {
+            Normals::Depth => "depth",
+            Normals::Gbuffer => "gbuffer",
+        }
+    }
+}
+
+/// Which MSAA samples get their own AO.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, clap::ValueEnum)]
+pub enum MsaaAo {
+    /// The whole AO pipeline once per sample, as the original sample does: exact.
+    #[default]
+    #[value(name = "per-sample")]
+    #[serde(rename = "per-sample")]
+    PerSample,
+    /// AO from sample 0 only, applied to every sample (HBAO+'s cheaper variant): one AO
+    /// pipeline whatever the sample count; edges keep their antialiased shading.
+    #[value(name = "sample0")]
+    #[serde(rename = "sample0")]
+    Sample0,
+}
+
+impl MsaaAo {
+    pub fn name(self) -> &'static str {
+        match self {
+            MsaaAo::PerSample => "per-sample",
+            MsaaAo::Sample0 => "sample0",
+        }
+    }
+}
+
+/// MSAA sample counts a renderer can be built for.
+pub const SAMPLE_COUNTS: [u32; 4] = [1, 2, 4, 8];
+
 /// What the last pass writes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
@@ -205,7 +253,8 @@ pub enum Show {
     Diff,
     /// Linear view depth, mapped to grey.
     Depth,
-    /// Reconstructed view-space normals (N * 0.5 + 0.5).
+    /// The view-space normals the AO passes use (N * 0.5 + 0.5): reconstructed, or the
+    /// G-buffer's with `--normals gbuffer`.
     Normals,
 }
 
@@ -289,14 +338,21 @@ pub struct PassConstants {
     pub flags: i32,
     /// The last level of the depth mip chain.
     pub max_mip_level: i32,
+    /// The MSAA sample a per-sample pass works on.
+    pub sample_index: i32,
+    /// MSAA samples the composite resolves.
+    pub samples: i32,
 }
 
 pub const FLAG_RANDOMIZE: i32 = 1;
+/// MSAA: every sample takes sample 0's AO (`AoSamples::First`).
+pub const FLAG_AO_SAMPLE0: i32 = 2;
+pub const FLAG_ORTHO: i32 = 4;
 
 impl PassConstants {
     pub fn new(params: &AoParams, camera: &Camera, width: u32, height: u32) -> PassConstants {
         let (w, h) = (width as f32, height as f32);
-        let tan_y = camera.tan_half_fov_y();
+        let tan_y = camera.half_extent_y();
         let r = params.radius * params.units_per_metre;
         PassConstants {
             full_size: [w, h],
@@ -315,8 +371,10 @@ impl PassConstants {
             far_z: camera.far,
             layer: 0,
             mode: 0,
-            flags: if params.randomize { FLAG_RANDOMIZE } else { 0 },
+            flags: if params.randomize { FLAG_RANDOMIZE } else { 0 } | if camera.ortho.is_some() { FLAG_ORTHO } else { 0 },
             max_mip_level: 0,
+            sample_index: 0,
+            samples: 1,
         }
     }
 
@@ -340,6 +398,16 @@ impl PassConstants {
 
     pub fn randomize(&self) -> bool {
         self.flags & FLAG_RANDOMIZE != 0
+    }
+
+    pub fn orthographic(&self) -> bool {
+        self.flags & FLAG_ORTHO != 0
+    }
+
+    /// The constants of a pass over MSAA sample `index`.
+    pub fn for_sample(mut self, index: u32) -> PassConstants {
+        self.sample_index = index as i32;
+        self
     }
 }
 

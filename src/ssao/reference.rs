@@ -60,19 +60,35 @@ pub fn view_pos(c: &PassConstants, x: i32, y: i32, z: f32) -> Vec3 {
     let (inv, tan) = (Vec2::from(c.inv_full_size), Vec2::from(c.tan_half));
     let scale = 2.0 * inv * tan;
     let bias = (inv - 1.0) * tan;
-    let xy = (Vec2::new(x as f32, y as f32) * scale + bias) * z;
+    let xy = Vec2::new(x as f32, y as f32) * scale + bias;
+    let xy = if c.orthographic() { xy } else { xy * z };
     Vec3::new(xy.x, xy.y, z)
 }
 
+/// `screen_radius` of glsl/include/common.glsl: the AO radius in texels 1/scale pixels
+/// apart, at view depth z.
+pub fn screen_radius(c: &PassConstants, scale: f32, z: f32) -> f32 {
+    let r = c.radius * c.radius_to_screen * scale;
+    if c.orthographic() {
+        r
+    } else {
+        r / z
+    }
+}
+
+/// `linear_depth` of glsl/include/common.glsl.
+pub fn linear_depth(c: &PassConstants, d: f32) -> f32 {
+    if d <= 0.0 {
+        c.far_z
+    } else if c.orthographic() {
+        c.far_z - d * (c.far_z - c.near_z)
+    } else {
+        (c.near_z / d).min(c.far_z)
+    }
+}
+
 pub fn linearize(depth: &Grid<f32>, c: &PassConstants) -> Grid<f32> {
-    Grid::from_fn(depth.width, depth.height, |x, y| {
-        let d = depth.at(x, y);
-        if d > 0.0 {
-            (c.near_z / d).min(c.far_z)
-        } else {
-            c.far_z
-        }
-    })
+    Grid::from_fn(depth.width, depth.height, |x, y| linear_depth(c, depth.at(x, y)))
 }
 
 fn shorter_difference(view_z: &Grid<f32>, c: &PassConstants, p: Vec3, (x, y): (i32, i32), axis: (i32, i32)) -> Vec3 {
@@ -195,9 +211,15 @@ pub fn tap_level(ray_px: f32, max_level: i32) -> usize {
     (msb - 3).clamp(0, max_level) as usize
 }
 
-/// A full-resolution mode: per-pixel jitter, taps from `taps`, normals inline, directions in
-/// `order`.
-pub fn ao_full(view_z: &Grid<f32>, c: &PassConstants, table: &JitterTable, taps: &TapSource, order: Order) -> Grid<f32> {
+/// A full-resolution mode: per-pixel jitter, taps from `taps`, normals inline (or the
+/// G-buffer's `given` ones), directions in `order`.
+pub fn ao_full(
+    (view_z, given): (&Grid<f32>, Option<&Grid<[u8; 4]>>),
+    c: &PassConstants,
+    table: &JitterTable,
+    taps: &TapSource,
+    order: Order,
+) -> Grid<f32> {
     let randomize = c.randomize();
     let tap_z = |sx: i32, sy: i32, ray_px: f32| match taps {
         TapSource::FullRes => view_z.at(sx, sy),
@@ -210,11 +232,11 @@ pub fn ao_full(view_z: &Grid<f32>, c: &PassConstants, table: &JitterTable, taps:
     Grid::from_fn(view_z.width, view_z.height, |x, y| {
         let z = view_z.at(x, y);
         let p = view_pos(c, x, y, z);
-        let n = normal_at(view_z, c, x, y);
+        let n = given.map_or_else(|| normal_at(view_z, c, x, y), |g| decode_normal(g.at(x, y)));
         let index = jitter_index(x as u32, y as u32);
         let jitter = if randomize { table.entry(index) } else { UNRANDOMIZED };
         let first = if randomize && order == Order::Shuffled { first_direction(index) } else { 0 };
-        estimate_ao(c, (p, (x, y)), n, (jitter, first), c.radius * c.radius_to_screen / z, |o, ray_px| {
+        estimate_ao(c, (p, (x, y)), n, (jitter, first), screen_radius(c, 1.0, z), |o, ray_px| {
             let (sx, sy) = (x + o.x as i32, y + o.y as i32);
             let (sx, sy) = (sx.clamp(0, view_z.width as i32 - 1), sy.clamp(0, view_z.height as i32 - 1));
             (view_pos(c, sx, sy, tap_z(sx, sy, ray_px)), (sx, sy))
@@ -267,7 +289,7 @@ pub fn ao_layers(
                 let n = decode_normal(normals.at(px, py));
                 let (ux, uy) = unclamped(qx, qy);
                 let jitter = if randomize { table.entry(jitter_index(ux, uy)) } else { UNRANDOMIZED };
-                let radius_px = c.radius * c.radius_to_screen * (1.0 / interleave.factor() as f32) / z;
+                let radius_px = screen_radius(c, 1.0 / interleave.factor() as f32, z);
                 estimate_ao(c, (view_pos(c, px, py, z), (px, py)), n, (jitter, 0), radius_px, |o, _| {
                     let (sx, sy) = ((qx + o.x as i32).clamp(0, lz.width as i32 - 1), (qy + o.y as i32).clamp(0, lz.height as i32 - 1));
                     let (fx, fy) = full_pixel(sx, sy);
@@ -311,12 +333,23 @@ pub struct Reference {
     pub ao: Grid<f32>,
 }
 
+/// The reference of `mode` from hardware depth, normals reconstructed.
 pub fn run(mode: Mode, depth: &Grid<f32>, c: &PassConstants, blur_on: bool) -> Reference {
+    run_from_view_z(mode, linearize(depth, c), None, c, blur_on)
+}
+
+/// The reference of `mode` from linear depth (one MSAA sample's, say) and, with G-buffer
+/// normals, the encoded normals the AO passes read.
+pub fn run_from_view_z(mode: Mode, view_z: Grid<f32>, gbuffer: Option<&Grid<[u8; 4]>>, c: &PassConstants, blur_on: bool) -> Reference {
     let table = if c.randomize() { JitterTable::randomized() } else { JitterTable::uniform() };
-    let view_z = linearize(depth, c);
-    let normals_f = normals(&view_z, c);
-    let normals =
-        Grid { width: normals_f.width, height: normals_f.height, data: normals_f.data.iter().map(|&n| encode_normal(n)).collect() };
+    let normals = match gbuffer {
+        Some(g) => g.clone(),
+        None => {
+            let n = normals(&view_z, c);
+            Grid { width: n.width, height: n.height, data: n.data.iter().map(|&n| encode_normal(n)).collect() }
+        }
+    };
+    let (width, height) = (view_z.width, view_z.height);
     let ao = match mode.layout() {
         Layout::FullRes { taps, order } => {
             let (half, chain);
@@ -331,7 +364,7 @@ pub fn run(mode: Mode, depth: &Grid<f32>, c: &PassConstants, blur_on: bool) -> R
                     TapSource::Mips(&chain)
                 }
             };
-            ao_full(&view_z, c, &table, &source, order)
+            ao_full((&view_z, gbuffer), c, &table, &source, order)
         }
         Layout::Deinterleaved(il) => {
             let layers = ao_layers(&deinterleave(&view_z, il), &normals, c, &table, il);
@@ -339,11 +372,11 @@ pub fn run(mode: Mode, depth: &Grid<f32>, c: &PassConstants, blur_on: bool) -> R
                 .into_iter()
                 .map(|g| Grid { width: g.width, height: g.height, data: g.data.into_iter().map(quantize_f16).collect() })
                 .collect();
-            reinterleave(&layers, depth.width, depth.height, il)
+            reinterleave(&layers, width, height, il)
         }
     };
-    let ao_z = Grid::from_fn(depth.width, depth.height, |x, y| [quantize_f16(ao.at(x, y)), quantize_f16(view_z.at(x, y))]);
+    let ao_z = Grid::from_fn(width, height, |x, y| [quantize_f16(ao.at(x, y)), quantize_f16(view_z.at(x, y))]);
     let blurred = if blur_on { blur(&blur(&ao_z, c, (1, 0)), c, (0, 1)) } else { ao_z.clone() };
-    let ao = Grid { width: depth.width, height: depth.height, data: blurred.data.iter().map(|v| v[0].powf(c.power)).collect() };
+    let ao = Grid { width, height, data: blurred.data.iter().map(|v| v[0].powf(c.power)).collect() };
     Reference { view_z, normals, ao_z, ao }
 }

@@ -130,14 +130,14 @@ impl Tracer {
             .map(|y| {
                 let row = (0..w)
                     .map(|x| {
-                        let dir = rays.direction(x, y);
-                        let Some(hit) = self.closest(camera.eye, dir, f32::INFINITY) else {
+                        let (origin, dir) = rays.ray(x, y);
+                        let Some(hit) = self.closest(origin, dir, f32::INFINITY) else {
                             return PixelTruth { view_z: None, ao: 1.0 };
                         };
-                        let p = camera.eye + dir * hit.t;
+                        let p = origin + dir * hit.t;
                         let n = self.facing_normal(hit.triangle, dir);
                         let ao = self.ao_at(p, n, params.radius, params.spp, pixel_rotation(x, y));
-                        PixelTruth { view_z: Some(hit.t * dir.dot(camera.forward.normalize())), ao }
+                        PixelTruth { view_z: Some((p - camera.eye).dot(camera.forward.normalize())), ao }
                     })
                     .collect();
                 traced.fetch_add(u64::from(w) * u64::from(params.spp + 1), Ordering::Relaxed);
@@ -151,26 +151,45 @@ impl Tracer {
 }
 
 /// The world-space ray of every pixel's centre, as the renderer projects it (view space x
-/// right, y up, -z forward; image rows top to bottom).
+/// right, y up, -z forward; image rows top to bottom): from the eye in perspective; in an
+/// orthographic view parallel, from the pixel's point of the near plane (where the
+/// rasterizer clips).
 pub struct PrimaryRays {
     camera_to_world: Mat4,
-    tan_half: (f32, f32),
+    /// tan(fov/2) per axis, or the orthographic half extents.
+    half_extent: (f32, f32),
     size: (f32, f32),
+    /// The near plane of an orthographic view.
+    ortho_near: Option<f32>,
 }
 
 impl PrimaryRays {
     pub fn new(camera: &Camera, width: u32, height: u32) -> PrimaryRays {
-        let tan_y = camera.tan_half_fov_y();
+        let half_y = camera.half_extent_y();
         let aspect = width as f32 / height as f32;
-        PrimaryRays { camera_to_world: camera.view().inverse(), tan_half: (tan_y * aspect, tan_y), size: (width as f32, height as f32) }
+        PrimaryRays {
+            camera_to_world: camera.view().inverse(),
+            half_extent: (half_y * aspect, half_y),
+            size: (width as f32, height as f32),
+            ortho_near: camera.ortho.map(|_| camera.near),
+        }
     }
 
-    /// The unit direction of pixel (x, y)'s centre.
-    pub fn direction(&self, x: u32, y: u32) -> Vec3 {
+    /// The origin and unit direction of pixel (x, y)'s centre.
+    pub fn ray(&self, x: u32, y: u32) -> (Vec3, Vec3) {
         let ndc_x = (x as f32 + 0.5) / self.size.0 * 2.0 - 1.0;
         let ndc_y = (y as f32 + 0.5) / self.size.1 * 2.0 - 1.0;
-        let view = Vec3::new(ndc_x * self.tan_half.0, -ndc_y * self.tan_half.1, -1.0);
-        self.camera_to_world.transform_vector3(view).normalize()
+        let (px, py) = (ndc_x * self.half_extent.0, -ndc_y * self.half_extent.1);
+        match self.ortho_near {
+            Some(near) => (
+                self.camera_to_world.transform_point3(Vec3::new(px, py, -near)),
+                self.camera_to_world.transform_vector3(Vec3::NEG_Z).normalize(),
+            ),
+            None => (
+                self.camera_to_world.transform_point3(Vec3::ZERO),
+                self.camera_to_world.transform_vector3(Vec3::new(px, py, -1.0)).normalize(),
+            ),
+        }
     }
 }
 

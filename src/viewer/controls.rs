@@ -6,7 +6,7 @@ use glam::Vec3;
 use winit::keyboard::KeyCode;
 
 use crate::scene::Camera;
-use crate::ssao::{Backend, FrameSettings, Mode, Show};
+use crate::ssao::{Backend, FrameSettings, Mode, MsaaAo, Show};
 
 /// The keys, as printed at start and on H.
 pub fn help() -> String {
@@ -17,6 +17,8 @@ keys: W A S D move, Q E down/up, Shift faster, hold a mouse button and drag to l
       M: next mode; a mode by number: {}
       B: blur on/off    R: randomize on/off    C: raster / compute backend
       V: AO / composite / diff view     + -: radius up/down    O: overlay on/off
+      K: MSAA 1 / 2 / 4 / 8             J: AO per sample / of sample 0
+      Y: perspective / orthographic     G: normals from depth / G-buffer
       P: screenshot (PNG)               H: this help           Esc: quit",
         modes.join(", ")
     )
@@ -100,6 +102,12 @@ pub enum Action {
     None,
     Screenshot,
     Help,
+    /// The next MSAA sample count (a new renderer).
+    NextMsaa,
+    /// Reconstructed / G-buffer normals (a new renderer).
+    ToggleNormals,
+    /// Perspective / orthographic, keeping what the view shows.
+    ToggleOrtho,
     ToggleOverlay,
     Quit,
 }
@@ -146,6 +154,15 @@ pub fn apply_key(code: KeyCode, s: &mut FrameSettings) -> Action {
         }
         KeyCode::Equal | KeyCode::NumpadAdd => p.radius = (p.radius * 1.25).min(crate::ssao::params::RADIUS_RANGE.1),
         KeyCode::Minus | KeyCode::NumpadSubtract => p.radius = (p.radius / 1.25).max(crate::ssao::params::RADIUS_RANGE.0),
+        KeyCode::KeyJ => {
+            s.msaa_ao = match s.msaa_ao {
+                MsaaAo::PerSample => MsaaAo::Sample0,
+                MsaaAo::Sample0 => MsaaAo::PerSample,
+            }
+        }
+        KeyCode::KeyK => return Action::NextMsaa,
+        KeyCode::KeyG => return Action::ToggleNormals,
+        KeyCode::KeyY => return Action::ToggleOrtho,
         KeyCode::KeyP => return Action::Screenshot,
         KeyCode::KeyH => return Action::Help,
         KeyCode::KeyO => return Action::ToggleOverlay,

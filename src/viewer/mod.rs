@@ -145,7 +145,21 @@ impl ApplicationHandler for App<'_> {
                         println!("{e}");
                         self.settings.backend = crate::ssao::Backend::Raster;
                     }
+                    let rebuilt = match action {
+                        Action::NextMsaa => Some(RendererOptions { samples: next_msaa(self.options.samples), ..self.options }),
+                        Action::ToggleNormals => Some(RendererOptions { normals: other_normals(self.options.normals), ..self.options }),
+                        _ => None,
+                    };
+                    if let Some(options) = rebuilt {
+                        // A device without the sample count keeps the renderer it has.
+                        match w.rebuild(&self.scene, &options) {
+                            Ok(()) => self.options = options,
+                            Err(e) => println!("{e}"),
+                        }
+                    }
                     match action {
+                        Action::ToggleOrtho => w.fly.camera = toggle_ortho(w.fly.camera, &self.scene),
+                        Action::NextMsaa | Action::ToggleNormals => {}
                         Action::Quit => event_loop.exit(),
                         Action::Help => println!("{}", controls::help()),
                         Action::ToggleOverlay => w.show_overlay = !w.show_overlay,
@@ -285,7 +299,7 @@ impl App<'_> {
         }
         if frame % 97 == 41 {
             self.scene = self.args.scene.load()?;
-            w.reload(&self.scene)?;
+            w.rebuild(&self.scene, &self.options)?;
         }
         let last = self.args.frames.is_some_and(|n| frame + 1 == n);
         if frame % 500 == 0 || last {
@@ -297,6 +311,28 @@ impl App<'_> {
             );
         }
         Ok(())
+    }
+}
+
+/// The sample count after `samples` (back to 1 after 8).
+fn next_msaa(samples: u32) -> u32 {
+    let counts = crate::ssao::params::SAMPLE_COUNTS;
+    counts.iter().position(|&n| n == samples).map_or(1, |i| counts[(i + 1) % counts.len()])
+}
+
+fn other_normals(normals: crate::ssao::Normals) -> crate::ssao::Normals {
+    match normals {
+        crate::ssao::Normals::Depth => crate::ssao::Normals::Gbuffer,
+        crate::ssao::Normals::Gbuffer => crate::ssao::Normals::Depth,
+    }
+}
+
+/// Perspective to orthographic with the extent the perspective view has at the scene's
+/// centre (so the centre keeps its size on screen), and back.
+fn toggle_ortho(camera: crate::scene::Camera, scene: &Scene) -> crate::scene::Camera {
+    match camera.ortho {
+        Some(_) => crate::scene::Camera { ortho: None, ..camera },
+        None => camera.orthographic_at((scene.centre() - camera.eye).dot(camera.forward)),
     }
 }
 
@@ -313,10 +349,10 @@ fn exercise(window: &Window, frame: u64, total: u64) {
 }
 
 impl WindowState {
-    /// A new renderer for `scene`, the same size and output.
-    fn reload(&mut self, scene: &Scene) -> Result<()> {
+    /// A new renderer for `scene` with `options`, the same size and output format.
+    fn rebuild(&mut self, scene: &Scene, options: &RendererOptions) -> Result<()> {
         self.finish_all()?;
-        let options = RendererOptions { output_format: self.renderer.output_format(), workgroup: self.renderer.workgroup() };
+        let options = RendererOptions { output_format: self.renderer.output_format(), ..*options };
         let (width, height) = (self.renderer.width(), self.renderer.height());
         self.renderer = Renderer::with_options(&self.renderer.gpu, scene, width, height, &options)?;
         Ok(())
@@ -438,6 +474,13 @@ fn overlay_text(s: &FrameSettings, r: &Renderer, scopes: &[ScopeTime], smoothed:
             r.width(),
             r.height(),
             r.gpu.choice.name
+        ),
+        format!(
+            " {} | MSAA {}x{} | normals from {} ",
+            if s.camera.ortho.is_some() { "orthographic" } else { "perspective" },
+            r.samples(),
+            if r.samples() > 1 { format!(", AO {}", s.msaa_ao.name()) } else { String::new() },
+            r.options().normals.name()
         ),
         " GPU ms (smoothed)".to_string(),
     ];

@@ -79,11 +79,36 @@ pub struct ImageDesc {
     pub levels: u32,
     pub samples: vk::SampleCountFlags,
     pub usage: vk::ImageUsageFlags,
+    /// Viewed as an array (with a view per layer) even with one layer, for a shader that
+    /// samples it as an array whatever the count (the per-sample images, one sample or more).
+    pub force_array: bool,
 }
 
 impl ImageDesc {
     pub fn new(name: &str, format: vk::Format, width: u32, height: u32, usage: vk::ImageUsageFlags) -> ImageDesc {
-        ImageDesc { name: name.into(), format, width, height, layers: 1, levels: 1, samples: vk::SampleCountFlags::TYPE_1, usage }
+        ImageDesc {
+            name: name.into(),
+            format,
+            width,
+            height,
+            layers: 1,
+            levels: 1,
+            samples: vk::SampleCountFlags::TYPE_1,
+            usage,
+            force_array: false,
+        }
+    }
+
+    /// `layers` layers, viewed as an array even when there is one.
+    pub fn array(mut self, layers: u32) -> ImageDesc {
+        self.layers = layers;
+        self.force_array = true;
+        self
+    }
+
+    /// Whether its whole view is an array view.
+    pub fn arrayed(&self) -> bool {
+        self.layers > 1 || self.force_array
     }
 
     pub fn layers(mut self, layers: u32) -> ImageDesc {
@@ -213,9 +238,9 @@ impl Image {
         gpu.name(raw, &image.desc.name);
 
         let (layers, levels) = (image.desc.layers, image.desc.levels);
-        let array = |n: u32| if n > 1 { vk::ImageViewType::TYPE_2D_ARRAY } else { vk::ImageViewType::TYPE_2D };
-        image.view = image.create_view(array(layers), &image.whole())?;
-        if layers > 1 {
+        let array = if image.desc.arrayed() { vk::ImageViewType::TYPE_2D_ARRAY } else { vk::ImageViewType::TYPE_2D };
+        image.view = image.create_view(array, &image.whole())?;
+        if image.desc.arrayed() {
             for layer in 0..layers {
                 let v = image.create_view(vk::ImageViewType::TYPE_2D, &Part { levels: 0..levels, layers: layer..layer + 1 })?;
                 image.layer_views.push(v);
@@ -223,7 +248,7 @@ impl Image {
         }
         if levels > 1 {
             for level in 0..levels {
-                let v = image.create_view(array(layers), &Part { levels: level..level + 1, layers: 0..layers })?;
+                let v = image.create_view(array, &Part { levels: level..level + 1, layers: 0..layers })?;
                 image.level_views.push(v);
             }
         }
@@ -266,7 +291,7 @@ impl Image {
 
     /// The view of one layer, all its levels (the whole-image view for a single-layer image).
     pub fn layer_view(&self, layer: u32) -> vk::ImageView {
-        if self.desc.layers == 1 {
+        if self.layer_views.is_empty() {
             self.view
         } else {
             self.layer_views[layer as usize]

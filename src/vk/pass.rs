@@ -12,7 +12,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use super::pipeline::{ComputeDesc, Descriptor, FullscreenDesc, Pipeline};
+use super::pipeline::{ComputeDesc, Descriptor, FullscreenDesc, Pipeline, SceneDesc};
 use super::record::Recorder;
 use super::shader::{Output, Program, Shader, ShaderBindings, ShaderStage, TwinProgram, Use};
 use super::sync::Contents;
@@ -273,13 +273,13 @@ impl<P: TwinProgram> TwinPass<P> {
     }
 }
 
-/// Indexed triangles of one vertex buffer (positions) into a depth attachment, cleared
-/// first: a scene's depth pre-pass.
-pub struct DepthOnlyPass {
+/// Indexed triangles of one vertex buffer into a depth attachment and, where the pass has
+/// a fragment shader, a colour attachment, both cleared first: a scene's depth pre-pass.
+pub struct ScenePass {
     pipeline: Pipeline,
 }
 
-/// The geometry a depth-only pass draws: 32-bit indices, and (first index, index count) per
+/// The geometry a scene pass draws: 32-bit indices, and (first index, index count) per
 /// draw, every range inside the index buffer.
 pub struct Geometry<'a> {
     pub vertices: &'a super::Buffer,
@@ -287,29 +287,56 @@ pub struct Geometry<'a> {
     pub draws: &'a [(u32, u32)],
 }
 
-impl DepthOnlyPass {
-    /// `vertex`: a vertex shader of one `vec3` position attribute.
-    pub fn new(gpu: &Arc<Gpu>, vertex: &'static Shader, format: vk::Format, samples: vk::SampleCountFlags) -> Result<Self> {
-        Ok(DepthOnlyPass { pipeline: Pipeline::scene_depth(gpu, vertex, format, samples)? })
+/// A colour target of a scene pass and the value it is cleared to.
+pub struct SceneColor<'a> {
+    pub image: &'a super::Image,
+    pub clear: [f32; 4],
+}
+
+impl ScenePass {
+    pub fn new(gpu: &Arc<Gpu>, desc: &SceneDesc) -> Result<Self> {
+        Ok(ScenePass { pipeline: Pipeline::scene(gpu, desc)? })
     }
 
-    /// Clears `depth` to `clear` and draws `geometry` into it.
-    pub fn record(&self, rec: &mut Recorder, depth: &super::Image, clear: f32, geometry: &Geometry, push: &[u8]) {
+    /// Clears `depth` to `clear` (and `color` to its value) and draws `geometry`.
+    pub fn record(
+        &self,
+        rec: &mut Recorder,
+        (depth, clear): (&super::Image, f32),
+        color: Option<SceneColor>,
+        geometry: &Geometry,
+        push: &[u8],
+    ) {
         rec.transition(depth, &depth.whole(), super::sync::State::DepthAttachment, Contents::Discard);
+        if let Some(c) = &color {
+            rec.transition(c.image, &c.image.whole(), super::sync::State::ColorAttachment, Contents::Discard);
+        }
         rec.flush();
-        let attachment = vk::RenderingAttachmentInfo::default()
+        let depth_attachment = vk::RenderingAttachmentInfo::default()
             .image_view(depth.view)
             .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
             .load_op(vk::AttachmentLoadOp::CLEAR)
             .store_op(vk::AttachmentStoreOp::STORE)
             .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: clear, stencil: 0 } });
+        let color_attachments: Vec<_> = color
+            .iter()
+            .map(|c| {
+                vk::RenderingAttachmentInfo::default()
+                    .image_view(c.image.view)
+                    .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+                    .load_op(vk::AttachmentLoadOp::CLEAR)
+                    .store_op(vk::AttachmentStoreOp::STORE)
+                    .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: c.clear } })
+            })
+            .collect();
         let extent = depth.extent();
         let info = vk::RenderingInfo::default()
             .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
             .layer_count(1)
-            .depth_attachment(&attachment);
+            .color_attachments(&color_attachments)
+            .depth_attachment(&depth_attachment);
         let d = &rec.gpu.device;
-        // SAFETY: cmd is recording; the depth image is in DEPTH_ATTACHMENT_OPTIMAL (above).
+        // SAFETY: cmd is recording; the attachments are in their attachment layouts (above).
         unsafe { d.cmd_begin_rendering(rec.cmd, &info) };
         set_viewport(d, rec.cmd, extent);
         self.pipeline.bind(rec.cmd);

@@ -52,6 +52,17 @@ pub struct FullscreenDesc<'a> {
     pub layered: bool,
 }
 
+/// How a scene pass is built.
+pub struct SceneDesc<'a> {
+    pub vertex: &'static Shader,
+    pub fragment: Option<&'static Shader>,
+    /// Interleaved `vec3` attributes per vertex.
+    pub vertex_vec3s: u32,
+    pub depth_format: vk::Format,
+    pub color_formats: &'a [vk::Format],
+    pub samples: vk::SampleCountFlags,
+}
+
 /// How a compute pass is built.
 pub struct ComputeDesc<'a> {
     pub shader: &'static Shader,
@@ -100,7 +111,7 @@ impl Pipeline {
         p.raw = p.build_graphics(&GraphicsDesc {
             vertex,
             fragment: Some(shader),
-            vertex_stride: None,
+            vertex_vec3s: 0,
             color_formats: desc.color_formats,
             blend: &blend,
             depth_format: None,
@@ -137,18 +148,25 @@ impl Pipeline {
         Ok(p)
     }
 
-    /// A scene's depth pre-pass: positions only (vertex shader `vertex`, a mat4 of push
-    /// constants), reversed-Z (greater passes), no fragment shader.
-    pub fn scene_depth(gpu: &Arc<Gpu>, vertex: &'static Shader, format: vk::Format, samples: vk::SampleCountFlags) -> Result<Pipeline> {
+    /// A scene's depth pre-pass: interleaved `vec3` attributes (positions first), a vertex
+    /// shader of push constants alone, reversed-Z (greater passes); a fragment shader where
+    /// it also writes colour targets (G-buffer normals).
+    pub fn scene(gpu: &Arc<Gpu>, desc: &SceneDesc) -> Result<Pipeline> {
+        let vertex = desc.vertex;
         let mut p = Pipeline::with_layout(gpu, vertex, vk::ShaderStageFlags::VERTEX, vk::PipelineBindPoint::GRAPHICS, None)?;
+        let outputs = desc.fragment.map_or(0, |f| f.color_outputs as usize);
+        if outputs != desc.color_formats.len() {
+            return Err(internal(vertex, &format!("is paired with {outputs} colour outputs, not {}", desc.color_formats.len())));
+        }
+        let blend = vec![vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA); outputs];
         p.raw = p.build_graphics(&GraphicsDesc {
             vertex,
-            fragment: None,
-            vertex_stride: Some(12),
-            color_formats: &[],
-            blend: &[],
-            depth_format: Some(format),
-            samples,
+            fragment: desc.fragment,
+            vertex_vec3s: desc.vertex_vec3s,
+            color_formats: desc.color_formats,
+            blend: &blend,
+            depth_format: Some(desc.depth_format),
+            samples: desc.samples,
             constants: &[],
         })?;
         Ok(p)
@@ -227,15 +245,22 @@ impl Pipeline {
                     .specialization_info(&specialization),
             );
         }
-        let vertex_bindings: Vec<_> = d
-            .vertex_stride
-            .map(|stride| vk::VertexInputBindingDescription { binding: 0, stride, input_rate: vk::VertexInputRate::VERTEX })
+        const VEC3: u32 = 12;
+        let vertex_bindings: Vec<_> = (d.vertex_vec3s > 0)
+            .then_some(vk::VertexInputBindingDescription {
+                binding: 0,
+                stride: VEC3 * d.vertex_vec3s,
+                input_rate: vk::VertexInputRate::VERTEX,
+            })
             .into_iter()
             .collect();
-        let vertex_attributes: Vec<_> = d
-            .vertex_stride
-            .map(|_| vk::VertexInputAttributeDescription { location: 0, binding: 0, format: vk::Format::R32G32B32_SFLOAT, offset: 0 })
-            .into_iter()
+        let vertex_attributes: Vec<_> = (0..d.vertex_vec3s)
+            .map(|i| vk::VertexInputAttributeDescription {
+                location: i,
+                binding: 0,
+                format: vk::Format::R32G32B32_SFLOAT,
+                offset: VEC3 * i,
+            })
             .collect();
         let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
             .vertex_binding_descriptions(&vertex_bindings)
@@ -365,7 +390,8 @@ fn internal(shader: &Shader, what: &str) -> Error {
 struct GraphicsDesc<'a> {
     vertex: &'static Shader,
     fragment: Option<&'static Shader>,
-    vertex_stride: Option<u32>,
+    /// Interleaved `vec3` vertex attributes at locations 0, 1, ... (0: no vertex buffer).
+    vertex_vec3s: u32,
     color_formats: &'a [vk::Format],
     blend: &'a [vk::PipelineColorBlendAttachmentState],
     depth_format: Option<vk::Format>,

@@ -102,17 +102,22 @@ impl<'a> Recorder<'a> {
         unsafe { self.gpu.device.cmd_clear_color_image(self.cmd, image.raw, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &value, &[range]) };
     }
 
-    /// Copies level 0 of single-layer `src` into level `level` of `dst` (the same size and
-    /// format), replacing what that level held.
-    pub fn copy_to_level(&mut self, src: &Image, dst: &Image, level: u32) {
-        self.transition(src, &Part { levels: 0..1, layers: 0..1 }, State::TransferSrc, Contents::Keep);
+    /// Copies level 0 of layer `src_layer` of `src` into level `level` of single-layer `dst`
+    /// (the same size and format), replacing what that level held.
+    pub fn copy_to_level(&mut self, (src, src_layer): (&Image, u32), dst: &Image, level: u32) {
+        self.transition(src, &Part { levels: 0..1, layers: src_layer..src_layer + 1 }, State::TransferSrc, Contents::Keep);
         self.transition(dst, &Part { levels: level..level + 1, layers: 0..1 }, State::TransferDst, Contents::Discard);
         self.flush();
-        let layer = |aspect_mask, mip_level| vk::ImageSubresourceLayers { aspect_mask, mip_level, base_array_layer: 0, layer_count: 1 };
+        let layer = |aspect_mask, mip_level, base_array_layer| vk::ImageSubresourceLayers {
+            aspect_mask,
+            mip_level,
+            base_array_layer,
+            layer_count: 1,
+        };
         let e = dst.level_extent(level);
         let region = vk::ImageCopy::default()
-            .src_subresource(layer(src.aspect, 0))
-            .dst_subresource(layer(dst.aspect, level))
+            .src_subresource(layer(src.aspect, 0, src_layer))
+            .dst_subresource(layer(dst.aspect, level, 0))
             .extent(vk::Extent3D { width: e.width, height: e.height, depth: 1 });
         // SAFETY: cmd is recording; both images are in their transfer layouts (above) and the
         // region lies inside both (the caller's contract: equal sizes).

@@ -31,8 +31,9 @@ impl ShaderStage {
 /// One descriptor binding, as reflected from the SPIR-V.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BindingKind {
-    /// A combined image sampler (`sampler2D`, or `sampler2DArray` when arrayed).
-    Sampled { arrayed: bool },
+    /// A combined image sampler (`sampler2D`, `sampler2DArray` when arrayed, `sampler2DMS`
+    /// when multisampled).
+    Sampled { arrayed: bool, multisampled: bool },
     /// A storage image with the format its GLSL qualifier names.
     Storage { arrayed: bool, format: vk::Format },
     /// A storage buffer.
@@ -99,7 +100,7 @@ impl Subresource {
 
     /// Whether the view is an array view.
     pub fn arrayed(self, image: &Image) -> bool {
-        !matches!(self, Subresource::Layer(_)) && image.desc.layers > 1
+        !matches!(self, Subresource::Layer(_)) && image.desc.arrayed()
     }
 
     /// The size of the part's (first) level.
@@ -132,6 +133,13 @@ pub struct Read<'a> {
 pub struct Output<'a> {
     pub image: &'a Image,
     pub part: Subresource,
+}
+
+impl<'a> Output<'a> {
+    /// The same part, sampled by a later pass.
+    pub fn read(self) -> Read<'a> {
+        Read { image: self.image, part: self.part }
+    }
 }
 
 /// A storage buffer a pass reads, written by the host before the submission.
@@ -170,7 +178,9 @@ impl Use<'_> {
     /// Whether this resource fits `binding`; the reason if not.
     pub fn check(&self, binding: &BindingInfo) -> Result<(), String> {
         let fits = match (self, binding.kind) {
-            (Use::Read(r), BindingKind::Sampled { arrayed }) => r.part.arrayed(r.image) == arrayed,
+            (Use::Read(r), BindingKind::Sampled { arrayed, multisampled }) => {
+                r.part.arrayed(r.image) == arrayed && (r.image.desc.samples != vk::SampleCountFlags::TYPE_1) == multisampled
+            }
             (Use::Write(o), BindingKind::Storage { arrayed, format }) => {
                 o.part.arrayed(o.image) == arrayed && o.image.desc.format == format
             }

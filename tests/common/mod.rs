@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use deinterleaved_ssao::scene::{self, Camera, Scene};
 use deinterleaved_ssao::ssao::reference::Grid;
-use deinterleaved_ssao::ssao::{AoParams, Backend, FrameSettings, Mode, Renderer, Show};
+use deinterleaved_ssao::ssao::{AoParams, FrameSettings, Mode, Renderer};
 use deinterleaved_ssao::vk::{readback, Gpu, GpuOptions, Image};
 
 /// The device the suite runs on: lavapipe, unless DSSAO_TEST_DEVICE names another.
@@ -68,7 +68,7 @@ pub fn sibenik_camera(scene: &Scene) -> Camera {
 }
 
 pub fn settings(mode: Mode, camera: Camera, params: AoParams) -> FrameSettings {
-    FrameSettings { mode, against: mode.default_against(), backend: Backend::Raster, show: Show::Ao, params, camera, poison: true }
+    FrameSettings { poison: true, ..FrameSettings::new(mode, params, camera) }
 }
 
 pub fn read_f32(r: &Renderer, image: &Image, layer: u32) -> Grid<f32> {

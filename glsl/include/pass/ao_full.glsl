@@ -2,7 +2,8 @@
 // entry of pixel px is texel px mod 4: the point-sampled, wrapped lookup of the original
 // sample), normals inline. Where the taps come from and in which order a pixel visits its
 // directions is the mode's (glsl/include/strategy.glsl); `tap_z_tex` is the half-resolution
-// depth or the mip chain where the mode reads one (the linear depth again otherwise).
+// depth or the mip chain where the mode reads one (the linear depth again otherwise). With
+// GBUFFER_NORMALS (pass/ao_full_gbuffer.glsl) the normals are the depth pre-pass's.
 #define PASS_OUTPUT vec2
 #define PASS_FORMAT rg16f
 #include "interleave.glsl"
@@ -10,6 +11,9 @@
 layout(set = 0, binding = 0) uniform sampler2D view_z_tex;
 layout(set = 0, binding = 1) uniform sampler2D jitter_tex;
 layout(set = 0, binding = 2) uniform sampler2D tap_z_tex;
+#ifdef GBUFFER_NORMALS
+layout(set = 0, binding = 3) uniform sampler2D normals_tex;
+#endif
 
 ivec2 g_center;
 
@@ -37,10 +41,14 @@ vec2 ao_full(ivec2 px) {
     g_center = px;
     float z = view_z_at(g_center);
     vec3 p = view_pos(g_center, z);
+#ifdef GBUFFER_NORMALS
+    vec3 n = decode_normal(texelFetch(normals_tex, g_center, 0));
+#else
     vec3 n = reconstruct_normal(g_center);
+#endif
     bool randomize = (pc.flags & FLAG_RANDOMIZE) != 0;
     vec4 jitter = randomize ? texelFetch(jitter_tex, jitter_texel(g_center), 0) : vec4(1.0, 0.0, 1.0, 1.0);
     if (SHUFFLED_DIRECTIONS && randomize) g_first_direction = first_direction(jitter_texel(g_center));
-    float ao = estimate_ao(p, g_center, n, jitter, pc.radius * pc.radius_to_screen / z);
+    float ao = estimate_ao(p, g_center, n, jitter, screen_radius(1.0, z));
     return quantize_f16(vec2(ao, z));
 }

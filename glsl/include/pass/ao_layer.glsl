@@ -8,7 +8,7 @@ layout(set = 0, binding = 0) uniform sampler2D layer_z_tex;
 layout(set = 0, binding = 1) uniform sampler2D normal_tex;
 layout(set = 0, binding = 2) uniform sampler2D jitter_tex;
 float layer_z_at(ivec2 q) { return texelFetch(layer_z_tex, q, 0).r; }
-vec3 layer_normal(ivec2 q, ivec2 px) { return texelFetch(normal_tex, px, 0).xyz * 2.0 - 1.0; }
+vec3 layer_normal(ivec2 q, ivec2 px) { return decode_normal(texelFetch(normal_tex, px, 0)); }
 #include "layer_ao.glsl"
 float ao_layer(ivec2 q) {
     g_layer = pc.layer;

@@ -1,38 +1,58 @@
 //! The full-resolution modes: AO in one pass, jitter per pixel from the 4x4 table; where the
 //! taps come from and in which order each pixel visits its directions is the mode's
-//! layout, fixed per pipeline by specialisation constants.
+//! layout, fixed per pipeline by specialisation constants. The normals are reconstructed
+//! inline, or read from the G-buffer (a program of its own, one binding more).
 
 use super::Builder;
 use crate::error::Result;
-use crate::shaders::ao_full;
-use crate::ssao::params::{Layout, PassConstants};
+use crate::shaders::{ao_full, ao_full_gbuffer};
+use crate::ssao::params::{Layout, Normals, PassConstants};
 use crate::ssao::targets::AO_Z_FORMAT;
 use crate::vk::pass::{TwinPass, Units};
 use crate::vk::record::Recorder;
+use crate::vk::shader::{Output, Read};
 use crate::vk::Image;
+
+enum Program {
+    Reconstructed(TwinPass<ao_full::Program>),
+    Gbuffer(TwinPass<ao_full_gbuffer::Program>),
+}
 
 pub struct AoFullPass {
     pub layout: Layout,
-    pass: TwinPass<ao_full::Program>,
+    pass: Program,
 }
 
 /// What a full-resolution AO pass reads: the linear depth (centre and normal), the jitter
-/// table as a texture, and the image its taps come from (the linear depth again, the
-/// half-resolution depth or the mip chain).
+/// table as a texture, the image its taps come from (the linear depth again, the
+/// half-resolution depth or the mip chain), and the G-buffer normals where it uses them.
 pub struct FullResInputs<'a> {
-    pub view_z: &'a Image,
+    pub view_z: Read<'a>,
     pub jitter: &'a Image,
-    pub taps: &'a Image,
+    pub taps: Read<'a>,
+    pub normals: Read<'a>,
 }
 
 impl AoFullPass {
     /// `layout`: a full-resolution layout.
-    pub fn new(b: &Builder, layout: Layout) -> Result<Self> {
-        Ok(AoFullPass { layout, pass: b.twin(AO_Z_FORMAT, &layout.constants())? })
+    pub fn new(b: &Builder, layout: Layout, normals: Normals) -> Result<Self> {
+        let constants = layout.constants();
+        let pass = match normals {
+            Normals::Depth => Program::Reconstructed(b.twin(AO_Z_FORMAT, &constants)?),
+            Normals::Gbuffer => Program::Gbuffer(b.twin(AO_Z_FORMAT, &constants)?),
+        };
+        Ok(AoFullPass { layout, pass })
     }
 
-    pub fn record(&self, rec: &mut Recorder, units: Units, i: &FullResInputs, out: &Image, c: &PassConstants) {
-        let inputs = ao_full::Inputs { view_z_tex: i.view_z.sampled(), jitter_tex: i.jitter.sampled(), tap_z_tex: i.taps.sampled() };
-        self.pass.run(rec, units, inputs, out.output(), bytemuck::bytes_of(c));
+    pub fn record(&self, rec: &mut Recorder, units: Units, i: &FullResInputs, out: Output, c: &PassConstants) {
+        let push = bytemuck::bytes_of(c);
+        let (view_z_tex, jitter_tex, tap_z_tex) = (i.view_z, i.jitter.sampled(), i.taps);
+        match &self.pass {
+            Program::Reconstructed(p) => p.run(rec, units, ao_full::Inputs { view_z_tex, jitter_tex, tap_z_tex }, out, push),
+            Program::Gbuffer(p) => {
+                let inputs = ao_full_gbuffer::Inputs { view_z_tex, jitter_tex, tap_z_tex, normals_tex: i.normals };
+                p.run(rec, units, inputs, out, push);
+            }
+        }
     }
 }

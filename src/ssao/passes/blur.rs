@@ -10,7 +10,7 @@ use crate::ssao::params::PassConstants;
 use crate::ssao::targets::AO_Z_FORMAT;
 use crate::vk::pass::{ComputePass, TwinPass, Units};
 use crate::vk::record::Recorder;
-use crate::vk::Image;
+use crate::vk::shader::{Output, Read};
 
 /// Which axis a per-axis pass blurs (the shader's `pc.mode`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -42,14 +42,13 @@ impl BlurPass {
     }
 
     /// One axis, `input` to `out`.
-    pub fn record_axis(&self, rec: &mut Recorder, units: Units, input: &Image, out: &Image, axis: Axis, c: &PassConstants) {
-        let inputs = blur::Inputs { ao_z_tex: input.sampled() };
-        self.per_axis.run(rec, units, inputs, out.output(), bytemuck::bytes_of(&c.with_mode(axis as i32)));
+    pub fn record_axis(&self, rec: &mut Recorder, units: Units, input: Read, out: Output, axis: Axis, c: &PassConstants) {
+        self.per_axis.run(rec, units, blur::Inputs { ao_z_tex: input }, out, bytemuck::bytes_of(&c.with_mode(axis as i32)));
     }
 
     /// Both axes in one compute dispatch, `input` to `out`.
-    pub fn record_tiled(&self, rec: &mut Recorder, input: &Image, out: &Image, c: &PassConstants) {
-        let bindings = blur_tiled_comp::Bindings { ao_z_tex: input.sampled(), out_image: out.output() };
-        built(&self.tiled).run(rec, bindings, (out.extent(), 1), bytemuck::bytes_of(c));
+    pub fn record_tiled(&self, rec: &mut Recorder, input: Read, out: Output, c: &PassConstants) {
+        let extent = out.part.extent(out.image);
+        built(&self.tiled).run(rec, blur_tiled_comp::Bindings { ao_z_tex: input, out_image: out }, (extent, 1), bytemuck::bytes_of(c));
     }
 }

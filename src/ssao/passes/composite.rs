@@ -1,5 +1,6 @@
 //! The last pass: power, then AO only, AO times shading, or two modes' difference, into the
-//! output image (offscreen, or a swapchain image).
+//! output image (offscreen, or a swapchain image), each MSAA sample's and then their
+//! average: the resolve.
 
 use ash::vk;
 
@@ -10,7 +11,7 @@ use crate::ssao::interleave;
 use crate::ssao::params::{PassConstants, Show};
 use crate::vk::pass::{TwinPass, Units};
 use crate::vk::record::Recorder;
-use crate::vk::Image;
+use crate::vk::shader::{Output, Read};
 
 pub struct CompositePass(TwinPass<composite::Program>);
 
@@ -19,17 +20,18 @@ impl CompositePass {
         Ok(Self(b.twin(output_format, &interleave::jitter_constants())?))
     }
 
-    /// `ao_b` (the compared mode's result) is read only for `Show::Diff`.
+    /// Every input has a layer per sample; `ao_b` (the compared mode's result) is read only
+    /// for `Show::Diff`.
     pub fn record(
         &self,
         rec: &mut Recorder,
         units: Units,
-        (ao_a, ao_b, view_z): (&Image, Option<&Image>, &Image),
-        out: &Image,
+        (ao_a, ao_b, view_z): (Read, Option<Read>, Read),
+        out: Output,
         show: Show,
         c: &PassConstants,
     ) {
-        let inputs = composite::Inputs { ao_a_tex: ao_a.sampled(), ao_b_tex: ao_b.unwrap_or(ao_a).sampled(), view_z_tex: view_z.sampled() };
-        self.0.run(rec, units, inputs, out.output(), bytemuck::bytes_of(&c.with_mode(show.shader_mode())));
+        let inputs = composite::Inputs { ao_a_tex: ao_a, ao_b_tex: ao_b.unwrap_or(ao_a), view_z_tex: view_z };
+        self.0.run(rec, units, inputs, out, bytemuck::bytes_of(&c.with_mode(show.shader_mode())));
     }
 }

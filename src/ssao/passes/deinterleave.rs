@@ -11,7 +11,7 @@ use crate::ssao::params::PassConstants;
 use crate::ssao::targets::LAYER_Z_FORMAT;
 use crate::vk::pass::{ComputePass, FullscreenPass, Units};
 use crate::vk::record::Recorder;
-use crate::vk::shader::Shader;
+use crate::vk::shader::{Read, Shader};
 use crate::vk::Image;
 
 pub struct DeinterleavePass {
@@ -38,7 +38,7 @@ impl DeinterleavePass {
     }
 
     /// `c`: the constants for this pass's interleave.
-    pub fn record(&self, rec: &mut Recorder, units: Units, view_z: &Image, layers: &Image, c: &PassConstants) {
+    pub fn record(&self, rec: &mut Recorder, units: Units, view_z: Read, layers: &Image, c: &PassConstants) {
         let (per_draw, draws) = self.interleave.draws();
         let firsts = (0..draws).map(|d| d * per_draw);
         match units {
@@ -48,7 +48,7 @@ impl DeinterleavePass {
                     .clone()
                     .map(|first| {
                         let outputs: Vec<_> = (first..first + per_draw).map(|l| layers.output_layer(l)).collect();
-                        (first, self.raster.prepare(rec, deinterleave_frag::Bindings { view_z_tex: view_z.sampled() }, &outputs))
+                        (first, self.raster.prepare(rec, deinterleave_frag::Bindings { view_z_tex: view_z }, &outputs))
                     })
                     .collect();
                 rec.flush();
@@ -59,7 +59,7 @@ impl DeinterleavePass {
             Units::Compute => {
                 // Each dispatch writes its own layers of the one array view: declared once.
                 let compute = built(&self.compute);
-                let bindings = deinterleave_comp::Bindings { view_z_tex: view_z.sampled(), out_layers: layers.output() };
+                let bindings = deinterleave_comp::Bindings { view_z_tex: view_z, out_layers: layers.output() };
                 let bound = compute.prepare(rec, bindings, layers.extent());
                 rec.flush();
                 for first in firsts {

@@ -8,6 +8,7 @@ use crate::ssao::params::PassConstants;
 use crate::ssao::targets::AO_Z_FORMAT;
 use crate::vk::pass::{TwinPass, Units};
 use crate::vk::record::Recorder;
+use crate::vk::shader::{Output, Read};
 use crate::vk::Image;
 
 pub struct ReinterleavePass(TwinPass<reinterleave::Program>);
@@ -18,8 +19,8 @@ impl ReinterleavePass {
     }
 
     /// `layer_ao`: the AO layers (any single-channel array of the interleave's layers).
-    pub fn record(&self, rec: &mut Recorder, units: Units, (layer_ao, view_z): (&Image, &Image), out: &Image, c: &PassConstants) {
-        let inputs = reinterleave::Inputs { ao_array: layer_ao.sampled(), view_z_tex: view_z.sampled() };
-        self.0.run(rec, units, inputs, out.output(), bytemuck::bytes_of(c));
+    pub fn record(&self, rec: &mut Recorder, units: Units, (layer_ao, view_z): (&Image, Read), out: Output, c: &PassConstants) {
+        let inputs = reinterleave::Inputs { ao_array: layer_ao.sampled(), view_z_tex: view_z };
+        self.0.run(rec, units, inputs, out, bytemuck::bytes_of(c));
     }
 }

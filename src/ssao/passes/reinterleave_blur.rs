@@ -9,6 +9,7 @@ use crate::ssao::interleave::Interleave;
 use crate::ssao::params::PassConstants;
 use crate::vk::pass::ComputePass;
 use crate::vk::record::Recorder;
+use crate::vk::shader::{Output, Read};
 use crate::vk::Image;
 
 pub struct ReinterleaveBlurPass(Option<ComputePass<reinterleave_blur_comp::Program>>);
@@ -19,9 +20,9 @@ impl ReinterleaveBlurPass {
         Ok(Self(b.compute(&reinterleave_blur_comp::SHADER, &interleave.constants())?))
     }
 
-    pub fn record(&self, rec: &mut Recorder, (layer_ao, view_z): (&Image, &Image), out: &Image, c: &PassConstants) {
-        let bindings =
-            reinterleave_blur_comp::Bindings { ao_array: layer_ao.sampled(), view_z_tex: view_z.sampled(), out_image: out.output() };
-        built(&self.0).run(rec, bindings, (out.extent(), 1), bytemuck::bytes_of(c));
+    pub fn record(&self, rec: &mut Recorder, (layer_ao, view_z): (&Image, Read), out: Output, c: &PassConstants) {
+        let extent = out.part.extent(out.image);
+        let bindings = reinterleave_blur_comp::Bindings { ao_array: layer_ao.sampled(), view_z_tex: view_z, out_image: out };
+        built(&self.0).run(rec, bindings, (extent, 1), bytemuck::bytes_of(c));
     }
 }
