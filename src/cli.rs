@@ -8,7 +8,7 @@ use glam::Vec3;
 use crate::error::{Error, Result};
 use crate::scene::{self, Camera, Scene};
 use crate::ssao::params::parse_size;
-use crate::ssao::{AoParams, Backend, FrameSettings, Mode, MsaaAo, Normals, RendererOptions, Show};
+use crate::ssao::{AoParams, Backend, DepthDesc, DepthFormat, FrameSettings, Mode, MsaaAo, Normals, RendererOptions, Show, ZConvention};
 
 #[derive(Args, Clone, Debug)]
 pub struct SceneArgs {
@@ -158,7 +158,33 @@ pub struct FrameArgs {
     #[arg(long, value_enum, default_value = "depth")]
     pub normals: Normals,
     #[command(flatten)]
+    pub depth: DepthArgs,
+    #[command(flatten)]
     pub ao: AoArgs,
+}
+
+/// How the depth pre-pass writes depth (what an application's renderer might do instead
+/// of this project's reversed-Z D32 with an infinite far plane).
+#[derive(Args, Clone, Debug)]
+pub struct DepthArgs {
+    /// d32, d24s8 or d16.
+    #[arg(long, value_enum, default_value = "d32")]
+    pub depth_format: DepthFormat,
+    /// reversed (near 1, far 0) or standard (near 0, far 1).
+    #[arg(long, value_enum, default_value = "reversed")]
+    pub z: ZConvention,
+    /// A perspective projection with a far plane (at the camera's far distance) instead of
+    /// none.
+    #[arg(long)]
+    pub finite_far: bool,
+}
+
+impl DepthArgs {
+    /// `options` with this depth.
+    pub fn apply(&self, options: RendererOptions) -> RendererOptions {
+        let depth = DepthDesc { format: self.depth_format, z: self.z };
+        RendererOptions { depth, finite_far: self.finite_far, ..options }
+    }
 }
 
 impl FrameArgs {
@@ -171,7 +197,7 @@ impl FrameArgs {
 
     /// `base` with this frame's MSAA and normals.
     pub fn renderer_options(&self, base: &RendererOptions) -> RendererOptions {
-        RendererOptions { samples: self.msaa, normals: self.normals, ..*base }
+        self.depth.apply(RendererOptions { samples: self.msaa, normals: self.normals, ..*base })
     }
 
     pub fn settings(&self, params: AoParams, camera: Camera) -> FrameSettings {
@@ -230,6 +256,8 @@ pub struct BenchArgs {
     /// Normals for the AO: depth (reconstructed) or gbuffer (the depth pre-pass's).
     #[arg(long, value_enum, default_value = "depth")]
     pub normals: Normals,
+    #[command(flatten)]
+    pub depth: DepthArgs,
     /// AO radii to sweep, in metres (default: --radius alone).
     #[arg(long, value_parser = parse_list::<f32>)]
     pub radii: Option<std::vec::Vec<f32>>,

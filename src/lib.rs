@@ -6,13 +6,20 @@
 //! paper's method), measured with timestamp queries and checked against a CPU reference.
 //!
 //! ## A frame
-//! `ssao::frame::Renderer::record_to` is the one place that lists the passes: depth pre-pass
-//! -> linear depth -> the AO stage of the mode -> composite. `Renderer::record_ao` is the one
+//! `ssao::frame::Renderer::record_to` is the whole frame: the depth pre-pass (and G-buffer
+//! normals), then the AO stage. `ssao::stage::AoStage::record` lists the stage's passes:
+//! linear depth -> the AO of the mode -> resolve/composite. `AoStage::record_ao` is the one
 //! place that picks, for a (mode, backend), which passes run in which shape on which units:
 //! full resolution (AO, blur) or deinterleaved (normals, deinterleave in draws of up to 8
 //! attachments, one pass per layer, re-interleave, blur), per pass on raster or compute
 //! units, or in the fused compute schedule (normals with the deinterleave, every layer in
 //! one dispatch, re-interleave with both blur axes through shared memory).
+//!
+//! ## In another renderer
+//! [`api`] is the AO stage for an application's own device: an `AoContext` made from its
+//! handles (and optionally its `gpu-allocator`), fed its depth in any of the usual formats
+//! and conventions, recording into its command buffer. The renderer above goes through the
+//! same context; `examples/embed.rs` is a complete application using it.
 //!
 //! The interleave geometry (factor, layers, layer size, which layer and texel a pixel is,
 //! the jitter entry of a pixel) is `ssao::interleave::Interleave`, the only place the factor
@@ -50,6 +57,7 @@
 //! Confined to `vk/`; every block is small and says with a `SAFETY:` comment why it holds
 //! (`clippy::undocumented_unsafe_blocks` is denied).
 
+pub mod api;
 pub mod bench;
 pub mod cli;
 pub mod error;

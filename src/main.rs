@@ -139,13 +139,15 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
             let event_loop = viewer::new_event_loop()?;
             let mut options = gpu_options(cli);
             options.surface_extensions = viewer::surface_extensions(&event_loop)?;
-            with_gpu_options(&options, |gpu| viewer::run(gpu, event_loop, scene, args, &renderer_options(cli)).map_err(anyhow::Error::from))
+            with_gpu_options(&options, |gpu| {
+                viewer::run(gpu, event_loop, scene, args, &args.frame.renderer_options(&renderer_options(cli))).map_err(anyhow::Error::from)
+            })
         }
         Command::Bench(args) => {
             let scene = args.scene.load()?;
             let camera = args.scene.camera(&scene)?;
             with_gpu(cli, |gpu| {
-                let options = RendererOptions { normals: args.normals, ..renderer_options(cli) };
+                let options = args.depth.apply(RendererOptions { normals: args.normals, ..renderer_options(cli) });
                 deinterleaved_ssao::bench::run(gpu, &scene, camera, args, &options).map_err(anyhow::Error::from)
             })
         }
@@ -184,12 +186,13 @@ fn render(gpu: &Arc<Gpu>, args: &RenderArgs, options: &RendererOptions) -> anyho
     let settings = args.frame.settings(params, camera);
     renderer.render(&settings)?;
     let rgba = match settings.show {
-        Show::Depth => depth_to_grey(&readback::read_f32(gpu, &renderer.pool, &renderer.targets.view_z, 0)?, camera.far),
-        Show::Normals => readback::read_layer(gpu, &renderer.pool, &renderer.targets.normals, 0)?,
+        Show::Depth => depth_to_grey(&readback::read_f32(gpu, &renderer.pool, &renderer.targets().view_z, 0)?, camera.far),
+        Show::Normals => readback::read_layer(gpu, &renderer.pool, renderer.normals(), 0)?,
         _ => renderer.read_output()?,
     };
     write_png(&args.output, width, height, rgba)?;
-    println!("wrote {} ({}x{}, {} mode, {:?})", args.output.display(), width, height, settings.mode.name(), settings.show);
+    let show = clap::ValueEnum::to_possible_value(&settings.show).map_or_else(String::new, |v| v.get_name().to_owned());
+    println!("wrote {} ({width}x{height}, {} mode, --show {show})", args.output.display(), settings.mode.name());
     if settings.show == Show::Diff {
         let power = settings.params.power;
         let g = agreement(&renderer.read_final_ao(0, power)?, &renderer.read_final_ao(1, power)?);

@@ -16,8 +16,9 @@ use deinterleaved_ssao::ssao::passes::normals_deinterleave::NormalsDeinterleaveP
 use deinterleaved_ssao::ssao::passes::reinterleave::ReinterleavePass;
 use deinterleaved_ssao::ssao::passes::Builder;
 use deinterleaved_ssao::ssao::reference::{self, Grid};
+use deinterleaved_ssao::ssao::stage::StageOptions;
 use deinterleaved_ssao::ssao::targets::Targets;
-use deinterleaved_ssao::ssao::{AoParams, Interleave, Normals, PassConstants};
+use deinterleaved_ssao::ssao::{AoParams, DepthDesc, Interleave, Normals, PassConstants};
 use deinterleaved_ssao::vk::commands::CommandPool;
 use deinterleaved_ssao::vk::memory::Sampler;
 use deinterleaved_ssao::vk::pass::Units;
@@ -44,12 +45,12 @@ fn round_trip(il: Interleave, how: Deinterleave, (w, h): (u32, u32)) {
         let pool = CommandPool::new(gpu).expect("pool");
         let sampler = Arc::new(Sampler::nearest(gpu).expect("sampler"));
         let b = Builder { gpu, sampler: &sampler, workgroup: Some(DEFAULT_WORKGROUP) };
-        let t = Targets::new(gpu, w, h, &[il], (1, Normals::Depth)).expect("targets");
+        let t = Targets::new(gpu, (w, h), &[il], &StageOptions::default()).expect("targets");
         let layers = t.layers(il).expect("layer targets");
         let depth = depth_image(w, h);
         upload::image(gpu, &pool, &t.view_z, bytemuck::cast_slice(&depth.data), State::ShaderSampled).expect("upload");
         let camera = Camera::framing(glam::Vec3::splat(-1.0), glam::Vec3::splat(1.0));
-        let c = PassConstants::new(&AoParams::default(), &camera, w, h).for_interleave(il);
+        let c = PassConstants::new(&AoParams::default(), (&camera.projection_desc(false), &DepthDesc::default()), w, h).for_interleave(il);
         let deinterleave = DeinterleavePass::new(&b, il).expect("deinterleave");
         let fused = NormalsDeinterleavePass::new(&b, il, Normals::Depth).expect("normals + deinterleave");
         let reinterleave = ReinterleavePass::new(&b, il).expect("reinterleave");

@@ -19,7 +19,10 @@ mod common;
 use common::*;
 use deinterleaved_ssao::scene::Camera;
 use deinterleaved_ssao::ssao::reference::{self, Grid};
-use deinterleaved_ssao::ssao::{AoParams, Backend, FrameSettings, Interleave, Mode, MsaaAo, Normals, Renderer, RendererOptions};
+use deinterleaved_ssao::ssao::{
+    AoParams, Backend, DepthDesc, DepthFormat, FrameSettings, Interleave, Mode, MsaaAo, Normals, Renderer, RendererOptions, ZConvention,
+};
+use deinterleaved_ssao::vk::readback;
 
 const MEAN_TOL: f32 = 0.5;
 const OVER_2_TOL: f32 = 1e-4;
@@ -33,9 +36,17 @@ struct Case {
     samples: u32,
     normals: Normals,
     msaa_ao: MsaaAo,
+    /// The depth pre-pass's format and Z convention, and whether a perspective camera has
+    /// a far plane.
+    depth: (DepthDesc, bool),
 }
 
-const ONE_SAMPLE: Case = Case { samples: 1, normals: Normals::Depth, msaa_ao: MsaaAo::PerSample };
+const ONE_SAMPLE: Case = Case {
+    samples: 1,
+    normals: Normals::Depth,
+    msaa_ao: MsaaAo::PerSample,
+    depth: (DepthDesc { format: DepthFormat::D32Sfloat, z: ZConvention::Reversed }, false),
+};
 
 /// Every mode in `modes` on every backend, each against the reference, on one renderer.
 fn check(modes: &[Mode], width: u32, height: u32, params: AoParams, scene: &deinterleaved_ssao::scene::Scene, camera: Camera) {
@@ -51,7 +62,8 @@ fn check_case(
     camera: Camera,
 ) {
     with_gpu(|gpu| {
-        let options = RendererOptions { samples: case.samples, normals: case.normals, ..RendererOptions::default() };
+        let (depth, finite_far) = case.depth;
+        let options = RendererOptions { samples: case.samples, normals: case.normals, depth, finite_far, ..RendererOptions::default() };
         let r = Renderer::with_options(gpu, scene, width, height, &options).expect("renderer");
         for &mode in modes {
             for backend in BACKENDS {
@@ -66,32 +78,31 @@ fn check_backend(r: &Renderer, case: Case, backend: Backend, mode: Mode, params:
     let s = FrameSettings { backend, msaa_ao: case.msaa_ao, ..settings(mode, camera, params.clone()) };
     r.render(&s).expect("render");
     let c = r.constants(&s);
+    let (depth_desc, finite_far) = case.depth;
     let what = format!(
-        "{} {} {width}x{height} blur {} {}x {} {:?}",
+        "{} {} {width}x{height} blur {} {}x {} {:?} {} {:?}{}",
         backend.name(),
         mode.name(),
         params.blur,
         case.samples,
         case.normals.name(),
-        case.msaa_ao
+        case.msaa_ao,
+        depth_desc.format.name(),
+        depth_desc.z,
+        if finite_far { " finite far" } else { "" }
     );
     if r.samples() == 1 {
-        let depth = read_f32(r, &r.targets.depth, 0);
-        let want = reference::linearize(&depth, &c);
-        let view_z = read_f32(r, &r.targets.view_z, 0);
-        for (i, (g, w)) in view_z.data.iter().zip(&want.data).enumerate() {
-            assert!((g - w).abs() <= w.abs() * 1e-5, "{what}: view z at {i}: GPU {g}, reference {w}");
-        }
+        check_view_z(r, &c, depth_desc.format, &what);
     }
     // The intermediates (normals, layers) hold the last sample's; with G-buffer normals and
     // MSAA, only that sample's normals can be read back, so only it is checked.
     let ao_samples = r.ao_samples(case.msaa_ao);
     let last = ao_samples - 1;
-    let gbuffer = (case.normals == Normals::Gbuffer).then(|| read_rgba8(r, &r.targets.normals));
+    let gbuffer = (case.normals == Normals::Gbuffer).then(|| read_rgba8(r, r.normals()));
     let checked = if gbuffer.is_some() && r.samples() > 1 { last..ao_samples } else { 0..ao_samples };
     let mut resolved: Option<Grid<f32>> = None;
     for sample in checked.clone() {
-        let view_z = read_f32(r, &r.targets.view_z, sample);
+        let view_z = read_f32(r, &r.targets().view_z, sample);
         let want = reference::run_from_view_z(mode, view_z.clone(), gbuffer.as_ref(), &c.for_sample(sample), params.blur);
         if sample == last {
             check_intermediates(r, backend, mode, &want, &view_z, &what);
@@ -107,7 +118,7 @@ fn check_backend(r: &Renderer, case: Case, backend: Backend, mode: Mode, params:
     if checked.len() as u32 == ao_samples {
         let mut want = resolved.expect("at least one sample");
         want.data.iter_mut().for_each(|v| *v /= ao_samples as f32);
-        let got = read_rgba8(r, &r.targets.output);
+        let got = read_rgba8(r, &r.targets().output);
         let e = errors(&got, &want);
         println!("{what} output: max {:.2}/255, mean {:.4}/255, {:.4}% of pixels over 2/255", e.max, e.mean, e.over_2 * 100.0);
         if !within(&e) {
@@ -120,17 +131,36 @@ fn check_backend(r: &Renderer, case: Case, backend: Backend, mode: Mode, params:
     }
 }
 
+/// The linear depth against the reference's linearisation of the hardware depth read back:
+/// within 1e-5 relative, plus what one step of a fixed-point format's depth (either way)
+/// moves the view depth by (a GPU may convert UNORM to float one ulp off the CPU).
+fn check_view_z(r: &Renderer, c: &deinterleaved_ssao::ssao::PassConstants, format: DepthFormat, what: &str) {
+    let depth = readback::read_depth(&r.gpu, &r.pool, &r.depth, 0).expect("readback");
+    let view_z = read_f32(r, &r.targets().view_z, 0);
+    let step = match format {
+        DepthFormat::D16Unorm => 1.0 / 65_535.0,
+        DepthFormat::D24UnormS8Uint => 1.0 / 16_777_215.0,
+        _ => 0.0,
+    };
+    for (i, (&g, &d)) in view_z.data.iter().zip(&depth).enumerate() {
+        let w = reference::linear_depth(c, d);
+        let slack = [d - step, d + step].map(|e| (reference::linear_depth(c, e.clamp(0.0, 1.0)) - w).abs());
+        let tolerance = w.abs() * 1e-5 + slack[0].max(slack[1]);
+        assert!((g - w).abs() <= tolerance, "{what}: view z at {i} (depth {d}): GPU {g}, reference {w}");
+    }
+}
+
 /// The last sample's normals and deinterleaved depth, against the reference's.
 fn check_intermediates(r: &Renderer, backend: Backend, mode: Mode, want: &reference::Reference, view_z: &Grid<f32>, what: &str) {
     let Some(il) = mode.interleave() else { return };
-    let lt = r.targets.layers(il).expect("layer targets");
+    let lt = r.targets().layers(il).expect("layer targets");
     // The fused compute schedule keeps its normals deinterleaved: compare them layer by
     // layer, edge texels included.
     let (got, wanted) = if backend == Backend::FusedCompute {
         let layers = (0..il.layers()).map(|i| read_rgba8_layer(r, &lt.normals, i));
         (layers.flat_map(|l| l.data).collect(), reference::deinterleave(&want.normals, il).into_iter().flat_map(|l| l.data).collect())
     } else {
-        (read_rgba8(r, &r.targets.normals).data, want.normals.data.clone())
+        (read_rgba8(r, r.normals()).data, want.normals.data.clone())
     };
     assert_eq!(got.len(), wanted.len());
     let off =
@@ -279,4 +309,21 @@ fn msaa_and_gbuffer_match_reference_on_sibenik() {
     check_case(case, &[Mode::Full, Mode::Deinterleaved], (161, 91), AoParams::default(), &scene, sibenik_camera(&scene));
     let case = Case { normals: Normals::Gbuffer, ..ONE_SAMPLE };
     check_case(case, &[Mode::Full, Mode::Deinterleaved], (161, 91), AoParams::default(), &scene, sibenik_camera(&scene));
+}
+
+/// Every depth format the pre-pass can write, in both Z conventions, from a perspective
+/// camera with and without a far plane and an orthographic one: the linearisation and the
+/// AO against the reference.
+#[test]
+fn every_depth_format_z_convention_and_projection_matches_reference() {
+    let scene = default_scene();
+    let formats = [DepthFormat::D32Sfloat, DepthFormat::D24UnormS8Uint, DepthFormat::D16Unorm];
+    for format in formats {
+        for z in [ZConvention::Reversed, ZConvention::Standard] {
+            for (camera, finite_far) in [(scene.default_camera(), false), (scene.default_camera(), true), (orthographic(&scene), true)] {
+                let case = Case { depth: (DepthDesc { format, z }, finite_far), ..ONE_SAMPLE };
+                check_case(case, &[Mode::Full, Mode::Deinterleaved], (97, 61), AoParams::default(), &scene, camera);
+            }
+        }
+    }
 }

@@ -30,6 +30,9 @@ layout(push_constant) uniform Push {
 const int FLAG_RANDOMIZE = 1;
 const int FLAG_AO_SAMPLE0 = 2; // MSAA: every sample's AO is sample 0's
 const int FLAG_ORTHO = 4;      // orthographic projection
+const int FLAG_STANDARD_Z = 8; // depth 0 at near, 1 at far
+const int FLAG_FINITE_FAR = 16;// a far plane (perspective; orthographic always has one)
+const int FLAG_LINEAR_DEPTH = 32; // the input is view depth already
 
 bool orthographic() { return (pc.flags & FLAG_ORTHO) != 0; }
 
@@ -58,11 +61,18 @@ float screen_radius(float scale, float z) {
 // The direction from the eye to a view position (orthographic: the view axis).
 vec3 view_dir(vec3 p) { return orthographic() ? vec3(0.0, 0.0, 1.0) : normalize(p); }
 
-// Hardware depth to view depth. Perspective (reversed, infinite far): d = near / z.
-// Orthographic (reversed): d = (far - z) / (far - near). Background (d = 0): far_z.
+// Hardware depth to view depth (src/ssao/view.rs has the projections). In the reversed
+// convention, r = d; in the standard one, r = 1 - d gives the same r for the same view
+// depth. Perspective, infinite far: r = near / z. Perspective, far plane F: r = near (F - z)
+// / (z (F - near)). Orthographic: r = (F - z) / (F - near). The background (r = 0): far_z.
+// A linear input is the view depth already.
 float linear_depth(float d) {
-    if (d <= 0.0) return pc.far_z;
-    return orthographic() ? pc.far_z - d * (pc.far_z - pc.near_z) : min(pc.near_z / d, pc.far_z);
+    if ((pc.flags & FLAG_LINEAR_DEPTH) != 0) return min(d, pc.far_z);
+    float r = (pc.flags & FLAG_STANDARD_Z) != 0 ? 1.0 - d : d;
+    if (r <= 0.0) return pc.far_z;
+    if (orthographic()) return pc.far_z - r * (pc.far_z - pc.near_z);
+    if ((pc.flags & FLAG_FINITE_FAR) != 0) return pc.near_z * pc.far_z / (pc.near_z + r * (pc.far_z - pc.near_z));
+    return min(pc.near_z / r, pc.far_z);
 }
 
 // Values bound for a 16-bit float target are truncated here, explicitly: GPUs may round

@@ -3,7 +3,9 @@
 //! precision where it matters and makes the linear depth a single division; orthographic
 //! is reversed-Z between near and far (d = (far - z) / (far - near)).
 
-use glam::{Mat4, Vec3, Vec4};
+use glam::{Mat4, Vec3};
+
+use crate::ssao::view::{Projection, ZConvention};
 
 /// The field of view of a framed view, and of an orthographic camera's perspective twin.
 pub const DEFAULT_FOV_DEG: f32 = 40.0;
@@ -72,20 +74,18 @@ impl Camera {
         Mat4::look_to_rh(self.eye, self.forward, self.up)
     }
 
+    /// What the camera projects with: infinite in perspective unless `finite_far` (then
+    /// `far` is the far plane), between near and far when orthographic.
+    pub fn projection_desc(&self, finite_far: bool) -> Projection {
+        match self.ortho {
+            Some(half_height) => Projection::Orthographic { half_height, near: self.near, far: self.far },
+            None => Projection::Perspective { fov_y: self.fov_y_deg.to_radians(), near: self.near, far: self.far, infinite: !finite_far },
+        }
+    }
+
     /// Vulkan clip space (y down) with reversed depth: infinite in perspective.
     pub fn projection(&self, aspect: f32) -> Mat4 {
-        if let Some(ymag) = self.ortho {
-            let range = self.far - self.near;
-            return Mat4::from_cols(
-                Vec4::new(1.0 / (ymag * aspect), 0.0, 0.0, 0.0),
-                Vec4::new(0.0, -1.0 / ymag, 0.0, 0.0),
-                Vec4::new(0.0, 0.0, 1.0 / range, 0.0),
-                Vec4::new(0.0, 0.0, self.far / range, 1.0),
-            );
-        }
-        let mut p = Mat4::perspective_infinite_reverse_rh(self.fov_y_deg.to_radians(), aspect, self.near);
-        p.y_axis.y = -p.y_axis.y;
-        p
+        self.projection_desc(false).matrix(aspect, ZConvention::Reversed)
     }
 
     /// The view's vertical half extent at view depth 1 (perspective: tan(fov/2)) or

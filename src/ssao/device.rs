@@ -4,9 +4,8 @@ use ash::vk;
 
 use super::interleave::MAX_ATTACHMENTS;
 use super::params::{Normals, SAMPLE_COUNTS};
-use super::targets::{
-    AO_Z_FORMAT, DEPTH_FORMAT, JITTER_FORMAT, LAYER_AO_FORMAT, LAYER_Z_FORMAT, NORMAL_FORMAT, OUTPUT_FORMAT, VIEW_Z_FORMAT,
-};
+use super::targets::{AO_Z_FORMAT, JITTER_FORMAT, LAYER_AO_FORMAT, LAYER_Z_FORMAT, NORMAL_FORMAT, OUTPUT_FORMAT, VIEW_Z_FORMAT};
+use super::view::{DepthDesc, DepthFormat};
 use crate::error::{Error, Result};
 use crate::vk::{Gpu, Requirements};
 
@@ -24,7 +23,7 @@ const DEPTH_SAMPLED: vk::FormatFeatureFlags = vk::FormatFeatureFlags::from_raw(
 /// `MAX_ATTACHMENTS` colour attachments; and the formats its compute passes write (without
 /// which the device still renders, on the raster backend only).
 pub fn requirements() -> Requirements {
-    let mut formats = vec![(DEPTH_FORMAT, DEPTH_SAMPLED), (JITTER_FORMAT, vk::FormatFeatureFlags::SAMPLED_IMAGE)];
+    let mut formats = vec![(DepthFormat::default().vk(), DEPTH_SAMPLED), (JITTER_FORMAT, vk::FormatFeatureFlags::SAMPLED_IMAGE)];
     for f in [VIEW_Z_FORMAT, LAYER_Z_FORMAT, LAYER_AO_FORMAT, AO_Z_FORMAT, NORMAL_FORMAT, OUTPUT_FORMAT] {
         if !formats.iter().any(|(g, _)| *g == f) {
             formats.push((f, COLOR_SAMPLED));
@@ -72,6 +71,25 @@ fn sample_counts(counts: vk::SampleCountFlags) -> String {
     let offered: Vec<String> =
         SAMPLE_COUNTS.iter().filter(|&&n| counts.contains(vk::SampleCountFlags::from_raw(n))).map(u32::to_string).collect();
     offered.join(", ")
+}
+
+/// Refuses a depth the AO stage cannot sample on this device.
+pub fn check_depth(gpu: &Gpu, depth: DepthDesc) -> Result<()> {
+    check_format(gpu, depth.format.vk(), vk::FormatFeatureFlags::SAMPLED_IMAGE, "sampled")
+}
+
+/// Refuses a depth format the depth pre-pass cannot render (and the AO stage sample).
+pub fn check_depth_attachment(gpu: &Gpu, format: DepthFormat) -> Result<()> {
+    check_format(gpu, format.vk(), DEPTH_SAMPLED, "rendered as depth and sampled")
+}
+
+fn check_format(gpu: &Gpu, format: vk::Format, needed: vk::FormatFeatureFlags, what: &str) -> Result<()> {
+    // SAFETY: a query on the device's own instance and physical device.
+    let props = unsafe { gpu.instance.get_physical_device_format_properties(gpu.physical, format) };
+    if props.optimal_tiling_features.contains(needed) {
+        return Ok(());
+    }
+    Err(Error::DeviceUnsupported { name: gpu.choice.name.clone(), missing: format!("{format:?} {what} with optimal tiling") })
 }
 
 /// Refuses a workgroup shape the device cannot run.

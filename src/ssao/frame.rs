@@ -1,32 +1,27 @@
-//! The renderer and its frame. `record_to` is the one place that lists a frame's passes;
-//! `record_ao` is the one place that picks, for a mode and a backend, which passes run, in
-//! which shape and on which units. No pass decides that for itself.
+//! The renderer: this project's own "engine" side of the AO stage. It draws a scene's
+//! depth pre-pass (and G-buffer normals) in the convention it is built for, then hands
+//! them to the AO stage through the same `AoContext` an application uses
+//! (`crate::api`). `record_to` is the whole frame.
 
 use std::sync::Arc;
 
 use ash::vk;
 
-use super::device::{self, DEFAULT_WORKGROUP};
-use super::interleave::{Interleave, JITTER_SIZE};
-use super::jitter::JitterTable;
-use super::params::{AoParams, Backend, Layout, Mode, MsaaAo, Normals, PassConstants, Schedule, Show, Taps, FLAG_AO_SAMPLE0};
-use super::passes::ao_full::{AoFullPass, FullResInputs};
-use super::passes::ao_layers::{AoLayersPass, LayerInputs};
-use super::passes::blur::{Axis, BlurPass};
-use super::passes::downsample::DownsamplePass;
-use super::passes::normals::NormalsInputs;
-use super::passes::{composite, deinterleave, depth, linearize, normals, normals_deinterleave, reinterleave, reinterleave_blur, Builder};
-use super::targets::{Targets, JITTER_FORMAT, OUTPUT_FORMAT};
+use super::device::DEFAULT_WORKGROUP;
+use super::params::{AoParams, Backend, Mode, MsaaAo, Normals, PassConstants, Show};
+use super::passes::depth;
+use super::stage::{StageFrame, StageInputs, StageOptions, LINEAR_DEPTH_SCOPE};
+use super::targets::{Targets, NORMAL_FORMAT, OUTPUT_FORMAT};
+use super::view::{DepthDesc, DepthFormat, Projection};
+use crate::api::{AoContext, AoDesc};
 use crate::error::{Error, Result};
 use crate::scene::{Camera, Scene};
 use crate::vk::commands::CommandPool;
-use crate::vk::memory::Sampler;
-use crate::vk::pass::Units;
 use crate::vk::record::Recorder;
-use crate::vk::shader::{Output, Read};
-use crate::vk::sync::State;
 use crate::vk::timer::GpuTimer;
-use crate::vk::{readback, upload, Gpu, Image, ImageDesc};
+use crate::vk::{readback, Gpu, Image, ImageDesc};
+
+pub use super::stage::ao_stage_scope;
 
 /// What one frame computes.
 #[derive(Clone, Debug)]
@@ -72,11 +67,22 @@ pub struct RendererOptions {
     pub samples: u32,
     /// Where the AO passes' normals come from.
     pub normals: Normals,
+    /// The depth pre-pass's format and Z convention (hardware depth: not the linear input).
+    pub depth: DepthDesc,
+    /// A perspective camera's projection has a far plane (at its `far`) rather than none.
+    pub finite_far: bool,
 }
 
 impl Default for RendererOptions {
     fn default() -> Self {
-        RendererOptions { output_format: OUTPUT_FORMAT, workgroup: DEFAULT_WORKGROUP, samples: 1, normals: Normals::Depth }
+        RendererOptions {
+            output_format: OUTPUT_FORMAT,
+            workgroup: DEFAULT_WORKGROUP,
+            samples: 1,
+            normals: Normals::Depth,
+            depth: DepthDesc::default(),
+            finite_far: false,
+        }
     }
 }
 
@@ -87,48 +93,22 @@ pub struct FrameFootprint {
     pub memory_bytes: u64,
 }
 
-/// The timer scope of a mode's AO passes (the "AO stage" of the benchmark).
-pub fn ao_stage_scope(mode: Mode) -> String {
-    match mode.interleave() {
-        None => "ao full-res".into(),
-        Some(il) => format!("ao {} layers", il.layers()),
-    }
-}
+/// The timer scope of the depth pre-pass.
+pub const DEPTH_PREPASS_SCOPE: &str = "depth pre-pass";
 
 /// The timer scopes before the AO pipeline begins.
-pub const BEFORE_AO: [&str; 2] = ["depth pre-pass", "linear depth"];
+pub const BEFORE_AO: [&str; 2] = [DEPTH_PREPASS_SCOPE, LINEAR_DEPTH_SCOPE];
 
-/// The passes over one interleave factor's layers.
-struct LayeredPasses {
-    interleave: Interleave,
-    deinterleave: deinterleave::DeinterleavePass,
-    normals_deinterleave: normals_deinterleave::NormalsDeinterleavePass,
-    ao_layers: AoLayersPass,
-    reinterleave: reinterleave::ReinterleavePass,
-    reinterleave_blur: reinterleave_blur::ReinterleaveBlurPass,
-}
-
-struct Passes {
-    depth: depth::DepthPass,
-    linearize: linearize::LinearizePass,
-    normals: normals::NormalsPass,
-    downsample: DownsamplePass,
-    /// One per full-resolution layout a mode uses.
-    full_res: Vec<AoFullPass>,
-    blur: BlurPass,
-    composite: composite::CompositePass,
-    layered: Vec<LayeredPasses>,
-}
-
-/// Owns the passes and targets for one scene and size. Fields drop in declaration order:
-/// everything that uses the device goes before the `Gpu` reference.
+/// Owns the depth pre-pass, its images and the AO context for one scene and size. Fields
+/// drop in declaration order: everything that uses the device goes before the `Gpu`.
 pub struct Renderer {
     options: RendererOptions,
-    passes: Passes,
-    /// The randomized jitter table, drawn once, and as a texture.
-    jitter: JitterTable,
-    jitter_texture: Image,
-    pub targets: Targets,
+    depth_pass: depth::DepthPass,
+    /// The depth pre-pass's depth (`options.samples` samples).
+    pub depth: Image,
+    /// With G-buffer normals, the depth pre-pass's normals (as many samples).
+    pub gbuffer: Option<Image>,
+    ao: AoContext,
     pub pool: CommandPool,
     pub gpu: Arc<Gpu>,
 }
@@ -139,62 +119,39 @@ impl Renderer {
     }
 
     pub fn with_options(gpu: &Arc<Gpu>, scene: &Scene, width: u32, height: u32, options: &RendererOptions) -> Result<Renderer> {
-        let compute = gpu.storage_unsupported.is_none();
-        if compute {
-            device::check_workgroup(gpu, options.workgroup)?;
+        if options.depth.format == DepthFormat::LinearR32Sfloat {
+            return Err(Error::InvalidParameter(
+                "the depth pre-pass writes hardware depth: linear-r32f is an input of the library API".into(),
+            ));
         }
-        device::check_samples(gpu, options.samples, options.normals)?;
-        let msaa = (options.samples, options.normals);
-        let mut interleaves: Vec<Interleave> = Mode::ALL.iter().filter_map(|m| m.interleave()).collect();
-        interleaves.sort();
-        interleaves.dedup();
-        let mut full_res_layouts: Vec<Layout> = Vec::new();
-        for layout in Mode::ALL.map(Mode::layout) {
-            if matches!(layout, Layout::FullRes { .. }) && !full_res_layouts.contains(&layout) {
-                full_res_layouts.push(layout);
-            }
-        }
-        let targets = Targets::new(gpu, width, height, &interleaves, msaa)?;
+        super::device::check_depth_attachment(gpu, options.depth.format)?;
         let pool = CommandPool::new(gpu)?;
-        let jitter = JitterTable::randomized();
-        let jitter_texture = Image::new(
-            gpu,
-            ImageDesc::new(
-                "jitter",
-                JITTER_FORMAT,
-                JITTER_SIZE,
-                JITTER_SIZE,
-                vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST,
-            ),
-        )?;
-        // Read by the full-res pass and by the layer passes, on either units.
-        upload::image(gpu, &pool, &jitter_texture, bytemuck::cast_slice(&jitter.0), State::ShaderSampled)?;
-        let sampler = Arc::new(Sampler::nearest(gpu)?);
-        let b = Builder { gpu, sampler: &sampler, workgroup: compute.then_some(options.workgroup) };
-        let layered = interleaves
-            .iter()
-            .map(|&il| {
-                Ok(LayeredPasses {
-                    interleave: il,
-                    deinterleave: deinterleave::DeinterleavePass::new(&b, il)?,
-                    normals_deinterleave: normals_deinterleave::NormalsDeinterleavePass::new(&b, il, options.normals)?,
-                    ao_layers: AoLayersPass::new(&b, il)?,
-                    reinterleave: reinterleave::ReinterleavePass::new(&b, il)?,
-                    reinterleave_blur: reinterleave_blur::ReinterleaveBlurPass::new(&b, il)?,
-                })
-            })
-            .collect::<Result<Vec<_>>>()?;
-        let passes = Passes {
-            depth: depth::DepthPass::new(gpu, &pool, scene, options.normals, vk::SampleCountFlags::from_raw(options.samples))?,
-            linearize: linearize::LinearizePass::new(&b, options.samples)?,
-            normals: normals::NormalsPass::new(&b, options.normals, options.samples)?,
-            downsample: DownsamplePass::new(&b)?,
-            full_res: full_res_layouts.into_iter().map(|l| AoFullPass::new(&b, l, options.normals)).collect::<Result<_>>()?,
-            blur: BlurPass::new(&b)?,
-            composite: composite::CompositePass::new(&b, options.output_format)?,
-            layered,
+        let (depth_desc, gbuffer_desc) = engine_images(width, height, options);
+        let stage = StageOptions {
+            output_format: options.output_format,
+            owned_output_format: OUTPUT_FORMAT,
+            workgroup: options.workgroup,
+            samples: options.samples,
+            normals: options.normals,
+            depth: options.depth,
+            reserved_bytes: depth_desc.bytes() + gbuffer_desc.as_ref().map_or(0, ImageDesc::bytes),
         };
-        Ok(Renderer { options: *options, passes, jitter, jitter_texture, targets, pool, gpu: gpu.clone() })
+        let desc = AoDesc {
+            width,
+            height,
+            samples: options.samples,
+            depth: options.depth,
+            normals_given: options.normals == Normals::Gbuffer,
+            output_format: options.output_format,
+            workgroup: options.workgroup,
+        };
+        // The context checks that every image fits before any is made.
+        let ao = AoContext::with_options(gpu, (width, height), &stage, desc)?;
+        let depth = Image::new(gpu, depth_desc)?;
+        let gbuffer = gbuffer_desc.map(|d| Image::new(gpu, d)).transpose()?;
+        let samples = vk::SampleCountFlags::from_raw(options.samples);
+        let depth_pass = depth::DepthPass::new(gpu, &pool, scene, (options.normals, samples), options.depth)?;
+        Ok(Renderer { options: *options, depth_pass, depth, gbuffer, ao, pool, gpu: gpu.clone() })
     }
 
     /// The format the last pass writes.
@@ -217,67 +174,83 @@ impl Renderer {
 
     /// Samples that get their own AO pipeline under `msaa_ao`.
     pub fn ao_samples(&self, msaa_ao: MsaaAo) -> u32 {
-        match msaa_ao {
-            MsaaAo::PerSample => self.options.samples,
-            MsaaAo::Sample0 => 1,
-        }
+        self.ao.stage().ao_samples(msaa_ao)
     }
 
     pub fn width(&self) -> u32 {
-        self.targets.width
+        self.targets().width
     }
 
     pub fn height(&self) -> u32 {
-        self.targets.height
+        self.targets().height
+    }
+
+    /// The AO stage's images.
+    pub fn targets(&self) -> &Targets {
+        &self.ao.stage().targets
+    }
+
+    /// The normals the AO passes of the last frame's last sample read: the G-buffer's
+    /// themselves with one sample, else the stage's image.
+    pub fn normals(&self) -> &Image {
+        match (&self.gbuffer, self.samples()) {
+            (Some(g), 1) => g,
+            _ => &self.targets().normals,
+        }
+    }
+
+    /// The projection the depth pre-pass draws `camera` with.
+    pub fn projection(&self, camera: &Camera) -> Projection {
+        camera.projection_desc(self.options.finite_far)
+    }
+
+    /// What the AO stage computes for `settings`.
+    fn stage_frame(&self, settings: &FrameSettings) -> StageFrame {
+        StageFrame {
+            mode: settings.mode,
+            against: settings.against,
+            backend: settings.backend,
+            show: settings.show,
+            params: settings.params.clone(),
+            projection: self.projection(&settings.camera),
+            msaa_ao: settings.msaa_ao,
+            poison: settings.poison,
+        }
     }
 
     pub fn constants(&self, settings: &FrameSettings) -> PassConstants {
-        let mut c = PassConstants::new(&settings.params, &settings.camera, self.width(), self.height());
-        c.max_mip_level = self.targets.z_mips.desc.levels as i32 - 1;
-        c.samples = self.options.samples as i32;
-        if settings.msaa_ao == MsaaAo::Sample0 {
-            c.flags |= FLAG_AO_SAMPLE0;
-        }
-        c
+        self.ao.stage().constants(&self.stage_frame(settings))
     }
 
     /// Fails when this device cannot run `backend`.
     pub fn check_backend(&self, backend: Backend) -> Result<()> {
-        let missing = match (backend.units(), backend.schedule()) {
-            (Units::Compute, _) => self.gpu.storage_unsupported.clone(),
-            (_, Schedule::LayeredDraw) => (!self.gpu.output_layer).then(|| "the shaderOutputLayer feature".to_string()),
-            _ => None,
-        };
-        match missing {
-            Some(missing) => Err(Error::DeviceUnsupported {
-                name: self.gpu.choice.name.clone(),
-                missing: format!("{missing} (for --backend {})", backend.name()),
-            }),
-            None => Ok(()),
-        }
+        self.ao.stage().check_backend(backend)
     }
 
     /// Renders one frame and waits for it.
     pub fn render(&self, settings: &FrameSettings) -> Result<()> {
-        self.check_backend(settings.backend)?;
+        self.ao.stage().check_frame(&self.stage_frame(settings))?;
         self.pool.run_once(|cmd| self.record(cmd, settings, None).map(|_| ()))
     }
 
-    /// New targets for another size (waits for the GPU first).
+    /// New images for another size (waits for the GPU first).
     pub fn resize(&mut self, width: u32, height: u32) -> Result<()> {
         self.gpu.wait_idle()?;
-        let interleaves: Vec<Interleave> = self.passes.layered.iter().map(|l| l.interleave).collect();
-        self.targets = Targets::new(&self.gpu, width, height, &interleaves, (self.options.samples, self.options.normals))?;
+        self.ao.resize(width, height)?;
+        let (depth, gbuffer) = engine_images(width, height, &self.options);
+        self.depth = Image::new(&self.gpu, depth)?;
+        self.gbuffer = gbuffer.map(|d| Image::new(&self.gpu, d)).transpose()?;
         Ok(())
     }
 
-    /// Records one frame into `cmd`; the result lands in `targets.output`.
+    /// Records one frame into `cmd`; the result lands in `targets().output`.
     pub fn record(&self, cmd: vk::CommandBuffer, settings: &FrameSettings, timer: Option<&mut GpuTimer>) -> Result<FrameFootprint> {
-        self.record_to(cmd, settings, timer, &self.targets.output)
+        self.record_to(cmd, settings, timer, &self.targets().output)
     }
 
     /// Records one frame whose last pass writes `output` (the targets' size, the format the
-    /// renderer was made for), leaving it a colour attachment or storage image.
+    /// renderer was made for), leaving it a colour attachment or storage image: the depth
+    /// pre-pass, then the AO stage.
     pub fn record_to(
         &self,
         cmd: vk::CommandBuffer,
@@ -285,192 +258,48 @@ impl Renderer {
         timer: Option<&mut GpuTimer>,
         output: &Image,
     ) -> Result<FrameFootprint> {
-        let t = &self.targets;
-        let c = self.constants(settings);
-        let units = settings.backend.units();
-        let aspect = t.width as f32 / t.height as f32;
         let mut rec = Recorder::new(&self.gpu, cmd, timer);
         if let Some(timer) = rec.timer.as_deref_mut() {
             timer.reset(cmd);
         }
-        if settings.poison {
-            self.poison(&mut rec);
-        }
-        let p = &self.passes;
-        // The frame, pass by pass; with MSAA, everything after the depth pre-pass runs once
-        // per sample (each sample's linear depth, normals and AO into its own layer), and
-        // the composite resolves.
-        let gbuffer_target = match self.options.normals {
-            Normals::Depth => None,
-            Normals::Gbuffer => Some(t.gbuffer.as_ref().unwrap_or(&t.normals)),
-        };
-        rec.scope(BEFORE_AO[0], |rec| p.depth.record(rec, &t.depth, gbuffer_target, &settings.camera, aspect));
-        rec.scope(BEFORE_AO[1], |rec| {
-            for s in 0..self.samples() {
-                p.linearize.record(rec, units, &t.depth, t.view_z.output_layer(s), &c.for_sample(s));
-            }
-        });
-        if settings.show == Show::Normals {
-            self.record_normals(&mut rec, units, &c);
-            return Ok(FrameFootprint { memory_bytes: rec.memory_used() });
-        }
-        for s in 0..self.ao_samples(settings.msaa_ao) {
-            let c = c.for_sample(s);
-            self.record_ao(&mut rec, settings.mode, settings, t.ao[0].output_layer(s), &c)?;
-            if settings.show == Show::Diff {
-                self.record_ao(&mut rec, settings.against, settings, t.ao[1].output_layer(s), &c)?;
-            }
-        }
-        let compared = (settings.show == Show::Diff).then(|| t.ao[1].sampled());
-        // A swapchain image is no storage image: into one, the last pass draws.
-        let composite_units = if output.desc.usage.contains(vk::ImageUsageFlags::STORAGE) { units } else { Units::Raster };
-        let inputs = (t.ao[0].sampled(), compared, t.view_z.sampled());
-        rec.scope("composite", |rec| p.composite.record(rec, composite_units, inputs, output.output(), settings.show, &c));
+        let aspect = self.width() as f32 / self.height() as f32;
+        let view_proj = self.projection(&settings.camera).matrix(aspect, self.options.depth.z) * settings.camera.view();
+        let view = settings.camera.view();
+        rec.scope(DEPTH_PREPASS_SCOPE, |rec| self.depth_pass.record(rec, (&self.depth, self.gbuffer.as_ref()), view_proj, view));
+        let inputs = StageInputs { depth: &self.depth, normals: self.gbuffer.as_ref() };
+        self.ao.stage().record(&mut rec, inputs, output, &self.stage_frame(settings))?;
         Ok(FrameFootprint { memory_bytes: rec.memory_used() })
-    }
-
-    /// The full-resolution normals of sample `c.sample_index` into `targets.normals`, where a
-    /// pass writes them.
-    fn record_normals(&self, rec: &mut Recorder, units: Units, c: &PassConstants) {
-        let (t, normals) = (&self.targets, &self.passes.normals);
-        let inputs = NormalsInputs { view_z: t.view_z.sampled_layer(c.sample_index as u32), gbuffer: t.gbuffer.as_ref() };
-        if let Some(scope) = normals.scope() {
-            rec.scope(scope, |rec| normals.record(rec, units, inputs, &t.normals, c));
-        }
-    }
-
-    /// The AO stage of `mode` (with the settings' backend and parameters) for sample
-    /// `c.sample_index`, from its linear depth to blurred AO in `out`.
-    fn record_ao(&self, rec: &mut Recorder, mode: Mode, settings: &FrameSettings, out: Output, c: &PassConstants) -> Result<()> {
-        let (t, p) = (&self.targets, &self.passes);
-        let backend = settings.backend;
-        let units = backend.units();
-        let blur = settings.params.blur;
-        let stage = ao_stage_scope(mode);
-        let view_z = t.view_z.sampled_layer(c.sample_index as u32);
-        let gbuffer = self.options.normals == Normals::Gbuffer;
-        match (mode.layout(), backend.schedule()) {
-            (layout @ Layout::FullRes { taps, .. }, schedule) => {
-                if gbuffer {
-                    self.record_normals(rec, units, c);
-                }
-                let taps = self.record_taps(rec, units, taps, view_z, c);
-                let inputs = FullResInputs { view_z, jitter: &self.jitter_texture, taps, normals: t.normals.sampled() };
-                let fused = schedule == Schedule::FusedCompute;
-                let unblurred = if blur && fused { t.ao_tmp.output() } else { out };
-                let pass = self.full_res(layout)?;
-                rec.scope(&stage, |rec| pass.record(rec, units, &inputs, unblurred, c));
-                match (blur, fused) {
-                    (true, true) => rec.scope("blur", |rec| p.blur.record_tiled(rec, t.ao_tmp.sampled(), out, c)),
-                    (true, false) => self.record_blur_axes(rec, units, out, c),
-                    (false, _) => {}
-                }
-            }
-            (Layout::Deinterleaved(il), schedule @ (Schedule::PerPass | Schedule::LayeredDraw)) => {
-                let (l, lp, lc) = (t.layers(il)?, self.layered(il)?, c.for_interleave(il));
-                self.record_normals(rec, units, c);
-                rec.scope("deinterleave", |rec| lp.deinterleave.record(rec, units, view_z, &l.z, &lc));
-                let inputs = LayerInputs { layer_z: &l.z, normals: &t.normals, jitter: &self.jitter_texture };
-                if schedule == Schedule::LayeredDraw {
-                    rec.scope(&stage, |rec| lp.ao_layers.record_layered(rec, &inputs, &l.ao, &lc));
-                } else {
-                    let jitter = if c.randomize() { self.jitter } else { JitterTable::uniform() };
-                    rec.scope(&stage, |rec| lp.ao_layers.record_per_layer(rec, units, &inputs, &l.ao, &jitter, &lc));
-                }
-                rec.scope("reinterleave", |rec| lp.reinterleave.record(rec, units, (&l.ao, view_z), out, &lc));
-                if blur {
-                    self.record_blur_axes(rec, units, out, c);
-                }
-            }
-            (Layout::Deinterleaved(il), Schedule::FusedCompute) => {
-                let (l, lp, lc) = (t.layers(il)?, self.layered(il)?, c.for_interleave(il));
-                if gbuffer {
-                    self.record_normals(rec, units, c);
-                }
-                let nd = &lp.normals_deinterleave;
-                rec.scope(nd.scope(), |rec| nd.record(rec, (view_z, t.normals.sampled()), (&l.z, &l.normals), &lc));
-                let inputs = LayerInputs { layer_z: &l.z, normals: &l.normals, jitter: &self.jitter_texture };
-                rec.scope(&stage, |rec| lp.ao_layers.record_batched(rec, &inputs, &l.ao, &lc));
-                if blur {
-                    rec.scope("reinterleave + blur", |rec| lp.reinterleave_blur.record(rec, (&l.ao, view_z), out, &lc));
-                } else {
-                    rec.scope("reinterleave", |rec| lp.reinterleave.record(rec, units, (&l.ao, view_z), out, &lc));
-                }
-            }
-        }
-        Ok(())
-    }
-
-    /// What a full-resolution mode's taps read, built first where it is not the linear
-    /// depth itself: the half-resolution depth (one pass), or the mip chain (level 0 a copy
-    /// of the linear depth, then one pass per level: each level is a subsample of the one
-    /// above, and a level is a render target of its own size on the raster units).
-    fn record_taps<'a>(&'a self, rec: &mut Recorder, units: Units, taps: Taps, view_z: Read<'a>, c: &PassConstants) -> Read<'a> {
-        let (t, down) = (&self.targets, &self.passes.downsample);
-        match taps {
-            Taps::FullRes => view_z,
-            Taps::HalfRes => {
-                rec.scope("half-res depth", |rec| down.record(rec, units, view_z, t.half_z.output(), c));
-                t.half_z.sampled()
-            }
-            Taps::MipChain => {
-                rec.scope("depth mips", |rec| {
-                    rec.copy_to_level((&t.view_z, c.sample_index as u32), &t.z_mips, 0);
-                    for level in 1..t.z_mips.desc.levels {
-                        down.record(rec, units, t.z_mips.sampled_level(level - 1), t.z_mips.output_level(level), c);
-                    }
-                });
-                t.z_mips.sampled()
-            }
-        }
-    }
-
-    fn full_res(&self, layout: Layout) -> Result<&AoFullPass> {
-        self.passes
-            .full_res
-            .iter()
-            .find(|p| p.layout == layout)
-            .ok_or_else(|| Error::Internal(format!("no pass was built for the layout {layout:?}")))
-    }
-
-    /// The blur in the paper's shape: X from `ao` into the temporary, Y back into `ao`.
-    fn record_blur_axes(&self, rec: &mut Recorder, units: Units, ao: Output, c: &PassConstants) {
-        let (tmp, blur) = (&self.targets.ao_tmp, &self.passes.blur);
-        rec.scope("blur x", |rec| blur.record_axis(rec, units, ao.read(), tmp.output(), Axis::X, c));
-        rec.scope("blur y", |rec| blur.record_axis(rec, units, tmp.sampled(), ao, Axis::Y, c));
-    }
-
-    fn layered(&self, interleave: Interleave) -> Result<&LayeredPasses> {
-        self.passes
-            .layered
-            .iter()
-            .find(|l| l.interleave == interleave)
-            .ok_or_else(|| Error::Internal(format!("no {interleave} passes were built for this renderer")))
-    }
-
-    fn poison(&self, rec: &mut Recorder) {
-        for image in self.targets.color_images() {
-            let value = if std::ptr::eq(image, &self.targets.output) { [1.0, 0.0, 1.0, 0.0] } else { [f32::NAN; 4] };
-            rec.clear(image, vk::ClearColorValue { float32: value });
-        }
     }
 
     /// The final AO (power applied) of result `which` (0: the frame's mode, 1: the compared
     /// mode in a diff), from its RG16F image.
     pub fn read_final_ao(&self, which: usize, power: f32) -> Result<Vec<f32>> {
-        self.read_final_ao_sample(which, 0, power)
+        self.ao.stage().read_final_ao(&self.pool, which, power)
     }
 
     /// As `read_final_ao`, of MSAA sample `sample`.
     pub fn read_final_ao_sample(&self, which: usize, sample: u32, power: f32) -> Result<Vec<f32>> {
-        let ao_z = readback::read_rg16f(&self.gpu, &self.pool, &self.targets.ao[which], sample)?;
-        Ok(ao_z.iter().map(|v| v[0].powf(power)).collect())
+        self.ao.stage().read_final_ao_sample(&self.pool, which, sample, power)
     }
 
     /// The output as RGBA8, row by row.
     pub fn read_output(&self) -> Result<Vec<u8>> {
-        readback::read_layer(&self.gpu, &self.pool, &self.targets.output, 0)
+        readback::read_layer(&self.gpu, &self.pool, &self.targets().output, 0)
     }
+}
+
+/// The depth pre-pass's images: the depth, and with G-buffer normals their target.
+fn engine_images(width: u32, height: u32, options: &RendererOptions) -> (ImageDesc, Option<ImageDesc>) {
+    use vk::ImageUsageFlags as U;
+    let samples = vk::SampleCountFlags::from_raw(options.samples);
+    // Copies read one-sample images back for the tests.
+    let readable = if options.samples == 1 { U::TRANSFER_SRC } else { U::empty() };
+    let format = options.depth.format.vk();
+    let depth = ImageDesc::new("depth", format, width, height, U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED | readable).samples(samples);
+    let gbuffer = (options.normals == Normals::Gbuffer).then(|| {
+        ImageDesc::new("g-buffer normals", NORMAL_FORMAT, width, height, U::COLOR_ATTACHMENT | U::SAMPLED | readable).samples(samples)
+    });
+    (depth, gbuffer)
 }
 
 impl Drop for Renderer {

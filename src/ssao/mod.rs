@@ -9,8 +9,11 @@ pub mod jitter;
 pub mod params;
 pub mod passes;
 pub mod reference;
+pub mod stage;
 pub mod targets;
+pub mod view;
 
 pub use frame::{FrameSettings, Renderer, RendererOptions};
 pub use interleave::Interleave;
 pub use params::{AoParams, Backend, Mode, MsaaAo, Normals, PassConstants, Schedule, Show};
+pub use view::{DepthDesc, DepthFormat, Projection, ZConvention};

@@ -4,8 +4,8 @@
 use bytemuck::{Pod, Zeroable};
 
 use super::interleave::Interleave;
+use super::view::{DepthDesc, Projection, ZConvention};
 use crate::error::{Error, Result};
-use crate::scene::Camera;
 use crate::vk::pass::Units;
 
 /// How AO is computed. Every mode runs the same estimator (glsl/include/ao.glsl) with the
@@ -275,11 +275,16 @@ pub struct AoParams {
     pub radius: f32,
     /// Scene units per metre (100 for a centimetre scene).
     pub units_per_metre: f32,
+    /// Angle bias: a sample counts only where it rises more than this (sine) above the
+    /// tangent plane.
     pub bias: f32,
+    /// The exponent applied to the AO last.
     pub power: f32,
+    /// The cross-bilateral blur after the AO passes.
     pub blur: bool,
     /// Cross-bilateral blur sharpness, per metre of depth difference.
     pub sharpness: f32,
+    /// Per-pixel jitter from the 4x4 table; without, every pixel samples the same way.
     pub randomize: bool,
 }
 
@@ -348,11 +353,25 @@ pub const FLAG_RANDOMIZE: i32 = 1;
 /// MSAA: every sample takes sample 0's AO (`AoSamples::First`).
 pub const FLAG_AO_SAMPLE0: i32 = 2;
 pub const FLAG_ORTHO: i32 = 4;
+/// Depth is 0 at near and 1 at far.
+pub const FLAG_STANDARD_Z: i32 = 8;
+/// The projection has a far plane, where depth reaches its far end.
+pub const FLAG_FINITE_FAR: i32 = 16;
+/// The depth input is linear view depth already.
+pub const FLAG_LINEAR_DEPTH: i32 = 32;
 
 impl PassConstants {
-    pub fn new(params: &AoParams, camera: &Camera, width: u32, height: u32) -> PassConstants {
+    /// The constants of a `width` x `height` frame whose depth `depth` came from
+    /// `projection`.
+    pub fn new(params: &AoParams, (projection, depth): (&Projection, &DepthDesc), width: u32, height: u32) -> PassConstants {
         let (w, h) = (width as f32, height as f32);
-        let tan_y = camera.half_extent_y();
+        let tan_y = projection.half_extent_y();
+        let flag = |on: bool, f: i32| if on { f } else { 0 };
+        let flags = flag(params.randomize, FLAG_RANDOMIZE)
+            | flag(projection.is_orthographic(), FLAG_ORTHO)
+            | flag(depth.z == ZConvention::Standard, FLAG_STANDARD_Z)
+            | flag(projection.finite_far(), FLAG_FINITE_FAR)
+            | flag(depth.format.is_linear(), FLAG_LINEAR_DEPTH);
         let r = params.radius * params.units_per_metre;
         PassConstants {
             full_size: [w, h],
@@ -367,11 +386,11 @@ impl PassConstants {
             ao_scale: 1.0 / (1.0 - params.bias),
             power: params.power,
             sharpness: params.sharpness / params.units_per_metre,
-            near_z: camera.near,
-            far_z: camera.far,
+            near_z: projection.near(),
+            far_z: projection.far(),
             layer: 0,
             mode: 0,
-            flags: if params.randomize { FLAG_RANDOMIZE } else { 0 } | if camera.ortho.is_some() { FLAG_ORTHO } else { 0 },
+            flags,
             max_mip_level: 0,
             sample_index: 0,
             samples: 1,
@@ -402,6 +421,10 @@ impl PassConstants {
 
     pub fn orthographic(&self) -> bool {
         self.flags & FLAG_ORTHO != 0
+    }
+
+    pub fn flag(&self, flag: i32) -> bool {
+        self.flags & flag != 0
     }
 
     /// The constants of a pass over MSAA sample `index`.

@@ -10,7 +10,7 @@ use glam::{Vec2, Vec3};
 
 use super::interleave::{jitter_index, Interleave};
 use super::jitter::{first_direction, Jitter, JitterTable, UNRANDOMIZED};
-use super::params::{Layout, Mode, Order, PassConstants, Taps};
+use super::params::{Layout, Mode, Order, PassConstants, Taps, FLAG_FINITE_FAR, FLAG_LINEAR_DEPTH, FLAG_STANDARD_Z};
 
 /// The same f32 values as the literals of glsl/include/ao.glsl.
 const S: f32 = std::f32::consts::FRAC_1_SQRT_2;
@@ -78,12 +78,18 @@ pub fn screen_radius(c: &PassConstants, scale: f32, z: f32) -> f32 {
 
 /// `linear_depth` of glsl/include/common.glsl.
 pub fn linear_depth(c: &PassConstants, d: f32) -> f32 {
-    if d <= 0.0 {
+    if c.flag(FLAG_LINEAR_DEPTH) {
+        return d.min(c.far_z);
+    }
+    let r = if c.flag(FLAG_STANDARD_Z) { 1.0 - d } else { d };
+    if r <= 0.0 {
         c.far_z
     } else if c.orthographic() {
-        c.far_z - d * (c.far_z - c.near_z)
+        c.far_z - r * (c.far_z - c.near_z)
+    } else if c.flag(FLAG_FINITE_FAR) {
+        c.near_z * c.far_z / (c.near_z + r * (c.far_z - c.near_z))
     } else {
-        (c.near_z / d).min(c.far_z)
+        (c.near_z / r).min(c.far_z)
     }
 }
 

@@ -1,16 +1,16 @@
-//! Every image one frame needs, sized for W x H (full resolution) and, per interleave
-//! factor the renderer's modes use, for that factor's layers.
+//! Every image one frame of the AO stage needs, sized for W x H (full resolution) and, per
+//! interleave factor the modes use, for that factor's layers. The depth (and any given
+//! normals) are the depth pre-pass's: the renderer's, or an application's.
 
 use std::sync::Arc;
 
 use ash::vk;
 
 use super::interleave::Interleave;
-use super::params::Normals;
+use super::stage::StageOptions;
 use crate::error::{Error, Result};
 use crate::vk::{Gpu, Image, ImageDesc};
 
-pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 pub const VIEW_Z_FORMAT: vk::Format = vk::Format::R32_SFLOAT;
 pub const NORMAL_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 pub const LAYER_Z_FORMAT: vk::Format = vk::Format::R32_SFLOAT;
@@ -37,17 +37,14 @@ pub struct LayerTargets<I = Image> {
 pub struct Targets<I = Image> {
     pub width: u32,
     pub height: u32,
-    pub depth: I,
     pub view_z: I,
     /// The mixed-resolution mode's taps: view depth at half resolution (mip level 1's size).
     pub half_z: I,
     /// The mip mode's taps: view depth and its SAO mip chain.
     pub z_mips: I,
-    /// The normals the AO passes read (one sample's): reconstructed, or the G-buffer's.
+    /// The normals the AO passes read (one sample's): reconstructed, or with given
+    /// multisampled normals that sample's copy.
     pub normals: I,
-    /// With G-buffer normals and MSAA: the depth pre-pass's multisampled normals, which a
-    /// pass copies one sample of into `normals` before each sample's AO.
-    pub gbuffer: Option<I>,
     /// One set per interleave factor, in `Interleave::all()` order.
     pub layers: Vec<LayerTargets<I>>,
     /// AO results: `ao[0]` is the frame's result, `ao[1]` the compared mode's in a diff.
@@ -58,22 +55,17 @@ pub struct Targets<I = Image> {
 
 impl Targets<ImageDesc> {
     /// The images for `width` x `height` with layer arrays for each of `interleaves`;
-    /// `storage`: whether compute passes write them.
-    /// With `samples` > 1 the depth is multisampled, and the linear depth and the AO results
-    /// have a layer per sample (arrays even with one, which the composite resolves).
-    pub fn plan(
-        width: u32,
-        height: u32,
-        interleaves: &[Interleave],
-        storage: bool,
-        (samples, normals): (u32, Normals),
-    ) -> Targets<ImageDesc> {
+    /// `storage`: whether compute passes write them. With `options.samples` > 1 the linear
+    /// depth and the AO results have a layer per sample (arrays even with one, which the
+    /// composite resolves).
+    pub fn plan((width, height): (u32, u32), interleaves: &[Interleave], storage: bool, options: &StageOptions) -> Targets<ImageDesc> {
         use vk::ImageUsageFlags as U;
         let storage = if storage { U::STORAGE } else { U::empty() };
         let color = U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_SRC | U::TRANSFER_DST | storage;
         let full = |name: &str, format| ImageDesc::new(name, format, width, height, color);
-        let per_sample = |name: &str, format| full(name, format).array(samples);
-        let sample_count = vk::SampleCountFlags::from_raw(samples);
+        let per_sample = |name: &str, format| full(name, format).array(options.samples);
+        // Only the renderer's own RGBA8 output is written by compute passes.
+        let output_usage = if options.owned_output_format == OUTPUT_FORMAT { color } else { color & !U::STORAGE };
         let layers = interleaves
             .iter()
             .map(|&il| {
@@ -90,19 +82,14 @@ impl Targets<ImageDesc> {
         Targets {
             width,
             height,
-            depth: ImageDesc::new("depth", DEPTH_FORMAT, width, height, U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED | U::TRANSFER_SRC)
-                .samples(sample_count),
             view_z: per_sample("view z", VIEW_Z_FORMAT),
             half_z: ImageDesc::new("half-res z", VIEW_Z_FORMAT, (width / 2).max(1), (height / 2).max(1), color),
             z_mips: full("z mips", VIEW_Z_FORMAT).levels(MIP_LEVELS),
             normals: full("normals", NORMAL_FORMAT),
-            gbuffer: (normals == Normals::Gbuffer && samples > 1).then(|| {
-                ImageDesc::new("g-buffer normals", NORMAL_FORMAT, width, height, U::COLOR_ATTACHMENT | U::SAMPLED).samples(sample_count)
-            }),
             layers,
             ao: [per_sample("ao", AO_Z_FORMAT), per_sample("ao (compared mode)", AO_Z_FORMAT)],
             ao_tmp: full("ao blur tmp", AO_Z_FORMAT),
-            output: full("output", OUTPUT_FORMAT),
+            output: ImageDesc::new("output", options.owned_output_format, width, height, output_usage),
         }
     }
 
@@ -114,9 +101,8 @@ impl Targets<ImageDesc> {
 
 impl<I> Targets<I> {
     fn all(&self) -> impl Iterator<Item = &I> {
-        [&self.depth, &self.view_z, &self.half_z, &self.z_mips, &self.normals, &self.ao[0], &self.ao[1], &self.ao_tmp, &self.output]
+        [&self.view_z, &self.half_z, &self.z_mips, &self.normals, &self.ao[0], &self.ao[1], &self.ao_tmp, &self.output]
             .into_iter()
-            .chain(self.gbuffer.iter())
             .chain(self.layers.iter().flat_map(|l| [&l.z, &l.normals, &l.ao]))
     }
 
@@ -130,12 +116,10 @@ impl<I> Targets<I> {
         Ok(Targets {
             width: self.width,
             height: self.height,
-            depth: f(self.depth)?,
             view_z: f(self.view_z)?,
             half_z: f(self.half_z)?,
             z_mips: f(self.z_mips)?,
             normals: f(self.normals)?,
-            gbuffer: self.gbuffer.map(&mut f).transpose()?,
             layers,
             ao: [f(a0)?, f(a1)?],
             ao_tmp: f(self.ao_tmp)?,
@@ -146,11 +130,12 @@ impl<I> Targets<I> {
 
 impl Targets {
     /// The images for `width` x `height` with layer arrays for each of `interleaves`,
-    /// refused up front when they could not fit the device's memory.
-    pub fn new(gpu: &Arc<Gpu>, width: u32, height: u32, interleaves: &[Interleave], msaa: (u32, Normals)) -> Result<Targets> {
+    /// refused up front when they (and `options.reserved_bytes`) could not fit the device's
+    /// memory.
+    pub fn new(gpu: &Arc<Gpu>, (width, height): (u32, u32), interleaves: &[Interleave], options: &StageOptions) -> Result<Targets> {
         check_size(gpu, width, height)?;
-        let plan = Targets::plan(width, height, interleaves, gpu.storage_unsupported.is_none(), msaa);
-        let (needed, available) = (plan.memory_estimate(), gpu.device_local_bytes());
+        let plan = Targets::plan((width, height), interleaves, gpu.storage_unsupported.is_none(), options);
+        let (needed, available) = (plan.memory_estimate() + options.reserved_bytes, gpu.device_local_bytes());
         if needed > available {
             let gib = |b: u64| b as f64 / f64::from(1u32 << 30);
             return Err(Error::InvalidSize {

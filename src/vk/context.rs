@@ -93,12 +93,52 @@ pub struct Gpu {
     pub storage_unsupported: Option<String>,
     /// Whether vertex shaders may write `gl_Layer` (asked for, and offered).
     pub output_layer: bool,
-    allocator: ManuallyDrop<Mutex<Allocator>>,
+    /// Ours, or an application's shared with its own resources (`owns_allocator` false).
+    allocator: ManuallyDrop<Arc<Mutex<Allocator>>>,
+    owns_allocator: bool,
     debug_device: Option<ash::ext::debug_utils::Device>,
     debug: DebugMessenger,
     messages: Arc<MessageCounter>,
+    /// Whether this `Gpu` made the device and instance (and destroys them), or was given
+    /// an application's (`from_external`), which outlive it.
+    owns_device: bool,
     pub instance: ash::Instance,
     pub entry: ash::Entry,
+}
+
+/// An application's device, handed to `Gpu::from_external`: the application keeps
+/// ownership of every handle, and must keep them alive until the `Gpu` and everything made
+/// from it are gone. The device must have been created from `instance` and
+/// `physical_device` with a queue of `queue_family_index` (graphics and compute), Vulkan
+/// 1.3 with `REQUIRED_DEVICE_EXTENSIONS` and the features of `required_features`.
+pub struct ExternalDevice<'a> {
+    pub entry: &'a ash::Entry,
+    pub instance: &'a ash::Instance,
+    pub physical_device: vk::PhysicalDevice,
+    pub device: &'a ash::Device,
+    pub queue_family_index: u32,
+    /// A queue of that family; creation submits one upload to it and waits for it.
+    pub queue: vk::Queue,
+    /// The application's gpu-allocator instance, or None to make one of our own.
+    pub allocator: Option<Arc<Mutex<Allocator>>>,
+    /// Whether `shaderStorageImageExtendedFormats` was enabled (the compute backends write
+    /// R16F and RG16F storage images).
+    pub shader_storage_image_extended_formats: bool,
+    /// Whether `shaderOutputLayer` and `shaderOutputViewportIndex` were enabled (the
+    /// raster-layered backend).
+    pub shader_output_layer: bool,
+}
+
+/// Device extensions an application's device must enable.
+pub const REQUIRED_DEVICE_EXTENSIONS: [&CStr; 1] = [ash::khr::push_descriptor::NAME];
+
+/// The Vulkan 1.2 and 1.3 features an application's device must enable (chain both into
+/// its `VkDeviceCreateInfo`).
+pub fn required_features() -> (vk::PhysicalDeviceVulkan12Features<'static>, vk::PhysicalDeviceVulkan13Features<'static>) {
+    (
+        vk::PhysicalDeviceVulkan12Features::default().separate_depth_stencil_layouts(true),
+        vk::PhysicalDeviceVulkan13Features::default().synchronization2(true).dynamic_rendering(true).maintenance4(true),
+    )
 }
 
 struct Candidate {
@@ -182,14 +222,11 @@ impl Gpu {
         if !options.surface_extensions.is_empty() {
             device_extensions.push(ash::khr::swapchain::NAME.as_ptr());
         }
-        // maintenance4 (required in 1.3): the compute passes size their workgroups with
-        // specialisation constants (LocalSizeId).
-        let mut features13 =
-            vk::PhysicalDeviceVulkan13Features::default().synchronization2(true).dynamic_rendering(true).maintenance4(true);
         let storage_unsupported = storage_support(&partial.instance, physical, &options.requirements.storage_formats);
         let output_layer = options.requirements.output_layer && candidate.output_layer;
-        let mut features12 =
-            vk::PhysicalDeviceVulkan12Features::default().shader_output_layer(output_layer).shader_output_viewport_index(output_layer);
+        let (features12, features13) = required_features();
+        let (mut features12, mut features13) =
+            (features12.shader_output_layer(output_layer).shader_output_viewport_index(output_layer), features13);
         let features = vk::PhysicalDeviceFeatures::default().shader_storage_image_extended_formats(storage_unsupported.is_none());
         let device_info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queue_infos)
@@ -246,12 +283,83 @@ impl Gpu {
             choice,
             storage_unsupported,
             output_layer,
-            allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            allocator: ManuallyDrop::new(Arc::new(Mutex::new(allocator))),
+            owns_allocator: true,
             debug_device,
             debug,
             messages,
+            owns_device: true,
             instance,
             entry,
+        }))
+    }
+
+    /// Wraps an application's device. Nothing is created but an allocator where the
+    /// application gives none; a device that lacks what the renderer needs is refused
+    /// (what it offers is checked; what was enabled cannot be, and is the caller's word).
+    ///
+    /// # Safety
+    /// Every handle in `external` must be valid and stay valid (and the device not be
+    /// destroyed) until the returned `Gpu` and everything made from it are dropped; the
+    /// device must have been created as `ExternalDevice` documents; the queue must not be
+    /// used by another thread while this library submits to it (only at creation and in
+    /// readbacks, never in `record`).
+    pub unsafe fn from_external(external: &ExternalDevice) -> Result<Arc<Gpu>> {
+        let (instance, physical) = (external.instance, external.physical_device);
+        let requirements = Requirements { output_layer: external.shader_output_layer, ..crate::ssao::device::requirements() };
+        let candidate = inspect(instance, 0, physical, &requirements);
+        let family = candidate.queue_family.filter(|&(f, _)| f == external.queue_family_index);
+        let mut missing = candidate.missing.clone();
+        if family.is_none() && candidate.queue_family.is_some() {
+            missing.push(format!("queue family {} with graphics, compute and timestamps", external.queue_family_index));
+        }
+        if !missing.is_empty() {
+            return Err(Error::DeviceUnsupported { name: candidate.name, missing: missing.join("; ") });
+        }
+        let timestamp_valid_bits = family.map_or(0, |(_, bits)| bits);
+        let storage_unsupported = if external.shader_storage_image_extended_formats {
+            storage_support(instance, physical, &requirements.storage_formats)
+        } else {
+            Some("the shaderStorageImageExtendedFormats feature (not enabled on this device)".into())
+        };
+        let device = external.device.clone();
+        let allocator = match &external.allocator {
+            Some(shared) => shared.clone(),
+            None => Arc::new(Mutex::new(Allocator::new(&AllocatorCreateDesc {
+                instance: instance.clone(),
+                device: device.clone(),
+                physical_device: physical,
+                debug_settings: AllocatorDebugSettings::default(),
+                buffer_device_address: false,
+                allocation_sizes: Default::default(),
+            })?)),
+        };
+        let choice = DeviceChoice {
+            index: 0,
+            name: candidate.name.clone(),
+            device_type: format!("{:?}", candidate.properties.device_type),
+            driver: candidate.driver.clone(),
+            api_version: version_string(candidate.properties.api_version),
+        };
+        Ok(Arc::new(Gpu {
+            push_descriptor: ash::khr::push_descriptor::Device::new(instance, &device),
+            device,
+            physical,
+            queue: external.queue,
+            queue_family: external.queue_family_index,
+            properties: candidate.properties,
+            timestamp_valid_bits,
+            choice,
+            storage_unsupported,
+            output_layer: external.shader_output_layer && candidate.output_layer,
+            allocator: ManuallyDrop::new(allocator),
+            owns_allocator: external.allocator.is_none(),
+            debug_device: None,
+            debug: None,
+            messages: Arc::new(MessageCounter::default()),
+            owns_device: false,
+            instance: instance.clone(),
+            entry: external.entry.clone(),
         }))
     }
 
@@ -315,16 +423,25 @@ impl Drop for Gpu {
     fn drop(&mut self) {
         // SAFETY: this is the last owner: every object created from the device holds an
         // Arc<Gpu> and is gone, so nothing uses the device, allocator or instance after.
+        // An application's device and instance are its own to destroy, later.
         unsafe {
-            let _ = self.device.device_wait_idle();
-            let report = self.allocator().generate_report();
-            if !report.allocations.is_empty() {
-                for a in &report.allocations {
-                    log::error!("leaked GPU allocation {:?} ({} bytes)", a.name, a.size);
+            if self.owns_device {
+                let _ = self.device.device_wait_idle();
+            }
+            // A shared allocator also holds the application's allocations.
+            if self.owns_allocator {
+                let report = self.allocator().generate_report();
+                if !report.allocations.is_empty() {
+                    for a in &report.allocations {
+                        log::error!("leaked GPU allocation {:?} ({} bytes)", a.name, a.size);
+                    }
+                    self.messages.bump();
                 }
-                self.messages.bump();
             }
             ManuallyDrop::drop(&mut self.allocator);
+            if !self.owns_device {
+                return;
+            }
             self.device.destroy_device(None);
             if let Some((loader, messenger)) = self.debug.take() {
                 loader.destroy_debug_utils_messenger(messenger, None);
@@ -530,6 +647,9 @@ fn inspect(instance: &ash::Instance, index: usize, physical: vk::PhysicalDevice,
     }
     if f13.maintenance4 == vk::FALSE {
         missing.push("the maintenance4 feature".into());
+    }
+    if f12.separate_depth_stencil_layouts == vk::FALSE {
+        missing.push("the separateDepthStencilLayouts feature".into());
     }
     // SAFETY: as above.
     let extensions = unsafe { instance.enumerate_device_extension_properties(physical) }.unwrap_or_default();

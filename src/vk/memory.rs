@@ -7,7 +7,7 @@ use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 use gpu_allocator::MemoryLocation;
 
 use super::live::Live;
-use super::sync::{Part, SubresourceStates, Tracked};
+use super::sync::{Part, State, SubresourceStates, Tracked};
 use super::Gpu;
 use crate::error::{Result, VkContext};
 
@@ -172,6 +172,8 @@ pub struct Image {
     states: SubresourceStates,
     /// False for images someone else owns (a swapchain's): only the view is ours.
     owned: bool,
+    /// False where the views are someone else's too (an application's input).
+    owns_views: bool,
 }
 
 impl Image {
@@ -188,10 +190,36 @@ impl Image {
             allocation: None,
             states: SubresourceStates::new(1, 1),
             owned: false,
+            owns_views: true,
             desc,
         };
         image.view = image.create_view(vk::ImageViewType::TYPE_2D, &image.whole())?;
         Ok(image)
+    }
+
+    /// Wraps an application's image and its view of everything (single level and layer),
+    /// last left in `state`: nothing is created, and nothing is destroyed on drop.
+    pub fn external(gpu: &Arc<Gpu>, raw: vk::Image, view: vk::ImageView, desc: ImageDesc, state: State) -> Image {
+        Image {
+            _live: Live::new(),
+            gpu: gpu.clone(),
+            raw,
+            aspect: aspect_of(desc.format),
+            view,
+            layer_views: Vec::new(),
+            level_views: Vec::new(),
+            allocation: None,
+            states: SubresourceStates::all(1, 1, state),
+            owned: false,
+            owns_views: false,
+            desc,
+        }
+    }
+
+    /// The state its first subresource was last left in (an application's input, after a
+    /// frame: what it hands back).
+    pub fn state(&self) -> State {
+        self.states.get(0, 0)
     }
 
     pub fn new(gpu: &Arc<Gpu>, desc: ImageDesc) -> Result<Image> {
@@ -220,6 +248,7 @@ impl Image {
             allocation: None,
             states: SubresourceStates::new(desc.levels, desc.layers),
             owned: true,
+            owns_views: true,
             desc,
         };
         // SAFETY: raw was just created on this device.
@@ -335,7 +364,7 @@ impl Drop for Image {
         // SAFETY: the GPU no longer uses the image or its views (see Buffer's drop).
         unsafe {
             for &v in self.layer_views.iter().chain(&self.level_views).chain(std::iter::once(&self.view)) {
-                if v != vk::ImageView::null() {
+                if v != vk::ImageView::null() && self.owns_views {
                     self.gpu.device.destroy_image_view(v, None);
                 }
             }

@@ -59,6 +59,8 @@ pub struct SceneDesc<'a> {
     /// Interleaved `vec3` attributes per vertex.
     pub vertex_vec3s: u32,
     pub depth_format: vk::Format,
+    /// Which fragments pass: GREATER for reversed Z, LESS for standard.
+    pub depth_compare: vk::CompareOp,
     pub color_formats: &'a [vk::Format],
     pub samples: vk::SampleCountFlags,
 }
@@ -149,7 +151,7 @@ impl Pipeline {
     }
 
     /// A scene's depth pre-pass: interleaved `vec3` attributes (positions first), a vertex
-    /// shader of push constants alone, reversed-Z (greater passes); a fragment shader where
+    /// shader of push constants alone, the depth test its description names; a fragment shader where
     /// it also writes colour targets (G-buffer normals).
     pub fn scene(gpu: &Arc<Gpu>, desc: &SceneDesc) -> Result<Pipeline> {
         let vertex = desc.vertex;
@@ -165,7 +167,7 @@ impl Pipeline {
             vertex_vec3s: desc.vertex_vec3s,
             color_formats: desc.color_formats,
             blend: &blend,
-            depth_format: Some(desc.depth_format),
+            depth_format: Some((desc.depth_format, desc.depth_compare)),
             samples: desc.samples,
             constants: &[],
         })?;
@@ -277,13 +279,13 @@ impl Pipeline {
         let depth = vk::PipelineDepthStencilStateCreateInfo::default()
             .depth_test_enable(d.depth_format.is_some())
             .depth_write_enable(d.depth_format.is_some())
-            .depth_compare_op(vk::CompareOp::GREATER);
+            .depth_compare_op(d.depth_format.map_or(vk::CompareOp::ALWAYS, |(_, op)| op));
         let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(d.blend);
         let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
         let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
         let mut rendering = vk::PipelineRenderingCreateInfo::default()
             .color_attachment_formats(d.color_formats)
-            .depth_attachment_format(d.depth_format.unwrap_or(vk::Format::UNDEFINED));
+            .depth_attachment_format(d.depth_format.map_or(vk::Format::UNDEFINED, |(f, _)| f));
         let info = vk::GraphicsPipelineCreateInfo::default()
             .stages(&stages)
             .vertex_input_state(&vertex_input)
@@ -394,7 +396,8 @@ struct GraphicsDesc<'a> {
     vertex_vec3s: u32,
     color_formats: &'a [vk::Format],
     blend: &'a [vk::PipelineColorBlendAttachmentState],
-    depth_format: Option<vk::Format>,
+    /// The depth attachment's format and compare op.
+    depth_format: Option<(vk::Format, vk::CompareOp)>,
     samples: vk::SampleCountFlags,
     constants: Constants<'a>,
 }

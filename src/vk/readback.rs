@@ -54,3 +54,17 @@ pub fn read_rg16f(gpu: &Arc<Gpu>, pool: &CommandPool, image: &Image, layer: u32)
     let half = |b: &[u8]| half::f16::from_le_bytes([b[0], b[1]]).to_f32();
     Ok(bytes.chunks_exact(4).map(|c| [half(&c[0..2]), half(&c[2..4])]).collect())
 }
+
+/// `read_layer` of a depth image's depth aspect (or an R32F image) as values in [0, 1]:
+/// D32 and R32F as they are, D24 (the low 24 bits of each 32-bit texel) and D16 scaled
+/// from their integers.
+pub fn read_depth(gpu: &Arc<Gpu>, pool: &CommandPool, image: &Image, layer: u32) -> Result<Vec<f32>> {
+    let bytes = read_layer(gpu, pool, image, layer)?;
+    Ok(match image.desc.format {
+        vk::Format::D24_UNORM_S8_UINT => {
+            bytes.chunks_exact(4).map(|c| (u32::from_le_bytes([c[0], c[1], c[2], c[3]]) & 0xFF_FFFF) as f32 / 16_777_215.0).collect()
+        }
+        vk::Format::D16_UNORM => bytes.chunks_exact(2).map(|c| f32::from(u16::from_le_bytes([c[0], c[1]])) / 65_535.0).collect(),
+        _ => bytemuck::pod_collect_to_vec(&bytes),
+    })
+}

@@ -56,7 +56,12 @@ pub struct SubresourceStates {
 
 impl SubresourceStates {
     pub fn new(levels: u32, layers: u32) -> SubresourceStates {
-        SubresourceStates { layers, states: (0..levels * layers).map(|_| Cell::new(State::Undefined)).collect() }
+        SubresourceStates::all(levels, layers, State::Undefined)
+    }
+
+    /// Every subresource last left in `state`.
+    pub fn all(levels: u32, layers: u32, state: State) -> SubresourceStates {
+        SubresourceStates { layers, states: (0..levels * layers).map(|_| Cell::new(state)).collect() }
     }
 
     pub fn get(&self, level: u32, layer: u32) -> State {

@@ -1,0 +1,466 @@
+//! The AO stage: everything after a depth pre-pass, from the hardware depth (and, where
+//! given, the scene's normals) to the AO, resolved over the MSAA samples, in an output
+//! image. `record` is the one place that lists its passes; `record_ao` the one place that
+//! picks, for a mode and a backend, which passes run, in which shape and on which units.
+//! No pass decides that for itself. The renderer (`frame.rs`) and the library API
+//! (`crate::api`) both run it.
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::device::{self, DEFAULT_WORKGROUP};
+use super::interleave::{Interleave, JITTER_SIZE};
+use super::jitter::JitterTable;
+use super::params::{AoParams, Backend, Layout, Mode, MsaaAo, Normals, PassConstants, Schedule, Show, Taps, FLAG_AO_SAMPLE0};
+use super::passes::ao_full::{AoFullPass, FullResInputs};
+use super::passes::ao_layers::{AoLayersPass, LayerInputs};
+use super::passes::blur::{Axis, BlurPass};
+use super::passes::downsample::DownsamplePass;
+use super::passes::normals::NormalsInputs;
+use super::passes::{composite, deinterleave, linearize, normals, normals_deinterleave, reinterleave, reinterleave_blur, Builder};
+use super::targets::{Targets, JITTER_FORMAT, OUTPUT_FORMAT};
+use super::view::{DepthDesc, Projection};
+use crate::error::{Error, Result};
+use crate::vk::commands::CommandPool;
+use crate::vk::memory::Sampler;
+use crate::vk::pass::Units;
+use crate::vk::record::Recorder;
+use crate::vk::shader::{Output, Read};
+use crate::vk::sync::State;
+use crate::vk::{readback, upload, Gpu, Image, ImageDesc};
+
+/// What one frame of the AO stage computes.
+#[derive(Clone, Debug)]
+pub struct StageFrame {
+    pub mode: Mode,
+    /// The mode that `Show::Diff` compares `mode` with.
+    pub against: Mode,
+    pub backend: Backend,
+    pub show: Show,
+    pub params: AoParams,
+    /// The projection the depth came from.
+    pub projection: Projection,
+    /// With MSAA: AO for every sample, or sample 0's for all.
+    pub msaa_ao: MsaaAo,
+    /// Fill every intermediate image with NaN (and the owned output with magenta) first,
+    /// so a texel that no pass wrote cannot pass for a correct one.
+    pub poison: bool,
+}
+
+/// How an AO stage is built.
+#[derive(Clone, Copy, Debug)]
+pub struct StageOptions {
+    /// The format the last pass writes (a swapchain's, in the viewer; R8 or R16F through
+    /// the library API).
+    pub output_format: vk::Format,
+    /// The format of the output image the stage owns (`targets.output`).
+    pub owned_output_format: vk::Format,
+    /// The compute passes' workgroup shape.
+    pub workgroup: (u32, u32),
+    /// MSAA samples of the depth (1, 2, 4 or 8); the AO pipeline runs per sample.
+    pub samples: u32,
+    /// Where the AO passes' normals come from: reconstructed, or given with the depth.
+    pub normals: Normals,
+    /// The depth's format and Z convention.
+    pub depth: DepthDesc,
+    /// GPU memory the caller's own images of a frame take (the depth pre-pass's), counted
+    /// in the check that the stage's images fit.
+    pub reserved_bytes: u64,
+}
+
+impl Default for StageOptions {
+    fn default() -> Self {
+        StageOptions {
+            output_format: OUTPUT_FORMAT,
+            owned_output_format: OUTPUT_FORMAT,
+            workgroup: DEFAULT_WORKGROUP,
+            samples: 1,
+            normals: Normals::Depth,
+            depth: DepthDesc::default(),
+            reserved_bytes: 0,
+        }
+    }
+}
+
+/// What a frame of the AO stage reads: the depth (`samples` samples, in `depth`'s format)
+/// and, with given normals, the normals (as many samples, RGBA8 n * 0.5 + 0.5 in the AO
+/// passes' view space).
+#[derive(Clone, Copy)]
+pub struct StageInputs<'a> {
+    pub depth: &'a Image,
+    pub normals: Option<&'a Image>,
+}
+
+/// The timer scope of a mode's AO passes (the "AO stage" of the benchmark).
+pub fn ao_stage_scope(mode: Mode) -> String {
+    match mode.interleave() {
+        None => "ao full-res".into(),
+        Some(il) => format!("ao {} layers", il.layers()),
+    }
+}
+
+/// The timer scope of the linear depth (the first pass of the stage).
+pub const LINEAR_DEPTH_SCOPE: &str = "linear depth";
+
+/// The passes over one interleave factor's layers.
+struct LayeredPasses {
+    interleave: Interleave,
+    deinterleave: deinterleave::DeinterleavePass,
+    normals_deinterleave: normals_deinterleave::NormalsDeinterleavePass,
+    ao_layers: AoLayersPass,
+    reinterleave: reinterleave::ReinterleavePass,
+    reinterleave_blur: reinterleave_blur::ReinterleaveBlurPass,
+}
+
+struct Passes {
+    linearize: linearize::LinearizePass,
+    normals: normals::NormalsPass,
+    downsample: DownsamplePass,
+    /// One per full-resolution layout a mode uses.
+    full_res: Vec<AoFullPass>,
+    blur: BlurPass,
+    composite: composite::CompositePass,
+    layered: Vec<LayeredPasses>,
+}
+
+/// The images one frame's passes use beside the stage's targets.
+#[derive(Clone, Copy)]
+struct FrameImages<'a> {
+    /// The normals the AO passes read (the stage's own target, or given ones).
+    normals: &'a Image,
+    /// Given multisampled normals, of which the normals pass copies one sample a time.
+    gbuffer: Option<&'a Image>,
+}
+
+/// Owns the passes and targets for one size. Fields drop in declaration order: everything
+/// that uses the device goes before the `Gpu` reference.
+pub struct AoStage {
+    options: StageOptions,
+    passes: Passes,
+    /// The randomized jitter table, drawn once, and as a texture.
+    jitter: JitterTable,
+    jitter_texture: Image,
+    pub targets: Targets,
+    pub gpu: Arc<Gpu>,
+}
+
+impl AoStage {
+    /// The stage for `width` x `height`; `pool` uploads the jitter table (one submission,
+    /// waited for).
+    pub fn new(gpu: &Arc<Gpu>, pool: &CommandPool, (width, height): (u32, u32), options: &StageOptions) -> Result<AoStage> {
+        let compute = gpu.storage_unsupported.is_none();
+        if compute {
+            device::check_workgroup(gpu, options.workgroup)?;
+        }
+        device::check_samples(gpu, options.samples, options.normals)?;
+        device::check_depth(gpu, options.depth)?;
+        let interleaves = Self::interleaves();
+        let mut full_res_layouts: Vec<Layout> = Vec::new();
+        for layout in Mode::ALL.map(Mode::layout) {
+            if matches!(layout, Layout::FullRes { .. }) && !full_res_layouts.contains(&layout) {
+                full_res_layouts.push(layout);
+            }
+        }
+        let targets = Targets::new(gpu, (width, height), &interleaves, options)?;
+        let jitter = JitterTable::randomized();
+        let jitter_texture = Image::new(
+            gpu,
+            ImageDesc::new(
+                "jitter",
+                JITTER_FORMAT,
+                JITTER_SIZE,
+                JITTER_SIZE,
+                vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST,
+            ),
+        )?;
+        // Read by the full-res pass and by the layer passes, on either units.
+        upload::image(gpu, pool, &jitter_texture, bytemuck::cast_slice(&jitter.0), State::ShaderSampled)?;
+        let sampler = Arc::new(Sampler::nearest(gpu)?);
+        let b = Builder { gpu, sampler: &sampler, workgroup: compute.then_some(options.workgroup) };
+        let layered = interleaves
+            .iter()
+            .map(|&il| {
+                Ok(LayeredPasses {
+                    interleave: il,
+                    deinterleave: deinterleave::DeinterleavePass::new(&b, il)?,
+                    normals_deinterleave: normals_deinterleave::NormalsDeinterleavePass::new(&b, il, options.normals)?,
+                    ao_layers: AoLayersPass::new(&b, il)?,
+                    reinterleave: reinterleave::ReinterleavePass::new(&b, il)?,
+                    reinterleave_blur: reinterleave_blur::ReinterleaveBlurPass::new(&b, il)?,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let passes = Passes {
+            linearize: linearize::LinearizePass::new(&b, options.samples)?,
+            normals: normals::NormalsPass::new(&b, options.normals, options.samples)?,
+            downsample: DownsamplePass::new(&b)?,
+            full_res: full_res_layouts.into_iter().map(|l| AoFullPass::new(&b, l, options.normals)).collect::<Result<_>>()?,
+            blur: BlurPass::new(&b)?,
+            composite: composite::CompositePass::new(&b, options.output_format)?,
+            layered,
+        };
+        Ok(AoStage { options: *options, passes, jitter, jitter_texture, targets, gpu: gpu.clone() })
+    }
+
+    /// Every interleave factor a mode uses, once.
+    fn interleaves() -> Vec<Interleave> {
+        let mut interleaves: Vec<Interleave> = Mode::ALL.iter().filter_map(|m| m.interleave()).collect();
+        interleaves.sort();
+        interleaves.dedup();
+        interleaves
+    }
+
+    pub fn options(&self) -> &StageOptions {
+        &self.options
+    }
+
+    /// MSAA samples per pixel.
+    pub fn samples(&self) -> u32 {
+        self.options.samples
+    }
+
+    /// Samples that get their own AO pipeline under `msaa_ao`.
+    pub fn ao_samples(&self, msaa_ao: MsaaAo) -> u32 {
+        match msaa_ao {
+            MsaaAo::PerSample => self.options.samples,
+            MsaaAo::Sample0 => 1,
+        }
+    }
+
+    pub fn width(&self) -> u32 {
+        self.targets.width
+    }
+
+    pub fn height(&self) -> u32 {
+        self.targets.height
+    }
+
+    pub fn constants(&self, frame: &StageFrame) -> PassConstants {
+        let mut c = PassConstants::new(&frame.params, (&frame.projection, &self.options.depth), self.width(), self.height());
+        c.max_mip_level = self.targets.z_mips.desc.levels as i32 - 1;
+        c.samples = self.options.samples as i32;
+        if frame.msaa_ao == MsaaAo::Sample0 {
+            c.flags |= FLAG_AO_SAMPLE0;
+        }
+        c
+    }
+
+    /// Fails when this device cannot run `backend`.
+    pub fn check_backend(&self, backend: Backend) -> Result<()> {
+        let missing = match (backend.units(), backend.schedule()) {
+            (Units::Compute, _) => self.gpu.storage_unsupported.clone(),
+            (_, Schedule::LayeredDraw) => (!self.gpu.output_layer).then(|| "the shaderOutputLayer feature".to_string()),
+            _ => None,
+        };
+        match missing {
+            Some(missing) => Err(Error::DeviceUnsupported {
+                name: self.gpu.choice.name.clone(),
+                missing: format!("{missing} (for --backend {})", backend.name()),
+            }),
+            None => Ok(()),
+        }
+    }
+
+    /// Refuses a frame this stage cannot compute, before anything is recorded.
+    pub fn check_frame(&self, frame: &StageFrame) -> Result<()> {
+        self.check_backend(frame.backend)?;
+        frame.params.validate()?;
+        frame.projection.validate().map_err(|why| Error::InvalidParameter(format!("the projection: {why}")))
+    }
+
+    /// New targets for another size. The caller makes sure no recorded frame that uses the
+    /// old ones is still pending.
+    pub fn resize(&mut self, width: u32, height: u32) -> Result<()> {
+        self.targets = Targets::new(&self.gpu, (width, height), &Self::interleaves(), &self.options)?;
+        Ok(())
+    }
+
+    /// Records one frame into `rec`: from `inputs` to `output` (the targets' size, the
+    /// format the stage was made for), left a colour attachment or storage image.
+    pub fn record(&self, rec: &mut Recorder, inputs: StageInputs, output: &Image, frame: &StageFrame) -> Result<()> {
+        let t = &self.targets;
+        let c = self.constants(frame);
+        let units = frame.backend.units();
+        if frame.poison {
+            self.poison(rec);
+        }
+        let p = &self.passes;
+        // With one sample, given normals are read where they are; with MSAA, a pass copies
+        // each sample's into the stage's own image.
+        let images = match (inputs.normals, self.samples()) {
+            (Some(given), 1) => FrameImages { normals: given, gbuffer: None },
+            (given, _) => FrameImages { normals: &t.normals, gbuffer: given },
+        };
+        // The frame, pass by pass; with MSAA, everything runs once per sample (each
+        // sample's linear depth, normals and AO into its own layer), and the composite
+        // resolves.
+        rec.scope(LINEAR_DEPTH_SCOPE, |rec| {
+            for s in 0..self.samples() {
+                p.linearize.record(rec, units, inputs.depth, t.view_z.output_layer(s), &c.for_sample(s));
+            }
+        });
+        if frame.show == Show::Normals {
+            self.record_normals(rec, units, images, &c);
+            return Ok(());
+        }
+        for s in 0..self.ao_samples(frame.msaa_ao) {
+            let c = c.for_sample(s);
+            self.record_ao(rec, frame.mode, (frame, images), t.ao[0].output_layer(s), &c)?;
+            if frame.show == Show::Diff {
+                self.record_ao(rec, frame.against, (frame, images), t.ao[1].output_layer(s), &c)?;
+            }
+        }
+        let compared = (frame.show == Show::Diff).then(|| t.ao[1].sampled());
+        // A swapchain image is no storage image: into one, the last pass draws.
+        let composite_units = if output.desc.usage.contains(vk::ImageUsageFlags::STORAGE) { units } else { Units::Raster };
+        let composite_inputs = (t.ao[0].sampled(), compared, t.view_z.sampled());
+        rec.scope("composite", |rec| p.composite.record(rec, composite_units, composite_inputs, output.output(), frame.show, &c));
+        Ok(())
+    }
+
+    /// The full-resolution normals of sample `c.sample_index` into `targets.normals`, where a
+    /// pass writes them.
+    fn record_normals(&self, rec: &mut Recorder, units: Units, images: FrameImages, c: &PassConstants) {
+        let (t, normals) = (&self.targets, &self.passes.normals);
+        let inputs = NormalsInputs { view_z: t.view_z.sampled_layer(c.sample_index as u32), gbuffer: images.gbuffer };
+        if let Some(scope) = normals.scope() {
+            rec.scope(scope, |rec| normals.record(rec, units, inputs, &t.normals, c));
+        }
+    }
+
+    /// The AO stage of `mode` (with the frame's backend and parameters) for sample
+    /// `c.sample_index`, from its linear depth to blurred AO in `out`.
+    fn record_ao(
+        &self,
+        rec: &mut Recorder,
+        mode: Mode,
+        (frame, images): (&StageFrame, FrameImages),
+        out: Output,
+        c: &PassConstants,
+    ) -> Result<()> {
+        let (t, p) = (&self.targets, &self.passes);
+        let backend = frame.backend;
+        let units = backend.units();
+        let blur = frame.params.blur;
+        let stage = ao_stage_scope(mode);
+        let view_z = t.view_z.sampled_layer(c.sample_index as u32);
+        let gbuffer = self.options.normals == Normals::Gbuffer;
+        match (mode.layout(), backend.schedule()) {
+            (layout @ Layout::FullRes { taps, .. }, schedule) => {
+                if gbuffer {
+                    self.record_normals(rec, units, images, c);
+                }
+                let taps = self.record_taps(rec, units, taps, view_z, c);
+                let inputs = FullResInputs { view_z, jitter: &self.jitter_texture, taps, normals: images.normals.sampled() };
+                let fused = schedule == Schedule::FusedCompute;
+                let unblurred = if blur && fused { t.ao_tmp.output() } else { out };
+                let pass = self.full_res(layout)?;
+                rec.scope(&stage, |rec| pass.record(rec, units, &inputs, unblurred, c));
+                match (blur, fused) {
+                    (true, true) => rec.scope("blur", |rec| p.blur.record_tiled(rec, t.ao_tmp.sampled(), out, c)),
+                    (true, false) => self.record_blur_axes(rec, units, out, c),
+                    (false, _) => {}
+                }
+            }
+            (Layout::Deinterleaved(il), schedule @ (Schedule::PerPass | Schedule::LayeredDraw)) => {
+                let (l, lp, lc) = (t.layers(il)?, self.layered(il)?, c.for_interleave(il));
+                self.record_normals(rec, units, images, c);
+                rec.scope("deinterleave", |rec| lp.deinterleave.record(rec, units, view_z, &l.z, &lc));
+                let inputs = LayerInputs { layer_z: &l.z, normals: images.normals, jitter: &self.jitter_texture };
+                if schedule == Schedule::LayeredDraw {
+                    rec.scope(&stage, |rec| lp.ao_layers.record_layered(rec, &inputs, &l.ao, &lc));
+                } else {
+                    let jitter = if c.randomize() { self.jitter } else { JitterTable::uniform() };
+                    rec.scope(&stage, |rec| lp.ao_layers.record_per_layer(rec, units, &inputs, &l.ao, &jitter, &lc));
+                }
+                rec.scope("reinterleave", |rec| lp.reinterleave.record(rec, units, (&l.ao, view_z), out, &lc));
+                if blur {
+                    self.record_blur_axes(rec, units, out, c);
+                }
+            }
+            (Layout::Deinterleaved(il), Schedule::FusedCompute) => {
+                let (l, lp, lc) = (t.layers(il)?, self.layered(il)?, c.for_interleave(il));
+                if gbuffer {
+                    self.record_normals(rec, units, images, c);
+                }
+                let nd = &lp.normals_deinterleave;
+                rec.scope(nd.scope(), |rec| nd.record(rec, (view_z, images.normals.sampled()), (&l.z, &l.normals), &lc));
+                let inputs = LayerInputs { layer_z: &l.z, normals: &l.normals, jitter: &self.jitter_texture };
+                rec.scope(&stage, |rec| lp.ao_layers.record_batched(rec, &inputs, &l.ao, &lc));
+                if blur {
+                    rec.scope("reinterleave + blur", |rec| lp.reinterleave_blur.record(rec, (&l.ao, view_z), out, &lc));
+                } else {
+                    rec.scope("reinterleave", |rec| lp.reinterleave.record(rec, units, (&l.ao, view_z), out, &lc));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// What a full-resolution mode's taps read, built first where it is not the linear
+    /// depth itself: the half-resolution depth (one pass), or the mip chain (level 0 a copy
+    /// of the linear depth, then one pass per level: each level is a subsample of the one
+    /// above, and a level is a render target of its own size on the raster units).
+    fn record_taps<'a>(&'a self, rec: &mut Recorder, units: Units, taps: Taps, view_z: Read<'a>, c: &PassConstants) -> Read<'a> {
+        let (t, down) = (&self.targets, &self.passes.downsample);
+        match taps {
+            Taps::FullRes => view_z,
+            Taps::HalfRes => {
+                rec.scope("half-res depth", |rec| down.record(rec, units, view_z, t.half_z.output(), c));
+                t.half_z.sampled()
+            }
+            Taps::MipChain => {
+                rec.scope("depth mips", |rec| {
+                    rec.copy_to_level((&t.view_z, c.sample_index as u32), &t.z_mips, 0);
+                    for level in 1..t.z_mips.desc.levels {
+                        down.record(rec, units, t.z_mips.sampled_level(level - 1), t.z_mips.output_level(level), c);
+                    }
+                });
+                t.z_mips.sampled()
+            }
+        }
+    }
+
+    fn full_res(&self, layout: Layout) -> Result<&AoFullPass> {
+        self.passes
+            .full_res
+            .iter()
+            .find(|p| p.layout == layout)
+            .ok_or_else(|| Error::Internal(format!("no pass was built for the layout {layout:?}")))
+    }
+
+    /// The blur in the paper's shape: X from `ao` into the temporary, Y back into `ao`.
+    fn record_blur_axes(&self, rec: &mut Recorder, units: Units, ao: Output, c: &PassConstants) {
+        let (tmp, blur) = (&self.targets.ao_tmp, &self.passes.blur);
+        rec.scope("blur x", |rec| blur.record_axis(rec, units, ao.read(), tmp.output(), Axis::X, c));
+        rec.scope("blur y", |rec| blur.record_axis(rec, units, tmp.sampled(), ao, Axis::Y, c));
+    }
+
+    fn layered(&self, interleave: Interleave) -> Result<&LayeredPasses> {
+        self.passes
+            .layered
+            .iter()
+            .find(|l| l.interleave == interleave)
+            .ok_or_else(|| Error::Internal(format!("no {interleave} passes were built for this renderer")))
+    }
+
+    fn poison(&self, rec: &mut Recorder) {
+        for image in self.targets.color_images() {
+            let value = if std::ptr::eq(image, &self.targets.output) { [1.0, 0.0, 1.0, 0.0] } else { [f32::NAN; 4] };
+            rec.clear(image, vk::ClearColorValue { float32: value });
+        }
+    }
+
+    /// The final AO (power applied) of result `which` (0: the frame's mode, 1: the compared
+    /// mode in a diff), from its RG16F image.
+    pub fn read_final_ao(&self, pool: &CommandPool, which: usize, power: f32) -> Result<Vec<f32>> {
+        self.read_final_ao_sample(pool, which, 0, power)
+    }
+
+    /// As `read_final_ao`, of MSAA sample `sample`.
+    pub fn read_final_ao_sample(&self, pool: &CommandPool, which: usize, sample: u32, power: f32) -> Result<Vec<f32>> {
+        let ao_z = readback::read_rg16f(&self.gpu, pool, &self.targets.ao[which], sample)?;
+        Ok(ao_z.iter().map(|v| v[0].powf(power)).collect())
+    }
+}

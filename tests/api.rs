@@ -1,0 +1,294 @@
+//! The library API as an application uses it: an `AoContext` made from the application's
+//! own device handles, fed depth the application wrote (every format and Z convention,
+//! hardware or linear, perspective and orthographic), writing AO into the application's
+//! own R8 or R16F image; each against the CPU reference, under validation. And its typed
+//! refusals.
+
+mod common;
+
+use std::sync::Arc;
+
+use ash::vk;
+use common::*;
+use deinterleaved_ssao::api::{
+    AoContext, AoDesc, AoFrame, AoInputs, AoOutput, DepthDesc, DepthFormat, ExternalDevice, ImageState, InputImage, Mode, Projection,
+    ZConvention,
+};
+use deinterleaved_ssao::ssao::reference::{self, Grid};
+use deinterleaved_ssao::ssao::{AoParams, Backend, Renderer};
+use deinterleaved_ssao::vk::commands::CommandPool;
+use deinterleaved_ssao::vk::sync::State;
+use deinterleaved_ssao::vk::{readback, upload, Gpu, Image, ImageDesc};
+
+/// The test device's handles, as an application would hand over its own.
+fn external(gpu: &Gpu) -> ExternalDevice<'_> {
+    ExternalDevice {
+        entry: &gpu.entry,
+        instance: &gpu.instance,
+        physical_device: gpu.physical,
+        device: &gpu.device,
+        queue_family_index: gpu.queue_family,
+        queue: gpu.queue,
+        allocator: None,
+        shader_storage_image_extended_formats: gpu.storage_unsupported.is_none(),
+        shader_output_layer: gpu.output_layer,
+    }
+}
+
+/// The default scene's linear view depth at `size` from `projection`'s camera, as this
+/// project's renderer computes it (the "application's" scene, for the uploads below).
+fn scene_view_z(gpu: &Arc<Gpu>, (w, h): (u32, u32), ortho: bool) -> (Grid<f32>, Projection) {
+    let scene = default_scene();
+    let camera = scene.default_camera();
+    let camera = if ortho { camera.orthographic_at((scene.centre() - camera.eye).dot(camera.forward)) } else { camera };
+    let r = Renderer::new(gpu, &scene, w, h).expect("renderer");
+    r.render(&settings(Mode::Full, camera, AoParams::default())).expect("render");
+    (read_f32(&r, &r.targets().view_z, 0), camera.projection_desc(true))
+}
+
+/// Hardware depth for view depth `z` in `format` and `z`'s convention, as the
+/// application's own depth pre-pass would have written it, and its bytes.
+fn encode(view_z: &Grid<f32>, projection: &Projection, depth: DepthDesc) -> Vec<u8> {
+    let (n, f) = (projection.near(), projection.far());
+    view_z
+        .data
+        .iter()
+        .flat_map(|&z| {
+            // The reversed-convention depth r, from which the standard one is 1 - r.
+            let r = if z >= f {
+                0.0
+            } else if projection.is_orthographic() {
+                (f - z) / (f - n)
+            } else {
+                n * (f - z) / (z * (f - n))
+            };
+            let d = if depth.z == ZConvention::Reversed { r } else { 1.0 - r };
+            match depth.format {
+                DepthFormat::D32Sfloat => d.to_le_bytes().to_vec(),
+                DepthFormat::LinearR32Sfloat => z.to_le_bytes().to_vec(),
+                DepthFormat::D16Unorm => ((d.clamp(0.0, 1.0) * 65_535.0).round() as u16).to_le_bytes().to_vec(),
+                DepthFormat::D24UnormS8Uint => ((d.clamp(0.0, 1.0) * 16_777_215.0).round() as u32).to_le_bytes().to_vec(),
+            }
+        })
+        .collect()
+}
+
+/// One frame through the API: `depth_bytes` uploaded into the application's depth image,
+/// AO recorded into its `output_format` image by a context made from its device handles;
+/// the AO read back, and the constants the frame ran with.
+fn run_frame(
+    gpu: &Arc<Gpu>,
+    (size, depth, depth_bytes): ((u32, u32), DepthDesc, &[u8]),
+    output_format: vk::Format,
+    frame: &AoFrame,
+) -> (Vec<f32>, deinterleaved_ssao::ssao::PassConstants) {
+    use vk::ImageUsageFlags as U;
+    let (w, h) = size;
+    let pool = CommandPool::new(gpu).expect("pool");
+    let depth_image = Image::new(gpu, ImageDesc::new("app depth", depth.format.vk(), w, h, U::SAMPLED | U::TRANSFER_DST)).expect("depth");
+    upload::image(gpu, &pool, &depth_image, depth_bytes, State::ShaderSampled).expect("upload");
+    let out =
+        Image::new(gpu, ImageDesc::new("app ao", output_format, w, h, U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_SRC)).expect("output");
+    let desc = AoDesc { width: w, height: h, depth, output_format, ..AoDesc::default() };
+    // SAFETY: the handles are the test device's, which outlives the context.
+    let context = unsafe { AoContext::new(&external(gpu), &desc) }.expect("context");
+    let inputs =
+        AoInputs { depth: InputImage { image: depth_image.raw, view: depth_image.view, state: ImageState::ShaderReadOnly }, normals: None };
+    let output = AoOutput::External(InputImage { image: out.raw, view: out.view, state: ImageState::Undefined });
+    pool.run_once(|cmd| context.record(cmd, &inputs, output, frame)).expect("record");
+    let c = context.constants(frame);
+    drop(context);
+    // The API left the output as its table says; a fresh wrapper knows that.
+    let done = Image::external(gpu, out.raw, out.view, out.desc.clone(), State::ShaderSampled);
+    let bytes = readback::read_layer(gpu, &pool, &done, 0).expect("readback");
+    drop(done);
+    let ao = match output_format {
+        vk::Format::R8_UNORM => bytes.iter().map(|&b| f32::from(b) / 255.0).collect(),
+        _ => bytes.chunks_exact(2).map(|c| half::f16::from_le_bytes([c[0], c[1]]).to_f32()).collect(),
+    };
+    (ao, c)
+}
+
+/// `got` (0..1) against `want`, in 1/255: mean, share over 2/255, max.
+fn assert_close(got: &[f32], want: &[f32], what: &str) {
+    assert_eq!(got.len(), want.len());
+    let errors: Vec<f32> = got.iter().zip(want).map(|(g, w)| (g - w).abs() * 255.0).collect();
+    let mean = errors.iter().sum::<f32>() / errors.len() as f32;
+    let over = errors.iter().filter(|&&e| e > 2.0).count() as f32 / errors.len() as f32;
+    let max = errors.iter().fold(0.0f32, |a, &e| a.max(e));
+    println!("{what}: max {max:.2}/255, mean {mean:.4}/255, {:.4}% over 2/255", over * 100.0);
+    assert!(mean <= 0.5 && over <= 1e-4 && max <= 8.0, "{what}: max {max}/255, mean {mean}/255, {over} over 2/255");
+}
+
+/// Every depth format x Z convention x projection an application may hand over, through
+/// its own handles: the AO against the reference of the depth it wrote.
+#[test]
+fn every_depth_input_through_the_api_matches_reference() {
+    let size = (97, 61);
+    with_gpu(|gpu| {
+        for ortho in [false, true] {
+            let (view_z, projection) = scene_view_z(gpu, size, ortho);
+            for format in DepthFormat::ALL {
+                for z in [ZConvention::Reversed, ZConvention::Standard] {
+                    if format.is_linear() && z == ZConvention::Standard {
+                        continue;
+                    }
+                    let depth = DepthDesc { format, z };
+                    for (mode, backend) in [(Mode::Full, Backend::Raster), (Mode::Deinterleaved, Backend::FusedCompute)] {
+                        let frame = AoFrame { mode, backend, ..AoFrame::new(projection) };
+                        let bytes = encode(&view_z, &projection, depth);
+                        let (got, c) = run_frame(gpu, (size, depth, &bytes), vk::Format::R8_UNORM, &frame);
+                        // What the GPU linearised, from what was uploaded: the reference's own
+                        // linearisation of the same bytes.
+                        let depth_values = decode(&bytes, format);
+                        let z_ref = Grid::from_fn(size.0, size.1, |x, y| {
+                            reference::linear_depth(&c, depth_values[(y as u32 * size.0 + x as u32) as usize])
+                        });
+                        let want = reference::run_from_view_z(mode, z_ref, None, &c, frame.params.blur);
+                        let what = format!(
+                            "{} {z:?} {} {} {}",
+                            format.name(),
+                            if ortho { "ortho" } else { "perspective" },
+                            mode.name(),
+                            backend.name()
+                        );
+                        assert_close(&got, &want.ao.data, &what);
+                    }
+                }
+            }
+        }
+    });
+}
+
+/// The bytes `encode` wrote, as the values the GPU samples.
+fn decode(bytes: &[u8], format: DepthFormat) -> Vec<f32> {
+    match format {
+        DepthFormat::D16Unorm => bytes.chunks_exact(2).map(|c| f32::from(u16::from_le_bytes([c[0], c[1]])) / 65_535.0).collect(),
+        DepthFormat::D24UnormS8Uint => {
+            bytes.chunks_exact(4).map(|c| (u32::from_le_bytes([c[0], c[1], c[2], c[3]]) & 0xFF_FFFF) as f32 / 16_777_215.0).collect()
+        }
+        _ => bytemuck::pod_collect_to_vec(bytes),
+    }
+}
+
+/// R16F output, and the context's own output image.
+#[test]
+fn r16f_and_owned_outputs_hold_the_same_ao() {
+    let size = (45, 29);
+    with_gpu(|gpu| {
+        let (view_z, projection) = scene_view_z(gpu, size, false);
+        let depth = DepthDesc::default();
+        let bytes = encode(&view_z, &projection, depth);
+        let frame = AoFrame::new(projection);
+        let (r8, c) = run_frame(gpu, (size, depth, &bytes), vk::Format::R8_UNORM, &frame);
+        let (r16, _) = run_frame(gpu, (size, depth, &bytes), vk::Format::R16_SFLOAT, &frame);
+        let want = reference::run_from_view_z(
+            frame.mode,
+            reference::linearize(&Grid { width: size.0, height: size.1, data: decode(&bytes, depth.format) }, &c),
+            None,
+            &c,
+            true,
+        );
+        assert_close(&r8, &want.ao.data, "R8");
+        assert_close(&r16, &want.ao.data, "R16F");
+        // The owned output: the same frame, read from the context's image.
+        let pool = CommandPool::new(gpu).expect("pool");
+        let image = Image::new(
+            gpu,
+            ImageDesc::new(
+                "app depth",
+                depth.format.vk(),
+                size.0,
+                size.1,
+                vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST,
+            ),
+        )
+        .expect("depth");
+        upload::image(gpu, &pool, &image, &bytes, State::ShaderSampled).expect("upload");
+        let desc = AoDesc { width: size.0, height: size.1, ..AoDesc::default() };
+        let context = AoContext::on_gpu(gpu, &desc).expect("context");
+        let inputs =
+            AoInputs { depth: InputImage { image: image.raw, view: image.view, state: ImageState::ShaderReadOnly }, normals: None };
+        pool.run_once(|cmd| context.record(cmd, &inputs, AoOutput::Owned, &frame)).expect("record");
+        let (raw, view) = context.output();
+        let owned = Image::external(
+            gpu,
+            raw,
+            view,
+            ImageDesc::new("owned", vk::Format::R8_UNORM, size.0, size.1, vk::ImageUsageFlags::SAMPLED),
+            State::ShaderSampled,
+        );
+        let bytes = readback::read_layer(gpu, &pool, &owned, 0).expect("readback");
+        let owned_ao: Vec<f32> = bytes.iter().map(|&b| f32::from(b) / 255.0).collect();
+        assert_eq!(owned_ao, r8, "the owned output differs from the application's");
+    });
+}
+
+/// A description or frame the context cannot run is a typed error, before anything runs.
+#[test]
+fn impossible_descriptions_and_frames_are_refused() {
+    with_gpu(|gpu| {
+        let refused = |desc: AoDesc, needle: &str| match AoContext::on_gpu(gpu, &desc) {
+            Ok(_) => panic!("{desc:?} was accepted"),
+            Err(e) => assert!(e.to_string().contains(needle), "{e} should mention {needle:?}"),
+        };
+        refused(AoDesc { output_format: vk::Format::R8G8B8A8_UNORM, ..AoDesc::default() }, "output format");
+        refused(AoDesc { width: 0, ..AoDesc::default() }, "at least 1");
+        refused(AoDesc { samples: 3, ..AoDesc::default() }, "sample count");
+        let l = &gpu.properties.limits;
+        if !l.sampled_image_depth_sample_counts.contains(vk::SampleCountFlags::TYPE_2) {
+            refused(AoDesc { samples: 2, ..AoDesc::default() }, "2x MSAA");
+        }
+        let context = AoContext::on_gpu(gpu, &AoDesc { width: 16, height: 8, ..AoDesc::default() }).expect("context");
+        let pool = CommandPool::new(gpu).expect("pool");
+        let image = vk::Image::null();
+        let inputs =
+            AoInputs { depth: InputImage { image, view: vk::ImageView::null(), state: ImageState::ShaderReadOnly }, normals: None };
+        let bad_projection = AoFrame::new(Projection::Perspective { fov_y: 0.8, near: 0.0, far: 10.0, infinite: true });
+        let given_normals = AoInputs { normals: Some(inputs.depth), ..inputs };
+        let frame = AoFrame::new(Projection::Orthographic { half_height: 2.0, near: 0.1, far: 10.0 });
+        pool.run_once(|cmd| {
+            let e = context.record(cmd, &inputs, AoOutput::Owned, &bad_projection).expect_err("a near plane of 0");
+            assert!(e.to_string().contains("near"), "{e}");
+            let e = context.record(cmd, &given_normals, AoOutput::Owned, &frame).expect_err("normals not described");
+            assert!(e.to_string().contains("normals"), "{e}");
+            let bad_radius = AoFrame { params: AoParams { radius: -1.0, ..AoParams::default() }, ..frame.clone() };
+            let e = context.record(cmd, &inputs, AoOutput::Owned, &bad_radius).expect_err("a negative radius");
+            assert!(e.to_string().contains("radius"), "{e}");
+            Ok(())
+        })
+        .expect("an empty submission");
+    });
+}
+
+/// The `embed` example (its own instance, device and allocator; D24S8 standard-Z depth
+/// with a far plane) writes the same AO as the binary rendering that depth itself.
+#[test]
+fn the_embed_example_matches_the_binary() {
+    // Examples are built next to the test binaries' `deps` folder by `cargo test`.
+    let deps = std::env::current_exe().expect("test path").parent().expect("deps").to_path_buf();
+    let example = deps.parent().expect("profile dir").join("examples").join(format!("embed{}", std::env::consts::EXE_SUFFIX));
+    assert!(example.exists(), "{} missing: `cargo test` builds the examples", example.display());
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
+    let (embedded, rendered) = (dir.join("embed.png"), dir.join("embed-binary.png"));
+    let device = test_device();
+    let size = "97x61";
+    let status = std::process::Command::new(&example)
+        .args(["--validate", "--ao-only", "--device", &device, "--size", size, "--output"])
+        .arg(&embedded)
+        .status()
+        .expect("the example runs");
+    assert!(status.success(), "embed failed (a validation message counts)");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_deinterleaved-ssao"))
+        .args(["--device", &device, "render", "--show", "ao", "--depth-format", "d24s8", "--z", "standard", "--finite-far"])
+        .args(["--size", size, "--output"])
+        .arg(&rendered)
+        .status()
+        .expect("the binary runs");
+    assert!(status.success());
+    let grey = |p: &std::path::Path| image::open(p).expect("a PNG").to_luma8().into_raw();
+    let (a, b) = (grey(&embedded), grey(&rendered));
+    assert_eq!(a.len(), b.len());
+    let worst = a.iter().zip(&b).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(0);
+    assert!(worst <= 1, "the example's AO differs from the binary's by up to {worst}/255");
+}
