@@ -195,6 +195,7 @@ impl AoFrame {
             projection: self.projection,
             msaa_ao: self.msaa_ao,
             poison: false,
+            split: None,
         }
     }
 }

@@ -48,9 +48,13 @@ fn parse_vec3(s: &str) -> Result<Vec3, String> {
 
 impl SceneArgs {
     pub fn load(&self) -> Result<Scene> {
-        let path = self.scene.clone().unwrap_or_else(scene::default_scene_path);
+        self.load_path(&self.scene.clone().unwrap_or_else(scene::default_scene_path))
+    }
+
+    /// Another scene (one dropped on the viewer), loaded as this one would be.
+    pub fn load_path(&self, path: &std::path::Path) -> Result<Scene> {
         let options = scene::LoadOptions { allow_outside: self.allow_outside_paths, ..Default::default() };
-        scene::load_with(&path, &options).map(|l| l.scene)
+        scene::load_with(path, &options).map(|l| l.scene)
     }
 
     pub fn camera(&self, scene: &Scene) -> Result<Camera> {
@@ -313,12 +317,31 @@ pub struct ViewArgs {
     /// Exit after this many frames (for scripted runs; at least 1).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     pub frames: Option<u64>,
-    /// Write the last frame to this PNG on exit (without the overlay if --no-overlay).
+    /// Write the last frame to this PNG on exit (with the panel, unless it is hidden).
     #[arg(long)]
     pub screenshot: Option<PathBuf>,
-    /// Do not draw the text overlay.
+    /// Start with the control panel hidden (O shows it).
+    #[arg(long, alias = "no-overlay")]
+    pub no_panel: bool,
+    /// Start without the split view (X turns it on): the frame's mode left of the divider,
+    /// the compared mode (--against) right of it, both computed every frame.
     #[arg(long)]
-    pub no_overlay: bool,
+    pub no_split: bool,
+    /// Where the split view's divider starts, as a fraction of the width.
+    #[arg(long, default_value_t = 0.5)]
+    pub split: f32,
+    /// Start with the split view's 8x magnifier on (L toggles it): at the cursor, or at
+    /// the image centre until the cursor enters the window.
+    #[arg(long)]
+    pub lens: bool,
+    /// Drag the panel's radius slider to its end through egui's input during a --frames
+    /// run, then hide the panel: a test of the panel.
+    #[arg(long, hide = true)]
+    pub exercise_panel: bool,
+    /// Handle PATH at the second frame as if it had been dropped on the window (a test of
+    /// loading a dropped scene, which Xvfb cannot drop).
+    #[arg(long, hide = true, value_name = "PATH")]
+    pub drop: Option<PathBuf>,
     /// Resize and minimise the window during a --frames run, as a test of recreation.
     #[arg(long)]
     pub exercise: bool,

@@ -39,7 +39,8 @@
 //!
 //! Three front ends share it: `render` (one headless frame to a PNG), `bench` (modes and
 //! backends alternating, per-pass timestamp times, JSON/CSV/SVG) and `viewer` (a window
-//! whose last pass writes the swapchain image, with the times drawn over the frame).
+//! whose last pass writes the swapchain image, an egui control panel with live timing
+//! drawn over it by `vk::ui`, and a split view of two modes from one frame).
 //!
 //! ## Ownership and teardown
 //! `vk::Gpu` owns the instance, device and allocator; every other Vulkan object holds an

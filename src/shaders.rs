@@ -8,7 +8,7 @@ mod tests {
     /// Every full-screen and compute pass of the renderer shares one push-constant block
     /// (glsl/include/common.glsl, `ssao::PassConstants`); the depth pre-pass's vertex
     /// shaders have their own (one matrix; with G-buffer normals two, and a fragment shader
-    /// of none), and so has the viewer's text overlay (its scale).
+    /// of none).
     #[test]
     fn every_push_constant_block_is_the_pass_constants() {
         let pass = std::mem::size_of::<crate::ssao::PassConstants>() as u32;
@@ -17,7 +17,6 @@ mod tests {
                 "scene.vert" => 64,
                 "scene_gbuffer.vert" => 128,
                 "scene_gbuffer.frag" => 0,
-                "overlay.frag" => 4,
                 "fullscreen.vert" | "layered.vert" => 0,
                 _ => pass,
             };

@@ -237,7 +237,7 @@ fn mutate_bytes(bytes: &mut Vec<u8>, rng: &mut Rng) {
 /// A GLB of `json` and `bin` (the container's own layout, little-endian).
 fn glb(json: &[u8], bin: &[u8]) -> Vec<u8> {
     let pad = |v: &mut Vec<u8>, with: u8| {
-        while v.len() % 4 != 0 {
+        while !v.len().is_multiple_of(4) {
             v.push(with);
         }
     };

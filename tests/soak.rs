@@ -30,7 +30,7 @@ fn the_viewer_stays_flat_through_resizes_switches_and_reloads() {
             "--device",
             &common::test_device(),
         ])
-        .args(["view", "--size", "160x90", "--frames", &frames, "--soak", "--no-overlay"])
+        .args(["view", "--size", "160x90", "--frames", &frames, "--soak", "--no-panel"])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("xvfb-run starts");

@@ -25,6 +25,8 @@ layout(push_constant) uniform Push {
     int max_mip_level;     // the depth mip chain's last level
     int sample_index;      // the MSAA sample a per-sample pass works on
     int samples;           // MSAA samples the composite resolves
+    int split_x;           // composite: the compared mode right of this column (-1: none)
+    ivec2 lens;            // composite: the magnifier's centre pixel (-1: none)
 } pc;
 
 const int FLAG_RANDOMIZE = 1;

@@ -72,7 +72,8 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, opti
             progress.set_message(format!("{width}x{height}{msaa_note}, radius {radius} m"));
             let params = crate::ssao::AoParams { radius, ..base.clone() };
             let owners = crate::vk::live::count();
-            let samples = measure(&renderer, &params, camera, &variants, args, &progress)?;
+            let plan = Plan { warmup: args.warmup, frames: args.frames, detail: !args.no_layer_times };
+            let samples = measure(&renderer, &params, camera, &variants, plan, &progress)?;
             log::info!(
                 "bench {width}x{height}, radius {radius}: {owners} Vulkan owners before the frames, {} after; resident {} KiB",
                 crate::vk::live::count(),
@@ -144,23 +145,45 @@ fn counters_note(gpu: &Gpu, args: &BenchArgs) -> Option<String> {
     })
 }
 
+/// How many frames a measurement runs, and whether it times each layer.
+#[derive(Clone, Copy, Debug)]
+pub struct Plan {
+    pub warmup: u32,
+    pub frames: u32,
+    pub detail: bool,
+}
+
+/// The benchmark's measurement of `variants` at the renderer's size and sample count,
+/// with `params` and `camera`: what the viewer's "measure" button runs.
+pub fn measure_variants(
+    renderer: &Renderer,
+    params: &crate::ssao::AoParams,
+    camera: Camera,
+    variants: &[Variant],
+    plan: Plan,
+) -> Result<Vec<RunResult>> {
+    let samples = measure(renderer, params, camera, variants, plan, &indicatif::ProgressBar::hidden())?;
+    let size = (renderer.width(), renderer.height(), renderer.samples());
+    Ok(samples.into_iter().map(|(variant, (frames, memory))| RunResult::new(size, params.radius, variant, memory, &frames)).collect())
+}
+
 /// Warm-up and measured frames of every variant, interleaved: frame k runs variant k % n.
 fn measure(
     renderer: &Renderer,
     params: &crate::ssao::AoParams,
     camera: Camera,
     variants: &[Variant],
-    args: &BenchArgs,
+    plan: Plan,
     progress: &indicatif::ProgressBar,
 ) -> Result<Samples> {
     let gpu = &renderer.gpu;
     let mut slots = Vec::new();
     for _ in 0..FRAMES_IN_FLIGHT {
         let mut timer = GpuTimer::new(gpu, TIMESTAMPS_PER_FRAME)?;
-        timer.detail = !args.no_layer_times;
+        timer.detail = plan.detail;
         slots.push((FrameSlot::new(&renderer.pool)?, timer, None::<(Variant, bool)>));
     }
-    let per_variant = args.warmup + args.frames;
+    let per_variant = plan.warmup + plan.frames;
     let mut samples: Samples = variants.iter().map(|&v| (v, (Vec::new(), 0))).collect();
     let collect = |slot: &(FrameSlot, GpuTimer, Option<(Variant, bool)>), samples: &mut Samples| -> Result<()> {
         if let Some((variant, measured)) = slot.2 {
@@ -173,7 +196,7 @@ fn measure(
     };
     for k in 0..per_variant as usize * variants.len() {
         let variant @ (backend, mode, msaa_ao) = variants[k % variants.len()];
-        let measured = k / variants.len() >= args.warmup as usize;
+        let measured = k / variants.len() >= plan.warmup as usize;
         let slot = &mut slots[k % FRAMES_IN_FLIGHT];
         // begin() waits for this slot's previous frame, whose timings are then final.
         let cmd = slot.0.begin()?;

@@ -8,7 +8,7 @@ use std::sync::Arc;
 use ash::vk;
 
 use super::device::DEFAULT_WORKGROUP;
-use super::params::{AoParams, Backend, Mode, MsaaAo, Normals, PassConstants, Show};
+use super::params::{AoParams, Backend, Mode, MsaaAo, Normals, PassConstants, Show, Split};
 use super::passes::depth;
 use super::stage::{StageFrame, StageInputs, StageOptions, LINEAR_DEPTH_SCOPE};
 use super::targets::{Targets, NORMAL_FORMAT, OUTPUT_FORMAT};
@@ -38,6 +38,8 @@ pub struct FrameSettings {
     pub poison: bool,
     /// With MSAA: AO for every sample, or sample 0's for all.
     pub msaa_ao: MsaaAo,
+    /// Both modes side by side (the viewer's comparison), in `Show::Ao` or `Composite`.
+    pub split: Option<Split>,
 }
 
 impl FrameSettings {
@@ -52,6 +54,7 @@ impl FrameSettings {
             camera,
             poison: false,
             msaa_ao: MsaaAo::PerSample,
+            split: None,
         }
     }
 }
@@ -215,6 +218,7 @@ impl Renderer {
             projection: self.projection(&settings.camera),
             msaa_ao: settings.msaa_ao,
             poison: settings.poison,
+            split: settings.split,
         }
     }
 

@@ -15,5 +15,5 @@ pub mod view;
 
 pub use frame::{FrameSettings, Renderer, RendererOptions};
 pub use interleave::Interleave;
-pub use params::{AoParams, Backend, Mode, MsaaAo, Normals, PassConstants, Schedule, Show};
+pub use params::{AoParams, Backend, Mode, MsaaAo, Normals, PassConstants, Schedule, Show, Split};
 pub use view::{DepthDesc, DepthFormat, Projection, ZConvention};

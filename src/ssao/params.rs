@@ -71,6 +71,8 @@ pub enum Layout {
 /// Specialisation constant ids of glsl/include/strategy.glsl.
 pub const TAPS_CONSTANT_ID: u32 = 4;
 pub const SHUFFLED_CONSTANT_ID: u32 = 5;
+/// The composite's split view (glsl/include/pass/composite.glsl).
+pub const SPLIT_VIEW_CONSTANT_ID: u32 = 6;
 
 impl Layout {
     /// The specialisation constants of a full-resolution layout's AO pass.
@@ -258,6 +260,15 @@ pub enum Show {
     Normals,
 }
 
+/// A side-by-side comparison in the last pass: the frame's mode left of `divider`, the
+/// compared mode right of it, both computed in the same frame; with a magnifier (`lens`,
+/// a pixel) showing both modes' pixels around it at 8x.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Split {
+    pub divider: u32,
+    pub lens: Option<(u32, u32)>,
+}
+
 impl Show {
     /// The composite shader's mode (glsl/composite.frag).
     pub fn shader_mode(self) -> i32 {
@@ -347,6 +358,10 @@ pub struct PassConstants {
     pub sample_index: i32,
     /// MSAA samples the composite resolves.
     pub samples: i32,
+    /// The composite shows the compared mode right of this column (-1: not split).
+    pub split_x: i32,
+    /// The composite's magnifier centre, in pixels (-1: none).
+    pub lens: [i32; 2],
 }
 
 pub const FLAG_RANDOMIZE: i32 = 1;
@@ -394,6 +409,8 @@ impl PassConstants {
             max_mip_level: 0,
             sample_index: 0,
             samples: 1,
+            split_x: -1,
+            lens: [-1, -1],
         }
     }
 

@@ -12,7 +12,7 @@ use ash::vk;
 use super::device::{self, DEFAULT_WORKGROUP};
 use super::interleave::{Interleave, JITTER_SIZE};
 use super::jitter::JitterTable;
-use super::params::{AoParams, Backend, Layout, Mode, MsaaAo, Normals, PassConstants, Schedule, Show, Taps, FLAG_AO_SAMPLE0};
+use super::params::{AoParams, Backend, Layout, Mode, MsaaAo, Normals, PassConstants, Schedule, Show, Split, Taps, FLAG_AO_SAMPLE0};
 use super::passes::ao_full::{AoFullPass, FullResInputs};
 use super::passes::ao_layers::{AoLayersPass, LayerInputs};
 use super::passes::blur::{Axis, BlurPass};
@@ -46,6 +46,15 @@ pub struct StageFrame {
     /// Fill every intermediate image with NaN (and the owned output with magenta) first,
     /// so a texel that no pass wrote cannot pass for a correct one.
     pub poison: bool,
+    /// `mode` and `against` side by side, in `Show::Ao` or `Composite`.
+    pub split: Option<Split>,
+}
+
+impl StageFrame {
+    /// Whether the frame computes `against` too (each then in a scope of its mode's name).
+    fn compares(&self) -> bool {
+        self.show == Show::Diff || (self.split.is_some() && matches!(self.show, Show::Ao | Show::Composite))
+    }
 }
 
 /// How an AO stage is built.
@@ -240,6 +249,10 @@ impl AoStage {
         let mut c = PassConstants::new(&frame.params, (&frame.projection, &self.options.depth), self.width(), self.height());
         c.max_mip_level = self.targets.z_mips.desc.levels as i32 - 1;
         c.samples = self.options.samples as i32;
+        if let Some(split) = frame.split.filter(|_| frame.compares() && frame.show != Show::Diff) {
+            c.split_x = split.divider.min(self.width() - 1) as i32;
+            c.lens = split.lens.map_or([-1, -1], |(x, y)| [x.min(self.width() - 1) as i32, y.min(self.height() - 1) as i32]);
+        }
         if frame.msaa_ao == MsaaAo::Sample0 {
             c.flags |= FLAG_AO_SAMPLE0;
         }
@@ -304,14 +317,19 @@ impl AoStage {
             self.record_normals(rec, units, images, &c);
             return Ok(());
         }
+        let compares = frame.compares();
         for s in 0..self.ao_samples(frame.msaa_ao) {
             let c = c.for_sample(s);
-            self.record_ao(rec, frame.mode, (frame, images), t.ao[0].output_layer(s), &c)?;
-            if frame.show == Show::Diff {
-                self.record_ao(rec, frame.against, (frame, images), t.ao[1].output_layer(s), &c)?;
+            if compares {
+                // Each mode's share of the frame, timed apart.
+                for (k, mode) in [frame.mode, frame.against].into_iter().enumerate() {
+                    rec.scope(mode.name(), |rec| self.record_ao(rec, mode, (frame, images), t.ao[k].output_layer(s), &c))?;
+                }
+            } else {
+                self.record_ao(rec, frame.mode, (frame, images), t.ao[0].output_layer(s), &c)?;
             }
         }
-        let compared = (frame.show == Show::Diff).then(|| t.ao[1].sampled());
+        let compared = compares.then(|| t.ao[1].sampled());
         // A swapchain image is no storage image: into one, the last pass draws.
         let composite_units = if output.desc.usage.contains(vk::ImageUsageFlags::STORAGE) { units } else { Units::Raster };
         let composite_inputs = (t.ao[0].sampled(), compared, t.view_z.sampled());

@@ -16,7 +16,8 @@ pub fn help() -> String {
 keys: W A S D move, Q E down/up, Shift faster, hold a mouse button and drag to look
       M: next mode; a mode by number: {}
       B: blur on/off    R: randomize on/off    C: raster / compute backend
-      V: AO / composite / diff view     + -: radius up/down    O: overlay on/off
+      V: AO / composite / diff view     + -: radius up/down    O: panel on/off
+      X: split view on/off (drag the divider)                  L: magnifier 8x at the cursor
       K: MSAA 1 / 2 / 4 / 8             J: AO per sample / of sample 0
       Y: perspective / orthographic     G: normals from depth / G-buffer
       P: screenshot (PNG)               H: this help           Esc: quit",
@@ -108,13 +109,15 @@ pub enum Action {
     ToggleNormals,
     /// Perspective / orthographic, keeping what the view shows.
     ToggleOrtho,
-    ToggleOverlay,
+    TogglePanel,
+    ToggleSplit,
+    ToggleLens,
     Quit,
 }
 
 /// Switches to `mode`; a diff then compares with the mode it compared with before, unless
 /// that is `mode` itself.
-fn set_mode(s: &mut FrameSettings, mode: Mode) {
+pub fn set_mode(s: &mut FrameSettings, mode: Mode) {
     s.mode = mode;
     if s.against == mode {
         s.against = mode.default_against();
@@ -165,7 +168,9 @@ pub fn apply_key(code: KeyCode, s: &mut FrameSettings) -> Action {
         KeyCode::KeyY => return Action::ToggleOrtho,
         KeyCode::KeyP => return Action::Screenshot,
         KeyCode::KeyH => return Action::Help,
-        KeyCode::KeyO => return Action::ToggleOverlay,
+        KeyCode::KeyO => return Action::TogglePanel,
+        KeyCode::KeyX => return Action::ToggleSplit,
+        KeyCode::KeyL => return Action::ToggleLens,
         KeyCode::Escape => return Action::Quit,
         _ => {}
     }

@@ -1,11 +1,12 @@
 //! The windowed viewer: winit's application handler, a swapchain that the last pass of
 //! the frame writes directly, two frames in flight (each with its command buffer,
-//! semaphore, fence and timestamp pool), live mode switching and on-screen GPU times.
+//! semaphore, fence and timestamp pool), a control panel with live GPU times drawn over
+//! the frame, and a split view of two modes computed in the same frame.
 
 pub mod controls;
-pub mod overlay;
+pub mod panel;
+pub mod timing;
 
-use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
@@ -21,14 +22,17 @@ use winit::window::{Window, WindowId};
 use crate::cli::ViewArgs;
 use crate::error::{Error, Result};
 use crate::scene::Scene;
-use crate::ssao::{FrameSettings, Renderer, RendererOptions};
+use crate::ssao::{FrameSettings, Renderer, RendererOptions, Split};
 use crate::vk::commands::{CommandPool, FrameSlot, Semaphore};
 use crate::vk::record::Recorder;
 use crate::vk::swapchain::{Surface, Swapchain};
 use crate::vk::sync::State;
-use crate::vk::timer::{GpuTimer, ScopeTime};
+use crate::vk::timer::GpuTimer;
+use crate::vk::ui::UiFrame;
 use crate::vk::{readback, Buffer, Gpu, Image};
 use controls::{Action, FlyCamera};
+use panel::{Model, Panel, Request, SplitState};
+use timing::TimedFrame;
 
 const FRAMES_IN_FLIGHT: usize = 2;
 
@@ -51,10 +55,14 @@ pub fn run(gpu: &Arc<Gpu>, event_loop: EventLoop<()>, scene: Scene, args: &ViewA
     if matches!(args.frame.show, crate::ssao::Show::Depth | crate::ssao::Show::Normals) {
         return Err(Error::InvalidParameter("the viewer shows --show ao, composite or diff (depth and normals are render-only)".into()));
     }
+    if !(0.0..=1.0).contains(&args.split) {
+        return Err(Error::InvalidParameter(format!("--split {} is out of range: allowed 0 to 1", args.split)));
+    }
     let camera = args.scene.camera(&scene)?;
     let settings = args.frame.settings(params, camera);
     println!("{}", controls::help());
-    let mut app = App { gpu, scene, args, options: *options, settings, window: None, error: None, frames: 0 };
+    let split = SplitState { on: !args.no_split, at: args.split, lens: args.lens };
+    let mut app = App { gpu, scene, args, options: *options, settings, split, window: None, error: None, frames: 0 };
     event_loop.set_control_flow(ControlFlow::Poll);
     event_loop.run_app(&mut app).map_err(|e| Error::Window(format!("the event loop failed: {e}")))?;
     match app.error {
@@ -69,6 +77,7 @@ struct App<'a> {
     args: &'a ViewArgs,
     options: RendererOptions,
     settings: FrameSettings,
+    split: SplitState,
     window: Option<WindowState>,
     error: Option<Error>,
     /// Iterations of the loop, drawn or not (a minimised window draws nothing).
@@ -80,7 +89,8 @@ struct InFlight {
     slot: FrameSlot,
     timer: GpuTimer,
     acquired: Semaphore,
-    timed: bool,
+    /// What the frame in this slot computed, until its times are read.
+    timed: Option<TimedFrame>,
     /// A copy of the swapchain image this frame, when a screenshot was asked for.
     screenshot: Option<(Buffer, vk::Extent2D, vk::Format, PathBuf)>,
 }
@@ -100,7 +110,7 @@ struct WindowState {
     /// The frames' command buffers: the window's own, so that a new renderer (a reloaded
     /// scene) leaves them be.
     _pool: CommandPool,
-    overlay: overlay::Overlay,
+    panel: Panel,
     renderer: Renderer,
     swapchain: Option<Swapchain>,
     surface: Surface,
@@ -108,12 +118,13 @@ struct WindowState {
     fly: FlyCamera,
     needs_recreate: bool,
     frame_index: usize,
-    smoothed: BTreeMap<String, f64>,
-    last_scopes: Vec<ScopeTime>,
-    show_overlay: bool,
+    /// Texture changes of panel frames that were laid out but not drawn (minimised).
+    pending_textures: egui::TexturesDelta,
     screenshot_requested: Option<PathBuf>,
     last_tick: Instant,
     cursor: Option<(f64, f64)>,
+    /// The split view's divider follows the mouse.
+    dragging_divider: bool,
 }
 
 impl ApplicationHandler for App<'_> {
@@ -132,47 +143,51 @@ impl ApplicationHandler for App<'_> {
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
         let Some(w) = self.window.as_mut() else { return };
+        let used = w.panel.on_event(&w.window, &event);
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
-            WindowEvent::Resized(_) => w.needs_recreate = true,
-            WindowEvent::KeyboardInput { event, .. } => {
+            WindowEvent::Resized(_) | WindowEvent::ScaleFactorChanged { .. } => w.needs_recreate = true,
+            WindowEvent::DroppedFile(path) => self.load_scene(&path),
+            WindowEvent::KeyboardInput { event, .. } if !used => {
                 let PhysicalKey::Code(code) = event.physical_key else { return };
                 let pressed = event.state == ElementState::Pressed;
                 w.fly.key(code, pressed);
                 if pressed && !event.repeat {
                     let action = controls::apply_key(code, &mut self.settings);
-                    if let Err(e) = w.renderer.check_backend(self.settings.backend) {
-                        println!("{e}");
-                        self.settings.backend = crate::ssao::Backend::Raster;
-                    }
-                    let rebuilt = match action {
-                        Action::NextMsaa => Some(RendererOptions { samples: next_msaa(self.options.samples), ..self.options }),
-                        Action::ToggleNormals => Some(RendererOptions { normals: other_normals(self.options.normals), ..self.options }),
+                    let request = match action {
+                        Action::NextMsaa => Some(Request::Msaa(next_msaa(self.options.samples))),
+                        Action::ToggleNormals => Some(Request::Normals(other_normals(self.options.normals))),
+                        Action::ToggleOrtho => Some(Request::ToggleOrtho),
                         _ => None,
                     };
-                    if let Some(options) = rebuilt {
-                        // A device without the sample count keeps the renderer it has.
-                        match w.rebuild(&self.scene, &options) {
-                            Ok(()) => self.options = options,
-                            Err(e) => println!("{e}"),
-                        }
-                    }
                     match action {
-                        Action::ToggleOrtho => w.fly.camera = toggle_ortho(w.fly.camera, &self.scene),
-                        Action::NextMsaa | Action::ToggleNormals => {}
                         Action::Quit => event_loop.exit(),
                         Action::Help => println!("{}", controls::help()),
-                        Action::ToggleOverlay => w.show_overlay = !w.show_overlay,
+                        Action::TogglePanel => w.panel.visible = !w.panel.visible,
+                        Action::ToggleSplit => self.split.on = !self.split.on,
+                        Action::ToggleLens => self.split.lens = !self.split.lens,
                         Action::Screenshot => w.screenshot_requested = Some(PathBuf::from(format!("screenshot-{}.png", self.frames))),
-                        Action::None => {}
+                        _ => {}
                     }
+                    self.apply(request.into_iter().collect());
                 }
             }
             WindowEvent::MouseInput { state, button: MouseButton::Left | MouseButton::Right, .. } => {
-                w.fly.looking = state == ElementState::Pressed;
+                let pressed = state == ElementState::Pressed;
+                let width = w.window.inner_size().width as f64;
+                let on_divider = self.split.on && w.cursor.is_some_and(|(x, _)| (x - f64::from(self.split.at) * width).abs() < 8.0);
+                if !pressed {
+                    (w.fly.looking, w.dragging_divider) = (false, false);
+                } else if !w.panel.has_pointer() {
+                    w.dragging_divider = on_divider;
+                    w.fly.looking = !on_divider;
+                }
             }
             WindowEvent::CursorMoved { position, .. } => {
-                if let Some((x, y)) = w.cursor {
+                if w.dragging_divider {
+                    let width = w.window.inner_size().width.max(1) as f64;
+                    self.split.at = (position.x / width).clamp(0.0, 1.0) as f32;
+                } else if let Some((x, y)) = w.cursor {
                     w.fly.mouse_moved(position.x - x, position.y - y);
                 }
                 w.cursor = Some((position.x, position.y));
@@ -201,7 +216,9 @@ impl ApplicationHandler for App<'_> {
             if let Some(path) = self.args.screenshot.clone() {
                 // One more frame, captured, so the PNG is the final picture.
                 w.screenshot_requested = Some(path);
-                let result = w.draw(&self.settings, self.args).and_then(|_| w.finish_all());
+                let (ui, _) = w.layout_panel(&mut self.settings, &mut self.split, (&self.scene, &self.options));
+                let settings = w.frame_settings(&self.settings, self.split);
+                let result = w.draw(&settings, self.args, ui).and_then(|_| w.finish_all());
                 if let Err(e) = result {
                     self.error.get_or_insert(e);
                 }
@@ -229,7 +246,7 @@ impl App<'_> {
         let renderer = Renderer::with_options(self.gpu, &self.scene, extent.width, extent.height, &options)?;
         renderer.check_backend(self.settings.backend)?;
         let pool = CommandPool::new(self.gpu)?;
-        let overlay = overlay::Overlay::new(self.gpu, &pool, format, FRAMES_IN_FLIGHT)?;
+        let panel = Panel::new(self.gpu, &window, format, FRAMES_IN_FLIGHT, !self.args.no_panel)?;
         let mut in_flight = Vec::new();
         for _ in 0..FRAMES_IN_FLIGHT {
             let acquired = Semaphore::new(self.gpu)?;
@@ -237,14 +254,14 @@ impl App<'_> {
                 slot: FrameSlot::new(&pool)?,
                 timer: GpuTimer::new(self.gpu, 128)?,
                 acquired,
-                timed: false,
+                timed: None,
                 screenshot: None,
             });
         }
         Ok(WindowState {
             in_flight,
             _pool: pool,
-            overlay,
+            panel,
             renderer,
             swapchain,
             surface,
@@ -252,12 +269,11 @@ impl App<'_> {
             window,
             needs_recreate: false,
             frame_index: 0,
-            smoothed: BTreeMap::new(),
-            last_scopes: Vec::new(),
-            show_overlay: !self.args.no_overlay,
+            pending_textures: egui::TexturesDelta::default(),
             screenshot_requested: None,
             last_tick: Instant::now(),
             cursor: None,
+            dragging_divider: false,
         })
     }
 
@@ -271,12 +287,86 @@ impl App<'_> {
         if let (true, Some(n)) = (args.exercise, args.frames) {
             exercise(&w.window, frames, n);
         }
+        if let (true, Some(n)) = (args.exercise_panel, args.frames) {
+            exercise_panel(&mut w.panel, frames, n);
+        }
+        if let (Some(path), 1) = (&args.drop, frames) {
+            self.load_scene(path);
+        }
+        let Some(w) = self.window.as_mut() else { return Ok(()) };
         let now = Instant::now();
         let dt = (now - w.last_tick).as_secs_f32().min(0.1);
         w.last_tick = now;
         w.fly.update(dt);
         self.settings.camera = w.fly.camera;
-        w.draw(&self.settings, args)
+        let (ui, requests) = w.layout_panel(&mut self.settings, &mut self.split, (&self.scene, &self.options));
+        self.apply(requests);
+        let Some(w) = self.window.as_mut() else { return Ok(()) };
+        let settings = w.frame_settings(&self.settings, self.split);
+        w.draw(&settings, args, ui)?;
+        if args.soak {
+            self.soak_report();
+        }
+        Ok(())
+    }
+
+    /// Carries out what the panel or a key asked for beyond the frame settings; a failure
+    /// (a sample count the device lacks) shows in the panel and changes nothing.
+    fn apply(&mut self, requests: Vec<Request>) {
+        let Some(w) = self.window.as_mut() else { return };
+        for request in requests {
+            let options = match request {
+                Request::Msaa(samples) => RendererOptions { samples, ..self.options },
+                Request::Normals(normals) => RendererOptions { normals, ..self.options },
+                Request::ToggleOrtho => {
+                    w.fly.camera = toggle_ortho(w.fly.camera, &self.scene);
+                    continue;
+                }
+                Request::Measure => {
+                    w.panel.measurement = match w.measure(&self.settings) {
+                        Ok(lines) => lines,
+                        Err(e) => vec![format!("measurement failed: {e}")],
+                    };
+                    continue;
+                }
+            };
+            match w.rebuild(&self.scene, &options) {
+                Ok(()) => {
+                    self.options = options;
+                    w.panel.message = None;
+                }
+                Err(e) => {
+                    println!("{e}");
+                    w.panel.message = Some(e.to_string());
+                }
+            }
+        }
+        if let Err(e) = w.renderer.check_backend(self.settings.backend) {
+            w.panel.message = Some(e.to_string());
+            self.settings.backend = crate::ssao::Backend::Raster;
+        }
+    }
+
+    /// A scene dropped on the window: loaded and shown from its own camera, or the reason
+    /// it was not, in the panel (the window stays open either way).
+    fn load_scene(&mut self, path: &std::path::Path) {
+        let Some(w) = self.window.as_mut() else { return };
+        let loaded = self.args.scene.load_path(path).and_then(|scene| {
+            w.rebuild(&scene, &self.options)?;
+            Ok(scene)
+        });
+        match loaded {
+            Ok(scene) => {
+                w.fly = FlyCamera::new(scene.default_camera(), scene.radius());
+                self.scene = scene;
+                w.panel.message = None;
+                println!("loaded {}", path.display());
+            }
+            Err(e) => {
+                println!("{e}");
+                w.panel.message = Some(e.to_string());
+            }
+        }
     }
 }
 
@@ -288,11 +378,15 @@ impl App<'_> {
         let Some(w) = self.window.as_mut() else { return Ok(()) };
         if frame % 7 == 3 {
             let (bw, bh) = self.args.size;
-            let size = if frame / 7 % 2 == 0 { (bw * 3 / 4, bh * 3 / 4) } else { (bw, bh) };
+            let size = if (frame / 7).is_multiple_of(2) { (bw * 3 / 4, bh * 3 / 4) } else { (bw, bh) };
             let _ = w.window.request_inner_size(winit::dpi::PhysicalSize::new(size.0.max(1), size.1.max(1)));
         }
         if frame % 13 == 5 {
             controls::apply_key(winit::keyboard::KeyCode::KeyM, &mut self.settings);
+        }
+        if frame % 17 == 8 {
+            self.split.on = !self.split.on;
+            self.split.lens = frame % 34 == 8;
         }
         if frame % 29 == 11 && w.renderer.check_backend(crate::ssao::Backend::FusedCompute).is_ok() {
             controls::apply_key(winit::keyboard::KeyCode::KeyC, &mut self.settings);
@@ -301,8 +395,15 @@ impl App<'_> {
             self.scene = self.args.scene.load()?;
             w.rebuild(&self.scene, &self.options)?;
         }
+        Ok(())
+    }
+
+    /// The soak's line of what the process holds: every 500 frames (and the last), once
+    /// the frame is drawn, so that what the first frame creates counts from the start.
+    fn soak_report(&self) {
+        let frame = self.frames;
         let last = self.args.frames.is_some_and(|n| frame + 1 == n);
-        if frame % 500 == 0 || last {
+        if frame.is_multiple_of(500) || last {
             let resident = crate::vk::live::resident_kib();
             let allocations = self.gpu.allocator().generate_report().allocations.len();
             println!(
@@ -310,7 +411,6 @@ impl App<'_> {
                 crate::vk::live::count()
             );
         }
-        Ok(())
     }
 }
 
@@ -333,6 +433,32 @@ fn toggle_ortho(camera: crate::scene::Camera, scene: &Scene) -> crate::scene::Ca
     match camera.ortho {
         Some(_) => crate::scene::Camera { ortho: None, ..camera },
         None => camera.orthographic_at((scene.centre() - camera.eye).dot(camera.forward)),
+    }
+}
+
+/// The scripted panel test: at a quarter of the run the pointer drags the radius slider
+/// past its right end (through egui's input, as a user's mouse would); at half the run
+/// the panel hides, so the last frame is the AO alone.
+fn exercise_panel(panel: &mut Panel, frame: u64, total: u64) {
+    let Some(slider) = panel.radius_slider else { return };
+    let start = total / 4;
+    let button = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::default(),
+    };
+    let grab = egui::pos2(slider.left() + slider.width() * 0.25, slider.center().y);
+    let past_end = egui::pos2(slider.right() + 200.0, slider.center().y);
+    if frame == start {
+        panel.inject(egui::Event::PointerMoved(grab));
+        panel.inject(button(grab, true));
+    } else if frame == start + 1 {
+        panel.inject(egui::Event::PointerMoved(past_end));
+    } else if frame == start + 2 {
+        panel.inject(button(past_end, false));
+    } else if frame == total / 2 {
+        panel.visible = false;
     }
 }
 
@@ -373,42 +499,107 @@ impl WindowState {
         Ok(())
     }
 
-    fn draw(&mut self, settings: &FrameSettings, args: &ViewArgs) -> Result<()> {
+    /// Lays the panel out over the current settings (which it may change).
+    fn layout_panel(
+        &mut self,
+        settings: &mut FrameSettings,
+        split: &mut SplitState,
+        (scene, options): (&Scene, &RendererOptions),
+    ) -> (UiFrame, Vec<Request>) {
+        let choice = &self.renderer.gpu.choice;
+        let model = Model {
+            settings,
+            split,
+            samples: options.samples,
+            normals: options.normals,
+            ortho: self.fly.camera.ortho.is_some(),
+            size: (self.renderer.width(), self.renderer.height()),
+            device: format!("{} ({})", choice.name, choice.driver),
+            scene: scene.path.file_name().map_or_else(|| scene.path.display().to_string(), |n| n.to_string_lossy().into_owned()),
+            triangles: scene.triangle_count(),
+        };
+        self.panel.run(&self.window, model)
+    }
+
+    /// The frame's settings with the split view's divider and magnifier in pixels.
+    fn frame_settings(&self, settings: &FrameSettings, split: SplitState) -> FrameSettings {
+        let width = self.renderer.width();
+        let divider = ((split.at * width as f32) as u32).min(width.saturating_sub(1));
+        let centre = (width / 2, self.renderer.height() / 2);
+        let cursor = self.cursor.map_or(centre, |(x, y)| (x.max(0.0) as u32, y.max(0.0) as u32));
+        let lens = split.lens.then_some(cursor);
+        FrameSettings { split: split.on.then_some(Split { divider, lens }), ..settings.clone() }
+    }
+
+    /// The benchmark's measurement of the current view: both modes of the panel, alternating.
+    fn measure(&mut self, settings: &FrameSettings) -> Result<Vec<String>> {
+        self.finish_all()?;
+        let variants = [(settings.backend, settings.mode, settings.msaa_ao), (settings.backend, settings.against, settings.msaa_ao)];
+        let plan = crate::bench::Plan { warmup: 10, frames: 60, detail: false };
+        let results = crate::bench::measure_variants(&self.renderer, &settings.params, settings.camera, &variants, plan)?;
+        let mut lines =
+            vec![format!("{}x{}, {}, medians (p95) in ms:", self.renderer.width(), self.renderer.height(), settings.backend.name())];
+        for r in &results {
+            let (stage, pipeline) = (&r.ao_stage, &r.ao_pipeline);
+            lines.push(format!("{:<17}AO stage {:.3} ({:.3})", r.mode.name(), stage.median_ms, stage.p95_ms));
+            lines.push(format!("{:<17}pipeline {:.3} ({:.3})", "", pipeline.median_ms, pipeline.p95_ms));
+        }
+        let find = |m| results.iter().find(|r| r.mode == m);
+        if let (Some(a), Some(b)) = (find(settings.against), find(settings.mode)) {
+            if settings.mode != settings.against {
+                let ratio = |x: f64, y: f64| if y > 0.0 { x / y } else { f64::NAN };
+                lines.push(format!(
+                    "{} / {}: AO stage {:.2}x, pipeline {:.2}x",
+                    a.mode.name(),
+                    b.mode.name(),
+                    ratio(a.ao_stage.median_ms, b.ao_stage.median_ms),
+                    ratio(a.ao_pipeline.median_ms, b.ao_pipeline.median_ms)
+                ));
+            }
+        }
+        for line in &lines {
+            println!("{line}");
+        }
+        Ok(lines)
+    }
+
+    fn draw(&mut self, settings: &FrameSettings, args: &ViewArgs, mut ui: UiFrame) -> Result<()> {
+        // Texture changes of frames not drawn are applied with the next one drawn.
+        let mut textures = std::mem::take(&mut self.pending_textures);
+        textures.append(std::mem::take(&mut ui.textures));
+        ui.textures = textures;
         let size = self.window.inner_size();
         if size.width == 0 || size.height == 0 {
+            self.pending_textures = ui.textures;
             return Ok(()); // minimised: nothing to draw, nothing to recreate yet
         }
         if self.needs_recreate || self.swapchain.is_none() {
             self.recreate(args)?;
         }
-        let Some(swapchain) = self.swapchain.as_ref() else { return Ok(()) };
+        let Some(swapchain) = self.swapchain.as_ref() else {
+            self.pending_textures = ui.textures;
+            return Ok(());
+        };
         let k = self.frame_index % FRAMES_IN_FLIGHT;
         let f = &mut self.in_flight[k];
         let cmd = f.slot.begin()?;
         // This slot's previous frame has finished: its timings and screenshot are final.
-        if f.timed {
-            self.last_scopes = f.timer.results()?;
-            for s in &self.last_scopes {
-                let e = self.smoothed.entry(s.name.clone()).or_insert(s.ms);
-                *e += (s.ms - *e) * 0.1;
-            }
-            f.timed = false;
+        if let Some(timed) = f.timed.take() {
+            let scopes = f.timer.results()?;
+            self.panel.timing.push(self.panel.now_s(), timed, &scopes);
         }
         save_screenshot(f)?;
         let Some((index, suboptimal)) = swapchain.acquire(f.acquired.raw)? else {
+            self.pending_textures = ui.textures;
             self.needs_recreate = true;
             return Ok(());
         };
         let target = &swapchain.images[index as usize];
         self.renderer.record_to(cmd, settings, Some(&mut f.timer), target)?;
-        f.timed = true;
-        let mut rec = Recorder::new(&self.renderer.gpu, cmd, None);
-        if self.show_overlay {
-            let lines = overlay_text(settings, &self.renderer, &self.last_scopes, &self.smoothed);
-            self.overlay.set_text(k, &lines);
-            let scale = if target.desc.width >= 1600 { 2 } else { 1 };
-            self.overlay.record(&mut rec, k, target, scale);
-        }
+        let compared = settings.split.is_some() || settings.show == crate::ssao::Show::Diff;
+        f.timed = Some(TimedFrame { mode: settings.mode, against: settings.against, compared });
+        let mut rec = Recorder::new(&self.renderer.gpu, cmd, Some(&mut f.timer));
+        self.panel.record(&mut rec, k, target, ui)?;
         if let Some(path) = self.screenshot_requested.take() {
             f.screenshot = Some(copy_for_screenshot(&mut rec, target, path)?);
         }
@@ -425,8 +616,8 @@ impl WindowState {
             self.needs_recreate = true;
         }
         self.frame_index += 1;
-        if self.frame_index % 15 == 0 {
-            let total = self.smoothed.get("frame").copied().unwrap_or(0.0);
+        if self.frame_index.is_multiple_of(15) {
+            let total = self.panel.timing.smoothed.iter().find(|(n, _)| n == crate::vk::timer::FRAME).map_or(0.0, |(_, ms)| *ms);
             let (mode, backend) = (settings.mode.name(), settings.backend.name());
             self.window.set_title(&format!("deinterleaved-ssao: {mode} ({backend}) {:?}, GPU frame {total:.3} ms", settings.show));
         }
@@ -459,35 +650,4 @@ fn save_screenshot(f: &mut InFlight) -> Result<()> {
     crate::output::save_png(&img, &path)?;
     println!("wrote {}", path.display());
     Ok(())
-}
-
-fn overlay_text(s: &FrameSettings, r: &Renderer, scopes: &[ScopeTime], smoothed: &BTreeMap<String, f64>) -> Vec<String> {
-    let on = |b: bool| if b { "on" } else { "off" };
-    let p = &s.params;
-    let mut lines = vec![
-        format!(" {} | {} | view {:?} | blur {} | randomize {} ", s.mode.name(), s.backend.name(), s.show, on(p.blur), on(p.randomize)),
-        format!(
-            " radius {:.2} m | bias {:.2} | power {:.1} | {}x{} | {} ",
-            p.radius,
-            p.bias,
-            p.power,
-            r.width(),
-            r.height(),
-            r.gpu.choice.name
-        ),
-        format!(
-            " {} | MSAA {}x{} | normals from {} ",
-            if s.camera.ortho.is_some() { "orthographic" } else { "perspective" },
-            r.samples(),
-            if r.samples() > 1 { format!(", AO {}", s.msaa_ao.name()) } else { String::new() },
-            r.options().normals.name()
-        ),
-        " GPU ms (smoothed)".to_string(),
-    ];
-    for scope in scopes.iter().filter(|sc| sc.depth <= 1) {
-        let ms = smoothed.get(&scope.name).copied().unwrap_or(scope.ms);
-        lines.push(format!("   {:<18}{:>8.3} ", scope.name, ms));
-    }
-    lines.push(" H: help ".to_string());
-    lines
 }

@@ -363,6 +363,12 @@ impl Gpu {
         }))
     }
 
+    /// The allocator, for a library that allocates through it too (the viewer's panel); its
+    /// allocations must be freed before this `Gpu` goes.
+    pub fn shared_allocator(&self) -> Arc<Mutex<Allocator>> {
+        Arc::clone(&self.allocator)
+    }
+
     pub fn allocator(&self) -> MutexGuard<'_, Allocator> {
         // A poisoned lock only means another thread panicked mid-allocation; the
         // allocator's own state is still consistent, so keep going.

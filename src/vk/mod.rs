@@ -15,6 +15,7 @@ pub mod shader;
 pub mod swapchain;
 pub mod sync;
 pub mod timer;
+pub mod ui;
 pub mod upload;
 
 pub use context::{DeviceChoice, Gpu, GpuOptions, Requirements};

@@ -64,15 +64,12 @@ fn member<P: Program>(shader: &'static Shader) -> Result<()> {
 /// A full-screen triangle over its colour attachments.
 struct Fullscreen {
     pipeline: Pipeline,
-    /// Keep what the attachments hold (a blending pass draws over it).
-    contents: Contents,
     layered: bool,
 }
 
 impl Fullscreen {
     fn new(gpu: &Arc<Gpu>, desc: &FullscreenDesc) -> Result<Fullscreen> {
-        let contents = if desc.blend { Contents::Keep } else { Contents::Discard };
-        Ok(Fullscreen { pipeline: Pipeline::fullscreen(gpu, desc)?, contents, layered: desc.layered })
+        Ok(Fullscreen { pipeline: Pipeline::fullscreen(gpu, desc)?, layered: desc.layered })
     }
 
     fn prepare(&self, rec: &mut Recorder, uses: &[Use], outputs: &[Output]) -> Bound {
@@ -80,12 +77,12 @@ impl Fullscreen {
         let layers = outputs.first().map_or(1, |o| o.part.layer_count(o.image));
         assert!(self.layered || layers == 1, "{}: a draw of one triangle into {layers} layers", self.pipeline.shader.name);
         let descriptors = rec.declare(ShaderStage::Fragment, uses);
-        let attachments = rec.declare_attachments(outputs, self.contents);
+        // Every texel is written by the full-screen triangle: what the attachments held goes.
+        let attachments = rec.declare_attachments(outputs, Contents::Discard);
         Bound { descriptors, attachments, extent: extent_of(outputs), layers, units: Units::Raster }
     }
 
     fn draw(&self, rec: &Recorder, bound: &Bound, push: &[u8]) {
-        let load = if self.contents == Contents::Keep { vk::AttachmentLoadOp::LOAD } else { vk::AttachmentLoadOp::DONT_CARE };
         let colors: Vec<_> = bound
             .attachments
             .iter()
@@ -93,8 +90,7 @@ impl Fullscreen {
                 vk::RenderingAttachmentInfo::default()
                     .image_view(view)
                     .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-                    // Every texel is written by the full-screen triangle, unless it blends.
-                    .load_op(load)
+                    .load_op(vk::AttachmentLoadOp::DONT_CARE)
                     .store_op(vk::AttachmentStoreOp::STORE)
             })
             .collect();
@@ -228,7 +224,6 @@ impl<P: TwinProgram> TwinPass<P> {
             &FullscreenDesc {
                 fragment: P::FRAGMENT,
                 color_formats: &[desc.format],
-                blend: false,
                 samples: vk::SampleCountFlags::TYPE_1,
                 constants: desc.constants,
                 sampler: desc.sampler,

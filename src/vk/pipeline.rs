@@ -41,8 +41,6 @@ pub struct Pipeline {
 pub struct FullscreenDesc<'a> {
     pub fragment: &'static Shader,
     pub color_formats: &'a [vk::Format],
-    /// Alpha-blend over what the attachment holds (text overlays) instead of replacing it.
-    pub blend: bool,
     pub samples: vk::SampleCountFlags,
     pub constants: Constants<'a>,
     /// The immutable sampler of every sampled binding (None: the shader samples nothing).
@@ -95,18 +93,6 @@ impl Pipeline {
         }
         let mut p = Pipeline::with_layout(gpu, shader, vk::ShaderStageFlags::FRAGMENT, vk::PipelineBindPoint::GRAPHICS, desc.sampler)?;
         let attachment = vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA);
-        let attachment = if desc.blend {
-            attachment
-                .blend_enable(true)
-                .src_color_blend_factor(vk::BlendFactor::SRC_ALPHA)
-                .dst_color_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
-                .color_blend_op(vk::BlendOp::ADD)
-                .src_alpha_blend_factor(vk::BlendFactor::ZERO)
-                .dst_alpha_blend_factor(vk::BlendFactor::ONE)
-                .alpha_blend_op(vk::BlendOp::ADD)
-        } else {
-            attachment
-        };
         let blend = vec![attachment; desc.color_formats.len()];
         // The two vertex shaders of every full-screen pass: part of this machinery.
         let vertex = if desc.layered { &crate::shaders::layered_vert::SHADER } else { &crate::shaders::fullscreen_vert::SHADER };

@@ -17,14 +17,26 @@ int g_sample;
 float view_z_at(ivec2 px) { return texelFetch(view_z_tex, ivec3(px, g_sample), 0).r; }
 #include "normals.glsl"
 
+// The split view's magnifier: two LENS_HALF x LENS_HALF halves side by side, each the
+// LENS_HALF / LENS_ZOOM pixels around the lens centre at LENS_ZOOM x, the frame's mode left,
+// the compared one right, so that both modes' texels under the cursor show at once.
+// A pipeline of its own: the plain composite carries none of it.
+layout(constant_id = 6) const bool SPLIT_VIEW = false;
+const int LENS_ZOOM = 8;
+const int LENS_HALF = 160;
+const vec4 DIVIDER = vec4(1.0, 0.85, 0.2, 1.0);
+
 // The AO of the current sample (with --msaa-ao sample0, sample 0's for every sample).
 float final_ao(sampler2DArray tex, ivec2 px) {
     int s = (pc.flags & FLAG_AO_SAMPLE0) != 0 ? 0 : g_sample;
     return pow(texelFetch(tex, ivec3(px, s), 0).r, pc.power);
 }
 
-vec4 sample_color(ivec2 px) {
-    float ao = final_ao(ao_a_tex, px);
+// AO of the frame's mode, or of the compared one where the split view shows it.
+float shown_ao(ivec2 px, bool compared) { return compared ? final_ao(ao_b_tex, px) : final_ao(ao_a_tex, px); }
+
+vec4 sample_color(ivec2 px, bool compared) {
+    float ao = shown_ao(px, compared);
     if (pc.mode == SHOW_DIFF) {
         float d = min(abs(ao - final_ao(ao_b_tex, px)) * DIFF_SCALE, 1.0);
         return vec4(d, d, d, 1.0);
@@ -43,8 +55,27 @@ vec4 sample_color(ivec2 px) {
     return vec4(ao, ao, ao, 1.0);
 }
 
-vec4 composite(ivec2 px) {
+vec4 resolve(ivec2 px, bool compared) {
     vec4 sum = vec4(0.0);
-    for (g_sample = 0; g_sample < pc.samples; ++g_sample) sum += sample_color(px);
+    for (g_sample = 0; g_sample < pc.samples; ++g_sample) sum += sample_color(px, compared);
     return sum / float(pc.samples);
+}
+
+vec4 composite(ivec2 px) {
+    if (!SPLIT_VIEW || pc.split_x < 0 || pc.mode == SHOW_DIFF) return resolve(px, false);
+    if (pc.lens.x >= 0) {
+        // The lens sits above and right of the cursor, kept inside the image.
+        ivec2 size = ivec2(2 * LENS_HALF, LENS_HALF);
+        ivec2 origin = clamp(pc.lens + ivec2(16, -16 - LENS_HALF), ivec2(0), ivec2(pc.full_size) - size);
+        ivec2 q = px - origin;
+        if (all(greaterThanEqual(q, ivec2(-2))) && all(lessThan(q, size + 2))) {
+            if (any(lessThan(q, ivec2(0))) || any(greaterThanEqual(q, size)) || abs(q.x - LENS_HALF) < 1) return DIVIDER;
+            bool right = q.x >= LENS_HALF;
+            ivec2 offset = ivec2(right ? q.x - LENS_HALF : q.x, q.y) / LENS_ZOOM - LENS_HALF / (2 * LENS_ZOOM);
+            ivec2 src = clamp(pc.lens + offset, ivec2(0), ivec2(pc.full_size) - 1);
+            return resolve(src, right);
+        }
+    }
+    if (px.x == pc.split_x) return DIVIDER;
+    return resolve(px, px.x > pc.split_x);
 }

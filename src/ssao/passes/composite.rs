@@ -1,6 +1,7 @@
 //! The last pass: power, then AO only, AO times shading, or two modes' difference, into the
 //! output image (offscreen, or a swapchain image), each MSAA sample's and then their
-//! average: the resolve.
+//! average: the resolve. The viewer's split view (two modes side by side, a magnifier) is
+//! a pipeline of its own, so the plain composite costs what it did without it.
 
 use ash::vk;
 
@@ -8,16 +9,20 @@ use super::Builder;
 use crate::error::Result;
 use crate::shaders::composite;
 use crate::ssao::interleave;
-use crate::ssao::params::{PassConstants, Show};
+use crate::ssao::params::{PassConstants, Show, SPLIT_VIEW_CONSTANT_ID};
 use crate::vk::pass::{TwinPass, Units};
 use crate::vk::record::Recorder;
 use crate::vk::shader::{Output, Read};
 
-pub struct CompositePass(TwinPass<composite::Program>);
+pub struct CompositePass {
+    plain: TwinPass<composite::Program>,
+    split: TwinPass<composite::Program>,
+}
 
 impl CompositePass {
     pub fn new(b: &Builder, output_format: vk::Format) -> Result<Self> {
-        Ok(Self(b.twin(output_format, &interleave::jitter_constants())?))
+        let [jitter] = interleave::jitter_constants();
+        Ok(Self { plain: b.twin(output_format, &[jitter])?, split: b.twin(output_format, &[jitter, (SPLIT_VIEW_CONSTANT_ID, 1)])? })
     }
 
     /// Every input has a layer per sample; `ao_b` (the compared mode's result) is read only
@@ -32,6 +37,7 @@ impl CompositePass {
         c: &PassConstants,
     ) {
         let inputs = composite::Inputs { ao_a_tex: ao_a, ao_b_tex: ao_b.unwrap_or(ao_a), view_z_tex: view_z };
-        self.0.run(rec, units, inputs, out, bytemuck::bytes_of(&c.with_mode(show.shader_mode())));
+        let pass = if c.split_x >= 0 { &self.split } else { &self.plain };
+        pass.run(rec, units, inputs, out, bytemuck::bytes_of(&c.with_mode(show.shader_mode())));
     }
 }

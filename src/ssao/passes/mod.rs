@@ -82,7 +82,6 @@ impl Builder<'_> {
         FullscreenDesc {
             fragment,
             color_formats: formats,
-            blend: false,
             samples: vk::SampleCountFlags::TYPE_1,
             constants,
             sampler: Some(self.sampler),

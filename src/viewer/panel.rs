@@ -1,0 +1,318 @@
+//! The control panel (egui): every technique parameter with the original sample's ranges,
+//! the mode, backend, view and inputs, the device and scene, the per-pass GPU times as a
+//! rolling chart and as stacked bars per mode, and a button that runs the benchmark's
+//! measurement for the current view. It draws into the swapchain image after the frame,
+//! in a timer scope of its own.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use ash::vk;
+use egui_plot::{Bar, BarChart, Line, Plot};
+use winit::window::Window;
+
+use super::timing::{Timing, WINDOW_S};
+use crate::error::Result;
+use crate::ssao::params::{BIAS_RANGE, POWER_RANGE, SAMPLE_COUNTS, SHARPNESS_RANGE};
+use crate::ssao::{Backend, FrameSettings, Mode, MsaaAo, Normals, Show};
+use crate::vk::record::Recorder;
+use crate::vk::ui::{EguiPass, UiFrame};
+use crate::vk::{Gpu, Image};
+
+pub const PANEL_SCOPE: &str = "panel";
+
+/// The original sample's radius slider: 0 to 3 m (our lower bound keeps the radius positive).
+const RADIUS_SLIDER: (f32, f32) = (crate::ssao::params::RADIUS_RANGE.0, 3.0);
+/// The panel's width in points (it scales with the window's scale factor).
+const WIDTH: f32 = 320.0;
+
+/// The split view's state: the compared mode right of the divider, and the magnifier.
+#[derive(Clone, Copy, Debug)]
+pub struct SplitState {
+    pub on: bool,
+    /// The divider, as a fraction of the width.
+    pub at: f32,
+    pub lens: bool,
+}
+
+/// What the panel shows but does not own.
+pub struct Model<'a> {
+    pub settings: &'a mut FrameSettings,
+    pub split: &'a mut SplitState,
+    /// MSAA samples, normals and projection of the renderer as it is.
+    pub samples: u32,
+    pub normals: Normals,
+    pub ortho: bool,
+    pub size: (u32, u32),
+    pub device: String,
+    pub scene: String,
+    pub triangles: usize,
+}
+
+/// What the user asked for that needs more than a settings change.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Request {
+    Msaa(u32),
+    Normals(Normals),
+    ToggleOrtho,
+    Measure,
+}
+
+pub struct Panel {
+    ctx: egui::Context,
+    state: egui_winit::State,
+    pass: EguiPass,
+    pub visible: bool,
+    pub timing: Timing,
+    /// The last measurement, a line per mode and the ratio.
+    pub measurement: Vec<String>,
+    /// The last error (a scene that did not load, a device without a sample count).
+    pub message: Option<String>,
+    start: Instant,
+    /// Where the radius slider was drawn last, in points (for scripted input).
+    pub radius_slider: Option<egui::Rect>,
+}
+
+impl Panel {
+    pub fn new(gpu: &Arc<Gpu>, window: &Window, format: vk::Format, frames_in_flight: usize, visible: bool) -> Result<Panel> {
+        let ctx = egui::Context::default();
+        let max_side = gpu.properties.limits.max_image_dimension2_d as usize;
+        let state =
+            egui_winit::State::new(ctx.clone(), egui::ViewportId::ROOT, window, Some(window.scale_factor() as f32), None, Some(max_side));
+        Ok(Panel {
+            ctx,
+            state,
+            pass: EguiPass::new(gpu, format, frames_in_flight)?,
+            visible,
+            timing: Timing::default(),
+            measurement: Vec::new(),
+            message: None,
+            start: Instant::now(),
+            radius_slider: None,
+        })
+    }
+
+    /// Seconds since the panel was made (the chart's clock).
+    pub fn now_s(&self) -> f64 {
+        self.start.elapsed().as_secs_f64()
+    }
+
+    /// Gives egui the event; true where the panel used it (the viewer then ignores it).
+    pub fn on_event(&mut self, window: &Window, event: &winit::event::WindowEvent) -> bool {
+        let response = self.state.on_window_event(window, event);
+        self.visible && response.consumed
+    }
+
+    /// Whether the pointer is over the panel (a drag there is not a camera look).
+    pub fn has_pointer(&self) -> bool {
+        self.visible && (self.ctx.is_pointer_over_area() || self.ctx.is_using_pointer())
+    }
+
+    /// Input the viewer feeds in itself (a scripted test's pointer).
+    pub fn inject(&mut self, event: egui::Event) {
+        self.state.egui_input_mut().events.push(event);
+    }
+
+    /// Lays the panel out for this frame; what it asks of the viewer comes back.
+    pub fn run(&mut self, window: &Window, mut model: Model) -> (UiFrame, Vec<Request>) {
+        let input = self.state.take_egui_input(window);
+        let mut requests = Vec::new();
+        let now = self.now_s();
+        let mut slider = None;
+        let output = self.ctx.run(input, |ctx| {
+            if self.visible {
+                let view = View { timing: &self.timing, measurement: &self.measurement, message: self.message.as_deref(), now };
+                slider = Some(draw(ctx, &mut model, view, &mut requests));
+            }
+        });
+        self.radius_slider = slider;
+        self.state.handle_platform_output(window, output.platform_output);
+        let primitives = self.ctx.tessellate(output.shapes, output.pixels_per_point);
+        (UiFrame { primitives, textures: output.textures_delta, pixels_per_point: output.pixels_per_point }, requests)
+    }
+
+    /// Draws the laid-out panel over `target` in frame slot `slot`, timed as its own scope.
+    pub fn record(&mut self, rec: &mut Recorder, slot: usize, target: &Image, frame: UiFrame) -> Result<()> {
+        rec.scope(PANEL_SCOPE, |rec| self.pass.record(rec, slot, target, frame))
+    }
+}
+
+/// What the panel reads from itself while the model is borrowed.
+struct View<'a> {
+    timing: &'a Timing,
+    measurement: &'a [String],
+    message: Option<&'a str>,
+    now: f64,
+}
+
+/// A chooser of one of `options`, named by `name`.
+fn choose<T: PartialEq + Copy>(ui: &mut egui::Ui, label: &str, value: &mut T, options: &[T], name: impl Fn(T) -> String) -> bool {
+    let before = *value;
+    egui::ComboBox::from_label(label).selected_text(name(*value)).width(170.0).show_ui(ui, |ui| {
+        for &o in options {
+            ui.selectable_value(value, o, name(o));
+        }
+    });
+    *value != before
+}
+
+/// The whole panel; returns where the radius slider went.
+fn draw(ctx: &egui::Context, m: &mut Model, v: View, requests: &mut Vec<Request>) -> egui::Rect {
+    let mut radius_rect = egui::Rect::NOTHING;
+    egui::SidePanel::left("controls").exact_width(WIDTH).resizable(false).show(ctx, |ui| {
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            ui.heading("deinterleaved-ssao");
+            ui.label(format!("{} | {}x{}", m.device, m.size.0, m.size.1));
+            ui.label(format!("{}: {} triangles", m.scene, m.triangles));
+            if let Some(message) = v.message {
+                ui.colored_label(egui::Color32::from_rgb(255, 120, 100), message);
+            }
+            ui.separator();
+            let s = &mut *m.settings;
+            let mut mode = s.mode;
+            if choose(ui, "mode", &mut mode, &Mode::ALL, |x| x.name().to_string()) {
+                super::controls::set_mode(s, mode);
+            }
+            choose(ui, "compared with", &mut s.against, &Mode::ALL, |x| x.name().to_string());
+            let backends = [Backend::Raster, Backend::RasterLayered, Backend::FusedCompute, Backend::ComputePerPass];
+            choose(ui, "backend", &mut s.backend, &backends, |x| x.name().to_string());
+            choose(ui, "view", &mut s.show, &[Show::Ao, Show::Composite, Show::Diff], |x| format!("{x:?}").to_lowercase());
+            ui.horizontal(|ui| {
+                ui.checkbox(&mut m.split.on, "split view");
+                ui.add_enabled(m.split.on, egui::Checkbox::new(&mut m.split.lens, "magnifier 8x"));
+            });
+            if m.split.on {
+                ui.add(egui::Slider::new(&mut m.split.at, 0.0..=1.0).text("divider"));
+            }
+            ui.separator();
+            let p = &mut s.params;
+            radius_rect = ui.add(egui::Slider::new(&mut p.radius, RADIUS_SLIDER.0..=RADIUS_SLIDER.1).text("radius (m)")).rect;
+            ui.add(egui::Slider::new(&mut p.bias, BIAS_RANGE.0..=BIAS_RANGE.1).text("bias"));
+            ui.add(egui::Slider::new(&mut p.power, POWER_RANGE.0..=POWER_RANGE.1).text("power"));
+            ui.add(egui::Slider::new(&mut p.sharpness, SHARPNESS_RANGE.0..=SHARPNESS_RANGE.1).text("blur sharpness"));
+            ui.horizontal(|ui| {
+                ui.checkbox(&mut p.blur, "blur");
+                ui.checkbox(&mut p.randomize, "randomize");
+            });
+            ui.separator();
+            let mut samples = m.samples;
+            if choose(ui, "MSAA", &mut samples, &SAMPLE_COUNTS, |n| format!("{n}x")) {
+                requests.push(Request::Msaa(samples));
+            }
+            if m.samples > 1 {
+                choose(ui, "MSAA AO", &mut s.msaa_ao, &[MsaaAo::PerSample, MsaaAo::Sample0], |x| x.name().to_string());
+            }
+            let mut normals = m.normals;
+            if choose(ui, "normals", &mut normals, &[Normals::Depth, Normals::Gbuffer], |x| format!("from {}", x.name())) {
+                requests.push(Request::Normals(normals));
+            }
+            let mut ortho = m.ortho;
+            if ui.checkbox(&mut ortho, "orthographic").changed() {
+                requests.push(Request::ToggleOrtho);
+            }
+            ui.separator();
+            timing(ui, v.timing, v.now);
+            ui.separator();
+            if ui.button("Measure (10 + 60 frames of both modes)").clicked() {
+                requests.push(Request::Measure);
+            }
+            for line in v.measurement {
+                ui.monospace(line);
+            }
+            ui.separator();
+            ui.small("Keys work too (H prints them); O hides the panel; drop a .gltf or .glb on the window to load it.");
+        });
+    });
+    radius_rect
+}
+
+/// A pass's colour, the same in the table, the chart and the bars: the `index`-th of a
+/// palette that tells neighbours apart (Okabe-Ito, then greys and pastels).
+fn color(index: usize) -> egui::Color32 {
+    const PALETTE: [(u8, u8, u8); 12] = [
+        (230, 159, 0),
+        (86, 180, 233),
+        (0, 158, 115),
+        (240, 228, 66),
+        (0, 114, 178),
+        (255, 90, 90),
+        (204, 121, 167),
+        (220, 220, 220),
+        (150, 220, 120),
+        (255, 130, 130),
+        (160, 140, 255),
+        (120, 120, 120),
+    ];
+    let (r, g, b) = PALETTE[index % PALETTE.len()];
+    egui::Color32::from_rgb(r, g, b)
+}
+
+/// The per-pass times: a table, the rolling chart, and a stacked bar per mode.
+fn timing(ui: &mut egui::Ui, timing: &Timing, now: f64) {
+    ui.label(format!("GPU ms, smoothed; the chart shows the last {WINDOW_S} s"));
+    egui::Grid::new("times").num_columns(4).show(ui, |ui| {
+        for pair in timing.smoothed.chunks(2) {
+            for (name, ms) in pair {
+                ui.colored_label(color(timing.index_of(name)), name);
+                ui.monospace(format!("{ms:7.3}"));
+            }
+            ui.end_row();
+        }
+    });
+    Plot::new("rolling").height(110.0).include_y(0.0).include_x(-WINDOW_S).include_x(0.0).allow_drag(false).allow_zoom(false).show(
+        ui,
+        |plot| {
+            for (name, points) in timing.series(now) {
+                plot.line(Line::new(name.clone(), points).color(color(timing.index_of(&name))));
+            }
+        },
+    );
+    // One bar per mode, its passes stacked, in the order they run.
+    let modes: Vec<_> = timing.by_mode.iter().collect();
+    let mut names: Vec<&str> = Vec::new();
+    for (_, passes) in &modes {
+        for (n, _) in passes.iter() {
+            if !names.contains(&n.as_str()) {
+                names.push(n);
+            }
+        }
+    }
+    let mut charts: Vec<BarChart> = Vec::new();
+    for &name in &names {
+        let bars = modes
+            .iter()
+            .enumerate()
+            .map(|(i, (mode, passes))| {
+                let ms = passes.iter().find(|(n, _)| n == name).map_or(0.0, |(_, ms)| *ms);
+                Bar::new(i as f64, ms).width(0.6).name(mode.name())
+            })
+            .collect();
+        let others: Vec<&BarChart> = charts.iter().collect();
+        let chart = BarChart::new(name, bars).color(color(timing.index_of(name))).stack_on(&others);
+        charts.push(chart);
+    }
+    ui.horizontal_wrapped(|ui| {
+        for name in &names {
+            ui.colored_label(color(timing.index_of(name)), *name);
+        }
+    });
+    let labels: Vec<String> = modes.iter().map(|(m, _)| m.name().to_string()).collect();
+    Plot::new("stacked")
+        .height(110.0)
+        .include_y(0.0)
+        .allow_drag(false)
+        .allow_zoom(false)
+        .x_axis_formatter(move |mark, _| {
+            let i = mark.value.round();
+            if (mark.value - i).abs() < 1e-6 && i >= 0.0 {
+                labels.get(i as usize).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        })
+        .show(ui, |plot| {
+            for chart in charts {
+                plot.bar_chart(chart);
+            }
+        });
+}
