@@ -371,8 +371,8 @@ fn notes(gpu: &Gpu, args: &BenchArgs, ratios: &[Ratio], counters: Option<String>
             "This device is a CPU ({}): Vulkan runs on the processor, whose caches stand in for a GPU's texture cache. \
              Deinterleaving helps where the samples of neighbouring pixels miss those caches; at small sizes the whole \
              depth image fits in them, so there is little to gain (best AO-stage speed-up here {best:.2}x), and the gain grows \
-             with resolution and radius. These ratios do not predict a GPU's: docs/benchmarks.md and docs/strategies.md \
-             have GPU measurements.",
+             with resolution and radius. These ratios do not predict a GPU's: docs/benchmarks.md has an H100's (the paper's \
+             pair, 1.47x to 2.88x), docs/strategies.md every strategy on this CPU.",
             gpu.choice.name
         ));
     }
