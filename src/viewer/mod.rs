@@ -148,9 +148,13 @@ impl ApplicationHandler for App<'_> {
             WindowEvent::CloseRequested => event_loop.exit(),
             WindowEvent::Resized(_) | WindowEvent::ScaleFactorChanged { .. } => w.needs_recreate = true,
             WindowEvent::DroppedFile(path) => self.load_scene(&path),
-            WindowEvent::KeyboardInput { event, .. } if !used => {
+            WindowEvent::KeyboardInput { event, .. } => {
                 let PhysicalKey::Code(code) = event.physical_key else { return };
                 let pressed = event.state == ElementState::Pressed;
+                // A release always reaches the camera, so no key stays held behind the panel.
+                if pressed && used {
+                    return;
+                }
                 w.fly.key(code, pressed);
                 if pressed && !event.repeat {
                     let action = controls::apply_key(code, &mut self.settings);
