@@ -287,6 +287,11 @@ pub struct BenchArgs {
     /// VK_KHR_performance_query; says what it found otherwise.
     #[arg(long)]
     pub counters: bool,
+    /// Print (and write to the JSON) each pipeline's compiled statistics: registers,
+    /// instruction counts or whatever the driver reports through
+    /// VK_KHR_pipeline_executable_properties; says so where it offers none.
+    #[arg(long)]
+    pub pipeline_stats: bool,
     #[command(flatten)]
     pub ao: AoArgs,
 }

@@ -100,6 +100,7 @@ fn gpu_options(cli: &Cli) -> GpuOptions {
         device: cli.device.clone(),
         surface_extensions: Vec::new(),
         requirements: deinterleaved_ssao::ssao::device::requirements(),
+        pipeline_stats: false,
     }
 }
 
@@ -146,7 +147,8 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
         Command::Bench(args) => {
             let scene = args.scene.load()?;
             let camera = args.scene.camera(&scene)?;
-            with_gpu(cli, |gpu| {
+            let gpu_options = GpuOptions { pipeline_stats: args.pipeline_stats, ..gpu_options(cli) };
+            with_gpu_options(&gpu_options, |gpu| {
                 let options = args.depth.apply(RendererOptions { normals: args.normals, ..renderer_options(cli) });
                 deinterleaved_ssao::bench::run(gpu, &scene, camera, args, &options).map_err(anyhow::Error::from)
             })

@@ -117,12 +117,15 @@ fn validated_bench_writes_consistent_json() {
             &csv,
             "--plot",
             &svg,
+            "--pipeline-stats",
         ],
         &[],
     );
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "bench failed: {}", String::from_utf8_lossy(&out.stderr));
     assert!(stdout.contains("full / deinterleaved"), "no ratio in the table:\n{stdout}");
+    // Statistics where the driver reports them, else a line saying it does not.
+    assert!(stdout.contains("pipeline statistics"), "--pipeline-stats said nothing:\n{stdout}");
     let report: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).expect("json written")).expect("valid JSON");
     let results = report["results"].as_array().expect("results");
     assert_eq!(results.len(), 2 * 2 * 2 * 2, "sizes x radii x backends x modes");

@@ -8,8 +8,8 @@ mod common;
 
 use std::process::Command;
 
-fn frames() -> u64 {
-    std::env::var("DSSAO_SOAK_FRAMES").ok().and_then(|v| v.parse().ok()).unwrap_or(1001)
+fn frames(default: u64) -> u64 {
+    std::env::var("DSSAO_SOAK_FRAMES").ok().and_then(|v| v.parse().ok()).unwrap_or(default)
 }
 
 /// The numbers after `label` in `line` ("... resident 1234 KiB ...").
@@ -19,7 +19,9 @@ fn number_after(line: &str, label: &str) -> u64 {
 
 #[test]
 fn the_viewer_stays_flat_through_resizes_switches_and_reloads() {
-    let frames = frames().to_string();
+    // lavapipe's caches keep filling for about a thousand frames (measured: +5.2 MB from
+    // frame 500 to 1000, +2.6 to 1500, then +0.3 to +0.7 MB per 500 frames to 3000).
+    let frames = frames(2001).to_string();
     let out = Command::new("xvfb-run")
         .args([
             "-a",
@@ -45,8 +47,8 @@ fn the_viewer_stays_flat_through_resizes_switches_and_reloads() {
     assert!(samples.len() >= 3, "soak lines: {stdout}");
     let (first, last) = (samples[0], samples[samples.len() - 1]);
     assert!(samples.iter().all(|s| s.2 == first.2 && s.3 == first.3), "Vulkan objects or allocations changed: {samples:?}");
-    // Warm from frame 500 on: pipelines compiled, caches full.
-    let warm = samples[1];
+    // Warm from half the run on: pipelines compiled, caches full.
+    let warm = samples[samples.len() / 2];
     let growth = last.1.saturating_sub(warm.1);
     let per_1000 = growth * 1000 / (last.0 - warm.0).max(1);
     assert!(per_1000 <= 8 * 1024, "resident memory grew {growth} KiB from frame {} to {} ({per_1000} KiB per 1000 frames)", warm.0, last.0);
@@ -54,7 +56,7 @@ fn the_viewer_stays_flat_through_resizes_switches_and_reloads() {
 
 #[test]
 fn a_long_benchmark_ends_holding_what_it_began_with() {
-    let frames = frames().to_string();
+    let frames = frames(1001).to_string();
     let out = Command::new(env!("CARGO_BIN_EXE_deinterleaved-ssao"))
         .args(["-v", "--device", &common::test_device(), "bench", "--sizes", "64x64", "--warmup", "0", "--frames", &frames])
         .args(["--backends", "raster,compute", "--no-layer-times"])

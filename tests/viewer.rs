@@ -89,8 +89,10 @@ fn the_panel_and_split_view_are_drawn() {
 #[test]
 fn viewer_survives_resize_and_minimise_and_matches_headless_render() {
     assert_xvfb();
-    for (mode, backend) in [("deinterleaved", "raster"), ("full", "raster"), ("deinterleaved", "compute")] {
-        let shot = tmp(&format!("viewer-{mode}-{backend}.png"));
+    let cases =
+        [("deinterleaved", "raster", "ao"), ("full", "raster", "ao"), ("deinterleaved", "compute", "ao"), ("full", "compute", "normals")];
+    for (mode, backend, show) in cases {
+        let shot = tmp(&format!("viewer-{mode}-{backend}-{show}.png"));
         let _ = std::fs::remove_file(&shot);
         let out = Command::new("xvfb-run")
             .args(["-a", "-s", "-screen 0 1280x800x24", bin(), "--validate", "--device", &common::test_device(), "view"])
@@ -106,6 +108,8 @@ fn viewer_survives_resize_and_minimise_and_matches_headless_render() {
                 mode,
                 "--backend",
                 backend,
+                "--show",
+                show,
                 "--screenshot",
                 &shot,
             ])
@@ -113,21 +117,21 @@ fn viewer_survives_resize_and_minimise_and_matches_headless_render() {
             .output()
             .expect("xvfb-run starts");
         let stderr = String::from_utf8_lossy(&out.stderr);
-        assert!(out.status.success(), "viewer ({mode}, {backend}) failed: {stderr}");
+        assert!(out.status.success(), "viewer ({mode}, {backend}, {show}) failed: {stderr}");
         let viewer = image::open(&shot).expect("the viewer wrote its screenshot").to_rgba8();
 
-        let headless = tmp(&format!("headless-{mode}-{backend}.png"));
+        let headless = tmp(&format!("headless-{mode}-{backend}-{show}.png"));
         let size = format!("{}x{}", viewer.width(), viewer.height());
         let out = Command::new(bin())
             .args(["--validate", "--device", &common::test_device(), "render", "--size", &size, "--mode", mode, "--backend", backend])
-            .args(["--output", &headless])
+            .args(["--show", show, "--output", &headless])
             .current_dir(env!("CARGO_MANIFEST_DIR"))
             .output()
             .expect("render runs");
         assert!(out.status.success(), "render failed: {}", String::from_utf8_lossy(&out.stderr));
         let headless = image::open(&headless).expect("render wrote a PNG").to_rgba8();
         let differing = viewer.pixels().zip(headless.pixels()).filter(|(a, b)| a != b).count();
-        assert_eq!(differing, 0, "{mode} ({backend}): {differing} pixels of the {size} window differ from the headless render");
+        assert_eq!(differing, 0, "{mode} ({backend}, {show}): {differing} pixels of the {size} window differ from the headless render");
     }
 }
 

@@ -61,10 +61,15 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, opti
 
     let mut results = Vec::new();
     let mut quality = Vec::new();
+    let mut statistics = None;
     for (&(width, height), &msaa) in args.sizes.iter().flat_map(|s| args.msaa.iter().map(move |m| (s, m))) {
         let renderer = Renderer::with_options(gpu, scene, width, height, &RendererOptions { samples: msaa, ..*options })?;
         for &backend in &args.backends {
             renderer.check_backend(backend)?;
+        }
+        // Every pass's pipeline exists once a renderer does; the first one's stand for all.
+        if let (true, None, Some(s)) = (args.pipeline_stats, &statistics, &gpu.statistics) {
+            statistics = Some(s.collect()?);
         }
         let variants = variants_of(msaa);
         for &radius in &radii {
@@ -87,8 +92,15 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, opti
     }
     progress.finish_and_clear();
 
-    let counters = counters_note(gpu, args);
-    let report = Report::new(gpu, (scene, camera, options.normals), &base, args, (results, quality), counters);
+    let mut notes: Vec<String> = counters_note(gpu, args).into_iter().collect();
+    if args.pipeline_stats && gpu.statistics.is_none() {
+        notes.push(format!(
+            "pipeline statistics: {} offers no VK_KHR_pipeline_executable_properties (or not its pipelineExecutableInfo feature), so none were read",
+            gpu.choice.name
+        ));
+    }
+    let mut report = Report::new(gpu, (scene, camera, options.normals), &base, args, (results, quality), notes);
+    report.pipeline_statistics = statistics;
     report.print_table();
     if let Some(path) = &args.json {
         report.write_json(path)?;

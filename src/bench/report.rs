@@ -164,6 +164,10 @@ pub struct Report {
     pub quality: Vec<QualityResult>,
     /// What a reader of the numbers should know (the device, counters).
     pub notes: Vec<String>,
+    /// Each pipeline's compiled statistics, with `--pipeline-stats` where the driver
+    /// reports them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pipeline_statistics: Option<Vec<crate::vk::stats::PipelineStatistics>>,
 }
 
 impl Report {
@@ -173,7 +177,7 @@ impl Report {
         params: &AoParams,
         args: &BenchArgs,
         (results, quality): (Vec<RunResult>, Vec<QualityResult>),
-        counters: Option<String>,
+        extra_notes: Vec<String>,
     ) -> Report {
         let mut ratios = Vec::new();
         for base in results.iter().filter(|r| r.mode == args.baseline) {
@@ -200,7 +204,8 @@ impl Report {
             measured_frames: args.frames,
             git_commit: env!("GIT_COMMIT").to_string(),
             baseline: args.baseline,
-            notes: notes(gpu, args, &ratios, counters),
+            notes: notes(gpu, args, &ratios, extra_notes),
+            pipeline_statistics: None,
             results,
             ratios,
             quality,
@@ -262,6 +267,15 @@ impl Report {
 
     pub fn print_table(&self) {
         print!("{}", self.table());
+        if let Some(statistics) = &self.pipeline_statistics {
+            println!("\npipeline statistics ({}), per shader and compiled stage:", self.device.driver);
+            for p in statistics {
+                for e in &p.executables {
+                    let stats: Vec<String> = e.statistics.iter().map(|(name, value)| format!("{name} {value}")).collect();
+                    println!("  {:<34} {:<10} subgroup {:>2}: {}", p.shader, e.name, e.subgroup_size, stats.join(", "));
+                }
+            }
+        }
         for note in &self.notes {
             println!("\n{note}");
         }
@@ -360,7 +374,7 @@ fn write_runs(out: &mut String, runs: &[&RunResult]) {
 }
 
 /// What the numbers mean on this device, for a reader who did not choose it.
-fn notes(gpu: &Gpu, args: &BenchArgs, ratios: &[Ratio], counters: Option<String>) -> Vec<String> {
+fn notes(gpu: &Gpu, args: &BenchArgs, ratios: &[Ratio], extra: Vec<String>) -> Vec<String> {
     let mut notes = Vec::new();
     if !args.modes.contains(&args.baseline) {
         notes.push(format!("No speed-ups: the baseline mode {} was not among the measured modes.", args.baseline.name()));
@@ -376,6 +390,6 @@ fn notes(gpu: &Gpu, args: &BenchArgs, ratios: &[Ratio], counters: Option<String>
             gpu.choice.name
         ));
     }
-    notes.extend(counters);
+    notes.extend(extra);
     notes
 }

@@ -273,9 +273,11 @@ impl Show {
     /// The composite shader's mode (glsl/composite.frag).
     pub fn shader_mode(self) -> i32 {
         match self {
+            Show::Ao => 0,
             Show::Composite => 1,
             Show::Diff => 2,
-            _ => 0,
+            Show::Depth => 3,
+            Show::Normals => 4,
         }
     }
 }

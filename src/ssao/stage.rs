@@ -313,12 +313,17 @@ impl AoStage {
                 p.linearize.record(rec, units, inputs.depth, t.view_z.output_layer(s), &c.for_sample(s));
             }
         });
-        if frame.show == Show::Normals {
-            self.record_normals(rec, units, images, &c);
-            return Ok(());
-        }
         let compares = frame.compares();
-        for s in 0..self.ao_samples(frame.msaa_ao) {
+        // The depth and normals views need no AO.
+        let ao_samples = match frame.show {
+            Show::Depth => 0,
+            Show::Normals => {
+                self.record_normals(rec, units, images, &c);
+                0
+            }
+            _ => self.ao_samples(frame.msaa_ao),
+        };
+        for s in 0..ao_samples {
             let c = c.for_sample(s);
             if compares {
                 // Each mode's share of the frame, timed apart.
@@ -332,7 +337,7 @@ impl AoStage {
         let compared = compares.then(|| t.ao[1].sampled());
         // A swapchain image is no storage image: into one, the last pass draws.
         let composite_units = if output.desc.usage.contains(vk::ImageUsageFlags::STORAGE) { units } else { Units::Raster };
-        let composite_inputs = (t.ao[0].sampled(), compared, t.view_z.sampled());
+        let composite_inputs = (t.ao[0].sampled(), compared, t.view_z.sampled(), images.normals.sampled());
         rec.scope("composite", |rec| p.composite.record(rec, composite_units, composite_inputs, output.output(), frame.show, &c));
         Ok(())
     }

@@ -16,7 +16,7 @@ pub fn help() -> String {
 keys: W A S D move, Q E down/up, Shift faster, hold a mouse button and drag to look
       M: next mode; a mode by number: {}
       B: blur on/off    R: randomize on/off    C: raster / compute backend
-      V: AO / composite / diff view     + -: radius up/down    O: panel on/off
+      V: AO / composite / diff / depth / normals     + -: radius up/down    O: panel on/off
       X: split view on/off (drag the divider)                  L: magnifier 8x at the cursor
       K: MSAA 1 / 2 / 4 / 8             J: AO per sample / of sample 0
       Y: perspective / orthographic     G: normals from depth / G-buffer
@@ -152,7 +152,9 @@ pub fn apply_key(code: KeyCode, s: &mut FrameSettings) -> Action {
             s.show = match s.show {
                 Show::Ao => Show::Composite,
                 Show::Composite => Show::Diff,
-                _ => Show::Ao,
+                Show::Diff => Show::Depth,
+                Show::Depth => Show::Normals,
+                Show::Normals => Show::Ao,
             }
         }
         KeyCode::Equal | KeyCode::NumpadAdd => p.radius = (p.radius * 1.25).min(crate::ssao::params::RADIUS_RANGE.1),

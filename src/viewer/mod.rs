@@ -52,9 +52,6 @@ pub fn run(gpu: &Arc<Gpu>, event_loop: EventLoop<()>, scene: Scene, args: &ViewA
     if let Some(path) = &args.screenshot {
         crate::output::check_png(path, "--screenshot")?;
     }
-    if matches!(args.frame.show, crate::ssao::Show::Depth | crate::ssao::Show::Normals) {
-        return Err(Error::InvalidParameter("the viewer shows --show ao, composite or diff (depth and normals are render-only)".into()));
-    }
     if !(0.0..=1.0).contains(&args.split) {
         return Err(Error::InvalidParameter(format!("--split {} is out of range: allowed 0 to 1", args.split)));
     }

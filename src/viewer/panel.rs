@@ -176,7 +176,8 @@ fn draw(ctx: &egui::Context, m: &mut Model, v: View, requests: &mut Vec<Request>
             choose(ui, "compared with", &mut s.against, &Mode::ALL, |x| x.name().to_string());
             let backends = [Backend::Raster, Backend::RasterLayered, Backend::FusedCompute, Backend::ComputePerPass];
             choose(ui, "backend", &mut s.backend, &backends, |x| x.name().to_string());
-            choose(ui, "view", &mut s.show, &[Show::Ao, Show::Composite, Show::Diff], |x| format!("{x:?}").to_lowercase());
+            let shows = [Show::Ao, Show::Composite, Show::Diff, Show::Depth, Show::Normals];
+            choose(ui, "view", &mut s.show, &shows, |x| format!("{x:?}").to_lowercase());
             ui.horizontal(|ui| {
                 ui.checkbox(&mut m.split.on, "split view");
                 ui.add_enabled(m.split.on, egui::Checkbox::new(&mut m.split.lens, "magnifier 8x"));

@@ -36,6 +36,9 @@ pub struct GpuOptions {
     pub surface_extensions: Vec<&'static CStr>,
     /// What the application needs of a device; one that lacks any of it is not chosen.
     pub requirements: Requirements,
+    /// Capture every pipeline's compiled statistics (VK_KHR_pipeline_executable_properties)
+    /// where the device offers them; `Gpu::statistics` is None where it does not.
+    pub pipeline_stats: bool,
 }
 
 /// What an application needs of a device, beyond Vulkan 1.3 with synchronization2, dynamic
@@ -93,6 +96,8 @@ pub struct Gpu {
     pub storage_unsupported: Option<String>,
     /// Whether vertex shaders may write `gl_Layer` (asked for, and offered).
     pub output_layer: bool,
+    /// The compiled pipelines' statistics, where asked for and offered.
+    pub statistics: Option<super::stats::Statistics>,
     /// Ours, or an application's shared with its own resources (`owns_allocator` false).
     allocator: ManuallyDrop<Arc<Mutex<Allocator>>>,
     owns_allocator: bool,
@@ -228,18 +233,27 @@ impl Gpu {
         let (mut features12, mut features13) =
             (features12.shader_output_layer(output_layer).shader_output_viewport_index(output_layer), features13);
         let features = vk::PhysicalDeviceFeatures::default().shader_storage_image_extended_formats(storage_unsupported.is_none());
-        let device_info = vk::DeviceCreateInfo::default()
+        let capture = options.pipeline_stats && super::stats::offered(&partial.instance, physical);
+        if capture {
+            device_extensions.push(ash::khr::pipeline_executable_properties::NAME.as_ptr());
+        }
+        let mut executable_info = vk::PhysicalDevicePipelineExecutablePropertiesFeaturesKHR::default().pipeline_executable_info(true);
+        let mut device_info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queue_infos)
             .enabled_extension_names(&device_extensions)
             .enabled_features(&features)
             .push_next(&mut features12)
             .push_next(&mut features13);
+        if capture {
+            device_info = device_info.push_next(&mut executable_info);
+        }
         // SAFETY: the physical device came from this instance and supports every
         // extension and feature requested (checked by choose_device).
         let device = unsafe { partial.instance.create_device(physical, &device_info, None) }.vk("vkCreateDevice")?;
         // SAFETY: queue family and index 0 were requested at device creation.
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
         let push_descriptor = ash::khr::push_descriptor::Device::new(&partial.instance, &device);
+        let statistics = capture.then(|| super::stats::Statistics::new(&partial.instance, &device));
 
         let allocator = Allocator::new(&AllocatorCreateDesc {
             instance: partial.instance.clone(),
@@ -283,6 +297,7 @@ impl Gpu {
             choice,
             storage_unsupported,
             output_layer,
+            statistics,
             allocator: ManuallyDrop::new(Arc::new(Mutex::new(allocator))),
             owns_allocator: true,
             debug_device,
@@ -352,6 +367,7 @@ impl Gpu {
             choice,
             storage_unsupported,
             output_layer: external.shader_output_layer && candidate.output_layer,
+            statistics: None,
             allocator: ManuallyDrop::new(allocator),
             owns_allocator: external.allocator.is_none(),
             debug_device: None,

@@ -12,6 +12,7 @@ pub mod pipeline;
 pub mod readback;
 pub mod record;
 pub mod shader;
+pub mod stats;
 pub mod swapchain;
 pub mod sync;
 pub mod timer;

@@ -126,13 +126,16 @@ impl Pipeline {
             .module(module.raw)
             .name(c"main")
             .specialization_info(&specialization);
-        let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(p.layout);
+        let info = vk::ComputePipelineCreateInfo::default().flags(capture_flags(gpu)).stage(stage).layout(p.layout);
         // SAFETY: the stage and layout are live for the call.
         let pipelines = unsafe { gpu.device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) }
             .map_err(|(_, e)| e)
             .vk("vkCreateComputePipelines")?;
         p.raw = pipelines[0];
         gpu.name(p.raw, shader.name);
+        if let Some(s) = &gpu.statistics {
+            s.created(shader.name, p.raw);
+        }
         Ok(p)
     }
 
@@ -273,6 +276,7 @@ impl Pipeline {
             .color_attachment_formats(d.color_formats)
             .depth_attachment_format(d.depth_format.map_or(vk::Format::UNDEFINED, |(f, _)| f));
         let info = vk::GraphicsPipelineCreateInfo::default()
+            .flags(capture_flags(&self.gpu))
             .stages(&stages)
             .vertex_input_state(&vertex_input)
             .input_assembly_state(&input_assembly)
@@ -288,7 +292,11 @@ impl Pipeline {
         let pipelines = unsafe { device.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) }
             .map_err(|(_, e)| e)
             .vk("vkCreateGraphicsPipelines")?;
-        self.gpu.name(pipelines[0], d.fragment.unwrap_or(d.vertex).name);
+        let name = d.fragment.unwrap_or(d.vertex).name;
+        self.gpu.name(pipelines[0], name);
+        if let Some(s) = &self.gpu.statistics {
+            s.created(name, pipelines[0]);
+        }
         Ok(pipelines[0])
     }
 
@@ -359,8 +367,16 @@ impl Pipeline {
     }
 }
 
+/// Pipelines keep their statistics where the `Gpu` captures them.
+fn capture_flags(gpu: &Gpu) -> vk::PipelineCreateFlags {
+    gpu.statistics.as_ref().map_or(vk::PipelineCreateFlags::empty(), |_| super::stats::Statistics::FLAGS)
+}
+
 impl Drop for Pipeline {
     fn drop(&mut self) {
+        if let Some(s) = &self.gpu.statistics {
+            s.destroyed(self.raw);
+        }
         // SAFETY: no pending work uses the pipeline (owners drop after waiting).
         unsafe {
             self.gpu.device.destroy_pipeline(self.raw, None);

@@ -2,14 +2,23 @@
 #define PASS_FORMAT rgba8
 // The last pass: power, then AO only, AO times a simple headlight shading, or the visible
 // difference of two AO results, for every MSAA sample (a layer of the arrays), averaged:
-// the resolve. With one sample the average is that sample's value, exactly.
+// the resolve. With one sample the average is that sample's value, exactly. Or the
+// inputs the AO passes read: the linear depth, the normals (the viewer's depth and
+// normals views; `render` writes those from the images themselves).
 layout(set = 0, binding = 0) uniform sampler2DArray ao_a_tex;
 layout(set = 0, binding = 1) uniform sampler2DArray ao_b_tex;
 layout(set = 0, binding = 2) uniform sampler2DArray view_z_tex;
+layout(set = 0, binding = 3) uniform sampler2D normals_tex;
 
 const int SHOW_AO = 0;
 const int SHOW_COMPOSITE = 1;
 const int SHOW_DIFF = 2;
+const int SHOW_DEPTH = 3;
+const int SHOW_NORMALS = 4;
+// Depth view: grey falling off as exp(-z / (DEPTH_RADII * radius)), so that what the AO
+// radius can reach reads at any scene scale.
+const float DEPTH_RADII = 16.0;
+const vec4 BACKGROUND = vec4(20.0, 20.0, 60.0, 255.0) / 255.0;
 const float DIFF_SCALE = 8.0;
 
 int g_sample;
@@ -36,6 +45,13 @@ float final_ao(sampler2DArray tex, ivec2 px) {
 float shown_ao(ivec2 px, bool compared) { return compared ? final_ao(ao_b_tex, px) : final_ao(ao_a_tex, px); }
 
 vec4 sample_color(ivec2 px, bool compared) {
+    if (pc.mode == SHOW_DEPTH) {
+        float z = view_z_at(px);
+        if (z >= pc.far_z) return BACKGROUND;
+        float g = exp(-z / (DEPTH_RADII * pc.radius));
+        return vec4(g, g, g, 1.0);
+    }
+    if (pc.mode == SHOW_NORMALS) return vec4(texelFetch(normals_tex, px, 0).rgb, 1.0);
     float ao = shown_ao(px, compared);
     if (pc.mode == SHOW_DIFF) {
         float d = min(abs(ao - final_ao(ao_b_tex, px)) * DIFF_SCALE, 1.0);
