@@ -65,13 +65,14 @@ fn the_panel_radius_slider_changes_the_ao() {
 }
 
 /// What the user sees by default: the panel (dark, on the left), its charts, the split
-/// view with its divider and the magnifier, all under validation.
+/// view with its divider and the magnifier, all under validation, through a shrink, a
+/// minimise (the panel laid out, nothing drawn) and a restore.
 #[test]
 fn the_panel_and_split_view_are_drawn() {
     assert_xvfb();
     let shot = tmp("viewer-panel.png");
     let _ = std::fs::remove_file(&shot);
-    view(&["--size", "960x640", "--frames", "12", "--lens", "--screenshot", &shot]);
+    view(&["--size", "960x640", "--frames", "12", "--exercise", "--lens", "--screenshot", &shot]);
     let viewer = image::open(&shot).expect("the viewer wrote its screenshot").to_rgba8();
     let (w, h) = viewer.dimensions();
     let luma = |x: u32, y: u32| {
