@@ -33,6 +33,14 @@ fn view(args: &[&str]) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
+/// The viewer's last frame with `args` (and `--screenshot`), as `name` in the temp dir.
+fn screenshot(name: &str, args: &[&str]) -> image::RgbaImage {
+    let shot = tmp(name);
+    let _ = std::fs::remove_file(&shot);
+    view(&[args, &["--screenshot", &shot]].concat());
+    image::open(&shot).expect("the viewer wrote its screenshot").to_rgba8()
+}
+
 /// A headless render of the default scene at `size` with `args`.
 fn render(size: &str, args: &[&str], name: &str) -> image::RgbaImage {
     let path = tmp(name);
@@ -52,10 +60,7 @@ fn render(size: &str, args: &[&str], name: &str) -> image::RgbaImage {
 #[test]
 fn the_panel_radius_slider_changes_the_ao() {
     assert_xvfb();
-    let shot = tmp("viewer-panel-radius.png");
-    let _ = std::fs::remove_file(&shot);
-    view(&["--size", "641x359", "--frames", "24", "--exercise-panel", "--no-split", "--screenshot", &shot]);
-    let viewer = image::open(&shot).expect("the viewer wrote its screenshot").to_rgba8();
+    let viewer = screenshot("viewer-panel-radius.png", &["--size", "641x359", "--frames", "24", "--exercise-panel", "--no-split"]);
     let size = format!("{}x{}", viewer.width(), viewer.height());
     let at_3m = render(&size, &["--radius", "3"], "panel-radius-3.png");
     let differing = viewer.pixels().zip(at_3m.pixels()).filter(|(a, b)| a != b).count();
@@ -70,10 +75,7 @@ fn the_panel_radius_slider_changes_the_ao() {
 #[test]
 fn the_panel_and_split_view_are_drawn() {
     assert_xvfb();
-    let shot = tmp("viewer-panel.png");
-    let _ = std::fs::remove_file(&shot);
-    view(&["--size", "960x640", "--frames", "12", "--exercise", "--lens", "--screenshot", &shot]);
-    let viewer = image::open(&shot).expect("the viewer wrote its screenshot").to_rgba8();
+    let viewer = screenshot("viewer-panel.png", &["--size", "960x640", "--frames", "12", "--exercise", "--lens"]);
     let (w, h) = viewer.dimensions();
     let luma = |x: u32, y: u32| {
         let p = viewer.get_pixel(x, y);
@@ -93,44 +95,12 @@ fn viewer_survives_resize_and_minimise_and_matches_headless_render() {
     let cases =
         [("deinterleaved", "raster", "ao"), ("full", "raster", "ao"), ("deinterleaved", "compute", "ao"), ("full", "compute", "normals")];
     for (mode, backend, show) in cases {
-        let shot = tmp(&format!("viewer-{mode}-{backend}-{show}.png"));
-        let _ = std::fs::remove_file(&shot);
-        let out = Command::new("xvfb-run")
-            .args(["-a", "-s", "-screen 0 1280x800x24", bin(), "--validate", "--device", &common::test_device(), "view"])
-            .args([
-                "--size",
-                "641x359",
-                "--frames",
-                "45",
-                "--exercise",
-                "--no-panel",
-                "--no-split",
-                "--mode",
-                mode,
-                "--backend",
-                backend,
-                "--show",
-                show,
-                "--screenshot",
-                &shot,
-            ])
-            .current_dir(env!("CARGO_MANIFEST_DIR"))
-            .output()
-            .expect("xvfb-run starts");
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert!(out.status.success(), "viewer ({mode}, {backend}, {show}) failed: {stderr}");
-        let viewer = image::open(&shot).expect("the viewer wrote its screenshot").to_rgba8();
-
-        let headless = tmp(&format!("headless-{mode}-{backend}-{show}.png"));
+        let args = ["--mode", mode, "--backend", backend, "--show", show];
+        let name = format!("viewer-{mode}-{backend}-{show}.png");
+        let viewer =
+            screenshot(&name, &[&["--size", "641x359", "--frames", "45", "--exercise", "--no-panel", "--no-split"], &args[..]].concat());
         let size = format!("{}x{}", viewer.width(), viewer.height());
-        let out = Command::new(bin())
-            .args(["--validate", "--device", &common::test_device(), "render", "--size", &size, "--mode", mode, "--backend", backend])
-            .args(["--show", show, "--output", &headless])
-            .current_dir(env!("CARGO_MANIFEST_DIR"))
-            .output()
-            .expect("render runs");
-        assert!(out.status.success(), "render failed: {}", String::from_utf8_lossy(&out.stderr));
-        let headless = image::open(&headless).expect("render wrote a PNG").to_rgba8();
+        let headless = render(&size, &args, &format!("headless-{mode}-{backend}-{show}.png"));
         let differing = viewer.pixels().zip(headless.pixels()).filter(|(a, b)| a != b).count();
         assert_eq!(differing, 0, "{mode} ({backend}, {show}): {differing} pixels of the {size} window differ from the headless render");
     }
