@@ -193,8 +193,7 @@ fn render(gpu: &Arc<Gpu>, args: &RenderArgs, options: &RendererOptions) -> anyho
         _ => renderer.read_output()?,
     };
     write_png(&args.output, width, height, rgba)?;
-    let show = clap::ValueEnum::to_possible_value(&settings.show).map_or_else(String::new, |v| v.get_name().to_owned());
-    println!("wrote {} ({width}x{height}, {} mode, --show {show})", args.output.display(), settings.mode.name());
+    println!("wrote {} ({width}x{height}, {} mode, --show {})", args.output.display(), settings.mode.name(), settings.show.name());
     if settings.show == Show::Diff {
         let power = settings.params.power;
         let g = agreement(&renderer.read_final_ao(0, power)?, &renderer.read_final_ao(1, power)?);

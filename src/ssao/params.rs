@@ -270,6 +270,17 @@ pub struct Split {
 }
 
 impl Show {
+    /// As `--show` spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Show::Ao => "ao",
+            Show::Composite => "composite",
+            Show::Diff => "diff",
+            Show::Depth => "depth",
+            Show::Normals => "normals",
+        }
+    }
+
     /// The composite shader's mode (glsl/composite.frag).
     pub fn shader_mode(self) -> i32 {
         match self {

@@ -51,9 +51,14 @@ pub struct StageFrame {
 }
 
 impl StageFrame {
+    /// The split view, where this frame's view has one (AO or composite).
+    fn shown_split(&self) -> Option<Split> {
+        self.split.filter(|_| matches!(self.show, Show::Ao | Show::Composite))
+    }
+
     /// Whether the frame computes `against` too (each then in a scope of its mode's name).
     fn compares(&self) -> bool {
-        self.show == Show::Diff || (self.split.is_some() && matches!(self.show, Show::Ao | Show::Composite))
+        self.show == Show::Diff || self.shown_split().is_some()
     }
 }
 
@@ -249,7 +254,7 @@ impl AoStage {
         let mut c = PassConstants::new(&frame.params, (&frame.projection, &self.options.depth), self.width(), self.height());
         c.max_mip_level = self.targets.z_mips.desc.levels as i32 - 1;
         c.samples = self.options.samples as i32;
-        if let Some(split) = frame.split.filter(|_| frame.compares() && frame.show != Show::Diff) {
+        if let Some(split) = frame.shown_split() {
             c.split_x = split.divider.min(self.width() - 1) as i32;
             c.lens = split.lens.map_or([-1, -1], |(x, y)| [x.min(self.width() - 1) as i32, y.min(self.height() - 1) as i32]);
         }

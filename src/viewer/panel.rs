@@ -44,9 +44,7 @@ pub struct Model<'a> {
     pub normals: Normals,
     pub ortho: bool,
     pub size: (u32, u32),
-    pub device: String,
-    pub scene: String,
-    pub triangles: usize,
+    pub scene: &'a crate::scene::Scene,
 }
 
 /// What the user asked for that needs more than a settings change.
@@ -69,6 +67,8 @@ pub struct Panel {
     /// The last error (a scene that did not load, a device without a sample count).
     pub message: Option<String>,
     start: Instant,
+    /// The device and driver, as the panel names them.
+    device: String,
     /// Where the radius slider was drawn last, in points (for scripted input).
     pub radius_slider: Option<egui::Rect>,
 }
@@ -88,6 +88,7 @@ impl Panel {
             measurement: Vec::new(),
             message: None,
             start: Instant::now(),
+            device: format!("{} ({})", gpu.choice.name, gpu.choice.driver),
             radius_slider: None,
         })
     }
@@ -121,7 +122,13 @@ impl Panel {
         let mut slider = None;
         let output = self.ctx.run(input, |ctx| {
             if self.visible {
-                let view = View { timing: &self.timing, measurement: &self.measurement, message: self.message.as_deref(), now };
+                let view = View {
+                    timing: &self.timing,
+                    measurement: &self.measurement,
+                    message: self.message.as_deref(),
+                    device: &self.device,
+                    now,
+                };
                 slider = Some(draw(ctx, &mut model, view, &mut requests));
             }
         });
@@ -142,6 +149,7 @@ struct View<'a> {
     timing: &'a Timing,
     measurement: &'a [String],
     message: Option<&'a str>,
+    device: &'a str,
     now: f64,
 }
 
@@ -162,8 +170,10 @@ fn draw(ctx: &egui::Context, m: &mut Model, v: View, requests: &mut Vec<Request>
     egui::SidePanel::left("controls").exact_width(WIDTH).resizable(false).show(ctx, |ui| {
         egui::ScrollArea::vertical().show(ui, |ui| {
             ui.heading("deinterleaved-ssao");
-            ui.label(format!("{} | {}x{}", m.device, m.size.0, m.size.1));
-            ui.label(format!("{}: {} triangles", m.scene, m.triangles));
+            ui.label(format!("{} | {}x{}", v.device, m.size.0, m.size.1));
+            let path = &m.scene.path;
+            let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
+            ui.label(format!("{name}: {} triangles", m.scene.triangle_count()));
             if let Some(message) = v.message {
                 ui.colored_label(egui::Color32::from_rgb(255, 120, 100), message);
             }
@@ -177,7 +187,7 @@ fn draw(ctx: &egui::Context, m: &mut Model, v: View, requests: &mut Vec<Request>
             let backends = [Backend::Raster, Backend::RasterLayered, Backend::FusedCompute, Backend::ComputePerPass];
             choose(ui, "backend", &mut s.backend, &backends, |x| x.name().to_string());
             let shows = [Show::Ao, Show::Composite, Show::Diff, Show::Depth, Show::Normals];
-            choose(ui, "view", &mut s.show, &shows, |x| format!("{x:?}").to_lowercase());
+            choose(ui, "view", &mut s.show, &shows, |x| x.name().to_string());
             ui.horizontal(|ui| {
                 ui.checkbox(&mut m.split.on, "split view");
                 ui.add_enabled(m.split.on, egui::Checkbox::new(&mut m.split.lens, "magnifier 8x"));

@@ -430,9 +430,7 @@ impl Gpu {
 
     /// Whether the device offers the extension `name` (enabled or not).
     pub fn has_device_extension(&self, name: &CStr) -> bool {
-        // SAFETY: plain enumeration on this instance's physical device.
-        let extensions = unsafe { self.instance.enumerate_device_extension_properties(self.physical) }.unwrap_or_default();
-        extensions.iter().any(|e| e.extension_name_as_c_str().is_ok_and(|n| n == name))
+        offers_extension(&self.instance, self.physical, name)
     }
 
     pub fn max_image_size(&self) -> u32 {
@@ -559,6 +557,13 @@ fn type_rank(t: vk::PhysicalDeviceType) -> u32 {
 }
 
 /// The chosen device and its graphics queue family with that family's timestamp bits.
+/// Whether `physical` offers the device extension `name` (enabled or not).
+pub fn offers_extension(instance: &ash::Instance, physical: vk::PhysicalDevice, name: &CStr) -> bool {
+    // SAFETY: plain enumeration on a live instance's physical device.
+    let extensions = unsafe { instance.enumerate_device_extension_properties(physical) }.unwrap_or_default();
+    extensions.iter().any(|e| e.extension_name_as_c_str().is_ok_and(|n| n == name))
+}
+
 fn choose_device(instance: &ash::Instance, options: &GpuOptions) -> Result<(Candidate, (u32, u32))> {
     // SAFETY: plain enumeration on a live instance.
     let physicals = unsafe { instance.enumerate_physical_devices() }.map_err(|_| Error::NoDevice)?;
@@ -673,9 +678,7 @@ fn inspect(instance: &ash::Instance, index: usize, physical: vk::PhysicalDevice,
     if f12.separate_depth_stencil_layouts == vk::FALSE {
         missing.push("the separateDepthStencilLayouts feature".into());
     }
-    // SAFETY: as above.
-    let extensions = unsafe { instance.enumerate_device_extension_properties(physical) }.unwrap_or_default();
-    if !extensions.iter().any(|e| e.extension_name_as_c_str().is_ok_and(|n| n == ash::khr::push_descriptor::NAME)) {
+    if !offers_extension(instance, physical, ash::khr::push_descriptor::NAME) {
         missing.push("the VK_KHR_push_descriptor extension".into());
     }
     for &(format, needed) in &requirements.formats {

@@ -12,10 +12,7 @@ use crate::error::{Result, VkContext};
 
 /// Whether `physical` offers the extension and its `pipelineExecutableInfo` feature.
 pub fn offered(instance: &ash::Instance, physical: vk::PhysicalDevice) -> bool {
-    let name = ash::khr::pipeline_executable_properties::NAME;
-    // SAFETY: plain enumeration on a live instance's physical device.
-    let extensions = unsafe { instance.enumerate_device_extension_properties(physical) }.unwrap_or_default();
-    if !extensions.iter().any(|e| e.extension_name_as_c_str().is_ok_and(|n| n == name)) {
+    if !super::context::offers_extension(instance, physical, ash::khr::pipeline_executable_properties::NAME) {
         return false;
     }
     let mut feature = vk::PhysicalDevicePipelineExecutablePropertiesFeaturesKHR::default();

@@ -29,7 +29,8 @@ float view_z_at(ivec2 px) { return texelFetch(view_z_tex, ivec3(px, g_sample), 0
 // The split view's magnifier: two LENS_HALF x LENS_HALF halves side by side, each the
 // LENS_HALF / LENS_ZOOM pixels around the lens centre at LENS_ZOOM x, the frame's mode left,
 // the compared one right, so that both modes' texels under the cursor show at once.
-// A pipeline of its own: the plain composite carries none of it.
+// A pipeline of its own, chosen only where the frame has a split view (then split_x >= 0
+// and the view is AO or composite): the plain composite carries none of it.
 layout(constant_id = 6) const bool SPLIT_VIEW = false;
 const int LENS_ZOOM = 8;
 const int LENS_HALF = 160;
@@ -78,7 +79,7 @@ vec4 resolve(ivec2 px, bool compared) {
 }
 
 vec4 composite(ivec2 px) {
-    if (!SPLIT_VIEW || pc.split_x < 0 || pc.mode == SHOW_DIFF) return resolve(px, false);
+    if (!SPLIT_VIEW) return resolve(px, false);
     if (pc.lens.x >= 0) {
         // The lens sits above and right of the cursor, kept inside the image.
         ivec2 size = ivec2(2 * LENS_HALF, LENS_HALF);
