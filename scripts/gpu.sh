@@ -1,0 +1,144 @@
+#!/usr/bin/env bash
+# Every GPU measurement the docs quote, in one run, on a machine with a Vulkan driver and
+# no Rust toolchain (build the release binary elsewhere and bring it):
+#
+#   bash scripts/gpu.sh BINARY SCENES OUT [PHASE ...]
+#
+# BINARY  a release build of deinterleaved-ssao (BASELINE=another build for the A/B phase)
+# SCENES  the folder that holds sibenik/sibenik.gltf (../shared/scenes)
+# OUT     where the results go: OUT/gpu-results.tar.gz, one .txt/.json/.csv per phase
+#         (repacked after every phase), and OUT/gpu.log, everything the run printed
+# PHASE   any of: info strategies msaa gbuffer stats validate estimators variants ab
+#         (default: all of them, in that order)
+#
+# DEBS=DIR unpacks the Debian packages in DIR (the Vulkan loader, the validation layer)
+# into / first, for a machine that has the GPU driver but not the loader. Each phase runs
+# under its own time limit (PHASE_LIMIT seconds, default 240) and the whole run under
+# TOTAL_LIMIT (default 540), so one slow phase still leaves the others' results.
+set -uo pipefail
+
+bin="$(realpath "$1")"
+scenes="$(realpath "$2")"
+out="$(realpath -m "$3")"
+shift 3
+phases=("$@")
+((${#phases[@]})) || phases=(info strategies msaa gbuffer stats validate estimators variants ab)
+phase_limit="${PHASE_LIMIT:-240}"
+deadline=$((SECONDS + ${TOTAL_LIMIT:-540}))
+mkdir -p "$out"
+results="$(mktemp -d)"
+exec > >(tee -a "$out/gpu.log") 2>&1
+
+if [ -n "${DEBS:-}" ]; then
+    for f in "$DEBS"/*.deb; do dpkg -x "$f" /; done
+    ldconfig
+fi
+# Some NVIDIA installs ship their ICD outside the loader's search path.
+for icd in /usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json /etc/vulkan/icd.d/nvidia_icd.json; do
+    if [ -z "${VK_DRIVER_FILES:-}" ] && [ -f "$icd" ]; then export VK_DRIVER_FILES="$icd"; fi
+done
+egl=/usr/local/nvidia/share/glvnd/egl_vendor.d/10_nvidia.json
+[ -f "$egl" ] && export __EGL_VENDOR_LIBRARY_FILENAMES="$egl"
+
+pack() {
+    tar czf "$out/gpu-results.tar.gz.part" -C "$results" . && mv "$out/gpu-results.tar.gz.part" "$out/gpu-results.tar.gz"
+}
+
+S=(--scene "$scenes/sibenik/sibenik.gltf" --eye 27,9,-2 --target -6,2,1 --fov 45)
+ALL_MODES=full,random,mixed-res,mip,deinterleaved-2x2,deinterleaved
+
+# Runs one phase's command under the time limits, its output to NAME.txt, then repacks.
+run() {
+    local name="$1"
+    shift
+    local start=$SECONDS limit=$((deadline - SECONDS - 5))
+    ((limit > phase_limit)) && limit=$phase_limit
+    if ((limit < 10)); then
+        echo "== $name: not run, the run's time is up" | tee "$results/$name.txt"
+        return
+    fi
+    echo "== $name: $*" | tee "$results/$name.txt"
+    timeout "$limit" "$@" >>"$results/$name.txt" 2>&1
+    local rc=$?
+    echo "== $name: exit $rc after $((SECONDS - start)) s (limit $limit s)" | tee -a "$results/$name.txt"
+    pack
+}
+
+bench() { "$bin" bench "${S[@]}" "$@"; }
+
+phase_info() {
+    run info bash -c "nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm,memory.total --format=csv 2>&1; \
+        vulkaninfo --summary 2>&1 | head -60; \"$bin\" --version"
+}
+
+# Every cache strategy x backend x size x radius (docs/strategies.md).
+phase_strategies() {
+    run strategies bench --modes "$ALL_MODES" --backends raster,raster-layered,compute \
+        --sizes 1920x1080,3840x2160 --radii 0.5,1,2,4 --warmup 10 --frames 40 --no-layer-times --counters \
+        --json "$results/strategies.json" --csv "$results/strategies.csv" --plot "$results/strategies.svg"
+}
+
+# The MSAA x mode table at 1080p (docs/benchmarks.md).
+phase_msaa() {
+    run msaa bench --modes full,deinterleaved --backends raster,compute --sizes 1920x1080 \
+        --msaa 1,2,4,8 --msaa-ao per-sample,sample0 --warmup 10 --frames 60 --no-layer-times \
+        --json "$results/msaa.json" --csv "$results/msaa.csv"
+}
+
+# G-buffer normals against reconstructed ones.
+phase_gbuffer() {
+    run gbuffer bench --modes full,deinterleaved --backends raster,compute --sizes 1920x1080,3840x2160 \
+        --normals gbuffer --warmup 10 --frames 60 --json "$results/gbuffer.json" --csv "$results/gbuffer.csv"
+}
+
+# What the driver compiled, every pipeline of every mode and backend, at 4K.
+phase_stats() {
+    run stats bench --modes "$ALL_MODES" --backends raster,raster-layered,compute,compute-per-layer \
+        --sizes 3840x2160 --warmup 10 --frames 60 --pipeline-stats --json "$results/stats.json"
+}
+
+# Validation and synchronization validation on this driver.
+phase_validate() {
+    run validate "$bin" --validate bench "${S[@]}" --modes "$ALL_MODES" \
+        --backends raster,raster-layered,compute,compute-per-layer --sizes 641x359,1920x1080 --warmup 2 --frames 3
+}
+
+# Both estimators (where the binary has them).
+phase_estimators() {
+    if ! "$bin" bench --help | grep -q -- '--estimators'; then
+        echo "estimators: this build has one estimator; skipped" | tee "$results/estimators.txt"
+        return
+    fi
+    run estimators bench --estimators disk,gtao --modes full,deinterleaved --backends raster,compute \
+        --sizes 1920x1080,3840x2160 --warmup 10 --frames 60 --json "$results/estimators.json" --csv "$results/estimators.csv"
+}
+
+# Each arithmetic variant against the default, alternating, at 4K and 1080p (where the
+# binary has them).
+phase_variants() {
+    if ! "$bin" bench --help | grep -q -- '--variants'; then
+        echo "variants: this build has none; skipped" | tee "$results/variants.txt"
+        return
+    fi
+    local list
+    list="$("$bin" bench --list-variants | paste -sd, -)"
+    run variants bench --variants "default,$list" --modes full,deinterleaved --backends raster,compute \
+        --sizes 1920x1080,3840x2160 --warmup 10 --frames 80 --json "$results/variants.json" --csv "$results/variants.csv"
+}
+
+# This build against BASELINE, alternated twice, at 4K (both on the same warm card).
+phase_ab() {
+    if [ -z "${BASELINE:-}" ]; then
+        echo "ab: no BASELINE binary given; skipped" | tee "$results/ab.txt"
+        return
+    fi
+    local args=(--modes full,deinterleaved --backends raster,compute --sizes 3840x2160 --warmup 10 --frames 80)
+    for round in 1 2; do
+        run "ab-baseline-$round" "$BASELINE" bench "${S[@]}" "${args[@]}"
+        run "ab-new-$round" bench "${args[@]}"
+    done
+}
+
+for p in "${phases[@]}"; do
+    "phase_$p"
+done
