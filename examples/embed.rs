@@ -43,7 +43,7 @@ fn parse_args() -> Result<Args> {
             "--output" => args.output = it.next().context("--output needs a path")?.into(),
             "--size" => {
                 let s = it.next().context("--size needs WxH")?;
-                args.size = deinterleaved_ssao::ssao::params::parse_size(&s).map_err(anyhow::Error::msg)?;
+                args.size = deinterleaved_ssao::cli::parse_size(&s).map_err(anyhow::Error::msg)?;
             }
             "--device" => args.device = Some(it.next().context("--device needs a name")?),
             "--validate" => args.validate = true,

@@ -4,8 +4,7 @@
 // workgroup still reads one layer only, with that layer's jitter, and the normals come
 // deinterleaved too (normals_deinterleave.comp), so that neighbouring threads read
 // neighbouring texels for them as well.
-// Workgroup size: specialisation constants 0 and 1, set by the renderer.
-layout(local_size_x_id = 0, local_size_y_id = 1) in;
+layout(local_size_x_id = WORKGROUP_X_CONSTANT_ID, local_size_y_id = WORKGROUP_Y_CONSTANT_ID) in;
 layout(set = 0, binding = 0) uniform sampler2DArray layer_z_array;
 layout(set = 0, binding = 1) uniform sampler2DArray layer_normals;
 layout(set = 0, binding = 2) uniform sampler2D jitter_tex;

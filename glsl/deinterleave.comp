@@ -4,8 +4,7 @@
 // The paper's deinterleave shape in compute (the compute-per-layer backend): one dispatch
 // per deinterleave draw, one thread per layer texel writing ATTACHMENTS layers from
 // pc.layer on, as the raster path's draws do (built per attachment count like them).
-// Workgroup size: specialisation constants 0 and 1, set by the renderer.
-layout(local_size_x_id = 0, local_size_y_id = 1) in;
+layout(local_size_x_id = WORKGROUP_X_CONSTANT_ID, local_size_y_id = WORKGROUP_Y_CONSTANT_ID) in;
 layout(set = 0, binding = 1, r32f) uniform writeonly image2DArray out_layers;
 void main() {
     ivec2 q = ivec2(gl_GlobalInvocationID.xy);

@@ -9,7 +9,7 @@ layout(set = 0, binding = 1) uniform sampler2D normals_tex;
 layout(set = 0, binding = 2, r32f) uniform writeonly image2DArray out_layer_z;
 layout(set = 0, binding = 3, rgba8) uniform writeonly image2DArray out_layer_normals;
 
-layout(local_size_x_id = 0, local_size_y_id = 1) in;
+layout(local_size_x_id = WORKGROUP_X_CONSTANT_ID, local_size_y_id = WORKGROUP_Y_CONSTANT_ID) in;
 
 void main() {
     ivec2 q = ivec2(gl_GlobalInvocationID.xy);

@@ -12,7 +12,7 @@ layout(set = 0, binding = 0) uniform sampler2D view_z_tex;
 layout(set = 0, binding = 1, r32f) uniform writeonly image2DArray out_layer_z;
 layout(set = 0, binding = 2, rgba8) uniform writeonly image2DArray out_layer_normals;
 
-layout(local_size_x_id = 0, local_size_y_id = 1) in;
+layout(local_size_x_id = WORKGROUP_X_CONSTANT_ID, local_size_y_id = WORKGROUP_Y_CONSTANT_ID) in;
 const uint APRON_X = gl_WorkGroupSize.x * uint(INTERLEAVE) + 2;
 const uint APRON_Y = gl_WorkGroupSize.y * uint(INTERLEAVE) + 2;
 shared float s_view_z[APRON_X * APRON_Y];

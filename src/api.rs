@@ -2,7 +2,9 @@
 //!
 //! An [`AoContext`] is made once from your device ([`ExternalDevice`]) and a description
 //! of what it will be given ([`AoDesc`]: size, MSAA samples, the depth's format and Z
-//! convention, whether you give normals, the output format). Each frame,
+//! convention, whether you give normals, the output format). This module is a thin face
+//! over the crate's AO stage (`ssao::stage::AoStage`): [`AoDesc`] and [`AoFrame`] are the
+//! stage's own types, so the project's renderer and your application run the same code. Each frame,
 //! [`AoContext::record`] records the whole AO stage into your command buffer, from your
 //! depth (and normals) to AO in your output image (or one the context owns). It never
 //! submits, never waits and creates no Vulkan object and no GPU memory per frame.
@@ -47,62 +49,23 @@
 //! parameters' power applied, the average over the MSAA samples.
 #![deny(missing_docs)]
 
-use std::sync::Arc;
-
 use ash::vk;
 
 use crate::error::{Error, Result};
-use crate::ssao::params::{Normals, PassConstants};
-use crate::ssao::stage::{AoStage, StageFrame, StageInputs, StageOptions};
+use crate::ssao::stage::{AoStage, StageInputs};
 use crate::vk::commands::CommandPool;
 use crate::vk::record::Recorder;
 use crate::vk::sync::State;
 use crate::vk::{Gpu, Image, ImageDesc};
 
-pub use crate::ssao::device::DEFAULT_WORKGROUP;
-pub use crate::ssao::params::{AoParams, Backend, Mode, MsaaAo, Show};
-pub use crate::ssao::view::{DepthDesc, DepthFormat, Projection, ZConvention};
-pub use crate::vk::context::{required_features, ExternalDevice, REQUIRED_DEVICE_EXTENSIONS};
+pub use crate::projection::{DepthDesc, DepthFormat, Projection, ZConvention};
+pub use crate::ssao::config::{AoDesc, AoFrame, MsaaAo, Normals, Show, Split, DEFAULT_WORKGROUP};
+pub use crate::ssao::{AoParams, Backend, Mode, PassConstants};
+pub use crate::vk::context::ExternalDevice;
+pub use crate::vk::device::{required_features, REQUIRED_DEVICE_EXTENSIONS};
 
 /// The output formats an [`AoContext`] writes.
 pub const OUTPUT_FORMATS: [vk::Format; 2] = [vk::Format::R8_UNORM, vk::Format::R16_SFLOAT];
-
-/// What an [`AoContext`] is made for. Everything here is fixed for the context's life but
-/// the size ([`AoContext::resize`]).
-#[derive(Clone, Copy, Debug)]
-pub struct AoDesc {
-    /// Width of the depth, the normals and the output, in pixels.
-    pub width: u32,
-    /// Height, in pixels.
-    pub height: u32,
-    /// MSAA samples of the depth and normals (1, 2, 4 or 8); the AO runs per sample (or
-    /// for sample 0 alone, [`MsaaAo`]) and the output is resolved.
-    pub samples: u32,
-    /// The depth's format and Z convention.
-    pub depth: DepthDesc,
-    /// Whether each frame gives view-space normals; otherwise they are reconstructed from
-    /// the depth.
-    pub normals_given: bool,
-    /// The format of the output: `R8_UNORM` or `R16_SFLOAT`.
-    pub output_format: vk::Format,
-    /// The workgroup shape of the compute backends' passes.
-    pub workgroup: (u32, u32),
-}
-
-impl Default for AoDesc {
-    /// 1280x720, one sample, reversed-Z D32 depth, reconstructed normals, R8 output.
-    fn default() -> Self {
-        AoDesc {
-            width: 1280,
-            height: 720,
-            samples: 1,
-            depth: DepthDesc::default(),
-            normals_given: false,
-            output_format: vk::Format::R8_UNORM,
-            workgroup: DEFAULT_WORKGROUP,
-        }
-    }
-}
 
 /// What an input image was last used as, before `record`: the state its barrier starts
 /// from.
@@ -164,49 +127,11 @@ pub enum AoOutput {
     External(InputImage),
 }
 
-/// What one frame computes.
-#[derive(Clone, Debug)]
-pub struct AoFrame {
-    /// The cache strategy.
-    pub mode: Mode,
-    /// Raster passes or compute dispatches.
-    pub backend: Backend,
-    /// The technique's parameters.
-    pub params: AoParams,
-    /// The projection the depth came from this frame.
-    pub projection: Projection,
-    /// With MSAA: AO for every sample, or sample 0's for all.
-    pub msaa_ao: MsaaAo,
-}
-
-impl AoFrame {
-    /// The paper's method (deinterleaved, raster) with the original sample's parameters.
-    pub fn new(projection: Projection) -> AoFrame {
-        AoFrame { mode: Mode::Deinterleaved, backend: Backend::Raster, params: AoParams::default(), projection, msaa_ao: MsaaAo::PerSample }
-    }
-
-    fn stage_frame(&self) -> StageFrame {
-        StageFrame {
-            mode: self.mode,
-            against: self.mode,
-            backend: self.backend,
-            show: Show::Ao,
-            params: self.params.clone(),
-            projection: self.projection,
-            msaa_ao: self.msaa_ao,
-            poison: false,
-            split: None,
-        }
-    }
-}
-
 /// The AO stage on your device: its pipelines, its intermediate images and (optionally
 /// used) an output image of its own. Dropping it waits for the device to be idle, since
 /// its objects may still be in use by a submitted frame.
 pub struct AoContext {
-    desc: AoDesc,
     stage: AoStage,
-    gpu: Arc<Gpu>,
 }
 
 impl AoContext {
@@ -219,56 +144,37 @@ impl AoContext {
     /// upload to `device.queue` and waits for it; nothing else in the context submits.
     pub unsafe fn new(device: &ExternalDevice, desc: &AoDesc) -> Result<AoContext> {
         // SAFETY: the caller's contract, passed on.
-        let gpu = unsafe { Gpu::from_external(device) }?;
+        let gpu = unsafe { Gpu::from_external(device, &crate::ssao::device::requirements()) }?;
         AoContext::on_gpu(&gpu, desc)
     }
 
-    /// A context on a device this library made (what `render`, `bench` and `view` use).
-    pub fn on_gpu(gpu: &Arc<Gpu>, desc: &AoDesc) -> Result<AoContext> {
+    /// A context on a device this library made (`vk::Gpu::new`).
+    pub fn on_gpu(gpu: &std::sync::Arc<Gpu>, desc: &AoDesc) -> Result<AoContext> {
         if !OUTPUT_FORMATS.contains(&desc.output_format) {
             return Err(Error::InvalidParameter(format!(
                 "the output format {:?} is not one the AO is written in (R8_UNORM or R16_SFLOAT)",
                 desc.output_format
             )));
         }
-        let options = StageOptions {
-            output_format: desc.output_format,
-            owned_output_format: desc.output_format,
-            workgroup: desc.workgroup,
-            samples: desc.samples,
-            normals: if desc.normals_given { Normals::Gbuffer } else { Normals::Depth },
-            depth: desc.depth,
-            reserved_bytes: 0,
-        };
-        AoContext::with_options(gpu, (desc.width, desc.height), &options, *desc)
-    }
-
-    /// The context with the stage options of the renderer's own frames (any output format,
-    /// composite and diff views).
-    pub(crate) fn with_options(gpu: &Arc<Gpu>, size: (u32, u32), options: &StageOptions, desc: AoDesc) -> Result<AoContext> {
         let pool = CommandPool::new(gpu)?;
-        let stage = AoStage::new(gpu, &pool, size, options)?;
-        Ok(AoContext { desc, stage, gpu: gpu.clone() })
+        Ok(AoContext { stage: AoStage::new(gpu, &pool, desc)? })
     }
 
     /// The description it was made with (and resized to).
     pub fn desc(&self) -> &AoDesc {
-        &self.desc
+        self.stage.desc()
     }
 
     /// The context's own output image and its view (what [`AoOutput::Owned`] writes).
     pub fn output(&self) -> (vk::Image, vk::ImageView) {
-        let o = &self.stage.targets.output;
+        let o = &self.stage.targets().output;
         (o.raw, o.view)
     }
 
     /// New intermediate images (and own output) for another size. You make sure no
     /// submitted frame that uses this context is still pending.
     pub fn resize(&mut self, width: u32, height: u32) -> Result<()> {
-        self.stage.resize(width, height)?;
-        self.desc.width = width;
-        self.desc.height = height;
-        Ok(())
+        self.stage.resize(width, height)
     }
 
     /// Records one frame's AO into `cmd` (recording, from a pool of the device's queue
@@ -277,21 +183,21 @@ impl AoContext {
     /// backend the device cannot run, parameters out of range, a projection no depth comes
     /// from, normals given where none were described (or none where they were).
     pub fn record(&self, cmd: vk::CommandBuffer, inputs: &AoInputs, output: AoOutput, frame: &AoFrame) -> Result<()> {
-        let d = &self.desc;
-        if inputs.normals.is_some() != d.normals_given {
-            let what = if d.normals_given {
+        let d = self.stage.desc();
+        let normals_given = d.normals == Normals::Gbuffer;
+        if inputs.normals.is_some() != normals_given {
+            let what = if normals_given {
                 "gives no normals, but the context was made for them"
             } else {
                 "gives normals the context was not made for"
             };
             return Err(Error::InvalidParameter(format!("the frame {what}")));
         }
-        let stage_frame = frame.stage_frame();
-        self.stage.check_frame(&stage_frame)?;
+        self.stage.check_frame(frame)?;
         let samples = vk::SampleCountFlags::from_raw(d.samples);
         let wrap = |name: &str, i: &InputImage, format: vk::Format, usage: vk::ImageUsageFlags, samples: vk::SampleCountFlags| {
             let desc = ImageDesc::new(name, format, d.width, d.height, usage).samples(samples);
-            Image::external(&self.gpu, i.image, i.view, desc, i.state.state())
+            Image::external(&self.stage.gpu, i.image, i.view, desc, i.state.state())
         };
         let sampled = vk::ImageUsageFlags::SAMPLED;
         let depth = wrap("depth (application's)", &inputs.depth, d.depth.format.vk(), sampled, samples);
@@ -307,9 +213,9 @@ impl AoContext {
                 vk::SampleCountFlags::TYPE_1,
             )),
         };
-        let out = external.as_ref().unwrap_or(&self.stage.targets.output);
-        let mut rec = Recorder::new(&self.gpu, cmd, None);
-        self.stage.record(&mut rec, StageInputs { depth: &depth, normals: normals.as_ref() }, out, &stage_frame)?;
+        let out = external.as_ref().unwrap_or(&self.stage.targets().output);
+        let mut rec = Recorder::new(&self.stage.gpu, cmd, None);
+        self.stage.record(&mut rec, StageInputs { depth: &depth, normals: normals.as_ref() }, out, frame)?;
         rec.transition(out, &out.whole(), State::ShaderSampled, crate::vk::sync::Contents::Keep);
         rec.flush();
         Ok(())
@@ -318,18 +224,13 @@ impl AoContext {
     /// The constants every pass of `frame` is given (what the CPU reference,
     /// `ssao::reference`, takes to check a frame).
     pub fn constants(&self, frame: &AoFrame) -> PassConstants {
-        self.stage.constants(&frame.stage_frame())
-    }
-
-    /// The stage itself, for the renderer's own frames.
-    pub(crate) fn stage(&self) -> &AoStage {
-        &self.stage
+        self.stage.constants(frame)
     }
 }
 
 impl Drop for AoContext {
     fn drop(&mut self) {
-        if let Err(e) = self.gpu.wait_idle() {
+        if let Err(e) = self.stage.gpu.wait_idle() {
             crate::error::log_teardown("waiting before the AO context goes", &e);
         }
     }

@@ -6,9 +6,22 @@ use clap::Args;
 use glam::Vec3;
 
 use crate::error::{Error, Result};
+use crate::projection::{DepthDesc, DepthFormat, ZConvention};
+use crate::renderer::Frame;
 use crate::scene::{self, Camera, Scene};
-use crate::ssao::params::parse_size;
-use crate::ssao::{AoParams, Backend, DepthDesc, DepthFormat, FrameSettings, Mode, MsaaAo, Normals, RendererOptions, Show, ZConvention};
+use crate::ssao::config::SAMPLE_COUNTS;
+use crate::ssao::{AoDesc, AoParams, Backend, Mode, MsaaAo, Normals, Show};
+
+/// Parses `WxH`, rejecting zero.
+pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("{s:?} is not WIDTHxHEIGHT"))?;
+    let w: u32 = w.trim().parse().map_err(|_| format!("{s:?}: width {w:?} is not a whole number"))?;
+    let h: u32 = h.trim().parse().map_err(|_| format!("{s:?}: height {h:?} is not a whole number"))?;
+    if w == 0 || h == 0 {
+        return Err(format!("{s:?}: width and height must be at least 1"));
+    }
+    Ok((w, h))
+}
 
 #[derive(Args, Clone, Debug)]
 pub struct SceneArgs {
@@ -184,10 +197,14 @@ pub struct DepthArgs {
 }
 
 impl DepthArgs {
-    /// `options` with this depth.
-    pub fn apply(&self, options: RendererOptions) -> RendererOptions {
-        let depth = DepthDesc { format: self.depth_format, z: self.z };
-        RendererOptions { depth, finite_far: self.finite_far, ..options }
+    /// `desc` with this depth.
+    pub fn apply(&self, desc: AoDesc) -> AoDesc {
+        AoDesc { depth: DepthDesc { format: self.depth_format, z: self.z }, ..desc }
+    }
+
+    /// The camera `scene`'s arguments give, with a far plane where asked for.
+    pub fn camera(&self, args: &SceneArgs, scene: &Scene) -> Result<Camera> {
+        Ok(Camera { finite_far: self.finite_far, ..args.camera(scene)? })
     }
 }
 
@@ -199,26 +216,23 @@ impl FrameArgs {
         Ok(params)
     }
 
-    /// `base` with this frame's MSAA and normals.
-    pub fn renderer_options(&self, base: &RendererOptions) -> RendererOptions {
-        self.depth.apply(RendererOptions { samples: self.msaa, normals: self.normals, ..*base })
+    /// `base` with this frame's MSAA, normals and depth.
+    pub fn desc(&self, base: &AoDesc) -> AoDesc {
+        self.depth.apply(AoDesc { samples: self.msaa, normals: self.normals, ..*base })
     }
 
-    pub fn settings(&self, params: AoParams, camera: Camera) -> FrameSettings {
-        let against = self.against.unwrap_or(self.mode.default_against());
-        FrameSettings {
-            against,
-            backend: self.backend,
-            show: self.show,
-            msaa_ao: self.msaa_ao,
-            ..FrameSettings::new(self.mode, params, camera)
-        }
+    /// The frame these arguments ask for, seen by `camera`.
+    pub fn frame(&self, params: AoParams, camera: &Camera) -> Frame {
+        let mut frame = Frame::new(camera, self.mode, params);
+        let ao = &mut frame.ao;
+        (ao.against, ao.backend, ao.show, ao.msaa_ao) = (self.against.unwrap_or(ao.against), self.backend, self.show, self.msaa_ao);
+        frame
     }
 }
 
 fn parse_msaa(s: &str) -> std::result::Result<u32, String> {
     match s.trim().parse::<u32>() {
-        Ok(n) if crate::ssao::params::SAMPLE_COUNTS.contains(&n) => Ok(n),
+        Ok(n) if SAMPLE_COUNTS.contains(&n) => Ok(n),
         _ => Err(format!("{s:?} is not an MSAA sample count (1, 2, 4 or 8)")),
     }
 }

@@ -6,9 +6,11 @@ use std::sync::Arc;
 
 use anyhow::{bail, Context as _};
 use clap::{Args, Parser, Subcommand};
-use deinterleaved_ssao::ssao::compare::agreement;
-use deinterleaved_ssao::ssao::params::parse_size;
-use deinterleaved_ssao::ssao::{Renderer, RendererOptions, Show};
+use deinterleaved_ssao::cli::parse_size;
+use deinterleaved_ssao::metrics::agreement;
+use deinterleaved_ssao::renderer::Renderer;
+use deinterleaved_ssao::ssao::config::DEFAULT_WORKGROUP;
+use deinterleaved_ssao::ssao::{AoDesc, Show};
 use deinterleaved_ssao::vk::{readback, Gpu, GpuOptions};
 use deinterleaved_ssao::{output, quality, scene, viewer};
 
@@ -104,8 +106,11 @@ fn gpu_options(cli: &Cli) -> GpuOptions {
     }
 }
 
-fn renderer_options(cli: &Cli) -> RendererOptions {
-    RendererOptions { workgroup: cli.workgroup.unwrap_or(RendererOptions::default().workgroup), ..RendererOptions::default() }
+/// What every renderer of the run is built with unless a subcommand says otherwise (its
+/// size is the subcommand's).
+fn base_desc(cli: &Cli) -> AoDesc {
+    let base = Renderer::default_desc(1280, 720);
+    AoDesc { workgroup: cli.workgroup.unwrap_or(DEFAULT_WORKGROUP), ..base }
 }
 
 fn run(cli: &Cli) -> anyhow::Result<()> {
@@ -115,7 +120,7 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
             println!("wrote {}", path.display());
             Ok(())
         }
-        Command::Render(args) => with_gpu(cli, |gpu| render(gpu, args, &renderer_options(cli))),
+        Command::Render(args) => with_gpu(cli, |gpu| render(gpu, args, &base_desc(cli))),
         Command::Truth(args) => truth(args),
         Command::Quality(args) => {
             output::check_png(&args.panel, "--panel")?;
@@ -131,9 +136,7 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
                 json: Some(args.json.clone()),
                 panel: Some(args.panel.clone()),
             };
-            with_gpu(cli, |gpu| {
-                quality::run(gpu, &scene, camera, &request, &renderer_options(cli)).map(|_| ()).map_err(anyhow::Error::from)
-            })
+            with_gpu(cli, |gpu| quality::run(gpu, &scene, camera, &request, &base_desc(cli)).map(|_| ()).map_err(anyhow::Error::from))
         }
         Command::View(args) => {
             let scene = args.scene.load()?;
@@ -141,16 +144,16 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
             let mut options = gpu_options(cli);
             options.surface_extensions = viewer::surface_extensions(&event_loop)?;
             with_gpu_options(&options, |gpu| {
-                viewer::run(gpu, event_loop, scene, args, &args.frame.renderer_options(&renderer_options(cli))).map_err(anyhow::Error::from)
+                viewer::run(gpu, event_loop, scene, args, &args.frame.desc(&base_desc(cli))).map_err(anyhow::Error::from)
             })
         }
         Command::Bench(args) => {
             let scene = args.scene.load()?;
-            let camera = args.scene.camera(&scene)?;
+            let camera = args.depth.camera(&args.scene, &scene)?;
             let gpu_options = GpuOptions { pipeline_stats: args.pipeline_stats, ..gpu_options(cli) };
             with_gpu_options(&gpu_options, |gpu| {
-                let options = args.depth.apply(RendererOptions { normals: args.normals, ..renderer_options(cli) });
-                deinterleaved_ssao::bench::run(gpu, &scene, camera, args, &options).map_err(anyhow::Error::from)
+                let desc = args.depth.apply(AoDesc { normals: args.normals, ..base_desc(cli) });
+                deinterleaved_ssao::bench::run(gpu, &scene, camera, args, &desc).map_err(anyhow::Error::from)
             })
         }
     }
@@ -178,17 +181,18 @@ fn with_gpu_options(options: &GpuOptions, f: impl FnOnce(&Arc<Gpu>) -> anyhow::R
     Ok(())
 }
 
-fn render(gpu: &Arc<Gpu>, args: &RenderArgs, options: &RendererOptions) -> anyhow::Result<()> {
+fn render(gpu: &Arc<Gpu>, args: &RenderArgs, base: &AoDesc) -> anyhow::Result<()> {
     output::check_png(&args.output, "--output")?;
     let params = args.frame.validated()?;
     let scene = args.scene.load()?;
-    let camera = args.scene.camera(&scene)?;
+    let camera = args.frame.depth.camera(&args.scene, &scene)?;
     let (width, height) = args.size;
-    let renderer = Renderer::with_options(gpu, &scene, width, height, &args.frame.renderer_options(options))?;
-    let settings = args.frame.settings(params, camera);
-    renderer.render(&settings)?;
+    let renderer = Renderer::new(gpu, &scene, &AoDesc { width, height, ..args.frame.desc(base) })?;
+    let frame = args.frame.frame(params, &camera);
+    renderer.render(&frame)?;
+    let settings = &frame.ao;
     let rgba = match settings.show {
-        Show::Depth => depth_to_grey(&readback::read_f32(gpu, &renderer.pool, &renderer.targets().view_z, 0)?, camera.far),
+        Show::Depth => depth_to_grey(&readback::read_f32(gpu, &renderer.pool, &renderer.targets().full.view_z, 0)?, camera.far),
         Show::Normals => readback::read_layer(gpu, &renderer.pool, renderer.normals(), 0)?,
         _ => renderer.read_output()?,
     };

@@ -14,8 +14,10 @@ use deinterleaved_ssao::api::{
     AoContext, AoDesc, AoFrame, AoInputs, AoOutput, DepthDesc, DepthFormat, ExternalDevice, ImageState, InputImage, Mode, Projection,
     ZConvention,
 };
+use deinterleaved_ssao::renderer::Renderer;
+use deinterleaved_ssao::scene::Camera;
 use deinterleaved_ssao::ssao::reference::{self, Grid};
-use deinterleaved_ssao::ssao::{AoParams, Backend, Renderer};
+use deinterleaved_ssao::ssao::{AoParams, Backend};
 use deinterleaved_ssao::vk::commands::CommandPool;
 use deinterleaved_ssao::vk::sync::State;
 use deinterleaved_ssao::vk::{readback, upload, Gpu, Image, ImageDesc};
@@ -41,9 +43,9 @@ fn scene_view_z(gpu: &Arc<Gpu>, (w, h): (u32, u32), ortho: bool) -> (Grid<f32>, 
     let scene = default_scene();
     let camera = scene.default_camera();
     let camera = if ortho { camera.orthographic_at((scene.centre() - camera.eye).dot(camera.forward)) } else { camera };
-    let r = Renderer::new(gpu, &scene, w, h).expect("renderer");
+    let r = Renderer::new(gpu, &scene, &Renderer::default_desc(w, h)).expect("renderer");
     r.render(&settings(Mode::Full, camera, AoParams::default())).expect("render");
-    (read_f32(&r, &r.targets().view_z, 0), camera.projection_desc(true))
+    (read_f32(&r, &r.targets().full.view_z, 0), Camera { finite_far: true, ..camera }.projection())
 }
 
 /// Hardware depth for view depth `z` in `format` and `z`'s convention, as the

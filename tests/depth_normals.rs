@@ -4,9 +4,10 @@
 mod common;
 
 use common::*;
+use deinterleaved_ssao::renderer::Renderer;
 use deinterleaved_ssao::scene::{Camera, DrawRange, Scene};
 use deinterleaved_ssao::ssao::reference::decode_normal;
-use deinterleaved_ssao::ssao::{AoParams, Mode, Normals, Renderer, RendererOptions, Show};
+use deinterleaved_ssao::ssao::{AoDesc, AoParams, Mode, Normals, Show};
 use glam::Vec3;
 
 fn quad_scene(corners: [Vec3; 4]) -> Scene {
@@ -26,11 +27,12 @@ fn quad_scene(corners: [Vec3; 4]) -> Scene {
 
 /// Camera at the origin looking down -z, 60 degree vertical field of view.
 fn origin_camera() -> Camera {
-    Camera { eye: Vec3::ZERO, forward: Vec3::NEG_Z, up: Vec3::Y, fov_y_deg: 60.0, ortho: None, near: 0.01, far: 1000.0 }
+    Camera { eye: Vec3::ZERO, forward: Vec3::NEG_Z, up: Vec3::Y, fov_y_deg: 60.0, ortho: None, near: 0.01, far: 1000.0, finite_far: false }
 }
 
 fn render_normals(r: &Renderer, camera: Camera) {
-    let s = deinterleaved_ssao::ssao::FrameSettings { show: Show::Normals, ..settings(Mode::Deinterleaved, camera, AoParams::default()) };
+    let mut s = settings(Mode::Deinterleaved, camera, AoParams::default());
+    s.ao.show = Show::Normals;
     r.render(&s).expect("render");
 }
 
@@ -44,9 +46,9 @@ fn frontal_plane_has_constant_depth_and_faces_the_camera() {
     ]);
     for (w, h) in [(1, 1), (7, 5), (641, 359)] {
         with_gpu(|gpu| {
-            let r = Renderer::new(gpu, &plane, w, h).expect("renderer");
+            let r = Renderer::new(gpu, &plane, &Renderer::default_desc(w, h)).expect("renderer");
             render_normals(&r, origin_camera());
-            let z = read_f32(&r, &r.targets().view_z, 0);
+            let z = read_f32(&r, &r.targets().full.view_z, 0);
             for (i, v) in z.data.iter().enumerate() {
                 assert!((v - 5.0).abs() < 5e-5, "{w}x{h}: pixel {i} has view z {v}, want 5");
             }
@@ -69,10 +71,10 @@ fn ground_plane_depth_and_normal_are_analytic() {
     ]);
     let (w, h) = (321u32, 181u32);
     with_gpu(|gpu| {
-        let r = Renderer::new(gpu, &ground, w, h).expect("renderer");
+        let r = Renderer::new(gpu, &ground, &Renderer::default_desc(w, h)).expect("renderer");
         let camera = origin_camera();
         render_normals(&r, camera);
-        let z = read_f32(&r, &r.targets().view_z, 0);
+        let z = read_f32(&r, &r.targets().full.view_z, 0);
         let normals = read_rgba8(&r, r.normals());
         let tan = camera.tan_half_fov_y();
         let mut checked = 0;
@@ -117,9 +119,9 @@ fn shared_scenes_render_with_depth_inside_their_bounds() {
             .map(|corner| (corner - camera.eye).length())
             .fold(0.0, f32::max);
         with_gpu(|gpu| {
-            let r = Renderer::new(gpu, &scene, 641, 359).expect("renderer");
+            let r = Renderer::new(gpu, &scene, &Renderer::default_desc(641, 359)).expect("renderer");
             r.render(&settings(Mode::Deinterleaved, camera, AoParams::default())).expect("render");
-            let z = read_f32(&r, &r.targets().view_z, 0);
+            let z = read_f32(&r, &r.targets().full.view_z, 0);
             let surface: Vec<f32> = z.data.iter().copied().filter(|&v| v < camera.far).collect();
             assert!(surface.len() > z.data.len() / 10, "{file}: only {} pixels hit the scene", surface.len());
             for v in surface {
@@ -149,10 +151,10 @@ fn gbuffer_normals_of_a_plane_are_analytic_given_or_flat() {
     let (w, h) = (161u32, 91u32);
     for normal in [Some(Vec3::Y), None] {
         with_gpu(|gpu| {
-            let options = RendererOptions { normals: Normals::Gbuffer, ..RendererOptions::default() };
-            let r = Renderer::with_options(gpu, &ground(normal), w, h, &options).expect("renderer");
+            let desc = AoDesc { normals: Normals::Gbuffer, ..Renderer::default_desc(w, h) };
+            let r = Renderer::new(gpu, &ground(normal), &desc).expect("renderer");
             render_normals(&r, origin_camera());
-            let z = read_f32(&r, &r.targets().view_z, 0);
+            let z = read_f32(&r, &r.targets().full.view_z, 0);
             let normals = read_rgba8(&r, r.normals());
             let mut checked = 0;
             for y in 0..h as i32 {
@@ -176,13 +178,13 @@ fn msaa_samples_have_the_depth_of_their_positions() {
     let (w, h) = (97u32, 61u32);
     with_gpu(|gpu| {
         assert!(gpu.properties.limits.standard_sample_locations == ash::vk::TRUE, "the test device uses standard sample positions");
-        let options = RendererOptions { samples: 4, ..RendererOptions::default() };
-        let r = Renderer::with_options(gpu, &ground(None), w, h, &options).expect("renderer");
+        let desc = AoDesc { samples: 4, ..Renderer::default_desc(w, h) };
+        let r = Renderer::new(gpu, &ground(None), &desc).expect("renderer");
         let camera = origin_camera();
         render_normals(&r, camera);
         let tan = camera.tan_half_fov_y();
         for (s, (_, sy)) in STANDARD_4X.iter().enumerate() {
-            let z = read_f32(&r, &r.targets().view_z, s as u32);
+            let z = read_f32(&r, &r.targets().full.view_z, s as u32);
             for y in 0..h as i32 {
                 let ndc_y = (y as f32 + sy) / h as f32 * 2.0 - 1.0;
                 let want = 1.0 / (ndc_y * tan);
@@ -206,8 +208,8 @@ fn unsupported_sample_counts_are_refused_by_name() {
         for samples in [2u32, 8] {
             let flag = ash::vk::SampleCountFlags::from_raw(samples);
             let supported = l.framebuffer_depth_sample_counts.contains(flag) && l.sampled_image_depth_sample_counts.contains(flag);
-            let options = RendererOptions { samples, ..RendererOptions::default() };
-            match Renderer::with_options(gpu, &ground(None), 33, 17, &options) {
+            let desc = AoDesc { samples, ..Renderer::default_desc(33, 17) };
+            match Renderer::new(gpu, &ground(None), &desc) {
                 Ok(_) => assert!(supported, "{samples}x was accepted, but the device does not offer it"),
                 Err(e) => {
                     let message = e.to_string();

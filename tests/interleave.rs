@@ -9,16 +9,16 @@ mod common;
 use std::sync::Arc;
 
 use common::*;
+use deinterleaved_ssao::projection::DepthDesc;
 use deinterleaved_ssao::scene::Camera;
-use deinterleaved_ssao::ssao::device::DEFAULT_WORKGROUP;
+use deinterleaved_ssao::ssao::config::DEFAULT_WORKGROUP;
 use deinterleaved_ssao::ssao::passes::deinterleave::DeinterleavePass;
 use deinterleaved_ssao::ssao::passes::normals_deinterleave::NormalsDeinterleavePass;
 use deinterleaved_ssao::ssao::passes::reinterleave::ReinterleavePass;
 use deinterleaved_ssao::ssao::passes::Builder;
 use deinterleaved_ssao::ssao::reference::{self, Grid};
-use deinterleaved_ssao::ssao::stage::StageOptions;
 use deinterleaved_ssao::ssao::targets::Targets;
-use deinterleaved_ssao::ssao::{AoParams, DepthDesc, Interleave, Normals, PassConstants};
+use deinterleaved_ssao::ssao::{AoDesc, AoParams, Interleave, Normals, PassConstants};
 use deinterleaved_ssao::vk::commands::CommandPool;
 use deinterleaved_ssao::vk::memory::Sampler;
 use deinterleaved_ssao::vk::pass::Units;
@@ -45,25 +45,27 @@ fn round_trip(il: Interleave, how: Deinterleave, (w, h): (u32, u32)) {
         let pool = CommandPool::new(gpu).expect("pool");
         let sampler = Arc::new(Sampler::nearest(gpu).expect("sampler"));
         let b = Builder { gpu, sampler: &sampler, workgroup: Some(DEFAULT_WORKGROUP) };
-        let t = Targets::new(gpu, (w, h), &[il], &StageOptions::default()).expect("targets");
+        let t = Targets::new(gpu, &AoDesc { width: w, height: h, ..AoDesc::default() }, &[il]).expect("targets");
         let layers = t.layers(il).expect("layer targets");
         let depth = depth_image(w, h);
-        upload::image(gpu, &pool, &t.view_z, bytemuck::cast_slice(&depth.data), State::ShaderSampled).expect("upload");
+        upload::image(gpu, &pool, &t.full.view_z, bytemuck::cast_slice(&depth.data), State::ShaderSampled).expect("upload");
         let camera = Camera::framing(glam::Vec3::splat(-1.0), glam::Vec3::splat(1.0));
-        let c = PassConstants::new(&AoParams::default(), (&camera.projection_desc(false), &DepthDesc::default()), w, h).for_interleave(il);
+        let c = PassConstants::new(&AoParams::default(), (&camera.projection(), &DepthDesc::default()), w, h).for_interleave(il);
         let deinterleave = DeinterleavePass::new(&b, il).expect("deinterleave");
         let fused = NormalsDeinterleavePass::new(&b, il, Normals::Depth).expect("normals + deinterleave");
         let reinterleave = ReinterleavePass::new(&b, il).expect("reinterleave");
         pool.run_once(|cmd| {
             let mut rec = Recorder::new(gpu, cmd, None);
-            let view_z = t.view_z.sampled_layer(0);
+            let view_z = t.full.view_z.sampled_layer(0);
             match how {
                 Deinterleave::Draws => deinterleave.record(&mut rec, Units::Raster, view_z, &layers.z, &c),
                 Deinterleave::Dispatches => deinterleave.record(&mut rec, Units::Compute, view_z, &layers.z, &c),
-                Deinterleave::FusedWithNormals => fused.record(&mut rec, (view_z, t.normals.sampled()), (&layers.z, &layers.normals), &c),
+                Deinterleave::FusedWithNormals => {
+                    fused.record(&mut rec, (view_z, t.full.normals.sampled()), (&layers.z, &layers.normals), &c)
+                }
             }
             // The depth layers stand in for AO layers: the re-interleave reads any layers.
-            reinterleave.record(&mut rec, Units::Raster, (&layers.z, view_z), t.ao[0].output_layer(0), &c);
+            reinterleave.record(&mut rec, Units::Raster, (&layers.z, view_z), t.full.ao.output_layer(0), &c);
             Ok(())
         })
         .expect("submit");
@@ -73,7 +75,7 @@ fn round_trip(il: Interleave, how: Deinterleave, (w, h): (u32, u32)) {
             let got = readback::read_f32(gpu, &pool, &layers.z, i as u32).expect("readback");
             assert_eq!(got, layer.data, "{il} {how:?} {w}x{h}: layer {i}");
         }
-        let back = readback::read_rg16f(gpu, &pool, &t.ao[0], 0).expect("readback");
+        let back = readback::read_rg16f(gpu, &pool, &t.full.ao, 0).expect("readback");
         for (i, (got, want)) in back.iter().zip(&depth.data).enumerate() {
             assert_eq!(got[0].to_bits(), want.to_bits(), "{il} {how:?} {w}x{h}: pixel {i} came back as {}, not {want}", got[0]);
         }

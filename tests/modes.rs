@@ -8,9 +8,10 @@
 mod common;
 
 use common::*;
+use deinterleaved_ssao::metrics::agreement;
+use deinterleaved_ssao::renderer::Renderer;
 use deinterleaved_ssao::scene::{Camera, Scene};
-use deinterleaved_ssao::ssao::compare::agreement;
-use deinterleaved_ssao::ssao::{AoParams, Backend, FrameSettings, Mode, Renderer};
+use deinterleaved_ssao::ssao::{AoParams, Backend, Mode};
 
 /// The least PSNR (dB) and the largest difference a mode may have against the baseline.
 fn floor(mode: Mode) -> (f64, f32) {
@@ -23,7 +24,7 @@ fn floor(mode: Mode) -> (f64, f32) {
 
 fn modes_agree(scene: &Scene, camera: Camera, width: u32, height: u32) {
     with_gpu(|gpu| {
-        let r = Renderer::new(gpu, scene, width, height).expect("renderer");
+        let r = Renderer::new(gpu, scene, &Renderer::default_desc(width, height)).expect("renderer");
         let params = AoParams::default();
         let final_ao = |mode| {
             r.render(&settings(mode, camera, params.clone())).expect("render");
@@ -74,7 +75,7 @@ fn a_centimetre_scene_with_units_per_metre_100_matches_the_metre_scene() {
         .into_iter()
         .map(|(scene, camera, params)| {
             with_gpu(|gpu| {
-                let r = Renderer::new(gpu, scene, 203, 117).expect("renderer");
+                let r = Renderer::new(gpu, scene, &Renderer::default_desc(203, 117)).expect("renderer");
                 r.render(&settings(Mode::Deinterleaved, camera, params.clone())).expect("render");
                 r.read_final_ao(0, params.power).expect("readback")
             })
@@ -90,10 +91,12 @@ fn a_centimetre_scene_with_units_per_metre_100_matches_the_metre_scene() {
 /// output, on raster and compute units.
 fn random_agrees_with_full(scene: &Scene, camera: Camera, width: u32, height: u32) {
     with_gpu(|gpu| {
-        let r = Renderer::new(gpu, scene, width, height).expect("renderer");
+        let r = Renderer::new(gpu, scene, &Renderer::default_desc(width, height)).expect("renderer");
         for backend in [Backend::Raster, Backend::FusedCompute] {
             let output = |mode| {
-                r.render(&FrameSettings { backend, ..settings(mode, camera, AoParams::default()) }).expect("render");
+                let mut frame = settings(mode, camera, AoParams::default());
+                frame.ao.backend = backend;
+                r.render(&frame).expect("render");
                 r.read_output().expect("readback")
             };
             let (full, random) = (output(Mode::Full), output(Mode::Random));

@@ -17,11 +17,11 @@
 mod common;
 
 use common::*;
+use deinterleaved_ssao::projection::{DepthDesc, DepthFormat, ZConvention};
+use deinterleaved_ssao::renderer::Renderer;
 use deinterleaved_ssao::scene::Camera;
 use deinterleaved_ssao::ssao::reference::{self, Grid};
-use deinterleaved_ssao::ssao::{
-    AoParams, Backend, DepthDesc, DepthFormat, FrameSettings, Interleave, Mode, MsaaAo, Normals, Renderer, RendererOptions, ZConvention,
-};
+use deinterleaved_ssao::ssao::{AoDesc, AoParams, Backend, Interleave, Mode, MsaaAo, Normals};
 use deinterleaved_ssao::vk::readback;
 
 const MEAN_TOL: f32 = 0.5;
@@ -63,8 +63,9 @@ fn check_case(
 ) {
     with_gpu(|gpu| {
         let (depth, finite_far) = case.depth;
-        let options = RendererOptions { samples: case.samples, normals: case.normals, depth, finite_far, ..RendererOptions::default() };
-        let r = Renderer::with_options(gpu, scene, width, height, &options).expect("renderer");
+        let desc = AoDesc { samples: case.samples, normals: case.normals, depth, ..Renderer::default_desc(width, height) };
+        let r = Renderer::new(gpu, scene, &desc).expect("renderer");
+        let camera = Camera { finite_far, ..camera };
         for &mode in modes {
             for backend in BACKENDS {
                 check_backend(&r, case, backend, mode, params.clone(), camera);
@@ -75,7 +76,8 @@ fn check_case(
 
 fn check_backend(r: &Renderer, case: Case, backend: Backend, mode: Mode, params: AoParams, camera: Camera) {
     let (width, height) = (r.width(), r.height());
-    let s = FrameSettings { backend, msaa_ao: case.msaa_ao, ..settings(mode, camera, params.clone()) };
+    let mut s = settings(mode, camera, params.clone());
+    (s.ao.backend, s.ao.msaa_ao) = (backend, case.msaa_ao);
     r.render(&s).expect("render");
     let c = r.constants(&s);
     let (depth_desc, finite_far) = case.depth;
@@ -102,7 +104,7 @@ fn check_backend(r: &Renderer, case: Case, backend: Backend, mode: Mode, params:
     let checked = if gbuffer.is_some() && r.samples() > 1 { last..ao_samples } else { 0..ao_samples };
     let mut resolved: Option<Grid<f32>> = None;
     for sample in checked.clone() {
-        let view_z = read_f32(r, &r.targets().view_z, sample);
+        let view_z = read_f32(r, &r.targets().full.view_z, sample);
         let want = reference::run_from_view_z(mode, view_z.clone(), gbuffer.as_ref(), &c.for_sample(sample), params.blur);
         if sample == last {
             check_intermediates(r, backend, mode, &want, &view_z, &what);
@@ -136,7 +138,7 @@ fn check_backend(r: &Renderer, case: Case, backend: Backend, mode: Mode, params:
 /// moves the view depth by (a GPU may convert UNORM to float one ulp off the CPU).
 fn check_view_z(r: &Renderer, c: &deinterleaved_ssao::ssao::PassConstants, format: DepthFormat, what: &str) {
     let depth = readback::read_depth(&r.gpu, &r.pool, &r.depth, 0).expect("readback");
-    let view_z = read_f32(r, &r.targets().view_z, 0);
+    let view_z = read_f32(r, &r.targets().full.view_z, 0);
     let step = match format {
         DepthFormat::D16Unorm => 1.0 / 65_535.0,
         DepthFormat::D24UnormS8Uint => 1.0 / 16_777_215.0,

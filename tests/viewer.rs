@@ -123,14 +123,16 @@ fn a_dropped_file_loads_or_says_why_not() {
 /// frame's two modes, at the window's size, with medians for each.
 #[test]
 fn the_measure_button_measures_both_modes() {
-    use deinterleaved_ssao::ssao::{AoParams, Backend, Mode, MsaaAo, Renderer};
+    use deinterleaved_ssao::renderer::Renderer;
+    use deinterleaved_ssao::ssao::{AoParams, Backend, Mode, MsaaAo};
     common::with_gpu(|gpu| {
         let scene = common::default_scene();
-        let renderer = Renderer::new(gpu, &scene, 97, 61).expect("renderer");
+        let renderer = Renderer::new(gpu, &scene, &Renderer::default_desc(97, 61)).expect("renderer");
         let variants = [(Backend::Raster, Mode::Deinterleaved, MsaaAo::PerSample), (Backend::Raster, Mode::Full, MsaaAo::PerSample)];
         let plan = deinterleaved_ssao::bench::Plan { warmup: 1, frames: 4, detail: false };
-        let results = deinterleaved_ssao::bench::measure_variants(&renderer, &AoParams::default(), scene.default_camera(), &variants, plan)
-            .expect("measured");
+        let results =
+            deinterleaved_ssao::bench::measure_variants(&renderer, &AoParams::default(), &scene.default_camera(), &variants, plan)
+                .expect("measured");
         assert_eq!(results.len(), 2);
         for r in &results {
             assert_eq!(r.ao_stage.samples, 4, "{}", r.mode.name());

@@ -8,11 +8,9 @@
 // g_first_direction (glsl/include/strategy.glsl).
 
 vec3 ao_sample_pos(vec2 offset, float ray_px, out ivec2 pixel);
-layout(constant_id = 5) const bool SHUFFLED_DIRECTIONS = false;
+layout(constant_id = SHUFFLED_CONSTANT_ID) const bool SHUFFLED_DIRECTIONS = false;
 int g_first_direction = 0;
 
-const int NUM_DIRECTIONS = 8;
-const int NUM_STEPS = 4;
 
 // cos/sin of 2*pi*k/8, written out so that GPU and CPU use the same numbers.
 const vec2 DIRECTIONS[NUM_DIRECTIONS] = vec2[](

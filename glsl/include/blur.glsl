@@ -4,7 +4,6 @@
 // in pairs to this one accumulator, so every blur does the same arithmetic in the same
 // order (the CPU reference's).
 
-const int BLUR_RADIUS = 3;
 const float BLUR_FALLOFF = 1.0 / (2.0 * 1.5 * 1.5);
 
 float blur_weight(int r, float dz) {

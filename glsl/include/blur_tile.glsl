@@ -6,14 +6,15 @@
 // separate passes, so the result is the same to the bit.
 //
 // Needs `vec2 tile_source(ivec2 px)` from the includer: the unblurred (AO, z) of the
-// full-resolution pixel px (inside the image). The workgroup size is specialisation
-// constants 0 and 1, which size the tiles too (the device checks they fit its shared memory).
+// full-resolution pixel px (inside the image). The workgroup size is the pipeline's
+// specialisation constants, which size the tiles too (the device checks they fit its
+// shared memory).
 
 #include "blur.glsl"
 
 vec2 tile_source(ivec2 px);
 
-layout(local_size_x_id = 0, local_size_y_id = 1) in;
+layout(local_size_x_id = WORKGROUP_X_CONSTANT_ID, local_size_y_id = WORKGROUP_Y_CONSTANT_ID) in;
 
 const uint TILE_X = gl_WorkGroupSize.x;
 const uint TILE_Y = gl_WorkGroupSize.y;

@@ -1,40 +1,11 @@
-// Shared by every full-screen pass: the push-constant block (mirrors `PassConstants` in
-// src/ssao/params.rs) and the view-space reconstruction.
+// Shared by every full-screen and compute pass: the generated interface (the push-constant
+// block `pc` and the constants the Rust passes share, from src/ssao/interface_constants.rs)
+// and the view-space reconstruction.
 //
 // View space here is x right, y down, z forward (z = linear view depth > 0): the camera's
 // right-handed view space turned 180 degrees about x, so pixel axes and view axes agree.
 
-layout(push_constant) uniform Push {
-    vec2 full_size;
-    vec2 inv_full_size;
-    vec2 tan_half;         // tan(fov/2) on x and y; orthographic: the half extents (xmag, ymag)
-    vec2 layer_size;       // a layer pass's layer size (src/ssao/interleave.rs)
-    vec4 jitter;           // the per-pass jitter of a deinterleaved layer pass
-    float radius;          // R, in view units
-    float neg_inv_r2;      // -1 / R^2
-    float radius_to_screen;// 0.5 * H / tan_half.y: view units (at z = 1 in perspective) to pixels
-    float bias;
-    float ao_scale;        // 1 / (1 - bias)
-    float power;
-    float sharpness;       // blur sharpness per view unit
-    float near_z;
-    float far_z;           // background depth (orthographic: the far plane)
-    int layer;             // layer index (AO pass) or first layer (deinterleave)
-    int mode;              // blur axis, or composite output
-    int flags;
-    int max_mip_level;     // the depth mip chain's last level
-    int sample_index;      // the MSAA sample a per-sample pass works on
-    int samples;           // MSAA samples the composite resolves
-    int split_x;           // composite: the compared mode right of this column (-1: none)
-    ivec2 lens;            // composite: the magnifier's centre pixel (-1: none)
-} pc;
-
-const int FLAG_RANDOMIZE = 1;
-const int FLAG_AO_SAMPLE0 = 2; // MSAA: every sample's AO is sample 0's
-const int FLAG_ORTHO = 4;      // orthographic projection
-const int FLAG_STANDARD_Z = 8; // depth 0 at near, 1 at far
-const int FLAG_FINITE_FAR = 16;// a far plane (perspective; orthographic always has one)
-const int FLAG_LINEAR_DEPTH = 32; // the input is view depth already
+#include "interface.glsl"
 
 bool orthographic() { return (pc.flags & FLAG_ORTHO) != 0; }
 
@@ -63,7 +34,7 @@ float screen_radius(float scale, float z) {
 // The direction from the eye to a view position (orthographic: the view axis).
 vec3 view_dir(vec3 p) { return orthographic() ? vec3(0.0, 0.0, 1.0) : normalize(p); }
 
-// Hardware depth to view depth (src/ssao/view.rs has the projections). In the reversed
+// Hardware depth to view depth (src/projection.rs has the projections). In the reversed
 // convention, r = d; in the standard one, r = 1 - d gives the same r for the same view
 // depth. Perspective, infinite far: r = near / z. Perspective, far plane F: r = near (F - z)
 // / (z (F - near)). Orthographic: r = (F - z) / (F - near). The background (r = 0): far_z.

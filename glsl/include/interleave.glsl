@@ -6,8 +6,8 @@
 // Pixel coordinates are never negative, so the arithmetic is unsigned: with a power-of-two
 // factor it compiles to masks and shifts.
 
-layout(constant_id = 2) const int INTERLEAVE = 1;
-layout(constant_id = 3) const int JITTER_SIZE = 1;
+layout(constant_id = INTERLEAVE_CONSTANT_ID) const int INTERLEAVE = 1;
+layout(constant_id = JITTER_SIZE_CONSTANT_ID) const int JITTER_SIZE = 1;
 const int LAYERS = INTERLEAVE * INTERLEAVE;
 
 int layer_of(ivec2 px) {

@@ -1,4 +1,4 @@
-// How a full-resolution mode fetches its taps and orders its directions (src/ssao/params.rs,
+// How a full-resolution mode fetches its taps and orders its directions (src/ssao/mode.rs,
 // `Layout`), from specialisation constants set on its AO pipeline:
 // - TAPS: full (the linear depth itself), half (a half-resolution depth, the paper's
 //   "previous art" 1: mixed-resolution inputs) or mips (SAO's depth mip chain, each tap at
@@ -7,10 +7,7 @@
 //   `first_direction(entry)`, so neighbouring pixels' n-th directions point into different
 //   sectors (the paper's Figure 3a) instead of the same one (3b). The set of directions,
 //   and so the image, stays that of the sectored order. (Declared in ao.glsl, which reads it.)
-layout(constant_id = 4) const int TAPS = 0;
-const int TAPS_FULL = 0;
-const int TAPS_HALF = 1;
-const int TAPS_MIPS = 2;
+layout(constant_id = TAPS_CONSTANT_ID) const int TAPS = TAPS_FULL;
 
 // SAO's level choice: floor(log2(distance in pixels)) - 3, clamped to the chain.
 const int LOG_MAX_OFFSET = 3;

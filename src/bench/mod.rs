@@ -12,8 +12,9 @@ use std::sync::Arc;
 
 use crate::cli::BenchArgs;
 use crate::error::Result;
+use crate::renderer::{Frame, Renderer};
 use crate::scene::{Camera, Scene};
-use crate::ssao::{Backend, FrameSettings, Mode, MsaaAo, Renderer, RendererOptions};
+use crate::ssao::{AoDesc, AoParams, Backend, Mode, MsaaAo};
 use crate::vk::commands::FrameSlot;
 use crate::vk::timer::{GpuTimer, ScopeTime};
 use crate::vk::Gpu;
@@ -28,12 +29,12 @@ pub type Variant = (Backend, Mode, MsaaAo);
 /// Every measured frame's scope times, and the GPU memory its images take, per variant.
 type Samples = BTreeMap<Variant, (Vec<Vec<ScopeTime>>, u64)>;
 
-pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, options: &RendererOptions) -> Result<()> {
-    let base = args.ao.params();
-    base.validate()?;
-    let radii = args.radii.clone().unwrap_or_else(|| vec![base.radius]);
+pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, base: &AoDesc) -> Result<()> {
+    let params = args.ao.params();
+    params.validate()?;
+    let radii = args.radii.clone().unwrap_or_else(|| vec![params.radius]);
     for &radius in &radii {
-        crate::ssao::AoParams { radius, ..base.clone() }.validate()?;
+        AoParams { radius, ..params.clone() }.validate()?;
     }
     for &(w, h) in &args.sizes {
         crate::ssao::targets::check_size(gpu, w, h)?;
@@ -63,7 +64,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, opti
     let mut quality = Vec::new();
     let mut statistics = None;
     for (&(width, height), &msaa) in args.sizes.iter().flat_map(|s| args.msaa.iter().map(move |m| (s, m))) {
-        let renderer = Renderer::with_options(gpu, scene, width, height, &RendererOptions { samples: msaa, ..*options })?;
+        let renderer = Renderer::new(gpu, scene, &AoDesc { width, height, samples: msaa, ..*base })?;
         for &backend in &args.backends {
             renderer.check_backend(backend)?;
         }
@@ -75,10 +76,10 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, opti
         for &radius in &radii {
             let msaa_note = if msaa > 1 { format!(", {msaa}x MSAA") } else { String::new() };
             progress.set_message(format!("{width}x{height}{msaa_note}, radius {radius} m"));
-            let params = crate::ssao::AoParams { radius, ..base.clone() };
+            let params = AoParams { radius, ..params.clone() };
             let owners = crate::vk::live::count();
             let plan = Plan { warmup: args.warmup, frames: args.frames, detail: !args.no_layer_times };
-            let samples = measure(&renderer, &params, camera, &variants, plan, &progress)?;
+            let samples = measure(&renderer, &params, &camera, &variants, plan, &progress)?;
             log::info!(
                 "bench {width}x{height}, radius {radius}: {owners} Vulkan owners before the frames, {} after; resident {} KiB",
                 crate::vk::live::count(),
@@ -87,7 +88,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, opti
             for (variant, (frames, memory)) in samples {
                 results.push(RunResult::new((width, height, msaa), radius, variant, memory, &frames));
             }
-            quality.extend(agreement_with_baseline(&renderer, &params, camera, args, radius)?);
+            quality.extend(agreement_with_baseline(&renderer, &params, &camera, args, radius)?);
         }
     }
     progress.finish_and_clear();
@@ -99,7 +100,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, opti
             gpu.choice.name
         ));
     }
-    let mut report = Report::new(gpu, (scene, camera, options.normals), &base, args, (results, quality), notes);
+    let mut report = Report::new(gpu, (scene, camera, base.normals), &params, args, (results, quality), notes);
     report.pipeline_statistics = statistics;
     report.print_table();
     if let Some(path) = &args.json {
@@ -121,21 +122,22 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, opti
 /// every backend computes the same image).
 fn agreement_with_baseline(
     renderer: &Renderer,
-    params: &crate::ssao::AoParams,
-    camera: Camera,
+    params: &AoParams,
+    camera: &Camera,
     args: &BenchArgs,
     radius_m: f32,
 ) -> Result<Vec<QualityResult>> {
     let (Some(&backend), true) = (args.backends.first(), args.modes.contains(&args.baseline)) else { return Ok(Vec::new()) };
     let final_ao = |mode| -> Result<Vec<f32>> {
-        let settings = FrameSettings { backend, ..FrameSettings::new(mode, params.clone(), camera) };
-        renderer.render(&settings)?;
+        let mut frame = Frame::new(camera, mode, params.clone());
+        frame.ao.backend = backend;
+        renderer.render(&frame)?;
         renderer.read_final_ao(0, params.power)
     };
     let baseline = final_ao(args.baseline)?;
     let mut out = Vec::new();
     for &mode in args.modes.iter().filter(|&&m| m != args.baseline) {
-        let g = crate::ssao::compare::agreement(&baseline, &final_ao(mode)?);
+        let g = crate::metrics::agreement(&baseline, &final_ao(mode)?);
         let (width, height) = (renderer.width(), renderer.height());
         out.push(QualityResult { width, height, samples: renderer.samples(), radius_m, mode, baseline: args.baseline, agreement: g });
     }
@@ -169,8 +171,8 @@ pub struct Plan {
 /// with `params` and `camera`: what the viewer's "measure" button runs.
 pub fn measure_variants(
     renderer: &Renderer,
-    params: &crate::ssao::AoParams,
-    camera: Camera,
+    params: &AoParams,
+    camera: &Camera,
     variants: &[Variant],
     plan: Plan,
 ) -> Result<Vec<RunResult>> {
@@ -182,8 +184,8 @@ pub fn measure_variants(
 /// Warm-up and measured frames of every variant, interleaved: frame k runs variant k % n.
 fn measure(
     renderer: &Renderer,
-    params: &crate::ssao::AoParams,
-    camera: Camera,
+    params: &AoParams,
+    camera: &Camera,
     variants: &[Variant],
     plan: Plan,
     progress: &indicatif::ProgressBar,
@@ -213,8 +215,9 @@ fn measure(
         // begin() waits for this slot's previous frame, whose timings are then final.
         let cmd = slot.0.begin()?;
         collect(slot, &mut samples)?;
-        let settings = FrameSettings { backend, msaa_ao, ..FrameSettings::new(mode, params.clone(), camera) };
-        let footprint = renderer.record(cmd, &settings, Some(&mut slot.1))?;
+        let mut frame = Frame::new(camera, mode, params.clone());
+        (frame.ao.backend, frame.ao.msaa_ao) = (backend, msaa_ao);
+        let footprint = renderer.record(cmd, &frame, Some(&mut slot.1))?;
         samples.entry(variant).or_default().1 = footprint.memory_bytes;
         slot.0.submit(&[], &[])?;
         slot.2 = Some((variant, measured));

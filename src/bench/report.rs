@@ -6,11 +6,12 @@ use std::path::Path;
 use super::stats::Stats;
 use crate::cli::BenchArgs;
 use crate::error::{Error, Result};
+use crate::renderer::BEFORE_AO;
 use crate::scene::{Camera, Scene};
-use crate::ssao::frame::{ao_stage_scope, BEFORE_AO};
+use crate::ssao::stage::ao_stage_scope;
 use crate::ssao::{AoParams, Backend, Mode, MsaaAo, Normals};
-use crate::vk::context::DeviceChoice;
 use crate::vk::timer::{ScopeTime, FRAME};
+use crate::vk::DeviceChoice;
 use crate::vk::Gpu;
 
 #[derive(Clone, Debug, serde::Serialize)]
@@ -128,7 +129,7 @@ pub struct QualityResult {
     pub baseline: Mode,
     /// PSNR (null in JSON where identical), largest and mean absolute difference.
     #[serde(flatten)]
-    pub agreement: crate::ssao::compare::Agreement,
+    pub agreement: crate::metrics::Agreement,
 }
 
 /// How much faster a mode runs than the baseline mode, on one backend, size and radius.

@@ -26,16 +26,8 @@ pub struct Comparison {
 }
 
 fn error(pairs: impl Iterator<Item = (f64, f64)>) -> Error {
-    let (mut se, mut ae, mut n) = (0.0, 0.0, 0usize);
-    for (a, b) in pairs {
-        let d = a - b;
-        se += d * d;
-        ae += d.abs();
-        n += 1;
-    }
-    let n = n.max(1) as f64;
-    let mse = se / n;
-    Error { psnr_db: if mse == 0.0 { f64::INFINITY } else { -10.0 * mse.log10() }, mae: ae / n }
+    let d = crate::metrics::differences(pairs);
+    Error { psnr_db: d.psnr_db, mae: d.mean }
 }
 
 /// `ao` against `reference` over the pixels where `covered` holds (`width` x `height`).

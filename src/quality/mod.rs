@@ -10,11 +10,12 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use crate::error::{Error, Result};
+use crate::metrics::{agreement, Agreement};
+use crate::renderer::{Frame, Renderer};
 use crate::scene::{Camera, Scene};
-use crate::ssao::compare::{agreement, Agreement};
-use crate::ssao::{AoParams, Backend, FrameSettings, Mode, Normals, Renderer, RendererOptions};
+use crate::ssao::{AoDesc, AoParams, Backend, Mode, Normals};
 use crate::truth::{self, Truth, TruthParams};
-use crate::vk::context::DeviceChoice;
+use crate::vk::DeviceChoice;
 use crate::vk::Gpu;
 use metrics::Comparison;
 
@@ -112,7 +113,7 @@ impl QualityReport {
 
 /// Traces (or reads from the cache) the reference, renders every mode x backend x blur and
 /// compares them; prints the table, writes the JSON and the panel.
-pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, request: &QualityRequest, options: &RendererOptions) -> Result<QualityReport> {
+pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, request: &QualityRequest, base: &AoDesc) -> Result<QualityReport> {
     let (width, height) = request.size;
     let params = AoParams { power: 1.0, ..request.params.clone() };
     params.validate()?;
@@ -126,7 +127,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, request: &QualityReque
     let mut rows = Vec::new();
     let mut panel_columns = Vec::new();
     for &normals in &request.normals {
-        let renderer = Renderer::with_options(gpu, scene, width, height, &RendererOptions { normals, ..*options })?;
+        let renderer = Renderer::new(gpu, scene, &AoDesc { width, height, normals, ..*base })?;
         for &b in &request.backends {
             renderer.check_backend(b)?;
         }
@@ -136,8 +137,9 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, request: &QualityReque
             for &backend in &request.backends {
                 let render = |mode| -> Result<Vec<f32>> {
                     let p = AoParams { blur, ..params.clone() };
-                    let settings = FrameSettings { backend, ..FrameSettings::new(mode, p, camera) };
-                    renderer.render(&settings)?;
+                    let mut frame = Frame::new(&camera, mode, p);
+                    frame.ao.backend = backend;
+                    renderer.render(&frame)?;
                     renderer.read_final_ao(0, 1.0)
                 };
                 let base = render(baseline)?;

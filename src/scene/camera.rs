@@ -1,11 +1,11 @@
 //! The camera: from the glTF, framed from the scene's bounds, or given on the command line.
-//! Perspective is reversed-Z with an infinite far plane (d = near / z), which keeps D32's
-//! precision where it matters and makes the linear depth a single division; orthographic
-//! is reversed-Z between near and far (d = (far - z) / (far - near)).
+//! Perspective has an infinite far plane unless asked for one (reversed-Z, d = near / z,
+//! keeps D32's precision where it matters and makes the linear depth a single division);
+//! orthographic lies between near and far.
 
 use glam::{Mat4, Vec3};
 
-use crate::ssao::view::{Projection, ZConvention};
+use crate::projection::Projection;
 
 /// The field of view of a framed view, and of an orthographic camera's perspective twin.
 pub const DEFAULT_FOV_DEG: f32 = 40.0;
@@ -23,6 +23,9 @@ pub struct Camera {
     pub near: f32,
     /// The depth the background is given (and beyond which nothing is occluded).
     pub far: f32,
+    /// A perspective projection with a far plane at `far` rather than none (`--finite-far`).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub finite_far: bool,
 }
 
 impl Camera {
@@ -42,7 +45,7 @@ impl Camera {
         let forward = (target - eye).try_normalize().unwrap_or(Vec3::NEG_Z);
         let up = if forward.cross(Vec3::Y).length_squared() < 1e-6 { Vec3::Z } else { Vec3::Y };
         let (near, far) = Camera::planes(scene_radius);
-        Camera { eye, forward, up, fov_y_deg, ortho: None, near, far }
+        Camera { eye, forward, up, fov_y_deg, ortho: None, near, far, finite_far: false }
     }
 
     pub fn planes(scene_radius: f32) -> (f32, f32) {
@@ -76,16 +79,13 @@ impl Camera {
 
     /// What the camera projects with: infinite in perspective unless `finite_far` (then
     /// `far` is the far plane), between near and far when orthographic.
-    pub fn projection_desc(&self, finite_far: bool) -> Projection {
+    pub fn projection(&self) -> Projection {
         match self.ortho {
             Some(half_height) => Projection::Orthographic { half_height, near: self.near, far: self.far },
-            None => Projection::Perspective { fov_y: self.fov_y_deg.to_radians(), near: self.near, far: self.far, infinite: !finite_far },
+            None => {
+                Projection::Perspective { fov_y: self.fov_y_deg.to_radians(), near: self.near, far: self.far, infinite: !self.finite_far }
+            }
         }
-    }
-
-    /// Vulkan clip space (y down) with reversed depth: infinite in perspective.
-    pub fn projection(&self, aspect: f32) -> Mat4 {
-        self.projection_desc(false).matrix(aspect, ZConvention::Reversed)
     }
 
     /// The view's vertical half extent at view depth 1 (perspective: tan(fov/2)) or
@@ -97,10 +97,6 @@ impl Camera {
     /// The orthographic view that shows what this perspective one shows at `distance`.
     pub fn orthographic_at(&self, distance: f32) -> Camera {
         Camera { ortho: Some(self.tan_half_fov_y() * distance.max(self.near)), ..*self }
-    }
-
-    pub fn view_proj(&self, aspect: f32) -> Mat4 {
-        self.projection(aspect) * self.view()
     }
 
     pub fn tan_half_fov_y(&self) -> f32 {

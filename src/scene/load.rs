@@ -358,5 +358,5 @@ fn camera(root: &Root, index: usize, world: Mat4, scene_radius: f32) -> Result<(
     if !eye.is_finite() || forward.cross(up).length_squared() < 1e-12 {
         return Err("its placement is degenerate".into());
     }
-    Ok((Camera { eye, forward, up, fov_y_deg: fov, ortho, near, far }, notes))
+    Ok((Camera { eye, forward, up, fov_y_deg: fov, ortho, near, far, finite_far: false }, notes))
 }

@@ -1,17 +1,14 @@
-//! What the renderer needs of a Vulkan device, and the shape of its compute workgroups.
+//! What the AO stage needs of a Vulkan device (`requirements`, handed to `vk::Gpu`), and
+//! the checks that refuse, with the limit named, what a device cannot run.
 
 use ash::vk;
 
+use super::config::{Normals, SAMPLE_COUNTS};
 use super::interleave::MAX_ATTACHMENTS;
-use super::params::{Normals, SAMPLE_COUNTS};
 use super::targets::{AO_Z_FORMAT, JITTER_FORMAT, LAYER_AO_FORMAT, LAYER_Z_FORMAT, NORMAL_FORMAT, OUTPUT_FORMAT, VIEW_Z_FORMAT};
-use super::view::{DepthDesc, DepthFormat};
 use crate::error::{Error, Result};
+use crate::projection::{DepthDesc, DepthFormat};
 use crate::vk::{Gpu, Requirements};
-
-/// 16x16 measured fastest on an H100 (docs/benchmarks.md): 8x8 groups starve the small
-/// full-screen passes.
-pub const DEFAULT_WORKGROUP: (u32, u32) = (16, 16);
 
 const COLOR_SAMPLED: vk::FormatFeatureFlags =
     vk::FormatFeatureFlags::from_raw(vk::FormatFeatureFlags::COLOR_ATTACHMENT.as_raw() | vk::FormatFeatureFlags::SAMPLED_IMAGE.as_raw());
@@ -19,7 +16,7 @@ const DEPTH_SAMPLED: vk::FormatFeatureFlags = vk::FormatFeatureFlags::from_raw(
     vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT.as_raw() | vk::FormatFeatureFlags::SAMPLED_IMAGE.as_raw(),
 );
 
-/// The formats the renderer draws to and samples; the deinterleave's draws of
+/// The formats the stage draws to and samples; the deinterleave's draws of
 /// `MAX_ATTACHMENTS` colour attachments; and the formats its compute passes write (without
 /// which the device still renders, on the raster backend only).
 pub fn requirements() -> Requirements {
@@ -84,9 +81,7 @@ pub fn check_depth_attachment(gpu: &Gpu, format: DepthFormat) -> Result<()> {
 }
 
 fn check_format(gpu: &Gpu, format: vk::Format, needed: vk::FormatFeatureFlags, what: &str) -> Result<()> {
-    // SAFETY: a query on the device's own instance and physical device.
-    let props = unsafe { gpu.instance.get_physical_device_format_properties(gpu.physical, format) };
-    if props.optimal_tiling_features.contains(needed) {
+    if gpu.format_properties(format).optimal_tiling_features.contains(needed) {
         return Ok(());
     }
     Err(Error::DeviceUnsupported { name: gpu.choice.name.clone(), missing: format!("{format:?} {what} with optimal tiling") })

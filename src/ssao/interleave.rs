@@ -13,6 +13,7 @@ mod constants {
 }
 pub use constants::{FACTORS, JITTER_SIZE, MAX_ATTACHMENTS};
 
+use super::interface::{INTERLEAVE_CONSTANT_ID, JITTER_SIZE_CONSTANT_ID};
 use crate::error::{Error, Result};
 
 /// Entries in the jitter table.
@@ -22,10 +23,6 @@ pub const JITTER_ENTRIES: usize = (JITTER_SIZE * JITTER_SIZE) as usize;
 pub fn jitter_index(x: u32, y: u32) -> usize {
     ((y % JITTER_SIZE) * JITTER_SIZE + x % JITTER_SIZE) as usize
 }
-
-/// Specialisation constant ids of glsl/include/interleave.glsl (0 and 1 are the workgroup).
-pub const INTERLEAVE_CONSTANT_ID: u32 = 2;
-pub const JITTER_SIZE_CONSTANT_ID: u32 = 3;
 
 /// An interleave factor, one of [`FACTORS`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]

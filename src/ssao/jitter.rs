@@ -2,12 +2,13 @@
 //! by full-res pixel (x, y), so in the paper's 4x4 deinterleaving layer `i` has the single
 //! entry `i`.
 //!
-//! Entries are `(cos a, sin a, r2, r3)` with `a = 2*pi*r1/8` and r1, r2, r3 drawn in that
+//! Entries are `(cos a, sin a, r2, r3)` with `a = 2*pi*r1/8` (one direction's sector) and r1, r2, r3 drawn in that
 //! order from a 32-bit Mersenne Twister (mt19937) with its default seed 5489, each as
 //! `u32 / 2^32` — the generator and seed nvpro's gl_ssao uses.
 
 use rand_mt::Mt;
 
+use super::interface::NUM_DIRECTIONS;
 use super::interleave::{JITTER_ENTRIES, JITTER_SIZE};
 
 pub const SEED: u32 = 5489;
@@ -28,7 +29,7 @@ impl JitterTable {
         let mut next = || (f64::from(mt.next_u32()) / 4294967296.0) as f32;
         JitterTable(std::array::from_fn(|_| {
             let (r1, r2, r3) = (next(), next(), next());
-            let a = 2.0 * std::f32::consts::PI * r1 / 8.0;
+            let a = 2.0 * std::f32::consts::PI * r1 / NUM_DIRECTIONS as f32;
             [a.cos(), a.sin(), r2, r3]
         }))
     }
@@ -48,5 +49,5 @@ impl JitterTable {
 /// that no pixel's n-th direction shares a sector with any of its 8 neighbours'.
 pub fn first_direction(index: usize) -> usize {
     let (x, y) = (index % JITTER_SIZE as usize, index / JITTER_SIZE as usize);
-    (3 * x + 2 * y) % 8
+    (3 * x + 2 * y) % NUM_DIRECTIONS as usize
 }

@@ -8,13 +8,14 @@
 
 use glam::{Vec2, Vec3};
 
+use super::interface::{PassConstants, BLUR_RADIUS, FLAG_FINITE_FAR, FLAG_LINEAR_DEPTH, FLAG_STANDARD_Z, NUM_DIRECTIONS, NUM_STEPS};
 use super::interleave::{jitter_index, Interleave};
 use super::jitter::{first_direction, Jitter, JitterTable, UNRANDOMIZED};
-use super::params::{Layout, Mode, Order, PassConstants, Taps, FLAG_FINITE_FAR, FLAG_LINEAR_DEPTH, FLAG_STANDARD_Z};
+use super::mode::{Layout, Mode, Order, Taps};
 
 /// The same f32 values as the literals of glsl/include/ao.glsl.
 const S: f32 = std::f32::consts::FRAC_1_SQRT_2;
-const DIRECTIONS: [Vec2; 8] = [
+const DIRECTIONS: [Vec2; NUM_DIRECTIONS as usize] = [
     Vec2::new(1.0, 0.0),
     Vec2::new(S, S),
     Vec2::new(0.0, 1.0),
@@ -24,8 +25,6 @@ const DIRECTIONS: [Vec2; 8] = [
     Vec2::new(0.0, -1.0),
     Vec2::new(S, -S),
 ];
-const NUM_STEPS: usize = 4;
-const BLUR_RADIUS: i32 = 3;
 const BLUR_FALLOFF: f32 = 1.0 / (2.0 * 1.5 * 1.5);
 
 /// A W x H image of `T`, row-major.
@@ -182,7 +181,7 @@ pub fn estimate_ao(
             ray_px += step_px;
         }
     }
-    sum *= c.ao_scale / (DIRECTIONS.len() * NUM_STEPS) as f32;
+    sum *= c.ao_scale / (NUM_DIRECTIONS * NUM_STEPS) as f32;
     (1.0 - 2.0 * sum).clamp(0.0, 1.0)
 }
 

@@ -1,26 +1,28 @@
-//! The AO stage: everything after a depth pre-pass, from the hardware depth (and, where
-//! given, the scene's normals) to the AO, resolved over the MSAA samples, in an output
-//! image. `record` is the one place that lists its passes; `record_ao` the one place that
-//! picks, for a mode and a backend, which passes run, in which shape and on which units.
-//! No pass decides that for itself. The renderer (`frame.rs`) and the library API
-//! (`crate::api`) both run it.
+//! The AO stage, the engine of this crate: everything after a depth pre-pass, from the
+//! hardware depth (and, where given, the scene's normals) to the AO, resolved over the MSAA
+//! samples, in an output image. `record` is the one place that lists its passes;
+//! `record_ao` the one place that picks, for a mode and a backend, which passes run, in
+//! which shape and on which units. No pass decides that for itself. The project's renderer
+//! (`crate::renderer`) and the library API (`crate::api`) both hold one.
 
 use std::sync::Arc;
 
 use ash::vk;
 
-use super::device::{self, DEFAULT_WORKGROUP};
+use super::backend::{Backend, Schedule};
+use super::config::{AoDesc, AoFrame, MsaaAo, Normals, Show};
+use super::device;
+use super::interface::{PassConstants, FLAG_AO_SAMPLE0};
 use super::interleave::{Interleave, JITTER_SIZE};
 use super::jitter::JitterTable;
-use super::params::{AoParams, Backend, Layout, Mode, MsaaAo, Normals, PassConstants, Schedule, Show, Split, Taps, FLAG_AO_SAMPLE0};
+use super::mode::{Layout, Mode, Taps};
 use super::passes::ao_full::{AoFullPass, FullResInputs};
 use super::passes::ao_layers::{AoLayersPass, LayerInputs};
 use super::passes::blur::{Axis, BlurPass};
 use super::passes::downsample::DownsamplePass;
 use super::passes::normals::NormalsInputs;
 use super::passes::{composite, deinterleave, linearize, normals, normals_deinterleave, reinterleave, reinterleave_blur, Builder};
-use super::targets::{Targets, JITTER_FORMAT, OUTPUT_FORMAT};
-use super::view::{DepthDesc, Projection};
+use super::targets::{Targets, JITTER_FORMAT};
 use crate::error::{Error, Result};
 use crate::vk::commands::CommandPool;
 use crate::vk::memory::Sampler;
@@ -29,73 +31,6 @@ use crate::vk::record::Recorder;
 use crate::vk::shader::{Output, Read};
 use crate::vk::sync::State;
 use crate::vk::{readback, upload, Gpu, Image, ImageDesc};
-
-/// What one frame of the AO stage computes.
-#[derive(Clone, Debug)]
-pub struct StageFrame {
-    pub mode: Mode,
-    /// The mode that `Show::Diff` compares `mode` with.
-    pub against: Mode,
-    pub backend: Backend,
-    pub show: Show,
-    pub params: AoParams,
-    /// The projection the depth came from.
-    pub projection: Projection,
-    /// With MSAA: AO for every sample, or sample 0's for all.
-    pub msaa_ao: MsaaAo,
-    /// Fill every intermediate image with NaN (and the owned output with magenta) first,
-    /// so a texel that no pass wrote cannot pass for a correct one.
-    pub poison: bool,
-    /// `mode` and `against` side by side, in `Show::Ao` or `Composite`.
-    pub split: Option<Split>,
-}
-
-impl StageFrame {
-    /// The split view, where this frame's view has one (AO or composite).
-    fn shown_split(&self) -> Option<Split> {
-        self.split.filter(|_| matches!(self.show, Show::Ao | Show::Composite))
-    }
-
-    /// Whether the frame computes `against` too (each then in a scope of its mode's name).
-    fn compares(&self) -> bool {
-        self.show == Show::Diff || self.shown_split().is_some()
-    }
-}
-
-/// How an AO stage is built.
-#[derive(Clone, Copy, Debug)]
-pub struct StageOptions {
-    /// The format the last pass writes (a swapchain's, in the viewer; R8 or R16F through
-    /// the library API).
-    pub output_format: vk::Format,
-    /// The format of the output image the stage owns (`targets.output`).
-    pub owned_output_format: vk::Format,
-    /// The compute passes' workgroup shape.
-    pub workgroup: (u32, u32),
-    /// MSAA samples of the depth (1, 2, 4 or 8); the AO pipeline runs per sample.
-    pub samples: u32,
-    /// Where the AO passes' normals come from: reconstructed, or given with the depth.
-    pub normals: Normals,
-    /// The depth's format and Z convention.
-    pub depth: DepthDesc,
-    /// GPU memory the caller's own images of a frame take (the depth pre-pass's), counted
-    /// in the check that the stage's images fit.
-    pub reserved_bytes: u64,
-}
-
-impl Default for StageOptions {
-    fn default() -> Self {
-        StageOptions {
-            output_format: OUTPUT_FORMAT,
-            owned_output_format: OUTPUT_FORMAT,
-            workgroup: DEFAULT_WORKGROUP,
-            samples: 1,
-            normals: Normals::Depth,
-            depth: DepthDesc::default(),
-            reserved_bytes: 0,
-        }
-    }
-}
 
 /// What a frame of the AO stage reads: the depth (`samples` samples, in `depth`'s format)
 /// and, with given normals, the normals (as many samples, RGBA8 n * 0.5 + 0.5 in the AO
@@ -150,25 +85,22 @@ struct FrameImages<'a> {
 /// Owns the passes and targets for one size. Fields drop in declaration order: everything
 /// that uses the device goes before the `Gpu` reference.
 pub struct AoStage {
-    options: StageOptions,
+    desc: AoDesc,
     passes: Passes,
     /// The randomized jitter table, drawn once, and as a texture.
     jitter: JitterTable,
     jitter_texture: Image,
-    pub targets: Targets,
+    targets: Targets,
     pub gpu: Arc<Gpu>,
 }
 
 impl AoStage {
-    /// The stage for `width` x `height`; `pool` uploads the jitter table (one submission,
-    /// waited for).
-    pub fn new(gpu: &Arc<Gpu>, pool: &CommandPool, (width, height): (u32, u32), options: &StageOptions) -> Result<AoStage> {
+    /// The stage `desc` describes; `pool` uploads the jitter table (one submission, waited
+    /// for). Refused before anything is made: what the device cannot run, and images that
+    /// could not fit its memory.
+    pub fn new(gpu: &Arc<Gpu>, pool: &CommandPool, desc: &AoDesc) -> Result<AoStage> {
+        Self::check_device(gpu, desc)?;
         let compute = gpu.storage_unsupported.is_none();
-        if compute {
-            device::check_workgroup(gpu, options.workgroup)?;
-        }
-        device::check_samples(gpu, options.samples, options.normals)?;
-        device::check_depth(gpu, options.depth)?;
         let interleaves = Self::interleaves();
         let mut full_res_layouts: Vec<Layout> = Vec::new();
         for layout in Mode::ALL.map(Mode::layout) {
@@ -176,7 +108,7 @@ impl AoStage {
                 full_res_layouts.push(layout);
             }
         }
-        let targets = Targets::new(gpu, (width, height), &interleaves, options)?;
+        let targets = Targets::new(gpu, desc, &interleaves)?;
         let jitter = JitterTable::randomized();
         let jitter_texture = Image::new(
             gpu,
@@ -191,14 +123,14 @@ impl AoStage {
         // Read by the full-res pass and by the layer passes, on either units.
         upload::image(gpu, pool, &jitter_texture, bytemuck::cast_slice(&jitter.0), State::ShaderSampled)?;
         let sampler = Arc::new(Sampler::nearest(gpu)?);
-        let b = Builder { gpu, sampler: &sampler, workgroup: compute.then_some(options.workgroup) };
+        let b = Builder { gpu, sampler: &sampler, workgroup: compute.then_some(desc.workgroup) };
         let layered = interleaves
             .iter()
             .map(|&il| {
                 Ok(LayeredPasses {
                     interleave: il,
                     deinterleave: deinterleave::DeinterleavePass::new(&b, il)?,
-                    normals_deinterleave: normals_deinterleave::NormalsDeinterleavePass::new(&b, il, options.normals)?,
+                    normals_deinterleave: normals_deinterleave::NormalsDeinterleavePass::new(&b, il, desc.normals)?,
                     ao_layers: AoLayersPass::new(&b, il)?,
                     reinterleave: reinterleave::ReinterleavePass::new(&b, il)?,
                     reinterleave_blur: reinterleave_blur::ReinterleaveBlurPass::new(&b, il)?,
@@ -206,15 +138,30 @@ impl AoStage {
             })
             .collect::<Result<Vec<_>>>()?;
         let passes = Passes {
-            linearize: linearize::LinearizePass::new(&b, options.samples)?,
-            normals: normals::NormalsPass::new(&b, options.normals, options.samples)?,
+            linearize: linearize::LinearizePass::new(&b, desc.samples)?,
+            normals: normals::NormalsPass::new(&b, desc.normals, desc.samples)?,
             downsample: DownsamplePass::new(&b)?,
-            full_res: full_res_layouts.into_iter().map(|l| AoFullPass::new(&b, l, options.normals)).collect::<Result<_>>()?,
+            full_res: full_res_layouts.into_iter().map(|l| AoFullPass::new(&b, l, desc.normals)).collect::<Result<_>>()?,
             blur: BlurPass::new(&b)?,
-            composite: composite::CompositePass::new(&b, options.output_format)?,
+            composite: composite::CompositePass::new(&b, desc.output_format)?,
             layered,
         };
-        Ok(AoStage { options: *options, passes, jitter, jitter_texture, targets, gpu: gpu.clone() })
+        Ok(AoStage { desc: *desc, passes, jitter, jitter_texture, targets, gpu: gpu.clone() })
+    }
+
+    /// Refuses what `desc` asks and the device cannot run: a workgroup shape (where it runs
+    /// compute passes), a sample count, a depth format.
+    pub fn check_device(gpu: &Gpu, desc: &AoDesc) -> Result<()> {
+        if gpu.storage_unsupported.is_none() {
+            device::check_workgroup(gpu, desc.workgroup)?;
+        }
+        device::check_samples(gpu, desc.samples, desc.normals)?;
+        device::check_depth(gpu, desc.depth)
+    }
+
+    /// The images a stage for `desc` would make on `gpu`.
+    pub fn plan(gpu: &Gpu, desc: &AoDesc) -> Targets<ImageDesc> {
+        Targets::plan(desc, &Self::interleaves(), gpu.storage_unsupported.is_none())
     }
 
     /// Every interleave factor a mode uses, once.
@@ -225,21 +172,24 @@ impl AoStage {
         interleaves
     }
 
-    pub fn options(&self) -> &StageOptions {
-        &self.options
+    /// What the stage was made for (and resized to).
+    pub fn desc(&self) -> &AoDesc {
+        &self.desc
     }
 
     /// MSAA samples per pixel.
     pub fn samples(&self) -> u32 {
-        self.options.samples
+        self.desc.samples
     }
 
     /// Samples that get their own AO pipeline under `msaa_ao`.
     pub fn ao_samples(&self, msaa_ao: MsaaAo) -> u32 {
-        match msaa_ao {
-            MsaaAo::PerSample => self.options.samples,
-            MsaaAo::Sample0 => 1,
-        }
+        self.desc.ao_samples(msaa_ao)
+    }
+
+    /// The stage's images.
+    pub fn targets(&self) -> &Targets {
+        &self.targets
     }
 
     pub fn width(&self) -> u32 {
@@ -250,10 +200,12 @@ impl AoStage {
         self.targets.height
     }
 
-    pub fn constants(&self, frame: &StageFrame) -> PassConstants {
-        let mut c = PassConstants::new(&frame.params, (&frame.projection, &self.options.depth), self.width(), self.height());
-        c.max_mip_level = self.targets.z_mips.desc.levels as i32 - 1;
-        c.samples = self.options.samples as i32;
+    /// The constants every pass of `frame` is given (what the CPU reference,
+    /// `ssao::reference`, takes to check a frame).
+    pub fn constants(&self, frame: &AoFrame) -> PassConstants {
+        let mut c = PassConstants::new(&frame.params, (&frame.projection, &self.desc.depth), self.width(), self.height());
+        c.max_mip_level = self.targets.full.z_mips.desc.levels as i32 - 1;
+        c.samples = self.desc.samples as i32;
         if let Some(split) = frame.shown_split() {
             c.split_x = split.divider.min(self.width() - 1) as i32;
             c.lens = split.lens.map_or([-1, -1], |(x, y)| [x.min(self.width() - 1) as i32, y.min(self.height() - 1) as i32]);
@@ -281,7 +233,7 @@ impl AoStage {
     }
 
     /// Refuses a frame this stage cannot compute, before anything is recorded.
-    pub fn check_frame(&self, frame: &StageFrame) -> Result<()> {
+    pub fn check_frame(&self, frame: &AoFrame) -> Result<()> {
         self.check_backend(frame.backend)?;
         frame.params.validate()?;
         frame.projection.validate().map_err(|why| Error::InvalidParameter(format!("the projection: {why}")))
@@ -290,13 +242,15 @@ impl AoStage {
     /// New targets for another size. The caller makes sure no recorded frame that uses the
     /// old ones is still pending.
     pub fn resize(&mut self, width: u32, height: u32) -> Result<()> {
-        self.targets = Targets::new(&self.gpu, (width, height), &Self::interleaves(), &self.options)?;
+        let desc = AoDesc { width, height, ..self.desc };
+        self.targets = Targets::new(&self.gpu, &desc, &Self::interleaves())?;
+        self.desc = desc;
         Ok(())
     }
 
     /// Records one frame into `rec`: from `inputs` to `output` (the targets' size, the
     /// format the stage was made for), left a colour attachment or storage image.
-    pub fn record(&self, rec: &mut Recorder, inputs: StageInputs, output: &Image, frame: &StageFrame) -> Result<()> {
+    pub fn record(&self, rec: &mut Recorder, inputs: StageInputs, output: &Image, frame: &AoFrame) -> Result<()> {
         let t = &self.targets;
         let c = self.constants(frame);
         let units = frame.backend.units();
@@ -308,14 +262,14 @@ impl AoStage {
         // each sample's into the stage's own image.
         let images = match (inputs.normals, self.samples()) {
             (Some(given), 1) => FrameImages { normals: given, gbuffer: None },
-            (given, _) => FrameImages { normals: &t.normals, gbuffer: given },
+            (given, _) => FrameImages { normals: &t.full.normals, gbuffer: given },
         };
         // The frame, pass by pass; with MSAA, everything runs once per sample (each
         // sample's linear depth, normals and AO into its own layer), and the composite
         // resolves.
         rec.scope(LINEAR_DEPTH_SCOPE, |rec| {
             for s in 0..self.samples() {
-                p.linearize.record(rec, units, inputs.depth, t.view_z.output_layer(s), &c.for_sample(s));
+                p.linearize.record(rec, units, inputs.depth, t.full.view_z.output_layer(s), &c.for_sample(s));
             }
         });
         let compares = frame.compares();
@@ -333,27 +287,27 @@ impl AoStage {
             if compares {
                 // Each mode's share of the frame, timed apart.
                 for (k, mode) in [frame.mode, frame.against].into_iter().enumerate() {
-                    rec.scope(mode.name(), |rec| self.record_ao(rec, mode, (frame, images), t.ao[k].output_layer(s), &c))?;
+                    rec.scope(mode.name(), |rec| self.record_ao(rec, mode, (frame, images), t.result(k).output_layer(s), &c))?;
                 }
             } else {
-                self.record_ao(rec, frame.mode, (frame, images), t.ao[0].output_layer(s), &c)?;
+                self.record_ao(rec, frame.mode, (frame, images), t.full.ao.output_layer(s), &c)?;
             }
         }
-        let compared = compares.then(|| t.ao[1].sampled());
+        let compared = compares.then(|| t.full.compared_ao.sampled());
         // A swapchain image is no storage image: into one, the last pass draws.
         let composite_units = if output.desc.usage.contains(vk::ImageUsageFlags::STORAGE) { units } else { Units::Raster };
-        let composite_inputs = (t.ao[0].sampled(), compared, t.view_z.sampled(), images.normals.sampled());
+        let composite_inputs = (t.full.ao.sampled(), compared, t.full.view_z.sampled(), images.normals.sampled());
         rec.scope("composite", |rec| p.composite.record(rec, composite_units, composite_inputs, output.output(), frame.show, &c));
         Ok(())
     }
 
-    /// The full-resolution normals of sample `c.sample_index` into `targets.normals`, where a
-    /// pass writes them.
+    /// The full-resolution normals of sample `c.sample_index` into `targets.full.normals`,
+    /// where a pass writes them.
     fn record_normals(&self, rec: &mut Recorder, units: Units, images: FrameImages, c: &PassConstants) {
         let (t, normals) = (&self.targets, &self.passes.normals);
-        let inputs = NormalsInputs { view_z: t.view_z.sampled_layer(c.sample_index as u32), gbuffer: images.gbuffer };
+        let inputs = NormalsInputs { view_z: t.full.view_z.sampled_layer(c.sample_index as u32), gbuffer: images.gbuffer };
         if let Some(scope) = normals.scope() {
-            rec.scope(scope, |rec| normals.record(rec, units, inputs, &t.normals, c));
+            rec.scope(scope, |rec| normals.record(rec, units, inputs, &t.full.normals, c));
         }
     }
 
@@ -363,7 +317,7 @@ impl AoStage {
         &self,
         rec: &mut Recorder,
         mode: Mode,
-        (frame, images): (&StageFrame, FrameImages),
+        (frame, images): (&AoFrame, FrameImages),
         out: Output,
         c: &PassConstants,
     ) -> Result<()> {
@@ -372,8 +326,8 @@ impl AoStage {
         let units = backend.units();
         let blur = frame.params.blur;
         let stage = ao_stage_scope(mode);
-        let view_z = t.view_z.sampled_layer(c.sample_index as u32);
-        let gbuffer = self.options.normals == Normals::Gbuffer;
+        let view_z = t.full.view_z.sampled_layer(c.sample_index as u32);
+        let gbuffer = self.desc.normals == Normals::Gbuffer;
         match (mode.layout(), backend.schedule()) {
             (layout @ Layout::FullRes { taps, .. }, schedule) => {
                 if gbuffer {
@@ -382,11 +336,11 @@ impl AoStage {
                 let taps = self.record_taps(rec, units, taps, view_z, c);
                 let inputs = FullResInputs { view_z, jitter: &self.jitter_texture, taps, normals: images.normals.sampled() };
                 let fused = schedule == Schedule::FusedCompute;
-                let unblurred = if blur && fused { t.ao_tmp.output() } else { out };
+                let unblurred = if blur && fused { t.full.ao_tmp.output() } else { out };
                 let pass = self.full_res(layout)?;
                 rec.scope(&stage, |rec| pass.record(rec, units, &inputs, unblurred, c));
                 match (blur, fused) {
-                    (true, true) => rec.scope("blur", |rec| p.blur.record_tiled(rec, t.ao_tmp.sampled(), out, c)),
+                    (true, true) => rec.scope("blur", |rec| p.blur.record_tiled(rec, t.full.ao_tmp.sampled(), out, c)),
                     (true, false) => self.record_blur_axes(rec, units, out, c),
                     (false, _) => {}
                 }
@@ -435,17 +389,18 @@ impl AoStage {
         match taps {
             Taps::FullRes => view_z,
             Taps::HalfRes => {
-                rec.scope("half-res depth", |rec| down.record(rec, units, view_z, t.half_z.output(), c));
-                t.half_z.sampled()
+                rec.scope("half-res depth", |rec| down.record(rec, units, view_z, t.full.half_z.output(), c));
+                t.full.half_z.sampled()
             }
             Taps::MipChain => {
                 rec.scope("depth mips", |rec| {
-                    rec.copy_to_level((&t.view_z, c.sample_index as u32), &t.z_mips, 0);
-                    for level in 1..t.z_mips.desc.levels {
-                        down.record(rec, units, t.z_mips.sampled_level(level - 1), t.z_mips.output_level(level), c);
+                    let mips = &t.full.z_mips;
+                    rec.copy_to_level((&t.full.view_z, c.sample_index as u32), mips, 0);
+                    for level in 1..mips.desc.levels {
+                        down.record(rec, units, mips.sampled_level(level - 1), mips.output_level(level), c);
                     }
                 });
-                t.z_mips.sampled()
+                t.full.z_mips.sampled()
             }
         }
     }
@@ -460,7 +415,7 @@ impl AoStage {
 
     /// The blur in the paper's shape: X from `ao` into the temporary, Y back into `ao`.
     fn record_blur_axes(&self, rec: &mut Recorder, units: Units, ao: Output, c: &PassConstants) {
-        let (tmp, blur) = (&self.targets.ao_tmp, &self.passes.blur);
+        let (tmp, blur) = (&self.targets.full.ao_tmp, &self.passes.blur);
         rec.scope("blur x", |rec| blur.record_axis(rec, units, ao.read(), tmp.output(), Axis::X, c));
         rec.scope("blur y", |rec| blur.record_axis(rec, units, tmp.sampled(), ao, Axis::Y, c));
     }
@@ -474,7 +429,7 @@ impl AoStage {
     }
 
     fn poison(&self, rec: &mut Recorder) {
-        for image in self.targets.color_images() {
+        for image in self.targets.iter() {
             let value = if std::ptr::eq(image, &self.targets.output) { [1.0, 0.0, 1.0, 0.0] } else { [f32::NAN; 4] };
             rec.clear(image, vk::ClearColorValue { float32: value });
         }
@@ -488,7 +443,7 @@ impl AoStage {
 
     /// As `read_final_ao`, of MSAA sample `sample`.
     pub fn read_final_ao_sample(&self, pool: &CommandPool, which: usize, sample: u32, power: f32) -> Result<Vec<f32>> {
-        let ao_z = readback::read_rg16f(&self.gpu, pool, &self.targets.ao[which], sample)?;
+        let ao_z = readback::read_rg16f(&self.gpu, pool, self.targets.result(which), sample)?;
         Ok(ao_z.iter().map(|v| v[0].powf(power)).collect())
     }
 }

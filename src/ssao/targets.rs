@@ -1,13 +1,17 @@
-//! Every image one frame of the AO stage needs, sized for W x H (full resolution) and, per
-//! interleave factor the modes use, for that factor's layers. The depth (and any given
-//! normals) are the depth pre-pass's: the renderer's, or an application's.
+//! Every image one frame of the AO stage needs, each declared once, where its format, size
+//! rule, layers, levels, usage and the modes that need it are written together: the plan
+//! (`Targets<ImageDesc>`, what the memory check sums), the images made from it, the list
+//! the poisoning clears and the modes' needs all follow from that one declaration. The
+//! depth (and any given normals) are the depth pre-pass's: the renderer's, or an
+//! application's.
 
 use std::sync::Arc;
 
 use ash::vk;
 
+use super::config::AoDesc;
 use super::interleave::Interleave;
-use super::stage::StageOptions;
+use super::mode::{Mode, Taps};
 use crate::error::{Error, Result};
 use crate::vk::{Gpu, Image, ImageDesc};
 
@@ -17,19 +21,150 @@ pub const LAYER_Z_FORMAT: vk::Format = vk::Format::R32_SFLOAT;
 pub const LAYER_AO_FORMAT: vk::Format = vk::Format::R16_SFLOAT;
 /// AO and its view depth side by side: what the blur reads.
 pub const AO_Z_FORMAT: vk::Format = vk::Format::R16G16_SFLOAT;
+/// The project's own renderer's output (a PNG's pixels), and the one output format the
+/// compute passes write as a storage image.
 pub const OUTPUT_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 pub const JITTER_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 /// Levels of the depth mip chain: SAO's MAX_MIP_LEVEL of 5, fewer where the image is small.
 pub const MIP_LEVELS: u32 = 6;
 
-/// The layer arrays of one interleave factor.
-pub struct LayerTargets<I = Image> {
-    pub interleave: Interleave,
-    /// View depth, deinterleaved.
-    pub z: I,
-    /// The fused compute schedule's normals, deinterleaved like the depth.
-    pub normals: I,
-    pub ao: I,
+/// How an image's size follows the frame's.
+#[derive(Clone, Copy)]
+enum Size {
+    Full,
+    /// Mip level 1's size.
+    Half,
+    /// The interleave's layer size.
+    Layer,
+}
+
+/// How many array layers an image has.
+#[derive(Clone, Copy)]
+enum Layers {
+    One,
+    /// One per MSAA sample (an array even with one, which the composite resolves).
+    PerSample,
+    /// One per layer of the interleave.
+    PerInterleaveLayer,
+}
+
+/// What the stage does with an image.
+#[derive(Clone, Copy)]
+enum Usage {
+    /// Written by a pass (as an attachment or, on the compute units, a storage image),
+    /// sampled by another, cleared to poison, copied for readback.
+    Intermediate,
+    /// The stage's own output: an intermediate, but a storage image only in the format the
+    /// compute passes write.
+    Output,
+}
+
+/// What a declaration's rules are applied to.
+struct Frame<'a> {
+    desc: &'a AoDesc,
+    /// Whether compute passes run here (and write storage images).
+    storage: bool,
+    /// The interleave of a layer set.
+    interleave: Option<Interleave>,
+}
+
+fn describe(f: &Frame, name: &str, format: vk::Format, (size, layers, levels): (Size, Layers, u32), usage: Usage) -> ImageDesc {
+    use vk::ImageUsageFlags as U;
+    let (w, h) = (f.desc.width, f.desc.height);
+    let (width, height) = match (size, f.interleave) {
+        (Size::Full, _) | (Size::Layer, None) => (w, h),
+        (Size::Half, _) => ((w / 2).max(1), (h / 2).max(1)),
+        (Size::Layer, Some(il)) => il.layer_size(w, h),
+    };
+    let storage = match usage {
+        Usage::Intermediate => f.storage,
+        Usage::Output => f.storage && format == OUTPUT_FORMAT,
+    };
+    let usage = U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_SRC | U::TRANSFER_DST | if storage { U::STORAGE } else { U::empty() };
+    let name = match f.interleave {
+        Some(il) => format!("{name} {il}"),
+        None => name.to_string(),
+    };
+    let d = ImageDesc::new(&name, format, width, height, usage);
+    match layers {
+        Layers::One => d,
+        Layers::PerSample => d.array(f.desc.samples),
+        Layers::PerInterleaveLayer => d.layers(f.interleave.map_or(1, Interleave::layers)),
+    }
+    .levels(levels)
+}
+
+/// A set of images, one field each: `$field: "name", FORMAT, (Size, Layers, levels),
+/// Usage, needed by |mode| ...;`. Generates the struct (of `ImageDesc` as the plan, of
+/// `Image` once made), its plan, the list of its images, the map from one to the other
+/// and the images a mode needs.
+macro_rules! targets {
+    ($(#[doc = $sdoc:literal])* struct $set:ident {
+        $( $(#[doc = $doc:literal])* $field:ident: $name:literal, $format:expr, ($size:ident, $layers:ident, $levels:expr), $usage:ident,
+           needed by $needs:expr; )*
+    }) => {
+        $(#[doc = $sdoc])*
+        pub struct $set<I = Image> {
+            $( $(#[doc = $doc])* pub $field: I, )*
+        }
+
+        impl $set<ImageDesc> {
+            fn plan(f: &Frame) -> Self {
+                $set { $( $field: describe(f, $name, $format, (Size::$size, Layers::$layers, $levels), Usage::$usage), )* }
+            }
+        }
+
+        impl<I> $set<I> {
+            /// Every image of the set, in declaration order.
+            pub fn iter(&self) -> impl Iterator<Item = &I> {
+                [$( &self.$field ),*].into_iter()
+            }
+
+            /// The images a frame of `mode` reads or writes (some only on some backends).
+            pub fn needed_by(&self, mode: Mode) -> impl Iterator<Item = &I> {
+                let needed = [$( ($needs)(mode) ),*];
+                self.iter().zip(needed).filter(|&(_, needed)| needed).map(|(image, _)| image)
+            }
+
+            fn map<J>(self, f: &mut impl FnMut(I) -> Result<J>) -> Result<$set<J>> {
+                Ok($set { $( $field: f(self.$field)?, )* })
+            }
+        }
+    };
+}
+
+targets! {
+    /// The full-resolution images.
+    struct FullTargets {
+        /// The linear view depth, a layer per sample.
+        view_z: "view z", VIEW_Z_FORMAT, (Full, PerSample, 1), Intermediate, needed by |_| true;
+        /// The mixed-resolution mode's taps: view depth at half resolution (mip level 1's size).
+        half_z: "half-res z", VIEW_Z_FORMAT, (Half, One, 1), Intermediate, needed by |m: Mode| m.taps() == Some(Taps::HalfRes);
+        /// The mip mode's taps: view depth and its SAO mip chain.
+        z_mips: "z mips", VIEW_Z_FORMAT, (Full, One, MIP_LEVELS), Intermediate, needed by |m: Mode| m.taps() == Some(Taps::MipChain);
+        /// The normals the AO passes read (one sample's): reconstructed, or with given
+        /// multisampled normals that sample's copy (the fused compute schedule writes normal
+        /// layers instead).
+        normals: "normals", NORMAL_FORMAT, (Full, One, 1), Intermediate, needed by |_| true;
+        /// The frame's AO result (AO, z), a layer per sample.
+        ao: "ao", AO_Z_FORMAT, (Full, PerSample, 1), Intermediate, needed by |_| true;
+        /// The compared mode's result, in a diff or the split view.
+        compared_ao: "ao (compared mode)", AO_Z_FORMAT, (Full, PerSample, 1), Intermediate, needed by |_| true;
+        /// The blur's intermediate axis.
+        ao_tmp: "ao blur tmp", AO_Z_FORMAT, (Full, One, 1), Intermediate, needed by |_| true;
+    }
+}
+
+targets! {
+    /// The layer arrays of one interleave factor.
+    struct LayerTargets {
+        /// View depth, deinterleaved.
+        z: "deinterleaved z", LAYER_Z_FORMAT, (Layer, PerInterleaveLayer, 1), Intermediate, needed by |_| true;
+        /// The fused compute schedule's normals, deinterleaved like the depth.
+        normals: "deinterleaved normals", NORMAL_FORMAT, (Layer, PerInterleaveLayer, 1), Intermediate, needed by |_| true;
+        /// The layers' AO.
+        ao: "deinterleaved ao", LAYER_AO_FORMAT, (Layer, PerInterleaveLayer, 1), Intermediate, needed by |_| true;
+    }
 }
 
 /// Every image of a frame: `Targets<ImageDesc>` is the plan (what `memory_estimate` sums),
@@ -37,140 +172,76 @@ pub struct LayerTargets<I = Image> {
 pub struct Targets<I = Image> {
     pub width: u32,
     pub height: u32,
-    pub view_z: I,
-    /// The mixed-resolution mode's taps: view depth at half resolution (mip level 1's size).
-    pub half_z: I,
-    /// The mip mode's taps: view depth and its SAO mip chain.
-    pub z_mips: I,
-    /// The normals the AO passes read (one sample's): reconstructed, or with given
-    /// multisampled normals that sample's copy.
-    pub normals: I,
-    /// One set per interleave factor, in `Interleave::all()` order.
-    pub layers: Vec<LayerTargets<I>>,
-    /// AO results: `ao[0]` is the frame's result, `ao[1]` the compared mode's in a diff.
-    pub ao: [I; 2],
-    pub ao_tmp: I,
+    pub full: FullTargets<I>,
+    /// One set per interleave factor a mode uses, with its factor.
+    pub layers: Vec<(Interleave, LayerTargets<I>)>,
+    /// The stage's own output image, in the description's output format.
     pub output: I,
 }
 
-impl Targets<ImageDesc> {
-    /// The images for `width` x `height` with layer arrays for each of `interleaves`;
-    /// `storage`: whether compute passes write them. With `options.samples` > 1 the linear
-    /// depth and the AO results have a layer per sample (arrays even with one, which the
-    /// composite resolves).
-    pub fn plan((width, height): (u32, u32), interleaves: &[Interleave], storage: bool, options: &StageOptions) -> Targets<ImageDesc> {
-        use vk::ImageUsageFlags as U;
-        let storage = if storage { U::STORAGE } else { U::empty() };
-        let color = U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_SRC | U::TRANSFER_DST | storage;
-        let full = |name: &str, format| ImageDesc::new(name, format, width, height, color);
-        let per_sample = |name: &str, format| full(name, format).array(options.samples);
-        // Only the renderer's own RGBA8 output is written by compute passes.
-        let output_usage = if options.owned_output_format == OUTPUT_FORMAT { color } else { color & !U::STORAGE };
-        let layers = interleaves
-            .iter()
-            .map(|&il| {
-                let (lw, lh) = il.layer_size(width, height);
-                let array = |name: &str, format| ImageDesc::new(&format!("{name} {il}"), format, lw, lh, color).layers(il.layers());
-                LayerTargets {
-                    interleave: il,
-                    z: array("deinterleaved z", LAYER_Z_FORMAT),
-                    normals: array("deinterleaved normals", NORMAL_FORMAT),
-                    ao: array("deinterleaved ao", LAYER_AO_FORMAT),
-                }
-            })
-            .collect();
-        Targets {
-            width,
-            height,
-            view_z: per_sample("view z", VIEW_Z_FORMAT),
-            half_z: ImageDesc::new("half-res z", VIEW_Z_FORMAT, (width / 2).max(1), (height / 2).max(1), color),
-            z_mips: full("z mips", VIEW_Z_FORMAT).levels(MIP_LEVELS),
-            normals: full("normals", NORMAL_FORMAT),
-            layers,
-            ao: [per_sample("ao", AO_Z_FORMAT), per_sample("ao (compared mode)", AO_Z_FORMAT)],
-            ao_tmp: full("ao blur tmp", AO_Z_FORMAT),
-            output: ImageDesc::new("output", options.owned_output_format, width, height, output_usage),
+impl<I> Targets<I> {
+    /// Every image, the output last.
+    pub fn iter(&self) -> impl Iterator<Item = &I> {
+        self.full.iter().chain(self.layers.iter().flat_map(|(_, l)| l.iter())).chain([&self.output])
+    }
+
+    /// The images a frame of `mode` reads or writes, the output among them.
+    pub fn needed_by(&self, mode: Mode) -> impl Iterator<Item = &I> {
+        let layers = self.layers.iter().filter(move |(il, _)| mode.interleave() == Some(*il));
+        self.full.needed_by(mode).chain(layers.flat_map(move |(_, l)| l.needed_by(mode))).chain([&self.output])
+    }
+
+    /// Result `which`: 0 the frame's mode's AO, 1 the compared mode's.
+    pub fn result(&self, which: usize) -> &I {
+        if which == 0 {
+            &self.full.ao
+        } else {
+            &self.full.compared_ao
         }
+    }
+
+    fn map<J>(self, mut f: impl FnMut(I) -> Result<J>) -> Result<Targets<J>> {
+        let layers = self.layers.into_iter().map(|(il, l)| Ok((il, l.map(&mut f)?))).collect::<Result<Vec<_>>>()?;
+        Ok(Targets { width: self.width, height: self.height, full: self.full.map(&mut f)?, layers, output: f(self.output)? })
+    }
+}
+
+impl Targets<ImageDesc> {
+    /// The images for `desc` with layer arrays for each of `interleaves`; `storage`:
+    /// whether compute passes write them.
+    pub fn plan(desc: &AoDesc, interleaves: &[Interleave], storage: bool) -> Targets<ImageDesc> {
+        let frame = Frame { desc, storage, interleave: None };
+        let layers = interleaves.iter().map(|&il| (il, LayerTargets::plan(&Frame { desc, storage, interleave: Some(il) }))).collect();
+        let output = describe(&frame, "output", desc.output_format, (Size::Full, Layers::One, 1), Usage::Output);
+        Targets { width: desc.width, height: desc.height, full: FullTargets::plan(&frame), layers, output }
     }
 
     /// Bytes the images take, before the device's alignment and padding.
     pub fn memory_estimate(&self) -> u64 {
-        self.all().map(ImageDesc::bytes).sum()
-    }
-}
-
-impl<I> Targets<I> {
-    fn all(&self) -> impl Iterator<Item = &I> {
-        [&self.view_z, &self.half_z, &self.z_mips, &self.normals, &self.ao[0], &self.ao[1], &self.ao_tmp, &self.output]
-            .into_iter()
-            .chain(self.layers.iter().flat_map(|l| [&l.z, &l.normals, &l.ao]))
-    }
-
-    fn map<J>(self, mut f: impl FnMut(I) -> Result<J>) -> Result<Targets<J>> {
-        let layers = self
-            .layers
-            .into_iter()
-            .map(|l| Ok(LayerTargets { interleave: l.interleave, z: f(l.z)?, normals: f(l.normals)?, ao: f(l.ao)? }))
-            .collect::<Result<Vec<_>>>()?;
-        let [a0, a1] = self.ao;
-        Ok(Targets {
-            width: self.width,
-            height: self.height,
-            view_z: f(self.view_z)?,
-            half_z: f(self.half_z)?,
-            z_mips: f(self.z_mips)?,
-            normals: f(self.normals)?,
-            layers,
-            ao: [f(a0)?, f(a1)?],
-            ao_tmp: f(self.ao_tmp)?,
-            output: f(self.output)?,
-        })
+        self.iter().map(ImageDesc::bytes).sum()
     }
 }
 
 impl Targets {
-    /// The images for `width` x `height` with layer arrays for each of `interleaves`,
-    /// refused up front when they (and `options.reserved_bytes`) could not fit the device's
-    /// memory.
-    pub fn new(gpu: &Arc<Gpu>, (width, height): (u32, u32), interleaves: &[Interleave], options: &StageOptions) -> Result<Targets> {
-        check_size(gpu, width, height)?;
-        let plan = Targets::plan((width, height), interleaves, gpu.storage_unsupported.is_none(), options);
-        let (needed, available) = (plan.memory_estimate() + options.reserved_bytes, gpu.device_local_bytes());
-        if needed > available {
-            let gib = |b: u64| b as f64 / f64::from(1u32 << 30);
-            return Err(Error::InvalidSize {
-                width,
-                height,
-                reason: format!(
-                    "its images need about {:.1} GiB of GPU memory, and the device {:?} has {:.1} GiB",
-                    gib(needed),
-                    gpu.choice.name,
-                    gib(available)
-                ),
-            });
-        }
-        plan.map(|desc| Image::new(gpu, desc))
+    /// The images for `desc` with layer arrays for each of `interleaves`, refused up front
+    /// when they could not fit the device's memory.
+    pub fn new(gpu: &Arc<Gpu>, desc: &AoDesc, interleaves: &[Interleave]) -> Result<Targets> {
+        let plan = Targets::plan(desc, interleaves, gpu.storage_unsupported.is_none());
+        check_memory(gpu, desc, plan.memory_estimate())?;
+        plan.map(|d| Image::new(gpu, d))
     }
 
     /// The layer arrays of `interleave`.
     pub fn layers(&self, interleave: Interleave) -> Result<&LayerTargets> {
         self.layers
             .iter()
-            .find(|l| l.interleave == interleave)
-            .ok_or_else(|| Error::Internal(format!("no {interleave} layer targets were made for this renderer")))
-    }
-
-    /// Every colour image a pass writes, for poisoning.
-    pub fn color_images(&self) -> Vec<&Image> {
-        let mut images = vec![&self.view_z, &self.half_z, &self.z_mips, &self.normals];
-        for l in &self.layers {
-            images.extend([&l.z, &l.normals, &l.ao]);
-        }
-        images.extend([&self.ao[0], &self.ao[1], &self.ao_tmp, &self.output]);
-        images
+            .find(|(il, _)| *il == interleave)
+            .map(|(_, l)| l)
+            .ok_or_else(|| Error::Internal(format!("no {interleave} layer targets were made for this stage")))
     }
 }
 
+/// Refuses a size the device cannot make images of.
 pub fn check_size(gpu: &Gpu, width: u32, height: u32) -> Result<()> {
     let max = gpu.max_image_size();
     if width == 0 || height == 0 {
@@ -180,4 +251,25 @@ pub fn check_size(gpu: &Gpu, width: u32, height: u32) -> Result<()> {
         return Err(Error::InvalidSize { width, height, reason: format!("the device {:?} allows at most {max}x{max}", gpu.choice.name) });
     }
     Ok(())
+}
+
+/// Refuses images of `bytes` for a frame of `desc` that could not fit the device's memory,
+/// before any is made.
+pub fn check_memory(gpu: &Gpu, desc: &AoDesc, bytes: u64) -> Result<()> {
+    check_size(gpu, desc.width, desc.height)?;
+    let available = gpu.device_local_bytes();
+    if bytes <= available {
+        return Ok(());
+    }
+    let gib = |b: u64| b as f64 / f64::from(1u32 << 30);
+    Err(Error::InvalidSize {
+        width: desc.width,
+        height: desc.height,
+        reason: format!(
+            "its images need about {:.1} GiB of GPU memory, and the device {:?} has {:.1} GiB",
+            gib(bytes),
+            gpu.choice.name,
+            gib(available)
+        ),
+    })
 }

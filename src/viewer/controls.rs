@@ -6,7 +6,8 @@ use glam::Vec3;
 use winit::keyboard::KeyCode;
 
 use crate::scene::Camera;
-use crate::ssao::{Backend, FrameSettings, Mode, MsaaAo, Show};
+use crate::ssao::params::RADIUS_RANGE;
+use crate::ssao::{AoFrame, Backend, Mode, MsaaAo, Show};
 
 /// The keys, as printed at start and on H.
 pub fn help() -> String {
@@ -117,7 +118,7 @@ pub enum Action {
 
 /// Switches to `mode`; a diff then compares with the mode it compared with before, unless
 /// that is `mode` itself.
-pub fn set_mode(s: &mut FrameSettings, mode: Mode) {
+pub fn set_mode(s: &mut AoFrame, mode: Mode) {
     s.mode = mode;
     if s.against == mode {
         s.against = mode.default_against();
@@ -125,7 +126,7 @@ pub fn set_mode(s: &mut FrameSettings, mode: Mode) {
 }
 
 /// Applies a pressed key to the settings; returns what else it asks for.
-pub fn apply_key(code: KeyCode, s: &mut FrameSettings) -> Action {
+pub fn apply_key(code: KeyCode, s: &mut AoFrame) -> Action {
     let p = &mut s.params;
     match code {
         KeyCode::KeyM => {
@@ -157,8 +158,8 @@ pub fn apply_key(code: KeyCode, s: &mut FrameSettings) -> Action {
                 Show::Normals => Show::Ao,
             }
         }
-        KeyCode::Equal | KeyCode::NumpadAdd => p.radius = (p.radius * 1.25).min(crate::ssao::params::RADIUS_RANGE.1),
-        KeyCode::Minus | KeyCode::NumpadSubtract => p.radius = (p.radius / 1.25).max(crate::ssao::params::RADIUS_RANGE.0),
+        KeyCode::Equal | KeyCode::NumpadAdd => p.radius = (p.radius * 1.25).min(RADIUS_RANGE.1),
+        KeyCode::Minus | KeyCode::NumpadSubtract => p.radius = (p.radius / 1.25).max(RADIUS_RANGE.0),
         KeyCode::KeyJ => {
             s.msaa_ao = match s.msaa_ao {
                 MsaaAo::PerSample => MsaaAo::Sample0,

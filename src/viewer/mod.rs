@@ -22,8 +22,10 @@ use winit::window::{Window, WindowId};
 
 use crate::cli::ViewArgs;
 use crate::error::{Error, Result};
+use crate::renderer::{Frame, Renderer};
 use crate::scene::Scene;
-use crate::ssao::{FrameSettings, Renderer, RendererOptions, Split};
+use crate::ssao::config::SAMPLE_COUNTS;
+use crate::ssao::{AoDesc, Backend, Normals, Split};
 use crate::vk::commands::{CommandPool, FrameSlot, Semaphore};
 use crate::vk::record::Recorder;
 use crate::vk::swapchain::{Surface, Swapchain};
@@ -48,7 +50,7 @@ pub fn new_event_loop() -> Result<EventLoop<()>> {
 }
 
 /// Runs the viewer until the window closes (or `--frames` are done).
-pub fn run(gpu: &Arc<Gpu>, event_loop: EventLoop<()>, scene: Scene, args: &ViewArgs, options: &RendererOptions) -> Result<()> {
+pub fn run(gpu: &Arc<Gpu>, event_loop: EventLoop<()>, scene: Scene, args: &ViewArgs, desc: &AoDesc) -> Result<()> {
     let params = args.frame.validated()?;
     if let Some(path) = &args.screenshot {
         crate::output::check_png(path, "--screenshot")?;
@@ -56,11 +58,11 @@ pub fn run(gpu: &Arc<Gpu>, event_loop: EventLoop<()>, scene: Scene, args: &ViewA
     if !(0.0..=1.0).contains(&args.split) {
         return Err(Error::InvalidParameter(format!("--split {} is out of range: allowed 0 to 1", args.split)));
     }
-    let camera = args.scene.camera(&scene)?;
-    let settings = args.frame.settings(params, camera);
+    let camera = args.frame.depth.camera(&args.scene, &scene)?;
+    let settings = args.frame.frame(params, &camera);
     println!("{}", controls::help());
     let split = SplitState { on: !args.no_split, at: args.split, lens: args.lens };
-    let mut app = App { gpu, scene, args, options: *options, settings, split, window: None, error: None, frames: 0 };
+    let mut app = App { gpu, scene, args, desc: *desc, camera, settings, split, window: None, error: None, frames: 0 };
     event_loop.set_control_flow(ControlFlow::Poll);
     event_loop.run_app(&mut app).map_err(|e| Error::Window(format!("the event loop failed: {e}")))?;
     match app.error {
@@ -73,8 +75,11 @@ struct App<'a> {
     gpu: &'a Arc<Gpu>,
     scene: Scene,
     args: &'a ViewArgs,
-    options: RendererOptions,
-    settings: FrameSettings,
+    /// What the renderer is built with (its size and output format the window's).
+    desc: AoDesc,
+    /// The camera the window starts with (the fly camera takes over from it).
+    camera: crate::scene::Camera,
+    settings: Frame,
     split: SplitState,
     window: Option<WindowState>,
     error: Option<Error>,
@@ -155,10 +160,10 @@ impl ApplicationHandler for App<'_> {
                 }
                 w.fly.key(code, pressed);
                 if pressed && !event.repeat {
-                    let action = controls::apply_key(code, &mut self.settings);
+                    let action = controls::apply_key(code, &mut self.settings.ao);
                     let request = match action {
-                        Action::NextMsaa => Some(Request::Msaa(next_msaa(self.options.samples))),
-                        Action::ToggleNormals => Some(Request::Normals(other_normals(self.options.normals))),
+                        Action::NextMsaa => Some(Request::Msaa(next_msaa(self.desc.samples))),
+                        Action::ToggleNormals => Some(Request::Normals(other_normals(self.desc.normals))),
                         Action::ToggleOrtho => Some(Request::ToggleOrtho),
                         _ => None,
                     };
@@ -218,7 +223,7 @@ impl ApplicationHandler for App<'_> {
             if let Some(path) = self.args.screenshot.clone() {
                 // One more frame, captured, so the PNG is the final picture.
                 w.screenshot_requested = Some(path);
-                let (ui, _) = w.layout_panel(&mut self.settings, &mut self.split, (&self.scene, &self.options));
+                let (ui, _) = w.layout_panel(&mut self.settings, &mut self.split, (&self.scene, &self.desc));
                 let settings = w.frame_settings(&self.settings, self.split);
                 let result = w.draw(&settings, self.args, ui).and_then(|_| w.finish_all());
                 if let Err(e) = result {
@@ -244,9 +249,9 @@ impl App<'_> {
         let swapchain = Swapchain::new(self.gpu, &surface, (size.width, size.height), self.args.present_mode, None)?;
         let format = swapchain.as_ref().map_or(crate::vk::swapchain::PREFERRED_FORMATS[0], |s| s.format);
         let extent = swapchain.as_ref().map_or(vk::Extent2D { width: w, height: h }, |s| s.extent);
-        let options = RendererOptions { output_format: format, ..self.options };
-        let renderer = Renderer::with_options(self.gpu, &self.scene, extent.width, extent.height, &options)?;
-        renderer.check_backend(self.settings.backend)?;
+        let desc = AoDesc { width: extent.width, height: extent.height, output_format: format, ..self.desc };
+        let renderer = Renderer::new(self.gpu, &self.scene, &desc)?;
+        renderer.check_backend(self.settings.ao.backend)?;
         let pool = CommandPool::new(self.gpu)?;
         let panel = Panel::new(self.gpu, &window, format, FRAMES_IN_FLIGHT, !self.args.no_panel)?;
         let mut in_flight = Vec::new();
@@ -267,7 +272,7 @@ impl App<'_> {
             renderer,
             swapchain,
             surface,
-            fly: FlyCamera::new(self.settings.camera, self.scene.radius()),
+            fly: FlyCamera::new(self.camera, self.scene.radius()),
             window,
             needs_recreate: false,
             frame_index: 0,
@@ -300,8 +305,8 @@ impl App<'_> {
         let dt = (now - w.last_tick).as_secs_f32().min(0.1);
         w.last_tick = now;
         w.fly.update(dt);
-        self.settings.camera = w.fly.camera;
-        let (ui, requests) = w.layout_panel(&mut self.settings, &mut self.split, (&self.scene, &self.options));
+        self.settings.look(&w.fly.camera);
+        let (ui, requests) = w.layout_panel(&mut self.settings, &mut self.split, (&self.scene, &self.desc));
         self.apply(requests);
         let Some(w) = self.window.as_mut() else { return Ok(()) };
         let settings = w.frame_settings(&self.settings, self.split);
@@ -317,9 +322,9 @@ impl App<'_> {
     fn apply(&mut self, requests: Vec<Request>) {
         let Some(w) = self.window.as_mut() else { return };
         for request in requests {
-            let options = match request {
-                Request::Msaa(samples) => RendererOptions { samples, ..self.options },
-                Request::Normals(normals) => RendererOptions { normals, ..self.options },
+            let desc = match request {
+                Request::Msaa(samples) => AoDesc { samples, ..self.desc },
+                Request::Normals(normals) => AoDesc { normals, ..self.desc },
                 Request::ToggleOrtho => {
                     w.fly.camera = toggle_ortho(w.fly.camera, &self.scene);
                     continue;
@@ -332,9 +337,9 @@ impl App<'_> {
                     continue;
                 }
             };
-            match w.rebuild(&self.scene, &options) {
+            match w.rebuild(&self.scene, &desc) {
                 Ok(()) => {
-                    self.options = options;
+                    self.desc = desc;
                     w.panel.message = None;
                 }
                 Err(e) => {
@@ -343,9 +348,9 @@ impl App<'_> {
                 }
             }
         }
-        if let Err(e) = w.renderer.check_backend(self.settings.backend) {
+        if let Err(e) = w.renderer.check_backend(self.settings.ao.backend) {
             w.panel.message = Some(e.to_string());
-            self.settings.backend = crate::ssao::Backend::Raster;
+            self.settings.ao.backend = Backend::Raster;
         }
     }
 
@@ -354,7 +359,7 @@ impl App<'_> {
     fn load_scene(&mut self, path: &std::path::Path) {
         let Some(w) = self.window.as_mut() else { return };
         let loaded = self.args.scene.load_path(path).and_then(|scene| {
-            w.rebuild(&scene, &self.options)?;
+            w.rebuild(&scene, &self.desc)?;
             Ok(scene)
         });
         match loaded {
@@ -374,14 +379,13 @@ impl App<'_> {
 
 /// The sample count after `samples` (back to 1 after 8).
 fn next_msaa(samples: u32) -> u32 {
-    let counts = crate::ssao::params::SAMPLE_COUNTS;
-    counts.iter().position(|&n| n == samples).map_or(1, |i| counts[(i + 1) % counts.len()])
+    SAMPLE_COUNTS.iter().position(|&n| n == samples).map_or(1, |i| SAMPLE_COUNTS[(i + 1) % SAMPLE_COUNTS.len()])
 }
 
-fn other_normals(normals: crate::ssao::Normals) -> crate::ssao::Normals {
+fn other_normals(normals: Normals) -> Normals {
     match normals {
-        crate::ssao::Normals::Depth => crate::ssao::Normals::Gbuffer,
-        crate::ssao::Normals::Gbuffer => crate::ssao::Normals::Depth,
+        Normals::Depth => Normals::Gbuffer,
+        Normals::Gbuffer => Normals::Depth,
     }
 }
 
@@ -395,12 +399,12 @@ fn toggle_ortho(camera: crate::scene::Camera, scene: &Scene) -> crate::scene::Ca
 }
 
 impl WindowState {
-    /// A new renderer for `scene` with `options`, the same size and output format.
-    fn rebuild(&mut self, scene: &Scene, options: &RendererOptions) -> Result<()> {
+    /// A new renderer for `scene` as `desc` describes it, at the same size and output format.
+    fn rebuild(&mut self, scene: &Scene, desc: &AoDesc) -> Result<()> {
         self.finish_all()?;
-        let options = RendererOptions { output_format: self.renderer.output_format(), ..*options };
-        let (width, height) = (self.renderer.width(), self.renderer.height());
-        self.renderer = Renderer::with_options(&self.renderer.gpu, scene, width, height, &options)?;
+        let current = self.renderer.desc();
+        let desc = AoDesc { width: current.width, height: current.height, output_format: current.output_format, ..*desc };
+        self.renderer = Renderer::new(&self.renderer.gpu, scene, &desc)?;
         Ok(())
     }
 
@@ -420,17 +424,12 @@ impl WindowState {
     }
 
     /// Lays the panel out over the current settings (which it may change).
-    fn layout_panel(
-        &mut self,
-        settings: &mut FrameSettings,
-        split: &mut SplitState,
-        (scene, options): (&Scene, &RendererOptions),
-    ) -> (UiFrame, Vec<Request>) {
+    fn layout_panel(&mut self, settings: &mut Frame, split: &mut SplitState, (scene, desc): (&Scene, &AoDesc)) -> (UiFrame, Vec<Request>) {
         let model = Model {
-            settings,
+            settings: &mut settings.ao,
             split,
-            samples: options.samples,
-            normals: options.normals,
+            samples: desc.samples,
+            normals: desc.normals,
             ortho: self.fly.camera.ortho.is_some(),
             size: (self.renderer.width(), self.renderer.height()),
             scene,
@@ -439,21 +438,24 @@ impl WindowState {
     }
 
     /// The frame's settings with the split view's divider and magnifier in pixels.
-    fn frame_settings(&self, settings: &FrameSettings, split: SplitState) -> FrameSettings {
+    fn frame_settings(&self, settings: &Frame, split: SplitState) -> Frame {
         let width = self.renderer.width();
         let divider = ((split.at * width as f32) as u32).min(width.saturating_sub(1));
         let centre = (width / 2, self.renderer.height() / 2);
         let cursor = self.cursor.map_or(centre, |(x, y)| (x.max(0.0) as u32, y.max(0.0) as u32));
         let lens = split.lens.then_some(cursor);
-        FrameSettings { split: split.on.then_some(Split { divider, lens }), ..settings.clone() }
+        let mut frame = settings.clone();
+        frame.ao.split = split.on.then_some(Split { divider, lens });
+        frame
     }
 
     /// The benchmark's measurement of the current view: both modes of the panel, alternating.
-    fn measure(&mut self, settings: &FrameSettings) -> Result<Vec<String>> {
+    fn measure(&mut self, settings: &Frame) -> Result<Vec<String>> {
         self.finish_all()?;
+        let settings = &settings.ao;
         let variants = [(settings.backend, settings.mode, settings.msaa_ao), (settings.backend, settings.against, settings.msaa_ao)];
         let plan = crate::bench::Plan { warmup: 10, frames: 60, detail: false };
-        let results = crate::bench::measure_variants(&self.renderer, &settings.params, settings.camera, &variants, plan)?;
+        let results = crate::bench::measure_variants(&self.renderer, &settings.params, &self.fly.camera, &variants, plan)?;
         let mut lines =
             vec![format!("{}x{}, {}, medians (p95) in ms:", self.renderer.width(), self.renderer.height(), settings.backend.name())];
         for r in &results {
@@ -480,7 +482,7 @@ impl WindowState {
         Ok(lines)
     }
 
-    fn draw(&mut self, settings: &FrameSettings, args: &ViewArgs, mut ui: UiFrame) -> Result<()> {
+    fn draw(&mut self, frame: &Frame, args: &ViewArgs, mut ui: UiFrame) -> Result<()> {
         // Texture changes of frames not drawn are applied with the next one drawn.
         let mut textures = std::mem::take(&mut self.pending_textures);
         textures.append(std::mem::take(&mut ui.textures));
@@ -512,9 +514,9 @@ impl WindowState {
             return Ok(());
         };
         let target = &swapchain.images[index as usize];
-        self.renderer.record_to(cmd, settings, Some(&mut f.timer), target)?;
-        let compared = settings.split.is_some() || settings.show == crate::ssao::Show::Diff;
-        f.timed = Some(TimedFrame { mode: settings.mode, against: settings.against, compared });
+        self.renderer.record_to(cmd, frame, Some(&mut f.timer), target)?;
+        let settings = &frame.ao;
+        f.timed = Some(TimedFrame { mode: settings.mode, against: settings.against, compared: settings.compares() });
         let mut rec = Recorder::new(&self.renderer.gpu, cmd, Some(&mut f.timer));
         self.panel.record(&mut rec, k, target, ui)?;
         if let Some(path) = self.screenshot_requested.take() {

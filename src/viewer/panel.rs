@@ -11,18 +11,17 @@ use ash::vk;
 use egui_plot::{Bar, BarChart, Line, Plot};
 use winit::window::Window;
 
-use super::timing::{Timing, WINDOW_S};
+use super::timing::{Timing, PANEL_SCOPE, WINDOW_S};
 use crate::error::Result;
-use crate::ssao::params::{BIAS_RANGE, POWER_RANGE, SAMPLE_COUNTS, SHARPNESS_RANGE};
-use crate::ssao::{Backend, FrameSettings, Mode, MsaaAo, Normals, Show};
+use crate::ssao::config::SAMPLE_COUNTS;
+use crate::ssao::params::{BIAS_RANGE, POWER_RANGE, RADIUS_RANGE, SHARPNESS_RANGE};
+use crate::ssao::{AoFrame, Backend, Mode, MsaaAo, Normals, Show};
 use crate::vk::record::Recorder;
 use crate::vk::ui::{EguiPass, UiFrame};
 use crate::vk::{Gpu, Image};
 
-pub const PANEL_SCOPE: &str = "panel";
-
 /// The original sample's radius slider: 0 to 3 m (our lower bound keeps the radius positive).
-const RADIUS_SLIDER: (f32, f32) = (crate::ssao::params::RADIUS_RANGE.0, 3.0);
+const RADIUS_SLIDER: (f32, f32) = (RADIUS_RANGE.0, 3.0);
 /// The panel's width in points (it scales with the window's scale factor).
 const WIDTH: f32 = 320.0;
 
@@ -37,7 +36,7 @@ pub struct SplitState {
 
 /// What the panel shows but does not own.
 pub struct Model<'a> {
-    pub settings: &'a mut FrameSettings,
+    pub settings: &'a mut AoFrame,
     pub split: &'a mut SplitState,
     /// MSAA samples, normals and projection of the renderer as it is.
     pub samples: u32,

@@ -19,18 +19,18 @@ impl App<'_> {
             let _ = w.window.request_inner_size(winit::dpi::PhysicalSize::new(size.0.max(1), size.1.max(1)));
         }
         if frame % 13 == 5 {
-            controls::apply_key(winit::keyboard::KeyCode::KeyM, &mut self.settings);
+            controls::apply_key(winit::keyboard::KeyCode::KeyM, &mut self.settings.ao);
         }
         if frame % 17 == 8 {
             self.split.on = !self.split.on;
             self.split.lens = frame % 34 == 8;
         }
         if frame % 29 == 11 && w.renderer.check_backend(crate::ssao::Backend::FusedCompute).is_ok() {
-            controls::apply_key(winit::keyboard::KeyCode::KeyC, &mut self.settings);
+            controls::apply_key(winit::keyboard::KeyCode::KeyC, &mut self.settings.ao);
         }
         if frame % 97 == 41 {
             self.scene = self.args.scene.load()?;
-            w.rebuild(&self.scene, &self.options)?;
+            w.rebuild(&self.scene, &self.desc)?;
         }
         Ok(())
     }

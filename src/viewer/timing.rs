@@ -3,15 +3,18 @@
 
 use std::collections::{BTreeMap, VecDeque};
 
-use crate::ssao::frame::BEFORE_AO;
+use crate::renderer::BEFORE_AO;
 use crate::ssao::Mode;
 use crate::vk::timer::{ScopeTime, FRAME};
 
 /// How far back the chart reaches.
 pub const WINDOW_S: f64 = 5.0;
 
+/// The timer scope of the control panel's own drawing.
+pub const PANEL_SCOPE: &str = "panel";
+
 /// Scopes of a frame that are not one mode's AO.
-const NOT_AO: [&str; 2] = ["composite", super::panel::PANEL_SCOPE];
+const NOT_AO: [&str; 2] = ["composite", PANEL_SCOPE];
 
 /// What a timed frame computed, kept with its timer until the results are read.
 #[derive(Clone, Copy, Debug)]

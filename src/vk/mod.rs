@@ -1,10 +1,15 @@
-//! The Vulkan backend, one file per concept, with no knowledge of SSAO: everything here owns
-//! its handles and destroys them on drop, and every owner keeps an `Arc<Gpu>`, so the device
-//! outlives all of them. The dependency order is context <- memory <- sync (which knows
-//! images only through `sync::Tracked`), then upload, readback, pipeline, record, pass.
+//! The Vulkan backend, one file per concept, with no knowledge of SSAO or of this crate's
+//! shaders: everything here owns its handles and destroys them on drop, and every owner
+//! keeps an `Arc<Gpu>`, so the device outlives all of them. From the ground up: instance
+//! and device choice, then the `Gpu` (context); memory (images, buffers), sync (the
+//! resource-state table, which knows images only through `sync::Tracked`); then shader
+//! (reflected modules), pipeline, record, pass; beside them commands, upload, readback,
+//! timer, swapchain, stats and ui.
 
 pub mod commands;
 pub mod context;
+pub mod device;
+pub mod instance;
 pub mod live;
 pub mod memory;
 pub mod pass;
@@ -19,5 +24,6 @@ pub mod timer;
 pub mod ui;
 pub mod upload;
 
-pub use context::{DeviceChoice, Gpu, GpuOptions, Requirements};
+pub use context::{Gpu, GpuOptions};
+pub use device::{DeviceChoice, Requirements};
 pub use memory::{Buffer, Image, ImageDesc};

@@ -202,6 +202,8 @@ impl<P: Program> ComputePass<P> {
 
 /// How a twin pass is built: its output's format and what both forms share.
 pub struct TwinDesc<'a> {
+    /// The draw's full-screen vertex shader.
+    pub vertex: &'static Shader,
     pub format: vk::Format,
     pub constants: super::pipeline::Constants<'a>,
     pub sampler: Option<&'a Arc<super::memory::Sampler>>,
@@ -222,6 +224,7 @@ impl<P: TwinProgram> TwinPass<P> {
         let raster = Fullscreen::new(
             gpu,
             &FullscreenDesc {
+                vertex: desc.vertex,
                 fragment: P::FRAGMENT,
                 color_formats: &[desc.format],
                 samples: vk::SampleCountFlags::TYPE_1,

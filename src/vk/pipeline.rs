@@ -39,14 +39,16 @@ pub struct Pipeline {
 
 /// How a full-screen pass is built.
 pub struct FullscreenDesc<'a> {
+    /// The vertex shader of one full-screen triangle (or, `layered`, of one per layer).
+    pub vertex: &'static Shader,
     pub fragment: &'static Shader,
     pub color_formats: &'a [vk::Format],
     pub samples: vk::SampleCountFlags,
     pub constants: Constants<'a>,
     /// The immutable sampler of every sampled binding (None: the shader samples nothing).
     pub sampler: Option<&'a Arc<Sampler>>,
-    /// One triangle per layer of a layered attachment, instance i into layer i
-    /// (glsl/layered.vert; needs shaderOutputLayer), instead of one triangle.
+    /// One triangle per layer of a layered attachment, instance i into layer i (its vertex
+    /// shader writes `gl_Layer`; needs shaderOutputLayer), instead of one triangle.
     pub layered: bool,
 }
 
@@ -94,10 +96,8 @@ impl Pipeline {
         let mut p = Pipeline::with_layout(gpu, shader, vk::ShaderStageFlags::FRAGMENT, vk::PipelineBindPoint::GRAPHICS, desc.sampler)?;
         let attachment = vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA);
         let blend = vec![attachment; desc.color_formats.len()];
-        // The two vertex shaders of every full-screen pass: part of this machinery.
-        let vertex = if desc.layered { &crate::shaders::layered_vert::SHADER } else { &crate::shaders::fullscreen_vert::SHADER };
         p.raw = p.build_graphics(&GraphicsDesc {
-            vertex,
+            vertex: desc.vertex,
             fragment: Some(shader),
             vertex_vec3s: 0,
             color_formats: desc.color_formats,

@@ -142,4 +142,9 @@ impl<'a> Recorder<'a> {
     pub fn memory_used(&self) -> u64 {
         self.touched.iter().map(|&(_, bytes)| bytes).sum()
     }
+
+    /// Every image used so far, in first-use order.
+    pub fn touched(&self) -> Vec<vk::Image> {
+        self.touched.iter().map(|&(raw, _)| raw).collect()
+    }
 }

@@ -65,6 +65,8 @@ pub struct Shader {
     pub bindings: &'static [BindingInfo],
     /// The push-constant block's size (0: none).
     pub push_constant_bytes: u32,
+    /// The push-constant block's members and their byte offsets, in member order.
+    pub push_constant_members: &'static [(&'static str, u32)],
     /// Colour attachments a fragment shader writes.
     pub color_outputs: u32,
 }

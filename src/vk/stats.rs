@@ -12,7 +12,7 @@ use crate::error::{Result, VkContext};
 
 /// Whether `physical` offers the extension and its `pipelineExecutableInfo` feature.
 pub fn offered(instance: &ash::Instance, physical: vk::PhysicalDevice) -> bool {
-    if !super::context::offers_extension(instance, physical, ash::khr::pipeline_executable_properties::NAME) {
+    if !super::device::offers_extension(instance, physical, ash::khr::pipeline_executable_properties::NAME) {
         return false;
     }
     let mut feature = vk::PhysicalDevicePipelineExecutablePropertiesFeaturesKHR::default();

@@ -5,9 +5,10 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use deinterleaved_ssao::renderer::{Frame, Renderer};
 use deinterleaved_ssao::scene::{self, Camera, Scene};
 use deinterleaved_ssao::ssao::reference::Grid;
-use deinterleaved_ssao::ssao::{AoParams, FrameSettings, Mode, Renderer};
+use deinterleaved_ssao::ssao::{AoParams, Mode};
 use deinterleaved_ssao::vk::{readback, Gpu, GpuOptions, Image};
 
 /// The device the suite runs on: lavapipe, unless DSSAO_TEST_DEVICE names another.
@@ -67,8 +68,11 @@ pub fn sibenik_camera(scene: &Scene) -> Camera {
     Camera::look_at(glam::Vec3::new(27.0, 9.0, -2.0), glam::Vec3::new(-6.0, 2.0, 1.0), 45.0, scene.radius())
 }
 
-pub fn settings(mode: Mode, camera: Camera, params: AoParams) -> FrameSettings {
-    FrameSettings { poison: true, ..FrameSettings::new(mode, params, camera) }
+/// `mode` seen by `camera`, every intermediate image poisoned first.
+pub fn settings(mode: Mode, camera: Camera, params: AoParams) -> Frame {
+    let mut frame = Frame::new(&camera, mode, params);
+    frame.ao.poison = true;
+    frame
 }
 
 pub fn read_f32(r: &Renderer, image: &Image, layer: u32) -> Grid<f32> {

@@ -1,6 +1,6 @@
 #define PASS_OUTPUT vec2
 #define PASS_FORMAT rg16f
-// One axis of the blur per pass (pc.mode 0: x, 1: y), its taps fetched from the texture.
+// One axis of the blur per pass (pc.mode BLUR_AXIS_X or BLUR_AXIS_Y), its taps fetched from the texture.
 layout(set = 0, binding = 0) uniform sampler2D ao_z_tex;
 
 #include "blur.glsl"
@@ -8,7 +8,7 @@ layout(set = 0, binding = 0) uniform sampler2D ao_z_tex;
 vec2 blur_fetch(ivec2 px) { return texelFetch(ao_z_tex, clamp(px, ivec2(0), full_max()), 0).rg; }
 
 vec2 blur(ivec2 px) {
-    ivec2 axis = pc.mode == 0 ? ivec2(1, 0) : ivec2(0, 1);
+    ivec2 axis = pc.mode == BLUR_AXIS_X ? ivec2(1, 0) : ivec2(0, 1);
     BlurSum s = blur_start(texelFetch(ao_z_tex, px, 0).rg);
     for (int r = 1; r <= BLUR_RADIUS; ++r) blur_add(s, r, blur_fetch(px + axis * r), blur_fetch(px - axis * r));
     return blur_result(s);

@@ -10,11 +10,6 @@ layout(set = 0, binding = 1) uniform sampler2DArray ao_b_tex;
 layout(set = 0, binding = 2) uniform sampler2DArray view_z_tex;
 layout(set = 0, binding = 3) uniform sampler2D normals_tex;
 
-const int SHOW_AO = 0;
-const int SHOW_COMPOSITE = 1;
-const int SHOW_DIFF = 2;
-const int SHOW_DEPTH = 3;
-const int SHOW_NORMALS = 4;
 // Depth view: grey falling off as exp(-z / (DEPTH_RADII * radius)), so that what the AO
 // radius can reach reads at any scene scale.
 const float DEPTH_RADII = 16.0;
@@ -31,7 +26,7 @@ float view_z_at(ivec2 px) { return texelFetch(view_z_tex, ivec3(px, g_sample), 0
 // the compared one right, so that both modes' texels under the cursor show at once.
 // A pipeline of its own, chosen only where the frame has a split view (then split_x >= 0
 // and the view is AO or composite): the plain composite carries none of it.
-layout(constant_id = 6) const bool SPLIT_VIEW = false;
+layout(constant_id = SPLIT_VIEW_CONSTANT_ID) const bool SPLIT_VIEW = false;
 const int LENS_ZOOM = 8;
 const int LENS_HALF = 160;
 const vec4 DIVIDER = vec4(1.0, 0.85, 0.2, 1.0);

@@ -1,8 +1,7 @@
 // The compute twin of a pass function: the same PASS_FN, one thread per pixel, written to a
 // storage image of format PASS_FORMAT (defined by the pass's file). build.rs puts the output
 // at the binding after the pass's own (OUT_BINDING, from the fragment form's reflection).
-// Workgroup size: specialisation constants 0 and 1, set by the renderer.
-layout(local_size_x_id = 0, local_size_y_id = 1) in;
+layout(local_size_x_id = WORKGROUP_X_CONSTANT_ID, local_size_y_id = WORKGROUP_Y_CONSTANT_ID) in;
 layout(set = 0, binding = OUT_BINDING, PASS_FORMAT) uniform writeonly image2D out_image;
 vec4 texel(float v) { return vec4(v); }
 vec4 texel(vec2 v) { return vec4(v, 0.0, 0.0); }

@@ -6,7 +6,9 @@
 use super::Builder;
 use crate::error::Result;
 use crate::shaders::{ao_full, ao_full_gbuffer};
-use crate::ssao::params::{Layout, Normals, PassConstants};
+use crate::ssao::config::Normals;
+use crate::ssao::interface::PassConstants;
+use crate::ssao::mode::Layout;
 use crate::ssao::targets::AO_Z_FORMAT;
 use crate::vk::pass::{TwinPass, Units};
 use crate::vk::record::Recorder;

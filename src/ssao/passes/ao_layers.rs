@@ -9,9 +9,9 @@
 use super::{built, Builder};
 use crate::error::Result;
 use crate::shaders::{ao_layer, ao_layers_batched_comp, ao_layers_layered_frag};
+use crate::ssao::interface::PassConstants;
 use crate::ssao::interleave::{self, Interleave};
 use crate::ssao::jitter::JitterTable;
-use crate::ssao::params::PassConstants;
 use crate::ssao::targets::LAYER_AO_FORMAT;
 use crate::vk::pass::{ComputePass, FullscreenPass, TwinPass, Units};
 use crate::vk::record::Recorder;

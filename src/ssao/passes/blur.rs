@@ -5,8 +5,8 @@
 use super::{built, Builder};
 use crate::error::Result;
 use crate::shaders::{blur, blur_tiled_comp};
+use crate::ssao::interface::{PassConstants, BLUR_AXIS_X, BLUR_AXIS_Y, BLUR_RADIUS};
 use crate::ssao::interleave;
-use crate::ssao::params::PassConstants;
 use crate::ssao::targets::AO_Z_FORMAT;
 use crate::vk::pass::{ComputePass, TwinPass, Units};
 use crate::vk::record::Recorder;
@@ -15,12 +15,11 @@ use crate::vk::shader::{Output, Read};
 /// Which axis a per-axis pass blurs (the shader's `pc.mode`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Axis {
-    X = 0,
-    Y = 1,
+    X = BLUR_AXIS_X as isize,
+    Y = BLUR_AXIS_Y as isize,
 }
 
-/// Mirrors BLUR_RADIUS in glsl/include/blur.glsl.
-const RADIUS: u32 = 3;
+const RADIUS: u32 = BLUR_RADIUS as u32;
 
 /// Shared memory the tiled blur's two tiles of (AO, z) take for a workgroup of `wx` x `wy`.
 pub fn tile_bytes((wx, wy): (u32, u32)) -> u32 {

@@ -6,8 +6,8 @@
 use super::{built, Builder};
 use crate::error::{Error, Result};
 use crate::shaders::{deinterleave_comp, deinterleave_frag};
+use crate::ssao::interface::PassConstants;
 use crate::ssao::interleave::Interleave;
-use crate::ssao::params::PassConstants;
 use crate::ssao::targets::LAYER_Z_FORMAT;
 use crate::vk::pass::{ComputePass, FullscreenPass, Units};
 use crate::vk::record::Recorder;

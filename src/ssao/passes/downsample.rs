@@ -5,8 +5,8 @@
 use super::Builder;
 use crate::error::Result;
 use crate::shaders::downsample;
+use crate::ssao::interface::PassConstants;
 use crate::ssao::interleave;
-use crate::ssao::params::PassConstants;
 use crate::ssao::targets::VIEW_Z_FORMAT;
 use crate::vk::pass::{TwinPass, Units};
 use crate::vk::record::Recorder;

@@ -1,13 +1,12 @@
-//! One file per pass. A pass owns its pipelines and records itself from what it reads and
-//! writes, named once in its program's binding struct (`crate::shaders`). Which passes run,
-//! in which shape and on which units, is decided in `frame.rs` alone.
+//! One file per pass of the AO stage. A pass owns its pipelines and records itself from
+//! what it reads and writes, named once in its program's binding struct (`crate::shaders`).
+//! Which passes run, in which shape and on which units, is decided in `stage.rs` alone.
 
 pub mod ao_full;
 pub mod ao_layers;
 pub mod blur;
 pub mod composite;
 pub mod deinterleave;
-pub mod depth;
 pub mod downsample;
 pub mod linearize;
 pub mod normals;
@@ -20,6 +19,7 @@ use std::sync::Arc;
 use ash::vk;
 
 use crate::error::Result;
+use crate::shaders::{fullscreen_vert, layered_vert};
 use crate::vk::memory::Sampler;
 use crate::vk::pass::{ComputePass, FullscreenPass, TwinDesc, TwinPass};
 use crate::vk::pipeline::{ComputeDesc, Constants, FullscreenDesc};
@@ -38,7 +38,8 @@ pub struct Builder<'a> {
 impl Builder<'_> {
     /// A pass function as a full-screen draw into `format` and its compute twin.
     pub fn twin<P: TwinProgram>(&self, format: vk::Format, constants: Constants) -> Result<TwinPass<P>> {
-        TwinPass::new(self.gpu, &TwinDesc { format, constants, sampler: Some(self.sampler), workgroup: self.workgroup })
+        let desc = TwinDesc { vertex: &fullscreen_vert::SHADER, format, constants, sampler: Some(self.sampler), workgroup: self.workgroup };
+        TwinPass::new(self.gpu, &desc)
     }
 
     /// A compute-only pass, or None where the device runs no compute passes.
@@ -80,6 +81,7 @@ impl Builder<'_> {
         layered: bool,
     ) -> FullscreenDesc<'a> {
         FullscreenDesc {
+            vertex: if layered { &layered_vert::SHADER } else { &fullscreen_vert::SHADER },
             fragment,
             color_formats: formats,
             samples: vk::SampleCountFlags::TYPE_1,
@@ -98,11 +100,11 @@ impl Builder<'_> {
     }
 }
 
-/// A pass the renderer never records where it was not built: it refuses the backends that
-/// need it on such a device first (`Renderer::check_backend`).
+/// A pass the stage never records where it was not built: it refuses the backends that
+/// need it on such a device first (`AoStage::check_backend`).
 fn built<T>(pass: &Option<T>) -> &T {
     match pass {
         Some(p) => p,
-        None => unreachable!("Renderer::check_backend refuses this backend on this device"),
+        None => unreachable!("AoStage::check_backend refuses this backend on this device"),
     }
 }

@@ -6,8 +6,9 @@
 use super::Builder;
 use crate::error::Result;
 use crate::shaders::{gbuffer_sample, normals};
+use crate::ssao::config::Normals;
+use crate::ssao::interface::PassConstants;
 use crate::ssao::interleave;
-use crate::ssao::params::{Normals, PassConstants};
 use crate::ssao::targets::NORMAL_FORMAT;
 use crate::vk::pass::{TwinPass, Units};
 use crate::vk::record::Recorder;

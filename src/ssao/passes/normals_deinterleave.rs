@@ -7,8 +7,9 @@
 use super::{built, Builder};
 use crate::error::Result;
 use crate::shaders::{gbuffer_deinterleave_comp, normals_deinterleave_comp};
+use crate::ssao::config::Normals;
+use crate::ssao::interface::PassConstants;
 use crate::ssao::interleave::Interleave;
-use crate::ssao::params::{Normals, PassConstants};
 use crate::vk::pass::ComputePass;
 use crate::vk::record::Recorder;
 use crate::vk::shader::Read;

@@ -3,8 +3,8 @@
 use super::Builder;
 use crate::error::Result;
 use crate::shaders::reinterleave;
+use crate::ssao::interface::PassConstants;
 use crate::ssao::interleave::Interleave;
-use crate::ssao::params::PassConstants;
 use crate::ssao::targets::AO_Z_FORMAT;
 use crate::vk::pass::{TwinPass, Units};
 use crate::vk::record::Recorder;

@@ -5,8 +5,8 @@
 use super::{blur, built, Builder};
 use crate::error::Result;
 use crate::shaders::reinterleave_blur_comp;
+use crate::ssao::interface::PassConstants;
 use crate::ssao::interleave::Interleave;
-use crate::ssao::params::PassConstants;
 use crate::vk::pass::ComputePass;
 use crate::vk::record::Recorder;
 use crate::vk::shader::{Output, Read};

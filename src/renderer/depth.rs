@@ -1,6 +1,6 @@
 //! The depth pre-pass: the scene's triangles into the renderer's depth format and Z
-//! convention (cleared to the far end), with as many samples as the renderer's MSAA; with G-buffer normals, their view-space normals
-//! into an RGBA8 target too. RGBA8 (n * 0.5 + 0.5) is what the reconstructed normals are
+//! convention (cleared to the far end), with as many samples as the renderer's MSAA; with
+//! G-buffer normals, their view-space normals into an RGBA8 target too. RGBA8 (n * 0.5 + 0.5) is what the reconstructed normals are
 //! stored as, so every AO pass reads one format: 4 bytes a pixel, and 1/255 per component
 //! (about half a degree) is well under what the estimator's 8 directions resolve; RGBA16F
 //! would double the bytes every normal fetch moves for no visible change.
@@ -9,14 +9,14 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use crate::error::Result;
 use glam::Mat4;
 
+use crate::error::Result;
+use crate::projection::{DepthDesc, ZConvention};
 use crate::scene::Scene;
 use crate::shaders::{scene_gbuffer_frag, scene_gbuffer_vert, scene_vert};
-use crate::ssao::params::Normals;
+use crate::ssao::config::Normals;
 use crate::ssao::targets::NORMAL_FORMAT;
-use crate::ssao::view::{DepthDesc, ZConvention};
 use crate::vk::commands::CommandPool;
 use crate::vk::pass::{Geometry, SceneColor, ScenePass};
 use crate::vk::pipeline::SceneDesc;

@@ -1,0 +1,232 @@
+//! The project's own renderer: a scene's depth pre-pass (and G-buffer normals) in the
+//! format and Z convention its `AoDesc` names, then the AO stage, held directly, as an
+//! application embedding `crate::api` holds its context. `record_to` is the whole frame.
+
+pub mod depth;
+
+use std::sync::Arc;
+
+use ash::vk;
+use glam::Mat4;
+
+use crate::error::{Error, Result};
+use crate::projection::DepthFormat;
+use crate::scene::{Camera, Scene};
+use crate::ssao::stage::{AoStage, StageInputs, LINEAR_DEPTH_SCOPE};
+use crate::ssao::targets::{self, Targets, NORMAL_FORMAT, OUTPUT_FORMAT};
+use crate::ssao::{device, AoDesc, AoFrame, AoParams, Backend, Mode, MsaaAo, Normals, PassConstants};
+use crate::vk::commands::CommandPool;
+use crate::vk::record::Recorder;
+use crate::vk::timer::GpuTimer;
+use crate::vk::{readback, Gpu, Image, ImageDesc};
+
+/// What one frame draws: where the scene is seen from, and what the AO stage computes of
+/// it. The stage's projection is the one the depth pre-pass draws with.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    /// World to view space (right-handed, -z forward).
+    pub view: Mat4,
+    pub ao: AoFrame,
+}
+
+impl Frame {
+    /// `mode` with `params`, seen by `camera`: AO only, on the raster backend, compared
+    /// (in a diff) with the mode's default.
+    pub fn new(camera: &Camera, mode: Mode, params: AoParams) -> Frame {
+        Frame { view: camera.view(), ao: AoFrame::of(mode, params, camera.projection()) }
+    }
+
+    /// The same frame seen by `camera`: its view and its projection.
+    pub fn look(&mut self, camera: &Camera) {
+        self.view = camera.view();
+        self.ao.projection = camera.projection();
+    }
+}
+
+/// What a recorded frame used.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct FrameFootprint {
+    /// GPU memory of every image the frame's passes read or wrote.
+    pub memory_bytes: u64,
+    /// Those images, in first-use order.
+    pub images: Vec<vk::Image>,
+}
+
+/// The timer scope of the depth pre-pass.
+pub const DEPTH_PREPASS_SCOPE: &str = "depth pre-pass";
+
+/// The timer scopes before the AO pipeline begins.
+pub const BEFORE_AO: [&str; 2] = [DEPTH_PREPASS_SCOPE, LINEAR_DEPTH_SCOPE];
+
+/// Owns the depth pre-pass, its images and the AO stage for one scene and size. Fields
+/// drop in declaration order: everything that uses the device goes before the `Gpu`.
+pub struct Renderer {
+    depth_pass: depth::DepthPass,
+    /// The depth pre-pass's depth (`samples` samples).
+    pub depth: Image,
+    /// With G-buffer normals, the depth pre-pass's normals (as many samples).
+    pub gbuffer: Option<Image>,
+    stage: AoStage,
+    pub pool: CommandPool,
+    pub gpu: Arc<Gpu>,
+}
+
+impl Renderer {
+    /// What the renderer draws `width` x `height` frames with unless told otherwise: RGBA8
+    /// out (a PNG's pixels), one sample, reversed-Z D32 depth, reconstructed normals.
+    pub fn default_desc(width: u32, height: u32) -> AoDesc {
+        AoDesc { width, height, output_format: OUTPUT_FORMAT, ..AoDesc::default() }
+    }
+
+    /// The renderer for `scene` as `desc` describes its frames (the depth pre-pass draws
+    /// `desc.depth`, with `desc.samples` and, with G-buffer normals, the scene's normals).
+    pub fn new(gpu: &Arc<Gpu>, scene: &Scene, desc: &AoDesc) -> Result<Renderer> {
+        if desc.depth.format == DepthFormat::LinearR32Sfloat {
+            return Err(Error::InvalidParameter(
+                "the depth pre-pass writes hardware depth: linear-r32f is an input of the library API".into(),
+            ));
+        }
+        device::check_depth_attachment(gpu, desc.depth.format)?;
+        AoStage::check_device(gpu, desc)?;
+        let (depth_desc, gbuffer_desc) = engine_images(desc);
+        let own = depth_desc.bytes() + gbuffer_desc.as_ref().map_or(0, ImageDesc::bytes);
+        // Every image of the frame must fit before any is made.
+        targets::check_memory(gpu, desc, AoStage::plan(gpu, desc).memory_estimate() + own)?;
+        let pool = CommandPool::new(gpu)?;
+        let stage = AoStage::new(gpu, &pool, desc)?;
+        let depth = Image::new(gpu, depth_desc)?;
+        let gbuffer = gbuffer_desc.map(|d| Image::new(gpu, d)).transpose()?;
+        let samples = vk::SampleCountFlags::from_raw(desc.samples);
+        let depth_pass = depth::DepthPass::new(gpu, &pool, scene, (desc.normals, samples), desc.depth)?;
+        Ok(Renderer { depth_pass, depth, gbuffer, stage, pool, gpu: gpu.clone() })
+    }
+
+    /// What the renderer draws (and was resized to).
+    pub fn desc(&self) -> &AoDesc {
+        self.stage.desc()
+    }
+
+    /// The AO stage it runs after the depth pre-pass.
+    pub fn stage(&self) -> &AoStage {
+        &self.stage
+    }
+
+    /// MSAA samples per pixel.
+    pub fn samples(&self) -> u32 {
+        self.desc().samples
+    }
+
+    /// Samples that get their own AO pipeline under `msaa_ao`.
+    pub fn ao_samples(&self, msaa_ao: MsaaAo) -> u32 {
+        self.desc().ao_samples(msaa_ao)
+    }
+
+    pub fn width(&self) -> u32 {
+        self.desc().width
+    }
+
+    pub fn height(&self) -> u32 {
+        self.desc().height
+    }
+
+    /// The AO stage's images.
+    pub fn targets(&self) -> &Targets {
+        self.stage.targets()
+    }
+
+    /// The normals the AO passes of the last frame's last sample read: the G-buffer's
+    /// themselves with one sample, else the stage's image.
+    pub fn normals(&self) -> &Image {
+        match (&self.gbuffer, self.samples()) {
+            (Some(g), 1) => g,
+            _ => &self.targets().full.normals,
+        }
+    }
+
+    /// The constants every AO pass of `frame` is given.
+    pub fn constants(&self, frame: &Frame) -> PassConstants {
+        self.stage.constants(&frame.ao)
+    }
+
+    /// Fails when this device cannot run `backend`.
+    pub fn check_backend(&self, backend: Backend) -> Result<()> {
+        self.stage.check_backend(backend)
+    }
+
+    /// Renders one frame and waits for it.
+    pub fn render(&self, frame: &Frame) -> Result<()> {
+        self.stage.check_frame(&frame.ao)?;
+        self.pool.run_once(|cmd| self.record(cmd, frame, None).map(|_| ()))
+    }
+
+    /// New images for another size (waits for the GPU first).
+    pub fn resize(&mut self, width: u32, height: u32) -> Result<()> {
+        self.gpu.wait_idle()?;
+        self.stage.resize(width, height)?;
+        let (depth, gbuffer) = engine_images(self.desc());
+        self.depth = Image::new(&self.gpu, depth)?;
+        self.gbuffer = gbuffer.map(|d| Image::new(&self.gpu, d)).transpose()?;
+        Ok(())
+    }
+
+    /// Records one frame into `cmd`; the result lands in `targets().output`.
+    pub fn record(&self, cmd: vk::CommandBuffer, frame: &Frame, timer: Option<&mut GpuTimer>) -> Result<FrameFootprint> {
+        self.record_to(cmd, frame, timer, &self.targets().output)
+    }
+
+    /// Records one frame whose last pass writes `output` (the targets' size, the format the
+    /// renderer was made for), leaving it a colour attachment or storage image: the depth
+    /// pre-pass, then the AO stage.
+    pub fn record_to(&self, cmd: vk::CommandBuffer, frame: &Frame, timer: Option<&mut GpuTimer>, output: &Image) -> Result<FrameFootprint> {
+        let mut rec = Recorder::new(&self.gpu, cmd, timer);
+        if let Some(timer) = rec.timer.as_deref_mut() {
+            timer.reset(cmd);
+        }
+        let aspect = self.width() as f32 / self.height() as f32;
+        let view_proj = frame.ao.projection.matrix(aspect, self.desc().depth.z) * frame.view;
+        rec.scope(DEPTH_PREPASS_SCOPE, |rec| self.depth_pass.record(rec, (&self.depth, self.gbuffer.as_ref()), view_proj, frame.view));
+        let inputs = StageInputs { depth: &self.depth, normals: self.gbuffer.as_ref() };
+        self.stage.record(&mut rec, inputs, output, &frame.ao)?;
+        Ok(FrameFootprint { memory_bytes: rec.memory_used(), images: rec.touched() })
+    }
+
+    /// The final AO (power applied) of result `which` (0: the frame's mode, 1: the compared
+    /// mode in a diff), from its RG16F image.
+    pub fn read_final_ao(&self, which: usize, power: f32) -> Result<Vec<f32>> {
+        self.stage.read_final_ao(&self.pool, which, power)
+    }
+
+    /// As `read_final_ao`, of MSAA sample `sample`.
+    pub fn read_final_ao_sample(&self, which: usize, sample: u32, power: f32) -> Result<Vec<f32>> {
+        self.stage.read_final_ao_sample(&self.pool, which, sample, power)
+    }
+
+    /// The output as RGBA8, row by row.
+    pub fn read_output(&self) -> Result<Vec<u8>> {
+        readback::read_layer(&self.gpu, &self.pool, &self.targets().output, 0)
+    }
+}
+
+/// The depth pre-pass's images: the depth, and with G-buffer normals their target.
+fn engine_images(desc: &AoDesc) -> (ImageDesc, Option<ImageDesc>) {
+    use vk::ImageUsageFlags as U;
+    let (width, height) = (desc.width, desc.height);
+    let samples = vk::SampleCountFlags::from_raw(desc.samples);
+    // Copies read one-sample images back for the tests.
+    let readable = if desc.samples == 1 { U::TRANSFER_SRC } else { U::empty() };
+    let format = desc.depth.format.vk();
+    let depth = ImageDesc::new("depth", format, width, height, U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED | readable).samples(samples);
+    let gbuffer = (desc.normals == Normals::Gbuffer).then(|| {
+        ImageDesc::new("g-buffer normals", NORMAL_FORMAT, width, height, U::COLOR_ATTACHMENT | U::SAMPLED | readable).samples(samples)
+    });
+    (depth, gbuffer)
+}
+
+impl Drop for Renderer {
+    fn drop(&mut self) {
+        // Owned objects may still be in use by the last submitted frame.
+        if let Err(e) = self.gpu.wait_idle() {
+            crate::error::log_teardown("waiting before the renderer goes", &e);
+        }
+    }
+}

@@ -1,0 +1,222 @@
+//! What an AO stage is built for (`AoDesc`, fixed for its life but the size) and what one
+//! of its frames computes (`AoFrame`): the stage's one options type and one frame type,
+//! which the library API hands to applications as they are and the project's renderer
+//! builds on. A leaf: the targets and passes read it without knowing the stage.
+
+use ash::vk;
+
+use super::backend::Backend;
+use super::mode::Mode;
+use super::params::AoParams;
+use crate::projection::{DepthDesc, Projection};
+
+/// 16x16 measured fastest on an H100 (docs/benchmarks.md): 8x8 groups starve the small
+/// full-screen passes.
+pub const DEFAULT_WORKGROUP: (u32, u32) = (16, 16);
+
+/// MSAA sample counts a stage can be built for.
+pub const SAMPLE_COUNTS: [u32; 4] = [1, 2, 4, 8];
+
+/// Where the AO passes' normals come from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Normals {
+    /// Reconstructed from the depth (the original sample's way).
+    #[default]
+    Depth,
+    /// Given with the depth, as a deferred renderer's G-buffer holds them (this project's
+    /// renderer: the scene's own, glTF NORMAL or flat face normals, written by the depth
+    /// pre-pass).
+    Gbuffer,
+}
+
+impl Normals {
+    pub fn name(self) -> &'static str {
+        match self {
+            Normals::Depth => "depth",
+            Normals::Gbuffer => "gbuffer",
+        }
+    }
+}
+
+/// Which MSAA samples get their own AO.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, clap::ValueEnum)]
+pub enum MsaaAo {
+    /// The whole AO pipeline once per sample, as the original sample does: exact.
+    #[default]
+    #[value(name = "per-sample")]
+    #[serde(rename = "per-sample")]
+    PerSample,
+    /// AO from sample 0 only, applied to every sample (HBAO+'s cheaper variant): one AO
+    /// pipeline whatever the sample count; edges keep their antialiased shading.
+    #[value(name = "sample0")]
+    #[serde(rename = "sample0")]
+    Sample0,
+}
+
+impl MsaaAo {
+    pub fn name(self) -> &'static str {
+        match self {
+            MsaaAo::PerSample => "per-sample",
+            MsaaAo::Sample0 => "sample0",
+        }
+    }
+}
+
+/// What the last pass writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Show {
+    /// AO only, as the sample shows it.
+    Ao,
+    /// AO multiplied into a simple headlight shading of the scene.
+    Composite,
+    /// |this mode - another|, scaled 8x so it is visible.
+    Diff,
+    /// Linear view depth, mapped to grey.
+    Depth,
+    /// The view-space normals the AO passes use (N * 0.5 + 0.5): reconstructed, or the
+    /// given ones with G-buffer normals.
+    Normals,
+}
+
+impl Show {
+    /// As `--show` spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Show::Ao => "ao",
+            Show::Composite => "composite",
+            Show::Diff => "diff",
+            Show::Depth => "depth",
+            Show::Normals => "normals",
+        }
+    }
+
+    /// The composite shader's mode (glsl/include/pass/composite.glsl).
+    pub fn shader_mode(self) -> i32 {
+        use super::interface::{SHOW_AO, SHOW_COMPOSITE, SHOW_DEPTH, SHOW_DIFF, SHOW_NORMALS};
+        match self {
+            Show::Ao => SHOW_AO,
+            Show::Composite => SHOW_COMPOSITE,
+            Show::Diff => SHOW_DIFF,
+            Show::Depth => SHOW_DEPTH,
+            Show::Normals => SHOW_NORMALS,
+        }
+    }
+}
+
+/// A side-by-side comparison in the last pass: the frame's mode left of `divider`, the
+/// compared mode right of it, both computed in the same frame; with a magnifier (`lens`,
+/// a pixel) showing both modes' pixels around it at 8x.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Split {
+    pub divider: u32,
+    pub lens: Option<(u32, u32)>,
+}
+
+/// What an AO stage is made for. Everything here is fixed for the stage's life but the
+/// size (`resize`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AoDesc {
+    /// Width of the depth, the normals and the output, in pixels.
+    pub width: u32,
+    /// Height, in pixels.
+    pub height: u32,
+    /// MSAA samples of the depth and normals (1, 2, 4 or 8); the AO runs per sample (or
+    /// for sample 0 alone, [`MsaaAo`]) and the output is resolved.
+    pub samples: u32,
+    /// The depth's format and Z convention.
+    pub depth: DepthDesc,
+    /// Whether each frame gives view-space normals (`Gbuffer`), or they are reconstructed
+    /// from the depth.
+    pub normals: Normals,
+    /// The format the last pass writes (and the stage's own output image has).
+    pub output_format: vk::Format,
+    /// The workgroup shape of the compute backends' passes.
+    pub workgroup: (u32, u32),
+}
+
+impl Default for AoDesc {
+    /// 1280x720, one sample, reversed-Z D32 depth, reconstructed normals, R8 output.
+    fn default() -> Self {
+        AoDesc {
+            width: 1280,
+            height: 720,
+            samples: 1,
+            depth: DepthDesc::default(),
+            normals: Normals::Depth,
+            output_format: vk::Format::R8_UNORM,
+            workgroup: DEFAULT_WORKGROUP,
+        }
+    }
+}
+
+impl AoDesc {
+    /// Samples that get their own AO pipeline under `msaa_ao`.
+    pub fn ao_samples(&self, msaa_ao: MsaaAo) -> u32 {
+        match msaa_ao {
+            MsaaAo::PerSample => self.samples,
+            MsaaAo::Sample0 => 1,
+        }
+    }
+}
+
+/// What one frame computes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AoFrame {
+    /// The cache strategy.
+    pub mode: Mode,
+    /// Raster passes or compute dispatches.
+    pub backend: Backend,
+    /// The technique's parameters.
+    pub params: AoParams,
+    /// The projection the depth came from this frame.
+    pub projection: Projection,
+    /// With MSAA: AO for every sample, or sample 0's for all.
+    pub msaa_ao: MsaaAo,
+    /// What the output holds: the AO, or for a look at the technique the AO over a
+    /// shading, the difference from `against`, the linear depth or the normals.
+    pub show: Show,
+    /// The mode `Show::Diff` and the split view compare `mode` with.
+    pub against: Mode,
+    /// `mode` and `against` side by side, in `Show::Ao` or `Composite`.
+    pub split: Option<Split>,
+    /// Fill every intermediate image with NaN (and the stage's own output with magenta)
+    /// first, so that a texel no pass wrote cannot pass for a correct one.
+    pub poison: bool,
+}
+
+impl AoFrame {
+    /// The paper's method (deinterleaved, raster) with the original sample's parameters,
+    /// AO only.
+    pub fn new(projection: Projection) -> AoFrame {
+        AoFrame::of(Mode::Deinterleaved, AoParams::default(), projection)
+    }
+
+    /// `mode` with `params`, on the raster backend, AO only, compared (in a diff) with the
+    /// mode's default.
+    pub fn of(mode: Mode, params: AoParams, projection: Projection) -> AoFrame {
+        AoFrame {
+            mode,
+            backend: Backend::Raster,
+            params,
+            projection,
+            msaa_ao: MsaaAo::PerSample,
+            show: Show::Ao,
+            against: mode.default_against(),
+            split: None,
+            poison: false,
+        }
+    }
+
+    /// The split view, where this frame's view has one (AO or composite).
+    pub fn shown_split(&self) -> Option<Split> {
+        self.split.filter(|_| matches!(self.show, Show::Ao | Show::Composite))
+    }
+
+    /// Whether the frame computes `against` too (each mode then in a timer scope of its
+    /// name).
+    pub fn compares(&self) -> bool {
+        self.show == Show::Diff || self.shown_split().is_some()
+    }
+}

@@ -1,0 +1,83 @@
+//! A frame's push constants (`PassConstants`, declared with the shader interface): what
+//! every pass of the stage is told, computed once per frame and varied per pass.
+
+use super::interface::{PassConstants, FLAG_FINITE_FAR, FLAG_LINEAR_DEPTH, FLAG_ORTHO, FLAG_RANDOMIZE, FLAG_STANDARD_Z};
+use super::interleave::Interleave;
+use super::params::AoParams;
+use crate::projection::{DepthDesc, Projection, ZConvention};
+
+impl PassConstants {
+    /// The constants of a `width` x `height` frame whose depth `depth` came from
+    /// `projection`.
+    pub fn new(params: &AoParams, (projection, depth): (&Projection, &DepthDesc), width: u32, height: u32) -> PassConstants {
+        let (w, h) = (width as f32, height as f32);
+        let tan_y = projection.half_extent_y();
+        let flag = |on: bool, f: i32| if on { f } else { 0 };
+        let flags = flag(params.randomize, FLAG_RANDOMIZE)
+            | flag(projection.is_orthographic(), FLAG_ORTHO)
+            | flag(depth.z == ZConvention::Standard, FLAG_STANDARD_Z)
+            | flag(projection.finite_far(), FLAG_FINITE_FAR)
+            | flag(depth.format.is_linear(), FLAG_LINEAR_DEPTH);
+        let r = params.radius * params.units_per_metre;
+        PassConstants {
+            full_size: [w, h],
+            inv_full_size: [1.0 / w, 1.0 / h],
+            tan_half: [tan_y * w / h, tan_y],
+            layer_size: [w, h],
+            jitter: [1.0, 0.0, 1.0, 1.0],
+            radius: r,
+            neg_inv_r2: -1.0 / (r * r),
+            radius_to_screen: 0.5 * h / tan_y,
+            bias: params.bias,
+            ao_scale: 1.0 / (1.0 - params.bias),
+            power: params.power,
+            sharpness: params.sharpness / params.units_per_metre,
+            near_z: projection.near(),
+            far_z: projection.far(),
+            layer: 0,
+            mode: 0,
+            flags,
+            max_mip_level: 0,
+            sample_index: 0,
+            samples: 1,
+            split_x: -1,
+            lens: [-1, -1],
+        }
+    }
+
+    /// The constants of the passes over `interleave`'s layers.
+    pub fn for_interleave(mut self, interleave: Interleave) -> PassConstants {
+        let (lw, lh) = interleave.layer_size(self.full_size[0] as u32, self.full_size[1] as u32);
+        self.layer_size = [lw as f32, lh as f32];
+        self
+    }
+
+    pub fn with_layer(mut self, layer: i32, jitter: [f32; 4]) -> PassConstants {
+        self.layer = layer;
+        self.jitter = jitter;
+        self
+    }
+
+    pub fn with_mode(mut self, mode: i32) -> PassConstants {
+        self.mode = mode;
+        self
+    }
+
+    pub fn randomize(&self) -> bool {
+        self.flags & FLAG_RANDOMIZE != 0
+    }
+
+    pub fn orthographic(&self) -> bool {
+        self.flags & FLAG_ORTHO != 0
+    }
+
+    pub fn flag(&self, flag: i32) -> bool {
+        self.flags & flag != 0
+    }
+
+    /// The constants of a pass over MSAA sample `index`.
+    pub fn for_sample(mut self, index: u32) -> PassConstants {
+        self.sample_index = index as i32;
+        self
+    }
+}

@@ -1,0 +1,82 @@
+//! The shader interface: the constants the passes and their GLSL share and the push-constant
+//! block (`PassConstants`), declared once in `interface_constants.rs`. build.rs writes the
+//! same declaration out as `interface.glsl`, which `glsl/include/common.glsl` includes, and
+//! reflects every compiled module's push-constant members, so a test holds each member's
+//! offset to the Rust struct's (`tests::every_push_constant_member_is_where_rust_puts_it`).
+
+/// A GLSL type of the push-constant block as the Rust struct holds it.
+macro_rules! rust_type {
+    (float) => {
+        f32
+    };
+    (int) => {
+        i32
+    };
+    (vec2) => {
+        [f32; 2]
+    };
+    (vec4) => {
+        [f32; 4]
+    };
+    (ivec2) => {
+        [i32; 2]
+    };
+}
+
+/// The crate's side of the declaration: a `pub const` per constant, the push-constant
+/// struct, and its members' byte offsets.
+macro_rules! shader_interface {
+    (
+        constants { $( $(#[doc = $cdoc:literal])* $name:ident : $ty:ty = $value:literal; )* }
+        $(#[doc = $pdoc:literal])*
+        push_constants $push:ident { $( $(#[doc = $fdoc:literal])* $field:ident : $glsl:ident, )* }
+    ) => {
+        $( $(#[doc = $cdoc])* pub const $name: $ty = $value; )*
+
+        $(#[doc = $pdoc])*
+        ///
+        /// `#[repr(C)]` with the GLSL block's std430 offsets (held to them by a test).
+        #[repr(C)]
+        #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+        pub struct $push { $( $(#[doc = $fdoc])* pub $field: rust_type!($glsl), )* }
+
+        /// Every member of the push-constant block with its byte offset, in block order.
+        pub const PUSH_MEMBERS: &[(&str, usize)] = &[$( (stringify!($field), std::mem::offset_of!($push, $field)), )*];
+    };
+}
+
+include!("interface_constants.rs");
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every full-screen and compute pass shares the one push-constant block; the depth
+    /// pre-pass's vertex shaders have their own (one matrix; with G-buffer normals two, and
+    /// a fragment shader of none).
+    #[test]
+    fn every_push_constant_member_is_where_rust_puts_it() {
+        let size = std::mem::size_of::<PassConstants>() as u32;
+        for shader in crate::shaders::ALL {
+            let own = match shader.name {
+                "scene.vert" => Some(64),
+                "scene_gbuffer.vert" => Some(128),
+                "scene_gbuffer.frag" | "fullscreen.vert" | "layered.vert" => Some(0),
+                _ => None,
+            };
+            match own {
+                Some(bytes) => assert_eq!(shader.push_constant_bytes, bytes, "{}", shader.name),
+                None => {
+                    assert_eq!(shader.push_constant_bytes, size, "{}", shader.name);
+                    let reflected: Vec<(&str, usize)> = shader.push_constant_members.iter().map(|&(n, o)| (n, o as usize)).collect();
+                    assert_eq!(reflected, PUSH_MEMBERS, "{}: the Push block's members and offsets", shader.name);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_workgroup_ids_are_the_pipelines() {
+        assert_eq!([WORKGROUP_X_CONSTANT_ID, WORKGROUP_Y_CONSTANT_ID], crate::vk::pipeline::WORKGROUP_CONSTANT_IDS);
+    }
+}

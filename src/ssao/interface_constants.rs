@@ -1,0 +1,112 @@
+// The interface between the passes and their GLSL, declared once: the constants both sides
+// use and the push-constant block every full-screen and compute pass shares. The crate
+// reads this file as `ssao::interface` (Rust constants and the `PassConstants` struct);
+// build.rs reads it too and writes it out as the GLSL include `interface.glsl` (#defines
+// and the `Push` block), so nothing here is spelled twice. Each side defines what
+// `shader_interface!` makes of it. (Plain comments: the file is included in two places.)
+
+shader_interface! {
+    constants {
+        /// `flags`: per-pixel jitter from the 4x4 table (off: the same jitter everywhere).
+        FLAG_RANDOMIZE: i32 = 1;
+        /// `flags`: with MSAA, every sample takes sample 0's AO.
+        FLAG_AO_SAMPLE0: i32 = 2;
+        /// `flags`: an orthographic projection.
+        FLAG_ORTHO: i32 = 4;
+        /// `flags`: depth is 0 at near and 1 at far.
+        FLAG_STANDARD_Z: i32 = 8;
+        /// `flags`: the projection has a far plane, where depth reaches its far end.
+        FLAG_FINITE_FAR: i32 = 16;
+        /// `flags`: the depth input is linear view depth already.
+        FLAG_LINEAR_DEPTH: i32 = 32;
+
+        /// The composite's `mode`: AO only.
+        SHOW_AO: i32 = 0;
+        /// The composite's `mode`: AO times a headlight shading.
+        SHOW_COMPOSITE: i32 = 1;
+        /// The composite's `mode`: the difference of two modes' AO, scaled up.
+        SHOW_DIFF: i32 = 2;
+        /// The composite's `mode`: the linear view depth.
+        SHOW_DEPTH: i32 = 3;
+        /// The composite's `mode`: the normals the AO passes read.
+        SHOW_NORMALS: i32 = 4;
+
+        /// A per-axis blur pass's `mode`: horizontal.
+        BLUR_AXIS_X: i32 = 0;
+        /// A per-axis blur pass's `mode`: vertical.
+        BLUR_AXIS_Y: i32 = 1;
+        /// Taps on each side of the blur's centre (7 in all).
+        BLUR_RADIUS: i32 = 3;
+
+        /// Where a full-resolution mode's taps come from: the linear depth itself.
+        TAPS_FULL: i32 = 0;
+        /// Where a full-resolution mode's taps come from: a half-resolution depth.
+        TAPS_HALF: i32 = 1;
+        /// Where a full-resolution mode's taps come from: SAO's depth mip chain.
+        TAPS_MIPS: i32 = 2;
+
+        /// The estimator's directions per pixel.
+        NUM_DIRECTIONS: i32 = 8;
+        /// The estimator's steps per direction.
+        NUM_STEPS: i32 = 4;
+
+        /// Specialisation constant: a compute shader's workgroup width.
+        WORKGROUP_X_CONSTANT_ID: u32 = 0;
+        /// Specialisation constant: a compute shader's workgroup height.
+        WORKGROUP_Y_CONSTANT_ID: u32 = 1;
+        /// Specialisation constant: the interleave factor (glsl/include/interleave.glsl).
+        INTERLEAVE_CONSTANT_ID: u32 = 2;
+        /// Specialisation constant: the jitter table's side.
+        JITTER_SIZE_CONSTANT_ID: u32 = 3;
+        /// Specialisation constant: a full-resolution mode's TAPS_*.
+        TAPS_CONSTANT_ID: u32 = 4;
+        /// Specialisation constant: the random mode's shuffled direction order.
+        SHUFFLED_CONSTANT_ID: u32 = 5;
+        /// Specialisation constant: the composite's split view.
+        SPLIT_VIEW_CONSTANT_ID: u32 = 6;
+    }
+
+    /// The push constants of every full-screen and compute pass.
+    push_constants PassConstants {
+        /// The full-resolution image's size, in pixels.
+        full_size: vec2,
+        inv_full_size: vec2,
+        /// tan(fov / 2) on x and y; orthographic: the half extents (xmag, ymag).
+        tan_half: vec2,
+        /// The layer size of a layer pass's interleave.
+        layer_size: vec2,
+        /// The per-pass jitter of a deinterleaved layer pass.
+        jitter: vec4,
+        /// R, in view units.
+        radius: float,
+        /// -1 / R^2.
+        neg_inv_r2: float,
+        /// 0.5 * H / tan_half.y: view units (at z = 1 in perspective) to pixels.
+        radius_to_screen: float,
+        bias: float,
+        /// 1 / (1 - bias).
+        ao_scale: float,
+        power: float,
+        /// Blur sharpness per view unit.
+        sharpness: float,
+        near_z: float,
+        /// The background's depth (orthographic: the far plane).
+        far_z: float,
+        /// The layer index (AO pass) or first layer (deinterleave).
+        layer: int,
+        /// The blur axis (BLUR_AXIS_*), or the composite's output (SHOW_*).
+        mode: int,
+        /// FLAG_* bits.
+        flags: int,
+        /// The depth mip chain's last level.
+        max_mip_level: int,
+        /// The MSAA sample a per-sample pass works on.
+        sample_index: int,
+        /// MSAA samples the composite resolves.
+        samples: int,
+        /// The composite shows the compared mode right of this column (-1: not split).
+        split_x: int,
+        /// The composite's magnifier centre, in pixels (-1: none).
+        lens: ivec2,
+    }
+}
