@@ -8,7 +8,7 @@
 # SCENES  the folder that holds sibenik/sibenik.gltf (../shared/scenes)
 # OUT     where the results go: OUT/gpu-results.tar.gz, one .txt/.json/.csv per phase
 #         (repacked after every phase), and OUT/gpu.log, everything the run printed
-# PHASE   any of: info strategies msaa gbuffer stats validate estimators variants ab
+# PHASE   any of: info strategies estimators variants msaa stats gbuffer validate reference ab
 #         (default: all of them, in that order)
 #
 # DEBS=DIR unpacks the Debian packages in DIR (the Vulkan loader, the validation layer)
@@ -22,7 +22,7 @@ scenes="$(realpath "$2")"
 out="$(realpath -m "$3")"
 shift 3
 phases=("$@")
-((${#phases[@]})) || phases=(info strategies msaa gbuffer stats validate estimators variants ab)
+((${#phases[@]})) || phases=(info strategies estimators variants msaa stats gbuffer validate reference ab)
 phase_limit="${PHASE_LIMIT:-240}"
 deadline=$((SECONDS + ${TOTAL_LIMIT:-540}))
 mkdir -p "$out"
@@ -91,10 +91,15 @@ phase_gbuffer() {
         --normals gbuffer --warmup 10 --frames 60 --json "$results/gbuffer.json" --csv "$results/gbuffer.csv"
 }
 
-# What the driver compiled, every pipeline of every mode and backend, at 4K.
+# What the driver compiled, every pipeline of every mode and backend (and, where the build
+# has them, every estimator and shader variant), with the 4K times beside it.
 phase_stats() {
     run stats bench --modes "$ALL_MODES" --backends raster,raster-layered,compute,compute-per-layer \
         --sizes 3840x2160 --warmup 10 --frames 60 --pipeline-stats --json "$results/stats.json"
+    if "$bin" --help | grep -q shader-stats; then
+        run shader-stats "$bin" shader-stats --json "$results/shader-stats.json"
+        run shader-stats-variant "$bin" shader-stats --variant texel-centre+layer-position --json "$results/shader-stats-variant.json"
+    fi
 }
 
 # Validation and synchronization validation on this driver.
@@ -120,10 +125,26 @@ phase_variants() {
         echo "variants: this build has none; skipped" | tee "$results/variants.txt"
         return
     fi
-    local list
-    list="$("$bin" bench --list-variants | paste -sd, -)"
-    run variants bench --variants "default,$list" --modes full,deinterleaved --backends raster,compute \
+    local list=default,texel-centre+layer-position,pass-workgroups,texel-centre+layer-position+pass-workgroups
+    run variants bench --variants "$list" --estimators disk,gtao --modes deinterleaved --backends raster,compute \
         --sizes 1920x1080,3840x2160 --warmup 10 --frames 80 --json "$results/variants.json" --csv "$results/variants.csv"
+}
+
+# The reference tests on this GPU, one test per process (some drivers allow a process only
+# so many instances). TESTS=DIR holds the test binaries, built where the sources are, with
+# the sources at /work/main and the shared scenes at /work/shared/scenes as they expect.
+phase_reference() {
+    if [ -z "${TESTS:-}" ]; then
+        echo "reference: no TESTS binaries given; skipped" | tee "$results/reference.txt"
+        return
+    fi
+    local name t
+    for t in "$TESTS"/*; do
+        name="$(basename "$t")"
+        for test in $("$t" --list 2>/dev/null | sed -n 's/: test$//p'); do
+            run "test-$name-$test" env DSSAO_TEST_DEVICE="${DSSAO_TEST_DEVICE:-NVIDIA}" "$t" --exact "$test" --test-threads 1
+        done
+    done
 }
 
 # This build against BASELINE, alternated twice, at 4K (both on the same warm card).

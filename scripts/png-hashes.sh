@@ -27,7 +27,7 @@ for entry in "${scenes[@]}"; do
             # shellcheck disable=SC2086
             "$bin" render --scene "$scene" $camera --size "$size" --mode "$mode" --backend "$backend" --show "$show" \
                 $options --output "$png" >/dev/null
-            echo "$(sha256sum < "$png" | cut -c1-16) $(basename "$scene") $size $mode $backend $show $options"
+            echo "$(sha256sum < "$png" | cut -c1-16) $(basename "$scene") $size $mode $backend $show${options:+ $options}"
         done; done; done
     done; done
 done

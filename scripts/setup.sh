@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Installs what a fresh Debian 12 machine lacks to build and run deinterleaved-ssao
-# headless: Vulkan loader and headers, lavapipe (Vulkan on the CPU), the Khronos
-# validation layer, vulkaninfo, Xvfb, and the C++ toolchain that shaderc's from-source
-# build needs. Idempotent: installs only what is missing. Run as root (or with sudo).
+# headless: Vulkan loader and headers, lavapipe (Vulkan on the CPU) and RADV (whose null
+# device compiles shaders without an AMD GPU), the Khronos validation layer, vulkaninfo,
+# Xvfb, Chromium (the results page's test), and the C++ toolchain that shaderc's
+# from-source build needs. Idempotent: installs only what is missing. Run as root (or with sudo).
 set -euo pipefail
 
 packages=(mesa-vulkan-drivers libvulkan1 libvulkan-dev vulkan-validationlayers vulkan-tools
           xvfb xauth libx11-xcb1 libxkbcommon-x11-0 libxcursor1 libxrandr2 libxi6
-          cmake ninja-build python3 g++ git pkg-config ca-certificates curl)
+          cmake ninja-build python3 g++ git pkg-config ca-certificates curl chromium)
 missing=()
 for p in "${packages[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

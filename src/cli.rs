@@ -9,8 +9,8 @@ use crate::error::{Error, Result};
 use crate::projection::{DepthDesc, DepthFormat, ZConvention};
 use crate::renderer::Frame;
 use crate::scene::{self, Camera, Scene};
-use crate::ssao::config::SAMPLE_COUNTS;
-use crate::ssao::{AoDesc, AoParams, Backend, Mode, MsaaAo, Normals, Show};
+use crate::ssao::config::{ShaderVariant, SAMPLE_COUNTS};
+use crate::ssao::{AoDesc, AoParams, Backend, Estimator, Mode, MsaaAo, Normals, Show};
 
 /// Parses `WxH`, rejecting zero.
 pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -105,7 +105,8 @@ impl SceneArgs {
     }
 }
 
-/// The technique's parameters (the original sample's defaults).
+/// The technique's parameters; each left out takes the estimator's preset (disk: the
+/// original sample's).
 #[derive(Args, Clone, Debug)]
 pub struct AoArgs {
     /// AO radius in metres (0.01 to 100).
@@ -114,12 +115,23 @@ pub struct AoArgs {
     /// Scene units per metre: 100 for a scene modelled in centimetres (1e-4 to 1e4).
     #[arg(long, default_value_t = 1.0)]
     pub units_per_metre: f32,
-    /// Angle bias (0 to 0.5).
-    #[arg(long, default_value_t = 0.2)]
-    pub bias: f32,
-    /// Power exponent applied last (0 to 4).
-    #[arg(long, default_value_t = 2.0)]
-    pub power: f32,
+    /// The estimator's radius is the AO radius times this (0.1 to 10; preset: disk 1, gtao
+    /// tuned).
+    #[arg(long)]
+    pub radius_multiplier: Option<f32>,
+    /// Disk: angle bias (0 to 0.5; preset 0.2).
+    #[arg(long)]
+    pub bias: Option<f32>,
+    /// GTAO: the share of the radius over which samples fade out (0.01 to 1; preset tuned).
+    #[arg(long)]
+    pub falloff_range: Option<f32>,
+    /// GTAO: thin-occluder compensation, how much sooner samples behind the centre fade
+    /// (0 to 1; preset tuned).
+    #[arg(long)]
+    pub thin_occluder: Option<f32>,
+    /// Power exponent applied last (0 to 4; preset: disk 2, gtao tuned).
+    #[arg(long)]
+    pub power: Option<f32>,
     /// Cross-bilateral blur (on by default).
     #[arg(long, overrides_with = "no_blur")]
     pub blur: bool,
@@ -135,16 +147,34 @@ pub struct AoArgs {
 }
 
 impl AoArgs {
-    pub fn params(&self) -> AoParams {
+    /// `estimator`'s preset with what the arguments give.
+    pub fn params(&self, estimator: Estimator) -> AoParams {
+        let preset = AoParams::preset(estimator);
         AoParams {
+            estimator,
             radius: self.radius,
             units_per_metre: self.units_per_metre,
-            bias: self.bias,
-            power: self.power,
+            radius_multiplier: self.radius_multiplier.unwrap_or(preset.radius_multiplier),
+            bias: self.bias.unwrap_or(preset.bias),
+            falloff_range: self.falloff_range.unwrap_or(preset.falloff_range),
+            thin_occluder: self.thin_occluder.unwrap_or(preset.thin_occluder),
+            power: self.power.unwrap_or(preset.power),
             blur: !self.no_blur,
             sharpness: self.sharpness,
             randomize: !self.no_randomize,
         }
+    }
+
+    /// The parameters of every estimator in `estimators`, refused (with the allowed range)
+    /// where out of range.
+    pub fn validated(&self, estimators: &[Estimator]) -> Result<Vec<AoParams>> {
+        estimators
+            .iter()
+            .map(|&e| {
+                let p = self.params(e);
+                p.validate().map(|_| p)
+            })
+            .collect()
     }
 }
 
@@ -153,6 +183,9 @@ impl AoArgs {
 pub struct FrameArgs {
     #[arg(long, value_enum, default_value = "deinterleaved")]
     pub mode: Mode,
+    /// disk (the original sample's) or gtao (the horizon-based slice integral).
+    #[arg(long, value_enum, default_value = "disk")]
+    pub estimator: Estimator,
     /// The mode `--show diff` compares with (default: full, or deinterleaved for full).
     #[arg(long, value_enum)]
     pub against: Option<Mode>,
@@ -176,6 +209,10 @@ pub struct FrameArgs {
     pub normals: Normals,
     #[command(flatten)]
     pub depth: DepthArgs,
+    /// A shader variant to build the stage with (bench --list-variants names them; default
+    /// none).
+    #[arg(long, default_value = "default", value_parser = ShaderVariant::parse)]
+    pub variant: ShaderVariant,
     #[command(flatten)]
     pub ao: AoArgs,
 }
@@ -209,16 +246,17 @@ impl DepthArgs {
 }
 
 impl FrameArgs {
-    /// The technique's parameters, refused with their allowed range when out of it.
+    /// The technique's parameters for the frame's estimator, refused with their allowed
+    /// range when out of it.
     pub fn validated(&self) -> Result<AoParams> {
-        let params = self.ao.params();
+        let params = self.ao.params(self.estimator);
         params.validate()?;
         Ok(params)
     }
 
     /// `base` with this frame's MSAA, normals and depth.
     pub fn desc(&self, base: &AoDesc) -> AoDesc {
-        self.depth.apply(AoDesc { samples: self.msaa, normals: self.normals, ..*base })
+        self.depth.apply(AoDesc { samples: self.msaa, normals: self.normals, variant: self.variant, ..*base })
     }
 
     /// The frame these arguments ask for, seen by `camera`.
@@ -259,6 +297,17 @@ pub struct BenchArgs {
     /// Modes to measure; they alternate frame by frame.
     #[arg(long, value_enum, value_delimiter = ',', default_values_t = [Mode::Full, Mode::Deinterleaved])]
     pub modes: Vec<Mode>,
+    /// Estimators to measure (disk, gtao), each with its preset; they alternate with the modes.
+    #[arg(long, value_enum, value_delimiter = ',', default_values_t = [Estimator::Disk])]
+    pub estimators: Vec<Estimator>,
+    /// Shader variants to measure against each other (default, or variants joined by '+':
+    /// `default,texel-centre+layer-position`), each on a renderer of its own; they alternate
+    /// with the modes. --list-variants names them.
+    #[arg(long, value_delimiter = ',', default_value = "default", value_parser = ShaderVariant::parse)]
+    pub variants: Vec<ShaderVariant>,
+    /// Print the shader variants' names, one a line, and do nothing else.
+    #[arg(long)]
+    pub list_variants: bool,
     /// The mode every other mode's speed-up is computed against.
     #[arg(long, value_enum, default_value = "full")]
     pub baseline: Mode,
@@ -308,6 +357,34 @@ pub struct BenchArgs {
     pub pipeline_stats: bool,
     #[command(flatten)]
     pub ao: AoArgs,
+}
+
+/// The results page of any number of bench runs.
+#[derive(Args, Clone, Debug)]
+pub struct ReportArgs {
+    /// Result files (`bench --json`), from any machines.
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// The page to write.
+    #[arg(long, default_value = "results.html")]
+    pub output: PathBuf,
+}
+
+/// What `shader-stats` builds the stage's pipelines for.
+#[derive(Args, Clone, Debug)]
+pub struct ShaderStatsArgs {
+    /// MSAA samples (1, 2, 4 or 8): the per-sample passes differ.
+    #[arg(long, default_value_t = 1, value_parser = parse_msaa)]
+    pub msaa: u32,
+    /// Normals for the AO: depth (reconstructed) or gbuffer (given).
+    #[arg(long, value_enum, default_value = "depth")]
+    pub normals: Normals,
+    /// The shader variant to build (default, or variants joined by '+').
+    #[arg(long, default_value = "default", value_parser = ShaderVariant::parse)]
+    pub variant: ShaderVariant,
+    /// Write every pipeline's statistics, as the driver names them, as JSON.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
 }
 
 fn parse_present_mode(s: &str) -> std::result::Result<ash::vk::PresentModeKHR, String> {
@@ -411,6 +488,9 @@ pub struct QualityArgs {
     /// Modes to compare; the first is also the baseline of the "vs" column.
     #[arg(long, value_enum, value_delimiter = ',', default_values_t = [Mode::Full, Mode::Deinterleaved])]
     pub modes: Vec<Mode>,
+    /// Estimators to compare (disk, gtao), each with its preset.
+    #[arg(long, value_enum, value_delimiter = ',', default_values_t = [Estimator::Disk])]
+    pub estimators: Vec<Estimator>,
     #[arg(long, value_enum, value_delimiter = ',', default_values_t = [Backend::Raster])]
     pub backends: Vec<Backend>,
     /// Normals for the AO: depth, gbuffer, or both (depth,gbuffer) side by side.
@@ -421,6 +501,18 @@ pub struct QualityArgs {
     /// The PNG panel: reference and modes above, their fitted errors below.
     #[arg(long, default_value = "quality.png")]
     pub panel: PathBuf,
+    /// Fit each estimator's free parameters to the references of the training views
+    /// (this project's scene and the shared ones, several cameras each; --size, --spp, the
+    /// first mode and backend), report every view before and after, and write the result
+    /// to --json; the scene and camera arguments are not used.
+    #[arg(long)]
+    pub tune: bool,
+    /// Where the shared scenes are (Sibenik, the Cornell box, FlightHelmet), for --tune.
+    #[arg(long, default_value = "../shared/scenes")]
+    pub shared: PathBuf,
+    /// With --tune: objective evaluations at most, per estimator.
+    #[arg(long, default_value_t = 120)]
+    pub evaluations: usize,
     #[command(flatten)]
     pub ao: AoArgs,
 }

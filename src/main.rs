@@ -46,6 +46,11 @@ enum Command {
     Truth(Box<deinterleaved_ssao::cli::TruthArgs>),
     /// Compare modes with the ray-traced reference: a table, JSON and a PNG panel.
     Quality(Box<deinterleaved_ssao::cli::QualityArgs>),
+    /// What the driver compiled: every pipeline of the AO stage created, its registers and
+    /// instruction counts read (VK_KHR_pipeline_executable_properties), nothing run.
+    ShaderStats(deinterleaved_ssao::cli::ShaderStatsArgs),
+    /// One self-contained HTML page of bench results from any number of machines.
+    Report(deinterleaved_ssao::cli::ReportArgs),
     /// Regenerate the default scene (scenes/colonnade.gltf).
     MakeScene {
         #[arg(long, default_value = "scenes")]
@@ -122,6 +127,23 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
         }
         Command::Render(args) => with_gpu(cli, |gpu| render(gpu, args, &base_desc(cli))),
         Command::Truth(args) => truth(args),
+        Command::Report(args) => {
+            if args.output.extension().is_none_or(|e| e != "html") {
+                bail!("--output {}: the page is HTML; name it .html", args.output.display());
+            }
+            let files = args.files.iter().map(|p| deinterleaved_ssao::bench::page::read(p)).collect::<Result<Vec<_>, _>>()?;
+            deinterleaved_ssao::bench::page::write(&files, &args.output)?;
+            println!("wrote {} ({} result files)", args.output.display(), files.len());
+            Ok(())
+        }
+        Command::ShaderStats(args) => {
+            let options = GpuOptions { pipeline_stats: true, ..gpu_options(cli) };
+            with_gpu_options(&options, |gpu| {
+                let desc = AoDesc { samples: args.msaa, normals: args.normals, variant: args.variant, ..base_desc(cli) };
+                deinterleaved_ssao::bench::compiled::run(gpu, &desc, args.json.as_deref()).map(|_| ()).map_err(anyhow::Error::from)
+            })
+        }
+        Command::Quality(args) if args.tune => with_gpu(cli, |gpu| tune(gpu, args, &base_desc(cli))),
         Command::Quality(args) => {
             output::check_png(&args.panel, "--panel")?;
             let scene = args.scene.load()?;
@@ -132,7 +154,7 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
                 modes: args.modes.clone(),
                 backends: args.backends.clone(),
                 normals: args.normals.clone(),
-                params: args.ao.params(),
+                params: args.ao.validated(&args.estimators)?,
                 json: Some(args.json.clone()),
                 panel: Some(args.panel.clone()),
             };
@@ -146,6 +168,12 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
             with_gpu_options(&options, |gpu| {
                 viewer::run(gpu, event_loop, scene, args, &args.frame.desc(&base_desc(cli))).map_err(anyhow::Error::from)
             })
+        }
+        Command::Bench(args) if args.list_variants => {
+            for (_, name) in deinterleaved_ssao::ssao::config::ShaderVariant::EACH {
+                println!("{name}");
+            }
+            Ok(())
         }
         Command::Bench(args) => {
             let scene = args.scene.load()?;
@@ -204,6 +232,28 @@ fn render(gpu: &Arc<Gpu>, args: &RenderArgs, base: &AoDesc) -> anyhow::Result<()
         let (a, b) = (settings.against.name(), settings.mode.name());
         println!("{a} vs {b}: PSNR {:.2} dB, max difference {:.4}, mean {:.5}", g.psnr_db, g.max_diff, g.mean_diff);
     }
+    Ok(())
+}
+
+/// `quality --tune`: every estimator asked for, fitted in turn; one JSON of all of them.
+fn tune(gpu: &Arc<Gpu>, args: &deinterleaved_ssao::cli::QualityArgs, base: &AoDesc) -> anyhow::Result<()> {
+    let mut reports = Vec::new();
+    for start in args.ao.validated(&args.estimators)? {
+        let request = quality::tune::TuneRequest {
+            estimator: start.estimator,
+            size: args.size,
+            spp: args.spp,
+            shared: args.shared.clone(),
+            mode: args.modes[0],
+            backend: args.backends[0],
+            evaluations: args.evaluations,
+        };
+        let report = quality::tune::tune(gpu, &request, &start, base)?;
+        println!("{}", report.table());
+        reports.push(report);
+    }
+    output::write(&args.json, (serde_json::to_string_pretty(&reports)? + "\n").as_bytes())?;
+    println!("wrote {}", args.json.display());
     Ok(())
 }
 

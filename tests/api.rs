@@ -146,7 +146,7 @@ fn every_depth_input_through_the_api_matches_reference() {
                         let z_ref = Grid::from_fn(size.0, size.1, |x, y| {
                             reference::linear_depth(&c, depth_values[(y as u32 * size.0 + x as u32) as usize])
                         });
-                        let want = reference::run_from_view_z(mode, z_ref, None, &c, frame.params.blur);
+                        let want = reference::run_from_view_z(mode, z_ref, None, &c, &frame.params);
                         let what = format!(
                             "{} {z:?} {} {} {}",
                             format.name(),
@@ -189,7 +189,7 @@ fn r16f_and_owned_outputs_hold_the_same_ao() {
             reference::linearize(&Grid { width: size.0, height: size.1, data: decode(&bytes, depth.format) }, &c),
             None,
             &c,
-            true,
+            &frame.params,
         );
         assert_close(&r8, &want.ao.data, "R8");
         assert_close(&r16, &want.ao.data, "R16F");

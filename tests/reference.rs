@@ -1,7 +1,7 @@
-//! The GPU output of each mode, on every backend (raster, raster-layered, compute,
-//! compute-per-layer), against the CPU reference, at odd sizes, blur on and off, with every
-//! intermediate image poisoned (NaN) before the frame; perspective and orthographic;
-//! normals reconstructed or from the G-buffer; one sample or MSAA, each sample's AO
+//! The GPU output of each mode, with each estimator, on every backend (raster,
+//! raster-layered, compute, compute-per-layer), against the CPU reference, at odd sizes,
+//! blur on and off, with every intermediate image poisoned (NaN) before the frame;
+//! perspective and orthographic; normals reconstructed or from the G-buffer; one sample or MSAA, each sample's AO
 //! against the reference of that sample's linear depth and the resolved output against
 //! the average of the samples' references.
 //!
@@ -20,8 +20,9 @@ use common::*;
 use deinterleaved_ssao::projection::{DepthDesc, DepthFormat, ZConvention};
 use deinterleaved_ssao::renderer::Renderer;
 use deinterleaved_ssao::scene::Camera;
+use deinterleaved_ssao::ssao::config::ShaderVariant;
 use deinterleaved_ssao::ssao::reference::{self, Grid};
-use deinterleaved_ssao::ssao::{AoDesc, AoParams, Backend, Interleave, Mode, MsaaAo, Normals};
+use deinterleaved_ssao::ssao::{AoDesc, AoParams, Backend, Estimator, Interleave, Mode, MsaaAo, Normals};
 use deinterleaved_ssao::vk::readback;
 
 const MEAN_TOL: f32 = 0.5;
@@ -39,6 +40,8 @@ struct Case {
     /// The depth pre-pass's format and Z convention, and whether a perspective camera has
     /// a far plane.
     depth: (DepthDesc, bool),
+    /// The shaders' arithmetic (each variant is held to the same reference).
+    variant: ShaderVariant,
 }
 
 const ONE_SAMPLE: Case = Case {
@@ -46,6 +49,7 @@ const ONE_SAMPLE: Case = Case {
     normals: Normals::Depth,
     msaa_ao: MsaaAo::PerSample,
     depth: (DepthDesc { format: DepthFormat::D32Sfloat, z: ZConvention::Reversed }, false),
+    variant: ShaderVariant::DEFAULT,
 };
 
 /// Every mode in `modes` on every backend, each against the reference, on one renderer.
@@ -63,12 +67,15 @@ fn check_case(
 ) {
     with_gpu(|gpu| {
         let (depth, finite_far) = case.depth;
-        let desc = AoDesc { samples: case.samples, normals: case.normals, depth, ..Renderer::default_desc(width, height) };
+        let desc =
+            AoDesc { samples: case.samples, normals: case.normals, depth, variant: case.variant, ..Renderer::default_desc(width, height) };
         let r = Renderer::new(gpu, scene, &desc).expect("renderer");
         let camera = Camera { finite_far, ..camera };
         for &mode in modes {
             for backend in BACKENDS {
-                check_backend(&r, case, backend, mode, params.clone(), camera);
+                for estimator in Estimator::ALL {
+                    check_backend(&r, case, backend, mode, AoParams { estimator, ..params.clone() }, camera);
+                }
             }
         }
     });
@@ -82,7 +89,9 @@ fn check_backend(r: &Renderer, case: Case, backend: Backend, mode: Mode, params:
     let c = r.constants(&s);
     let (depth_desc, finite_far) = case.depth;
     let what = format!(
-        "{} {} {width}x{height} blur {} {}x {} {:?} {} {:?}{}",
+        "{} {} {} {} {width}x{height} blur {} {}x {} {:?} {} {:?}{}",
+        case.variant.name(),
+        params.estimator.name(),
         backend.name(),
         mode.name(),
         params.blur,
@@ -105,7 +114,7 @@ fn check_backend(r: &Renderer, case: Case, backend: Backend, mode: Mode, params:
     let mut resolved: Option<Grid<f32>> = None;
     for sample in checked.clone() {
         let view_z = read_f32(r, &r.targets().full.view_z, sample);
-        let want = reference::run_from_view_z(mode, view_z.clone(), gbuffer.as_ref(), &c.for_sample(sample), params.blur);
+        let want = reference::run_from_view_z(mode, view_z.clone(), gbuffer.as_ref(), &c.for_sample(sample), &params);
         if sample == last {
             check_intermediates(r, backend, mode, &want, &view_z, &what);
         }
@@ -327,5 +336,19 @@ fn every_depth_format_z_convention_and_projection_matches_reference() {
                 check_case(case, &[Mode::Full, Mode::Deinterleaved], (97, 61), AoParams::default(), &scene, camera);
             }
         }
+    }
+}
+
+/// Every shader variant (cheaper arithmetic to measure) stays within the tolerance of the
+/// reference of the default, at odd sizes whose last layer texels lie past the image.
+#[test]
+fn every_shader_variant_matches_reference() {
+    let scene = default_scene();
+    let all = ShaderVariant::EACH.iter().fold(ShaderVariant::DEFAULT, |a, &(v, _)| a.union(v));
+    for variant in ShaderVariant::EACH.iter().map(|&(v, _)| v).chain([all]) {
+        let case = Case { variant, ..ONE_SAMPLE };
+        let modes = [Mode::Deinterleaved2x2, Mode::Deinterleaved];
+        check_case(case, &modes, (333, 187), AoParams::default(), &scene, scene.default_camera());
+        check_case(case, &modes, (141, 83), no_blur(), &scene, scene.default_camera());
     }
 }

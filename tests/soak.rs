@@ -19,9 +19,11 @@ fn number_after(line: &str, label: &str) -> u64 {
 
 #[test]
 fn the_viewer_stays_flat_through_resizes_switches_and_reloads() {
-    // lavapipe's caches keep filling for about a thousand frames (measured: +5.2 MB from
-    // frame 500 to 1000, +2.6 to 1500, then +0.3 to +0.7 MB per 500 frames to 3000).
-    let frames = frames(2001).to_string();
+    // lavapipe's and the validation layer's caches keep filling for a while after every
+    // reload compiles the renderer's pipelines again (both estimators' AO pipelines since
+    // GTAO: measured +3.6 MB from frame 500 to 1000, +5.8 to 1500, +3.8 to 2000, +2.3 to
+    // 2500, +1.3 to 3000; 5,000 frames without validation flatten from 2,000 on).
+    let frames = frames(3001).to_string();
     let out = Command::new("xvfb-run")
         .args([
             "-a",

@@ -123,12 +123,13 @@ fn a_dropped_file_loads_or_says_why_not() {
 /// frame's two modes, at the window's size, with medians for each.
 #[test]
 fn the_measure_button_measures_both_modes() {
+    use deinterleaved_ssao::bench::Variant;
     use deinterleaved_ssao::renderer::Renderer;
-    use deinterleaved_ssao::ssao::{AoParams, Backend, Mode, MsaaAo};
+    use deinterleaved_ssao::ssao::{AoParams, Backend, Mode};
     common::with_gpu(|gpu| {
         let scene = common::default_scene();
         let renderer = Renderer::new(gpu, &scene, &Renderer::default_desc(97, 61)).expect("renderer");
-        let variants = [(Backend::Raster, Mode::Deinterleaved, MsaaAo::PerSample), (Backend::Raster, Mode::Full, MsaaAo::PerSample)];
+        let variants = [Variant::new(Backend::Raster, Mode::Deinterleaved), Variant::new(Backend::Raster, Mode::Full)];
         let plan = deinterleaved_ssao::bench::Plan { warmup: 1, frames: 4, detail: false };
         let results =
             deinterleaved_ssao::bench::measure_variants(&renderer, &AoParams::default(), &scene.default_camera(), &variants, plan)

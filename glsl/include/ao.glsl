@@ -1,6 +1,12 @@
-// The AO estimator, shared by the full-resolution and the deinterleaved passes (and by
-// src/ssao/reference.rs, which mirrors it line for line): 8 directions x 4 steps of disk
-// sampling, HBAO-style, with bias, quadratic radius falloff and the 1/(1-bias) scale.
+// The AO estimators, shared by the full-resolution and the deinterleaved passes (and by
+// src/ssao/reference.rs, which mirrors them line for line), one per pipeline by the
+// ESTIMATOR specialisation constant:
+// - disk: the original sample's 8 directions x 4 steps of disk sampling, HBAO-style, with
+//   bias, quadratic radius falloff and the 1/(1-bias) scale;
+// - gtao: the horizon-based, cosine-weighted slice integral of Jimenez et al. 2016 (GTAO),
+//   GTAO_SLICES slices of GTAO_STEPS steps on each side.
+// Both take their rotation and step offset from the same jitter entry, so a deinterleaved
+// layer pass samples every texel the same way, whichever estimator.
 // Needs `vec3 ao_sample_pos(vec2 offset, float ray_px, out ivec2 pixel)` from the includer:
 // the view-space position of the texel `offset` (whole texels of the pass's own resolution,
 // `ray_px` along the direction) away from the centre, clamped to the image, and the
@@ -9,8 +15,8 @@
 
 vec3 ao_sample_pos(vec2 offset, float ray_px, out ivec2 pixel);
 layout(constant_id = SHUFFLED_CONSTANT_ID) const bool SHUFFLED_DIRECTIONS = false;
+layout(constant_id = ESTIMATOR_CONSTANT_ID) const int ESTIMATOR = ESTIMATOR_DISK;
 int g_first_direction = 0;
-
 
 // cos/sin of 2*pi*k/8, written out so that GPU and CPU use the same numbers.
 const vec2 DIRECTIONS[NUM_DIRECTIONS] = vec2[](
@@ -25,12 +31,11 @@ float ao_contribution(vec3 p, vec3 n, vec3 s) {
     vec3 v = s - p;
     float v_dot_v = dot(v, v);
     float n_dot_v = dot(n, v) * inversesqrt(v_dot_v);
-    return clamp(n_dot_v - pc.bias, 0.0, 1.0) * clamp(v_dot_v * pc.neg_inv_r2 + 1.0, 0.0, 1.0);
+    return clamp(n_dot_v - pc.estimator.y, 0.0, 1.0) * clamp(v_dot_v * pc.estimator.x + 1.0, 0.0, 1.0);
 }
 
 // `radius_px`: the radius in texels of the pass's resolution; `centre`: the full-res pixel.
-float estimate_ao(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) {
-    if (radius_px < 1.0) return 1.0;
+float estimate_disk(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) {
     float step_px = radius_px / float(NUM_STEPS + 1);
     float sum = 0.0;
     for (int d = 0; d < NUM_DIRECTIONS; ++d) {
@@ -49,6 +54,86 @@ float estimate_ao(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) {
             ray_px += step_px;
         }
     }
-    sum *= pc.ao_scale / float(NUM_DIRECTIONS * NUM_STEPS);
+    sum *= pc.estimator.z / float(NUM_DIRECTIONS * NUM_STEPS);
     return clamp(1.0 - 2.0 * sum, 0.0, 1.0);
+}
+
+const float HALF_PI = 1.57079633;
+const float PI = 3.14159265;
+
+// acos to about 7e-5 rad (Abramowitz and Stegun 4.4.45), in the same operations as the CPU
+// reference's, so that the two agree to the last few ulps whatever a GPU's acos is.
+float gtao_acos(float x) {
+    float a = abs(x);
+    float r = sqrt(1.0 - a) * (1.5707288 + a * (-0.2121144 + a * (0.0742610 + a * -0.0187293)));
+    return x < 0.0 ? PI - r : r;
+}
+
+// The GTAO visibility of one side of a slice, from the view vector to horizon angle h,
+// cosine-weighted by the projected normal at angle gamma (the paper's inner integral).
+float gtao_arc(float h, float gamma, float cos_gamma, float sin_gamma) {
+    return (cos_gamma + 2.0 * h * sin_gamma - cos(2.0 * h - gamma)) * 0.25;
+}
+
+// The horizon angle cosine a sample sets, faded toward `low` (the tangent plane's) as its
+// distance runs out of the radius.
+float gtao_horizon(vec3 p, vec3 view, vec3 sample_pos, float low) {
+    vec3 delta = sample_pos - p;
+    float dist = length(delta);
+    // Thin occluders: a sample far behind the centre fades sooner.
+    float compensated = length(vec3(delta.xy, delta.z * pc.estimator.z));
+    float weight = clamp(compensated * pc.estimator.x + pc.estimator.y, 0.0, 1.0);
+    return mix(low, dot(delta, view) / dist, weight);
+}
+
+// Per slice k of GTAO_SLICES: direction k of the first half of the disk's directions,
+// rotated by the jitter, so the jitter table's rotations (within one direction's sector)
+// spread the slices of neighbouring pixels over the half circle. Both sides' horizons are
+// searched in GTAO_STEPS steps, quadratically spaced from one texel to the radius, the
+// first offset by the jitter's step offset; the horizons start at the normal's hemisphere
+// (so the integral never leaves it) and the visibility is cosine-weighted by the normal
+// projected into the slice plane.
+float estimate_gtao(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) {
+    vec3 view = orthographic() ? vec3(0.0, 0.0, -1.0) : normalize(-p);
+    float visibility = 0.0;
+    for (int k = 0; k < GTAO_SLICES; ++k) {
+        vec2 dir = rotate_direction(DIRECTIONS[k], jitter.xy);
+        // The slice plane holds the view vector and the direction.
+        vec3 along = vec3(dir, 0.0) - dot(dir, view.xy) * view;
+        vec3 axis = normalize(cross(along, view));
+        vec3 projected = n - axis * dot(n, axis);
+        float projected_length = length(projected);
+        float cos_gamma = clamp(dot(projected, view) / projected_length, 0.0, 1.0);
+        float gamma = (dot(along, projected) < 0.0 ? -1.0 : 1.0) * gtao_acos(cos_gamma);
+        float sin_gamma = sin(gamma);
+        // The tangent plane's horizons on either side: cos(gamma -/+ pi/2).
+        float low_pos = -sin_gamma;
+        float low_neg = sin_gamma;
+        float horizon_pos = low_pos;
+        float horizon_neg = low_neg;
+        for (int s = 0; s < GTAO_STEPS; ++s) {
+            // The step offset moves on by the golden ratio from step to step and slice to
+            // slice, so the steps of one pixel do not line up.
+            float noise = fract(jitter.z + float(k + s * GTAO_SLICES) * 0.618034);
+            float t = (float(s) + noise) / float(GTAO_STEPS);
+            float ray_px = t * t * radius_px + 1.0;
+            ivec2 pixel;
+            vec3 pos = ao_sample_pos(floor(ray_px * dir + 0.5), ray_px, pixel);
+            if (pixel != centre) horizon_pos = max(horizon_pos, gtao_horizon(p, view, pos, low_pos));
+            pos = ao_sample_pos(floor(-ray_px * dir + 0.5), ray_px, pixel);
+            if (pixel != centre) horizon_neg = max(horizon_neg, gtao_horizon(p, view, pos, low_neg));
+        }
+        float h_pos = gtao_acos(horizon_pos);
+        float h_neg = -gtao_acos(horizon_neg);
+        float arcs = gtao_arc(h_pos, gamma, cos_gamma, sin_gamma) + gtao_arc(h_neg, gamma, cos_gamma, sin_gamma);
+        visibility += projected_length * arcs;
+    }
+    return clamp(visibility / float(GTAO_SLICES), 0.0, 1.0);
+}
+
+// The frame's estimator (a pipeline's specialisation constant): AO, 1 unoccluded.
+float estimate_ao(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) {
+    if (radius_px < 1.0) return 1.0;
+    return ESTIMATOR == ESTIMATOR_GTAO ? estimate_gtao(p, centre, n, jitter, radius_px)
+                                       : estimate_disk(p, centre, n, jitter, radius_px);
 }

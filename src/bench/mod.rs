@@ -3,6 +3,8 @@
 //! timestamp queries, read from each frame-in-flight's pool only after its fence, so the
 //! queue never waits.
 
+pub mod compiled;
+pub mod page;
 pub mod plot;
 pub mod report;
 pub mod stats;
@@ -14,7 +16,8 @@ use crate::cli::BenchArgs;
 use crate::error::Result;
 use crate::renderer::{Frame, Renderer};
 use crate::scene::{Camera, Scene};
-use crate::ssao::{AoDesc, AoParams, Backend, Mode, MsaaAo};
+use crate::ssao::config::ShaderVariant;
+use crate::ssao::{AoDesc, AoParams, Backend, Estimator, Mode, MsaaAo};
 use crate::vk::commands::FrameSlot;
 use crate::vk::timer::{GpuTimer, ScopeTime};
 use crate::vk::Gpu;
@@ -23,18 +26,35 @@ use report::{QualityResult, Report, RunResult};
 const FRAMES_IN_FLIGHT: usize = 2;
 const TIMESTAMPS_PER_FRAME: u32 = 128;
 
-/// What is measured: a backend, a mode, and (with MSAA) which samples get their own AO.
-pub type Variant = (Backend, Mode, MsaaAo);
+/// What is measured: a backend, a mode, an estimator, the shader variant, and (with MSAA)
+/// which samples get their own AO.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Variant {
+    pub backend: Backend,
+    pub mode: Mode,
+    pub estimator: Estimator,
+    pub shader: ShaderVariant,
+    pub msaa_ao: MsaaAo,
+}
+
+impl Variant {
+    /// `mode` on `backend` with the disk estimator, the default shaders, every sample's
+    /// own AO.
+    pub fn new(backend: Backend, mode: Mode) -> Variant {
+        Variant { backend, mode, estimator: Estimator::Disk, shader: ShaderVariant::DEFAULT, msaa_ao: MsaaAo::PerSample }
+    }
+}
 
 /// Every measured frame's scope times, and the GPU memory its images take, per variant.
 type Samples = BTreeMap<Variant, (Vec<Vec<ScopeTime>>, u64)>;
 
 pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, base: &AoDesc) -> Result<()> {
-    let params = args.ao.params();
-    params.validate()?;
-    let radii = args.radii.clone().unwrap_or_else(|| vec![params.radius]);
+    let estimators = args.ao.validated(&args.estimators)?;
+    let radii = args.radii.clone().unwrap_or_else(|| vec![args.ao.radius]);
     for &radius in &radii {
-        AoParams { radius, ..params.clone() }.validate()?;
+        for params in &estimators {
+            AoParams { radius, ..params.clone() }.validate()?;
+        }
     }
     for &(w, h) in &args.sizes {
         crate::ssao::targets::check_size(gpu, w, h)?;
@@ -49,8 +69,19 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, base
     // With one sample there is one way to run the AO.
     let variants_of = |samples: u32| -> Vec<Variant> {
         let msaa_ao: &[MsaaAo] = if samples > 1 { &args.msaa_ao } else { &[MsaaAo::PerSample] };
-        let per_backend = |b| args.modes.iter().flat_map(move |&m| msaa_ao.iter().map(move |&a| (b, m, a)));
-        args.backends.iter().flat_map(|&b| per_backend(b)).collect()
+        let mut variants = Vec::new();
+        for &backend in &args.backends {
+            for &estimator in &args.estimators {
+                for &shader in &args.variants {
+                    for &mode in &args.modes {
+                        for &msaa_ao in msaa_ao {
+                            variants.push(Variant { backend, mode, estimator, shader, msaa_ao });
+                        }
+                    }
+                }
+            }
+        }
+        variants
     };
     let variant_count: usize = args.msaa.iter().map(|&n| variants_of(n).len()).sum();
     let total = (args.sizes.len() * radii.len() * variant_count) as u64 * u64::from(args.warmup + args.frames);
@@ -64,10 +95,17 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, base
     let mut quality = Vec::new();
     let mut statistics = None;
     for (&(width, height), &msaa) in args.sizes.iter().flat_map(|s| args.msaa.iter().map(move |m| (s, m))) {
-        let renderer = Renderer::new(gpu, scene, &AoDesc { width, height, samples: msaa, ..*base })?;
+        // One renderer per shader variant, their frames interleaved like the rest.
+        let renderers = args
+            .variants
+            .iter()
+            .map(|&variant| Ok((variant, Renderer::new(gpu, scene, &AoDesc { width, height, samples: msaa, variant, ..*base })?)))
+            .collect::<Result<Vec<_>>>()?;
+        let renderer = &renderers[0].1;
         for &backend in &args.backends {
             renderer.check_backend(backend)?;
         }
+        let renderers: Vec<(ShaderVariant, &Renderer)> = renderers.iter().map(|(v, r)| (*v, r)).collect();
         // Every pass's pipeline exists once a renderer does; the first one's stand for all.
         if let (true, None, Some(s)) = (args.pipeline_stats, &statistics, &gpu.statistics) {
             statistics = Some(s.collect()?);
@@ -76,10 +114,10 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, base
         for &radius in &radii {
             let msaa_note = if msaa > 1 { format!(", {msaa}x MSAA") } else { String::new() };
             progress.set_message(format!("{width}x{height}{msaa_note}, radius {radius} m"));
-            let params = AoParams { radius, ..params.clone() };
+            let params: Vec<AoParams> = estimators.iter().map(|p| AoParams { radius, ..p.clone() }).collect();
             let owners = crate::vk::live::count();
             let plan = Plan { warmup: args.warmup, frames: args.frames, detail: !args.no_layer_times };
-            let samples = measure(&renderer, &params, &camera, &variants, plan, &progress)?;
+            let samples = measure(&renderers, &params, &camera, &variants, plan, &progress)?;
             log::info!(
                 "bench {width}x{height}, radius {radius}: {owners} Vulkan owners before the frames, {} after; resident {} KiB",
                 crate::vk::live::count(),
@@ -88,7 +126,9 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, base
             for (variant, (frames, memory)) in samples {
                 results.push(RunResult::new((width, height, msaa), radius, variant, memory, &frames));
             }
-            quality.extend(agreement_with_baseline(&renderer, &params, &camera, args, radius)?);
+            for p in &params {
+                quality.extend(agreement_with_baseline(renderer, p, &camera, args, radius)?);
+            }
         }
     }
     progress.finish_and_clear();
@@ -100,7 +140,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, base
             gpu.choice.name
         ));
     }
-    let mut report = Report::new(gpu, (scene, camera, base.normals), &params, args, (results, quality), notes);
+    let mut report = Report::new(gpu, (scene, camera, base.normals), &estimators, args, (results, quality), notes);
     report.pipeline_statistics = statistics;
     report.print_table();
     if let Some(path) = &args.json {
@@ -139,7 +179,17 @@ fn agreement_with_baseline(
     for &mode in args.modes.iter().filter(|&&m| m != args.baseline) {
         let g = crate::metrics::agreement(&baseline, &final_ao(mode)?);
         let (width, height) = (renderer.width(), renderer.height());
-        out.push(QualityResult { width, height, samples: renderer.samples(), radius_m, mode, baseline: args.baseline, agreement: g });
+        let estimator = params.estimator;
+        out.push(QualityResult {
+            width,
+            height,
+            samples: renderer.samples(),
+            radius_m,
+            mode,
+            estimator,
+            baseline: args.baseline,
+            agreement: g,
+        });
     }
     Ok(out)
 }
@@ -176,20 +226,31 @@ pub fn measure_variants(
     variants: &[Variant],
     plan: Plan,
 ) -> Result<Vec<RunResult>> {
-    let samples = measure(renderer, params, camera, variants, plan, &indicatif::ProgressBar::hidden())?;
+    let with_estimators: Vec<AoParams> = Estimator::ALL.iter().map(|&estimator| AoParams { estimator, ..params.clone() }).collect();
+    let renderers = [(renderer.desc().variant, renderer)];
+    let samples = measure(&renderers, &with_estimators, camera, variants, plan, &indicatif::ProgressBar::hidden())?;
     let size = (renderer.width(), renderer.height(), renderer.samples());
     Ok(samples.into_iter().map(|(variant, (frames, memory))| RunResult::new(size, params.radius, variant, memory, &frames)).collect())
 }
 
-/// Warm-up and measured frames of every variant, interleaved: frame k runs variant k % n.
+/// Warm-up and measured frames of every variant, interleaved: frame k runs variant k % n;
+/// a variant's estimator takes its parameters from `params`, its shader variant the
+/// renderer built with it.
 fn measure(
-    renderer: &Renderer,
-    params: &AoParams,
+    renderers: &[(ShaderVariant, &Renderer)],
+    params: &[AoParams],
     camera: &Camera,
     variants: &[Variant],
     plan: Plan,
     progress: &indicatif::ProgressBar,
 ) -> Result<Samples> {
+    let renderer_of =
+        |shader: ShaderVariant| {
+            renderers.iter().find(|(v, _)| *v == shader).map(|&(_, r)| r).ok_or_else(|| {
+                crate::Error::Internal(format!("no renderer for the shader variant {} of a measured variant", shader.name()))
+            })
+        };
+    let renderer = renderers.first().map(|&(_, r)| r).ok_or_else(|| crate::Error::Internal("no renderer to measure with".into()))?;
     let gpu = &renderer.gpu;
     let mut slots = Vec::new();
     for _ in 0..FRAMES_IN_FLIGHT {
@@ -209,15 +270,18 @@ fn measure(
         Ok(())
     };
     for k in 0..per_variant as usize * variants.len() {
-        let variant @ (backend, mode, msaa_ao) = variants[k % variants.len()];
+        let variant = variants[k % variants.len()];
         let measured = k / variants.len() >= plan.warmup as usize;
         let slot = &mut slots[k % FRAMES_IN_FLIGHT];
         // begin() waits for this slot's previous frame, whose timings are then final.
         let cmd = slot.0.begin()?;
         collect(slot, &mut samples)?;
-        let mut frame = Frame::new(camera, mode, params.clone());
-        (frame.ao.backend, frame.ao.msaa_ao) = (backend, msaa_ao);
-        let footprint = renderer.record(cmd, &frame, Some(&mut slot.1))?;
+        let params = params.iter().find(|p| p.estimator == variant.estimator).ok_or_else(|| {
+            crate::Error::Internal(format!("no parameters for the {} estimator of a measured variant", variant.estimator.name()))
+        })?;
+        let mut frame = Frame::new(camera, variant.mode, params.clone());
+        (frame.ao.backend, frame.ao.msaa_ao) = (variant.backend, variant.msaa_ao);
+        let footprint = renderer_of(variant.shader)?.record(cmd, &frame, Some(&mut slot.1))?;
         samples.entry(variant).or_default().1 = footprint.memory_bytes;
         slot.0.submit(&[], &[])?;
         slot.2 = Some((variant, measured));

@@ -4,12 +4,14 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::stats::Stats;
+use super::Variant;
 use crate::cli::BenchArgs;
 use crate::error::{Error, Result};
 use crate::renderer::BEFORE_AO;
 use crate::scene::{Camera, Scene};
+use crate::ssao::config::ShaderVariant;
 use crate::ssao::stage::ao_stage_scope;
-use crate::ssao::{AoParams, Backend, Mode, MsaaAo, Normals};
+use crate::ssao::{AoParams, Backend, Estimator, Mode, MsaaAo, Normals};
 use crate::vk::timer::{ScopeTime, FRAME};
 use crate::vk::DeviceChoice;
 use crate::vk::Gpu;
@@ -34,6 +36,9 @@ pub struct Setup {
     pub msaa_ao: MsaaAo,
     pub radius_m: f32,
     pub backend: Backend,
+    pub estimator: Estimator,
+    /// The shader variant (`default` but in an A/B of variants).
+    pub variant: ShaderVariant,
 }
 
 #[derive(Clone, Debug, serde::Serialize)]
@@ -80,7 +85,7 @@ impl RunResult {
     pub fn new(
         (width, height, samples): (u32, u32, u32),
         radius_m: f32,
-        (backend, mode, msaa_ao): (Backend, Mode, MsaaAo),
+        Variant { backend, mode, estimator, shader, msaa_ao }: Variant,
         gpu_memory_bytes: u64,
         frames: &[Vec<ScopeTime>],
     ) -> RunResult {
@@ -103,7 +108,7 @@ impl RunResult {
         let ao_stage = Stats::of(&series(&|fr| scope_ms(fr, &stage)));
         let attributed: f64 = passes.iter().filter(|p| p.depth == 1).map(|p| p.stats.mean_ms).sum();
         RunResult {
-            setup: Setup { width, height, samples, msaa_ao, radius_m, backend },
+            setup: Setup { width, height, samples, msaa_ao, radius_m, backend, estimator, variant: shader },
             mode,
             gpu_memory_bytes,
             passes,
@@ -126,6 +131,7 @@ pub struct QualityResult {
     pub samples: u32,
     pub radius_m: f32,
     pub mode: Mode,
+    pub estimator: Estimator,
     pub baseline: Mode,
     /// PSNR (null in JSON where identical), largest and mean absolute difference.
     #[serde(flatten)]
@@ -145,8 +151,16 @@ pub struct Ratio {
     pub ao_pipeline: f64,
 }
 
+/// The version of the JSON `bench` writes: 1 added it, the estimator and shader variant of
+/// each result, the parameters of every estimator and the command line (files without it,
+/// from before, read as 0).
+pub const SCHEMA: u32 = 1;
+
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Report {
+    pub schema: u32,
+    /// The command line that measured it.
+    pub command: Vec<String>,
     pub device: DeviceChoice,
     pub timestamp_period_ns: f32,
     pub scene: String,
@@ -154,7 +168,8 @@ pub struct Report {
     pub camera: Camera,
     /// Where the AO passes' normals came from.
     pub normals: Normals,
-    pub params: AoParams,
+    /// Each measured estimator's parameters (the radius is each result's own).
+    pub params: Vec<AoParams>,
     pub warmup_frames: u32,
     pub measured_frames: u32,
     pub git_commit: String,
@@ -175,7 +190,7 @@ impl Report {
     pub fn new(
         gpu: &Gpu,
         (scene, camera, normals): (&Scene, Camera, Normals),
-        params: &AoParams,
+        params: &[AoParams],
         args: &BenchArgs,
         (results, quality): (Vec<RunResult>, Vec<QualityResult>),
         extra_notes: Vec<String>,
@@ -194,13 +209,15 @@ impl Report {
             }
         }
         Report {
+            schema: SCHEMA,
+            command: std::env::args().collect(),
             device: gpu.choice.clone(),
             timestamp_period_ns: gpu.properties.limits.timestamp_period,
             scene: scene.path.display().to_string(),
             triangles: scene.triangle_count(),
             camera,
             normals,
-            params: params.clone(),
+            params: params.to_vec(),
             warmup_frames: args.warmup,
             measured_frames: args.frames,
             git_commit: env!("GIT_COMMIT").to_string(),
@@ -224,7 +241,7 @@ impl Report {
             self.triangles,
             self.warmup_frames,
             self.measured_frames,
-            if self.params.blur { "on" } else { "off" },
+            if self.params.first().is_none_or(|p| p.blur) { "on" } else { "off" },
             self.normals.name()
         );
         let mut groups: Vec<Group> = Vec::new();
@@ -235,26 +252,47 @@ impl Report {
         }
         for group @ (w, h, samples, radius) in groups {
             let here: Vec<&RunResult> = self.results.iter().filter(|r| r.group() == group).collect();
-            let mut backends: Vec<Backend> = here.iter().map(|r| r.setup.backend).collect();
-            backends.dedup();
+            let mut tables: Vec<(Backend, Estimator, ShaderVariant)> = Vec::new();
+            for r in &here {
+                let key = (r.setup.backend, r.setup.estimator, r.setup.variant);
+                if !tables.contains(&key) {
+                    tables.push(key);
+                }
+            }
             let msaa = if samples > 1 { format!(", {samples}x MSAA") } else { String::new() };
-            // One table per backend: its modes side by side.
-            for backend in backends {
-                let runs: Vec<&RunResult> = here.iter().copied().filter(|r| r.setup.backend == backend).collect();
-                let _ = writeln!(out, "\n{w}x{h}{msaa}, radius {radius} m, {}", backend.name());
+            let several_estimators = self.params.len() > 1;
+            let several_variants = here.iter().any(|r| r.setup.variant != ShaderVariant::DEFAULT);
+            // One table per backend, estimator and variant: its modes side by side.
+            for key @ (backend, estimator, variant) in tables {
+                let runs: Vec<&RunResult> =
+                    here.iter().copied().filter(|r| (r.setup.backend, r.setup.estimator, r.setup.variant) == key).collect();
+                let mut name = if several_estimators { format!(", {} estimator", estimator.name()) } else { String::new() };
+                if several_variants {
+                    name += &format!(", shaders {}", variant.name());
+                }
+                let _ = writeln!(out, "\n{w}x{h}{msaa}, radius {radius} m, {}{name}", backend.name());
                 write_runs(&mut out, &runs);
                 for q in self.ratios.iter().filter(|q| {
-                    (q.setup.width, q.setup.height, q.setup.samples, q.setup.radius_m, q.setup.backend) == (w, h, samples, radius, backend)
+                    let s = &q.setup;
+                    (s.width, s.height, s.samples, s.radius_m, s.backend, s.estimator, s.variant)
+                        == (w, h, samples, radius, backend, estimator, variant)
                 }) {
                     let (base, mode) = (q.baseline.name(), column_name(q.mode, q.setup.msaa_ao, samples));
                     let _ = writeln!(out, "{base} / {mode}: AO stage {:.2}x, AO pipeline {:.2}x", q.ao_stage, q.ao_pipeline);
                 }
             }
+            if several_estimators {
+                write_relative(&mut out, &here, "estimator", |r| r.setup.estimator.name().to_string());
+            }
+            if several_variants {
+                write_relative(&mut out, &here, "shaders", |r| r.setup.variant.name());
+            }
             for q in self.quality.iter().filter(|q| (q.width, q.height, q.samples, q.radius_m) == (w, h, samples, radius)) {
                 let g = &q.agreement;
+                let estimator = if self.params.len() > 1 { format!(" ({})", q.estimator.name()) } else { String::new() };
                 let _ = writeln!(
                     out,
-                    "quality, {} against {}: PSNR {:.1} dB, max difference {:.4}, mean {:.5}",
+                    "quality{estimator}, {} against {}: PSNR {:.1} dB, max difference {:.4}, mean {:.5}",
                     q.mode.name(),
                     q.baseline.name(),
                     g.psnr_db,
@@ -290,7 +328,7 @@ impl Report {
 
     pub fn write_csv(&self, path: &Path) -> Result<()> {
         let mut out = String::from(
-            "device,driver,scene,width,height,msaa,msaa_ao,radius_m,backend,mode,pass,depth,median_ms,min_ms,p95_ms,mean_ms,samples\n",
+            "device,driver,scene,width,height,msaa,msaa_ao,radius_m,backend,estimator,mode,pass,depth,median_ms,min_ms,p95_ms,mean_ms,samples\n",
         );
         for r in &self.results {
             let summary = [("ao stage", 1, r.ao_stage), ("ao pipeline", 1, r.ao_pipeline)];
@@ -298,7 +336,7 @@ impl Report {
             for (name, depth, s) in rows {
                 let _ = writeln!(
                     out,
-                    "{:?},{:?},{:?},{},{},{},{},{},{},{},{:?},{},{:.6},{:.6},{:.6},{:.6},{}",
+                    "{:?},{:?},{:?},{},{},{},{},{},{},{},{},{:?},{},{:.6},{:.6},{:.6},{:.6},{}",
                     self.device.name,
                     self.device.driver,
                     self.scene,
@@ -308,6 +346,7 @@ impl Report {
                     r.setup.msaa_ao.name(),
                     r.setup.radius_m,
                     r.setup.backend.name(),
+                    r.setup.estimator.name(),
                     r.mode.name(),
                     name,
                     depth,
@@ -325,6 +364,32 @@ impl Report {
 
 fn write(path: &Path, text: String) -> Result<()> {
     crate::output::write(path, text.as_bytes())
+}
+
+/// What each value of one dimension of the runs (`of`: the estimator, the shader
+/// variant) costs against the first value measured, everything else alike: its AO stage
+/// and pipeline medians over the first's.
+fn write_relative(out: &mut String, runs: &[&RunResult], what: &str, of: impl Fn(&RunResult) -> String) {
+    let Some(first) = runs.first().map(|r| of(r)) else { return };
+    // Alike but for `of`: the setup and mode with the dimension blanked.
+    let rest = |r: &RunResult| (r.setup.backend, r.mode, r.setup.msaa_ao, r.setup.estimator, r.setup.variant);
+    for r in runs.iter().filter(|r| of(r) != first) {
+        let alike = |b: &&&RunResult| {
+            let (x, y) = (rest(b), rest(r));
+            of(b) == first && (x.0, x.1, x.2) == (y.0, y.1, y.2) && (what == "estimator" || x.3 == y.3) && (what == "shaders" || x.4 == y.4)
+        };
+        if let Some(base) = runs.iter().find(alike) {
+            let _ = writeln!(
+                out,
+                "{what} {} / {first}, {} {}: AO stage {:.2}x, AO pipeline {:.2}x",
+                of(r),
+                r.setup.backend.name(),
+                column_name(r.mode, r.setup.msaa_ao, r.setup.samples),
+                r.ao_stage.median_ms / base.ao_stage.median_ms,
+                r.ao_pipeline.median_ms / base.ao_pipeline.median_ms
+            );
+        }
+    }
 }
 
 /// The per-pass table of `runs` (one column each), then its summary rows.

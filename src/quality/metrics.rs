@@ -2,7 +2,7 @@
 //! mean absolute error as rendered, and again after the least-squares gain and offset that
 //! bring it closest (an SSAO's intensity is a look, chosen by bias and power, not physics:
 //! the fitted numbers say how well it places occlusion, the raw ones how well it is scaled
-//! as rendered), and SSIM of the fitted image.
+//! as rendered), SSIM of the fitted image, and the correlation.
 
 use image_compare::Algorithm;
 
@@ -23,6 +23,8 @@ pub struct Comparison {
     /// SSIM (8x8 windows) of the fitted image against the reference; uncovered pixels are
     /// the reference's in both.
     pub ssim: f64,
+    /// Pearson's correlation with the reference (what no gain or offset changes).
+    pub correlation: f64,
 }
 
 fn error(pairs: impl Iterator<Item = (f64, f64)>) -> Error {
@@ -36,7 +38,9 @@ pub fn compare(ao: &[f32], reference: &[f32], covered: &[bool], (width, height):
     let n = pairs().count().max(1) as f64;
     let (mx, my) = pairs().fold((0.0, 0.0), |(sx, sy), (x, y)| (sx + x, sy + y));
     let (mx, my) = (mx / n, my / n);
-    let (sxy, sxx) = pairs().fold((0.0, 0.0), |(sxy, sxx), (x, y)| (sxy + (x - mx) * (y - my), sxx + (x - mx) * (x - mx)));
+    let (sxy, sxx, syy) = pairs()
+        .fold((0.0, 0.0, 0.0), |(sxy, sxx, syy), (x, y)| (sxy + (x - mx) * (y - my), sxx + (x - mx) * (x - mx), syy + (y - my) * (y - my)));
+    let correlation = if sxx > 0.0 && syy > 0.0 { sxy / (sxx * syy).sqrt() } else { 0.0 };
     // A constant image fits best as a constant: the mean.
     let gain = if sxx > 0.0 { sxy / sxx } else { 0.0 };
     let offset = my - gain * mx;
@@ -51,7 +55,7 @@ pub fn compare(ao: &[f32], reference: &[f32], covered: &[bool], (width, height):
         (Some(a), Some(b)) => image_compare::gray_similarity_structure(&Algorithm::MSSIMSimple, &a, &b).map_or(f64::NAN, |s| s.score),
         _ => f64::NAN,
     };
-    Comparison { raw: error(pairs()), gain, offset, fitted: error(pairs().map(|(x, y)| (fit(x), y))), ssim }
+    Comparison { raw: error(pairs()), gain, offset, fitted: error(pairs().map(|(x, y)| (fit(x), y))), ssim, correlation }
 }
 
 #[cfg(test)]

@@ -1,9 +1,11 @@
-//! `quality`: every requested mode x backend against the ray-traced reference (`truth`),
-//! blur on and off, power 1, and against the baseline mode: a table, a JSON report and a
-//! PNG panel of the images and their errors.
+//! `quality`: every requested estimator x mode x backend against the ray-traced reference
+//! (`truth`), blur on and off, as rendered (each estimator's power applied), and against
+//! the baseline mode: a table, a JSON report and a PNG panel of the images and their
+//! errors. `tune` fits an estimator's free parameters to the references of several views.
 
 pub mod metrics;
 pub mod panel;
+pub mod tune;
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -13,7 +15,7 @@ use crate::error::{Error, Result};
 use crate::metrics::{agreement, Agreement};
 use crate::renderer::{Frame, Renderer};
 use crate::scene::{Camera, Scene};
-use crate::ssao::{AoDesc, AoParams, Backend, Mode, Normals};
+use crate::ssao::{AoDesc, AoParams, Backend, Estimator, Mode, Normals};
 use crate::truth::{self, Truth, TruthParams};
 use crate::vk::DeviceChoice;
 use crate::vk::Gpu;
@@ -27,14 +29,15 @@ pub struct QualityRequest {
     pub backends: Vec<Backend>,
     /// Where the AO passes' normals come from: each on a renderer of its own.
     pub normals: Vec<Normals>,
-    /// The technique's parameters; the power is forced to 1 (raw AO).
-    pub params: AoParams,
+    /// The technique's parameters, one set per estimator compared.
+    pub params: Vec<AoParams>,
     pub json: Option<PathBuf>,
     pub panel: Option<PathBuf>,
 }
 
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct QualityRow {
+    pub estimator: Estimator,
     pub mode: Mode,
     pub backend: Backend,
     pub normals: Normals,
@@ -49,7 +52,7 @@ pub struct QualityReport {
     pub device: DeviceChoice,
     pub scene: String,
     pub camera: Camera,
-    pub params: AoParams,
+    pub params: Vec<AoParams>,
     pub reference: Truth,
     /// Share of pixels the reference covers (the others are left out of every number).
     pub covered: f64,
@@ -71,10 +74,12 @@ impl QualityReport {
             self.covered * 100.0,
             t.rays_per_second * 1e-6
         );
-        let _ = writeln!(out, "device: {}; power 1; fitted: gain * ao + offset by least squares\n", self.device.name);
+        let powers: Vec<String> = self.params.iter().map(|p| format!("{} power {}", p.estimator.name(), p.power)).collect();
+        let _ = writeln!(out, "device: {}; {}; fitted: gain * ao + offset by least squares\n", self.device.name, powers.join(", "));
         let _ = writeln!(
             out,
-            "{:<18} {:<18} {:<7} {:<4} | {:>9} {:>8} | {:>6} {:>7} {:>9} {:>8} {:>6} | {:>11}",
+            "{:<9} {:<18} {:<18} {:<7} {:<4} | {:>9} {:>8} | {:>6} {:>7} {:>9} {:>8} {:>6} {:>6} | {:>11}",
+            "estimator",
             "mode",
             "backend",
             "normals",
@@ -86,13 +91,15 @@ impl QualityReport {
             "PSNR fit",
             "MAE fit",
             "SSIM",
+            "r",
             format!("vs {}", self.baseline.name())
         );
         for r in &self.rows {
             let (c, b) = (&r.against_reference, &r.against_baseline);
             let _ = writeln!(
                 out,
-                "{:<18} {:<18} {:<7} {:<4} | {:>7.2}dB {:>8.4} | {:>6.3} {:>7.3} {:>7.2}dB {:>8.4} {:>6.3} | {:>9.2}dB",
+                "{:<9} {:<18} {:<18} {:<7} {:<4} | {:>7.2}dB {:>8.4} | {:>6.3} {:>7.3} {:>7.2}dB {:>8.4} {:>6.3} {:>6.3} | {:>9.2}dB",
+                r.estimator.name(),
                 r.mode.name(),
                 r.backend.name(),
                 r.normals.name(),
@@ -104,6 +111,7 @@ impl QualityReport {
                 c.fitted.psnr_db,
                 c.fitted.mae,
                 c.ssim,
+                c.correlation,
                 b.psnr_db
             );
         }
@@ -111,16 +119,19 @@ impl QualityReport {
     }
 }
 
-/// Traces (or reads from the cache) the reference, renders every mode x backend x blur and
-/// compares them; prints the table, writes the JSON and the panel.
+/// Traces (or reads from the cache) the reference, renders every estimator x mode x
+/// backend x blur and compares them; prints the table, writes the JSON and the panel.
 pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, request: &QualityRequest, base: &AoDesc) -> Result<QualityReport> {
     let (width, height) = request.size;
-    let params = AoParams { power: 1.0, ..request.params.clone() };
-    params.validate()?;
-    if request.modes.is_empty() || request.backends.is_empty() || request.normals.is_empty() {
-        return Err(Error::InvalidParameter("quality needs at least one mode, backend and kind of normals".into()));
+    for p in &request.params {
+        p.validate()?;
     }
-    let truth_params = TruthParams { width, height, radius: params.radius * params.units_per_metre, spp: request.spp };
+    let (Some(first), true) =
+        (request.params.first(), !(request.modes.is_empty() || request.backends.is_empty() || request.normals.is_empty()))
+    else {
+        return Err(Error::InvalidParameter("quality needs at least one estimator, mode, backend and kind of normals".into()));
+    };
+    let truth_params = TruthParams { width, height, radius: first.radius * first.units_per_metre, spp: request.spp };
     let reference = truth::cached(scene, &camera, &truth_params)?;
     let covered: Vec<bool> = (0..reference.ao.len()).map(|i| reference.covered(i)).collect();
     let baseline = request.modes[0];
@@ -131,26 +142,33 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, request: &QualityReque
         for &b in &request.backends {
             renderer.check_backend(b)?;
         }
-        // The panel names the normals where there is more than one kind.
-        let label = if request.normals.len() > 1 { format!(", {} normals", normals.name()) } else { String::new() };
+        // The panel names the normals and the estimators where there is more than one.
+        let label = |estimator: Estimator| {
+            let mut l = String::new();
+            if request.params.len() > 1 {
+                l += &format!(", {}", estimator.name());
+            }
+            if request.normals.len() > 1 {
+                l += &format!(", {} normals", normals.name());
+            }
+            l
+        };
         for &blur in &[true, false] {
-            for &backend in &request.backends {
-                let render = |mode| -> Result<Vec<f32>> {
+            for params in &request.params {
+                for &backend in &request.backends {
                     let p = AoParams { blur, ..params.clone() };
-                    let mut frame = Frame::new(&camera, mode, p);
-                    frame.ao.backend = backend;
-                    renderer.render(&frame)?;
-                    renderer.read_final_ao(0, 1.0)
-                };
-                let base = render(baseline)?;
-                for &mode in &request.modes {
-                    let ao = if mode == baseline { base.clone() } else { render(mode)? };
-                    let against_reference = metrics::compare(&ao, &reference.ao, &covered, (width, height));
-                    rows.push(QualityRow { mode, backend, normals, blur, against_reference, against_baseline: agreement(&base, &ao) });
-                    if blur && backend == request.backends[0] {
-                        let fit = |a: f32| (against_reference.gain * f64::from(a) + against_reference.offset) as f32;
-                        let error: Vec<f32> = ao.iter().zip(&reference.ao).map(|(&a, &r)| fit(a) - r).collect();
-                        panel_columns.push((format!("{} ({}{label})", mode.name(), backend.name()), ao, error));
+                    let render = |mode| -> Result<Vec<f32>> { render_ao(&renderer, &camera, (mode, backend), &p) };
+                    let base = render(baseline)?;
+                    for &mode in &request.modes {
+                        let ao = if mode == baseline { base.clone() } else { render(mode)? };
+                        let against_reference = metrics::compare(&ao, &reference.ao, &covered, (width, height));
+                        let against_baseline = agreement(&base, &ao);
+                        rows.push(QualityRow { estimator: p.estimator, mode, backend, normals, blur, against_reference, against_baseline });
+                        if blur && backend == request.backends[0] {
+                            let fit = |a: f32| (against_reference.gain * f64::from(a) + against_reference.offset) as f32;
+                            let error: Vec<f32> = ao.iter().zip(&reference.ao).map(|(&a, &r)| fit(a) - r).collect();
+                            panel_columns.push((format!("{} ({}{})", mode.name(), backend.name(), label(p.estimator)), ao, error));
+                        }
                     }
                 }
             }
@@ -161,7 +179,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, request: &QualityReque
         device: gpu.choice.clone(),
         scene: scene.path.display().to_string(),
         camera,
-        params,
+        params: request.params.clone(),
         reference,
         covered: covered_share,
         baseline,
@@ -186,4 +204,12 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, request: &QualityReque
         println!("wrote {}", path.display());
     }
     Ok(report)
+}
+
+/// The final AO (power applied) of `mode` on `backend` with `params`, as rendered.
+pub fn render_ao(renderer: &Renderer, camera: &Camera, (mode, backend): (Mode, Backend), params: &AoParams) -> Result<Vec<f32>> {
+    let mut frame = Frame::new(camera, mode, params.clone());
+    frame.ao.backend = backend;
+    renderer.render(&frame)?;
+    renderer.read_final_ao(0, params.power)
 }

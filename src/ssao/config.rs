@@ -6,6 +6,7 @@
 use ash::vk;
 
 use super::backend::Backend;
+use super::interface::{VARIANT_LAYER_POSITION, VARIANT_TEXEL_CENTRE};
 use super::mode::Mode;
 use super::params::AoParams;
 use crate::projection::{DepthDesc, Projection};
@@ -18,7 +19,7 @@ pub const DEFAULT_WORKGROUP: (u32, u32) = (16, 16);
 pub const SAMPLE_COUNTS: [u32; 4] = [1, 2, 4, 8];
 
 /// Where the AO passes' normals come from.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum Normals {
     /// Reconstructed from the depth (the original sample's way).
@@ -114,6 +115,82 @@ pub struct Split {
     pub lens: Option<(u32, u32)>,
 }
 
+/// Cheaper arithmetic a stage can be built with, to be measured against the default
+/// (`bench --variants`): none by default. Each stays within the reference tests' tolerance
+/// of what the default computes (tests/reference.rs runs every one).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(into = "String", try_from = "String")]
+pub struct ShaderVariant(u32);
+
+impl From<ShaderVariant> for String {
+    fn from(v: ShaderVariant) -> String {
+        v.name()
+    }
+}
+
+impl TryFrom<String> for ShaderVariant {
+    type Error = String;
+    fn try_from(text: String) -> Result<ShaderVariant, String> {
+        ShaderVariant::parse(&text)
+    }
+}
+
+impl ShaderVariant {
+    pub const DEFAULT: ShaderVariant = ShaderVariant(0);
+    /// The layer passes test "is this sample the centre" on layer texels.
+    pub const TEXEL_CENTRE: ShaderVariant = ShaderVariant(VARIANT_TEXEL_CENTRE as u32);
+    /// The layer passes place samples from their layer texels with one multiply-add per axis.
+    pub const LAYER_POSITION: ShaderVariant = ShaderVariant(VARIANT_LAYER_POSITION as u32);
+    /// Per-pass compute workgroups: 8x8 for normals + deinterleave, 32x8 for the batched
+    /// layer passes (each shape measured best for its pass on an H100).
+    pub const PASS_WORKGROUPS: ShaderVariant = ShaderVariant(1 << 8);
+    /// Each variant alone, with its name.
+    pub const EACH: [(ShaderVariant, &'static str); 3] = [
+        (ShaderVariant::TEXEL_CENTRE, "texel-centre"),
+        (ShaderVariant::LAYER_POSITION, "layer-position"),
+        (ShaderVariant::PASS_WORKGROUPS, "pass-workgroups"),
+    ];
+
+    pub fn contains(self, other: ShaderVariant) -> bool {
+        self.0 & other.0 == other.0
+    }
+
+    pub fn union(self, other: ShaderVariant) -> ShaderVariant {
+        ShaderVariant(self.0 | other.0)
+    }
+
+    /// The bits the layer passes' GLSL reads (VARIANT_CONSTANT_ID).
+    pub fn shader_bits(self) -> u32 {
+        self.0 & (VARIANT_TEXEL_CENTRE | VARIANT_LAYER_POSITION) as u32
+    }
+
+    /// "default", or its variants' names joined by '+'.
+    pub fn name(self) -> String {
+        let names: Vec<&str> = Self::EACH.iter().filter(|(v, _)| self.contains(*v)).map(|&(_, n)| n).collect();
+        if names.is_empty() {
+            "default".into()
+        } else {
+            names.join("+")
+        }
+    }
+
+    /// Parses `default`, a variant's name, or names joined by '+'.
+    pub fn parse(text: &str) -> Result<ShaderVariant, String> {
+        let mut variant = ShaderVariant::DEFAULT;
+        for part in text.split('+').map(str::trim) {
+            if part == "default" {
+                continue;
+            }
+            let Some(&(v, _)) = Self::EACH.iter().find(|(_, n)| *n == part) else {
+                let names: Vec<&str> = Self::EACH.iter().map(|&(_, n)| n).collect();
+                return Err(format!("{part:?} is not a variant (default, {})", names.join(", ")));
+            };
+            variant = variant.union(v);
+        }
+        Ok(variant)
+    }
+}
+
 /// What an AO stage is made for. Everything here is fixed for the stage's life but the
 /// size (`resize`).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -134,6 +211,8 @@ pub struct AoDesc {
     pub output_format: vk::Format,
     /// The workgroup shape of the compute backends' passes.
     pub workgroup: (u32, u32),
+    /// Cheaper arithmetic to measure (`ShaderVariant::DEFAULT`: none).
+    pub variant: ShaderVariant,
 }
 
 impl Default for AoDesc {
@@ -147,6 +226,7 @@ impl Default for AoDesc {
             normals: Normals::Depth,
             output_format: vk::Format::R8_UNORM,
             workgroup: DEFAULT_WORKGROUP,
+            variant: ShaderVariant::DEFAULT,
         }
     }
 }

@@ -1,6 +1,7 @@
 //! A frame's push constants (`PassConstants`, declared with the shader interface): what
 //! every pass of the stage is told, computed once per frame and varied per pass.
 
+use super::estimator::Estimator;
 use super::interface::{PassConstants, FLAG_FINITE_FAR, FLAG_LINEAR_DEPTH, FLAG_ORTHO, FLAG_RANDOMIZE, FLAG_STANDARD_Z};
 use super::interleave::Interleave;
 use super::params::AoParams;
@@ -18,18 +19,20 @@ impl PassConstants {
             | flag(depth.z == ZConvention::Standard, FLAG_STANDARD_Z)
             | flag(projection.finite_far(), FLAG_FINITE_FAR)
             | flag(depth.format.is_linear(), FLAG_LINEAR_DEPTH);
-        let r = params.radius * params.units_per_metre;
+        let r = params.effective_radius();
+        let estimator = match params.estimator {
+            Estimator::Disk => [-1.0 / (r * r), params.bias, 1.0 / (1.0 - params.bias), 0.0],
+            Estimator::Gtao => [-1.0 / (r * params.falloff_range), 1.0 / params.falloff_range, 1.0 + params.thin_occluder, 0.0],
+        };
         PassConstants {
             full_size: [w, h],
             inv_full_size: [1.0 / w, 1.0 / h],
             tan_half: [tan_y * w / h, tan_y],
             layer_size: [w, h],
             jitter: [1.0, 0.0, 1.0, 1.0],
+            estimator,
             radius: r,
-            neg_inv_r2: -1.0 / (r * r),
             radius_to_screen: 0.5 * h / tan_y,
-            bias: params.bias,
-            ao_scale: 1.0 / (1.0 - params.bias),
             power: params.power,
             sharpness: params.sharpness / params.units_per_metre,
             near_z: projection.near(),

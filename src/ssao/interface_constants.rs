@@ -45,10 +45,19 @@ shader_interface! {
         /// Where a full-resolution mode's taps come from: SAO's depth mip chain.
         TAPS_MIPS: i32 = 2;
 
-        /// The estimator's directions per pixel.
+        /// The disk estimator's directions per pixel.
         NUM_DIRECTIONS: i32 = 8;
-        /// The estimator's steps per direction.
+        /// The disk estimator's steps per direction.
         NUM_STEPS: i32 = 4;
+        /// The estimator of an AO pass (`ESTIMATOR_CONSTANT_ID`): the sample's disk sampling.
+        ESTIMATOR_DISK: i32 = 0;
+        /// The estimator of an AO pass: the horizon-based slice integral (GTAO).
+        ESTIMATOR_GTAO: i32 = 1;
+        /// GTAO's slices per pixel: the first half of the disk's directions, so that the
+        /// jitter table's rotation (within one direction's sector) spreads them evenly.
+        GTAO_SLICES: i32 = 4;
+        /// GTAO's steps along each side of a slice.
+        GTAO_STEPS: i32 = 4;
 
         /// Specialisation constant: a compute shader's workgroup width.
         WORKGROUP_X_CONSTANT_ID: u32 = 0;
@@ -64,6 +73,16 @@ shader_interface! {
         SHUFFLED_CONSTANT_ID: u32 = 5;
         /// Specialisation constant: the composite's split view.
         SPLIT_VIEW_CONSTANT_ID: u32 = 6;
+        /// Specialisation constant: an AO pass's ESTIMATOR_*.
+        ESTIMATOR_CONSTANT_ID: u32 = 7;
+        /// Specialisation constant: the VARIANT_* bits of the layer passes' arithmetic.
+        VARIANT_CONSTANT_ID: u32 = 8;
+        /// A layer pass tests "is this sample the centre" on layer texels, not on the
+        /// full-resolution pixels they stand for.
+        VARIANT_TEXEL_CENTRE: i32 = 1;
+        /// A layer pass places a sample from its layer texel with one multiply-add and a min
+        /// per axis, not from the full-resolution pixel it stands for.
+        VARIANT_LAYER_POSITION: i32 = 2;
     }
 
     /// The push constants of every full-screen and compute pass.
@@ -77,15 +96,14 @@ shader_interface! {
         layer_size: vec2,
         /// The per-pass jitter of a deinterleaved layer pass.
         jitter: vec4,
-        /// R, in view units.
+        /// What the frame's estimator needs beside the radius. Disk: (-1 / R^2, bias,
+        /// 1 / (1 - bias), 0); GTAO: (-1 / (R * falloff range), 1 / falloff range, 1 + the
+        /// thin-occluder compensation, 0).
+        estimator: vec4,
+        /// R, the effective radius (the AO radius times its multiplier), in view units.
         radius: float,
-        /// -1 / R^2.
-        neg_inv_r2: float,
         /// 0.5 * H / tan_half.y: view units (at z = 1 in perspective) to pixels.
         radius_to_screen: float,
-        bias: float,
-        /// 1 / (1 - bias).
-        ao_scale: float,
         power: float,
         /// Blur sharpness per view unit.
         sharpness: float,
@@ -104,9 +122,10 @@ shader_interface! {
         sample_index: int,
         /// MSAA samples the composite resolves.
         samples: int,
+        /// The composite's magnifier centre, in pixels (-1: none). (Before split_x, where
+        /// an ivec2 needs no padding in the block.)
+        lens: ivec2,
         /// The composite shows the compared mode right of this column (-1: not split).
         split_x: int,
-        /// The composite's magnifier centre, in pixels (-1: none).
-        lens: ivec2,
     }
 }

@@ -7,6 +7,7 @@ pub mod backend;
 pub mod config;
 pub mod constants;
 pub mod device;
+pub mod estimator;
 pub mod interface;
 pub mod interleave;
 pub mod jitter;
@@ -19,6 +20,7 @@ pub mod targets;
 
 pub use backend::{Backend, Schedule};
 pub use config::{AoDesc, AoFrame, MsaaAo, Normals, Show, Split};
+pub use estimator::Estimator;
 pub use interface::PassConstants;
 pub use interleave::Interleave;
 pub use mode::Mode;

@@ -1,6 +1,7 @@
 //! The CPU reference of the whole chain, line for line with the GLSL (glsl/include/*.glsl
-//! and the pass shaders): linear depth, normals, AO in every mode (with a deinterleaved
-//! mode's snapping of samples to layer texels), re-interleave, blur, power. It starts from the
+//! and the pass shaders): linear depth, normals, AO in every mode with either estimator
+//! (with a deinterleaved mode's snapping of samples to layer texels), re-interleave, blur,
+//! power. It starts from the
 //! GPU's hardware depth, the one input the CPU cannot reproduce bit for bit.
 //!
 //! Intermediate formats are modelled: RGBA8 normals, R16F AO layers, RG16F (AO, z); the
@@ -8,10 +9,14 @@
 
 use glam::{Vec2, Vec3};
 
-use super::interface::{PassConstants, BLUR_RADIUS, FLAG_FINITE_FAR, FLAG_LINEAR_DEPTH, FLAG_STANDARD_Z, NUM_DIRECTIONS, NUM_STEPS};
+use super::estimator::Estimator;
+use super::interface::{
+    PassConstants, BLUR_RADIUS, FLAG_FINITE_FAR, FLAG_LINEAR_DEPTH, FLAG_STANDARD_Z, GTAO_SLICES, GTAO_STEPS, NUM_DIRECTIONS, NUM_STEPS,
+};
 use super::interleave::{jitter_index, Interleave};
 use super::jitter::{first_direction, Jitter, JitterTable, UNRANDOMIZED};
 use super::mode::{Layout, Mode, Order, Taps};
+use super::params::AoParams;
 
 /// The same f32 values as the literals of glsl/include/ao.glsl.
 const S: f32 = std::f32::consts::FRAC_1_SQRT_2;
@@ -146,16 +151,46 @@ fn ao_contribution(c: &PassConstants, p: Vec3, n: Vec3, s: Vec3) -> f32 {
     let v = s - p;
     let v_dot_v = v.dot(v);
     let n_dot_v = n.dot(v) / v_dot_v.sqrt();
-    (n_dot_v - c.bias).clamp(0.0, 1.0) * (v_dot_v * c.neg_inv_r2 + 1.0).clamp(0.0, 1.0)
+    let [neg_inv_r2, bias, ..] = c.estimator;
+    (n_dot_v - bias).clamp(0.0, 1.0) * (v_dot_v * neg_inv_r2 + 1.0).clamp(0.0, 1.0)
 }
 
 /// A sample: its view position and the full-resolution pixel it stands for.
 type Sample = (Vec3, (i32, i32));
 
-/// The estimator of glsl/include/ao.glsl; `sample` gives the (clamped) sample `offset`
-/// texels from the centre pixel `centre`, `ray_px` along its direction; the directions are
-/// visited from `first_direction` on (0: the sectored order).
+/// How one pixel samples: its jitter entry, the direction its disk sampling starts at
+/// (0: the sectored order), and the estimator.
+#[derive(Clone, Copy, Debug)]
+pub struct Sampling {
+    pub jitter: Jitter,
+    pub first_direction: usize,
+    pub estimator: Estimator,
+}
+
+/// The estimators of glsl/include/ao.glsl; `sample` gives the (clamped) sample `offset`
+/// texels from the centre pixel `centre`, `ray_px` along its direction.
 pub fn estimate_ao(
+    c: &PassConstants,
+    centre: Sample,
+    n: Vec3,
+    sampling: Sampling,
+    radius_px: f32,
+    sample: impl Fn(Vec2, f32) -> Sample,
+) -> f32 {
+    if radius_px < 1.0 {
+        return 1.0;
+    }
+    match sampling.estimator {
+        Estimator::Disk => estimate_disk(c, centre, n, (sampling.jitter, sampling.first_direction), radius_px, sample),
+        Estimator::Gtao => estimate_gtao(c, centre, n, sampling.jitter, radius_px, sample),
+    }
+}
+
+fn rotate(d: Vec2, jitter: Jitter) -> Vec2 {
+    Vec2::new(d.x * jitter[0] - d.y * jitter[1], d.x * jitter[1] + d.y * jitter[0])
+}
+
+fn estimate_disk(
     c: &PassConstants,
     (p, centre): Sample,
     n: Vec3,
@@ -163,14 +198,10 @@ pub fn estimate_ao(
     radius_px: f32,
     sample: impl Fn(Vec2, f32) -> Sample,
 ) -> f32 {
-    if radius_px < 1.0 {
-        return 1.0;
-    }
     let step_px = radius_px / (NUM_STEPS + 1) as f32;
     let mut sum = 0.0;
     for k in 0..DIRECTIONS.len() {
-        let d = DIRECTIONS[(k + first_direction) % DIRECTIONS.len()];
-        let dir = Vec2::new(d.x * jitter[0] - d.y * jitter[1], d.x * jitter[1] + d.y * jitter[0]);
+        let dir = rotate(DIRECTIONS[(k + first_direction) % DIRECTIONS.len()], jitter);
         let mut ray_px = jitter[2] * step_px + 1.0;
         for _ in 0..NUM_STEPS {
             let offset = (ray_px * dir + 0.5).floor();
@@ -181,8 +212,76 @@ pub fn estimate_ao(
             ray_px += step_px;
         }
     }
-    sum *= c.ao_scale / (NUM_DIRECTIONS * NUM_STEPS) as f32;
+    sum *= c.estimator[2] / (NUM_DIRECTIONS * NUM_STEPS) as f32;
     (1.0 - 2.0 * sum).clamp(0.0, 1.0)
+}
+
+/// glsl/include/ao.glsl's PI literal, 3.14159265, is this f32.
+const PI: f32 = std::f32::consts::PI;
+
+/// `gtao_acos` of glsl/include/ao.glsl.
+fn gtao_acos(x: f32) -> f32 {
+    let a = x.abs();
+    let r = (1.0 - a).sqrt() * (1.5707288 + a * (-0.2121144 + a * (0.0742610 + a * -0.0187293)));
+    if x < 0.0 {
+        PI - r
+    } else {
+        r
+    }
+}
+
+fn gtao_arc(h: f32, gamma: f32, cos_gamma: f32, sin_gamma: f32) -> f32 {
+    (cos_gamma + 2.0 * h * sin_gamma - (2.0 * h - gamma).cos()) * 0.25
+}
+
+fn gtao_horizon(c: &PassConstants, p: Vec3, view: Vec3, sample_pos: Vec3, low: f32) -> f32 {
+    let delta = sample_pos - p;
+    let dist = delta.length();
+    let [falloff_mul, falloff_add, thin, _] = c.estimator;
+    let compensated = Vec3::new(delta.x, delta.y, delta.z * thin).length();
+    let weight = (compensated * falloff_mul + falloff_add).clamp(0.0, 1.0);
+    low * (1.0 - weight) + delta.dot(view) / dist * weight
+}
+
+/// `estimate_gtao` of glsl/include/ao.glsl.
+fn estimate_gtao(
+    c: &PassConstants,
+    (p, centre): Sample,
+    n: Vec3,
+    jitter: Jitter,
+    radius_px: f32,
+    sample: impl Fn(Vec2, f32) -> Sample,
+) -> f32 {
+    let view = if c.orthographic() { Vec3::new(0.0, 0.0, -1.0) } else { (-p).normalize() };
+    let mut visibility = 0.0;
+    for (k, &d) in DIRECTIONS.iter().take(GTAO_SLICES as usize).enumerate() {
+        let dir = rotate(d, jitter);
+        let along = Vec3::new(dir.x, dir.y, 0.0) - dir.dot(Vec2::new(view.x, view.y)) * view;
+        let axis = along.cross(view).normalize();
+        let projected = n - axis * n.dot(axis);
+        let projected_length = projected.length();
+        let cos_gamma = (projected.dot(view) / projected_length).clamp(0.0, 1.0);
+        let gamma = if along.dot(projected) < 0.0 { -1.0 } else { 1.0 } * gtao_acos(cos_gamma);
+        let sin_gamma = gamma.sin();
+        let (low_pos, low_neg) = (-sin_gamma, sin_gamma);
+        let (mut horizon_pos, mut horizon_neg) = (low_pos, low_neg);
+        for s in 0..GTAO_STEPS as usize {
+            let noise = (jitter[2] + (k + s * GTAO_SLICES as usize) as f32 * 0.618034).fract();
+            let t = (s as f32 + noise) / GTAO_STEPS as f32;
+            let ray_px = t * t * radius_px + 1.0;
+            let (pos, pixel) = sample((ray_px * dir + 0.5).floor(), ray_px);
+            if pixel != centre {
+                horizon_pos = horizon_pos.max(gtao_horizon(c, p, view, pos, low_pos));
+            }
+            let (pos, pixel) = sample((-ray_px * dir + 0.5).floor(), ray_px);
+            if pixel != centre {
+                horizon_neg = horizon_neg.max(gtao_horizon(c, p, view, pos, low_neg));
+            }
+        }
+        let (h_pos, h_neg) = (gtao_acos(horizon_pos), -gtao_acos(horizon_neg));
+        visibility += projected_length * (gtao_arc(h_pos, gamma, cos_gamma, sin_gamma) + gtao_arc(h_neg, gamma, cos_gamma, sin_gamma));
+    }
+    (visibility / GTAO_SLICES as f32).clamp(0.0, 1.0)
 }
 
 /// glsl/include/pass/downsample.glsl: texel q of the coarser level is texel
@@ -221,7 +320,7 @@ pub fn tap_level(ray_px: f32, max_level: i32) -> usize {
 pub fn ao_full(
     (view_z, given): (&Grid<f32>, Option<&Grid<[u8; 4]>>),
     c: &PassConstants,
-    table: &JitterTable,
+    (table, estimator): (&JitterTable, Estimator),
     taps: &TapSource,
     order: Order,
 ) -> Grid<f32> {
@@ -240,8 +339,9 @@ pub fn ao_full(
         let n = given.map_or_else(|| normal_at(view_z, c, x, y), |g| decode_normal(g.at(x, y)));
         let index = jitter_index(x as u32, y as u32);
         let jitter = if randomize { table.entry(index) } else { UNRANDOMIZED };
-        let first = if randomize && order == Order::Shuffled { first_direction(index) } else { 0 };
-        estimate_ao(c, (p, (x, y)), n, (jitter, first), screen_radius(c, 1.0, z), |o, ray_px| {
+        let first_direction = if randomize && order == Order::Shuffled { first_direction(index) } else { 0 };
+        let sampling = Sampling { jitter, first_direction, estimator };
+        estimate_ao(c, (p, (x, y)), n, sampling, screen_radius(c, 1.0, z), |o, ray_px| {
             let (sx, sy) = (x + o.x as i32, y + o.y as i32);
             let (sx, sy) = (sx.clamp(0, view_z.width as i32 - 1), sy.clamp(0, view_z.height as i32 - 1));
             (view_pos(c, sx, sy, tap_z(sx, sy, ray_px)), (sx, sy))
@@ -275,7 +375,7 @@ pub fn ao_layers(
     layer_z: &[Grid<f32>],
     normals: &Grid<[u8; 4]>,
     c: &PassConstants,
-    table: &JitterTable,
+    (table, estimator): (&JitterTable, Estimator),
     interleave: Interleave,
 ) -> Vec<Grid<f32>> {
     let (w, h) = (normals.width as i32, normals.height as i32);
@@ -295,7 +395,8 @@ pub fn ao_layers(
                 let (ux, uy) = unclamped(qx, qy);
                 let jitter = if randomize { table.entry(jitter_index(ux, uy)) } else { UNRANDOMIZED };
                 let radius_px = screen_radius(c, 1.0 / interleave.factor() as f32, z);
-                estimate_ao(c, (view_pos(c, px, py, z), (px, py)), n, (jitter, 0), radius_px, |o, _| {
+                let sampling = Sampling { jitter, first_direction: 0, estimator };
+                estimate_ao(c, (view_pos(c, px, py, z), (px, py)), n, sampling, radius_px, |o, _| {
                     let (sx, sy) = ((qx + o.x as i32).clamp(0, lz.width as i32 - 1), (qy + o.y as i32).clamp(0, lz.height as i32 - 1));
                     let (fx, fy) = full_pixel(sx, sy);
                     (view_pos(c, fx, fy, lz.at(sx, sy)), (fx, fy))
@@ -338,14 +439,16 @@ pub struct Reference {
     pub ao: Grid<f32>,
 }
 
-/// The reference of `mode` from hardware depth, normals reconstructed.
-pub fn run(mode: Mode, depth: &Grid<f32>, c: &PassConstants, blur_on: bool) -> Reference {
-    run_from_view_z(mode, linearize(depth, c), None, c, blur_on)
+/// The reference of `mode` with `params` (its estimator and blur; `c` holds the rest) from
+/// hardware depth, normals reconstructed.
+pub fn run(mode: Mode, depth: &Grid<f32>, c: &PassConstants, params: &AoParams) -> Reference {
+    run_from_view_z(mode, linearize(depth, c), None, c, params)
 }
 
-/// The reference of `mode` from linear depth (one MSAA sample's, say) and, with G-buffer
-/// normals, the encoded normals the AO passes read.
-pub fn run_from_view_z(mode: Mode, view_z: Grid<f32>, gbuffer: Option<&Grid<[u8; 4]>>, c: &PassConstants, blur_on: bool) -> Reference {
+/// The reference of `mode` with `params` from linear depth (one MSAA sample's, say) and,
+/// with G-buffer normals, the encoded normals the AO passes read.
+pub fn run_from_view_z(mode: Mode, view_z: Grid<f32>, gbuffer: Option<&Grid<[u8; 4]>>, c: &PassConstants, params: &AoParams) -> Reference {
+    let (estimator, blur_on) = (params.estimator, params.blur);
     let table = if c.randomize() { JitterTable::randomized() } else { JitterTable::uniform() };
     let normals = match gbuffer {
         Some(g) => g.clone(),
@@ -369,10 +472,10 @@ pub fn run_from_view_z(mode: Mode, view_z: Grid<f32>, gbuffer: Option<&Grid<[u8;
                     TapSource::Mips(&chain)
                 }
             };
-            ao_full((&view_z, gbuffer), c, &table, &source, order)
+            ao_full((&view_z, gbuffer), c, (&table, estimator), &source, order)
         }
         Layout::Deinterleaved(il) => {
-            let layers = ao_layers(&deinterleave(&view_z, il), &normals, c, &table, il);
+            let layers = ao_layers(&deinterleave(&view_z, il), &normals, c, (&table, estimator), il);
             let layers: Vec<Grid<f32>> = layers
                 .into_iter()
                 .map(|g| Grid { width: g.width, height: g.height, data: g.data.into_iter().map(quantize_f16).collect() })

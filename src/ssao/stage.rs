@@ -10,8 +10,9 @@ use std::sync::Arc;
 use ash::vk;
 
 use super::backend::{Backend, Schedule};
-use super::config::{AoDesc, AoFrame, MsaaAo, Normals, Show};
+use super::config::{AoDesc, AoFrame, MsaaAo, Normals, ShaderVariant, Show};
 use super::device;
+use super::estimator::Estimator;
 use super::interface::{PassConstants, FLAG_AO_SAMPLE0};
 use super::interleave::{Interleave, JITTER_SIZE};
 use super::jitter::JitterTable;
@@ -49,6 +50,10 @@ pub fn ao_stage_scope(mode: Mode) -> String {
     }
 }
 
+/// `ShaderVariant::PASS_WORKGROUPS`'s shapes: normals + deinterleave, the batched layer
+/// passes (docs/benchmarks.md, measured on an H100).
+const PASS_WORKGROUPS: ((u32, u32), (u32, u32)) = ((8, 8), (32, 8));
+
 /// The timer scope of the linear depth (the first pass of the stage).
 pub const LINEAR_DEPTH_SCOPE: &str = "linear depth";
 
@@ -57,16 +62,28 @@ struct LayeredPasses {
     interleave: Interleave,
     deinterleave: deinterleave::DeinterleavePass,
     normals_deinterleave: normals_deinterleave::NormalsDeinterleavePass,
-    ao_layers: AoLayersPass,
+    /// One per estimator.
+    ao_layers: Vec<AoLayersPass>,
     reinterleave: reinterleave::ReinterleavePass,
     reinterleave_blur: reinterleave_blur::ReinterleaveBlurPass,
 }
 
-struct Passes {
+impl LayeredPasses {
+    fn ao_layers(&self, estimator: Estimator) -> Result<&AoLayersPass> {
+        self.ao_layers
+            .iter()
+            .find(|p| p.estimator == estimator)
+            .ok_or_else(|| Error::Internal(format!("no {} layer passes were built for {}", estimator.name(), self.interleave)))
+    }
+}
+
+/// Every pass a stage for one description can record, in every mode, on every backend and
+/// with every estimator: all its pipelines, and nothing else (no image, no memory).
+pub struct Passes {
     linearize: linearize::LinearizePass,
     normals: normals::NormalsPass,
     downsample: DownsamplePass,
-    /// One per full-resolution layout a mode uses.
+    /// One per full-resolution layout a mode uses and estimator.
     full_res: Vec<AoFullPass>,
     blur: BlurPass,
     composite: composite::CompositePass,
@@ -94,21 +111,59 @@ pub struct AoStage {
     pub gpu: Arc<Gpu>,
 }
 
-impl AoStage {
-    /// The stage `desc` describes; `pool` uploads the jitter table (one submission, waited
-    /// for). Refused before anything is made: what the device cannot run, and images that
-    /// could not fit its memory.
-    pub fn new(gpu: &Arc<Gpu>, pool: &CommandPool, desc: &AoDesc) -> Result<AoStage> {
-        Self::check_device(gpu, desc)?;
+impl Passes {
+    /// The passes of a stage for `desc`.
+    pub fn new(gpu: &Arc<Gpu>, desc: &AoDesc) -> Result<Passes> {
         let compute = gpu.storage_unsupported.is_none();
-        let interleaves = Self::interleaves();
+        let sampler = Arc::new(Sampler::nearest(gpu)?);
+        let b = Builder { gpu, sampler: &sampler, workgroup: compute.then_some(desc.workgroup) };
+        // The per-pass shapes, where the variant asks for them.
+        let per_pass = |shape| Builder { workgroup: compute.then_some(shape), ..b };
+        let pass_workgroups = desc.variant.contains(ShaderVariant::PASS_WORKGROUPS);
+        let deinterleaving = if pass_workgroups { per_pass(PASS_WORKGROUPS.0) } else { per_pass(desc.workgroup) };
+        let layers = if pass_workgroups { per_pass(PASS_WORKGROUPS.1) } else { per_pass(desc.workgroup) };
+        let layered = AoStage::interleaves()
+            .into_iter()
+            .map(|il| {
+                Ok(LayeredPasses {
+                    interleave: il,
+                    deinterleave: deinterleave::DeinterleavePass::new(&b, il)?,
+                    normals_deinterleave: normals_deinterleave::NormalsDeinterleavePass::new(&deinterleaving, il, desc.normals)?,
+                    ao_layers: Estimator::ALL.iter().map(|&e| AoLayersPass::new(&layers, il, e, desc.variant)).collect::<Result<_>>()?,
+                    reinterleave: reinterleave::ReinterleavePass::new(&b, il)?,
+                    reinterleave_blur: reinterleave_blur::ReinterleaveBlurPass::new(&b, il)?,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
         let mut full_res_layouts: Vec<Layout> = Vec::new();
         for layout in Mode::ALL.map(Mode::layout) {
             if matches!(layout, Layout::FullRes { .. }) && !full_res_layouts.contains(&layout) {
                 full_res_layouts.push(layout);
             }
         }
-        let targets = Targets::new(gpu, desc, &interleaves)?;
+        Ok(Passes {
+            linearize: linearize::LinearizePass::new(&b, desc.samples)?,
+            normals: normals::NormalsPass::new(&b, desc.normals, desc.samples)?,
+            downsample: DownsamplePass::new(&b)?,
+            full_res: full_res_layouts
+                .into_iter()
+                .flat_map(|l| Estimator::ALL.map(|e| (l, e)))
+                .map(|shape| AoFullPass::new(&b, shape, desc.normals))
+                .collect::<Result<_>>()?,
+            blur: BlurPass::new(&b)?,
+            composite: composite::CompositePass::new(&b, desc.output_format)?,
+            layered,
+        })
+    }
+}
+
+impl AoStage {
+    /// The stage `desc` describes; `pool` uploads the jitter table (one submission, waited
+    /// for). Refused before anything is made: what the device cannot run, and images that
+    /// could not fit its memory.
+    pub fn new(gpu: &Arc<Gpu>, pool: &CommandPool, desc: &AoDesc) -> Result<AoStage> {
+        Self::check_device(gpu, desc)?;
+        let targets = Targets::new(gpu, desc, &Self::interleaves())?;
         let jitter = JitterTable::randomized();
         let jitter_texture = Image::new(
             gpu,
@@ -122,30 +177,7 @@ impl AoStage {
         )?;
         // Read by the full-res pass and by the layer passes, on either units.
         upload::image(gpu, pool, &jitter_texture, bytemuck::cast_slice(&jitter.0), State::ShaderSampled)?;
-        let sampler = Arc::new(Sampler::nearest(gpu)?);
-        let b = Builder { gpu, sampler: &sampler, workgroup: compute.then_some(desc.workgroup) };
-        let layered = interleaves
-            .iter()
-            .map(|&il| {
-                Ok(LayeredPasses {
-                    interleave: il,
-                    deinterleave: deinterleave::DeinterleavePass::new(&b, il)?,
-                    normals_deinterleave: normals_deinterleave::NormalsDeinterleavePass::new(&b, il, desc.normals)?,
-                    ao_layers: AoLayersPass::new(&b, il)?,
-                    reinterleave: reinterleave::ReinterleavePass::new(&b, il)?,
-                    reinterleave_blur: reinterleave_blur::ReinterleaveBlurPass::new(&b, il)?,
-                })
-            })
-            .collect::<Result<Vec<_>>>()?;
-        let passes = Passes {
-            linearize: linearize::LinearizePass::new(&b, desc.samples)?,
-            normals: normals::NormalsPass::new(&b, desc.normals, desc.samples)?,
-            downsample: DownsamplePass::new(&b)?,
-            full_res: full_res_layouts.into_iter().map(|l| AoFullPass::new(&b, l, desc.normals)).collect::<Result<_>>()?,
-            blur: BlurPass::new(&b)?,
-            composite: composite::CompositePass::new(&b, desc.output_format)?,
-            layered,
-        };
+        let passes = Passes::new(gpu, desc)?;
         Ok(AoStage { desc: *desc, passes, jitter, jitter_texture, targets, gpu: gpu.clone() })
     }
 
@@ -154,6 +186,10 @@ impl AoStage {
     pub fn check_device(gpu: &Gpu, desc: &AoDesc) -> Result<()> {
         if gpu.storage_unsupported.is_none() {
             device::check_workgroup(gpu, desc.workgroup)?;
+            if desc.variant.contains(ShaderVariant::PASS_WORKGROUPS) {
+                device::check_workgroup(gpu, PASS_WORKGROUPS.0)?;
+                device::check_workgroup(gpu, PASS_WORKGROUPS.1)?;
+            }
         }
         device::check_samples(gpu, desc.samples, desc.normals)?;
         device::check_depth(gpu, desc.depth)
@@ -324,7 +360,7 @@ impl AoStage {
         let (t, p) = (&self.targets, &self.passes);
         let backend = frame.backend;
         let units = backend.units();
-        let blur = frame.params.blur;
+        let (blur, estimator) = (frame.params.blur, frame.params.estimator);
         let stage = ao_stage_scope(mode);
         let view_z = t.full.view_z.sampled_layer(c.sample_index as u32);
         let gbuffer = self.desc.normals == Normals::Gbuffer;
@@ -337,7 +373,7 @@ impl AoStage {
                 let inputs = FullResInputs { view_z, jitter: &self.jitter_texture, taps, normals: images.normals.sampled() };
                 let fused = schedule == Schedule::FusedCompute;
                 let unblurred = if blur && fused { t.full.ao_tmp.output() } else { out };
-                let pass = self.full_res(layout)?;
+                let pass = self.full_res(layout, estimator)?;
                 rec.scope(&stage, |rec| pass.record(rec, units, &inputs, unblurred, c));
                 match (blur, fused) {
                     (true, true) => rec.scope("blur", |rec| p.blur.record_tiled(rec, t.full.ao_tmp.sampled(), out, c)),
@@ -347,14 +383,15 @@ impl AoStage {
             }
             (Layout::Deinterleaved(il), schedule @ (Schedule::PerPass | Schedule::LayeredDraw)) => {
                 let (l, lp, lc) = (t.layers(il)?, self.layered(il)?, c.for_interleave(il));
+                let ao_layers = lp.ao_layers(estimator)?;
                 self.record_normals(rec, units, images, c);
                 rec.scope("deinterleave", |rec| lp.deinterleave.record(rec, units, view_z, &l.z, &lc));
                 let inputs = LayerInputs { layer_z: &l.z, normals: images.normals, jitter: &self.jitter_texture };
                 if schedule == Schedule::LayeredDraw {
-                    rec.scope(&stage, |rec| lp.ao_layers.record_layered(rec, &inputs, &l.ao, &lc));
+                    rec.scope(&stage, |rec| ao_layers.record_layered(rec, &inputs, &l.ao, &lc));
                 } else {
                     let jitter = if c.randomize() { self.jitter } else { JitterTable::uniform() };
-                    rec.scope(&stage, |rec| lp.ao_layers.record_per_layer(rec, units, &inputs, &l.ao, &jitter, &lc));
+                    rec.scope(&stage, |rec| ao_layers.record_per_layer(rec, units, &inputs, &l.ao, &jitter, &lc));
                 }
                 rec.scope("reinterleave", |rec| lp.reinterleave.record(rec, units, (&l.ao, view_z), out, &lc));
                 if blur {
@@ -369,7 +406,8 @@ impl AoStage {
                 let nd = &lp.normals_deinterleave;
                 rec.scope(nd.scope(), |rec| nd.record(rec, (view_z, images.normals.sampled()), (&l.z, &l.normals), &lc));
                 let inputs = LayerInputs { layer_z: &l.z, normals: &l.normals, jitter: &self.jitter_texture };
-                rec.scope(&stage, |rec| lp.ao_layers.record_batched(rec, &inputs, &l.ao, &lc));
+                let ao_layers = lp.ao_layers(estimator)?;
+                rec.scope(&stage, |rec| ao_layers.record_batched(rec, &inputs, &l.ao, &lc));
                 if blur {
                     rec.scope("reinterleave + blur", |rec| lp.reinterleave_blur.record(rec, (&l.ao, view_z), out, &lc));
                 } else {
@@ -405,12 +443,12 @@ impl AoStage {
         }
     }
 
-    fn full_res(&self, layout: Layout) -> Result<&AoFullPass> {
+    fn full_res(&self, layout: Layout, estimator: Estimator) -> Result<&AoFullPass> {
         self.passes
             .full_res
             .iter()
-            .find(|p| p.layout == layout)
-            .ok_or_else(|| Error::Internal(format!("no pass was built for the layout {layout:?}")))
+            .find(|p| p.layout == layout && p.estimator == estimator)
+            .ok_or_else(|| Error::Internal(format!("no {} pass was built for the layout {layout:?}", estimator.name())))
     }
 
     /// The blur in the paper's shape: X from `ao` into the temporary, Y back into `ao`.

@@ -7,7 +7,7 @@ use winit::keyboard::KeyCode;
 
 use crate::scene::Camera;
 use crate::ssao::params::RADIUS_RANGE;
-use crate::ssao::{AoFrame, Backend, Mode, MsaaAo, Show};
+use crate::ssao::{AoFrame, Backend, Estimator, Mode, MsaaAo, Show};
 
 /// The keys, as printed at start and on H.
 pub fn help() -> String {
@@ -16,7 +16,7 @@ pub fn help() -> String {
         "\
 keys: W A S D move, Q E down/up, Shift faster, hold a mouse button and drag to look
       M: next mode; a mode by number: {}
-      B: blur on/off    R: randomize on/off    C: raster / compute backend
+      B: blur on/off    R: randomize on/off    C: raster / compute backend    T: disk / gtao estimator
       V: AO / composite / diff / depth / normals     + -: radius up/down    O: panel on/off
       X: split view on/off (drag the divider)                  L: magnifier 8x at the cursor
       K: MSAA 1 / 2 / 4 / 8             J: AO per sample / of sample 0
@@ -149,6 +149,13 @@ pub fn apply_key(code: KeyCode, s: &mut AoFrame) -> Action {
             }
         }
         KeyCode::KeyR => p.randomize = !p.randomize,
+        KeyCode::KeyT => {
+            let next = match p.estimator {
+                Estimator::Disk => Estimator::Gtao,
+                Estimator::Gtao => Estimator::Disk,
+            };
+            *p = p.with_estimator(next);
+        }
         KeyCode::KeyV => {
             s.show = match s.show {
                 Show::Ao => Show::Composite,

@@ -453,7 +453,15 @@ impl WindowState {
     fn measure(&mut self, settings: &Frame) -> Result<Vec<String>> {
         self.finish_all()?;
         let settings = &settings.ao;
-        let variants = [(settings.backend, settings.mode, settings.msaa_ao), (settings.backend, settings.against, settings.msaa_ao)];
+        let shader = self.renderer.desc().variant;
+        let variant = |mode| crate::bench::Variant {
+            backend: settings.backend,
+            mode,
+            estimator: settings.params.estimator,
+            shader,
+            msaa_ao: settings.msaa_ao,
+        };
+        let variants = [variant(settings.mode), variant(settings.against)];
         let plan = crate::bench::Plan { warmup: 10, frames: 60, detail: false };
         let results = crate::bench::measure_variants(&self.renderer, &settings.params, &self.fly.camera, &variants, plan)?;
         let mut lines =

@@ -14,14 +14,19 @@ use winit::window::Window;
 use super::timing::{Timing, PANEL_SCOPE, WINDOW_S};
 use crate::error::Result;
 use crate::ssao::config::SAMPLE_COUNTS;
-use crate::ssao::params::{BIAS_RANGE, POWER_RANGE, RADIUS_RANGE, SHARPNESS_RANGE};
-use crate::ssao::{AoFrame, Backend, Mode, MsaaAo, Normals, Show};
+use crate::ssao::params::{
+    BIAS_RANGE, FALLOFF_RANGE_RANGE, POWER_RANGE, RADIUS_MULTIPLIER_RANGE, RADIUS_RANGE, SHARPNESS_RANGE, THIN_OCCLUDER_RANGE,
+};
+use crate::ssao::{AoFrame, Backend, Estimator, Mode, MsaaAo, Normals, Show};
 use crate::vk::record::Recorder;
 use crate::vk::ui::{EguiPass, UiFrame};
 use crate::vk::{Gpu, Image};
 
 /// The original sample's radius slider: 0 to 3 m (our lower bound keeps the radius positive).
 const RADIUS_SLIDER: (f32, f32) = (RADIUS_RANGE.0, 3.0);
+
+/// The radius multiplier slider's end: 3 covers every value worth a look.
+const RADIUS_MULTIPLIER_SLIDER: f32 = 3.0;
 /// The panel's width in points (it scales with the window's scale factor).
 const WIDTH: f32 = 320.0;
 
@@ -183,8 +188,11 @@ fn draw(ctx: &egui::Context, m: &mut Model, v: View, requests: &mut Vec<Request>
                 super::controls::set_mode(s, mode);
             }
             choose(ui, "compared with", &mut s.against, &Mode::ALL, |x| x.name().to_string());
-            let backends = [Backend::Raster, Backend::RasterLayered, Backend::FusedCompute, Backend::ComputePerPass];
-            choose(ui, "backend", &mut s.backend, &backends, |x| x.name().to_string());
+            choose(ui, "backend", &mut s.backend, &Backend::ALL, |x| x.name().to_string());
+            let mut estimator = s.params.estimator;
+            if choose(ui, "estimator", &mut estimator, &Estimator::ALL, |x| x.name().to_string()) {
+                s.params = s.params.with_estimator(estimator);
+            }
             let shows = [Show::Ao, Show::Composite, Show::Diff, Show::Depth, Show::Normals];
             choose(ui, "view", &mut s.show, &shows, |x| x.name().to_string());
             ui.horizontal(|ui| {
@@ -197,7 +205,18 @@ fn draw(ctx: &egui::Context, m: &mut Model, v: View, requests: &mut Vec<Request>
             ui.separator();
             let p = &mut s.params;
             radius_rect = ui.add(egui::Slider::new(&mut p.radius, RADIUS_SLIDER.0..=RADIUS_SLIDER.1).text("radius (m)")).rect;
-            ui.add(egui::Slider::new(&mut p.bias, BIAS_RANGE.0..=BIAS_RANGE.1).text("bias"));
+            let multiplier = RADIUS_MULTIPLIER_RANGE.0..=RADIUS_MULTIPLIER_SLIDER;
+            ui.add(egui::Slider::new(&mut p.radius_multiplier, multiplier).text("radius multiplier"));
+            match p.estimator {
+                Estimator::Disk => {
+                    ui.add(egui::Slider::new(&mut p.bias, BIAS_RANGE.0..=BIAS_RANGE.1).text("bias"));
+                }
+                Estimator::Gtao => {
+                    let falloff = FALLOFF_RANGE_RANGE.0..=FALLOFF_RANGE_RANGE.1;
+                    ui.add(egui::Slider::new(&mut p.falloff_range, falloff).text("falloff range"));
+                    ui.add(egui::Slider::new(&mut p.thin_occluder, THIN_OCCLUDER_RANGE.0..=THIN_OCCLUDER_RANGE.1).text("thin occluder"));
+                }
+            }
             ui.add(egui::Slider::new(&mut p.power, POWER_RANGE.0..=POWER_RANGE.1).text("power"));
             ui.add(egui::Slider::new(&mut p.sharpness, SHARPNESS_RANGE.0..=SHARPNESS_RANGE.1).text("blur sharpness"));
             ui.horizontal(|ui| {

@@ -8,8 +8,8 @@ use super::{controls, App};
 use crate::error::Result;
 
 impl App<'_> {
-    /// One frame of a soak run: every few frames a resize, a mode or backend switch, a scene
-    /// reload; every 500 (and the last) a line of what the process holds.
+    /// One frame of a soak run: every few frames a resize, a mode, backend or estimator
+    /// switch, a scene reload; every 500 (and the last) a line of what the process holds.
     pub(super) fn soak_step(&mut self) -> Result<()> {
         let frame = self.frames;
         let Some(w) = self.window.as_mut() else { return Ok(()) };
@@ -27,6 +27,9 @@ impl App<'_> {
         }
         if frame % 29 == 11 && w.renderer.check_backend(crate::ssao::Backend::FusedCompute).is_ok() {
             controls::apply_key(winit::keyboard::KeyCode::KeyC, &mut self.settings.ao);
+        }
+        if frame % 23 == 6 {
+            controls::apply_key(winit::keyboard::KeyCode::KeyT, &mut self.settings.ao);
         }
         if frame % 97 == 41 {
             self.scene = self.args.scene.load()?;

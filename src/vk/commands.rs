@@ -90,6 +90,7 @@ impl FrameSlot {
         let submit = vk::SubmitInfo2::default().command_buffer_infos(&cmds).wait_semaphore_infos(wait).signal_semaphore_infos(signal);
         // SAFETY: the buffer is fully recorded; the fence is unsignalled (reset in wait()).
         unsafe { self.gpu.device.end_command_buffer(self.cmd) }.vk("vkEndCommandBuffer")?;
+        self.gpu.note_submitted();
         // SAFETY: as above.
         if let Err(e) = unsafe { self.gpu.device.queue_submit2(self.gpu.queue, &[submit], self.fence) }.vk("vkQueueSubmit2") {
             // Whether any of it reached the GPU is unknown: let the queue drain before the

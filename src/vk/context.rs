@@ -6,6 +6,7 @@
 
 use std::ffi::{CStr, CString};
 use std::mem::ManuallyDrop;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 
 use ash::vk;
@@ -53,6 +54,9 @@ pub struct Gpu {
     owns_allocator: bool,
     debug_device: Option<ash::ext::debug_utils::Device>,
     messages: Arc<MessageCounter>,
+    /// Whether anything was ever submitted to the queue (else there is nothing to wait for,
+    /// and a device that cannot run anything, such as a null driver, is never asked to).
+    submitted: AtomicBool,
     pub instance: ash::Instance,
     pub entry: ash::Entry,
     /// The instance this `Gpu` made, with the device (which it then destroys); None for an
@@ -161,6 +165,7 @@ impl Gpu {
             allocator: ManuallyDrop::new(Arc::new(Mutex::new(allocator))),
             owns_allocator: true,
             messages,
+            submitted: AtomicBool::new(false),
             instance: instance.clone(),
             entry: owned.entry.clone(),
             owned: Some(owned),
@@ -217,6 +222,7 @@ impl Gpu {
             owns_allocator: external.allocator.is_none(),
             debug_device: None,
             messages: Arc::new(MessageCounter::default()),
+            submitted: AtomicBool::new(false),
             instance: instance.clone(),
             entry: external.entry.clone(),
             owned: None,
@@ -252,8 +258,16 @@ impl Gpu {
     }
 
     pub fn wait_idle(&self) -> Result<()> {
+        if !self.submitted.load(Ordering::Acquire) {
+            return Ok(());
+        }
         // SAFETY: the device is live; no other thread records or submits.
         unsafe { self.device.device_wait_idle() }.vk("vkDeviceWaitIdle")
+    }
+
+    /// Notes a submission to the queue (every one goes through `commands::FrameSlot`).
+    pub fn note_submitted(&self) {
+        self.submitted.store(true, Ordering::Release);
     }
 
     /// Bytes of the device's largest device-local memory heap.
@@ -292,7 +306,7 @@ impl Drop for Gpu {
         // application's device and instance are its own to destroy, later.
         unsafe {
             if self.owned.is_some() {
-                let _ = self.device.device_wait_idle();
+                let _ = self.wait_idle();
             }
             // A shared allocator also holds the application's allocations.
             if self.owns_allocator {

@@ -25,7 +25,7 @@ pub struct Requirements {
 }
 
 /// What `--device` resolved to, for reports.
-#[derive(Clone, Debug, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DeviceChoice {
     pub index: usize,
     pub name: String,

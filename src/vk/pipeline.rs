@@ -134,7 +134,7 @@ impl Pipeline {
         p.raw = pipelines[0];
         gpu.name(p.raw, shader.name);
         if let Some(s) = &gpu.statistics {
-            s.created(shader.name, p.raw);
+            s.created(shader.name, &constants, p.raw);
         }
         Ok(p)
     }
@@ -295,7 +295,7 @@ impl Pipeline {
         let name = d.fragment.unwrap_or(d.vertex).name;
         self.gpu.name(pipelines[0], name);
         if let Some(s) = &self.gpu.statistics {
-            s.created(name, pipelines[0]);
+            s.created(name, d.constants, pipelines[0]);
         }
         Ok(pipelines[0])
     }

@@ -23,7 +23,7 @@ pub fn offered(instance: &ash::Instance, physical: vk::PhysicalDevice) -> bool {
 }
 
 /// One compiled shader stage of a pipeline and the driver's numbers for it.
-#[derive(Clone, Debug, serde::Serialize)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Executable {
     pub name: String,
     pub description: String,
@@ -32,17 +32,24 @@ pub struct Executable {
     pub statistics: Vec<(String, String)>,
 }
 
-/// A pipeline's executables, under the name of the shader it was built from.
-#[derive(Clone, Debug, serde::Serialize)]
+/// A pipeline's executables, under the name of the shader it was built from and the
+/// specialisation constants it was built with.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct PipelineStatistics {
     pub shader: String,
+    /// (constant id, value), as the pipeline was specialised.
+    #[serde(default)]
+    pub constants: Vec<(u32, u32)>,
     pub executables: Vec<Executable>,
 }
+
+/// A live pipeline created to be captured: its shader, its specialisation constants.
+type Captured = (String, Vec<(u32, u32)>, vk::Pipeline);
 
 /// The loader and every live pipeline created to be captured.
 pub struct Statistics {
     loader: ash::khr::pipeline_executable_properties::Device,
-    live: Mutex<Vec<(String, vk::Pipeline)>>,
+    live: Mutex<Vec<Captured>>,
 }
 
 fn text(chars: &[std::ffi::c_char]) -> String {
@@ -69,29 +76,29 @@ impl Statistics {
         Statistics { loader: ash::khr::pipeline_executable_properties::Device::new(instance, device), live: Mutex::new(Vec::new()) }
     }
 
-    fn live(&self) -> std::sync::MutexGuard<'_, Vec<(String, vk::Pipeline)>> {
+    fn live(&self) -> std::sync::MutexGuard<'_, Vec<Captured>> {
         self.live.lock().unwrap_or_else(|p| p.into_inner())
     }
 
     /// The creation flag that makes the driver keep a pipeline's statistics.
     pub const FLAGS: vk::PipelineCreateFlags = vk::PipelineCreateFlags::CAPTURE_STATISTICS_KHR;
 
-    pub fn created(&self, shader: &str, pipeline: vk::Pipeline) {
-        self.live().push((shader.to_string(), pipeline));
+    pub fn created(&self, shader: &str, constants: &[(u32, u32)], pipeline: vk::Pipeline) {
+        self.live().push((shader.to_string(), constants.to_vec(), pipeline));
     }
 
     pub fn destroyed(&self, pipeline: vk::Pipeline) {
-        self.live().retain(|&(_, p)| p != pipeline);
+        self.live().retain(|(_, _, p)| *p != pipeline);
     }
 
-    /// The statistics of every live pipeline, one entry per shader name (variants of one
-    /// program, built for several formats, report once), sorted by name.
+    /// The statistics of every live pipeline, one entry per shader and specialisation (a
+    /// program built again for another format reports once), sorted by them.
     pub fn collect(&self) -> Result<Vec<PipelineStatistics>> {
         let mut live = self.live().clone();
-        live.sort_by(|a, b| a.0.cmp(&b.0));
-        live.dedup_by(|a, b| a.0 == b.0);
+        live.sort_by(|a, b| (&a.0, &a.1).cmp(&(&b.0, &b.1)));
+        live.dedup_by(|a, b| (&a.0, &a.1) == (&b.0, &b.1));
         let mut out = Vec::new();
-        for (shader, pipeline) in live {
+        for (shader, constants, pipeline) in live {
             let info = vk::PipelineInfoKHR::default().pipeline(pipeline);
             // SAFETY: the pipeline is live (registered until destroyed) and was created
             // with CAPTURE_STATISTICS on a device with the feature enabled.
@@ -109,7 +116,7 @@ impl Statistics {
                     statistics: stats.iter().map(|s| (text(&s.name), value(s))).collect(),
                 });
             }
-            out.push(PipelineStatistics { shader, executables: list });
+            out.push(PipelineStatistics { shader, constants, executables: list });
         }
         Ok(out)
     }

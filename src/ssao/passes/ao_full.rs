@@ -1,12 +1,14 @@
 //! The full-resolution modes: AO in one pass, jitter per pixel from the 4x4 table; where the
 //! taps come from and in which order each pixel visits its directions is the mode's
-//! layout, fixed per pipeline by specialisation constants. The normals are reconstructed
-//! inline, or read from the G-buffer (a program of its own, one binding more).
+//! layout, fixed per pipeline by specialisation constants, as is its estimator. The normals
+//! are reconstructed inline, or read from the G-buffer (a program of its own, one binding
+//! more).
 
 use super::Builder;
 use crate::error::Result;
 use crate::shaders::{ao_full, ao_full_gbuffer};
 use crate::ssao::config::Normals;
+use crate::ssao::estimator::Estimator;
 use crate::ssao::interface::PassConstants;
 use crate::ssao::mode::Layout;
 use crate::ssao::targets::AO_Z_FORMAT;
@@ -22,6 +24,7 @@ enum Program {
 
 pub struct AoFullPass {
     pub layout: Layout,
+    pub estimator: Estimator,
     pass: Program,
 }
 
@@ -37,13 +40,14 @@ pub struct FullResInputs<'a> {
 
 impl AoFullPass {
     /// `layout`: a full-resolution layout.
-    pub fn new(b: &Builder, layout: Layout, normals: Normals) -> Result<Self> {
-        let constants = layout.constants();
+    pub fn new(b: &Builder, (layout, estimator): (Layout, Estimator), normals: Normals) -> Result<Self> {
+        let mut constants = layout.constants();
+        constants.push(estimator.constant());
         let pass = match normals {
             Normals::Depth => Program::Reconstructed(b.twin(AO_Z_FORMAT, &constants)?),
             Normals::Gbuffer => Program::Gbuffer(b.twin(AO_Z_FORMAT, &constants)?),
         };
-        Ok(AoFullPass { layout, pass })
+        Ok(AoFullPass { layout, estimator, pass })
     }
 
     pub fn record(&self, rec: &mut Recorder, units: Units, i: &FullResInputs, out: Output, c: &PassConstants) {

@@ -9,7 +9,10 @@
 use super::{built, Builder};
 use crate::error::Result;
 use crate::shaders::{ao_layer, ao_layers_batched_comp, ao_layers_layered_frag};
+use crate::ssao::config::ShaderVariant;
+use crate::ssao::estimator::Estimator;
 use crate::ssao::interface::PassConstants;
+use crate::ssao::interface::VARIANT_CONSTANT_ID;
 use crate::ssao::interleave::{self, Interleave};
 use crate::ssao::jitter::JitterTable;
 use crate::ssao::targets::LAYER_AO_FORMAT;
@@ -19,6 +22,7 @@ use crate::vk::Image;
 
 pub struct AoLayersPass {
     interleave: Interleave,
+    pub estimator: Estimator,
     per_layer: TwinPass<ao_layer::Program>,
     layered: Option<FullscreenPass<ao_layers_layered_frag::Program>>,
     batched: Option<ComputePass<ao_layers_batched_comp::Program>>,
@@ -33,10 +37,12 @@ pub struct LayerInputs<'a> {
 }
 
 impl AoLayersPass {
-    pub fn new(b: &Builder, interleave: Interleave) -> Result<Self> {
-        let constants = interleave.constants();
+    pub fn new(b: &Builder, interleave: Interleave, estimator: Estimator, variant: ShaderVariant) -> Result<Self> {
+        let [factor, jitter_size] = interleave.constants();
+        let constants = [factor, jitter_size, estimator.constant(), (VARIANT_CONSTANT_ID, variant.shader_bits())];
         Ok(AoLayersPass {
             interleave,
+            estimator,
             per_layer: b.twin(LAYER_AO_FORMAT, &constants)?,
             layered: b.layered(&ao_layers_layered_frag::SHADER, LAYER_AO_FORMAT, &constants)?,
             batched: b.compute(&ao_layers_batched_comp::SHADER, &constants)?,

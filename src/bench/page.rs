@@ -1,0 +1,396 @@
+//! `report`: benchmark results from any number of machines (the JSON `bench --json`
+//! writes) as one self-contained HTML page: per card and driver, every mode's speed-up over
+//! the baseline against radius and size (inline SVG), the pass breakdown, the GPU memory,
+//! and the quality against the baseline where the run measured it. Files from before the
+//! schema had a version (this project's first GPU runs) read as version 0.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use plotters::prelude::*;
+
+use super::report::SCHEMA;
+use crate::error::{Error, Result};
+
+/// A bench result file as the page reads it: what it needs, with defaults for what older
+/// files lack.
+#[derive(Clone, Debug, serde::Deserialize)]
+pub struct ResultFile {
+    #[serde(default)]
+    pub schema: u32,
+    pub device: Device,
+    pub scene: String,
+    #[serde(default)]
+    pub git_commit: String,
+    #[serde(default)]
+    pub command: Vec<String>,
+    #[serde(default = "full")]
+    pub baseline: String,
+    pub results: Vec<Run>,
+    #[serde(default)]
+    pub quality: Vec<Quality>,
+    /// Where it was read from.
+    #[serde(skip)]
+    pub path: PathBuf,
+}
+
+#[derive(Clone, Debug, serde::Deserialize)]
+pub struct Device {
+    pub name: String,
+    pub driver: String,
+}
+
+#[derive(Clone, Debug, serde::Deserialize)]
+pub struct Run {
+    pub width: u32,
+    pub height: u32,
+    #[serde(default = "one")]
+    pub samples: u32,
+    #[serde(default = "per_sample")]
+    pub msaa_ao: String,
+    pub radius_m: f32,
+    pub backend: String,
+    #[serde(default = "disk")]
+    pub estimator: String,
+    #[serde(default = "default_variant")]
+    pub variant: String,
+    pub mode: String,
+    pub gpu_memory_bytes: u64,
+    pub passes: Vec<Pass>,
+    pub ao_stage: Stat,
+    pub ao_pipeline: Stat,
+}
+
+#[derive(Clone, Debug, serde::Deserialize)]
+pub struct Pass {
+    pub name: String,
+    pub depth: u32,
+    pub median_ms: f64,
+}
+
+#[derive(Clone, Copy, Debug, serde::Deserialize)]
+pub struct Stat {
+    pub median_ms: f64,
+    pub p95_ms: f64,
+}
+
+#[derive(Clone, Debug, serde::Deserialize)]
+pub struct Quality {
+    pub width: u32,
+    pub height: u32,
+    pub radius_m: f32,
+    pub mode: String,
+    #[serde(default = "disk")]
+    pub estimator: String,
+    pub baseline: String,
+    pub psnr_db: Option<f64>,
+    pub max_diff: f32,
+}
+
+fn full() -> String {
+    "full".into()
+}
+fn one() -> u32 {
+    1
+}
+fn per_sample() -> String {
+    "per-sample".into()
+}
+fn disk() -> String {
+    "disk".into()
+}
+fn default_variant() -> String {
+    "default".into()
+}
+
+/// Reads one result file, refusing (with the file named) what is not JSON, JSON of
+/// another shape, or a schema newer than this build reads.
+pub fn read(path: &Path) -> Result<ResultFile> {
+    let bad = |message: String| Error::InvalidParameter(format!("{}: {message}", path.display()));
+    let text = std::fs::read_to_string(path).map_err(|e| Error::Io { context: format!("cannot read {}", path.display()), source: e })?;
+    let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| bad(format!("not JSON ({e})")))?;
+    if !value.get("results").is_some_and(|r| r.is_array()) || value.get("device").is_none() {
+        return Err(bad("not a deinterleaved-ssao bench result (it has no \"device\" and \"results\"; `bench --json` writes them)".into()));
+    }
+    let mut file: ResultFile = serde_json::from_value(value)
+        .map_err(|e| bad(format!("not a deinterleaved-ssao bench result of a schema this build reads ({e})")))?;
+    if file.schema > SCHEMA {
+        return Err(bad(format!("written with schema {}, newer than this build's {SCHEMA}: update deinterleaved-ssao", file.schema)));
+    }
+    file.path = path.to_path_buf();
+    Ok(file)
+}
+
+/// The page for `files`, written to `output`.
+pub fn write(files: &[ResultFile], output: &Path) -> Result<()> {
+    if files.is_empty() {
+        return Err(Error::InvalidParameter("report needs at least one result file".into()));
+    }
+    crate::output::write(output, html(files, output)?.as_bytes())
+}
+
+/// One card and driver's runs, from however many files.
+struct Machine<'a> {
+    device: &'a Device,
+    files: Vec<&'a ResultFile>,
+}
+
+fn machines(files: &[ResultFile]) -> Vec<Machine<'_>> {
+    let mut out: Vec<Machine> = Vec::new();
+    for f in files {
+        match out.iter_mut().find(|m| m.device.name == f.device.name && m.device.driver == f.device.driver) {
+            Some(m) => m.files.push(f),
+            None => out.push(Machine { device: &f.device, files: vec![f] }),
+        }
+    }
+    out
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+/// A group of one file's runs that a plot shows: all but the mode, size and radius alike.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+struct Group {
+    file: usize,
+    /// The file's name and the scene's.
+    scene: String,
+    backend: String,
+    estimator: String,
+    variant: String,
+    samples: u32,
+    msaa_ao: String,
+}
+
+fn group(file: usize, scene: &str, r: &Run) -> Group {
+    Group {
+        file,
+        scene: scene.to_string(),
+        backend: r.backend.clone(),
+        estimator: r.estimator.clone(),
+        variant: r.variant.clone(),
+        samples: r.samples,
+        msaa_ao: r.msaa_ao.clone(),
+    }
+}
+
+impl Group {
+    fn title(&self) -> String {
+        let mut t = format!("{}, {}", self.scene, self.backend);
+        if self.estimator != "disk" {
+            t += &format!(", {}", self.estimator);
+        }
+        if self.variant != "default" {
+            t += &format!(", shaders {}", self.variant);
+        }
+        if self.samples > 1 {
+            t += &format!(", {}x MSAA ({})", self.samples, self.msaa_ao);
+        }
+        t
+    }
+}
+
+/// Every mode's AO-stage speed-up over the baseline at each size, per radius: ("mode at
+/// size", [(radius, ratio)]).
+fn speedups(runs: &[&Run], baseline: &str) -> Vec<(String, Vec<(f32, f64)>)> {
+    let mut by_mode: BTreeMap<String, Vec<(f32, f64)>> = BTreeMap::new();
+    for base in runs.iter().filter(|r| r.mode == baseline) {
+        let alike = |r: &&&Run| (r.radius_m, r.width, r.height) == (base.radius_m, base.width, base.height) && r.mode != baseline;
+        for r in runs.iter().filter(alike) {
+            if r.ao_stage.median_ms > 0.0 {
+                let line = format!("{} {}x{}", r.mode, r.width, r.height);
+                by_mode.entry(line).or_default().push((r.radius_m, base.ao_stage.median_ms / r.ao_stage.median_ms));
+            }
+        }
+    }
+    let mut out: Vec<_> = by_mode.into_iter().collect();
+    for (_, points) in &mut out {
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
+    out
+}
+
+fn plot(title: &str, lines: &[(String, Vec<(f32, f64)>)]) -> Result<String> {
+    let mut svg = String::new();
+    let fail = |e: String| Error::Internal(format!("the plot of {title}: {e}"));
+    {
+        let root = SVGBackend::with_string(&mut svg, (560, 320)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
+        let max_r = lines.iter().flat_map(|(_, p)| p.iter().map(|x| x.0)).fold(0.0f32, f32::max).max(0.1);
+        let min_r = lines.iter().flat_map(|(_, p)| p.iter().map(|x| x.0)).fold(max_r, f32::min);
+        let max_y = lines.iter().flat_map(|(_, p)| p.iter().map(|x| x.1)).fold(1.0f64, f64::max) * 1.15;
+        let (lo, hi) = if max_r - min_r < 1e-3 { (min_r * 0.5, max_r * 1.5) } else { (min_r * 0.9, max_r * 1.05) };
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 15))
+            .margin(10)
+            .x_label_area_size(34)
+            .y_label_area_size(48)
+            .build_cartesian_2d(lo..hi, 0f64..max_y)
+            .map_err(|e| fail(e.to_string()))?;
+        chart.configure_mesh().x_desc("AO radius (m)").y_desc("AO stage speed-up").draw().map_err(|e| fail(e.to_string()))?;
+        chart.draw_series(LineSeries::new([(lo, 1.0), (hi, 1.0)], BLACK.mix(0.3))).map_err(|e| fail(e.to_string()))?;
+        for (i, (mode, points)) in lines.iter().enumerate() {
+            let style = Palette99::pick(i).stroke_width(2);
+            chart
+                .draw_series(LineSeries::new(points.clone(), style))
+                .map_err(|e| fail(e.to_string()))?
+                .label(mode.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
+            chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, style.filled()))).map_err(|e| fail(e.to_string()))?;
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperLeft)
+            .draw()
+            .map_err(|e| fail(e.to_string()))?;
+        root.present().map_err(|e| fail(e.to_string()))?;
+    }
+    Ok(svg)
+}
+
+fn html(files: &[ResultFile], output: &Path) -> Result<String> {
+    let mut h = String::from(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>deinterleaved-ssao results</title>\n<style>\n\
+         body { font-family: sans-serif; margin: 24px; max-width: 1240px; }\n\
+         table { border-collapse: collapse; margin: 8px 0 20px; font-size: 13px; }\n\
+         td, th { border: 1px solid #ccc; padding: 3px 8px; text-align: right; }\n\
+         th:first-child, td:first-child { text-align: left; }\n\
+         .plots { display: flex; flex-wrap: wrap; gap: 12px; }\n\
+         code { font-size: 12px; }\n</style></head><body>\n<h1>deinterleaved-ssao: benchmark results</h1>\n",
+    );
+    let _ = writeln!(
+        h,
+        "<p>{} file(s), {} machine(s). AO stage: the AO passes alone; AO pipeline: everything after the linear depth. Speed-ups are \
+         the baseline mode's median over each mode's, in one run. Built with <code>deinterleaved-ssao report</code> into {}.</p>",
+        files.len(),
+        machines(files).len(),
+        escape(&output.display().to_string())
+    );
+    for m in machines(files) {
+        let _ = writeln!(h, "<h2>{} &mdash; {}</h2>\n<ul>", escape(&m.device.name), escape(&m.device.driver));
+        for f in &m.files {
+            let command = if f.command.is_empty() { "(not recorded)".to_string() } else { f.command.join(" ") };
+            let _ = writeln!(
+                h,
+                "<li><code>{}</code>: schema {}, commit {}, <code>{}</code></li>",
+                escape(&f.path.display().to_string()),
+                f.schema,
+                escape(&f.git_commit),
+                escape(&command)
+            );
+        }
+        let _ = writeln!(h, "</ul>");
+        // Every group of runs of every file of this machine.
+        let mut groups: BTreeMap<Group, (&ResultFile, Vec<&Run>)> = BTreeMap::new();
+        for (i, f) in m.files.iter().enumerate() {
+            let stem = f.path.file_stem().map_or(String::new(), |s| s.to_string_lossy().into_owned());
+            let scene = Path::new(&f.scene).file_name().map_or(f.scene.clone(), |n| n.to_string_lossy().into_owned());
+            for r in &f.results {
+                groups.entry(group(i, &format!("{stem}: {scene}"), r)).or_insert((f, Vec::new())).1.push(r);
+            }
+        }
+        let _ = writeln!(h, "<h3>Speed-up over the baseline, against radius and size</h3>\n<div class=\"plots\">");
+        for (g, (f, runs)) in &groups {
+            let lines = speedups(runs, &f.baseline);
+            if lines.is_empty() {
+                continue;
+            }
+            let _ = writeln!(h, "<div>{}</div>", plot(&format!("{} (over {})", g.title(), f.baseline), &lines)?);
+        }
+        let _ = writeln!(h, "</div>");
+        for (g, (_, runs)) in &groups {
+            write_breakdown(&mut h, g, runs);
+        }
+        write_quality(&mut h, &m);
+    }
+    h += "</body></html>\n";
+    Ok(h)
+}
+
+/// The pass breakdown of one group at each size, at the sample's 2 m radius where it was
+/// measured (else the first): passes down, modes across (medians, ms), then the stage,
+/// pipeline and memory rows.
+fn write_breakdown(h: &mut String, g: &Group, runs: &[&Run]) {
+    let mut sizes: Vec<(u32, u32)> = runs.iter().map(|r| (r.width, r.height)).collect();
+    sizes.sort();
+    sizes.dedup();
+    for (w, ht) in sizes {
+        let at_size: Vec<&Run> = runs.iter().copied().filter(|r| (r.width, r.height) == (w, ht)).collect();
+        let Some(radius) = at_size.iter().map(|r| r.radius_m).find(|&r| r == 2.0).or(at_size.first().map(|r| r.radius_m)) else {
+            continue;
+        };
+        let here: Vec<&Run> = at_size.into_iter().filter(|r| r.radius_m == radius).collect();
+        let mut names: Vec<String> = Vec::new();
+        for r in &here {
+            for p in r.passes.iter().filter(|p| p.depth == 1) {
+                if !names.contains(&p.name) {
+                    names.push(p.name.clone());
+                }
+            }
+        }
+        let _ = writeln!(h, "<h4>{} {w}x{ht}, radius {radius} m: median GPU times (ms)</h4>\n<table><tr><th>pass</th>", escape(&g.title()));
+        for r in &here {
+            let _ = write!(h, "<th>{}</th>", escape(&r.mode));
+        }
+        let _ = writeln!(h, "</tr>");
+        for name in &names {
+            let _ = write!(h, "<tr><td>{}</td>", escape(name));
+            for r in &here {
+                match r.passes.iter().find(|p| p.depth == 1 && &p.name == name) {
+                    Some(p) => {
+                        let _ = write!(h, "<td>{:.3}</td>", p.median_ms);
+                    }
+                    None => h.push_str("<td>&ndash;</td>"),
+                }
+            }
+            let _ = writeln!(h, "</tr>");
+        }
+        type Cell = fn(&Run) -> String;
+        let rows: [(&str, Cell); 3] = [
+            ("<b>AO stage</b> (p95)", |r| format!("{:.3} ({:.3})", r.ao_stage.median_ms, r.ao_stage.p95_ms)),
+            ("<b>AO pipeline</b> (p95)", |r| format!("{:.3} ({:.3})", r.ao_pipeline.median_ms, r.ao_pipeline.p95_ms)),
+            ("GPU memory (MiB)", |r| format!("{:.1}", r.gpu_memory_bytes as f64 / 1048576.0)),
+        ];
+        for (label, cell) in rows {
+            let _ = write!(h, "<tr><td>{label}</td>");
+            for r in &here {
+                let _ = write!(h, "<td>{}</td>", cell(r));
+            }
+            let _ = writeln!(h, "</tr>");
+        }
+        let _ = writeln!(h, "</table>");
+    }
+}
+
+/// How close each mode's image is to the baseline's, where the runs measured it.
+fn write_quality(h: &mut String, m: &Machine) {
+    let rows: Vec<(&ResultFile, &Quality)> = m.files.iter().flat_map(|f| f.quality.iter().map(move |q| (*f, q))).collect();
+    if rows.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        h,
+        "<h3>Quality against the baseline</h3>\n<table><tr><th>scene, size, radius</th><th>estimator</th><th>mode</th><th>PSNR (dB)</th><th>largest difference</th></tr>"
+    );
+    for (f, q) in rows {
+        let scene = Path::new(&f.scene).file_name().map_or(f.scene.clone(), |n| n.to_string_lossy().into_owned());
+        let psnr = q.psnr_db.map_or("identical".to_string(), |p| format!("{p:.1}"));
+        let _ = writeln!(
+            h,
+            "<tr><td>{} {}x{}, {} m</td><td>{}</td><td>{} vs {}</td><td>{psnr}</td><td>{:.4}</td></tr>",
+            escape(&scene),
+            q.width,
+            q.height,
+            q.radius_m,
+            escape(&q.estimator),
+            escape(&q.mode),
+            escape(&q.baseline),
+            q.max_diff
+        );
+    }
+    let _ = writeln!(h, "</table>");
+}

@@ -1,0 +1,330 @@
+//! `quality --tune`: an estimator's free parameters fitted to ray-traced references, as
+//! XeGTAO's auto-tune fits its own: over a fixed set of training views (this project's
+//! scene and the shared Sibenik, Cornell box and FlightHelmet scenes, several cameras
+//! each), the parameters that minimise the mean squared error of the AO as rendered (no
+//! gain or offset), searched by Nelder-Mead within their allowed ranges. The views held
+//! out of the fit are reported beside them, untuned and tuned.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use glam::Vec3;
+
+use super::metrics::{self, Comparison};
+use super::render_ao;
+use crate::error::{Error, Result};
+use crate::renderer::Renderer;
+use crate::scene::{self, Camera};
+use crate::ssao::params::{BIAS_RANGE, FALLOFF_RANGE_RANGE, POWER_RANGE, RADIUS_MULTIPLIER_RANGE, THIN_OCCLUDER_RANGE};
+use crate::ssao::{AoDesc, AoParams, Backend, Estimator, Mode};
+use crate::truth::{self, TruthParams};
+use crate::vk::Gpu;
+
+/// Where a view's scene lives.
+#[derive(Clone, Copy, Debug)]
+pub enum Source {
+    /// This project's `scenes/`.
+    Project(&'static str),
+    /// The shared third-party scenes (`--shared`).
+    Shared(&'static str),
+}
+
+/// One view of the training (or held-out) set.
+#[derive(Clone, Copy, Debug)]
+pub struct View {
+    pub name: &'static str,
+    pub scene: Source,
+    /// Camera eye and target; None: the scene's own camera.
+    pub camera: Option<(Vec3, Vec3, f32)>,
+    pub radius_m: f32,
+    pub units_per_metre: f32,
+    /// Left out of the fit, to show what it does to a view it never saw.
+    pub held_out: bool,
+}
+
+const fn view(name: &'static str, scene: Source, camera: Option<(Vec3, Vec3, f32)>, radius_m: f32, units_per_metre: f32) -> View {
+    View { name, scene, camera, radius_m, units_per_metre, held_out: false }
+}
+
+const fn look(eye: [f32; 3], target: [f32; 3], fov: f32) -> Option<(Vec3, Vec3, f32)> {
+    Some((Vec3::from_array(eye), Vec3::from_array(target), fov))
+}
+
+const SIBENIK: Source = Source::Shared("sibenik/sibenik.gltf");
+const HELMET: Source = Source::Shared("flight_helmet/FlightHelmet.gltf");
+const CORNELL: Source = Source::Shared("cornell_box/CornellBox.glb");
+const COLONNADE: Source = Source::Project("colonnade.gltf");
+
+/// The training views, then the held-out ones: the paper's view of Sibenik (the OGRE
+/// sample's camera, where the goals are measured) and another of the project's scene.
+pub const VIEWS: [View; 11] = [
+    view("colonnade", COLONNADE, None, 2.0, 1.0),
+    view("colonnade, low", COLONNADE, look([-12.0, 3.0, 8.0], [0.0, 1.0, -2.0], 50.0), 1.0, 1.0),
+    view("sibenik, vault", SIBENIK, look([10.0, 2.0, -6.0], [0.0, 12.0, 4.0], 60.0), 2.0, 1.0),
+    view("sibenik, nave", SIBENIK, look([5.0, 4.0, 7.0], [5.0, 4.0, -10.0], 60.0), 1.0, 1.0),
+    view("sibenik, from above", SIBENIK, look([0.0, 14.0, 0.0], [15.0, 0.0, 0.0], 60.0), 2.0, 1.0),
+    view("sibenik, columns", SIBENIK, look([18.0, 3.0, 5.0], [-5.0, 6.0, -6.0], 40.0), 1.0, 1.0),
+    view("cornell box", CORNELL, look([-278.0, 273.0, 800.0], [-278.0, 273.0, -280.0], 40.0), 0.1, 1000.0),
+    view("flight helmet", HELMET, look([0.0, 0.4, 0.9], [0.0, 0.35, 0.0], 45.0), 0.1, 1.0),
+    view("flight helmet, side", HELMET, look([0.7, 0.5, 0.4], [0.0, 0.35, 0.0], 45.0), 0.05, 1.0),
+    View { held_out: true, ..view("sibenik, OGRE camera", SIBENIK, look([27.0, 9.0, -2.0], [-6.0, 2.0, 1.0], 45.0), 2.0, 1.0) },
+    View { held_out: true, ..view("colonnade, far end", COLONNADE, look([20.0, 1.5, 4.0], [-10.0, 3.0, -2.0], 40.0), 2.0, 1.0) },
+];
+
+/// What a tuning run is given.
+pub struct TuneRequest {
+    pub estimator: Estimator,
+    /// The size every view is rendered and traced at.
+    pub size: (u32, u32),
+    pub spp: u32,
+    /// Where `Source::Shared` scenes are.
+    pub shared: PathBuf,
+    /// The mode and backend the fit renders (the estimator's preset serves every mode).
+    pub mode: Mode,
+    pub backend: Backend,
+    /// Objective evaluations at most.
+    pub evaluations: usize,
+}
+
+/// One view's error against its reference, before and after the fit.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct ViewResult {
+    pub name: String,
+    pub held_out: bool,
+    pub untuned: Comparison,
+    pub tuned: Comparison,
+}
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct TuneReport {
+    pub estimator: Estimator,
+    pub size: (u32, u32),
+    pub spp: u32,
+    pub mode: Mode,
+    pub backend: Backend,
+    pub untuned: AoParams,
+    pub tuned: AoParams,
+    pub evaluations: usize,
+    pub views: Vec<ViewResult>,
+}
+
+/// A free parameter: its name, range, and how to read and set it.
+struct Free {
+    name: &'static str,
+    range: (f32, f32),
+    get: fn(&AoParams) -> f32,
+    set: fn(&mut AoParams, f32),
+}
+
+fn free_parameters(estimator: Estimator) -> Vec<Free> {
+    let multiplier = Free {
+        name: "radius multiplier",
+        range: (0.5, 3.0f32.min(RADIUS_MULTIPLIER_RANGE.1)),
+        get: |p| p.radius_multiplier,
+        set: |p, v| p.radius_multiplier = v,
+    };
+    let power = Free { name: "power", range: (0.5, 3.0f32.min(POWER_RANGE.1)), get: |p| p.power, set: |p, v| p.power = v };
+    match estimator {
+        Estimator::Disk => vec![multiplier, Free { name: "bias", range: BIAS_RANGE, get: |p| p.bias, set: |p, v| p.bias = v }, power],
+        Estimator::Gtao => vec![
+            multiplier,
+            Free { name: "falloff range", range: (0.05, FALLOFF_RANGE_RANGE.1), get: |p| p.falloff_range, set: |p, v| p.falloff_range = v },
+            Free { name: "thin occluder", range: THIN_OCCLUDER_RANGE, get: |p| p.thin_occluder, set: |p, v| p.thin_occluder = v },
+            power,
+        ],
+    }
+}
+
+/// A view ready to render: its renderer, camera, reference and covered pixels.
+struct Loaded {
+    view: View,
+    renderer: Renderer,
+    camera: Camera,
+    reference: Vec<f32>,
+    covered: Vec<bool>,
+}
+
+fn load(gpu: &Arc<Gpu>, view: &View, request: &TuneRequest, base: &AoDesc) -> Result<Loaded> {
+    let path = match view.scene {
+        Source::Project(name) => scene::default_scene_path().with_file_name(name),
+        Source::Shared(relative) => request.shared.join(relative),
+    };
+    if !path.exists() {
+        return Err(Error::InvalidParameter(format!(
+            "quality --tune needs {} for its view {:?} (the shared scenes: --shared DIR)",
+            path.display(),
+            view.name
+        )));
+    }
+    let scene = scene::load(&path)?;
+    let camera = match view.camera {
+        Some((eye, target, fov)) => Camera::look_at(eye, target, fov, scene.radius()),
+        None => scene.default_camera(),
+    };
+    let (width, height) = request.size;
+    let truth_params = TruthParams { width, height, radius: view.radius_m * view.units_per_metre, spp: request.spp };
+    let truth = truth::cached(&scene, &camera, &truth_params)?;
+    let covered = (0..truth.ao.len()).map(|i| truth.covered(i)).collect();
+    let renderer = Renderer::new(gpu, &scene, &AoDesc { width, height, ..*base })?;
+    Ok(Loaded { view: *view, renderer, camera, reference: truth.ao, covered })
+}
+
+impl Loaded {
+    fn compare(&self, params: &AoParams, request: &TuneRequest) -> Result<Comparison> {
+        let p = AoParams { radius: self.view.radius_m, units_per_metre: self.view.units_per_metre, ..params.clone() };
+        let ao = render_ao(&self.renderer, &self.camera, (request.mode, request.backend), &p)?;
+        Ok(metrics::compare(&ao, &self.reference, &self.covered, request.size))
+    }
+}
+
+/// The mean squared error as rendered, over the training views.
+fn objective(views: &[Loaded], params: &AoParams, request: &TuneRequest) -> Result<f64> {
+    let training: Vec<&Loaded> = views.iter().filter(|v| !v.view.held_out).collect();
+    let mut sum = 0.0;
+    for v in &training {
+        sum += 10f64.powf(-v.compare(params, request)?.raw.psnr_db / 10.0);
+    }
+    Ok(sum / training.len().max(1) as f64)
+}
+
+/// Fits `request.estimator`'s free parameters, starting from `start`, and reports every
+/// view before and after.
+pub fn tune(gpu: &Arc<Gpu>, request: &TuneRequest, start: &AoParams, base: &AoDesc) -> Result<TuneReport> {
+    let views = VIEWS.iter().map(|v| load(gpu, v, request, base)).collect::<Result<Vec<_>>>()?;
+    let free = free_parameters(request.estimator);
+    // The search runs in the unit cube, each axis one parameter's range.
+    let to_params = |x: &[f64]| {
+        let mut p = start.clone();
+        for (f, &t) in free.iter().zip(x) {
+            (f.set)(&mut p, f.range.0 + (f.range.1 - f.range.0) * t.clamp(0.0, 1.0) as f32);
+        }
+        p
+    };
+    let origin: Vec<f64> = free.iter().map(|f| f64::from(((f.get)(start) - f.range.0) / (f.range.1 - f.range.0)).clamp(0.0, 1.0)).collect();
+    let mut evaluations = 0;
+    let mut f = |x: &[f64]| -> Result<f64> {
+        evaluations += 1;
+        let params = to_params(x);
+        let value = objective(&views, &params, request)?;
+        let at: Vec<String> = free.iter().map(|f| format!("{} {:.4}", f.name, (f.get)(&params))).collect();
+        log::info!("tune {}: mean squared error {value:.6} at {}", request.estimator.name(), at.join(", "));
+        Ok(value)
+    };
+    let best = nelder_mead(&mut f, &origin, 0.15, request.evaluations)?;
+    let tuned = to_params(&best);
+    let mut results = Vec::new();
+    for v in &views {
+        results.push(ViewResult {
+            name: v.view.name.to_string(),
+            held_out: v.view.held_out,
+            untuned: v.compare(start, request)?,
+            tuned: v.compare(&tuned, request)?,
+        });
+    }
+    Ok(TuneReport {
+        estimator: request.estimator,
+        size: request.size,
+        spp: request.spp,
+        mode: request.mode,
+        backend: request.backend,
+        untuned: start.clone(),
+        tuned,
+        evaluations,
+        views: results,
+    })
+}
+
+/// Nelder-Mead from `start` with a simplex of side `step`, at most `budget` evaluations.
+fn nelder_mead(f: &mut impl FnMut(&[f64]) -> Result<f64>, start: &[f64], step: f64, budget: usize) -> Result<Vec<f64>> {
+    let n = start.len();
+    let mut simplex: Vec<(Vec<f64>, f64)> = Vec::new();
+    simplex.push((start.to_vec(), f(start)?));
+    for i in 0..n {
+        let mut x = start.to_vec();
+        // Step inward where the start sits at the top of its range.
+        x[i] += if x[i] + step <= 1.0 { step } else { -step };
+        let value = f(&x)?;
+        simplex.push((x, value));
+    }
+    let mut used = n + 1;
+    while used < budget {
+        simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let spread = simplex[n].1 - simplex[0].1;
+        if spread.abs() <= 1e-7 * simplex[0].1.abs().max(1e-12) {
+            break;
+        }
+        let centroid: Vec<f64> = (0..n).map(|d| simplex[..n].iter().map(|(x, _)| x[d]).sum::<f64>() / n as f64).collect();
+        let toward = |t: f64| -> Vec<f64> { centroid.iter().zip(&simplex[n].0).map(|(c, w)| c + t * (c - w)).collect() };
+        let reflected = toward(1.0);
+        let fr = f(&reflected)?;
+        used += 1;
+        if fr < simplex[0].1 {
+            let expanded = toward(2.0);
+            let fe = f(&expanded)?;
+            used += 1;
+            simplex[n] = if fe < fr { (expanded, fe) } else { (reflected, fr) };
+        } else if fr < simplex[n - 1].1 {
+            simplex[n] = (reflected, fr);
+        } else {
+            let contracted = toward(if fr < simplex[n].1 { 0.5 } else { -0.5 });
+            let fc = f(&contracted)?;
+            used += 1;
+            if fc < simplex[n].1.min(fr) {
+                simplex[n] = (contracted, fc);
+            } else {
+                // Shrink toward the best.
+                let best = simplex[0].0.clone();
+                for entry in simplex.iter_mut().skip(1) {
+                    let x: Vec<f64> = best.iter().zip(&entry.0).map(|(b, x)| b + 0.5 * (x - b)).collect();
+                    let value = f(&x)?;
+                    used += 1;
+                    *entry = (x, value);
+                }
+            }
+        }
+    }
+    simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
+    Ok(simplex.swap_remove(0).0)
+}
+
+impl TuneReport {
+    pub fn table(&self) -> String {
+        use std::fmt::Write as _;
+        let mut out = String::new();
+        let (w, h) = self.size;
+        let _ = writeln!(
+            out,
+            "{} fitted on {} {} at {w}x{h}, {} rays per pixel, {} evaluations; PSNR raw / fitted, correlation",
+            self.estimator.name(),
+            self.mode.name(),
+            self.backend.name(),
+            self.spp,
+            self.evaluations
+        );
+        let p = |a: &AoParams| match self.estimator {
+            Estimator::Disk => format!("radius x{:.3}, bias {:.3}, power {:.3}", a.radius_multiplier, a.bias, a.power),
+            Estimator::Gtao => format!(
+                "radius x{:.3}, falloff range {:.3}, thin occluder {:.3}, power {:.3}",
+                a.radius_multiplier, a.falloff_range, a.thin_occluder, a.power
+            ),
+        };
+        let _ = writeln!(out, "untuned: {}\ntuned:   {}\n", p(&self.untuned), p(&self.tuned));
+        let _ = writeln!(out, "{:<24} {:<9} | {:>26} | {:>26}", "view", "", "untuned", "tuned");
+        for v in &self.views {
+            let c = |c: &Comparison| format!("{:>6.2} / {:>6.2} dB  r {:.3}", c.raw.psnr_db, c.fitted.psnr_db, c.correlation);
+            let role = if v.held_out { "held out" } else { "training" };
+            let _ = writeln!(out, "{:<24} {:<9} | {} | {}", v.name, role, c(&v.untuned), c(&v.tuned));
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn nelder_mead_finds_a_bowls_bottom() {
+        let mut f = |x: &[f64]| -> crate::error::Result<f64> { Ok((x[0] - 0.3).powi(2) + 2.0 * (x[1] - 0.7).powi(2)) };
+        let best = super::nelder_mead(&mut f, &[0.5, 0.5], 0.15, 400).expect("no error");
+        assert!((best[0] - 0.3).abs() < 1e-3 && (best[1] - 0.7).abs() < 1e-3, "{best:?}");
+    }
+}
