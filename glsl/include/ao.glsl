@@ -86,8 +86,8 @@ float gtao_horizon(vec3 p, vec3 view, vec3 sample_pos, float low) {
     return mix(low, dot(delta, view) / dist, weight);
 }
 
-// Per slice k of GTAO_SLICES: direction k of the first half of the disk's directions,
-// rotated by the jitter, so the jitter table's rotations (within one direction's sector)
+// Per slice k of GTAO_SLICES (visited from g_first_direction on in the random mode):
+// direction k of the first half of the disk's directions, rotated by the jitter, so the jitter table's rotations (within one direction's sector)
 // spread the slices of neighbouring pixels over the half circle. Both sides' horizons are
 // searched in GTAO_STEPS steps, quadratically spaced from one texel to the radius, the
 // first offset by the jitter's step offset; the horizons start at the normal's hemisphere
@@ -96,7 +96,9 @@ float gtao_horizon(vec3 p, vec3 view, vec3 sample_pos, float low) {
 float estimate_gtao(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) {
     vec3 view = orthographic() ? vec3(0.0, 0.0, -1.0) : normalize(-p);
     float visibility = 0.0;
-    for (int k = 0; k < GTAO_SLICES; ++k) {
+    for (int slice = 0; slice < GTAO_SLICES; ++slice) {
+        // The random mode's order: each jitter entry starts at its own slice.
+        int k = SHUFFLED_DIRECTIONS ? (slice + g_first_direction) & (GTAO_SLICES - 1) : slice;
         vec2 dir = rotate_direction(DIRECTIONS[k], jitter.xy);
         // The slice plane holds the view vector and the direction.
         vec3 along = vec3(dir, 0.0) - dot(dir, view.xy) * view;

@@ -158,8 +158,8 @@ fn ao_contribution(c: &PassConstants, p: Vec3, n: Vec3, s: Vec3) -> f32 {
 /// A sample: its view position and the full-resolution pixel it stands for.
 type Sample = (Vec3, (i32, i32));
 
-/// How one pixel samples: its jitter entry, the direction its disk sampling starts at
-/// (0: the sectored order), and the estimator.
+/// How one pixel samples: its jitter entry, the direction (disk) or slice (GTAO) it starts
+/// at (0: the sectored order), and the estimator.
 #[derive(Clone, Copy, Debug)]
 pub struct Sampling {
     pub jitter: Jitter,
@@ -182,7 +182,7 @@ pub fn estimate_ao(
     }
     match sampling.estimator {
         Estimator::Disk => estimate_disk(c, centre, n, (sampling.jitter, sampling.first_direction), radius_px, sample),
-        Estimator::Gtao => estimate_gtao(c, centre, n, sampling.jitter, radius_px, sample),
+        Estimator::Gtao => estimate_gtao(c, centre, n, (sampling.jitter, sampling.first_direction), radius_px, sample),
     }
 }
 
@@ -248,14 +248,16 @@ fn estimate_gtao(
     c: &PassConstants,
     (p, centre): Sample,
     n: Vec3,
-    jitter: Jitter,
+    (jitter, first_slice): (Jitter, usize),
     radius_px: f32,
     sample: impl Fn(Vec2, f32) -> Sample,
 ) -> f32 {
     let view = if c.orthographic() { Vec3::new(0.0, 0.0, -1.0) } else { (-p).normalize() };
     let mut visibility = 0.0;
-    for (k, &d) in DIRECTIONS.iter().take(GTAO_SLICES as usize).enumerate() {
-        let dir = rotate(d, jitter);
+    let slices = GTAO_SLICES as usize;
+    for slice in 0..slices {
+        let k = (slice + first_slice) % slices;
+        let dir = rotate(DIRECTIONS[k], jitter);
         let along = Vec3::new(dir.x, dir.y, 0.0) - dir.dot(Vec2::new(view.x, view.y)) * view;
         let axis = along.cross(view).normalize();
         let projected = n - axis * n.dot(axis);
