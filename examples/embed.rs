@@ -8,6 +8,7 @@
 //! cargo run --release --example embed -- --output e.png [--size 1280x720] [--validate] [--ao-only]
 //! ```
 
+use std::cell::RefCell;
 use std::ffi::{c_void, CStr};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
@@ -15,7 +16,8 @@ use std::sync::{Arc, Mutex};
 use anyhow::{bail, Context as _, Result};
 use ash::vk;
 use deinterleaved_ssao::api::{
-    self, AoContext, AoDesc, AoFrame, AoInputs, AoOutput, DepthDesc, DepthFormat, ImageState, InputImage, Projection, ZConvention,
+    self, AoContext, AoDesc, AoFrame, AoInputs, AoOutput, DepthDesc, DepthFormat, ImageInfo, ImageState, InputImage, Projection,
+    ZConvention,
 };
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme, Allocator, AllocatorCreateDesc};
 use gpu_allocator::MemoryLocation;
@@ -76,7 +78,39 @@ unsafe extern "system" fn on_message(
     vk::FALSE
 }
 
-/// Everything this "engine" owns, destroyed in reverse order of creation.
+/// A Vulkan object the engine made, destroyed when the engine goes.
+enum Object {
+    Image(vk::Image),
+    View(vk::ImageView),
+    Buffer(vk::Buffer),
+    Pipeline(vk::Pipeline),
+    Layout(vk::PipelineLayout),
+    Pool(vk::CommandPool),
+    Fence(vk::Fence),
+}
+
+/// One of our images with its view, and how both were made (what the AO library checks).
+struct AppImage {
+    image: vk::Image,
+    view: vk::ImageView,
+    info: ImageInfo,
+}
+
+impl AppImage {
+    fn input(&self, state: ImageState) -> InputImage {
+        InputImage { image: self.image, view: self.view, state, info: self.info }
+    }
+}
+
+/// A buffer and the index of its memory among the engine's allocations.
+#[derive(Clone, Copy)]
+struct Buffer {
+    raw: vk::Buffer,
+    memory: usize,
+}
+
+/// Everything this "engine" owns: every object it made (destroyed in reverse order of
+/// creation, whichever way the program ends) and then the device and instance.
 struct Engine {
     entry: ash::Entry,
     instance: ash::Instance,
@@ -87,6 +121,8 @@ struct Engine {
     queue: vk::Queue,
     storage_formats: bool,
     allocator: Option<Arc<Mutex<Allocator>>>,
+    objects: RefCell<Vec<Object>>,
+    memory: RefCell<Vec<Allocation>>,
 }
 
 impl Engine {
@@ -132,7 +168,10 @@ impl Engine {
                 let flags = vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE;
                 families.iter().position(|f| f.queue_flags.contains(flags)).map(|i| (p, i as u32))
             })
-            .context("no Vulkan device with a graphics and compute queue")?;
+            .with_context(|| match &args.device {
+                Some(name) => format!("no Vulkan device named like {name:?} has a graphics and compute queue"),
+                None => "no Vulkan device has a graphics and compute queue".into(),
+            })?;
         // SAFETY: as above.
         let supported = unsafe { instance.get_physical_device_features(physical) };
         let storage_formats = supported.shader_storage_image_extended_formats == vk::TRUE;
@@ -170,38 +209,55 @@ impl Engine {
             queue,
             storage_formats,
             allocator: Some(Arc::new(Mutex::new(allocator))),
+            objects: RefCell::default(),
+            memory: RefCell::default(),
         })
+    }
+
+    /// Keeps `object` for destruction with the engine.
+    fn own(&self, object: Object) {
+        self.objects.borrow_mut().push(object);
+    }
+
+    /// Allocates memory for `requirements`, kept (and freed) by the engine.
+    fn allocate(&self, requirements: vk::MemoryRequirements, location: MemoryLocation, linear: bool) -> Result<usize> {
+        let allocation = self.allocator().allocate(&AllocationCreateDesc {
+            name: "embed",
+            requirements,
+            location,
+            linear,
+            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+        })?;
+        let mut memory = self.memory.borrow_mut();
+        memory.push(allocation);
+        Ok(memory.len() - 1)
+    }
+
+    /// The mapped bytes of a host-visible buffer.
+    fn mapped<T>(&self, buffer: Buffer, f: impl FnOnce(&mut [u8]) -> T) -> Result<T> {
+        let mut memory = self.memory.borrow_mut();
+        Ok(f(memory[buffer.memory].mapped_slice_mut().context("a host-visible buffer")?))
     }
 
     fn allocator(&self) -> std::sync::MutexGuard<'_, Allocator> {
         self.allocator.as_ref().expect("the allocator lives until drop").lock().unwrap_or_else(|p| p.into_inner())
     }
 
-    fn buffer(&self, size: u64, usage: vk::BufferUsageFlags, location: MemoryLocation) -> Result<(vk::Buffer, Allocation)> {
+    fn buffer(&self, size: u64, usage: vk::BufferUsageFlags, location: MemoryLocation) -> Result<Buffer> {
         let info = vk::BufferCreateInfo::default().size(size).usage(usage);
         // SAFETY: a valid create info on our device.
-        let buffer = unsafe { self.device.create_buffer(&info, None) }?;
+        let raw = unsafe { self.device.create_buffer(&info, None) }?;
+        self.own(Object::Buffer(raw));
         // SAFETY: the buffer was just created.
-        let requirements = unsafe { self.device.get_buffer_memory_requirements(buffer) };
-        let allocation = self.allocator().allocate(&AllocationCreateDesc {
-            name: "embed buffer",
-            requirements,
-            location,
-            linear: true,
-            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-        })?;
+        let requirements = unsafe { self.device.get_buffer_memory_requirements(raw) };
+        let memory = self.allocate(requirements, location, true)?;
+        let a = &self.memory.borrow()[memory];
         // SAFETY: fresh memory that satisfies the requirements.
-        unsafe { self.device.bind_buffer_memory(buffer, allocation.memory(), allocation.offset()) }?;
-        Ok((buffer, allocation))
+        unsafe { self.device.bind_buffer_memory(raw, a.memory(), a.offset()) }?;
+        Ok(Buffer { raw, memory })
     }
 
-    fn image(
-        &self,
-        format: vk::Format,
-        (w, h): (u32, u32),
-        usage: vk::ImageUsageFlags,
-        aspect: vk::ImageAspectFlags,
-    ) -> Result<(vk::Image, vk::ImageView, Allocation)> {
+    fn image(&self, format: vk::Format, (w, h): (u32, u32), usage: vk::ImageUsageFlags, aspect: vk::ImageAspectFlags) -> Result<AppImage> {
         let info = vk::ImageCreateInfo::default()
             .image_type(vk::ImageType::TYPE_2D)
             .format(format)
@@ -212,32 +268,44 @@ impl Engine {
             .usage(usage);
         // SAFETY: a valid create info on our device.
         let image = unsafe { self.device.create_image(&info, None) }?;
+        self.own(Object::Image(image));
         // SAFETY: the image was just created.
         let requirements = unsafe { self.device.get_image_memory_requirements(image) };
-        let allocation = self.allocator().allocate(&AllocationCreateDesc {
-            name: "embed image",
-            requirements,
-            location: MemoryLocation::GpuOnly,
-            linear: false,
-            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-        })?;
+        let memory = self.allocate(requirements, MemoryLocation::GpuOnly, false)?;
+        let a = &self.memory.borrow()[memory];
         // SAFETY: fresh memory that satisfies the requirements.
-        unsafe { self.device.bind_image_memory(image, allocation.memory(), allocation.offset()) }?;
+        unsafe { self.device.bind_image_memory(image, a.memory(), a.offset()) }?;
         let range =
             vk::ImageSubresourceRange { aspect_mask: aspect, base_mip_level: 0, level_count: 1, base_array_layer: 0, layer_count: 1 };
         let view_info =
             vk::ImageViewCreateInfo::default().image(image).view_type(vk::ImageViewType::TYPE_2D).format(format).subresource_range(range);
         // SAFETY: a view of the image just made.
         let view = unsafe { self.device.create_image_view(&view_info, None) }?;
-        Ok((image, view, allocation))
+        self.own(Object::View(view));
+        Ok(AppImage { image, view, info: ImageInfo::new(&info, &view_info) })
     }
 }
 
 impl Drop for Engine {
     fn drop(&mut self) {
-        // SAFETY: every object made from the device is gone (the caller's order below).
+        // SAFETY: after the wait nothing uses our objects; each is destroyed once, in
+        // reverse order of creation, then its memory, then the device.
         unsafe {
             let _ = self.device.device_wait_idle();
+            for object in self.objects.take().into_iter().rev() {
+                match object {
+                    Object::Image(o) => self.device.destroy_image(o, None),
+                    Object::View(o) => self.device.destroy_image_view(o, None),
+                    Object::Buffer(o) => self.device.destroy_buffer(o, None),
+                    Object::Pipeline(o) => self.device.destroy_pipeline(o, None),
+                    Object::Layout(o) => self.device.destroy_pipeline_layout(o, None),
+                    Object::Pool(o) => self.device.destroy_command_pool(o, None),
+                    Object::Fence(o) => self.device.destroy_fence(o, None),
+                }
+            }
+            for allocation in self.memory.take() {
+                let _ = self.allocator().free(allocation);
+            }
             drop(self.allocator.take());
             self.device.destroy_device(None);
             if let Some((loader, messenger)) = self.debug.take() {
@@ -256,27 +324,8 @@ fn run() -> Result<()> {
     let camera = scene.default_camera();
     let d = &engine.device;
 
-    // Our depth pre-pass: D24S8, standard Z (cleared to 1, LESS passes), far plane at the
-    // camera's far distance.
-    let projection = Projection::Perspective { fov_y: camera.fov_y_deg.to_radians(), near: camera.near, far: camera.far, infinite: false };
-    let view_proj = projection.matrix(w as f32 / h as f32, ZConvention::Standard) * camera.view();
-    let usage = vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::SAMPLED;
-    let (depth, depth_view, depth_memory) = engine.image(DEPTH_FORMAT, (w, h), usage, vk::ImageAspectFlags::DEPTH)?;
-    let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC;
-    let (ao, ao_view, ao_memory) = engine.image(AO_FORMAT, (w, h), usage, vk::ImageAspectFlags::COLOR)?;
-    let positions: Vec<f32> = scene.positions.iter().flat_map(|p| p.to_array()).collect();
-    let (vertices, mut vertex_memory) =
-        engine.buffer((positions.len() * 4) as u64, vk::BufferUsageFlags::VERTEX_BUFFER, MemoryLocation::CpuToGpu)?;
-    let (indices, mut index_memory) =
-        engine.buffer((scene.indices.len() * 4) as u64, vk::BufferUsageFlags::INDEX_BUFFER, MemoryLocation::CpuToGpu)?;
-    vertex_memory.mapped_slice_mut().context("mapped vertices")?[..positions.len() * 4].copy_from_slice(bytemuck::cast_slice(&positions));
-    index_memory.mapped_slice_mut().context("mapped indices")?[..scene.indices.len() * 4]
-        .copy_from_slice(bytemuck::cast_slice(&scene.indices));
-    let readback_size = u64::from(w) * u64::from(h);
-    let (readback, readback_memory) = engine.buffer(readback_size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?;
-    let (pipeline, layout) = depth_pipeline(d)?;
-
-    // The AO context on our device, with our allocator.
+    // The AO context on our device, with our allocator: made first, so that a size it
+    // refuses is refused before we make images of that size ourselves.
     let external = api::ExternalDevice {
         entry: &engine.entry,
         instance: &engine.instance,
@@ -295,15 +344,36 @@ fn run() -> Result<()> {
         output_format: AO_FORMAT,
         ..AoDesc::default()
     };
-    // SAFETY: our handles stay alive until the context is dropped (below, before them);
-    // the device was made with the library's required extensions and features.
+    // SAFETY: our handles stay alive until the context is dropped (it is declared after
+    // the engine, so it goes first); the device was made with the library's required
+    // extensions and features.
     let context = unsafe { AoContext::new(&external, &desc) }?;
     // Our allocator handle in `external` must go before the engine frees the allocator.
     drop(external);
 
+    // Our depth pre-pass: D24S8, standard Z (cleared to 1, LESS passes), far plane at the
+    // camera's far distance.
+    let projection = Projection::Perspective { fov_y: camera.fov_y_deg.to_radians(), near: camera.near, far: camera.far, infinite: false };
+    let view_proj = projection.matrix(w as f32 / h as f32, ZConvention::Standard) * camera.view();
+    let usage = vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::SAMPLED;
+    let depth = engine.image(DEPTH_FORMAT, (w, h), usage, vk::ImageAspectFlags::DEPTH)?;
+    let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC;
+    let ao = engine.image(AO_FORMAT, (w, h), usage, vk::ImageAspectFlags::COLOR)?;
+    let positions: Vec<f32> = scene.positions.iter().flat_map(|p| p.to_array()).collect();
+    let positions: &[u8] = bytemuck::cast_slice(&positions);
+    let indices: &[u8] = bytemuck::cast_slice(&scene.indices);
+    let vertex_buffer = engine.buffer(positions.len() as u64, vk::BufferUsageFlags::VERTEX_BUFFER, MemoryLocation::CpuToGpu)?;
+    let index_buffer = engine.buffer(indices.len() as u64, vk::BufferUsageFlags::INDEX_BUFFER, MemoryLocation::CpuToGpu)?;
+    engine.mapped(vertex_buffer, |m| m[..positions.len()].copy_from_slice(positions))?;
+    engine.mapped(index_buffer, |m| m[..indices.len()].copy_from_slice(indices))?;
+    let readback_size = u64::from(w) * u64::from(h);
+    let readback = engine.buffer(readback_size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?;
+    let (pipeline, layout) = depth_pipeline(&engine)?;
+
     let pool_info = vk::CommandPoolCreateInfo::default().queue_family_index(engine.family);
     // SAFETY: plain object creation on our device.
     let pool = unsafe { d.create_command_pool(&pool_info, None) }?;
+    engine.own(Object::Pool(pool));
     let alloc = vk::CommandBufferAllocateInfo::default().command_pool(pool).level(vk::CommandBufferLevel::PRIMARY).command_buffer_count(1);
     // SAFETY: as above.
     let cmd = unsafe { d.allocate_command_buffers(&alloc) }?[0];
@@ -317,11 +387,11 @@ fn run() -> Result<()> {
             .dst_access_mask(vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE | vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_READ)
             .old_layout(vk::ImageLayout::UNDEFINED)
             .new_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
-            .image(depth)
+            .image(depth.image)
             .subresource_range(depth_range);
         d.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&[to_attachment]));
         let attachment = vk::RenderingAttachmentInfo::default()
-            .image_view(depth_view)
+            .image_view(depth.view)
             .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
             .load_op(vk::AttachmentLoadOp::CLEAR)
             .store_op(vk::AttachmentStoreOp::STORE)
@@ -332,15 +402,16 @@ fn run() -> Result<()> {
         d.cmd_set_scissor(cmd, 0, &[area]);
         d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
         d.cmd_push_constants(cmd, layout, vk::ShaderStageFlags::VERTEX, 0, bytemuck::bytes_of(&view_proj.to_cols_array()));
-        d.cmd_bind_vertex_buffers(cmd, 0, &[vertices], &[0]);
-        d.cmd_bind_index_buffer(cmd, indices, 0, vk::IndexType::UINT32);
+        d.cmd_bind_vertex_buffers(cmd, 0, &[vertex_buffer.raw], &[0]);
+        d.cmd_bind_index_buffer(cmd, index_buffer.raw, 0, vk::IndexType::UINT32);
         d.cmd_draw_indexed(cmd, scene.indices.len() as u32, 1, 0, 0, 0);
         d.cmd_end_rendering(cmd);
     }
 
-    // The AO: from our depth, just written, into our R8 image.
-    let inputs = AoInputs { depth: InputImage { image: depth, view: depth_view, state: ImageState::DepthAttachment }, normals: None };
-    let output = AoOutput::External(InputImage { image: ao, view: ao_view, state: ImageState::Undefined });
+    // The AO: from our depth, just written, into our R8 image. The library checks both
+    // images' descriptions against the context's before it records anything.
+    let inputs = AoInputs { depth: depth.input(ImageState::DepthAttachment), normals: None };
+    let output = AoOutput::External(ao.input(ImageState::Undefined));
     context.record(cmd, &inputs, output, &AoFrame::new(projection))?;
 
     // SAFETY: still recording; the AO is in SHADER_READ_ONLY_OPTIMAL after its writes (the
@@ -354,7 +425,7 @@ fn run() -> Result<()> {
             .dst_access_mask(vk::AccessFlags2::TRANSFER_READ)
             .old_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
             .new_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)
-            .image(ao)
+            .image(ao.image)
             .subresource_range(color_range);
         d.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&[to_copy]));
         let region = vk::BufferImageCopy::default()
@@ -365,25 +436,25 @@ fn run() -> Result<()> {
                 layer_count: 1,
             })
             .image_extent(vk::Extent3D { width: w, height: h, depth: 1 });
-        d.cmd_copy_image_to_buffer(cmd, ao, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, readback, &[region]);
+        d.cmd_copy_image_to_buffer(cmd, ao.image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, readback.raw, &[region]);
         let to_host = vk::BufferMemoryBarrier2::default()
             .src_stage_mask(vk::PipelineStageFlags2::COPY)
             .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
             .dst_stage_mask(vk::PipelineStageFlags2::HOST)
             .dst_access_mask(vk::AccessFlags2::HOST_READ)
-            .buffer(readback)
+            .buffer(readback.raw)
             .size(vk::WHOLE_SIZE);
         d.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().buffer_memory_barriers(&[to_host]));
         d.end_command_buffer(cmd)?;
         let fence = d.create_fence(&vk::FenceCreateInfo::default(), None)?;
+        engine.own(Object::Fence(fence));
         let cmds = [cmd];
         d.queue_submit(engine.queue, &[vk::SubmitInfo::default().command_buffers(&cmds)], fence)?;
         d.wait_for_fences(&[fence], true, u64::MAX)?;
-        d.destroy_fence(fence, None);
     }
 
     // The composite, on the host: AO times a flat colour (or the AO alone).
-    let ao_bytes = readback_memory.mapped_slice().context("mapped readback")?[..readback_size as usize].to_vec();
+    let ao_bytes = engine.mapped(readback, |m| m[..readback_size as usize].to_vec())?;
     let rgba: Vec<u8> = ao_bytes
         .iter()
         .flat_map(|&a| {
@@ -395,24 +466,11 @@ fn run() -> Result<()> {
     png.save(&args.output).with_context(|| format!("cannot write {}", args.output.display()))?;
     println!("wrote {} ({w}x{h}, AO of the default scene from D24S8 standard-Z depth)", args.output.display());
 
-    // Teardown: the context first (it waits for the device), then our own objects.
+    // Teardown: the context first (it waits for the device; a failure there, such as a
+    // lost device, is kept for us to report), then the engine with our own objects.
     drop(context);
-    // SAFETY: the device is idle (the fence above, the context's drop); each object is
-    // destroyed once, before the device.
-    unsafe {
-        d.destroy_command_pool(pool, None);
-        d.destroy_pipeline(pipeline, None);
-        d.destroy_pipeline_layout(layout, None);
-        d.destroy_image_view(depth_view, None);
-        d.destroy_image_view(ao_view, None);
-        d.destroy_image(depth, None);
-        d.destroy_image(ao, None);
-        d.destroy_buffer(vertices, None);
-        d.destroy_buffer(indices, None);
-        d.destroy_buffer(readback, None);
-    }
-    for memory in [depth_memory, ao_memory, vertex_memory, index_memory, readback_memory] {
-        engine.allocator().free(memory)?;
+    if let Some(failure) = deinterleaved_ssao::error::unreported_failure() {
+        bail!("{failure}");
     }
     drop(engine);
     let messages = VALIDATION_MESSAGES.load(Ordering::SeqCst);
@@ -424,12 +482,14 @@ fn run() -> Result<()> {
 
 /// Our depth pipeline: positions only, the library's own `scene.vert` SPIR-V (a
 /// `view_proj * position` vertex shader; any would do), standard Z.
-fn depth_pipeline(d: &ash::Device) -> Result<(vk::Pipeline, vk::PipelineLayout)> {
+fn depth_pipeline(engine: &Engine) -> Result<(vk::Pipeline, vk::PipelineLayout)> {
+    let d = &engine.device;
     let code = deinterleaved_ssao::shaders::scene_vert::SHADER.code;
     let ranges = [vk::PushConstantRange { stage_flags: vk::ShaderStageFlags::VERTEX, offset: 0, size: 64 }];
     // SAFETY: plain object creation; every info points at live locals.
     unsafe {
         let layout = d.create_pipeline_layout(&vk::PipelineLayoutCreateInfo::default().push_constant_ranges(&ranges), None)?;
+        engine.own(Object::Layout(layout));
         let module = d.create_shader_module(&vk::ShaderModuleCreateInfo::default().code(code), None)?;
         let stages = [vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::VERTEX).module(module).name(c"main")];
         let bindings = [vk::VertexInputBindingDescription { binding: 0, stride: 12, input_rate: vk::VertexInputRate::VERTEX }];
@@ -464,8 +524,10 @@ fn depth_pipeline(d: &ash::Device) -> Result<(vk::Pipeline, vk::PipelineLayout)>
             .dynamic_state(&dynamic)
             .layout(layout)
             .push_next(&mut rendering);
-        let pipelines = d.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None).map_err(|(_, e)| e)?;
+        let pipelines = d.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None).map_err(|(_, e)| e);
         d.destroy_shader_module(module, None);
-        Ok((pipelines[0], layout))
+        let pipeline = pipelines?[0];
+        engine.own(Object::Pipeline(pipeline));
+        Ok((pipeline, layout))
     }
 }

@@ -29,6 +29,10 @@ pub enum Error {
     InvalidSize { width: u32, height: u32, reason: String },
     #[error("{0}")]
     InvalidParameter(String),
+    /// An image given to the AO stage does not match what it was made for: which image,
+    /// which property of it, what the stage needs and what it was given.
+    #[error("the {image} image's {field}: {given}; the AO context needs {expected}")]
+    InvalidInput { image: &'static str, field: &'static str, expected: String, given: String },
     #[error("window system: {0}")]
     Window(String),
     /// Shown as `context`; the I/O error is its source (anyhow's `{:#}` prints both).
@@ -70,7 +74,10 @@ pub trait VkContext<T> {
 
 impl<T> VkContext<T> for std::result::Result<T, vk::Result> {
     fn vk(self, call: &'static str) -> Result<T> {
-        let result = match inject::failure() {
+        // Only a call that made nothing (a submit, a wait, a bind) fails by injection: it
+        // happens after the real call, and a creation that fails must leave no object.
+        let injected = if std::mem::size_of::<T>() == 0 { inject::failure() } else { None };
+        let result = match injected {
             Some(injected) => Err(injected),
             None => self,
         };
@@ -104,8 +111,9 @@ pub fn log_teardown(what: &str, e: &Error) {
 
 /// Failures a driver will not produce on demand, made on demand: with
 /// `DSSAO_FAIL_VULKAN_CALL=N:device-lost` (or `N:out-of-memory`) the N-th checked Vulkan call
-/// of the process fails so, once, whatever the driver said; `N:panic` panics there instead
-/// (a stand-in for a bug, to test what the binary does with one).
+/// of the process that creates nothing (a submit, a wait, a bind, a begin or end) fails so,
+/// once, whatever the driver said; `N:panic` panics there instead (a stand-in for a bug, to
+/// test what the binary does with one).
 mod inject {
     use std::sync::atomic::{AtomicU64, Ordering};
     use std::sync::OnceLock;

@@ -1,8 +1,8 @@
 //! The library API as an application uses it: an `AoContext` made from the application's
 //! own device handles, fed depth the application wrote (every format and Z convention,
 //! hardware or linear, perspective and orthographic), writing AO into the application's
-//! own R8 or R16F image; each against the CPU reference, under validation. And its typed
-//! refusals.
+//! own R8 or R16F image; each against the CPU reference, under validation. (Its refusals
+//! are tests/misuse.rs.)
 
 mod common;
 
@@ -11,8 +11,7 @@ use std::sync::Arc;
 use ash::vk;
 use common::*;
 use deinterleaved_ssao::api::{
-    AoContext, AoDesc, AoFrame, AoInputs, AoOutput, DepthDesc, DepthFormat, ExternalDevice, ImageState, InputImage, Mode, Projection,
-    ZConvention,
+    AoContext, AoDesc, AoFrame, AoInputs, AoOutput, DepthDesc, DepthFormat, ImageState, Mode, Projection, ZConvention,
 };
 use deinterleaved_ssao::renderer::Renderer;
 use deinterleaved_ssao::scene::Camera;
@@ -21,21 +20,6 @@ use deinterleaved_ssao::ssao::{AoParams, Backend};
 use deinterleaved_ssao::vk::commands::CommandPool;
 use deinterleaved_ssao::vk::sync::State;
 use deinterleaved_ssao::vk::{readback, upload, Gpu, Image, ImageDesc};
-
-/// The test device's handles, as an application would hand over its own.
-fn external(gpu: &Gpu) -> ExternalDevice<'_> {
-    ExternalDevice {
-        entry: &gpu.entry,
-        instance: &gpu.instance,
-        physical_device: gpu.physical,
-        device: &gpu.device,
-        queue_family_index: gpu.queue_family,
-        queue: gpu.queue,
-        allocator: None,
-        shader_storage_image_extended_formats: gpu.storage_unsupported.is_none(),
-        shader_output_layer: gpu.output_layer,
-    }
-}
 
 /// The default scene's linear view depth at `size` from `projection`'s camera, as this
 /// project's renderer computes it (the "application's" scene, for the uploads below).
@@ -94,9 +78,8 @@ fn run_frame(
     let desc = AoDesc { width: w, height: h, depth, output_format, ..AoDesc::default() };
     // SAFETY: the handles are the test device's, which outlives the context.
     let context = unsafe { AoContext::new(&external(gpu), &desc) }.expect("context");
-    let inputs =
-        AoInputs { depth: InputImage { image: depth_image.raw, view: depth_image.view, state: ImageState::ShaderReadOnly }, normals: None };
-    let output = AoOutput::External(InputImage { image: out.raw, view: out.view, state: ImageState::Undefined });
+    let inputs = AoInputs { depth: input(&depth_image, ImageState::ShaderReadOnly), normals: None };
+    let output = AoOutput::External(input(&out, ImageState::Undefined));
     pool.run_once(|cmd| context.record(cmd, &inputs, output, frame)).expect("record");
     let c = context.constants(frame);
     drop(context);
@@ -209,8 +192,7 @@ fn r16f_and_owned_outputs_hold_the_same_ao() {
         upload::image(gpu, &pool, &image, &bytes, State::ShaderSampled).expect("upload");
         let desc = AoDesc { width: size.0, height: size.1, ..AoDesc::default() };
         let context = AoContext::on_gpu(gpu, &desc).expect("context");
-        let inputs =
-            AoInputs { depth: InputImage { image: image.raw, view: image.view, state: ImageState::ShaderReadOnly }, normals: None };
+        let inputs = AoInputs { depth: input(&image, ImageState::ShaderReadOnly), normals: None };
         pool.run_once(|cmd| context.record(cmd, &inputs, AoOutput::Owned, &frame)).expect("record");
         let (raw, view) = context.output();
         let owned = Image::external(
@@ -226,51 +208,11 @@ fn r16f_and_owned_outputs_hold_the_same_ao() {
     });
 }
 
-/// A description or frame the context cannot run is a typed error, before anything runs.
-#[test]
-fn impossible_descriptions_and_frames_are_refused() {
-    with_gpu(|gpu| {
-        let refused = |desc: AoDesc, needle: &str| match AoContext::on_gpu(gpu, &desc) {
-            Ok(_) => panic!("{desc:?} was accepted"),
-            Err(e) => assert!(e.to_string().contains(needle), "{e} should mention {needle:?}"),
-        };
-        refused(AoDesc { output_format: vk::Format::R8G8B8A8_UNORM, ..AoDesc::default() }, "output format");
-        refused(AoDesc { width: 0, ..AoDesc::default() }, "at least 1");
-        refused(AoDesc { samples: 3, ..AoDesc::default() }, "sample count");
-        let l = &gpu.properties.limits;
-        if !l.sampled_image_depth_sample_counts.contains(vk::SampleCountFlags::TYPE_2) {
-            refused(AoDesc { samples: 2, ..AoDesc::default() }, "2x MSAA");
-        }
-        let context = AoContext::on_gpu(gpu, &AoDesc { width: 16, height: 8, ..AoDesc::default() }).expect("context");
-        let pool = CommandPool::new(gpu).expect("pool");
-        let image = vk::Image::null();
-        let inputs =
-            AoInputs { depth: InputImage { image, view: vk::ImageView::null(), state: ImageState::ShaderReadOnly }, normals: None };
-        let bad_projection = AoFrame::new(Projection::Perspective { fov_y: 0.8, near: 0.0, far: 10.0, infinite: true });
-        let given_normals = AoInputs { normals: Some(inputs.depth), ..inputs };
-        let frame = AoFrame::new(Projection::Orthographic { half_height: 2.0, near: 0.1, far: 10.0 });
-        pool.run_once(|cmd| {
-            let e = context.record(cmd, &inputs, AoOutput::Owned, &bad_projection).expect_err("a near plane of 0");
-            assert!(e.to_string().contains("near"), "{e}");
-            let e = context.record(cmd, &given_normals, AoOutput::Owned, &frame).expect_err("normals not described");
-            assert!(e.to_string().contains("normals"), "{e}");
-            let bad_radius = AoFrame { params: AoParams { radius: -1.0, ..AoParams::default() }, ..frame.clone() };
-            let e = context.record(cmd, &inputs, AoOutput::Owned, &bad_radius).expect_err("a negative radius");
-            assert!(e.to_string().contains("radius"), "{e}");
-            Ok(())
-        })
-        .expect("an empty submission");
-    });
-}
-
 /// The `embed` example (its own instance, device and allocator; D24S8 standard-Z depth
 /// with a far plane) writes the same AO as the binary rendering that depth itself.
 #[test]
 fn the_embed_example_matches_the_binary() {
-    // Examples are built next to the test binaries' `deps` folder by `cargo test`.
-    let deps = std::env::current_exe().expect("test path").parent().expect("deps").to_path_buf();
-    let example = deps.parent().expect("profile dir").join("examples").join(format!("embed{}", std::env::consts::EXE_SUFFIX));
-    assert!(example.exists(), "{} missing: `cargo test` builds the examples", example.display());
+    let example = example("embed");
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
     let (embedded, rendered) = (dir.join("embed.png"), dir.join("embed-binary.png"));
     let device = test_device();

@@ -180,14 +180,15 @@ fn quality_and_truth_write_their_files_under_validation() {
     assert_clear_error(&["truth", "--spp", "0"], &env, "spp");
 }
 
-/// A failure at any checked Vulkan call of a render (made there by DSSAO_FAIL_VULKAN_CALL)
-/// ends the run with one line and a non-zero exit: no panic, no hang, no second message.
+/// A failure at any checked Vulkan call of a render that creates nothing (a submit, a
+/// wait, a bind; made there by DSSAO_FAIL_VULKAN_CALL) ends the run with one line and a
+/// non-zero exit: no panic, no hang, no second message.
 #[test]
 fn a_lost_or_full_gpu_at_any_call_is_one_clear_error() {
     let png = tmp("lost.png");
     let render = |plan: &str| run(&["render", "--size", "64x36", "--output", &png], &[("DSSAO_FAIL_VULKAN_CALL", plan)]);
     let mut failed = 0;
-    for n in (1..400).step_by(7).chain(330..360) {
+    for n in 1..=64 {
         for (kind, needle) in [("device-lost", "the GPU was lost"), ("out-of-memory", "ran out of memory")] {
             let out = render(&format!("{n}:{kind}"));
             let stderr = String::from_utf8_lossy(&out.stderr);
@@ -201,7 +202,7 @@ fn a_lost_or_full_gpu_at_any_call_is_one_clear_error() {
             assert!(stderr.starts_with("error: ") && stderr.contains(needle), "call {n} {kind}: {stderr:?}");
         }
     }
-    assert!(failed > 80, "only {failed} injected failures hit a call");
+    assert!(failed > 90, "only {failed} injected failures hit a call");
     let out = render("40:panic");
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success(), "an injected panic must fail the run");

@@ -191,6 +191,21 @@ impl ShaderVariant {
     }
 }
 
+/// The formats given normals may have: four channels (the fourth unused), UNORM or float,
+/// read through a float sampler as `n * 0.5 + 0.5`.
+pub const NORMALS_FORMATS: [vk::Format; 10] = [
+    vk::Format::R8G8B8A8_UNORM,
+    vk::Format::B8G8R8A8_UNORM,
+    vk::Format::A8B8G8R8_UNORM_PACK32,
+    vk::Format::A2B10G10R10_UNORM_PACK32,
+    vk::Format::A2R10G10B10_UNORM_PACK32,
+    vk::Format::R4G4B4A4_UNORM_PACK16,
+    vk::Format::R16G16B16A16_UNORM,
+    vk::Format::R16G16B16A16_SFLOAT,
+    vk::Format::R32G32B32A32_SFLOAT,
+    vk::Format::R64G64B64A64_SFLOAT,
+];
+
 /// What an AO stage is made for. Everything here is fixed for the stage's life but the
 /// size (`resize`).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -207,6 +222,9 @@ pub struct AoDesc {
     /// Whether each frame gives view-space normals (`Gbuffer`), or they are reconstructed
     /// from the depth.
     pub normals: Normals,
+    /// The format of given normals (`Normals::Gbuffer`): one of [`NORMALS_FORMATS`] that the
+    /// device samples. The project's own renderer writes `R8G8B8A8_UNORM`.
+    pub normals_format: vk::Format,
     /// The format the last pass writes (and the stage's own output image has).
     pub output_format: vk::Format,
     /// The workgroup shape of the compute backends' passes.
@@ -224,6 +242,7 @@ impl Default for AoDesc {
             samples: 1,
             depth: DepthDesc::default(),
             normals: Normals::Depth,
+            normals_format: vk::Format::R8G8B8A8_UNORM,
             output_format: vk::Format::R8_UNORM,
             workgroup: DEFAULT_WORKGROUP,
             variant: ShaderVariant::DEFAULT,

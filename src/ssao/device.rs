@@ -3,7 +3,7 @@
 
 use ash::vk;
 
-use super::config::{Normals, SAMPLE_COUNTS};
+use super::config::{Normals, NORMALS_FORMATS, SAMPLE_COUNTS};
 use super::interleave::MAX_ATTACHMENTS;
 use super::targets::{AO_Z_FORMAT, JITTER_FORMAT, LAYER_AO_FORMAT, LAYER_Z_FORMAT, NORMAL_FORMAT, OUTPUT_FORMAT, VIEW_Z_FORMAT};
 use crate::error::{Error, Result};
@@ -68,6 +68,29 @@ fn sample_counts(counts: vk::SampleCountFlags) -> String {
     let offered: Vec<String> =
         SAMPLE_COUNTS.iter().filter(|&&n| counts.contains(vk::SampleCountFlags::from_raw(n))).map(u32::to_string).collect();
     offered.join(", ")
+}
+
+/// Refuses given normals the stage cannot read: a format not among [`NORMALS_FORMATS`],
+/// or one the device cannot sample.
+pub fn check_normals(gpu: &Gpu, normals: Normals, format: vk::Format) -> Result<()> {
+    if normals == Normals::Depth {
+        return Ok(());
+    }
+    if !NORMALS_FORMATS.contains(&format) {
+        return Err(Error::InvalidInput {
+            image: "normals",
+            field: "format",
+            expected: "a four-channel UNORM or float format (api::NORMALS_FORMATS)".into(),
+            given: format!("{format:?}"),
+        });
+    }
+    check_format(gpu, format, vk::FormatFeatureFlags::SAMPLED_IMAGE, "sampled (the normals)")
+}
+
+/// Refuses an output format the stage cannot draw its last pass to and sample (its own
+/// output image is both).
+pub fn check_output(gpu: &Gpu, format: vk::Format) -> Result<()> {
+    check_format(gpu, format, COLOR_SAMPLED, "rendered as colour and sampled (the output)")
 }
 
 /// Refuses a depth the AO stage cannot sample on this device.

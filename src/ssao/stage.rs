@@ -30,7 +30,7 @@ use crate::vk::memory::Sampler;
 use crate::vk::pass::Units;
 use crate::vk::record::Recorder;
 use crate::vk::shader::{Output, Read};
-use crate::vk::sync::State;
+use crate::vk::sync::{State, Tracked as _};
 use crate::vk::{readback, upload, Gpu, Image, ImageDesc};
 
 /// What a frame of the AO stage reads: the depth (`samples` samples, in `depth`'s format)
@@ -182,7 +182,7 @@ impl AoStage {
     }
 
     /// Refuses what `desc` asks and the device cannot run: a workgroup shape (where it runs
-    /// compute passes), a sample count, a depth format.
+    /// compute passes), a sample count, the normals', output's and depth's formats.
     pub fn check_device(gpu: &Gpu, desc: &AoDesc) -> Result<()> {
         if gpu.storage_unsupported.is_none() {
             device::check_workgroup(gpu, desc.workgroup)?;
@@ -192,6 +192,8 @@ impl AoStage {
             }
         }
         device::check_samples(gpu, desc.samples, desc.normals)?;
+        device::check_normals(gpu, desc.normals, desc.normals_format)?;
+        device::check_output(gpu, desc.output_format)?;
         device::check_depth(gpu, desc.depth)
     }
 
@@ -273,6 +275,14 @@ impl AoStage {
         self.check_backend(frame.backend)?;
         frame.params.validate()?;
         frame.projection.validate().map_err(|why| Error::InvalidParameter(format!("the projection: {why}")))
+    }
+
+    /// Every target in [`State::Unknown`]: the next frame's first barriers then wait for
+    /// every command before them on the queue, whichever frame those came from.
+    pub fn forget_states(&self) {
+        for image in self.targets.iter() {
+            image.states().reset(State::Unknown);
+        }
     }
 
     /// New targets for another size. The caller makes sure no recorded frame that uses the

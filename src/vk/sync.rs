@@ -24,6 +24,9 @@ pub enum State {
     HostRead,
     /// Any later read by any stage: what a one-time upload hands over.
     AnyRead,
+    /// Anything any earlier command on the queue did, its contents not needed: where an
+    /// image starts a frame whose command buffer may run after any other's.
+    Unknown,
 }
 
 impl State {
@@ -66,6 +69,13 @@ impl SubresourceStates {
 
     pub fn get(&self, level: u32, layer: u32) -> State {
         self.states[(level * self.layers + layer) as usize].get()
+    }
+
+    /// Every subresource now in `state`, whatever it was.
+    pub fn reset(&self, state: State) {
+        for s in &self.states {
+            s.set(state);
+        }
     }
 
     fn set(&self, level: u32, layer: u32, state: State) {
@@ -111,6 +121,7 @@ fn usage(state: State) -> Usage {
         State::Present => (S::COLOR_ATTACHMENT_OUTPUT, A::NONE, L::PRESENT_SRC_KHR),
         State::HostRead => (S::HOST, A::HOST_READ, L::UNDEFINED),
         State::AnyRead => (S::ALL_COMMANDS, A::MEMORY_READ, L::UNDEFINED),
+        State::Unknown => (S::ALL_COMMANDS, A::MEMORY_READ | A::MEMORY_WRITE, L::UNDEFINED),
     };
     Usage { stage, access, layout }
 }

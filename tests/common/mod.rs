@@ -5,6 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use deinterleaved_ssao::api::{ExternalDevice, ImageInfo, ImageState, InputImage};
 use deinterleaved_ssao::renderer::{Frame, Renderer};
 use deinterleaved_ssao::scene::{self, Camera, Scene};
 use deinterleaved_ssao::ssao::reference::Grid;
@@ -130,4 +131,32 @@ pub fn save_error_image(got: &Grid<[u8; 4]>, want: &Grid<f32>, path: &Path) {
     if let Some(img) = image::GrayImage::from_raw(got.width, got.height, pixels) {
         let _ = img.save(path);
     }
+}
+
+/// An image this crate made, handed to the API as an application's, last left in `state`.
+pub fn input(image: &Image, state: ImageState) -> InputImage {
+    InputImage { image: image.raw, view: image.view, state, info: ImageInfo::of(image) }
+}
+
+/// The test device's handles, as an application would hand over its own.
+pub fn external(gpu: &Gpu) -> ExternalDevice<'_> {
+    ExternalDevice {
+        entry: &gpu.entry,
+        instance: &gpu.instance,
+        physical_device: gpu.physical,
+        device: &gpu.device,
+        queue_family_index: gpu.queue_family,
+        queue: gpu.queue,
+        allocator: None,
+        shader_storage_image_extended_formats: gpu.storage_unsupported.is_none(),
+        shader_output_layer: gpu.output_layer,
+    }
+}
+
+/// The path of example `name`, which `cargo test` builds beside the test binaries' `deps`.
+pub fn example(name: &str) -> PathBuf {
+    let deps = std::env::current_exe().expect("test path").parent().expect("deps").to_path_buf();
+    let example = deps.parent().expect("profile dir").join("examples").join(format!("{name}{}", std::env::consts::EXE_SUFFIX));
+    assert!(example.exists(), "{} missing: `cargo test` builds the examples", example.display());
+    example
 }
