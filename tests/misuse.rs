@@ -176,17 +176,27 @@ fn d24_desc() -> AoDesc {
     AoDesc { width: W, height: H, depth: DepthDesc { format: DepthFormat::D24UnormS8Uint, z: ZConvention::Standard }, ..AoDesc::default() }
 }
 
+/// `result` must be an error that `expected` accepts, and the validation layer must have
+/// said nothing so far.
+#[track_caller]
+fn refused_as(gpu: &Gpu, case: &str, result: Result<(), Error>, expected: impl Fn(&Error) -> bool) {
+    match &result {
+        Err(e) if expected(e) => println!("{case}: {e}"),
+        other => panic!("{case}: not the refusal expected: {other:?}"),
+    }
+    assert_eq!(gpu.messages().count(), 0, "{case}: the validation layer spoke (see the log)");
+}
+
 /// `result` must be the `InvalidInput` error of `image`'s `field`, given `given`, and the
 /// validation layer must have said nothing so far.
 #[track_caller]
 fn refused(gpu: &Gpu, case: &str, result: Result<(), Error>, (image, field, given): Expected) {
-    match &result {
-        Err(Error::InvalidInput { image: i, field: f, given: g, .. }) if *i == image && *f == field && g == given => {
-            println!("{case}: {}", result.as_ref().expect_err("an error"));
-        }
-        other => panic!("{case}: expected the {image} image's {field} ({given}) refused, got {other:?}"),
-    }
-    assert_eq!(gpu.messages().count(), 0, "{case}: the validation layer spoke (see the log)");
+    refused_as(
+        gpu,
+        case,
+        result,
+        |e| matches!(e, Error::InvalidInput { image: i, field: f, given: g, .. } if *i == image && *f == field && g == given),
+    );
 }
 
 /// Each wrong depth, given to a D24S8 context (and to a linear-depth and a 4x MSAA one),
@@ -466,13 +476,8 @@ fn outputs_that_do_not_match_the_description_are_refused() {
 fn descriptions_the_device_cannot_run_are_refused() {
     with_gpu(|gpu| {
         let l = gpu.properties.limits;
-        let check = |case: &str, desc: AoDesc, ok: &dyn Fn(&Error) -> bool| match AoContext::on_gpu(gpu, &desc) {
-            Ok(_) => panic!("{case}: {desc:?} was accepted"),
-            Err(e) => {
-                assert!(ok(&e), "{case}: {e:?}");
-                println!("{case}: {e}");
-                assert_eq!(gpu.messages().count(), 0, "{case}: the validation layer spoke");
-            }
+        let check = |case: &str, desc: AoDesc, ok: &dyn Fn(&Error) -> bool| {
+            refused_as(gpu, case, AoContext::on_gpu(gpu, &desc).map(drop), ok);
         };
         check("zero width", AoDesc { width: 0, ..d24_desc() }, &|e| matches!(e, Error::InvalidSize { width: 0, .. }));
         let max = l.max_image_dimension2_d;
@@ -538,20 +543,10 @@ fn frames_the_context_cannot_run_are_refused() {
         // SAFETY: the test device's handles, which outlive the context.
         let context = unsafe { AoContext::new(&bare, &d24_desc()) }.expect("context");
         let unsupported = |case: &str, r: Result<(), Error>, needle: &str| {
-            match &r {
-                Err(Error::DeviceUnsupported { missing, .. }) if missing.contains(needle) => {
-                    println!("{case}: {}", r.as_ref().expect_err("an error"))
-                }
-                other => panic!("{case}: expected the device refused for {needle:?}, got {other:?}"),
-            }
-            assert_eq!(gpu.messages().count(), 0, "{case}: the validation layer spoke");
+            refused_as(gpu, case, r, |e| matches!(e, Error::DeviceUnsupported { missing, .. } if missing.contains(needle)));
         };
         let invalid = |case: &str, r: Result<(), Error>, needle: &str| {
-            match &r {
-                Err(Error::InvalidParameter(m)) if m.contains(needle) => println!("{case}: {m}"),
-                other => panic!("{case}: expected {needle:?} refused, got {other:?}"),
-            }
-            assert_eq!(gpu.messages().count(), 0, "{case}: the validation layer spoke");
+            refused_as(gpu, case, r, |e| matches!(e, Error::InvalidParameter(m) if m.contains(needle)));
         };
         pool.run_once(|cmd| {
             let with = |f: AoFrame| context.record(cmd, &inputs, AoOutput::Owned, &f);

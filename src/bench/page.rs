@@ -231,22 +231,8 @@ fn plot(title: &str, lines: &[(String, Vec<(f32, f64)>)]) -> Result<String> {
             .map_err(|e| fail(e.to_string()))?;
         chart.configure_mesh().x_desc("AO radius (m)").y_desc("AO stage speed-up").draw().map_err(|e| fail(e.to_string()))?;
         chart.draw_series(LineSeries::new([(lo, 1.0), (hi, 1.0)], BLACK.mix(0.3))).map_err(|e| fail(e.to_string()))?;
-        for (i, (mode, points)) in lines.iter().enumerate() {
-            let style = Palette99::pick(i).stroke_width(2);
-            chart
-                .draw_series(LineSeries::new(points.clone(), style))
-                .map_err(|e| fail(e.to_string()))?
-                .label(mode.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
-            chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, style.filled()))).map_err(|e| fail(e.to_string()))?;
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(|e| fail(e.to_string()))?;
+        let styled = lines.iter().enumerate().map(|(i, (mode, points))| (mode.clone(), points.clone(), Palette99::pick(i).stroke_width(2)));
+        super::plot::draw_lines(&mut chart, styled).map_err(fail)?;
         root.present().map_err(|e| fail(e.to_string()))?;
     }
     Ok(svg)

@@ -5,6 +5,7 @@
 
 use std::path::Path;
 
+use plotters::coord::types::{RangedCoordf32, RangedCoordf64};
 use plotters::prelude::*;
 
 use super::report::Report;
@@ -47,29 +48,40 @@ pub fn write_svg(report: &Report, path: &Path) -> Result<()> {
             .build_cartesian_2d(0f32..max_radius * 1.05, 0f64..max_ms)
             .map_err(|e| fail(e.to_string()))?;
         chart.configure_mesh().x_desc("AO radius (m)").y_desc("AO pipeline, median (ms)").draw().map_err(|e| fail(e.to_string()))?;
-        for (mi, &mode) in modes.iter().enumerate() {
+        let lines = modes.iter().enumerate().filter_map(|(mi, &mode)| {
             let mut points: Vec<(f32, f64)> =
                 here.iter().filter(|x| x.mode == mode).map(|x| (x.setup.radius_m, x.ao_pipeline.median_ms)).collect();
             if points.is_empty() {
-                continue;
+                return None;
             }
             points.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let color = Palette99::pick(mi);
-            let style = if mode == report.baseline { color.stroke_width(3) } else { color.stroke_width(2) };
-            chart
-                .draw_series(LineSeries::new(points.clone(), style))
-                .map_err(|e| fail(e.to_string()))?
-                .label(mode.name())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
-            chart.draw_series(points.into_iter().map(|p| Circle::new(p, 3, color.filled()))).map_err(|e| fail(e.to_string()))?;
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(|e| fail(e.to_string()))?;
+            let width = if mode == report.baseline { 3 } else { 2 };
+            Some((mode.name().to_string(), points, Palette99::pick(mi).stroke_width(width)))
+        });
+        draw_lines(&mut chart, lines).map_err(fail)?;
     }
     root.present().map_err(|e| fail(e.to_string()))
+}
+
+/// Draws each (label, points, style) as a line with its points marked, and the legend of
+/// them all.
+pub fn draw_lines<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf32, RangedCoordf64>>,
+    lines: impl IntoIterator<Item = (String, Vec<(f32, f64)>, ShapeStyle)>,
+) -> std::result::Result<(), String> {
+    for (label, points, style) in lines {
+        chart
+            .draw_series(LineSeries::new(points.clone(), style))
+            .map_err(|e| e.to_string())?
+            .label(label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+        chart.draw_series(points.into_iter().map(|p| Circle::new(p, 3, style.filled()))).map_err(|e| e.to_string())?;
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperLeft)
+        .draw()
+        .map_err(|e| e.to_string())
 }
