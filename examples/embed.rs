@@ -119,7 +119,9 @@ struct Engine {
     device: ash::Device,
     family: u32,
     queue: vk::Queue,
-    storage_formats: bool,
+    /// What the device was created with, for the AO library.
+    enabled: api::EnabledFeatures,
+    /// Our own allocator, for our own images (the library allocates its own).
     allocator: Option<Arc<Mutex<Allocator>>>,
     objects: RefCell<Vec<Object>>,
     memory: RefCell<Vec<Allocation>>,
@@ -187,6 +189,8 @@ impl Engine {
             .enabled_features(&features)
             .push_next(&mut f12)
             .push_next(&mut f13);
+        // SAFETY: the info and what it points at are alive and well formed.
+        let enabled = unsafe { api::EnabledFeatures::of(&info) };
         // SAFETY: a physical device of this instance; the info points at live locals.
         let device = unsafe { instance.create_device(physical, &info, None) }.context("vkCreateDevice")?;
         // SAFETY: the queue was requested above.
@@ -207,7 +211,7 @@ impl Engine {
             device,
             family,
             queue,
-            storage_formats,
+            enabled,
             allocator: Some(Arc::new(Mutex::new(allocator))),
             objects: RefCell::default(),
             memory: RefCell::default(),
@@ -324,8 +328,9 @@ fn run() -> Result<()> {
     let camera = scene.default_camera();
     let d = &engine.device;
 
-    // The AO context on our device, with our allocator: made first, so that a size it
-    // refuses is refused before we make images of that size ourselves.
+    // The AO context on our device (it allocates its own memory, beside our allocator's):
+    // made first, so that a size it refuses is refused before we make images of that size
+    // ourselves.
     let external = api::ExternalDevice {
         entry: &engine.entry,
         instance: &engine.instance,
@@ -333,9 +338,8 @@ fn run() -> Result<()> {
         device: &engine.device,
         queue_family_index: engine.family,
         queue: engine.queue,
-        allocator: engine.allocator.clone(),
-        shader_storage_image_extended_formats: engine.storage_formats,
-        shader_output_layer: false,
+        api_version: vk::API_VERSION_1_3,
+        enabled: engine.enabled,
     };
     let desc = AoDesc {
         width: w,
@@ -348,13 +352,11 @@ fn run() -> Result<()> {
     // the engine, so it goes first); the device was made with the library's required
     // extensions and features.
     let context = unsafe { AoContext::new(&external, &desc) }?;
-    // Our allocator handle in `external` must go before the engine frees the allocator.
-    drop(external);
 
     // Our depth pre-pass: D24S8, standard Z (cleared to 1, LESS passes), far plane at the
     // camera's far distance.
     let projection = Projection::Perspective { fov_y: camera.fov_y_deg.to_radians(), near: camera.near, far: camera.far, infinite: false };
-    let view_proj = projection.matrix(w as f32 / h as f32, ZConvention::Standard) * camera.view();
+    let view_proj = glam::Mat4::from_cols_array_2d(&projection.columns(w as f32 / h as f32, ZConvention::Standard)) * camera.view();
     let usage = vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::SAMPLED;
     let depth = engine.image(DEPTH_FORMAT, (w, h), usage, vk::ImageAspectFlags::DEPTH)?;
     let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC;
@@ -412,7 +414,10 @@ fn run() -> Result<()> {
     // images' descriptions against the context's before it records anything.
     let inputs = AoInputs { depth: depth.input(ImageState::DepthAttachment), normals: None };
     let output = AoOutput::External(ao.input(ImageState::Undefined));
-    context.record(cmd, &inputs, output, &AoFrame::new(projection))?;
+    // SAFETY: `cmd` is recording outside any rendering, from a pool of our queue family;
+    // the images are ours, described by the create infos we made them with, and alive
+    // until the submission below is waited for, before the context drops.
+    unsafe { context.record(cmd, &inputs, output, &AoFrame::new(projection)) }?;
 
     // SAFETY: still recording; the AO is in SHADER_READ_ONLY_OPTIMAL after its writes (the
     // library's contract), copied out after a barrier from there.

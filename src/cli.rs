@@ -10,6 +10,7 @@ use crate::projection::{DepthDesc, DepthFormat, ZConvention};
 use crate::renderer::Frame;
 use crate::scene::{self, Camera, Scene};
 use crate::ssao::config::{ShaderVariant, SAMPLE_COUNTS};
+use crate::ssao::params::{Kind, Parameter, Value, PARAMETERS};
 use crate::ssao::{AoDesc, AoParams, Backend, Estimator, Mode, MsaaAo, Normals, Show};
 
 /// Parses `WxH`, rejecting zero.
@@ -74,7 +75,7 @@ impl SceneArgs {
         let mut camera = scene.default_camera();
         if let Some(fov) = self.fov {
             if !(1.0..=170.0).contains(&fov) {
-                return Err(Error::InvalidParameter(format!("--fov {fov} is out of range: allowed 1 to 170 degrees")));
+                return Err(Error::Usage(format!("--fov {fov} is out of range: allowed 1 to 170 degrees")));
             }
             camera.fov_y_deg = fov;
         }
@@ -82,11 +83,11 @@ impl SceneArgs {
             let eye = self.eye.unwrap_or(camera.eye);
             let target = self.target.unwrap_or(eye + camera.forward);
             if (target - eye).length_squared() == 0.0 {
-                return Err(Error::InvalidParameter("--eye and --target are the same point".into()));
+                return Err(Error::Usage("--eye and --target are the same point".into()));
             }
             camera = Camera::look_at(eye, target, camera.fov_y_deg, scene.radius());
             if let Err(why) = camera.sees(scene.min, scene.max) {
-                return Err(Error::InvalidParameter(format!("--eye {} --target {}: {why}", fmt_vec3(eye), fmt_vec3(target))));
+                return Err(Error::Usage(format!("--eye {} --target {}: {why}", fmt_vec3(eye), fmt_vec3(target))));
             }
         } else if let Err(why) = camera.sees(scene.min, scene.max) {
             log::warn!("{}: the scene's camera sees nothing ({why}); the view is framed from the bounds instead", scene.path.display());
@@ -94,7 +95,7 @@ impl SceneArgs {
         }
         if let Some(ymag) = self.ortho {
             if !(ymag.is_finite() && ymag > 0.0 && ymag <= camera.far) {
-                return Err(Error::InvalidParameter(format!(
+                return Err(Error::Usage(format!(
                     "--ortho {ymag}: the half height must be a positive number of scene units, at most the far plane's {}",
                     camera.far
                 )));
@@ -105,64 +106,22 @@ impl SceneArgs {
     }
 }
 
-/// The technique's parameters; each left out takes the estimator's preset (disk: the
-/// original sample's).
-#[derive(Args, Clone, Debug)]
+/// The technique's parameters as flags, one per row of the parameter table
+/// (`ssao::params::PARAMETERS`): a number or count as `--flag VALUE`, a switch as `--flag`
+/// and `--no-flag`. Each left out takes the estimator's preset.
+#[derive(Clone, Debug, Default)]
 pub struct AoArgs {
-    /// AO radius in metres (0.01 to 100).
-    #[arg(long, default_value_t = 2.0)]
-    pub radius: f32,
-    /// Scene units per metre: 100 for a scene modelled in centimetres (1e-4 to 1e4).
-    #[arg(long, default_value_t = 1.0)]
-    pub units_per_metre: f32,
-    /// The estimator's radius is the AO radius times this (0.1 to 10; preset: disk 1, gtao
-    /// tuned).
-    #[arg(long)]
-    pub radius_multiplier: Option<f32>,
-    /// Disk: angle bias (0 to 0.5; preset 0.2).
-    #[arg(long)]
-    pub bias: Option<f32>,
-    /// GTAO: the share of the radius over which samples fade out (0.01 to 1; preset tuned).
-    #[arg(long)]
-    pub falloff_range: Option<f32>,
-    /// GTAO: thin-occluder compensation, how much sooner samples behind the centre fade
-    /// (0 to 1; preset tuned).
-    #[arg(long)]
-    pub thin_occluder: Option<f32>,
-    /// Power exponent applied last (0 to 4; preset: disk 2, gtao tuned).
-    #[arg(long)]
-    pub power: Option<f32>,
-    /// Cross-bilateral blur (on by default).
-    #[arg(long, overrides_with = "no_blur")]
-    pub blur: bool,
-    /// No blur.
-    #[arg(long)]
-    pub no_blur: bool,
-    /// Blur sharpness (0 to 16).
-    #[arg(long, default_value_t = 8.0)]
-    pub sharpness: f32,
-    /// The same jitter (1, 0, 1) for every pixel.
-    #[arg(long)]
-    pub no_randomize: bool,
+    given: Vec<(&'static Parameter, Value)>,
 }
 
 impl AoArgs {
     /// `estimator`'s preset with what the arguments give.
     pub fn params(&self, estimator: Estimator) -> AoParams {
-        let preset = AoParams::preset(estimator);
-        AoParams {
-            estimator,
-            radius: self.radius,
-            units_per_metre: self.units_per_metre,
-            radius_multiplier: self.radius_multiplier.unwrap_or(preset.radius_multiplier),
-            bias: self.bias.unwrap_or(preset.bias),
-            falloff_range: self.falloff_range.unwrap_or(preset.falloff_range),
-            thin_occluder: self.thin_occluder.unwrap_or(preset.thin_occluder),
-            power: self.power.unwrap_or(preset.power),
-            blur: !self.no_blur,
-            sharpness: self.sharpness,
-            randomize: !self.no_randomize,
+        let mut p = AoParams::preset(estimator);
+        for (parameter, value) in &self.given {
+            (parameter.set)(&mut p, *value);
         }
+        p
     }
 
     /// The parameters of every estimator in `estimators`, refused (with the allowed range)
@@ -175,6 +134,97 @@ impl AoArgs {
                 p.validate().map(|_| p)
             })
             .collect()
+    }
+}
+
+/// A parameter's help: its doc's first sentence, its range and its presets.
+fn parameter_help(p: &Parameter) -> String {
+    let presets: Vec<String> = Estimator::ALL.iter().map(|&e| (p.get)(&AoParams::preset(e)).to_string()).collect();
+    let preset = if presets.iter().all(|v| *v == presets[0]) {
+        format!("preset {}", presets[0])
+    } else {
+        let each: Vec<String> = Estimator::ALL.iter().zip(&presets).map(|(e, v)| format!("{e} {v}")).collect();
+        format!("preset: {}", each.join(", "))
+    };
+    let range = match p.kind {
+        Kind::Number { range: (lo, hi), .. } => format!("{lo} to {hi}; "),
+        Kind::Count { range: (lo, hi), .. } => format!("{lo} to {hi}; "),
+        Kind::Switch => String::new(),
+    };
+    format!("{} ({range}{preset})", p.about())
+}
+
+impl clap::Args for AoArgs {
+    fn augment_args(cmd: clap::Command) -> clap::Command {
+        use clap::{Arg, ArgAction};
+        PARAMETERS.iter().fold(cmd, |cmd, p| {
+            let arg = Arg::new(p.field).long(p.flag).help(parameter_help(p));
+            match p.kind {
+                Kind::Number { .. } => cmd.arg(arg.value_name("X").allow_negative_numbers(true).value_parser(clap::value_parser!(f32))),
+                Kind::Count { .. } => cmd.arg(arg.value_name("N").value_parser(clap::value_parser!(u32))),
+                Kind::Switch => cmd.arg(arg.action(ArgAction::SetTrue).overrides_with(p.negated)).arg(
+                    Arg::new(p.negated)
+                        .long(p.negated)
+                        .action(ArgAction::SetTrue)
+                        .overrides_with(p.field)
+                        .help(format!("No {}", p.flag.replace('-', " "))),
+                ),
+            }
+        })
+    }
+
+    fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
+        Self::augment_args(cmd)
+    }
+}
+
+impl clap::FromArgMatches for AoArgs {
+    fn from_arg_matches(matches: &clap::ArgMatches) -> std::result::Result<Self, clap::Error> {
+        let mut args = AoArgs::default();
+        args.update_from_arg_matches(matches)?;
+        Ok(args)
+    }
+
+    fn update_from_arg_matches(&mut self, matches: &clap::ArgMatches) -> std::result::Result<(), clap::Error> {
+        for p in PARAMETERS {
+            let value = match p.kind {
+                Kind::Number { .. } => matches.get_one::<f32>(p.field).copied().map(Value::Number),
+                Kind::Count { .. } => matches.get_one::<u32>(p.field).copied().map(Value::Count),
+                Kind::Switch if matches.get_flag(p.negated) => Some(Value::Switch(false)),
+                Kind::Switch if matches.get_flag(p.field) => Some(Value::Switch(true)),
+                Kind::Switch => None,
+            };
+            if let Some(value) = value {
+                self.given.retain(|(q, _)| q.field != p.field);
+                self.given.push((p, value));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The flag that sets the field an error names (`AoParams::radius` is `--radius`), where
+/// the command line has one.
+pub fn flag_of(field: &str) -> Option<String> {
+    let own = match field {
+        "AoDesc::samples" => Some("--msaa"),
+        "AoDesc::workgroup" => Some("--workgroup"),
+        "AoDesc::depth" => Some("--depth-format"),
+        "AoFrame::projection" => Some("the camera (--eye, --target, --fov, --ortho)"),
+        _ => None,
+    };
+    own.map(String::from).or_else(|| {
+        let name = field.strip_prefix("AoParams::")?;
+        Parameter::named(name).map(|p| format!("--{}", p.flag))
+    })
+}
+
+/// `error` in the command line's words: a field the library names becomes the flag that
+/// sets it.
+pub fn for_the_command_line(error: &Error) -> Option<String> {
+    match error {
+        Error::InvalidParameter { field, value, why } => flag_of(field).map(|flag| format!("{flag} {value} {why}")),
+        _ => None,
     }
 }
 
@@ -262,8 +312,8 @@ impl FrameArgs {
     /// The frame these arguments ask for, seen by `camera`.
     pub fn frame(&self, params: AoParams, camera: &Camera) -> Frame {
         let mut frame = Frame::new(camera, self.mode, params);
-        let ao = &mut frame.ao;
-        (ao.against, ao.backend, ao.show, ao.msaa_ao) = (self.against.unwrap_or(ao.against), self.backend, self.show, self.msaa_ao);
+        (frame.ao.backend, frame.ao.msaa_ao) = (self.backend, self.msaa_ao);
+        (frame.look.against, frame.look.show) = (self.against.unwrap_or(frame.look.against), self.show);
         frame
     }
 }

@@ -1,50 +1,87 @@
 //! The library's error type. Every failure a user can cause (bad scene, impossible size,
 //! unsuitable device) has its own variant and a message that names the problem.
 
+#[cfg(feature = "app")]
 use std::path::PathBuf;
 
 use ash::vk;
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
+/// Everything that can go wrong, each with a message that names the problem. The library's
+/// own variants name what the caller gave (a field such as `AoParams::radius`, an image, a
+/// device feature); the program's (scenes, files, windows, devices it chose itself) exist
+/// only with the `app` feature. The crate's policy for its own invariants is in the crate
+/// documentation ("Errors and invariants").
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
-    #[error("cannot load the Vulkan library: {0}")]
-    Loader(String),
+    /// A Vulkan call failed.
     #[error("{}", vulkan_message(call, *result))]
     Vulkan { call: &'static str, result: vk::Result },
+    /// GPU memory for one of the library's own images or buffers could not be allocated.
     #[error("GPU memory allocation failed: {0}")]
-    Allocation(#[from] gpu_allocator::AllocationError),
-    #[error("no Vulkan device found (is a Vulkan driver such as mesa-vulkan-drivers installed?)")]
-    NoDevice,
-    #[error("no Vulkan device matches --device {wanted:?}; available: {available}")]
-    DeviceNotFound { wanted: String, available: String },
-    #[error("Vulkan device {name:?} cannot run this renderer: {missing}")]
+    Allocation(String),
+    /// The device lacks something the library needs: a feature, an extension, a format, a
+    /// limit; `missing` names each.
+    #[error("Vulkan device {name:?} cannot run this: {missing}")]
     DeviceUnsupported { name: String, missing: String },
-    #[error("the Khronos validation layer was requested but is not installed (Debian: vulkan-validationlayers)")]
-    NoValidationLayer,
-    #[error("{path}: {message}")]
-    Scene { path: PathBuf, message: String },
+    /// An image size the device cannot make, or whose images would not fit its memory.
     #[error("impossible size {width}x{height}: {reason}")]
     InvalidSize { width: u32, height: u32, reason: String },
-    #[error("{0}")]
-    InvalidParameter(String),
+    /// A value the caller set is out of its range or contradicts another: the field as the
+    /// API names it (`AoParams::radius`, `AoDesc::samples`), the value, and what is wrong
+    /// with it (`is out of range: allowed 0.01 to 100`).
+    #[error("{field} = {value} {why}")]
+    InvalidParameter { field: &'static str, value: String, why: String },
     /// An image given to the AO stage does not match what it was made for: which image,
     /// which property of it, what the stage needs and what it was given.
     #[error("the {image} image's {field}: {given}; the AO context needs {expected}")]
     InvalidInput { image: &'static str, field: &'static str, expected: String, given: String },
+    /// A name that names none of a choice's options (`"fulll".parse::<Mode>()`).
+    #[error("{given:?} is not a {kind} ({names})")]
+    UnknownName { kind: &'static str, given: String, names: String },
+    /// A bug: two parts of this crate disagree (a shader and the pass that binds it).
+    #[error("internal error: {0}")]
+    Internal(String),
+    #[cfg(feature = "app")]
+    #[error("cannot load the Vulkan library: {0}")]
+    Loader(String),
+    #[cfg(feature = "app")]
+    #[error("no Vulkan device found (is a Vulkan driver such as mesa-vulkan-drivers installed?)")]
+    NoDevice,
+    #[cfg(feature = "app")]
+    #[error("no Vulkan device matches --device {wanted:?}; available: {available}")]
+    DeviceNotFound { wanted: String, available: String },
+    #[cfg(feature = "app")]
+    #[error("the Khronos validation layer was requested but is not installed (Debian: vulkan-validationlayers)")]
+    NoValidationLayer,
+    #[cfg(feature = "app")]
+    #[error("{path}: {message}")]
+    Scene { path: PathBuf, message: String },
+    /// A command-line request that cannot be carried out, said in the command line's words.
+    #[cfg(feature = "app")]
+    #[error("{0}")]
+    Usage(String),
+    #[cfg(feature = "app")]
     #[error("window system: {0}")]
     Window(String),
     /// Shown as `context`; the I/O error is its source (anyhow's `{:#}` prints both).
+    #[cfg(feature = "app")]
     #[error("{context}")]
     Io { context: String, source: std::io::Error },
+    #[cfg(feature = "app")]
     #[error("cannot write {path}: {message}")]
     Image { path: PathBuf, message: String },
-    /// A bug: two parts of this program disagree (a shader and the pass that binds it).
-    #[error("internal error: {0}")]
-    Internal(String),
 }
 
+impl From<gpu_allocator::AllocationError> for Error {
+    fn from(e: gpu_allocator::AllocationError) -> Error {
+        Error::Allocation(e.to_string())
+    }
+}
+
+#[cfg(feature = "app")]
 impl Error {
     pub fn scene(path: impl Into<PathBuf>, message: impl Into<String>) -> Self {
         Error::Scene { path: path.into(), message: message.into() }
@@ -58,7 +95,7 @@ fn vulkan_message(call: &str, result: vk::Result) -> String {
             "the GPU was lost during {call} (VK_ERROR_DEVICE_LOST): its driver reset it after a fault or a hang, so this run cannot go on"
         ),
         vk::Result::ERROR_OUT_OF_DEVICE_MEMORY => {
-            format!("the GPU ran out of memory in {call} (VK_ERROR_OUT_OF_DEVICE_MEMORY); a smaller --size needs less")
+            format!("the GPU ran out of memory in {call} (VK_ERROR_OUT_OF_DEVICE_MEMORY); a smaller image needs less")
         }
         vk::Result::ERROR_OUT_OF_HOST_MEMORY => format!("the driver ran out of memory in {call} (VK_ERROR_OUT_OF_HOST_MEMORY)"),
         vk::Result::TIMEOUT => format!("the GPU did not finish its work within {call}'s time limit: it seems to have hung"),

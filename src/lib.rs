@@ -8,8 +8,9 @@
 //! ## Floors
 //! The crate is built in layers, and a module imports only from its own layer or below
 //! (`tests/layers.rs` fails on any import circle and on any import that runs upward):
-//! - ground: `error`, then `output` (files written whole or not at all), `projection`
-//!   (depth formats, Z conventions, projections) and `metrics` (image differences);
+//! - ground: `error`, then `names` (each choice's one name per option), then `output`
+//!   (files written whole or not at all), `projection` (depth formats, Z conventions,
+//!   projections) and `metrics` (image differences);
 //! - `vk`, the Vulkan backend, knowing nothing of SSAO; `scene` (glTF, cameras) and `truth`
 //!   (the CPU ray tracer) beside it; `shaders`, the compiled GLSL, above `vk`;
 //! - `ssao`, the technique, whose engine is `ssao::stage::AoStage`: built from one
@@ -30,10 +31,13 @@
 //! one dispatch, re-interleave with both blur axes through shared memory).
 //!
 //! ## In another renderer
-//! [`api`] is the AO stage for an application's own device: an `AoContext` made from its
-//! handles (and optionally its `gpu-allocator`), fed its depth in any of the usual formats
-//! and conventions, recording into its command buffer. It holds an `AoStage` as the
-//! project's renderer does; `examples/embed.rs` is a complete application using it.
+//! [`api`] is the AO stage for an application's own device, and the crate's whole API: an
+//! `AoContext` made from its handles, fed its depth in any of the usual formats and
+//! conventions, recording into its command buffer. It holds an `AoStage` as the project's
+//! renderer does. With `default-features = false` the crate is that library alone (ash,
+//! glam, gpu-allocator and a few small crates); the default `app` feature adds the
+//! program. `examples/minimal.rs` is an application of the library alone,
+//! `examples/embed.rs` a fuller one.
 //!
 //! The interleave geometry (factor, layers, layer size, which layer and texel a pixel is,
 //! the jitter entry of a pixel) is `ssao::interleave::Interleave`, the only place the factor
@@ -72,26 +76,76 @@
 //! resource-state table into a synchronization2 barrier, batched until the pass records.
 //! Validation with synchronization validation is the tests' oracle.
 //!
+//! ## Errors and invariants
+//! One policy, everywhere: whatever a caller can cause (a description, an image, a
+//! parameter, a device that lacks something) is a typed `Error` returned before a Vulkan
+//! object is made or a command recorded; a Vulkan call that fails is `Error::Vulkan`
+//! naming the call. The crate's own invariants come in two kinds. One that an earlier
+//! check of the same call guarantees (a backend the stage refused already, a binding the
+//! generated structs make impossible to miss) is an `unreachable!` or `assert!` whose
+//! message names that check: reaching it is a bug, and no input reaches it. One the crate
+//! cannot prove where it stands (a pass looked up among those built) is returned as
+//! `Error::Internal`. Nothing is `unwrap`ped on a Vulkan result, and a drop that fails
+//! keeps its error for `error::unreported_failure` instead of panicking.
+//!
 //! ## `unsafe`
-//! Every Vulkan call is in `vk/`; outside it, only the library API's wrapping of an
-//! application's device (`api::AoContext::new`, whose caller vouches for the handles) is
-//! unsafe. Every block is small and says with a `SAFETY:` comment why it holds
+//! Every Vulkan call is in `vk/`; outside it, only the library API's entry points that take
+//! an application's raw handles (`api::AoContext::new` and `record`, whose callers vouch
+//! for the handles) are unsafe. A function that takes a raw handle it cannot check is an
+//! `unsafe fn` with a `# Safety` section (`vk::Image::external`,
+//! `vk::commands::Recording::from_raw`); the crate's own command buffers travel as
+//! `Recording`s, which only its pools make. Every block is small and says with a `SAFETY:` comment why it holds
 //! (`clippy::undocumented_unsafe_blocks` is denied).
 
 pub mod api;
-pub mod bench;
-pub mod cli;
-pub mod error;
-pub mod metrics;
-pub mod output;
-pub mod projection;
-pub mod quality;
-pub mod renderer;
-pub mod scene;
-pub mod shaders;
-pub mod ssao;
-pub mod truth;
-pub mod viewer;
-pub mod vk;
 
+/// Modules the program and the tests reach into: with the `app` feature they are public
+/// but hidden, and no part of the API (they change in any release); without it, private.
+/// The library alone then compiles a few helpers it does not call itself (the depth
+/// pre-pass's pipeline kind, timers, compiled-statistics capture, the scene shaders): they
+/// stay where their Vulkan concept lives rather than behind a feature each.
+macro_rules! internal_modules {
+    ($($name:ident;)*) => {$(
+        #[cfg(feature = "app")]
+        #[doc(hidden)]
+        pub mod $name;
+        #[cfg(not(feature = "app"))]
+        #[allow(dead_code)]
+        mod $name;
+    )*};
+}
+
+/// The program's own modules, only with the `app` feature.
+macro_rules! app_modules {
+    ($($name:ident;)*) => {$(
+        #[cfg(feature = "app")]
+        #[doc(hidden)]
+        pub mod $name;
+    )*};
+}
+
+internal_modules! {
+    error;
+    names;
+    projection;
+    shaders;
+    ssao;
+    vk;
+}
+
+app_modules! {
+    bench;
+    cli;
+    metrics;
+    output;
+    quality;
+    renderer;
+    scene;
+    truth;
+    viewer;
+}
+
+/// The `ash` this crate is built on: its Vulkan types are the API's, so use this one (or
+/// the same version) for the handles you give.
+pub use ash;
 pub use error::{Error, Result};

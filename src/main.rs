@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use anyhow::{bail, Context as _};
 use clap::{Args, Parser, Subcommand};
-use deinterleaved_ssao::cli::parse_size;
+use deinterleaved_ssao::cli::{for_the_command_line, parse_size};
 use deinterleaved_ssao::metrics::agreement;
 use deinterleaved_ssao::renderer::Renderer;
 use deinterleaved_ssao::ssao::config::DEFAULT_WORKGROUP;
@@ -93,12 +93,22 @@ fn main() -> ExitCode {
     match std::panic::catch_unwind(|| run(&cli)) {
         Ok(Ok(())) => ExitCode::SUCCESS,
         Ok(Err(e)) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", describe(&e));
             ExitCode::FAILURE
         }
         // The hook has said what happened.
         Err(_) => ExitCode::from(101),
     }
+}
+
+/// The error and its causes, as anyhow's `{:#}` joins them, with every library error that
+/// names a field the user set on the command line said in terms of its flag.
+fn describe(e: &anyhow::Error) -> String {
+    let parts: Vec<String> = e
+        .chain()
+        .map(|cause| cause.downcast_ref::<deinterleaved_ssao::Error>().and_then(for_the_command_line).unwrap_or_else(|| cause.to_string()))
+        .collect();
+    parts.join(": ")
 }
 
 fn gpu_options(cli: &Cli) -> GpuOptions {
@@ -218,18 +228,18 @@ fn render(gpu: &Arc<Gpu>, args: &RenderArgs, base: &AoDesc) -> anyhow::Result<()
     let renderer = Renderer::new(gpu, &scene, &AoDesc { width, height, ..args.frame.desc(base) })?;
     let frame = args.frame.frame(params, &camera);
     renderer.render(&frame)?;
-    let settings = &frame.ao;
-    let rgba = match settings.show {
+    let (settings, look) = (&frame.ao, &frame.look);
+    let rgba = match look.show {
         Show::Depth => depth_to_grey(&readback::read_f32(gpu, &renderer.pool, &renderer.targets().full.view_z, 0)?, camera.far),
         Show::Normals => readback::read_layer(gpu, &renderer.pool, renderer.normals(), 0)?,
         _ => renderer.read_output()?,
     };
     write_png(&args.output, width, height, rgba)?;
-    println!("wrote {} ({width}x{height}, {} mode, --show {})", args.output.display(), settings.mode.name(), settings.show.name());
-    if settings.show == Show::Diff {
+    println!("wrote {} ({width}x{height}, {} mode, --show {})", args.output.display(), settings.mode.name(), look.show.name());
+    if look.show == Show::Diff {
         let power = settings.params.power;
         let g = agreement(&renderer.read_final_ao(0, power)?, &renderer.read_final_ao(1, power)?);
-        let (a, b) = (settings.against.name(), settings.mode.name());
+        let (a, b) = (look.against.name(), settings.mode.name());
         println!("{a} vs {b}: PSNR {:.2} dB, max difference {:.4}, mean {:.5}", g.psnr_db, g.max_diff, g.mean_diff);
     }
     Ok(())

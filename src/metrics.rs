@@ -29,12 +29,18 @@ pub fn differences(pairs: impl IntoIterator<Item = (f64, f64)>) -> Differences {
 }
 
 /// How close two AO images are.
-#[derive(Clone, Copy, Debug, serde::Serialize)]
+#[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Agreement {
-    /// dB; infinite for identical images.
+    /// dB; infinite for identical images (JSON has no infinity: null there).
+    #[serde(deserialize_with = "null_is_infinite")]
     pub psnr_db: f64,
     pub max_diff: f32,
     pub mean_diff: f32,
+}
+
+/// A PSNR as JSON holds it: null for identical images.
+fn null_is_infinite<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(<Option<f64> as serde::Deserialize>::deserialize(d)?.unwrap_or(f64::INFINITY))
 }
 
 /// The agreement of two images of the same size.

@@ -34,7 +34,7 @@ pub fn write(path: &Path, bytes: &[u8]) -> Result<()> {
 pub fn check_png(path: &Path, flag: &str) -> Result<()> {
     match path.extension().and_then(|e| e.to_str()) {
         Some(e) if e.eq_ignore_ascii_case("png") => Ok(()),
-        _ => Err(Error::InvalidParameter(format!("{flag} {}: only PNG files are written; name it .png", path.display()))),
+        _ => Err(Error::Usage(format!("{flag} {}: only PNG files are written; name it .png", path.display()))),
     }
 }
 
@@ -62,7 +62,7 @@ mod tests {
         write(&path, b"first").expect("write");
         let failed = atomically(&path, |tmp| {
             std::fs::write(tmp, b"half").expect("tmp");
-            Err(Error::InvalidParameter("failed".into()))
+            Err(Error::Usage("failed".into()))
         });
         assert!(failed.is_err());
         assert_eq!(std::fs::read(&path).expect("read"), b"first");

@@ -6,35 +6,32 @@
 use ash::vk;
 use glam::{Mat4, Vec4};
 
-/// The format of the depth the AO stage reads.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, clap::ValueEnum)]
-pub enum DepthFormat {
-    /// `VK_FORMAT_D32_SFLOAT` hardware depth.
-    #[default]
-    #[value(name = "d32")]
-    #[serde(rename = "d32")]
-    D32Sfloat,
-    /// `VK_FORMAT_D24_UNORM_S8_UINT` hardware depth (the depth aspect is read).
-    #[value(name = "d24s8")]
-    #[serde(rename = "d24s8")]
-    D24UnormS8Uint,
-    /// `VK_FORMAT_D16_UNORM` hardware depth.
-    #[value(name = "d16")]
-    #[serde(rename = "d16")]
-    D16Unorm,
-    /// `VK_FORMAT_R32_SFLOAT` linear view depth, already positive distance along the view
-    /// axis (the Z convention does not apply); the background holds the far distance or
-    /// more.
-    #[value(name = "linear-r32f")]
-    #[serde(rename = "linear-r32f")]
-    LinearR32Sfloat,
+use crate::names::named_enum;
+
+named_enum! {
+    /// The format of the depth the AO stage reads.
+    pub enum DepthFormat ("depth format") {
+        /// `VK_FORMAT_D32_SFLOAT` hardware depth.
+        D32Sfloat = "d32",
+        /// `VK_FORMAT_D24_UNORM_S8_UINT` hardware depth (the depth aspect is read).
+        D24UnormS8Uint = "d24s8",
+        /// `VK_FORMAT_D16_UNORM` hardware depth.
+        D16Unorm = "d16",
+        /// `VK_FORMAT_R32_SFLOAT` linear view depth, already positive distance along the view
+        /// axis (the Z convention does not apply); the background holds the far distance or
+        /// more.
+        LinearR32Sfloat = "linear-r32f",
+    }
+}
+
+impl Default for DepthFormat {
+    /// 32-bit float hardware depth.
+    fn default() -> Self {
+        DepthFormat::D32Sfloat
+    }
 }
 
 impl DepthFormat {
-    /// Every format, hardware depth first.
-    pub const ALL: [DepthFormat; 4] =
-        [DepthFormat::D32Sfloat, DepthFormat::D24UnormS8Uint, DepthFormat::D16Unorm, DepthFormat::LinearR32Sfloat];
-
     /// The Vulkan format.
     pub fn vk(self) -> vk::Format {
         match self {
@@ -49,32 +46,29 @@ impl DepthFormat {
     pub fn is_linear(self) -> bool {
         self == DepthFormat::LinearR32Sfloat
     }
+}
 
-    /// Its command-line name.
-    pub fn name(self) -> &'static str {
-        match self {
-            DepthFormat::D32Sfloat => "d32",
-            DepthFormat::D24UnormS8Uint => "d24s8",
-            DepthFormat::D16Unorm => "d16",
-            DepthFormat::LinearR32Sfloat => "linear-r32f",
-        }
+named_enum! {
+    /// Which end of the depth range is near.
+    pub enum ZConvention ("Z convention") {
+        /// Near is 1, far is 0 (cleared to 0, `GREATER` passes): the precise choice for
+        /// floating-point depth, and this project's own.
+        Reversed = "reversed",
+        /// Near is 0, far is 1 (cleared to 1, `LESS` passes).
+        Standard = "standard",
     }
 }
 
-/// Which end of the depth range is near.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, clap::ValueEnum)]
-#[serde(rename_all = "lowercase")]
-pub enum ZConvention {
-    /// Near is 1, far is 0 (cleared to 0, `GREATER` passes): the precise choice for
-    /// floating-point depth, and this project's own.
-    #[default]
-    Reversed,
-    /// Near is 0, far is 1 (cleared to 1, `LESS` passes).
-    Standard,
+impl Default for ZConvention {
+    /// Reversed: near is 1.
+    fn default() -> Self {
+        ZConvention::Reversed
+    }
 }
 
 /// How the depth the AO stage reads was laid out.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct DepthDesc {
     /// The image format.
     pub format: DepthFormat,
@@ -83,7 +77,8 @@ pub struct DepthDesc {
 }
 
 /// The projection that produced the depth (Vulkan clip space: y down, depth 0 to 1).
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub enum Projection {
     /// A pinhole camera.
     Perspective {
@@ -162,8 +157,15 @@ impl Projection {
     }
 
     /// The projection matrix from right-handed view space (-z forward, y up) to Vulkan clip
-    /// space (y down) with depth in `z`'s convention.
-    pub fn matrix(&self, aspect: f32, z: ZConvention) -> Mat4 {
+    /// space (y down) with depth in `z`'s convention, column by column: what a depth
+    /// pre-pass draws with so that its depth is what the AO stage expects of this
+    /// projection (`aspect` is width / height).
+    pub fn columns(&self, aspect: f32, z: ZConvention) -> [[f32; 4]; 4] {
+        self.matrix(aspect, z).to_cols_array_2d()
+    }
+
+    /// As [`Projection::columns`], as glam's matrix.
+    pub(crate) fn matrix(&self, aspect: f32, z: ZConvention) -> Mat4 {
         let reversed = z == ZConvention::Reversed;
         let mut p = match *self {
             Projection::Orthographic { half_height, near, far } => {

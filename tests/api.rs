@@ -54,6 +54,7 @@ fn encode(view_z: &Grid<f32>, projection: &Projection, depth: DepthDesc) -> Vec<
                 DepthFormat::LinearR32Sfloat => z.to_le_bytes().to_vec(),
                 DepthFormat::D16Unorm => ((d.clamp(0.0, 1.0) * 65_535.0).round() as u16).to_le_bytes().to_vec(),
                 DepthFormat::D24UnormS8Uint => ((d.clamp(0.0, 1.0) * 16_777_215.0).round() as u32).to_le_bytes().to_vec(),
+                other => panic!("no encoding for {other} in this test"),
             }
         })
         .collect()
@@ -80,11 +81,12 @@ fn run_frame(
     let context = unsafe { AoContext::new(&external(gpu), &desc) }.expect("context");
     let inputs = AoInputs { depth: input(&depth_image, ImageState::ShaderReadOnly), normals: None };
     let output = AoOutput::External(input(&out, ImageState::Undefined));
-    pool.run_once(|cmd| context.record(cmd, &inputs, output, frame)).expect("record");
+    pool.run_once(|cmd| record(&context, cmd, &inputs, output, frame)).expect("record");
     let c = context.constants(frame);
     drop(context);
     // The API left the output as its table says; a fresh wrapper knows that.
-    let done = Image::external(gpu, out.raw, out.view, out.desc.clone(), State::ShaderSampled);
+    // SAFETY: the test's own image and view, as `out.desc` made them, alive past `done`.
+    let done = unsafe { Image::external(gpu, out.raw, out.view, out.desc.clone(), State::ShaderSampled) };
     let bytes = readback::read_layer(gpu, &pool, &done, 0).expect("readback");
     drop(done);
     let ao = match output_format {
@@ -193,15 +195,11 @@ fn r16f_and_owned_outputs_hold_the_same_ao() {
         let desc = AoDesc { width: size.0, height: size.1, ..AoDesc::default() };
         let context = AoContext::on_gpu(gpu, &desc).expect("context");
         let inputs = AoInputs { depth: input(&image, ImageState::ShaderReadOnly), normals: None };
-        pool.run_once(|cmd| context.record(cmd, &inputs, AoOutput::Owned, &frame)).expect("record");
+        pool.run_once(|cmd| record(&context, cmd, &inputs, AoOutput::Owned, &frame)).expect("record");
         let (raw, view) = context.output();
-        let owned = Image::external(
-            gpu,
-            raw,
-            view,
-            ImageDesc::new("owned", vk::Format::R8_UNORM, size.0, size.1, vk::ImageUsageFlags::SAMPLED),
-            State::ShaderSampled,
-        );
+        let owned_desc = ImageDesc::new("owned", vk::Format::R8_UNORM, size.0, size.1, vk::ImageUsageFlags::SAMPLED);
+        // SAFETY: the context's output image and view, which outlive the wrapper.
+        let owned = unsafe { Image::external(gpu, raw, view, owned_desc, State::ShaderSampled) };
         let bytes = readback::read_layer(gpu, &pool, &owned, 0).expect("readback");
         let owned_ao: Vec<f32> = bytes.iter().map(|&b| f32::from(b) / 255.0).collect();
         assert_eq!(owned_ao, r8, "the owned output differs from the application's");
@@ -213,7 +211,7 @@ fn r16f_and_owned_outputs_hold_the_same_ao() {
 #[test]
 fn the_embed_example_matches_the_binary() {
     let example = example("embed");
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
+    let dir = temp_dir("embed-vs-binary");
     let (embedded, rendered) = (dir.join("embed.png"), dir.join("embed-binary.png"));
     let device = test_device();
     let size = "97x61";
@@ -223,8 +221,8 @@ fn the_embed_example_matches_the_binary() {
         .status()
         .expect("the example runs");
     assert!(status.success(), "embed failed (a validation message counts)");
-    let status = std::process::Command::new(env!("CARGO_BIN_EXE_deinterleaved-ssao"))
-        .args(["--device", &device, "render", "--show", "ao", "--depth-format", "d24s8", "--z", "standard", "--finite-far"])
+    let status = program_on_test_device(&[])
+        .args(["render", "--show", "ao", "--depth-format", "d24s8", "--z", "standard", "--finite-far"])
         .args(["--size", size, "--output"])
         .arg(&rendered)
         .status()

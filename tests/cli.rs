@@ -4,19 +4,14 @@
 mod common;
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 fn run(args: &[&str], env: &[(&str, &str)]) -> Output {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_deinterleaved-ssao"));
-    cmd.args(["--device", &common::test_device()]).args(args).current_dir(env!("CARGO_MANIFEST_DIR"));
-    for (k, v) in env {
-        cmd.env(k, v);
-    }
-    cmd.output().expect("the binary runs")
+    common::program_on_test_device(args).envs(env.iter().copied()).output().expect("the binary runs")
 }
 
 fn tmp(name: &str) -> String {
-    Path::new(env!("CARGO_TARGET_TMPDIR")).join(name).display().to_string()
+    common::temp_path(name).display().to_string()
 }
 
 /// Fails unless the run failed with an `error:` line naming `needle`, and no panic.

@@ -32,7 +32,7 @@ fn origin_camera() -> Camera {
 
 fn render_normals(r: &Renderer, camera: Camera) {
     let mut s = settings(Mode::Deinterleaved, camera, AoParams::default());
-    s.ao.show = Show::Normals;
+    s.look.show = Show::Normals;
     r.render(&s).expect("render");
 }
 

@@ -5,6 +5,8 @@
 //! allocator). Inputs that once broke the loader live in tests/fuzz-regressions/ and run
 //! first. `fuzz/` holds the same loader as a cargo-fuzz target for longer runs.
 
+mod common;
+
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -271,7 +273,7 @@ fn check(case: usize, scene: Vec<u8>, files: HashMap<String, Vec<u8>>) {
         let _ = tx.send((outcome.map_err(|_| ()), start.elapsed()));
     });
     let save = |why: &str| {
-        let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("fuzz-case-{case}.gltf"));
+        let path = common::temp_path(&format!("fuzz-case-{case}.gltf"));
         let _ = std::fs::write(&path, &saved);
         panic!("case {case} {why}; its scene is in {}", path.display());
     };

@@ -4,6 +4,8 @@
 //! `crate::a::b::C` inline, `super::`, `self::`); naming a module it lies inside (its own
 //! parents, the crate root) is no dependency.
 
+mod common;
+
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
@@ -13,20 +15,21 @@ use regex::Regex;
 /// layers only, so two modules of one layer never import each other.
 const LAYERS: &[(&str, u32)] = &[
     ("error", 0),
-    ("output", 1),
-    ("projection", 1),
-    ("metrics", 1),
-    ("vk", 2),
-    ("scene", 2),
-    ("shaders", 3),
-    ("truth", 3),
-    ("ssao", 4),
-    ("api", 5),
-    ("renderer", 5),
-    ("cli", 6),
-    ("bench", 7),
-    ("quality", 7),
-    ("viewer", 8),
+    ("names", 1),
+    ("output", 2),
+    ("projection", 2),
+    ("metrics", 2),
+    ("vk", 3),
+    ("scene", 3),
+    ("shaders", 4),
+    ("truth", 4),
+    ("ssao", 5),
+    ("api", 6),
+    ("renderer", 6),
+    ("cli", 7),
+    ("bench", 8),
+    ("quality", 8),
+    ("viewer", 9),
 ];
 
 type Module = Vec<String>;
@@ -229,7 +232,7 @@ fn no_module_imports_from_a_layer_above_its_own() {
 /// path, and a reference to a parent that is none.
 #[test]
 fn the_checker_finds_a_circle_in_a_made_up_crate() {
-    let dir = std::env::temp_dir().join(format!("dssao-layers-{}", std::process::id()));
+    let dir = common::temp_dir("layers");
     let src = dir.join("src");
     std::fs::create_dir_all(src.join("a")).expect("temp dir");
     let files = [

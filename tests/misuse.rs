@@ -15,10 +15,9 @@ mod common;
 use ash::vk;
 use common::*;
 use deinterleaved_ssao::api::{
-    AoContext, AoDesc, AoFrame, AoInputs, AoOutput, DepthDesc, DepthFormat, ImageInfo, ImageState, InputImage, Normals, Projection,
-    ZConvention, NORMALS_FORMATS,
+    required_features, AoContext, AoDesc, AoFrame, AoInputs, AoOutput, AoParams, Backend, DepthDesc, DepthFormat, EnabledFeatures,
+    Estimator, ImageInfo, ImageState, InputImage, Normals, Projection, ZConvention, NORMALS_FORMATS,
 };
-use deinterleaved_ssao::ssao::{AoParams, Backend};
 use deinterleaved_ssao::vk::commands::CommandPool;
 use deinterleaved_ssao::vk::Gpu;
 use deinterleaved_ssao::Error;
@@ -155,7 +154,7 @@ impl Drop for AppImage<'_> {
 
 /// Makes `image` shader-readable in `cmd` after whatever came before it on the queue, as an
 /// application's own pass would have left it.
-fn to_shader_read(gpu: &Gpu, cmd: vk::CommandBuffer, image: &AppImage) {
+fn to_shader_read(gpu: &Gpu, cmd: impl Commands, image: &AppImage) {
     let barrier = vk::ImageMemoryBarrier2::default()
         .src_stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)
         .dst_stage_mask(vk::PipelineStageFlags2::FRAGMENT_SHADER | vk::PipelineStageFlags2::COMPUTE_SHADER)
@@ -165,7 +164,7 @@ fn to_shader_read(gpu: &Gpu, cmd: vk::CommandBuffer, image: &AppImage) {
         .image(image.image)
         .subresource_range(image.info.range);
     // SAFETY: `cmd` is recording and the image is live.
-    unsafe { gpu.device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&[barrier])) };
+    unsafe { gpu.device.cmd_pipeline_barrier2(cmd.raw_commands(), &vk::DependencyInfo::default().image_memory_barriers(&[barrier])) };
 }
 
 fn frame() -> AoFrame {
@@ -307,30 +306,30 @@ fn depth_images_that_do_not_match_the_description_are_refused() {
 
         pool.run_once(|cmd| {
             to_shader_read(gpu, cmd, &good);
-            context.record(cmd, &depth(&good, ImageState::ShaderReadOnly), AoOutput::Owned, &frame()).expect("the right depth runs");
+            record(&context, cmd, &depth(&good, ImageState::ShaderReadOnly), AoOutput::Owned, &frame()).expect("the right depth runs");
             for (case, image, state, error) in &cases {
-                refused(gpu, case, context.record(cmd, &depth(image, *state), AoOutput::Owned, &frame()), *error);
+                refused(gpu, case, record(&context, cmd, &depth(image, *state), AoOutput::Owned, &frame()), *error);
             }
             let null = |i: InputImage| AoInputs { depth: i, normals: None };
             refused(
                 gpu,
                 "no image",
-                context.record(cmd, &null(null_image), AoOutput::Owned, &frame()),
+                record(&context, cmd, &null(null_image), AoOutput::Owned, &frame()),
                 ("depth", "image handle", "VK_NULL_HANDLE"),
             );
             refused(
                 gpu,
                 "no view",
-                context.record(cmd, &null(null_view), AoOutput::Owned, &frame()),
+                record(&context, cmd, &null(null_view), AoOutput::Owned, &frame()),
                 ("depth", "view handle", "VK_NULL_HANDLE"),
             );
             for (case, image, state, error) in &linear_cases {
-                refused(gpu, case, linear.record(cmd, &depth(image, *state), AoOutput::Owned, &frame()), *error);
+                refused(gpu, case, record(&linear, cmd, &depth(image, *state), AoOutput::Owned, &frame()), *error);
             }
             refused(
                 gpu,
                 "1x depth for 4x",
-                msaa.record(cmd, &depth(&good, ImageState::ShaderReadOnly), AoOutput::Owned, &frame()),
+                record(&msaa, cmd, &depth(&good, ImageState::ShaderReadOnly), AoOutput::Owned, &frame()),
                 ("depth", "sample count", "1"),
             );
             Ok(())
@@ -381,21 +380,22 @@ fn normals_that_do_not_match_the_description_are_refused() {
         pool.run_once(|cmd| {
             to_shader_read(gpu, cmd, &depth);
             to_shader_read(gpu, cmd, &good);
-            context.record(cmd, &with(Some(&good), ImageState::ShaderReadOnly), AoOutput::Owned, &frame()).expect("the right normals run");
+            record(&context, cmd, &with(Some(&good), ImageState::ShaderReadOnly), AoOutput::Owned, &frame())
+                .expect("the right normals run");
             refused(
                 gpu,
                 "no normals",
-                context.record(cmd, &with(None, ImageState::ShaderReadOnly), AoOutput::Owned, &frame()),
+                record(&context, cmd, &with(None, ImageState::ShaderReadOnly), AoOutput::Owned, &frame()),
                 ("normals", "presence", "none given"),
             );
             refused(
                 gpu,
                 "normals not described",
-                plain.record(cmd, &with(Some(&good), ImageState::ShaderReadOnly), AoOutput::Owned, &frame()),
+                record(&plain, cmd, &with(Some(&good), ImageState::ShaderReadOnly), AoOutput::Owned, &frame()),
                 ("normals", "presence", "given"),
             );
             for (case, image, state, error) in &cases {
-                refused(gpu, case, context.record(cmd, &with(Some(image), *state), AoOutput::Owned, &frame()), *error);
+                refused(gpu, case, record(&context, cmd, &with(Some(image), *state), AoOutput::Owned, &frame()), *error);
             }
             Ok(())
         })
@@ -460,9 +460,9 @@ fn outputs_that_do_not_match_the_description_are_refused() {
         ];
         pool.run_once(|cmd| {
             to_shader_read(gpu, cmd, &depth);
-            context.record(cmd, &inputs, AoOutput::External(good.input(ImageState::Undefined)), &frame()).expect("the right output runs");
+            record(&context, cmd, &inputs, AoOutput::External(good.input(ImageState::Undefined)), &frame()).expect("the right output runs");
             for (case, image, state, error) in &cases {
-                refused(gpu, case, context.record(cmd, &inputs, AoOutput::External(image.input(*state)), &frame()), *error);
+                refused(gpu, case, record(&context, cmd, &inputs, AoOutput::External(image.input(*state)), &frame()), *error);
             }
             Ok(())
         })
@@ -486,7 +486,11 @@ fn descriptions_the_device_cannot_run_are_refused() {
             AoDesc { height: max + 1, ..d24_desc() },
             &|e| matches!(e, Error::InvalidSize { height, .. } if *height == max + 1),
         );
-        check("3 samples", AoDesc { samples: 3, ..d24_desc() }, &|e| matches!(e, Error::InvalidParameter(m) if m.contains("sample count")));
+        check(
+            "3 samples",
+            AoDesc { samples: 3, ..d24_desc() },
+            &|e| matches!(e, Error::InvalidParameter { field: "AoDesc::samples", value, .. } if value == "3"),
+        );
         let unsampled = [2u32, 8].into_iter().find(|&n| !l.sampled_image_depth_sample_counts.contains(vk::SampleCountFlags::from_raw(n)));
         match unsampled {
             Some(n) => check(
@@ -522,7 +526,7 @@ fn descriptions_the_device_cannot_run_are_refused() {
         check(
             "a workgroup past the device's",
             AoDesc { workgroup: (too_wide, 1), ..d24_desc() },
-            &|e| matches!(e, Error::InvalidParameter(m) if m.contains("does not fit the device")),
+            &|e| matches!(e, Error::InvalidParameter { field: "AoDesc::workgroup", why, .. } if why.contains("does not fit the device")),
         );
     });
 }
@@ -535,25 +539,22 @@ fn frames_the_context_cannot_run_are_refused() {
         let pool = CommandPool::new(gpu).expect("pool");
         let depth = AppImage::new(gpu, Spec::depth());
         let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None };
-        let bare = deinterleaved_ssao::api::ExternalDevice {
-            shader_storage_image_extended_formats: false,
-            shader_output_layer: false,
-            ..external(gpu)
-        };
+        let enabled = EnabledFeatures { shader_storage_image_extended_formats: false, shader_output_layer: false, ..EnabledFeatures::ALL };
+        let bare = deinterleaved_ssao::api::ExternalDevice { enabled, ..external(gpu) };
         // SAFETY: the test device's handles, which outlive the context.
         let context = unsafe { AoContext::new(&bare, &d24_desc()) }.expect("context");
         let unsupported = |case: &str, r: Result<(), Error>, needle: &str| {
             refused_as(gpu, case, r, |e| matches!(e, Error::DeviceUnsupported { missing, .. } if missing.contains(needle)));
         };
-        let invalid = |case: &str, r: Result<(), Error>, needle: &str| {
-            refused_as(gpu, case, r, |e| matches!(e, Error::InvalidParameter(m) if m.contains(needle)));
+        let invalid = |case: &str, r: Result<(), Error>, named: &str| {
+            refused_as(gpu, case, r, |e| matches!(e, Error::InvalidParameter { field, .. } if *field == named));
         };
         pool.run_once(|cmd| {
-            let with = |f: AoFrame| context.record(cmd, &inputs, AoOutput::Owned, &f);
+            let with = |f: AoFrame| record(&context, cmd, &inputs, AoOutput::Owned, &f);
             unsupported(
                 "compute without extended storage formats",
                 with(AoFrame { backend: Backend::FusedCompute, ..frame() }),
-                "--backend compute",
+                "the compute backend",
             );
             unsupported(
                 "one layered draw without shaderOutputLayer",
@@ -561,8 +562,14 @@ fn frames_the_context_cannot_run_are_refused() {
                 "shaderOutputLayer",
             );
             let at_eye = AoFrame::new(Projection::Perspective { fov_y: 0.8, near: 0.0, far: 10.0, infinite: true });
-            invalid("a near plane at the eye", with(at_eye), "near");
-            invalid("a negative radius", with(AoFrame { params: AoParams { radius: -1.0, ..AoParams::default() }, ..frame() }), "radius");
+            invalid("a near plane at the eye", with(at_eye), "AoFrame::projection");
+            invalid(
+                "a negative radius",
+                with(AoFrame { params: AoParams { radius: -1.0, ..AoParams::default() }, ..frame() }),
+                "AoParams::radius",
+            );
+            let steps = AoParams { steps: 0, ..AoParams::preset(Estimator::Gtao) };
+            invalid("no horizon steps", with(AoFrame { params: steps, ..frame() }), "AoParams::steps");
             Ok(())
         })
         .expect("an empty submission");
@@ -579,15 +586,15 @@ fn inputs_of_the_old_size_after_a_resize_are_refused() {
         let new = AppImage::new(gpu, Spec { size: (W + 8, H + 4), ..Spec::depth() });
         pool.run_once(|cmd| {
             to_shader_read(gpu, cmd, &old);
-            context.record(cmd, &AoInputs { depth: old.input(ImageState::ShaderReadOnly), normals: None }, AoOutput::Owned, &frame())
+            record(&context, cmd, &AoInputs { depth: old.input(ImageState::ShaderReadOnly), normals: None }, AoOutput::Owned, &frame())
         })
         .expect("a frame at the old size");
         context.resize(W + 8, H + 4).expect("resize");
         pool.run_once(|cmd| {
             let stale = AoInputs { depth: old.input(ImageState::ShaderReadOnly), normals: None };
-            refused(gpu, "the old size's depth", context.record(cmd, &stale, AoOutput::Owned, &frame()), ("depth", "size", "97x61"));
+            refused(gpu, "the old size's depth", record(&context, cmd, &stale, AoOutput::Owned, &frame()), ("depth", "size", "97x61"));
             to_shader_read(gpu, cmd, &new);
-            context.record(cmd, &AoInputs { depth: new.input(ImageState::ShaderReadOnly), normals: None }, AoOutput::Owned, &frame())
+            record(&context, cmd, &AoInputs { depth: new.input(ImageState::ShaderReadOnly), normals: None }, AoOutput::Owned, &frame())
         })
         .expect("a frame at the new size");
     });
@@ -614,8 +621,7 @@ fn frames_submitted_in_another_order_or_again_run_clean() {
             unsafe { d.begin_command_buffer(cmd, &vk::CommandBufferBeginInfo::default()) }.expect("begin");
             to_shader_read(gpu, cmd, &depth);
             let f = AoFrame { mode, ..frame() };
-            context
-                .record(cmd, &AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None }, AoOutput::Owned, &f)
+            record(&context, cmd, &AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None }, AoOutput::Owned, &f)
                 .expect("record");
             // SAFETY: recording.
             unsafe { d.end_command_buffer(cmd) }.expect("end");
@@ -647,7 +653,7 @@ fn frames_submitted_in_another_order_or_again_run_clean() {
 fn the_embed_example_reports_each_failure_in_one_line() {
     let embed = example("embed");
     let device = test_device();
-    let png = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("misuse-embed.png");
+    let png = temp_path("misuse-embed.png");
     let run = |args: &[&str], fail: Option<u32>| {
         let mut c = std::process::Command::new(&embed);
         c.args(["--validate", "--device", &device, "--output"]).arg(&png).args(args);
@@ -683,4 +689,114 @@ fn the_embed_example_reports_each_failure_in_one_line() {
         assert!(n < 500, "the example never got past an injected failure");
     }
     assert!(n > 10, "only {} of the library's calls failed by injection", n - 1);
+}
+
+/// A device created without `VK_KHR_push_descriptor`: said truthfully, said falsely (the
+/// device does not resolve the extension's command), or on an instance of Vulkan 1.0, the
+/// context is a typed `DeviceUnsupported` naming what is missing, never an abort.
+#[test]
+fn a_device_without_push_descriptors_is_refused() {
+    with_gpu(|gpu| {
+        let priorities = [1.0f32];
+        let queues = [vk::DeviceQueueCreateInfo::default().queue_family_index(gpu.queue_family).queue_priorities(&priorities)];
+        let (mut f12, mut f13) = required_features();
+        let info = vk::DeviceCreateInfo::default().queue_create_infos(&queues).push_next(&mut f12).push_next(&mut f13);
+        // SAFETY: the info and its chain are live locals.
+        let enabled = unsafe { EnabledFeatures::of(&info) };
+        let expected = EnabledFeatures {
+            push_descriptor: false,
+            shader_storage_image_extended_formats: false,
+            shader_output_layer: false,
+            ..EnabledFeatures::ALL
+        };
+        assert_eq!(enabled, expected, "what the create info enabled");
+        // SAFETY: a device of the test's own physical device, destroyed below.
+        let device = unsafe { gpu.instance.create_device(gpu.physical, &info, None) }.expect("a device without push descriptors");
+        // SAFETY: queue 0 of the family was asked for.
+        let queue = unsafe { device.get_device_queue(gpu.queue_family, 0) };
+        let plain = deinterleaved_ssao::api::ExternalDevice { device: &device, queue, enabled, ..external(gpu) };
+        let refusal = |case: &str, external: &deinterleaved_ssao::api::ExternalDevice, needle: &str| {
+            // SAFETY: live handles of the test's instance; the context is never made.
+            let made = unsafe { AoContext::new(external, &d24_desc()) }.map(drop);
+            refused_as(gpu, case, made, |e| matches!(e, Error::DeviceUnsupported { missing, .. } if missing.contains(needle)));
+        };
+        refusal("push descriptors not enabled, as said", &plain, "VK_KHR_push_descriptor");
+        let lying = deinterleaved_ssao::api::ExternalDevice { enabled: EnabledFeatures::ALL, ..plain };
+        refusal("push descriptors said enabled, but not", &lying, "vkCmdPushDescriptorSetKHR");
+        let old = deinterleaved_ssao::api::ExternalDevice { api_version: vk::API_VERSION_1_0, ..external(gpu) };
+        refusal("an instance of Vulkan 1.0", &old, "an instance of Vulkan 1.3");
+        // SAFETY: nothing was made on the device.
+        unsafe { device.destroy_device(None) };
+    });
+}
+
+/// The output is the depth's own image, or the normals are: refused before anything is
+/// recorded, naming both.
+#[test]
+fn an_output_that_is_an_input_is_refused() {
+    with_gpu(|gpu| {
+        let pool = CommandPool::new(gpu).expect("pool");
+        let context = AoContext::on_gpu(gpu, &d24_desc()).expect("context");
+        let depth = AppImage::new(gpu, Spec::depth());
+        let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None };
+        let aliased = AoOutput::External(InputImage {
+            info: ImageInfo { format: vk::Format::R8_UNORM, ..depth.info },
+            ..depth.input(ImageState::Undefined)
+        });
+        pool.run_once(|cmd| {
+            let given = format!("the depth image, {:?}", depth.image);
+            let r = record(&context, cmd, &inputs, aliased, &frame());
+            refused_as(
+                gpu,
+                "the depth as the output",
+                r,
+                |e| matches!(e, Error::InvalidInput { image: "output", field: "image handle", given: g, .. } if *g == given),
+            );
+            Ok(())
+        })
+        .expect("an empty submission");
+        let gbuffer = AoContext::on_gpu(gpu, &AoDesc { normals: Normals::Gbuffer, ..d24_desc() }).expect("context");
+        let same = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: Some(depth.input(ImageState::ShaderReadOnly)) };
+        pool.run_once(|cmd| {
+            let r = record(&gbuffer, cmd, &same, AoOutput::Owned, &frame());
+            refused_as(gpu, "the depth as the normals", r, |e| {
+                matches!(e, Error::InvalidInput { image: "normals", field: "image handle", .. })
+            });
+            Ok(())
+        })
+        .expect("an empty submission");
+    });
+}
+
+/// A frame recorded and never submitted is named before the context goes (and dropping
+/// it warns); frames that ran are not.
+#[test]
+fn a_recorded_frame_that_never_ran_is_named() {
+    with_gpu(|gpu| {
+        let pool = CommandPool::new(gpu).expect("pool");
+        let context = AoContext::on_gpu(gpu, &d24_desc()).expect("context");
+        let depth = AppImage::new(gpu, Spec::depth());
+        let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None };
+        pool.run_once(|cmd| {
+            to_shader_read(gpu, cmd, &depth);
+            record(&context, cmd, &inputs, AoOutput::Owned, &frame())
+        })
+        .expect("a frame that runs");
+        assert_eq!(context.frames_not_run().expect("idle"), Vec::<u64>::new());
+        let info = vk::CommandPoolCreateInfo::default().queue_family_index(gpu.queue_family);
+        // SAFETY: plain object creation on the test device; destroyed below.
+        let raw_pool = unsafe { gpu.device.create_command_pool(&info, None) }.expect("pool");
+        let alloc = vk::CommandBufferAllocateInfo::default().command_pool(raw_pool).command_buffer_count(1);
+        // SAFETY: as above.
+        let cmd = unsafe { gpu.device.allocate_command_buffers(&alloc) }.expect("a command buffer")[0];
+        // SAFETY: a fresh command buffer of this device.
+        unsafe { gpu.device.begin_command_buffer(cmd, &vk::CommandBufferBeginInfo::default()) }.expect("begin");
+        record(&context, cmd, &inputs, AoOutput::Owned, &frame()).expect("a frame never submitted");
+        // SAFETY: recording.
+        unsafe { gpu.device.end_command_buffer(cmd) }.expect("end");
+        assert_eq!(context.frames_not_run().expect("idle"), vec![2], "the second frame never ran");
+        drop(context);
+        // SAFETY: the command buffer was never submitted; destroying the pool frees it.
+        unsafe { gpu.device.destroy_command_pool(raw_pool, None) };
+    });
 }

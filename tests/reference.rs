@@ -134,7 +134,7 @@ fn check_backend(r: &Renderer, case: Case, backend: Backend, mode: Mode, params:
         println!("{what} output: max {:.2}/255, mean {:.4}/255, {:.4}% of pixels over 2/255", e.max, e.mean, e.over_2 * 100.0);
         if !within(&e) {
             let name = format!("error-{}-{}-{width}x{height}-{}x.png", backend.name(), mode.name(), case.samples);
-            let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+            let path = temp_path(&name);
             save_error_image(&got, &want, &path);
             println!("per-pixel error (x16) written to {}", path.display());
         }
@@ -163,7 +163,7 @@ fn check_view_z(r: &Renderer, c: &deinterleaved_ssao::ssao::PassConstants, forma
 
 /// The last sample's normals and deinterleaved depth, against the reference's.
 fn check_intermediates(r: &Renderer, backend: Backend, mode: Mode, want: &reference::Reference, view_z: &Grid<f32>, what: &str) {
-    let Some(il) = mode.interleave() else { return };
+    let Some(il) = deinterleaved_ssao::ssao::mode::interleave_of(mode) else { return };
     let lt = r.targets().layers(il).expect("layer targets");
     // The fused compute schedule keeps its normals deinterleaved: compare them layer by
     // layer, edge texels included.

@@ -3,24 +3,19 @@
 //! lines' colours); a file that is not JSON, JSON of another program, or a newer schema
 //! gets one clear error naming the file.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 const CHROMIUM: &str = "/usr/bin/chromium";
 
 fn report(files: &[PathBuf], output: &Path) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_deinterleaved-ssao"))
-        .arg("report")
-        .args(files)
-        .arg("--output")
-        .arg(output)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("report runs")
+    common::program().arg("report").args(files).arg("--output").arg(output).output().expect("report runs")
 }
 
 fn temp(name: &str) -> PathBuf {
-    std::env::temp_dir().join(format!("dssao-report-{}-{name}", std::process::id()))
+    common::temp_path(name)
 }
 
 #[test]

@@ -11,10 +11,7 @@ use glam::Vec3;
 use serde_json::{json, Value};
 
 fn tmp_dir(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
+    common::temp_dir(name)
 }
 
 fn write_scene(dir: &Path, gltf: &Value, bin: Option<&[u8]>) -> PathBuf {

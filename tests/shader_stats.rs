@@ -4,8 +4,9 @@
 //! every run. A change that makes a layer pass longer fails here until the baseline is
 //! updated on purpose (with the new count, from `deinterleaved-ssao shader-stats`).
 
+mod common;
+
 use std::path::Path;
-use std::process::Command;
 
 use deinterleaved_ssao::bench::compiled::CompiledReport;
 
@@ -21,13 +22,12 @@ struct Baseline {
 #[test]
 fn the_layer_passes_compile_to_no_more_instructions_than_recorded() {
     assert!(Path::new(RADV).exists(), "Mesa's RADV driver ({RADV}) is missing: scripts/setup.sh installs it (mesa-vulkan-drivers)");
-    let json = std::env::temp_dir().join(format!("dssao-shader-stats-{}.json", std::process::id()));
-    let out = Command::new(env!("CARGO_BIN_EXE_deinterleaved-ssao"))
+    let json = common::temp_path("shader-stats.json");
+    let out = common::program()
         .args(["shader-stats", "--json"])
         .arg(&json)
         .env("RADV_FORCE_FAMILY", "navi21")
         .env("VK_ICD_FILENAMES", RADV)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("shader-stats runs");
     assert!(out.status.success(), "shader-stats on RADV's null device failed: {}", String::from_utf8_lossy(&out.stderr));

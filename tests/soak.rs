@@ -6,8 +6,6 @@
 
 mod common;
 
-use std::process::Command;
-
 fn frames(default: u64) -> u64 {
     std::env::var("DSSAO_SOAK_FRAMES").ok().and_then(|v| v.parse().ok()).unwrap_or(default)
 }
@@ -24,18 +22,8 @@ fn the_viewer_stays_flat_through_resizes_switches_and_reloads() {
     // GTAO: measured +3.6 MB from frame 500 to 1000, +5.8 to 1500, +3.8 to 2000, +2.3 to
     // 2500, +1.3 to 3000; 5,000 frames without validation flatten from 2,000 on).
     let frames = frames(3001).to_string();
-    let out = Command::new("xvfb-run")
-        .args([
-            "-a",
-            "-s",
-            "-screen 0 1280x800x24",
-            env!("CARGO_BIN_EXE_deinterleaved-ssao"),
-            "--validate",
-            "--device",
-            &common::test_device(),
-        ])
+    let out = common::under_xvfb(&[common::PROGRAM, "--validate", "--device", &common::test_device()])
         .args(["view", "--size", "160x90", "--frames", &frames, "--soak", "--no-panel"])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("xvfb-run starts");
     let stdout = String::from_utf8_lossy(&out.stdout);
@@ -59,10 +47,8 @@ fn the_viewer_stays_flat_through_resizes_switches_and_reloads() {
 #[test]
 fn a_long_benchmark_ends_holding_what_it_began_with() {
     let frames = frames(1001).to_string();
-    let out = Command::new(env!("CARGO_BIN_EXE_deinterleaved-ssao"))
-        .args(["-v", "--device", &common::test_device(), "bench", "--sizes", "64x64", "--warmup", "0", "--frames", &frames])
+    let out = common::program_on_test_device(&["-v", "bench", "--sizes", "64x64", "--warmup", "0", "--frames", &frames])
         .args(["--backends", "raster,compute", "--no-layer-times"])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("the benchmark runs");
     let stderr = String::from_utf8_lossy(&out.stderr);

@@ -27,9 +27,9 @@ fn every_image_a_frame_uses_is_declared_needed_by_its_mode() {
                     }
                     for show in [Show::Ao, Show::Diff] {
                         let mut frame = Frame::new(&camera, mode, AoParams::default());
-                        (frame.ao.backend, frame.ao.show) = (backend, show);
+                        (frame.ao.backend, frame.look.show) = (backend, show);
                         // A diff computes the compared mode too.
-                        let modes = if frame.ao.compares() { vec![mode, frame.ao.against] } else { vec![mode] };
+                        let modes = if frame.look.compares() { vec![mode, frame.look.against] } else { vec![mode] };
                         let needed: Vec<vk::Image> = modes.iter().flat_map(|&m| targets.needed_by(m)).map(|i| i.raw).collect();
                         let used = r.pool.run_once(|cmd| r.record(cmd, &frame, None)).expect("frame").images;
                         for image in used.iter().filter(|i| declared.contains(i)) {

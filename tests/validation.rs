@@ -26,7 +26,7 @@ fn synchronization_validation_catches_a_missing_barrier() {
             unsafe {
                 for _ in 0..2 {
                     gpu.device.cmd_clear_color_image(
-                        cmd,
+                        cmd.raw(),
                         image.raw,
                         vk::ImageLayout::TRANSFER_DST_OPTIMAL,
                         &value,

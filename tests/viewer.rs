@@ -5,28 +5,15 @@
 
 mod common;
 
-use std::process::Command;
-
 fn tmp(name: &str) -> String {
-    std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(name).display().to_string()
-}
-
-fn bin() -> &'static str {
-    env!("CARGO_BIN_EXE_deinterleaved-ssao")
-}
-
-fn assert_xvfb() {
-    let have_xvfb = Command::new("sh").args(["-c", "command -v xvfb-run"]).output().map(|o| o.status.success()).unwrap_or(false);
-    assert!(have_xvfb, "xvfb-run is needed for the viewer test (Debian: xvfb); scripts/setup.sh installs it");
+    common::temp_path(name).display().to_string()
 }
 
 /// Runs the viewer under Xvfb with validation and `args`; fails on any error or message.
 /// Returns what it printed.
 fn view(args: &[&str]) -> String {
-    let out = Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 1280x800x24", bin(), "--validate", "--device", &common::test_device(), "view"])
+    let out = common::under_xvfb(&[common::PROGRAM, "--validate", "--device", &common::test_device(), "view"])
         .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("xvfb-run starts");
     assert!(out.status.success(), "viewer {args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
@@ -44,10 +31,8 @@ fn screenshot(name: &str, args: &[&str]) -> image::RgbaImage {
 /// A headless render of the default scene at `size` with `args`.
 fn render(size: &str, args: &[&str], name: &str) -> image::RgbaImage {
     let path = tmp(name);
-    let out = Command::new(bin())
-        .args(["--validate", "--device", &common::test_device(), "render", "--size", size, "--output", &path])
+    let out = common::program_on_test_device(&["--validate", "render", "--size", size, "--output", &path])
         .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("render runs");
     assert!(out.status.success(), "render failed: {}", String::from_utf8_lossy(&out.stderr));
@@ -59,7 +44,6 @@ fn render(size: &str, args: &[&str], name: &str) -> image::RgbaImage {
 /// and not the one at the default radius.
 #[test]
 fn the_panel_radius_slider_changes_the_ao() {
-    assert_xvfb();
     let viewer = screenshot("viewer-panel-radius.png", &["--size", "641x359", "--frames", "24", "--exercise-panel", "--no-split"]);
     let size = format!("{}x{}", viewer.width(), viewer.height());
     let at_3m = render(&size, &["--radius", "3"], "panel-radius-3.png");
@@ -74,7 +58,6 @@ fn the_panel_radius_slider_changes_the_ao() {
 /// minimise (the panel laid out, nothing drawn) and a restore.
 #[test]
 fn the_panel_and_split_view_are_drawn() {
-    assert_xvfb();
     let viewer = screenshot("viewer-panel.png", &["--size", "960x640", "--frames", "12", "--exercise", "--lens"]);
     let (w, h) = viewer.dimensions();
     let luma = |x: u32, y: u32| {
@@ -91,7 +74,6 @@ fn the_panel_and_split_view_are_drawn() {
 
 #[test]
 fn viewer_survives_resize_and_minimise_and_matches_headless_render() {
-    assert_xvfb();
     let cases =
         [("deinterleaved", "raster", "ao"), ("full", "raster", "ao"), ("deinterleaved", "compute", "ao"), ("full", "compute", "normals")];
     for (mode, backend, show) in cases {
@@ -110,7 +92,6 @@ fn viewer_survives_resize_and_minimise_and_matches_headless_render() {
 /// and the run ends normally. A dropped scene replaces the one shown.
 #[test]
 fn a_dropped_file_loads_or_says_why_not() {
-    assert_xvfb();
     let garbage = tmp("dropped-garbage.glb");
     std::fs::write(&garbage, b"not a scene").expect("write");
     let printed = view(&["--size", "320x200", "--frames", "4", "--drop", &garbage]);

@@ -4,7 +4,7 @@
 // - disk: the original sample's 8 directions x 4 steps of disk sampling, HBAO-style, with
 //   bias, quadratic radius falloff and the 1/(1-bias) scale;
 // - gtao: the horizon-based, cosine-weighted slice integral of Jimenez et al. 2016 (GTAO),
-//   GTAO_SLICES slices of GTAO_STEPS steps on each side.
+//   GTAO_SLICES slices of pc.gtao_steps steps on each side.
 // Both take their rotation and step offset from the same jitter entry, so a deinterleaved
 // layer pass samples every texel the same way, whichever estimator.
 // Needs `vec3 ao_sample_pos(vec2 offset, float ray_px, out ivec2 pixel)` from the includer:
@@ -89,7 +89,7 @@ float gtao_horizon(vec3 p, vec3 view, vec3 sample_pos, float low) {
 // Per slice k of GTAO_SLICES (visited from g_first_direction on in the random mode):
 // direction k of the first half of the disk's directions, rotated by the jitter, so the jitter table's rotations (within one direction's sector)
 // spread the slices of neighbouring pixels over the half circle. Both sides' horizons are
-// searched in GTAO_STEPS steps, quadratically spaced from one texel to the radius, the
+// searched in pc.gtao_steps steps, quadratically spaced from one texel to the radius, the
 // first offset by the jitter's step offset; the horizons start at the normal's hemisphere
 // (so the integral never leaves it) and the visibility is cosine-weighted by the normal
 // projected into the slice plane.
@@ -113,11 +113,12 @@ float estimate_gtao(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) 
         float low_neg = sin_gamma;
         float horizon_pos = low_pos;
         float horizon_neg = low_neg;
-        for (int s = 0; s < GTAO_STEPS; ++s) {
+        int steps = int(pc.gtao_steps);
+        for (int s = 0; s < steps; ++s) {
             // The step offset moves on by the golden ratio from step to step and slice to
             // slice, so the steps of one pixel do not line up.
             float noise = fract(jitter.z + float(k + s * GTAO_SLICES) * 0.618034);
-            float t = (float(s) + noise) / float(GTAO_STEPS);
+            float t = (float(s) + noise) / float(steps);
             float ray_px = t * t * radius_px + 1.0;
             ivec2 pixel;
             vec3 pos = ao_sample_pos(floor(ray_px * dir + 0.5), ray_px, pixel);

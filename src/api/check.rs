@@ -53,6 +53,8 @@ impl ImageInfo {
     }
 
     /// The description of an image this crate made (`vk::Image`) and its view of all of it.
+    #[cfg(feature = "app")]
+    #[doc(hidden)]
     pub fn of(image: &crate::vk::Image) -> ImageInfo {
         let d = &image.desc;
         ImageInfo {
@@ -99,9 +101,19 @@ struct Needs {
 }
 
 /// Refuses, before anything is recorded, images that do not match the context's
-/// description `d`: missing or unexpected normals, and each image against what its role
-/// needs. (The output cannot be one of the inputs: no format is both.)
+/// description `d`: missing or unexpected normals, an output that is an input's image (or
+/// normals the depth's), and each image against what its role needs.
 pub fn frame_images(d: &AoDesc, inputs: &AoInputs, output: &AoOutput) -> Result<()> {
+    let depth = inputs.depth.image;
+    if let Some(n) = inputs.normals.filter(|n| n.image == depth && depth != vk::Image::null()) {
+        return Err(invalid("normals", "image handle", "an image other than the depth's", format!("the depth's own, {:?}", n.image)));
+    }
+    if let AoOutput::External(out) = output {
+        let inputs = [Some(("depth", depth)), inputs.normals.map(|n| ("normals", n.image))];
+        if let Some((name, image)) = inputs.into_iter().flatten().find(|&(_, i)| i == out.image && i != vk::Image::null()) {
+            return Err(invalid("output", "image handle", "an image no input is", format!("the {name} image, {image:?}")));
+        }
+    }
     let wanted = d.normals == Normals::Gbuffer;
     if inputs.normals.is_some() != wanted {
         let (expected, given) = if wanted {

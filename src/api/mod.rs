@@ -2,16 +2,16 @@
 //!
 //! An [`AoContext`] is made once from your device ([`ExternalDevice`]) and a description
 //! of what it will be given ([`AoDesc`]: size, MSAA samples, the depth's format and Z
-//! convention, whether you give normals, the output format). This module is a thin face
-//! over the crate's AO stage (`ssao::stage::AoStage`): [`AoDesc`] and [`AoFrame`] are the
-//! stage's own types, so the project's renderer and your application run the same code. Each frame,
+//! convention, whether you give normals, the output format). Each frame,
 //! [`AoContext::record`] records the whole AO stage into your command buffer, from your
 //! depth (and normals) to AO in your output image (or one the context owns). It never
-//! submits, never waits and creates no Vulkan object and no GPU memory per frame.
+//! submits, never waits and creates no Vulkan object and no GPU memory per frame. The
+//! context allocates the memory of its own images itself, on your device: whatever you
+//! allocate with (gpu-allocator of any version, VMA, your own, nothing) is yours alone.
 //!
 //! ```no_run
 //! # use deinterleaved_ssao::api::*;
-//! # use ash::vk;
+//! # use deinterleaved_ssao::ash::vk;
 //! # fn example(external: &ExternalDevice, cmd: vk::CommandBuffer, depth: (vk::Image, vk::ImageView, ImageInfo),
 //! #            ao: (vk::Image, vk::ImageView, ImageInfo)) -> Result<(), deinterleaved_ssao::Error> {
 //! let desc = AoDesc { width: 1920, height: 1080, depth: DepthDesc { format: DepthFormat::D24UnormS8Uint, z: ZConvention::Standard },
@@ -23,10 +23,25 @@
 //! let inputs = AoInputs { depth: InputImage { image: depth.0, view: depth.1, state: ImageState::DepthAttachment, info: depth.2 },
 //!                         normals: None };
 //! let output = AoOutput::External(InputImage { image: ao.0, view: ao.1, state: ImageState::ShaderReadOnly, info: ao.2 });
-//! context.record(cmd, &inputs, output, &frame)?;
+//! // SAFETY: `cmd` is recording, the images are live and described truthfully, and the
+//! // command buffer is submitted (if at all) while `context` lives.
+//! unsafe { context.record(cmd, &inputs, output, &frame)? };
 //! // The AO is now in SHADER_READ_ONLY_OPTIMAL, visible to fragment and compute shaders.
 //! # Ok(()) }
 //! ```
+//!
+//! # The device
+//!
+//! Vulkan 1.3 (the instance created for 1.3 or later, too), a queue family with graphics,
+//! compute and timestamps, 8 colour attachments per draw, and, enabled at device creation:
+//! [`REQUIRED_DEVICE_EXTENSIONS`] and [`required_features`] (synchronization2,
+//! dynamicRendering, maintenance4, separateDepthStencilLayouts). Two features are optional:
+//! `shaderStorageImageExtendedFormats` (the compute backends) and `shaderOutputLayer`
+//! (the raster-layered backend). Vulkan cannot be asked what a device enabled, so you say,
+//! in [`ExternalDevice::enabled`] ([`EnabledFeatures::of`] reads your `VkDeviceCreateInfo`);
+//! `AoContext::new` checks that and, for each command the library calls beyond Vulkan 1.0,
+//! that your device resolves it: a device without push descriptors is a typed
+//! `DeviceUnsupported`, never an abort in a missing function.
 //!
 //! # What `record` expects and leaves
 //!
@@ -42,19 +57,22 @@
 //! # What is refused, and how
 //!
 //! Nothing reaches the GPU that the context can tell is wrong: each refusal is a typed
-//! [`Error`](crate::Error) before a single command is recorded (or an object made).
+//! [`Error`] before a single command is recorded (or an object made). Errors name what you
+//! set: a field (`AoParams::radius`, `AoDesc::samples`), an image and its property, a
+//! device feature.
 //!
 //! `AoContext::new` refuses a description the device cannot run:
 //!
 //! | what | error |
 //! |---|---|
+//! | a device or instance older than Vulkan 1.3, a required extension or feature not enabled (as [`ExternalDevice::enabled`] says, or as the commands the device resolves show), or not offered; a queue family without graphics, compute or timestamps | `DeviceUnsupported`, naming each |
 //! | a width or height of 0, past `maxImageDimension2D` (or the framebuffer limits), or images that could not fit the device's memory | `InvalidSize`, with the limit or the memory needed |
-//! | a sample count not 1, 2, 4 or 8 | `InvalidParameter` |
+//! | a sample count not 1, 2, 4 or 8 | `InvalidParameter` (`AoDesc::samples`) |
 //! | a sample count the device cannot render depth at or sample (`framebufferDepthSampleCounts`, `sampledImageDepthSampleCounts`; with given normals the colour ones too) | `DeviceUnsupported`, naming each limit and what it offers |
 //! | a depth format the device cannot sample | `DeviceUnsupported` |
 //! | an output format not in [`OUTPUT_FORMATS`], or one the device cannot render and sample | `InvalidInput` (`output`, `format`); `DeviceUnsupported` |
 //! | a normals format not in [`NORMALS_FORMATS`], or one the device cannot sample | `InvalidInput` (`normals`, `format`); `DeviceUnsupported` |
-//! | a compute workgroup past the device's limits, or whose shared-memory tiles do not fit | `InvalidParameter` |
+//! | a compute workgroup past the device's limits, or whose shared-memory tiles do not fit | `InvalidParameter` (`AoDesc::workgroup`) |
 //!
 //! `AoContext::record` refuses each image whose [`ImageInfo`] does not match the
 //! description, as `Error::InvalidInput { image, field, expected, given }` (`image` is
@@ -63,7 +81,7 @@
 //! | field | what it must be |
 //! |---|---|
 //! | `presence` | normals given exactly when the description says `Normals::Gbuffer` |
-//! | `image handle`, `view handle` | not `VK_NULL_HANDLE` |
+//! | `image handle`, `view handle` | not `VK_NULL_HANDLE`; the output not the image of an input (nor the normals the depth's) |
 //! | `format`, `view format` | the description's depth format, normals format or output format, in the image and in the view |
 //! | `size` | the description's width x height (level 0); after `resize`, the new one |
 //! | `sample count` | the description's for the depth and the normals, 1 for the output |
@@ -75,10 +93,15 @@
 //!
 //! It also refuses a frame whose backend the device was not made for (`DeviceUnsupported`:
 //! compute without `shaderStorageImageExtendedFormats`, `RasterLayered` without
-//! `shaderOutputLayer`), parameters out of range and a projection no depth comes from
-//! (`InvalidParameter`).
+//! `shaderOutputLayer`), parameters out of range (`InvalidParameter`, naming the
+//! `AoParams` field) and a projection no depth comes from (`InvalidParameter`,
+//! `AoFrame::projection`).
 //!
 //! # What no description shows: the rules you keep
+//!
+//! `AoContext::new` and `AoContext::record` are `unsafe fn`s: they take raw Vulkan handles
+//! whose validity the library cannot check, and their `# Safety` sections are the
+//! contract. In short:
 //!
 //! - **The descriptions are true.** Vulkan cannot be asked how an image was made, so
 //!   `record` checks the [`ImageInfo`] it is given, not the image; [`ImageInfo::new`] from
@@ -86,19 +109,23 @@
 //!   yours too: depth from the [`Projection`] the frame names.
 //! - **`cmd` is recording, from a pool of `queue_family_index`**, and is submitted to a
 //!   queue of that family. The context's images are exclusive to that family.
+//! - **A recorded frame is submitted while its context lives, or never.** The command
+//!   buffer refers to the context's pipelines and images; once the context is dropped,
+//!   submitting it is undefined behaviour (drivers crash). Dropping the context waits for
+//!   the device, then checks which of its latest 64 recorded frames never ran, and logs a
+//!   warning naming them (`log` crate): reset or free those command buffers.
 //! - **Frames of one context run one at a time**: on one queue, or on several with
 //!   semaphores ordering them, since they share the context's intermediate images. Within
 //!   that, any order is safe: each frame's first barrier waits for every earlier command on
 //!   the queue, so frames may be submitted in another order than recorded, a recorded one
-//!   submitted again or never (`tests/misuse.rs` holds this to synchronization
-//!   validation). Two contexts share nothing and may run at once.
+//!   submitted again or never. Two contexts share nothing and may run at once.
 //! - **`resize` and drop wait for the device to be idle** (`vkDeviceWaitIdle`, so no other
 //!   thread may be submitting to any of its queues then); pending frames are finished
 //!   before their images go. Inputs of the old size are refused after a resize.
 //! - **A lost device** is yours to see at your submit or fence; where the context waits
 //!   itself (its creation's upload, `resize`, drop) it returns or keeps a typed
 //!   `Error::Vulkan { result: ERROR_DEVICE_LOST, .. }`: drop never panics or hangs after a
-//!   loss, and what it could not report is in [`crate::error::unreported_failure`].
+//!   loss, and what it could not report is in [`unreported_failure`].
 //!
 //! # Conventions
 //!
@@ -108,24 +135,29 @@
 //! in the AO passes' view space: x right, y down, z away from the eye (a right-handed
 //! view space with y and z negated). The AO written is in [0, 1], 1 unoccluded, with the
 //! parameters' power applied, the average over the MSAA samples.
+//!
+//! The Vulkan types here are `ash` 0.38's; [`crate::ash`] is that crate, re-exported.
 #![deny(missing_docs)]
 
 mod check;
 
 use ash::vk;
 
-use crate::error::{Error, Result};
 use crate::ssao::stage::{AoStage, StageInputs};
-use crate::vk::commands::CommandPool;
+use crate::ssao::Look;
+use crate::vk::commands::{CommandPool, Recording};
+use crate::vk::marks::Marks;
 use crate::vk::record::Recorder;
-use crate::vk::sync::State;
+use crate::vk::sync::{Contents, State};
 use crate::vk::{Gpu, Image, ImageDesc};
 
+pub use crate::error::{unreported_failure, Error, Result};
 pub use crate::projection::{DepthDesc, DepthFormat, Projection, ZConvention};
-pub use crate::ssao::config::{AoDesc, AoFrame, MsaaAo, Normals, Show, Split, DEFAULT_WORKGROUP, NORMALS_FORMATS};
-pub use crate::ssao::{AoParams, Backend, Mode, PassConstants};
+pub use crate::ssao::config::{AoDesc, AoFrame, MsaaAo, Normals, ShaderVariant, DEFAULT_WORKGROUP, NORMALS_FORMATS, SAMPLE_COUNTS};
+pub use crate::ssao::params::{Kind as ParameterKind, Parameter, Value as ParameterValue, PARAMETERS};
+pub use crate::ssao::{AoParams, Backend, Estimator, Mode};
 pub use crate::vk::context::ExternalDevice;
-pub use crate::vk::device::{required_features, REQUIRED_DEVICE_EXTENSIONS};
+pub use crate::vk::device::{required_features, EnabledFeatures, REQUIRED_DEVICE_EXTENSIONS};
 pub use check::ImageInfo;
 
 /// The output formats an [`AoContext`] writes.
@@ -195,8 +227,11 @@ pub enum AoOutput {
 
 /// The AO stage on your device: its pipelines, its intermediate images and (optionally
 /// used) an output image of its own. Dropping it waits for the device to be idle, since
-/// its objects may still be in use by a submitted frame.
+/// its objects may still be in use by a submitted frame, and warns of recorded frames that
+/// never ran (their command buffers must not be submitted after).
 pub struct AoContext {
+    /// Which recorded frames ran: dropped before the stage, with the device.
+    marks: Marks,
     stage: AoStage,
 }
 
@@ -204,18 +239,33 @@ impl AoContext {
     /// A context on your device.
     ///
     /// # Safety
-    /// As [`Gpu::from_external`]: every handle of `device` must be valid, stay valid until
-    /// the context is dropped, and the device must have been created with
-    /// [`REQUIRED_DEVICE_EXTENSIONS`] and [`required_features`]. Creation submits one
-    /// upload to `device.queue` and waits for it; nothing else in the context submits.
+    /// Every handle of `device` must be valid and stay valid until the context is dropped;
+    /// the device must have been created from `device.instance` and
+    /// `device.physical_device` with a queue of `device.queue_family_index`, on an instance
+    /// created for `device.api_version`, and with the extensions and features
+    /// `device.enabled` says (what it says is checked against what the device offers and the
+    /// commands it resolves, but cannot be checked against its creation). Creation submits
+    /// one upload to `device.queue` and waits for it: no other thread may use that queue
+    /// meanwhile.
     pub unsafe fn new(device: &ExternalDevice, desc: &AoDesc) -> Result<AoContext> {
         // SAFETY: the caller's contract, passed on.
         let gpu = unsafe { Gpu::from_external(device, &crate::ssao::device::requirements()) }?;
         AoContext::on_gpu(&gpu, desc)
     }
 
-    /// A context on a device this library made (`vk::Gpu::new`).
+    /// A context on a device this crate made (`vk::Gpu::new`): the program's and the tests'.
+    #[cfg(feature = "app")]
+    #[doc(hidden)]
     pub fn on_gpu(gpu: &std::sync::Arc<Gpu>, desc: &AoDesc) -> Result<AoContext> {
+        Self::make(gpu, desc)
+    }
+
+    #[cfg(not(feature = "app"))]
+    fn on_gpu(gpu: &std::sync::Arc<Gpu>, desc: &AoDesc) -> Result<AoContext> {
+        Self::make(gpu, desc)
+    }
+
+    fn make(gpu: &std::sync::Arc<Gpu>, desc: &AoDesc) -> Result<AoContext> {
         if !OUTPUT_FORMATS.contains(&desc.output_format) {
             return Err(Error::InvalidInput {
                 image: "output",
@@ -225,7 +275,8 @@ impl AoContext {
             });
         }
         let pool = CommandPool::new(gpu)?;
-        Ok(AoContext { stage: AoStage::new(gpu, &pool, desc)? })
+        let stage = AoStage::new(gpu, &pool, desc)?;
+        Ok(AoContext { marks: Marks::new(gpu)?, stage })
     }
 
     /// The description it was made with (and resized to).
@@ -247,19 +298,33 @@ impl AoContext {
         self.stage.resize(width, height)
     }
 
-    /// Records one frame's AO into `cmd` (recording, from a pool of the device's queue
-    /// family): every barrier from the inputs' states on, the AO stage, and the output left
-    /// as the module's table says. Refused before anything is recorded: a frame whose
-    /// backend the device cannot run, parameters out of range, a projection no depth comes
-    /// from, normals given where none were described (or none where they were).
-    pub fn record(&self, cmd: vk::CommandBuffer, inputs: &AoInputs, output: AoOutput, frame: &AoFrame) -> Result<()> {
+    /// Records one frame's AO into `cmd`: every barrier from the inputs' states on, the AO
+    /// stage, and the output left as the module's table says. Refused before anything is
+    /// recorded: images that do not match the description (or alias each other), a frame
+    /// whose backend the device cannot run, parameters out of range, a projection no depth
+    /// comes from.
+    ///
+    /// # Safety
+    /// - `cmd` is a primary command buffer of the context's device, in the recording state,
+    ///   outside any render pass or rendering, allocated from a pool of the context's queue
+    ///   family, and recorded by no other thread during the call.
+    /// - Every handle in `inputs` and `output` is a live image or view of that device, made
+    ///   as its [`ImageInfo`] says and last used as its [`ImageState`] says, and stays alive
+    ///   until the recorded commands have run.
+    /// - `cmd` is submitted, if at all, before the context is dropped, to a queue of its
+    ///   family, and the context's frames run one at a time (the module's rules). Dropping
+    ///   the context warns of recorded frames that never ran: never submit those after.
+    pub unsafe fn record(&self, cmd: vk::CommandBuffer, inputs: &AoInputs, output: AoOutput, frame: &AoFrame) -> Result<()> {
         let d = self.stage.desc();
         check::frame_images(d, inputs, &output)?;
         self.stage.check_frame(frame)?;
         let samples = vk::SampleCountFlags::from_raw(d.samples);
+        let gpu = &self.stage.gpu;
         let wrap = |name: &str, i: &InputImage, format: vk::Format, usage: vk::ImageUsageFlags, samples: vk::SampleCountFlags| {
             let desc = ImageDesc::new(name, format, d.width, d.height, usage).samples(samples);
-            Image::external(&self.stage.gpu, i.image, i.view, desc, i.state.state())
+            // SAFETY: the caller's contract: a live image and view, made as described (and
+            // checked against the description above), alive until the commands ran.
+            unsafe { Image::external(gpu, i.image, i.view, desc, i.state.state()) }
         };
         let sampled = vk::ImageUsageFlags::SAMPLED;
         let depth = wrap("depth (application's)", &inputs.depth, d.depth.format.vk(), sampled, samples);
@@ -278,17 +343,31 @@ impl AoContext {
         // Frames may run in another order than they were recorded in, or a recorded one
         // not at all: each starts from whatever came before it on the queue.
         self.stage.forget_states();
-        let mut rec = Recorder::new(&self.stage.gpu, cmd, None);
-        self.stage.record(&mut rec, StageInputs { depth: &depth, normals: normals.as_ref() }, out, frame)?;
-        rec.transition(out, &out.whole(), State::ShaderSampled, crate::vk::sync::Contents::Keep);
+        // SAFETY: the caller's contract on `cmd`.
+        let cmd = unsafe { Recording::from_raw(cmd) };
+        let mut rec = Recorder::new(gpu, cmd, None);
+        self.marks.record(&mut rec);
+        self.stage.record(&mut rec, StageInputs { depth: &depth, normals: normals.as_ref() }, out, frame, &Look::ao(frame.mode))?;
+        rec.transition(out, &out.whole(), State::ShaderSampled, Contents::Keep);
         rec.flush();
         Ok(())
     }
 
-    /// The constants every pass of `frame` is given (what the CPU reference,
-    /// `ssao::reference`, takes to check a frame).
-    pub fn constants(&self, frame: &AoFrame) -> PassConstants {
-        self.stage.constants(frame)
+    /// Which of the latest 64 frames recorded by this context never ran on the GPU (by
+    /// their order of recording, from 1): their command buffers must not be submitted once
+    /// the context is dropped. It waits for the device to be idle first, as drop does; a
+    /// frame submitted later than this call is counted as not run.
+    pub fn frames_not_run(&self) -> Result<Vec<u64>> {
+        self.stage.gpu.wait_idle()?;
+        Ok(self.marks.never_ran())
+    }
+
+    /// The constants every pass of `frame` is given (what the CPU reference takes to check
+    /// a frame): the tests'.
+    #[cfg(feature = "app")]
+    #[doc(hidden)]
+    pub fn constants(&self, frame: &AoFrame) -> crate::ssao::PassConstants {
+        self.stage.constants(frame, &Look::ao(frame.mode))
     }
 }
 
@@ -296,6 +375,19 @@ impl Drop for AoContext {
     fn drop(&mut self) {
         if let Err(e) = self.stage.gpu.wait_idle() {
             crate::error::log_teardown("waiting before the AO context goes", &e);
+            return;
+        }
+        let never = self.marks.never_ran();
+        if !never.is_empty() {
+            // The one place the library reports rather than returns: a drop has no caller to
+            // hand an error to.
+            let list: Vec<String> = never.iter().map(u64::to_string).collect();
+            log::warn!(
+                "an AoContext is dropped with {} recorded frame(s) that never ran on the GPU (recorded as frame(s) {}): their \
+                 command buffers refer to objects destroyed now, so reset or free them; never submit them",
+                never.len(),
+                list.join(", ")
+            );
         }
     }
 }

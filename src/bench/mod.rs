@@ -50,7 +50,7 @@ type Samples = BTreeMap<Variant, (Vec<Vec<ScopeTime>>, u64)>;
 
 pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, base: &AoDesc) -> Result<()> {
     let estimators = args.ao.validated(&args.estimators)?;
-    let radii = args.radii.clone().unwrap_or_else(|| vec![args.ao.radius]);
+    let radii = args.radii.clone().unwrap_or_else(|| estimators.iter().map(|p| p.radius).take(1).collect());
     for &radius in &radii {
         for params in &estimators {
             AoParams { radius, ..params.clone() }.validate()?;
@@ -63,7 +63,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, base
     for path in [&args.json, &args.csv, &args.plot].into_iter().flatten() {
         let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
         if !dir.is_dir() {
-            return Err(crate::Error::InvalidParameter(format!("cannot write {}: {} is not a directory", path.display(), dir.display())));
+            return Err(crate::Error::Usage(format!("cannot write {}: {} is not a directory", path.display(), dir.display())));
         }
     }
     // With one sample there is one way to run the AO.
@@ -273,9 +273,10 @@ fn measure(
         let variant = variants[k % variants.len()];
         let measured = k / variants.len() >= plan.warmup as usize;
         let slot = &mut slots[k % FRAMES_IN_FLIGHT];
-        // begin() waits for this slot's previous frame, whose timings are then final.
-        let cmd = slot.0.begin()?;
+        // This slot's previous frame is done: its timings are final.
+        slot.0.wait()?;
         collect(slot, &mut samples)?;
+        let cmd = slot.0.begin()?;
         let params = params.iter().find(|p| p.estimator == variant.estimator).ok_or_else(|| {
             crate::Error::Internal(format!("no parameters for the {} estimator of a measured variant", variant.estimator.name()))
         })?;

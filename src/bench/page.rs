@@ -10,141 +10,52 @@ use std::path::{Path, PathBuf};
 
 use plotters::prelude::*;
 
-use super::report::SCHEMA;
+use super::report::{QualityResult, Report, RunResult};
 use crate::error::{Error, Result};
+use crate::ssao::config::ShaderVariant;
+use crate::ssao::{Backend, Estimator, Mode, MsaaAo};
+use crate::vk::DeviceChoice;
 
-/// A bench result file as the page reads it: what it needs, with defaults for what older
-/// files lack.
-#[derive(Clone, Debug, serde::Deserialize)]
+/// A result file as the page shows it: the report `bench` wrote, and where it was read.
 pub struct ResultFile {
-    #[serde(default)]
-    pub schema: u32,
-    pub device: Device,
-    pub scene: String,
-    #[serde(default)]
-    pub git_commit: String,
-    #[serde(default)]
-    pub command: Vec<String>,
-    #[serde(default = "full")]
-    pub baseline: String,
-    pub results: Vec<Run>,
-    #[serde(default)]
-    pub quality: Vec<Quality>,
-    /// Where it was read from.
-    #[serde(skip)]
+    pub report: Report,
     pub path: PathBuf,
 }
 
-#[derive(Clone, Debug, serde::Deserialize)]
-pub struct Device {
-    pub name: String,
-    pub driver: String,
-}
-
-#[derive(Clone, Debug, serde::Deserialize)]
-pub struct Run {
-    pub width: u32,
-    pub height: u32,
-    #[serde(default = "one")]
-    pub samples: u32,
-    #[serde(default = "per_sample")]
-    pub msaa_ao: String,
-    pub radius_m: f32,
-    pub backend: String,
-    #[serde(default = "disk")]
-    pub estimator: String,
-    #[serde(default = "default_variant")]
-    pub variant: String,
-    pub mode: String,
-    pub gpu_memory_bytes: u64,
-    pub passes: Vec<Pass>,
-    pub ao_stage: Stat,
-    pub ao_pipeline: Stat,
-}
-
-#[derive(Clone, Debug, serde::Deserialize)]
-pub struct Pass {
-    pub name: String,
-    pub depth: u32,
-    pub median_ms: f64,
-}
-
-#[derive(Clone, Copy, Debug, serde::Deserialize)]
-pub struct Stat {
-    pub median_ms: f64,
-    pub p95_ms: f64,
-}
-
-#[derive(Clone, Debug, serde::Deserialize)]
-pub struct Quality {
-    pub width: u32,
-    pub height: u32,
-    pub radius_m: f32,
-    pub mode: String,
-    #[serde(default = "disk")]
-    pub estimator: String,
-    pub baseline: String,
-    pub psnr_db: Option<f64>,
-    pub max_diff: f32,
-}
-
-fn full() -> String {
-    "full".into()
-}
-fn one() -> u32 {
-    1
-}
-fn per_sample() -> String {
-    "per-sample".into()
-}
-fn disk() -> String {
-    "disk".into()
-}
-fn default_variant() -> String {
-    "default".into()
-}
-
-/// Reads one result file, refusing (with the file named) what is not JSON, JSON of
-/// another shape, or a schema newer than this build reads.
+/// Reads one result file (`Report::read`: the same type `bench --json` writes).
 pub fn read(path: &Path) -> Result<ResultFile> {
-    let bad = |message: String| Error::InvalidParameter(format!("{}: {message}", path.display()));
-    let text = std::fs::read_to_string(path).map_err(|e| Error::Io { context: format!("cannot read {}", path.display()), source: e })?;
-    let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| bad(format!("not JSON ({e})")))?;
-    if !value.get("results").is_some_and(|r| r.is_array()) || value.get("device").is_none() {
-        return Err(bad("not a deinterleaved-ssao bench result (it has no \"device\" and \"results\"; `bench --json` writes them)".into()));
-    }
-    let mut file: ResultFile = serde_json::from_value(value)
-        .map_err(|e| bad(format!("not a deinterleaved-ssao bench result of a schema this build reads ({e})")))?;
-    if file.schema > SCHEMA {
-        return Err(bad(format!("written with schema {}, newer than this build's {SCHEMA}: update deinterleaved-ssao", file.schema)));
-    }
-    file.path = path.to_path_buf();
-    Ok(file)
+    Ok(ResultFile { report: Report::read(path)?, path: path.to_path_buf() })
 }
 
 /// The page for `files`, written to `output`.
 pub fn write(files: &[ResultFile], output: &Path) -> Result<()> {
     if files.is_empty() {
-        return Err(Error::InvalidParameter("report needs at least one result file".into()));
+        return Err(Error::Usage("report needs at least one result file".into()));
     }
     crate::output::write(output, html(files, output)?.as_bytes())
 }
 
 /// One card and driver's runs, from however many files.
 struct Machine<'a> {
-    device: &'a Device,
+    device: &'a DeviceChoice,
     files: Vec<&'a ResultFile>,
 }
 
 fn machines(files: &[ResultFile]) -> Vec<Machine<'_>> {
     let mut out: Vec<Machine> = Vec::new();
     for f in files {
-        match out.iter_mut().find(|m| m.device.name == f.device.name && m.device.driver == f.device.driver) {
+        let d = &f.report.device;
+        match out.iter_mut().find(|m| m.device.name == d.name && m.device.driver == d.driver) {
             Some(m) => m.files.push(f),
-            None => out.push(Machine { device: &f.device, files: vec![f] }),
+            None => out.push(Machine { device: d, files: vec![f] }),
         }
     }
     out
+}
+
+/// A scene path's file name.
+fn scene_name(path: &str) -> String {
+    Path::new(path).file_name().map_or(path.to_string(), |n| n.to_string_lossy().into_owned())
 }
 
 fn escape(s: &str) -> String {
@@ -157,33 +68,26 @@ struct Group {
     file: usize,
     /// The file's name and the scene's.
     scene: String,
-    backend: String,
-    estimator: String,
-    variant: String,
+    backend: Backend,
+    estimator: Estimator,
+    variant: ShaderVariant,
     samples: u32,
-    msaa_ao: String,
+    msaa_ao: MsaaAo,
 }
 
-fn group(file: usize, scene: &str, r: &Run) -> Group {
-    Group {
-        file,
-        scene: scene.to_string(),
-        backend: r.backend.clone(),
-        estimator: r.estimator.clone(),
-        variant: r.variant.clone(),
-        samples: r.samples,
-        msaa_ao: r.msaa_ao.clone(),
-    }
+fn group(file: usize, scene: &str, r: &RunResult) -> Group {
+    let s = &r.setup;
+    Group { file, scene: scene.to_string(), backend: s.backend, estimator: s.estimator, variant: s.variant, samples: s.samples, msaa_ao: s.msaa_ao }
 }
 
 impl Group {
     fn title(&self) -> String {
         let mut t = format!("{}, {}", self.scene, self.backend);
-        if self.estimator != "disk" {
+        if self.estimator != Estimator::Disk {
             t += &format!(", {}", self.estimator);
         }
-        if self.variant != "default" {
-            t += &format!(", shaders {}", self.variant);
+        if self.variant != ShaderVariant::DEFAULT {
+            t += &format!(", shaders {}", self.variant.name());
         }
         if self.samples > 1 {
             t += &format!(", {}x MSAA ({})", self.samples, self.msaa_ao);
@@ -194,14 +98,15 @@ impl Group {
 
 /// Every mode's AO-stage speed-up over the baseline at each size, per radius: ("mode at
 /// size", [(radius, ratio)]).
-fn speedups(runs: &[&Run], baseline: &str) -> Vec<(String, Vec<(f32, f64)>)> {
+fn speedups(runs: &[&RunResult], baseline: Mode) -> Vec<(String, Vec<(f32, f64)>)> {
     let mut by_mode: BTreeMap<String, Vec<(f32, f64)>> = BTreeMap::new();
+    let at = |r: &RunResult| (r.setup.radius_m, r.setup.width, r.setup.height);
     for base in runs.iter().filter(|r| r.mode == baseline) {
-        let alike = |r: &&&Run| (r.radius_m, r.width, r.height) == (base.radius_m, base.width, base.height) && r.mode != baseline;
+        let alike = |r: &&&RunResult| at(r) == at(base) && r.mode != baseline;
         for r in runs.iter().filter(alike) {
             if r.ao_stage.median_ms > 0.0 {
-                let line = format!("{} {}x{}", r.mode, r.width, r.height);
-                by_mode.entry(line).or_default().push((r.radius_m, base.ao_stage.median_ms / r.ao_stage.median_ms));
+                let line = format!("{} {}x{}", r.mode, r.setup.width, r.setup.height);
+                by_mode.entry(line).or_default().push((r.setup.radius_m, base.ao_stage.median_ms / r.ao_stage.median_ms));
             }
         }
     }
@@ -259,33 +164,34 @@ fn html(files: &[ResultFile], output: &Path) -> Result<String> {
     for m in machines(files) {
         let _ = writeln!(h, "<h2>{} &mdash; {}</h2>\n<ul>", escape(&m.device.name), escape(&m.device.driver));
         for f in &m.files {
-            let command = if f.command.is_empty() { "(not recorded)".to_string() } else { f.command.join(" ") };
+            let r = &f.report;
+            let command = if r.command.is_empty() { "(not recorded)".to_string() } else { r.command.join(" ") };
             let _ = writeln!(
                 h,
                 "<li><code>{}</code>: schema {}, commit {}, <code>{}</code></li>",
                 escape(&f.path.display().to_string()),
-                f.schema,
-                escape(&f.git_commit),
+                r.schema,
+                escape(&r.git_commit),
                 escape(&command)
             );
         }
         let _ = writeln!(h, "</ul>");
         // Every group of runs of every file of this machine.
-        let mut groups: BTreeMap<Group, (&ResultFile, Vec<&Run>)> = BTreeMap::new();
+        let mut groups: BTreeMap<Group, (&ResultFile, Vec<&RunResult>)> = BTreeMap::new();
         for (i, f) in m.files.iter().enumerate() {
             let stem = f.path.file_stem().map_or(String::new(), |s| s.to_string_lossy().into_owned());
-            let scene = Path::new(&f.scene).file_name().map_or(f.scene.clone(), |n| n.to_string_lossy().into_owned());
-            for r in &f.results {
+            let scene = scene_name(&f.report.scene);
+            for r in &f.report.results {
                 groups.entry(group(i, &format!("{stem}: {scene}"), r)).or_insert((f, Vec::new())).1.push(r);
             }
         }
         let _ = writeln!(h, "<h3>Speed-up over the baseline, against radius and size</h3>\n<div class=\"plots\">");
         for (g, (f, runs)) in &groups {
-            let lines = speedups(runs, &f.baseline);
+            let lines = speedups(runs, f.report.baseline);
             if lines.is_empty() {
                 continue;
             }
-            let _ = writeln!(h, "<div>{}</div>", plot(&format!("{} (over {})", g.title(), f.baseline), &lines)?);
+            let _ = writeln!(h, "<div>{}</div>", plot(&format!("{} (over {})", g.title(), f.report.baseline), &lines)?);
         }
         let _ = writeln!(h, "</div>");
         for (g, (_, runs)) in &groups {
@@ -300,16 +206,17 @@ fn html(files: &[ResultFile], output: &Path) -> Result<String> {
 /// The pass breakdown of one group at each size, at the sample's 2 m radius where it was
 /// measured (else the first): passes down, modes across (medians, ms), then the stage,
 /// pipeline and memory rows.
-fn write_breakdown(h: &mut String, g: &Group, runs: &[&Run]) {
-    let mut sizes: Vec<(u32, u32)> = runs.iter().map(|r| (r.width, r.height)).collect();
+fn write_breakdown(h: &mut String, g: &Group, runs: &[&RunResult]) {
+    let mut sizes: Vec<(u32, u32)> = runs.iter().map(|r| (r.setup.width, r.setup.height)).collect();
     sizes.sort();
     sizes.dedup();
     for (w, ht) in sizes {
-        let at_size: Vec<&Run> = runs.iter().copied().filter(|r| (r.width, r.height) == (w, ht)).collect();
-        let Some(radius) = at_size.iter().map(|r| r.radius_m).find(|&r| r == 2.0).or(at_size.first().map(|r| r.radius_m)) else {
+        let at_size: Vec<&RunResult> = runs.iter().copied().filter(|r| (r.setup.width, r.setup.height) == (w, ht)).collect();
+        let radius_of = |r: &&RunResult| r.setup.radius_m;
+        let Some(radius) = at_size.iter().map(radius_of).find(|&r| r == 2.0).or(at_size.first().map(radius_of)) else {
             continue;
         };
-        let here: Vec<&Run> = at_size.into_iter().filter(|r| r.radius_m == radius).collect();
+        let here: Vec<&RunResult> = at_size.into_iter().filter(|r| r.setup.radius_m == radius).collect();
         let mut names: Vec<String> = Vec::new();
         for r in &here {
             for p in r.passes.iter().filter(|p| p.depth == 1) {
@@ -320,7 +227,7 @@ fn write_breakdown(h: &mut String, g: &Group, runs: &[&Run]) {
         }
         let _ = writeln!(h, "<h4>{} {w}x{ht}, radius {radius} m: median GPU times (ms)</h4>\n<table><tr><th>pass</th>", escape(&g.title()));
         for r in &here {
-            let _ = write!(h, "<th>{}</th>", escape(&r.mode));
+            let _ = write!(h, "<th>{}</th>", escape(r.mode.name()));
         }
         let _ = writeln!(h, "</tr>");
         for name in &names {
@@ -328,14 +235,14 @@ fn write_breakdown(h: &mut String, g: &Group, runs: &[&Run]) {
             for r in &here {
                 match r.passes.iter().find(|p| p.depth == 1 && &p.name == name) {
                     Some(p) => {
-                        let _ = write!(h, "<td>{:.3}</td>", p.median_ms);
+                        let _ = write!(h, "<td>{:.3}</td>", p.stats.median_ms);
                     }
                     None => h.push_str("<td>&ndash;</td>"),
                 }
             }
             let _ = writeln!(h, "</tr>");
         }
-        type Cell = fn(&Run) -> String;
+        type Cell = fn(&RunResult) -> String;
         let rows: [(&str, Cell); 3] = [
             ("<b>AO stage</b> (p95)", |r| format!("{:.3} ({:.3})", r.ao_stage.median_ms, r.ao_stage.p95_ms)),
             ("<b>AO pipeline</b> (p95)", |r| format!("{:.3} ({:.3})", r.ao_pipeline.median_ms, r.ao_pipeline.p95_ms)),
@@ -354,7 +261,7 @@ fn write_breakdown(h: &mut String, g: &Group, runs: &[&Run]) {
 
 /// How close each mode's image is to the baseline's, where the runs measured it.
 fn write_quality(h: &mut String, m: &Machine) {
-    let rows: Vec<(&ResultFile, &Quality)> = m.files.iter().flat_map(|f| f.quality.iter().map(move |q| (*f, q))).collect();
+    let rows: Vec<(&ResultFile, &QualityResult)> = m.files.iter().flat_map(|f| f.report.quality.iter().map(move |q| (*f, q))).collect();
     if rows.is_empty() {
         return;
     }
@@ -363,8 +270,8 @@ fn write_quality(h: &mut String, m: &Machine) {
         "<h3>Quality against the baseline</h3>\n<table><tr><th>scene, size, radius</th><th>estimator</th><th>mode</th><th>PSNR (dB)</th><th>largest difference</th></tr>"
     );
     for (f, q) in rows {
-        let scene = Path::new(&f.scene).file_name().map_or(f.scene.clone(), |n| n.to_string_lossy().into_owned());
-        let psnr = q.psnr_db.map_or("identical".to_string(), |p| format!("{p:.1}"));
+        let scene = scene_name(&f.report.scene);
+        let psnr = if q.agreement.psnr_db.is_finite() { format!("{:.1}", q.agreement.psnr_db) } else { "identical".to_string() };
         let _ = writeln!(
             h,
             "<tr><td>{} {}x{}, {} m</td><td>{}</td><td>{} vs {}</td><td>{psnr}</td><td>{:.4}</td></tr>",
@@ -372,10 +279,10 @@ fn write_quality(h: &mut String, m: &Machine) {
             q.width,
             q.height,
             q.radius_m,
-            escape(&q.estimator),
-            escape(&q.mode),
-            escape(&q.baseline),
-            q.max_diff
+            escape(q.estimator.name()),
+            escape(q.mode.name()),
+            escape(q.baseline.name()),
+            q.agreement.max_diff
         );
     }
     let _ = writeln!(h, "</table>");

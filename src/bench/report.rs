@@ -16,7 +16,7 @@ use crate::vk::timer::{ScopeTime, FRAME};
 use crate::vk::DeviceChoice;
 use crate::vk::Gpu;
 
-#[derive(Clone, Debug, serde::Serialize)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct PassResult {
     pub name: String,
     /// 0: the whole frame; 1: a pass; 2: a layer inside the 16-layer pass.
@@ -25,23 +25,32 @@ pub struct PassResult {
     pub stats: Stats,
 }
 
-/// What a measurement ran on, beside its mode.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+/// What a measurement ran on, beside its mode. (Files of schema 0 lack the samples, the
+/// MSAA AO, the estimator and the variant: one sample, the disk, the default.)
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Setup {
     pub width: u32,
     pub height: u32,
     /// MSAA samples per pixel.
+    #[serde(default = "one")]
     pub samples: u32,
     /// With MSAA: whether every sample got its own AO.
+    #[serde(default)]
     pub msaa_ao: MsaaAo,
     pub radius_m: f32,
     pub backend: Backend,
+    #[serde(default)]
     pub estimator: Estimator,
     /// The shader variant (`default` but in an A/B of variants).
+    #[serde(default)]
     pub variant: ShaderVariant,
 }
 
-#[derive(Clone, Debug, serde::Serialize)]
+fn one() -> u32 {
+    1
+}
+
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct RunResult {
     #[serde(flatten)]
     pub setup: Setup,
@@ -124,13 +133,15 @@ impl RunResult {
 type CellFn<'a> = dyn Fn(&RunResult) -> String + 'a;
 
 /// How close a mode's final AO is to the baseline mode's.
-#[derive(Clone, Debug, serde::Serialize)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct QualityResult {
     pub width: u32,
     pub height: u32,
+    #[serde(default = "one")]
     pub samples: u32,
     pub radius_m: f32,
     pub mode: Mode,
+    #[serde(default)]
     pub estimator: Estimator,
     pub baseline: Mode,
     /// PSNR (null in JSON where identical), largest and mean absolute difference.
@@ -139,11 +150,14 @@ pub struct QualityResult {
 }
 
 /// How much faster a mode runs than the baseline mode, on one backend, size and radius.
-#[derive(Clone, Debug, serde::Serialize)]
+/// (Files of schema 0 compared the full-resolution mode with the deinterleaved one only.)
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Ratio {
     #[serde(flatten)]
     pub setup: Setup,
+    #[serde(default = "full")]
     pub baseline: Mode,
+    #[serde(default = "deinterleaved")]
     pub mode: Mode,
     /// baseline / mode, medians of the AO passes alone.
     pub ao_stage: f64,
@@ -151,39 +165,78 @@ pub struct Ratio {
     pub ao_pipeline: f64,
 }
 
+fn full() -> Mode {
+    Mode::Full
+}
+
+fn deinterleaved() -> Mode {
+    Mode::Deinterleaved
+}
+
 /// The version of the JSON `bench` writes: 1 added it, the estimator and shader variant of
 /// each result, the parameters of every estimator and the command line (files without it,
 /// from before, read as 0).
 pub const SCHEMA: u32 = 1;
 
-#[derive(Clone, Debug, serde::Serialize)]
+/// A benchmark's result file: what `bench --json` writes and `report` reads, one type for
+/// both. Fields a file of an older schema lacks take the defaults the older program ran
+/// with.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Report {
+    #[serde(default)]
     pub schema: u32,
     /// The command line that measured it.
+    #[serde(default)]
     pub command: Vec<String>,
     pub device: DeviceChoice,
+    #[serde(default)]
     pub timestamp_period_ns: f32,
     pub scene: String,
+    #[serde(default)]
     pub triangles: usize,
     pub camera: Camera,
     /// Where the AO passes' normals came from.
+    #[serde(default)]
     pub normals: Normals,
-    /// Each measured estimator's parameters (the radius is each result's own).
+    /// Each measured estimator's parameters (the radius is each result's own); schema 0
+    /// held one set.
+    #[serde(deserialize_with = "one_or_more")]
     pub params: Vec<AoParams>,
+    #[serde(default)]
     pub warmup_frames: u32,
+    #[serde(default)]
     pub measured_frames: u32,
+    #[serde(default)]
     pub git_commit: String,
     /// The mode every other mode's ratios are against.
+    #[serde(default = "full")]
     pub baseline: Mode,
     pub results: Vec<RunResult>,
+    #[serde(default)]
     pub ratios: Vec<Ratio>,
+    #[serde(default)]
     pub quality: Vec<QualityResult>,
     /// What a reader of the numbers should know (the device, counters).
+    #[serde(default)]
     pub notes: Vec<String>,
     /// Each pipeline's compiled statistics, with `--pipeline-stats` where the driver
     /// reports them.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pipeline_statistics: Option<Vec<crate::vk::stats::PipelineStatistics>>,
+}
+
+/// One parameter set (schema 0) or a list of them.
+fn one_or_more<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Vec<AoParams>, D::Error> {
+    #[derive(serde::Deserialize)]
+    #[serde(untagged)]
+    enum Params {
+        One(AoParams),
+        More(Vec<AoParams>),
+    }
+    Ok(match <Params as serde::Deserialize>::deserialize(d)? {
+        Params::One(p) => vec![p],
+        Params::More(p) => p,
+    })
 }
 
 impl Report {
@@ -318,6 +371,22 @@ impl Report {
         for note in &self.notes {
             println!("\n{note}");
         }
+    }
+
+    /// Reads a result file, refusing (with the file named) what is not JSON, JSON of
+    /// another shape, or a schema newer than this build reads.
+    pub fn read(path: &Path) -> Result<Report> {
+        let bad = |message: String| Error::Usage(format!("{}: {message}", path.display()));
+        let text = std::fs::read_to_string(path).map_err(|e| Error::Io { context: format!("cannot read {}", path.display()), source: e })?;
+        let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| bad(format!("not JSON ({e})")))?;
+        if !value.get("results").is_some_and(|r| r.is_array()) || value.get("device").is_none() {
+            return Err(bad("not a deinterleaved-ssao bench result (it has no \"device\" and \"results\"; `bench --json` writes them)".into()));
+        }
+        let schema = value.get("schema").and_then(serde_json::Value::as_u64).unwrap_or(0);
+        if schema > u64::from(SCHEMA) {
+            return Err(bad(format!("written with schema {schema}, newer than this build's {SCHEMA}: update deinterleaved-ssao")));
+        }
+        serde_json::from_value(value).map_err(|e| bad(format!("not a deinterleaved-ssao bench result of a schema this build reads ({e})")))
     }
 
     pub fn write_json(&self, path: &Path) -> Result<()> {

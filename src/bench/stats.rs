@@ -1,6 +1,6 @@
 //! Order statistics of a set of timings.
 
-#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+#[derive(Clone, Copy, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Stats {
     pub median_ms: f64,
     pub min_ms: f64,

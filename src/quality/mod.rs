@@ -129,7 +129,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, request: &QualityReque
     let (Some(first), true) =
         (request.params.first(), !(request.modes.is_empty() || request.backends.is_empty() || request.normals.is_empty()))
     else {
-        return Err(Error::InvalidParameter("quality needs at least one estimator, mode, backend and kind of normals".into()));
+        return Err(Error::Usage("quality needs at least one estimator, mode, backend and kind of normals".into()));
     };
     let truth_params = TruthParams { width, height, radius: first.radius * first.units_per_metre, spp: request.spp };
     let reference = truth::cached(scene, &camera, &truth_params)?;

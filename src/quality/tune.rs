@@ -15,7 +15,7 @@ use super::render_ao;
 use crate::error::{Error, Result};
 use crate::renderer::Renderer;
 use crate::scene::{self, Camera};
-use crate::ssao::params::{BIAS_RANGE, FALLOFF_RANGE_RANGE, POWER_RANGE, RADIUS_MULTIPLIER_RANGE, THIN_OCCLUDER_RANGE};
+use crate::ssao::params::{Kind, Parameter, Value, PARAMETERS};
 use crate::ssao::{AoDesc, AoParams, Backend, Estimator, Mode};
 use crate::truth::{self, TruthParams};
 use crate::vk::Gpu;
@@ -108,31 +108,39 @@ pub struct TuneReport {
     pub views: Vec<ViewResult>,
 }
 
-/// A free parameter: its name, range, and how to read and set it.
+/// A free parameter: a row of the parameter table with the range the tuner searches.
 struct Free {
-    name: &'static str,
+    parameter: &'static Parameter,
     range: (f32, f32),
-    get: fn(&AoParams) -> f32,
-    set: fn(&mut AoParams, f32),
 }
 
-fn free_parameters(estimator: Estimator) -> Vec<Free> {
-    let multiplier = Free {
-        name: "radius multiplier",
-        range: (0.5, 3.0f32.min(RADIUS_MULTIPLIER_RANGE.1)),
-        get: |p| p.radius_multiplier,
-        set: |p, v| p.radius_multiplier = v,
-    };
-    let power = Free { name: "power", range: (0.5, 3.0f32.min(POWER_RANGE.1)), get: |p| p.power, set: |p, v| p.power = v };
-    match estimator {
-        Estimator::Disk => vec![multiplier, Free { name: "bias", range: BIAS_RANGE, get: |p| p.bias, set: |p, v| p.bias = v }, power],
-        Estimator::Gtao => vec![
-            multiplier,
-            Free { name: "falloff range", range: (0.05, FALLOFF_RANGE_RANGE.1), get: |p| p.falloff_range, set: |p, v| p.falloff_range = v },
-            Free { name: "thin occluder", range: THIN_OCCLUDER_RANGE, get: |p| p.thin_occluder, set: |p, v| p.thin_occluder = v },
-            power,
-        ],
+impl Free {
+    fn name(&self) -> &'static str {
+        self.parameter.field
     }
+
+    fn get(&self, p: &AoParams) -> f32 {
+        (self.parameter.get)(p).number()
+    }
+
+    /// Sets it to `x` (a count to the nearest whole number).
+    fn set(&self, p: &mut AoParams, x: f32) {
+        let value = match self.parameter.kind {
+            Kind::Count { .. } => Value::Count(x.round().max(0.0) as u32),
+            Kind::Switch => Value::Switch(x >= 0.5),
+            Kind::Number { .. } => Value::Number(x),
+        };
+        (self.parameter.set)(p, value);
+    }
+}
+
+/// The parameters the table lets the tuner move for `estimator`, in the table's order.
+fn free_parameters(estimator: Estimator) -> Vec<Free> {
+    PARAMETERS
+        .iter()
+        .filter(|p| p.used_by(estimator))
+        .filter_map(|parameter| parameter.tune.map(|range| Free { parameter, range }))
+        .collect()
 }
 
 /// A view ready to render: its renderer, camera, reference and covered pixels.
@@ -150,7 +158,7 @@ fn load(gpu: &Arc<Gpu>, view: &View, request: &TuneRequest, base: &AoDesc) -> Re
         Source::Shared(relative) => request.shared.join(relative),
     };
     if !path.exists() {
-        return Err(Error::InvalidParameter(format!(
+        return Err(Error::Usage(format!(
             "quality --tune needs {} for its view {:?} (the shared scenes: --shared DIR)",
             path.display(),
             view.name
@@ -196,17 +204,17 @@ pub fn tune(gpu: &Arc<Gpu>, request: &TuneRequest, start: &AoParams, base: &AoDe
     let to_params = |x: &[f64]| {
         let mut p = start.clone();
         for (f, &t) in free.iter().zip(x) {
-            (f.set)(&mut p, f.range.0 + (f.range.1 - f.range.0) * t.clamp(0.0, 1.0) as f32);
+            f.set(&mut p, f.range.0 + (f.range.1 - f.range.0) * t.clamp(0.0, 1.0) as f32);
         }
         p
     };
-    let origin: Vec<f64> = free.iter().map(|f| f64::from(((f.get)(start) - f.range.0) / (f.range.1 - f.range.0)).clamp(0.0, 1.0)).collect();
+    let origin: Vec<f64> = free.iter().map(|f| f64::from((f.get(start) - f.range.0) / (f.range.1 - f.range.0)).clamp(0.0, 1.0)).collect();
     let mut evaluations = 0;
     let mut f = |x: &[f64]| -> Result<f64> {
         evaluations += 1;
         let params = to_params(x);
         let value = objective(&views, &params, request)?;
-        let at: Vec<String> = free.iter().map(|f| format!("{} {:.4}", f.name, (f.get)(&params))).collect();
+        let at: Vec<String> = free.iter().map(|f| format!("{} {:.4}", f.name(), f.get(&params))).collect();
         log::info!("tune {}: mean squared error {value:.6} at {}", request.estimator.name(), at.join(", "));
         Ok(value)
     };
@@ -301,13 +309,8 @@ impl TuneReport {
             self.spp,
             self.evaluations
         );
-        let p = |a: &AoParams| match self.estimator {
-            Estimator::Disk => format!("radius x{:.3}, bias {:.3}, power {:.3}", a.radius_multiplier, a.bias, a.power),
-            Estimator::Gtao => format!(
-                "radius x{:.3}, falloff range {:.3}, thin occluder {:.3}, power {:.3}",
-                a.radius_multiplier, a.falloff_range, a.thin_occluder, a.power
-            ),
-        };
+        let free = free_parameters(self.estimator);
+        let p = |a: &AoParams| free.iter().map(|f| format!("{} {:.3}", f.name().replace('_', " "), f.get(a))).collect::<Vec<_>>().join(", ");
         let _ = writeln!(out, "untuned: {}\ntuned:   {}\n", p(&self.untuned), p(&self.tuned));
         let _ = writeln!(out, "{:<24} {:<9} | {:>26} | {:>26}", "view", "", "untuned", "tuned");
         for v in &self.views {

@@ -14,8 +14,8 @@ use crate::projection::DepthFormat;
 use crate::scene::{Camera, Scene};
 use crate::ssao::stage::{AoStage, StageInputs, LINEAR_DEPTH_SCOPE};
 use crate::ssao::targets::{self, Targets, NORMAL_FORMAT, OUTPUT_FORMAT};
-use crate::ssao::{device, AoDesc, AoFrame, AoParams, Backend, Mode, MsaaAo, Normals, PassConstants};
-use crate::vk::commands::CommandPool;
+use crate::ssao::{device, AoDesc, AoFrame, AoParams, Backend, Look, Mode, MsaaAo, Normals, PassConstants};
+use crate::vk::commands::{CommandPool, Recording};
 use crate::vk::record::Recorder;
 use crate::vk::timer::GpuTimer;
 use crate::vk::{readback, Gpu, Image, ImageDesc};
@@ -27,13 +27,15 @@ pub struct Frame {
     /// World to view space (right-handed, -z forward).
     pub view: Mat4,
     pub ao: AoFrame,
+    /// What the last pass shows of it.
+    pub look: Look,
 }
 
 impl Frame {
     /// `mode` with `params`, seen by `camera`: AO only, on the raster backend, compared
     /// (in a diff) with the mode's default.
     pub fn new(camera: &Camera, mode: Mode, params: AoParams) -> Frame {
-        Frame { view: camera.view(), ao: AoFrame::of(mode, params, camera.projection()) }
+        Frame { view: camera.view(), ao: AoFrame::of(mode, params, camera.projection()), look: Look::ao(mode) }
     }
 
     /// The same frame seen by `camera`: its view and its projection.
@@ -82,7 +84,7 @@ impl Renderer {
     /// `desc.depth`, with `desc.samples` and, with G-buffer normals, the scene's normals).
     pub fn new(gpu: &Arc<Gpu>, scene: &Scene, desc: &AoDesc) -> Result<Renderer> {
         if desc.depth.format == DepthFormat::LinearR32Sfloat {
-            return Err(Error::InvalidParameter(
+            return Err(Error::Usage(
                 "the depth pre-pass writes hardware depth: linear-r32f is an input of the library API".into(),
             ));
         }
@@ -145,7 +147,7 @@ impl Renderer {
 
     /// The constants every AO pass of `frame` is given.
     pub fn constants(&self, frame: &Frame) -> PassConstants {
-        self.stage.constants(&frame.ao)
+        self.stage.constants(&frame.ao, &frame.look)
     }
 
     /// Fails when this device cannot run `backend`.
@@ -170,14 +172,14 @@ impl Renderer {
     }
 
     /// Records one frame into `cmd`; the result lands in `targets().output`.
-    pub fn record(&self, cmd: vk::CommandBuffer, frame: &Frame, timer: Option<&mut GpuTimer>) -> Result<FrameFootprint> {
+    pub fn record(&self, cmd: Recording<'_>, frame: &Frame, timer: Option<&mut GpuTimer>) -> Result<FrameFootprint> {
         self.record_to(cmd, frame, timer, &self.targets().output)
     }
 
     /// Records one frame whose last pass writes `output` (the targets' size, the format the
     /// renderer was made for), leaving it a colour attachment or storage image: the depth
     /// pre-pass, then the AO stage.
-    pub fn record_to(&self, cmd: vk::CommandBuffer, frame: &Frame, timer: Option<&mut GpuTimer>, output: &Image) -> Result<FrameFootprint> {
+    pub fn record_to(&self, cmd: Recording<'_>, frame: &Frame, timer: Option<&mut GpuTimer>, output: &Image) -> Result<FrameFootprint> {
         let mut rec = Recorder::new(&self.gpu, cmd, timer);
         if let Some(timer) = rec.timer.as_deref_mut() {
             timer.reset(cmd);
@@ -186,7 +188,7 @@ impl Renderer {
         let view_proj = frame.ao.projection.matrix(aspect, self.desc().depth.z) * frame.view;
         rec.scope(DEPTH_PREPASS_SCOPE, |rec| self.depth_pass.record(rec, (&self.depth, self.gbuffer.as_ref()), view_proj, frame.view));
         let inputs = StageInputs { depth: &self.depth, normals: self.gbuffer.as_ref() };
-        self.stage.record(&mut rec, inputs, output, &frame.ao)?;
+        self.stage.record(&mut rec, inputs, output, &frame.ao, &frame.look)?;
         Ok(FrameFootprint { memory_bytes: rec.memory_used(), images: rec.touched() })
     }
 

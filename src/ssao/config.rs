@@ -9,6 +9,7 @@ use super::backend::Backend;
 use super::interface::{VARIANT_LAYER_POSITION, VARIANT_TEXEL_CENTRE};
 use super::mode::Mode;
 use super::params::AoParams;
+use crate::names::named_enum;
 use crate::projection::{DepthDesc, Projection};
 
 /// 16x16 measured fastest on an H100 (docs/benchmarks.md): 8x8 groups starve the small
@@ -18,81 +19,61 @@ pub const DEFAULT_WORKGROUP: (u32, u32) = (16, 16);
 /// MSAA sample counts a stage can be built for.
 pub const SAMPLE_COUNTS: [u32; 4] = [1, 2, 4, 8];
 
-/// Where the AO passes' normals come from.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "lowercase")]
-pub enum Normals {
-    /// Reconstructed from the depth (the original sample's way).
-    #[default]
-    Depth,
-    /// Given with the depth, as a deferred renderer's G-buffer holds them (this project's
-    /// renderer: the scene's own, glTF NORMAL or flat face normals, written by the depth
-    /// pre-pass).
-    Gbuffer,
-}
-
-impl Normals {
-    pub fn name(self) -> &'static str {
-        match self {
-            Normals::Depth => "depth",
-            Normals::Gbuffer => "gbuffer",
-        }
+named_enum! {
+    /// Where the AO passes' normals come from.
+    pub enum Normals ("kind of normals") {
+        /// Reconstructed from the depth (the original sample's way).
+        Depth = "depth",
+        /// Given with the depth, as a deferred renderer's G-buffer holds them (this project's
+        /// renderer: the scene's own, glTF NORMAL or flat face normals, written by the depth
+        /// pre-pass).
+        Gbuffer = "gbuffer",
     }
 }
 
-/// Which MSAA samples get their own AO.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, clap::ValueEnum)]
-pub enum MsaaAo {
-    /// The whole AO pipeline once per sample, as the original sample does: exact.
-    #[default]
-    #[value(name = "per-sample")]
-    #[serde(rename = "per-sample")]
-    PerSample,
-    /// AO from sample 0 only, applied to every sample (HBAO+'s cheaper variant): one AO
-    /// pipeline whatever the sample count; edges keep their antialiased shading.
-    #[value(name = "sample0")]
-    #[serde(rename = "sample0")]
-    Sample0,
-}
-
-impl MsaaAo {
-    pub fn name(self) -> &'static str {
-        match self {
-            MsaaAo::PerSample => "per-sample",
-            MsaaAo::Sample0 => "sample0",
-        }
+impl Default for Normals {
+    /// Reconstructed from the depth.
+    fn default() -> Self {
+        Normals::Depth
     }
 }
 
-/// What the last pass writes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
-#[serde(rename_all = "lowercase")]
-pub enum Show {
-    /// AO only, as the sample shows it.
-    Ao,
-    /// AO multiplied into a simple headlight shading of the scene.
-    Composite,
-    /// |this mode - another|, scaled 8x so it is visible.
-    Diff,
-    /// Linear view depth, mapped to grey.
-    Depth,
-    /// The view-space normals the AO passes use (N * 0.5 + 0.5): reconstructed, or the
-    /// given ones with G-buffer normals.
-    Normals,
+named_enum! {
+    /// Which MSAA samples get their own AO.
+    pub enum MsaaAo ("MSAA AO choice") {
+        /// The whole AO pipeline once per sample, as the original sample does: exact.
+        PerSample = "per-sample",
+        /// AO from sample 0 only, applied to every sample (HBAO+'s cheaper variant): one AO
+        /// pipeline whatever the sample count; edges keep their antialiased shading.
+        Sample0 = "sample0",
+    }
+}
+
+impl Default for MsaaAo {
+    /// Every sample its own AO.
+    fn default() -> Self {
+        MsaaAo::PerSample
+    }
+}
+
+named_enum! {
+    /// What the last pass writes.
+    pub enum Show ("view") {
+        /// AO only, as the sample shows it.
+        Ao = "ao",
+        /// AO multiplied into a simple headlight shading of the scene.
+        Composite = "composite",
+        /// |this mode - another|, scaled 8x so it is visible.
+        Diff = "diff",
+        /// Linear view depth, mapped to grey.
+        Depth = "depth",
+        /// The view-space normals the AO passes use (N * 0.5 + 0.5): reconstructed, or the
+        /// given ones with G-buffer normals.
+        Normals = "normals",
+    }
 }
 
 impl Show {
-    /// As `--show` spells it.
-    pub fn name(self) -> &'static str {
-        match self {
-            Show::Ao => "ao",
-            Show::Composite => "composite",
-            Show::Diff => "diff",
-            Show::Depth => "depth",
-            Show::Normals => "normals",
-        }
-    }
-
     /// The composite shader's mode (glsl/include/pass/composite.glsl).
     pub fn shader_mode(self) -> i32 {
         use super::interface::{SHOW_AO, SHOW_COMPOSITE, SHOW_DEPTH, SHOW_DIFF, SHOW_NORMALS};
@@ -118,8 +99,9 @@ pub struct Split {
 /// Cheaper arithmetic a stage can be built with, to be measured against the default
 /// (`bench --variants`): none by default. Each stays within the reference tests' tolerance
 /// of what the default computes (tests/reference.rs runs every one).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize)]
-#[serde(into = "String", try_from = "String")]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(into = "String", try_from = "String"))]
 pub struct ShaderVariant(u32);
 
 impl From<ShaderVariant> for String {
@@ -160,7 +142,7 @@ impl ShaderVariant {
     }
 
     /// The bits the layer passes' GLSL reads (VARIANT_CONSTANT_ID).
-    pub fn shader_bits(self) -> u32 {
+    pub(crate) fn shader_bits(self) -> u32 {
         self.0 & (VARIANT_TEXEL_CENTRE | VARIANT_LAYER_POSITION) as u32
     }
 
@@ -273,42 +255,44 @@ pub struct AoFrame {
     pub projection: Projection,
     /// With MSAA: AO for every sample, or sample 0's for all.
     pub msaa_ao: MsaaAo,
+}
+
+impl AoFrame {
+    /// The paper's method (deinterleaved, raster) with the original sample's parameters.
+    pub fn new(projection: Projection) -> AoFrame {
+        AoFrame::of(Mode::Deinterleaved, AoParams::default(), projection)
+    }
+
+    /// `mode` with `params`, on the raster backend.
+    pub fn of(mode: Mode, params: AoParams, projection: Projection) -> AoFrame {
+        AoFrame { mode, backend: Backend::Raster, params, projection, msaa_ao: MsaaAo::PerSample }
+    }
+}
+
+/// What the project's own tools look at beside the AO, which the last pass writes instead
+/// of (or beside) it: a shading, a difference, the depth, the normals, two modes side by
+/// side. The library API's frames show the AO alone ([`Look::ao`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Look {
     /// What the output holds: the AO, or for a look at the technique the AO over a
     /// shading, the difference from `against`, the linear depth or the normals.
     pub show: Show,
-    /// The mode `Show::Diff` and the split view compare `mode` with.
+    /// The mode `Show::Diff` and the split view compare the frame's mode with.
     pub against: Mode,
-    /// `mode` and `against` side by side, in `Show::Ao` or `Composite`.
+    /// The frame's mode and `against` side by side, in `Show::Ao` or `Composite`.
     pub split: Option<Split>,
     /// Fill every intermediate image with NaN (and the stage's own output with magenta)
     /// first, so that a texel no pass wrote cannot pass for a correct one.
     pub poison: bool,
 }
 
-impl AoFrame {
-    /// The paper's method (deinterleaved, raster) with the original sample's parameters,
-    /// AO only.
-    pub fn new(projection: Projection) -> AoFrame {
-        AoFrame::of(Mode::Deinterleaved, AoParams::default(), projection)
+impl Look {
+    /// The AO alone; a diff of `mode` would compare it with the mode's default.
+    pub fn ao(mode: Mode) -> Look {
+        Look { show: Show::Ao, against: mode.default_against(), split: None, poison: false }
     }
 
-    /// `mode` with `params`, on the raster backend, AO only, compared (in a diff) with the
-    /// mode's default.
-    pub fn of(mode: Mode, params: AoParams, projection: Projection) -> AoFrame {
-        AoFrame {
-            mode,
-            backend: Backend::Raster,
-            params,
-            projection,
-            msaa_ao: MsaaAo::PerSample,
-            show: Show::Ao,
-            against: mode.default_against(),
-            split: None,
-            poison: false,
-        }
-    }
-
-    /// The split view, where this frame's view has one (AO or composite).
+    /// The split view, where this look has one (AO or composite).
     pub fn shown_split(&self) -> Option<Split> {
         self.split.filter(|_| matches!(self.show, Show::Ao | Show::Composite))
     }

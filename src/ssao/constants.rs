@@ -4,7 +4,7 @@
 use super::estimator::Estimator;
 use super::interface::{PassConstants, FLAG_FINITE_FAR, FLAG_LINEAR_DEPTH, FLAG_ORTHO, FLAG_RANDOMIZE, FLAG_STANDARD_Z};
 use super::interleave::Interleave;
-use super::params::AoParams;
+use super::params::{AoParams, GpuParameters};
 use crate::projection::{DepthDesc, Projection, ZConvention};
 
 impl PassConstants {
@@ -45,6 +45,7 @@ impl PassConstants {
             samples: 1,
             split_x: -1,
             lens: [-1, -1],
+            params: GpuParameters::of(params),
         }
     }
 

@@ -40,7 +40,11 @@ pub fn requirements() -> Requirements {
 /// (and, with G-buffer normals, its normal target) at that count, read back per sample.
 pub fn check_samples(gpu: &Gpu, samples: u32, normals: Normals) -> Result<()> {
     if !SAMPLE_COUNTS.contains(&samples) {
-        return Err(Error::InvalidParameter(format!("--msaa {samples}: the sample count must be one of 1, 2, 4 or 8")));
+        return Err(Error::InvalidParameter {
+            field: "AoDesc::samples",
+            value: samples.to_string(),
+            why: "is not a sample count: it must be 1, 2, 4 or 8".into(),
+        });
     }
     let l = &gpu.properties.limits;
     let wanted = vk::SampleCountFlags::from_raw(samples);
@@ -121,19 +125,25 @@ pub fn check_workgroup(gpu: &Gpu, (wx, wy): (u32, u32)) -> Result<()> {
     if fits {
         return Ok(());
     }
-    Err(Error::InvalidParameter(format!(
-        "--workgroup {wx}x{wy} does not fit the device (at most {}x{}, {} invocations)",
-        limits.max_compute_work_group_size[0], limits.max_compute_work_group_size[1], limits.max_compute_work_group_invocations
-    )))
+    Err(Error::InvalidParameter {
+        field: "AoDesc::workgroup",
+        value: format!("{wx}x{wy}"),
+        why: format!(
+            "does not fit the device (at most {}x{}, {} invocations)",
+            limits.max_compute_work_group_size[0], limits.max_compute_work_group_size[1], limits.max_compute_work_group_invocations
+        ),
+    })
 }
 
 /// Refuses a workgroup shape for which `pass`'s shared-memory tile (`bytes`) would not fit.
 pub fn check_shared_memory(gpu: &Gpu, (wx, wy): (u32, u32), pass: &str, bytes: u32) -> Result<()> {
     let limit = gpu.properties.limits.max_compute_shared_memory_size;
     if bytes > limit {
-        return Err(Error::InvalidParameter(format!(
-            "--workgroup {wx}x{wy}: {pass} would need {bytes} bytes of shared memory, the device has {limit}"
-        )));
+        return Err(Error::InvalidParameter {
+            field: "AoDesc::workgroup",
+            value: format!("{wx}x{wy}"),
+            why: format!("does not fit the shared memory: {pass} would need {bytes} bytes, the device has {limit}"),
+        });
     }
     Ok(())
 }

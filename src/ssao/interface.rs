@@ -21,6 +21,9 @@ macro_rules! rust_type {
     (ivec2) => {
         [i32; 2]
     };
+    (parameters) => {
+        super::params::GpuParameters
+    };
 }
 
 /// The crate's side of the declaration: a `pub const` per constant, the push-constant
@@ -47,6 +50,18 @@ macro_rules! shader_interface {
 
 include!("interface_constants.rs");
 
+impl super::estimator::Estimator {
+    /// The specialisation constant that builds an AO pass for it.
+    pub(crate) fn constant(self) -> (u32, u32) {
+        use super::estimator::Estimator;
+        let value = match self {
+            Estimator::Disk => ESTIMATOR_DISK,
+            Estimator::Gtao => ESTIMATOR_GTAO,
+        };
+        (ESTIMATOR_CONSTANT_ID, value as u32)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -69,10 +84,23 @@ mod tests {
                 None => {
                     assert_eq!(shader.push_constant_bytes, size, "{}", shader.name);
                     let reflected: Vec<(&str, usize)> = shader.push_constant_members.iter().map(|&(n, o)| (n, o as usize)).collect();
-                    assert_eq!(reflected, PUSH_MEMBERS, "{}: the Push block's members and offsets", shader.name);
+                    assert_eq!(reflected, flattened(), "{}: the Push block's members and offsets", shader.name);
                 }
             }
         }
+    }
+
+    /// `PUSH_MEMBERS` with the parameters' struct replaced by its members, as the GLSL block
+    /// has them.
+    fn flattened() -> Vec<(&'static str, usize)> {
+        let params = std::mem::offset_of!(PassConstants, params);
+        PUSH_MEMBERS
+            .iter()
+            .flat_map(|&(name, offset)| match name {
+                "params" => super::super::params::GpuParameters::MEMBERS.iter().map(|&(m, o)| (m, params + o)).collect(),
+                _ => vec![(name, offset)],
+            })
+            .collect()
     }
 
     #[test]

@@ -56,8 +56,6 @@ shader_interface! {
         /// GTAO's slices per pixel: the first half of the disk's directions, so that the
         /// jitter table's rotation (within one direction's sector) spreads them evenly.
         GTAO_SLICES: i32 = 4;
-        /// GTAO's steps along each side of a slice.
-        GTAO_STEPS: i32 = 4;
 
         /// Specialisation constant: a compute shader's workgroup width.
         WORKGROUP_X_CONSTANT_ID: u32 = 0;
@@ -127,5 +125,8 @@ shader_interface! {
         lens: ivec2,
         /// The composite shows the compared mode right of this column (-1: not split).
         split_x: int,
+        /// The technique's parameters that the shaders read as they are, each under its
+        /// table name (the `gpu` rows of params_table.rs, in order).
+        params: parameters,
     }
 }

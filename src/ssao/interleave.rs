@@ -25,7 +25,8 @@ pub fn jitter_index(x: u32, y: u32) -> usize {
 }
 
 /// An interleave factor, one of [`FACTORS`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Interleave(u32);
 
 impl Interleave {
@@ -48,7 +49,7 @@ impl Interleave {
         if FACTORS.contains(&factor) {
             Ok(Interleave(factor))
         } else {
-            Err(Error::InvalidParameter(format!("interleave factor {factor} is not one of {FACTORS:?}")))
+            Err(Error::Internal(format!("interleave factor {factor} is not one of {FACTORS:?}")))
         }
     }
 

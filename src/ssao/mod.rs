@@ -14,15 +14,24 @@ pub mod jitter;
 pub mod mode;
 pub mod params;
 pub mod passes;
+#[cfg(feature = "app")]
 pub mod reference;
 pub mod stage;
 pub mod targets;
 
-pub use backend::{Backend, Schedule};
-pub use config::{AoDesc, AoFrame, MsaaAo, Normals, Show, Split};
+// The paths the crate's other modules use (the program's, too, behind `app`).
+pub use backend::Backend;
+#[cfg(feature = "app")]
+pub use backend::Schedule;
+pub use config::{AoDesc, Look, Normals};
+#[cfg(feature = "app")]
+pub use config::{AoFrame, MsaaAo, Show, Split};
 pub use estimator::Estimator;
+#[cfg(feature = "app")]
 pub use interface::PassConstants;
+#[cfg(feature = "app")]
 pub use interleave::Interleave;
 pub use mode::Mode;
 pub use params::AoParams;
+#[cfg(feature = "app")]
 pub use stage::AoStage;

@@ -4,39 +4,33 @@
 
 use super::interface::{SHUFFLED_CONSTANT_ID, TAPS_CONSTANT_ID, TAPS_FULL, TAPS_HALF, TAPS_MIPS};
 use super::interleave::Interleave;
+use crate::names::named_enum;
 
-/// How AO is computed. Every mode runs the same estimator (glsl/include/ao.glsl) with the
-/// same jitter per pixel; they differ in where its samples come from in memory, which is
-/// what the texture cache sees: the cache strategies the whitepaper names.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, clap::ValueEnum)]
-pub enum Mode {
-    /// One full-resolution pass, per-pixel jitter from the 4x4 table, sectored directions
-    /// (the baseline).
-    #[serde(rename = "full")]
-    Full,
-    /// As full, but each table entry visits its 8 directions from another start, so that
-    /// neighbouring pixels' n-th samples fall into different sectors (the paper's Figure 3a
-    /// against 3b); the same image.
-    #[serde(rename = "random")]
-    Random,
-    /// As full, the centre at full resolution and the taps from a half-resolution depth
-    /// (the paper's "previous art").
-    #[value(name = "mixed-res")]
-    #[serde(rename = "mixed-res")]
-    MixedRes,
-    /// As full, each tap from the level of SAO's depth mip chain its distance calls for
-    /// (McGuire et al. 2012).
-    #[serde(rename = "mip")]
-    Mip,
-    /// Deinterleave into 2x2 half-resolution layers, one pass per layer, re-interleave
-    /// (the paper's Figures 4-7).
-    #[value(name = "deinterleaved-2x2")]
-    #[serde(rename = "deinterleaved-2x2")]
-    Deinterleaved2x2,
-    /// Deinterleave into 4x4 quarter-resolution layers, one pass per layer, re-interleave
-    /// (the paper's method, as its sample).
-    #[serde(rename = "deinterleaved")]
-    Deinterleaved,
+named_enum! {
+    /// How AO is computed. Every mode runs the same estimator (glsl/include/ao.glsl) with the
+    /// same jitter per pixel; they differ in where its samples come from in memory, which is
+    /// what the texture cache sees: the cache strategies the whitepaper names.
+    pub enum Mode ("mode") {
+        /// One full-resolution pass, per-pixel jitter from the 4x4 table, sectored directions
+        /// (the baseline).
+        Full = "full",
+        /// As full, but each table entry visits its 8 directions from another start, so that
+        /// neighbouring pixels' n-th samples fall into different sectors (the paper's Figure 3a
+        /// against 3b); the same image.
+        Random = "random",
+        /// As full, the centre at full resolution and the taps from a half-resolution depth
+        /// (the paper's "previous art").
+        MixedRes = "mixed-res",
+        /// As full, each tap from the level of SAO's depth mip chain its distance calls for
+        /// (McGuire et al. 2012).
+        Mip = "mip",
+        /// Deinterleave into 2x2 half-resolution layers, one pass per layer, re-interleave
+        /// (the paper's Figures 4-7).
+        Deinterleaved2x2 = "deinterleaved-2x2",
+        /// Deinterleave into 4x4 quarter-resolution layers, one pass per layer, re-interleave
+        /// (the paper's method, as its sample).
+        Deinterleaved = "deinterleaved",
+    }
 }
 
 /// Where a full-resolution mode's taps come from (glsl/include/strategy.glsl's TAPS).
@@ -78,20 +72,7 @@ impl Layout {
 }
 
 impl Mode {
-    pub const ALL: [Mode; 6] = [Mode::Full, Mode::Random, Mode::MixedRes, Mode::Mip, Mode::Deinterleaved2x2, Mode::Deinterleaved];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Mode::Full => "full",
-            Mode::Random => "random",
-            Mode::MixedRes => "mixed-res",
-            Mode::Mip => "mip",
-            Mode::Deinterleaved2x2 => "deinterleaved-2x2",
-            Mode::Deinterleaved => "deinterleaved",
-        }
-    }
-
-    pub fn layout(self) -> Layout {
+    pub(crate) fn layout(self) -> Layout {
         let full = |taps, order| Layout::FullRes { taps, order };
         match self {
             Mode::Full => full(Taps::FullRes, Order::Sectored),
@@ -104,7 +85,7 @@ impl Mode {
     }
 
     /// The interleave geometry of a deinterleaved mode (None: full resolution).
-    pub fn interleave(self) -> Option<Interleave> {
+    pub(crate) fn interleave(self) -> Option<Interleave> {
         match self.layout() {
             Layout::Deinterleaved(il) => Some(il),
             Layout::FullRes { .. } => None,
@@ -112,7 +93,7 @@ impl Mode {
     }
 
     /// Where a full-resolution mode's taps come from (None: a deinterleaved mode).
-    pub fn taps(self) -> Option<Taps> {
+    pub(crate) fn taps(self) -> Option<Taps> {
         match self.layout() {
             Layout::FullRes { taps, .. } => Some(taps),
             Layout::Deinterleaved(_) => None,
@@ -121,11 +102,18 @@ impl Mode {
 
     /// The mode a `--show diff` of this mode compares with when none is named: the
     /// baseline, or for the baseline itself the paper's method.
-    pub fn default_against(self) -> Mode {
+    pub(crate) fn default_against(self) -> Mode {
         if self == Mode::Full {
             Mode::Deinterleaved
         } else {
             Mode::Full
         }
     }
+}
+
+/// The interleave geometry of `mode`, where it is deinterleaved: `Mode::interleave` for the
+/// program's tests, which see the crate from outside.
+#[cfg(feature = "app")]
+pub fn interleave_of(mode: Mode) -> Option<Interleave> {
+    mode.interleave()
 }

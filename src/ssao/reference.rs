@@ -11,7 +11,7 @@ use glam::{Vec2, Vec3};
 
 use super::estimator::Estimator;
 use super::interface::{
-    PassConstants, BLUR_RADIUS, FLAG_FINITE_FAR, FLAG_LINEAR_DEPTH, FLAG_STANDARD_Z, GTAO_SLICES, GTAO_STEPS, NUM_DIRECTIONS, NUM_STEPS,
+    PassConstants, BLUR_RADIUS, FLAG_FINITE_FAR, FLAG_LINEAR_DEPTH, FLAG_STANDARD_Z, GTAO_SLICES, NUM_DIRECTIONS, NUM_STEPS,
 };
 use super::interleave::{jitter_index, Interleave};
 use super::jitter::{first_direction, Jitter, JitterTable, UNRANDOMIZED};
@@ -267,9 +267,10 @@ fn estimate_gtao(
         let sin_gamma = gamma.sin();
         let (low_pos, low_neg) = (-sin_gamma, sin_gamma);
         let (mut horizon_pos, mut horizon_neg) = (low_pos, low_neg);
-        for s in 0..GTAO_STEPS as usize {
+        let steps = c.params.gtao_steps as usize;
+        for s in 0..steps {
             let noise = (jitter[2] + (k + s * GTAO_SLICES as usize) as f32 * 0.618034).fract();
-            let t = (s as f32 + noise) / GTAO_STEPS as f32;
+            let t = (s as f32 + noise) / steps as f32;
             let ray_px = t * t * radius_px + 1.0;
             let (pos, pixel) = sample((ray_px * dir + 0.5).floor(), ray_px);
             if pixel != centre {

@@ -10,7 +10,7 @@ use std::sync::Arc;
 use ash::vk;
 
 use super::backend::{Backend, Schedule};
-use super::config::{AoDesc, AoFrame, MsaaAo, Normals, ShaderVariant, Show};
+use super::config::{AoDesc, AoFrame, Look, MsaaAo, Normals, ShaderVariant, Show};
 use super::device;
 use super::estimator::Estimator;
 use super::interface::{PassConstants, FLAG_AO_SAMPLE0};
@@ -31,7 +31,9 @@ use crate::vk::pass::Units;
 use crate::vk::record::Recorder;
 use crate::vk::shader::{Output, Read};
 use crate::vk::sync::{State, Tracked as _};
-use crate::vk::{readback, upload, Gpu, Image, ImageDesc};
+#[cfg(feature = "app")]
+use crate::vk::readback;
+use crate::vk::{upload, Gpu, Image, ImageDesc};
 
 /// What a frame of the AO stage reads: the depth (`samples` samples, in `depth`'s format)
 /// and, with given normals, the normals (as many samples, RGBA8 n * 0.5 + 0.5 in the AO
@@ -238,13 +240,13 @@ impl AoStage {
         self.targets.height
     }
 
-    /// The constants every pass of `frame` is given (what the CPU reference,
-    /// `ssao::reference`, takes to check a frame).
-    pub fn constants(&self, frame: &AoFrame) -> PassConstants {
+    /// The constants every pass of `frame` is given, seen as `look` says (what the CPU
+    /// reference, `ssao::reference`, takes to check a frame).
+    pub fn constants(&self, frame: &AoFrame, look: &Look) -> PassConstants {
         let mut c = PassConstants::new(&frame.params, (&frame.projection, &self.desc.depth), self.width(), self.height());
         c.max_mip_level = self.targets.full.z_mips.desc.levels as i32 - 1;
         c.samples = self.desc.samples as i32;
-        if let Some(split) = frame.shown_split() {
+        if let Some(split) = look.shown_split() {
             c.split_x = split.divider.min(self.width() - 1) as i32;
             c.lens = split.lens.map_or([-1, -1], |(x, y)| [x.min(self.width() - 1) as i32, y.min(self.height() - 1) as i32]);
         }
@@ -264,7 +266,7 @@ impl AoStage {
         match missing {
             Some(missing) => Err(Error::DeviceUnsupported {
                 name: self.gpu.choice.name.clone(),
-                missing: format!("{missing} (for --backend {})", backend.name()),
+                missing: format!("{missing} (for the {} backend)", backend.name()),
             }),
             None => Ok(()),
         }
@@ -274,7 +276,11 @@ impl AoStage {
     pub fn check_frame(&self, frame: &AoFrame) -> Result<()> {
         self.check_backend(frame.backend)?;
         frame.params.validate()?;
-        frame.projection.validate().map_err(|why| Error::InvalidParameter(format!("the projection: {why}")))
+        frame.projection.validate().map_err(|why| Error::InvalidParameter {
+            field: "AoFrame::projection",
+            value: format!("{:?}", frame.projection),
+            why: format!("is impossible: {why}"),
+        })
     }
 
     /// Every target in [`State::Unknown`]: the next frame's first barriers then wait for
@@ -296,11 +302,12 @@ impl AoStage {
 
     /// Records one frame into `rec`: from `inputs` to `output` (the targets' size, the
     /// format the stage was made for), left a colour attachment or storage image.
-    pub fn record(&self, rec: &mut Recorder, inputs: StageInputs, output: &Image, frame: &AoFrame) -> Result<()> {
+    /// `look` says what the last pass writes: the AO, or what the project's tools show.
+    pub fn record(&self, rec: &mut Recorder, inputs: StageInputs, output: &Image, frame: &AoFrame, look: &Look) -> Result<()> {
         let t = &self.targets;
-        let c = self.constants(frame);
+        let c = self.constants(frame, look);
         let units = frame.backend.units();
-        if frame.poison {
+        if look.poison {
             self.poison(rec);
         }
         let p = &self.passes;
@@ -318,9 +325,9 @@ impl AoStage {
                 p.linearize.record(rec, units, inputs.depth, t.full.view_z.output_layer(s), &c.for_sample(s));
             }
         });
-        let compares = frame.compares();
+        let compares = look.compares();
         // The depth and normals views need no AO.
-        let ao_samples = match frame.show {
+        let ao_samples = match look.show {
             Show::Depth => 0,
             Show::Normals => {
                 self.record_normals(rec, units, images, &c);
@@ -332,7 +339,7 @@ impl AoStage {
             let c = c.for_sample(s);
             if compares {
                 // Each mode's share of the frame, timed apart.
-                for (k, mode) in [frame.mode, frame.against].into_iter().enumerate() {
+                for (k, mode) in [frame.mode, look.against].into_iter().enumerate() {
                     rec.scope(mode.name(), |rec| self.record_ao(rec, mode, (frame, images), t.result(k).output_layer(s), &c))?;
                 }
             } else {
@@ -343,7 +350,7 @@ impl AoStage {
         // A swapchain image is no storage image: into one, the last pass draws.
         let composite_units = if output.desc.usage.contains(vk::ImageUsageFlags::STORAGE) { units } else { Units::Raster };
         let composite_inputs = (t.full.ao.sampled(), compared, t.full.view_z.sampled(), images.normals.sampled());
-        rec.scope("composite", |rec| p.composite.record(rec, composite_units, composite_inputs, output.output(), frame.show, &c));
+        rec.scope("composite", |rec| p.composite.record(rec, composite_units, composite_inputs, output.output(), look.show, &c));
         Ok(())
     }
 
@@ -483,12 +490,14 @@ impl AoStage {
         }
     }
 
+    #[cfg(feature = "app")]
     /// The final AO (power applied) of result `which` (0: the frame's mode, 1: the compared
     /// mode in a diff), from its RG16F image.
     pub fn read_final_ao(&self, pool: &CommandPool, which: usize, power: f32) -> Result<Vec<f32>> {
         self.read_final_ao_sample(pool, which, 0, power)
     }
 
+    #[cfg(feature = "app")]
     /// As `read_final_ao`, of MSAA sample `sample`.
     pub fn read_final_ao_sample(&self, pool: &CommandPool, which: usize, sample: u32, power: f32) -> Result<Vec<f32>> {
         let ao_z = readback::read_rg16f(&self.gpu, pool, self.targets.result(which), sample)?;

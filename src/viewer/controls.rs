@@ -5,9 +5,10 @@ use std::collections::HashSet;
 use glam::Vec3;
 use winit::keyboard::KeyCode;
 
+use crate::renderer::Frame;
 use crate::scene::Camera;
-use crate::ssao::params::RADIUS_RANGE;
-use crate::ssao::{AoFrame, Backend, Estimator, Mode, MsaaAo, Show};
+use crate::ssao::params::Parameter;
+use crate::ssao::{Backend, Estimator, Mode, MsaaAo, Show};
 
 /// The keys, as printed at start and on H.
 pub fn help() -> String {
@@ -118,21 +119,24 @@ pub enum Action {
 
 /// Switches to `mode`; a diff then compares with the mode it compared with before, unless
 /// that is `mode` itself.
-pub fn set_mode(s: &mut AoFrame, mode: Mode) {
-    s.mode = mode;
-    if s.against == mode {
-        s.against = mode.default_against();
+pub fn set_mode(s: &mut Frame, mode: Mode) {
+    s.ao.mode = mode;
+    if s.look.against == mode {
+        s.look.against = mode.default_against();
     }
 }
 
+/// The next of `all` after `now` (the first after the last).
+fn next<T: Copy + PartialEq>(all: &[T], now: T) -> T {
+    let i = all.iter().position(|&x| x == now).map_or(0, |i| (i + 1) % all.len());
+    all[i]
+}
+
 /// Applies a pressed key to the settings; returns what else it asks for.
-pub fn apply_key(code: KeyCode, s: &mut AoFrame) -> Action {
-    let p = &mut s.params;
+pub fn apply_key(code: KeyCode, s: &mut Frame) -> Action {
+    let p = &mut s.ao.params;
     match code {
-        KeyCode::KeyM => {
-            let next = Mode::ALL.iter().position(|&m| m == s.mode).map_or(0, |i| (i + 1) % Mode::ALL.len());
-            set_mode(s, Mode::ALL[next]);
-        }
+        KeyCode::KeyM => set_mode(s, next(&Mode::ALL, s.ao.mode)),
         KeyCode::Digit1 | KeyCode::Digit2 | KeyCode::Digit3 | KeyCode::Digit4 | KeyCode::Digit5 | KeyCode::Digit6 => {
             let index = [KeyCode::Digit1, KeyCode::Digit2, KeyCode::Digit3, KeyCode::Digit4, KeyCode::Digit5, KeyCode::Digit6]
                 .iter()
@@ -143,36 +147,17 @@ pub fn apply_key(code: KeyCode, s: &mut AoFrame) -> Action {
         }
         KeyCode::KeyB => p.blur = !p.blur,
         KeyCode::KeyC => {
-            s.backend = match s.backend {
+            s.ao.backend = match s.ao.backend {
                 Backend::Raster => Backend::FusedCompute,
                 _ => Backend::Raster,
             }
         }
         KeyCode::KeyR => p.randomize = !p.randomize,
-        KeyCode::KeyT => {
-            let next = match p.estimator {
-                Estimator::Disk => Estimator::Gtao,
-                Estimator::Gtao => Estimator::Disk,
-            };
-            *p = p.with_estimator(next);
-        }
-        KeyCode::KeyV => {
-            s.show = match s.show {
-                Show::Ao => Show::Composite,
-                Show::Composite => Show::Diff,
-                Show::Diff => Show::Depth,
-                Show::Depth => Show::Normals,
-                Show::Normals => Show::Ao,
-            }
-        }
-        KeyCode::Equal | KeyCode::NumpadAdd => p.radius = (p.radius * 1.25).min(RADIUS_RANGE.1),
-        KeyCode::Minus | KeyCode::NumpadSubtract => p.radius = (p.radius / 1.25).max(RADIUS_RANGE.0),
-        KeyCode::KeyJ => {
-            s.msaa_ao = match s.msaa_ao {
-                MsaaAo::PerSample => MsaaAo::Sample0,
-                MsaaAo::Sample0 => MsaaAo::PerSample,
-            }
-        }
+        KeyCode::KeyT => *p = p.with_estimator(next(&Estimator::ALL, p.estimator)),
+        KeyCode::KeyV => s.look.show = next(&Show::ALL, s.look.show),
+        KeyCode::Equal | KeyCode::NumpadAdd => p.radius = Parameter::clamped("radius", p.radius * 1.25),
+        KeyCode::Minus | KeyCode::NumpadSubtract => p.radius = Parameter::clamped("radius", p.radius / 1.25),
+        KeyCode::KeyJ => s.ao.msaa_ao = next(&MsaaAo::ALL, s.ao.msaa_ao),
         KeyCode::KeyK => return Action::NextMsaa,
         KeyCode::KeyG => return Action::ToggleNormals,
         KeyCode::KeyY => return Action::ToggleOrtho,

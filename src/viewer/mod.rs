@@ -56,7 +56,7 @@ pub fn run(gpu: &Arc<Gpu>, event_loop: EventLoop<()>, scene: Scene, args: &ViewA
         crate::output::check_png(path, "--screenshot")?;
     }
     if !(0.0..=1.0).contains(&args.split) {
-        return Err(Error::InvalidParameter(format!("--split {} is out of range: allowed 0 to 1", args.split)));
+        return Err(Error::Usage(format!("--split {} is out of range: allowed 0 to 1", args.split)));
     }
     let camera = args.frame.depth.camera(&args.scene, &scene)?;
     let settings = args.frame.frame(params, &camera);
@@ -160,7 +160,7 @@ impl ApplicationHandler for App<'_> {
                 }
                 w.fly.key(code, pressed);
                 if pressed && !event.repeat {
-                    let action = controls::apply_key(code, &mut self.settings.ao);
+                    let action = controls::apply_key(code, &mut self.settings);
                     let request = match action {
                         Action::NextMsaa => Some(Request::Msaa(next_msaa(self.desc.samples))),
                         Action::ToggleNormals => Some(Request::Normals(other_normals(self.desc.normals))),
@@ -426,7 +426,7 @@ impl WindowState {
     /// Lays the panel out over the current settings (which it may change).
     fn layout_panel(&mut self, settings: &mut Frame, split: &mut SplitState, (scene, desc): (&Scene, &AoDesc)) -> (UiFrame, Vec<Request>) {
         let model = Model {
-            settings: &mut settings.ao,
+            settings,
             split,
             samples: desc.samples,
             normals: desc.normals,
@@ -445,13 +445,14 @@ impl WindowState {
         let cursor = self.cursor.map_or(centre, |(x, y)| (x.max(0.0) as u32, y.max(0.0) as u32));
         let lens = split.lens.then_some(cursor);
         let mut frame = settings.clone();
-        frame.ao.split = split.on.then_some(Split { divider, lens });
+        frame.look.split = split.on.then_some(Split { divider, lens });
         frame
     }
 
     /// The benchmark's measurement of the current view: both modes of the panel, alternating.
     fn measure(&mut self, settings: &Frame) -> Result<Vec<String>> {
         self.finish_all()?;
+        let frame_against = settings.look.against;
         let settings = &settings.ao;
         let shader = self.renderer.desc().variant;
         let variant = |mode| crate::bench::Variant {
@@ -461,7 +462,8 @@ impl WindowState {
             shader,
             msaa_ao: settings.msaa_ao,
         };
-        let variants = [variant(settings.mode), variant(settings.against)];
+        let against = frame_against;
+        let variants = [variant(settings.mode), variant(against)];
         let plan = crate::bench::Plan { warmup: 10, frames: 60, detail: false };
         let results = crate::bench::measure_variants(&self.renderer, &settings.params, &self.fly.camera, &variants, plan)?;
         let mut lines =
@@ -472,8 +474,8 @@ impl WindowState {
             lines.push(format!("{:<17}pipeline {:.3} ({:.3})", "", pipeline.median_ms, pipeline.p95_ms));
         }
         let find = |m| results.iter().find(|r| r.mode == m);
-        if let (Some(a), Some(b)) = (find(settings.against), find(settings.mode)) {
-            if settings.mode != settings.against {
+        if let (Some(a), Some(b)) = (find(against), find(settings.mode)) {
+            if settings.mode != against {
                 let ratio = |x: f64, y: f64| if y > 0.0 { x / y } else { f64::NAN };
                 lines.push(format!(
                     "{} / {}: AO stage {:.2}x, pipeline {:.2}x",
@@ -509,7 +511,7 @@ impl WindowState {
         };
         let k = self.frame_index % FRAMES_IN_FLIGHT;
         let f = &mut self.in_flight[k];
-        let cmd = f.slot.begin()?;
+        f.slot.wait()?;
         // This slot's previous frame has finished: its timings and screenshot are final.
         if let Some(timed) = f.timed.take() {
             let scopes = f.timer.results()?;
@@ -522,9 +524,10 @@ impl WindowState {
             return Ok(());
         };
         let target = &swapchain.images[index as usize];
+        let cmd = f.slot.begin()?;
         self.renderer.record_to(cmd, frame, Some(&mut f.timer), target)?;
         let settings = &frame.ao;
-        f.timed = Some(TimedFrame { mode: settings.mode, against: settings.against, compared: settings.compares() });
+        f.timed = Some(TimedFrame { mode: settings.mode, against: frame.look.against, compared: frame.look.compares() });
         let mut rec = Recorder::new(&self.renderer.gpu, cmd, Some(&mut f.timer));
         self.panel.record(&mut rec, k, target, ui)?;
         if let Some(path) = self.screenshot_requested.take() {
@@ -546,7 +549,7 @@ impl WindowState {
         if self.frame_index.is_multiple_of(15) {
             let total = self.panel.timing.smoothed.iter().find(|(n, _)| n == crate::vk::timer::FRAME).map_or(0.0, |(_, ms)| *ms);
             let (mode, backend) = (settings.mode.name(), settings.backend.name());
-            self.window.set_title(&format!("deinterleaved-ssao: {mode} ({backend}) {:?}, GPU frame {total:.3} ms", settings.show));
+            self.window.set_title(&format!("deinterleaved-ssao: {mode} ({backend}) {:?}, GPU frame {total:.3} ms", frame.look.show));
         }
         Ok(())
     }

@@ -14,19 +14,13 @@ use winit::window::Window;
 use super::timing::{Timing, PANEL_SCOPE, WINDOW_S};
 use crate::error::Result;
 use crate::ssao::config::SAMPLE_COUNTS;
-use crate::ssao::params::{
-    BIAS_RANGE, FALLOFF_RANGE_RANGE, POWER_RANGE, RADIUS_MULTIPLIER_RANGE, RADIUS_RANGE, SHARPNESS_RANGE, THIN_OCCLUDER_RANGE,
-};
-use crate::ssao::{AoFrame, Backend, Estimator, Mode, MsaaAo, Normals, Show};
+use crate::renderer::Frame;
+use crate::ssao::params::{Kind, Value, PARAMETERS};
+use crate::ssao::{AoParams, Backend, Estimator, Mode, MsaaAo, Normals, Show};
 use crate::vk::record::Recorder;
 use crate::vk::ui::{EguiPass, UiFrame};
 use crate::vk::{Gpu, Image};
 
-/// The original sample's radius slider: 0 to 3 m (our lower bound keeps the radius positive).
-const RADIUS_SLIDER: (f32, f32) = (RADIUS_RANGE.0, 3.0);
-
-/// The radius multiplier slider's end: 3 covers every value worth a look.
-const RADIUS_MULTIPLIER_SLIDER: f32 = 3.0;
 /// The panel's width in points (it scales with the window's scale factor).
 const WIDTH: f32 = 320.0;
 
@@ -41,7 +35,7 @@ pub struct SplitState {
 
 /// What the panel shows but does not own.
 pub struct Model<'a> {
-    pub settings: &'a mut AoFrame,
+    pub settings: &'a mut Frame,
     pub split: &'a mut SplitState,
     /// MSAA samples, normals and projection of the renderer as it is.
     pub samples: u32,
@@ -183,18 +177,17 @@ fn draw(ctx: &egui::Context, m: &mut Model, v: View, requests: &mut Vec<Request>
             }
             ui.separator();
             let s = &mut *m.settings;
-            let mut mode = s.mode;
+            let mut mode = s.ao.mode;
             if choose(ui, "mode", &mut mode, &Mode::ALL, |x| x.name().to_string()) {
                 super::controls::set_mode(s, mode);
             }
-            choose(ui, "compared with", &mut s.against, &Mode::ALL, |x| x.name().to_string());
-            choose(ui, "backend", &mut s.backend, &Backend::ALL, |x| x.name().to_string());
-            let mut estimator = s.params.estimator;
+            choose(ui, "compared with", &mut s.look.against, &Mode::ALL, |x| x.name().to_string());
+            choose(ui, "backend", &mut s.ao.backend, &Backend::ALL, |x| x.name().to_string());
+            let mut estimator = s.ao.params.estimator;
             if choose(ui, "estimator", &mut estimator, &Estimator::ALL, |x| x.name().to_string()) {
-                s.params = s.params.with_estimator(estimator);
+                s.ao.params = s.ao.params.with_estimator(estimator);
             }
-            let shows = [Show::Ao, Show::Composite, Show::Diff, Show::Depth, Show::Normals];
-            choose(ui, "view", &mut s.show, &shows, |x| x.name().to_string());
+            choose(ui, "view", &mut s.look.show, &Show::ALL, |x| x.name().to_string());
             ui.horizontal(|ui| {
                 ui.checkbox(&mut m.split.on, "split view");
                 ui.add_enabled(m.split.on, egui::Checkbox::new(&mut m.split.lens, "magnifier 8x"));
@@ -203,36 +196,17 @@ fn draw(ctx: &egui::Context, m: &mut Model, v: View, requests: &mut Vec<Request>
                 ui.add(egui::Slider::new(&mut m.split.at, 0.0..=1.0).text("divider"));
             }
             ui.separator();
-            let p = &mut s.params;
-            radius_rect = ui.add(egui::Slider::new(&mut p.radius, RADIUS_SLIDER.0..=RADIUS_SLIDER.1).text("radius (m)")).rect;
-            let multiplier = RADIUS_MULTIPLIER_RANGE.0..=RADIUS_MULTIPLIER_SLIDER;
-            ui.add(egui::Slider::new(&mut p.radius_multiplier, multiplier).text("radius multiplier"));
-            match p.estimator {
-                Estimator::Disk => {
-                    ui.add(egui::Slider::new(&mut p.bias, BIAS_RANGE.0..=BIAS_RANGE.1).text("bias"));
-                }
-                Estimator::Gtao => {
-                    let falloff = FALLOFF_RANGE_RANGE.0..=FALLOFF_RANGE_RANGE.1;
-                    ui.add(egui::Slider::new(&mut p.falloff_range, falloff).text("falloff range"));
-                    ui.add(egui::Slider::new(&mut p.thin_occluder, THIN_OCCLUDER_RANGE.0..=THIN_OCCLUDER_RANGE.1).text("thin occluder"));
-                }
-            }
-            ui.add(egui::Slider::new(&mut p.power, POWER_RANGE.0..=POWER_RANGE.1).text("power"));
-            ui.add(egui::Slider::new(&mut p.sharpness, SHARPNESS_RANGE.0..=SHARPNESS_RANGE.1).text("blur sharpness"));
-            ui.horizontal(|ui| {
-                ui.checkbox(&mut p.blur, "blur");
-                ui.checkbox(&mut p.randomize, "randomize");
-            });
+            radius_rect = parameters(ui, &mut s.ao.params);
             ui.separator();
             let mut samples = m.samples;
             if choose(ui, "MSAA", &mut samples, &SAMPLE_COUNTS, |n| format!("{n}x")) {
                 requests.push(Request::Msaa(samples));
             }
             if m.samples > 1 {
-                choose(ui, "MSAA AO", &mut s.msaa_ao, &[MsaaAo::PerSample, MsaaAo::Sample0], |x| x.name().to_string());
+                choose(ui, "MSAA AO", &mut s.ao.msaa_ao, &MsaaAo::ALL, |x| x.name().to_string());
             }
             let mut normals = m.normals;
-            if choose(ui, "normals", &mut normals, &[Normals::Depth, Normals::Gbuffer], |x| format!("from {}", x.name())) {
+            if choose(ui, "normals", &mut normals, &Normals::ALL, |x| format!("from {}", x.name())) {
                 requests.push(Request::Normals(normals));
             }
             let mut ortho = m.ortho;
@@ -253,6 +227,50 @@ fn draw(ctx: &egui::Context, m: &mut Model, v: View, requests: &mut Vec<Request>
         });
     });
     radius_rect
+}
+
+/// A control for each parameter the estimator reads, from the parameter table: a slider
+/// for a number or a count that has one, a checkbox for a switch. Returns where the radius
+/// slider went.
+fn parameters(ui: &mut egui::Ui, params: &mut AoParams) -> egui::Rect {
+    let mut radius = egui::Rect::NOTHING;
+    let mut switches = Vec::new();
+    let estimator = params.estimator;
+    for p in PARAMETERS.iter().filter(|p| p.used_by(estimator)) {
+        let label = p.field.replace('_', " ");
+        let response = match (p.kind, (p.get)(params)) {
+            (Kind::Number { slider: Some((lo, hi)), .. }, Value::Number(mut x)) => {
+                let r = ui.add(egui::Slider::new(&mut x, lo..=hi).text(label));
+                (p.set)(params, Value::Number(x));
+                Some(r)
+            }
+            (Kind::Count { slider: Some((lo, hi)), .. }, Value::Count(mut n)) => {
+                let r = ui.add(egui::Slider::new(&mut n, lo..=hi).text(label));
+                (p.set)(params, Value::Count(n));
+                Some(r)
+            }
+            (Kind::Switch, _) => {
+                switches.push(p);
+                None
+            }
+            _ => None,
+        };
+        if let Some(r) = response {
+            let r = r.on_hover_text(p.about());
+            if p.field == "radius" {
+                radius = r.rect;
+            }
+        }
+    }
+    ui.horizontal(|ui| {
+        for p in switches {
+            if let Value::Switch(mut on) = (p.get)(params) {
+                ui.checkbox(&mut on, p.field.replace('_', " ")).on_hover_text(p.about());
+                (p.set)(params, Value::Switch(on));
+            }
+        }
+    });
+    radius
 }
 
 /// A pass's colour, the same in the table, the chart and the bars: the `index`-th of a

@@ -19,17 +19,17 @@ impl App<'_> {
             let _ = w.window.request_inner_size(winit::dpi::PhysicalSize::new(size.0.max(1), size.1.max(1)));
         }
         if frame % 13 == 5 {
-            controls::apply_key(winit::keyboard::KeyCode::KeyM, &mut self.settings.ao);
+            controls::apply_key(winit::keyboard::KeyCode::KeyM, &mut self.settings);
         }
         if frame % 17 == 8 {
             self.split.on = !self.split.on;
             self.split.lens = frame % 34 == 8;
         }
         if frame % 29 == 11 && w.renderer.check_backend(crate::ssao::Backend::FusedCompute).is_ok() {
-            controls::apply_key(winit::keyboard::KeyCode::KeyC, &mut self.settings.ao);
+            controls::apply_key(winit::keyboard::KeyCode::KeyC, &mut self.settings);
         }
         if frame % 23 == 6 {
-            controls::apply_key(winit::keyboard::KeyCode::KeyT, &mut self.settings.ao);
+            controls::apply_key(winit::keyboard::KeyCode::KeyT, &mut self.settings);
         }
         if frame % 97 == 41 {
             self.scene = self.args.scene.load()?;

@@ -8,6 +8,32 @@ use super::live::Live;
 use super::Gpu;
 use crate::error::{Result, VkContext};
 
+/// A command buffer in the recording state, borrowed for as long as it records: this
+/// crate's pools hand them out (`CommandPool::run_once`, `FrameSlot::begin`); a raw one of
+/// an application's is vouched for by whoever wraps it (`Recording::from_raw`).
+#[derive(Clone, Copy, Debug)]
+pub struct Recording<'a> {
+    raw: vk::CommandBuffer,
+    _recording: std::marker::PhantomData<&'a mut vk::CommandBuffer>,
+}
+
+impl Recording<'_> {
+    /// An application's command buffer, as one this crate records into.
+    ///
+    /// # Safety
+    /// `raw` must be a primary command buffer of the device the crate records for, in the
+    /// recording state, outside any render pass or rendering, from a pool of the queue
+    /// family the crate was given, and recorded by no other thread while this lives.
+    pub unsafe fn from_raw(raw: vk::CommandBuffer) -> Self {
+        Recording { raw, _recording: std::marker::PhantomData }
+    }
+
+    /// The handle, for a Vulkan call.
+    pub fn raw(self) -> vk::CommandBuffer {
+        self.raw
+    }
+}
+
 pub struct CommandPool {
     _live: Live,
     gpu: Arc<Gpu>,
@@ -33,7 +59,7 @@ impl CommandPool {
     }
 
     /// Records `f` into a fresh command buffer, submits it and waits for it.
-    pub fn run_once<T>(&self, f: impl FnOnce(vk::CommandBuffer) -> Result<T>) -> Result<T> {
+    pub fn run_once<T>(&self, f: impl FnOnce(Recording<'_>) -> Result<T>) -> Result<T> {
         let mut slot = FrameSlot::new(self)?;
         let cmd = slot.begin()?;
         let value = f(cmd)?;
@@ -74,7 +100,7 @@ impl FrameSlot {
     }
 
     /// Waits for the previous use of this slot, then starts recording.
-    pub fn begin(&mut self) -> Result<vk::CommandBuffer> {
+    pub fn begin(&mut self) -> Result<Recording<'_>> {
         self.wait()?;
         let info = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
         // SAFETY: the fence wait above means the GPU is done with this buffer.
@@ -82,7 +108,7 @@ impl FrameSlot {
             self.gpu.device.reset_command_buffer(self.cmd, vk::CommandBufferResetFlags::empty()).vk("vkResetCommandBuffer")?;
             self.gpu.device.begin_command_buffer(self.cmd, &info).vk("vkBeginCommandBuffer")?;
         }
-        Ok(self.cmd)
+        Ok(Recording { raw: self.cmd, _recording: std::marker::PhantomData })
     }
 
     pub fn submit(&mut self, wait: &[vk::SemaphoreSubmitInfo], signal: &[vk::SemaphoreSubmitInfo]) -> Result<()> {

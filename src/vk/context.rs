@@ -13,11 +13,14 @@ use ash::vk;
 use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 use gpu_allocator::AllocatorDebugSettings;
 
-use super::device::{self, Candidate, DeviceChoice, Requirements};
-use super::instance::{Instance, MessageCounter};
+use super::device::{self, Candidate, DeviceChoice, EnabledFeatures, Requirements};
+#[cfg(feature = "app")]
+use super::instance::Instance;
+use super::messages::MessageCounter;
 use crate::error::{Error, Result, VkContext};
 
 /// How to create the `Gpu`.
+#[cfg(feature = "app")]
 #[derive(Clone, Debug, Default)]
 pub struct GpuOptions {
     /// Khronos validation with synchronization validation; every message is counted.
@@ -49,9 +52,8 @@ pub struct Gpu {
     pub output_layer: bool,
     /// The compiled pipelines' statistics, where asked for and offered.
     pub statistics: Option<super::stats::Statistics>,
-    /// Ours, or an application's shared with its own resources (`owns_allocator` false).
+    /// Always the crate's own, whoever made the device.
     allocator: ManuallyDrop<Arc<Mutex<Allocator>>>,
-    owns_allocator: bool,
     debug_device: Option<ash::ext::debug_utils::Device>,
     messages: Arc<MessageCounter>,
     /// Whether anything was ever submitted to the queue (else there is nothing to wait for,
@@ -61,31 +63,39 @@ pub struct Gpu {
     pub entry: ash::Entry,
     /// The instance this `Gpu` made, with the device (which it then destroys); None for an
     /// application's (`from_external`), which outlive it. Dropped after the device.
+    #[cfg(feature = "app")]
     owned: Option<Instance>,
 }
 
 /// An application's device, handed to `Gpu::from_external`: the application keeps
 /// ownership of every handle, and must keep them alive until the `Gpu` and everything made
 /// from it are gone. The device must have been created from `instance` and
-/// `physical_device` with a queue of `queue_family_index` (graphics and compute), Vulkan
-/// 1.3 with `REQUIRED_DEVICE_EXTENSIONS` and the features of `required_features`.
+/// `physical_device`, with a queue of `queue_family_index` (graphics and compute), on an
+/// instance of Vulkan 1.3 or later (`api_version`), with what `enabled` says it enabled.
+/// The crate allocates its own memory on it (its own gpu-allocator instance), whatever
+/// the application allocates with.
 pub struct ExternalDevice<'a> {
     pub entry: &'a ash::Entry,
     pub instance: &'a ash::Instance,
+    /// The `apiVersion` the instance was created with (`VkApplicationInfo`).
+    pub api_version: u32,
     pub physical_device: vk::PhysicalDevice,
     pub device: &'a ash::Device,
     pub queue_family_index: u32,
     /// A queue of that family; creation submits one upload to it and waits for it.
     pub queue: vk::Queue,
-    /// The application's gpu-allocator instance, or None to make one of our own.
-    pub allocator: Option<Arc<Mutex<Allocator>>>,
-    /// Whether `shaderStorageImageExtendedFormats` was enabled (the compute backends write
-    /// R16F and RG16F storage images).
-    pub shader_storage_image_extended_formats: bool,
-    /// Whether `shaderOutputLayer` and `shaderOutputViewportIndex` were enabled (the
-    /// raster-layered backend).
-    pub shader_output_layer: bool,
+    /// The extensions and features the device was created with.
+    pub enabled: EnabledFeatures,
 }
+
+/// The device commands the crate calls beyond Vulkan 1.0's, with what provides each: each
+/// must resolve on an application's device before anything is made.
+const DEVICE_COMMANDS: [(&CStr, &str); 4] = [
+    (c"vkCmdPushDescriptorSetKHR", "the VK_KHR_push_descriptor extension"),
+    (c"vkCmdPipelineBarrier2", "Vulkan 1.3 (synchronization2)"),
+    (c"vkCmdBeginRendering", "Vulkan 1.3 (dynamic rendering)"),
+    (c"vkQueueSubmit2", "Vulkan 1.3 (synchronization2)"),
+];
 
 fn allocator_desc(instance: &ash::Instance, device: &ash::Device, physical: vk::PhysicalDevice, log_leaks: bool) -> AllocatorCreateDesc {
     let mut debug_settings = AllocatorDebugSettings::default();
@@ -101,6 +111,7 @@ fn allocator_desc(instance: &ash::Instance, device: &ash::Device, physical: vk::
 }
 
 impl Gpu {
+    #[cfg(feature = "app")]
     pub fn new(options: &GpuOptions) -> Result<Arc<Gpu>> {
         let messages = Arc::new(MessageCounter::default());
         let owned = Instance::new(options.validate, &options.surface_extensions, messages.clone())?;
@@ -163,7 +174,6 @@ impl Gpu {
             storage_unsupported,
             output_layer,
             allocator: ManuallyDrop::new(Arc::new(Mutex::new(allocator))),
-            owns_allocator: true,
             messages,
             submitted: AtomicBool::new(false),
             instance: instance.clone(),
@@ -172,40 +182,55 @@ impl Gpu {
         }))
     }
 
-    /// Wraps an application's device. Nothing is created but an allocator where the
-    /// application gives none; a device that lacks `requirements` is refused (what it
-    /// offers is checked; what was enabled cannot be, and is the caller's word, given in
-    /// `external`).
+    /// Wraps an application's device. Nothing is created but the crate's own allocator;
+    /// a device that lacks `requirements`, or was not created with what the crate calls,
+    /// is refused. What it offers is asked of it; what was enabled cannot be, and is the
+    /// caller's word (`external.enabled`), checked against the commands it resolves.
     ///
     /// # Safety
     /// Every handle in `external` must be valid and stay valid (and the device not be
     /// destroyed) until the returned `Gpu` and everything made from it are dropped; the
-    /// device must have been created as `ExternalDevice` documents; the queue must not be
-    /// used by another thread while this library submits to it (only at creation and in
-    /// readbacks, never in `record`).
+    /// device must have been created as `ExternalDevice` documents, and `external.enabled`
+    /// must be true of it; the queue must not be used by another thread while this crate
+    /// submits to it (only at creation, never in a frame's recording).
     pub unsafe fn from_external(external: &ExternalDevice, requirements: &Requirements) -> Result<Arc<Gpu>> {
         let (instance, physical) = (external.instance, external.physical_device);
-        let requirements = Requirements { output_layer: external.shader_output_layer, ..requirements.clone() };
+        let enabled = external.enabled;
+        let requirements = Requirements { output_layer: enabled.shader_output_layer, ..requirements.clone() };
         let candidate: Candidate = device::inspect(instance, 0, physical, &requirements);
         let family = candidate.queue_family.filter(|&(f, _)| f == external.queue_family_index);
         let mut missing = candidate.missing.clone();
         if family.is_none() && candidate.queue_family.is_some() {
             missing.push(format!("queue family {} with graphics, compute and timestamps", external.queue_family_index));
         }
+        if external.api_version < vk::API_VERSION_1_3 {
+            missing.push(format!(
+                "an instance of Vulkan 1.3 (it was created for {}.{})",
+                vk::api_version_major(external.api_version),
+                vk::api_version_minor(external.api_version)
+            ));
+        }
+        missing.extend(enabled.missing().into_iter().map(|m| format!("{m} (not enabled on this device)")));
+        if missing.is_empty() {
+            for (command, from) in DEVICE_COMMANDS {
+                // SAFETY: the caller vouches for the device handle; a query only.
+                let resolved = unsafe { (instance.fp_v1_0().get_device_proc_addr)(external.device.handle(), command.as_ptr()) };
+                if resolved.is_none() {
+                    missing.push(format!("{} ({from}): the device does not resolve it, so it was not enabled", command.to_string_lossy()));
+                }
+            }
+        }
         if !missing.is_empty() {
             return Err(Error::DeviceUnsupported { name: candidate.name, missing: missing.join("; ") });
         }
         let timestamp_valid_bits = family.map_or(0, |(_, bits)| bits);
-        let storage_unsupported = if external.shader_storage_image_extended_formats {
+        let storage_unsupported = if enabled.shader_storage_image_extended_formats {
             device::storage_support(instance, physical, &requirements.storage_formats)
         } else {
             Some("the shaderStorageImageExtendedFormats feature (not enabled on this device)".into())
         };
         let device = external.device.clone();
-        let allocator = match &external.allocator {
-            Some(shared) => shared.clone(),
-            None => Arc::new(Mutex::new(Allocator::new(&allocator_desc(instance, &device, physical, false))?)),
-        };
+        let allocator = Allocator::new(&allocator_desc(instance, &device, physical, false))?;
         Ok(Arc::new(Gpu {
             push_descriptor: ash::khr::push_descriptor::Device::new(instance, &device),
             device,
@@ -216,15 +241,15 @@ impl Gpu {
             timestamp_valid_bits,
             choice: candidate.choice(),
             storage_unsupported,
-            output_layer: external.shader_output_layer && candidate.output_layer,
+            output_layer: enabled.shader_output_layer && candidate.output_layer,
             statistics: None,
-            allocator: ManuallyDrop::new(allocator),
-            owns_allocator: external.allocator.is_none(),
+            allocator: ManuallyDrop::new(Arc::new(Mutex::new(allocator))),
             debug_device: None,
             messages: Arc::new(MessageCounter::default()),
             submitted: AtomicBool::new(false),
             instance: instance.clone(),
             entry: external.entry.clone(),
+            #[cfg(feature = "app")]
             owned: None,
         }))
     }
@@ -255,6 +280,14 @@ impl Gpu {
             // A failure to name is harmless, so its result is ignored on purpose.
             let _ = unsafe { debug.set_debug_utils_object_name(&info) };
         }
+    }
+
+    /// Whether the device (and its instance) are this `Gpu`'s own, to destroy.
+    fn owns_device(&self) -> bool {
+        #[cfg(feature = "app")]
+        return self.owned.is_some();
+        #[cfg(not(feature = "app"))]
+        false
     }
 
     pub fn wait_idle(&self) -> Result<()> {
@@ -305,21 +338,18 @@ impl Drop for Gpu {
         // Arc<Gpu> and is gone, so nothing uses the device or the allocator after. An
         // application's device and instance are its own to destroy, later.
         unsafe {
-            if self.owned.is_some() {
+            if self.owns_device() {
                 let _ = self.wait_idle();
             }
-            // A shared allocator also holds the application's allocations.
-            if self.owns_allocator {
-                let report = self.allocator().generate_report();
-                if !report.allocations.is_empty() {
-                    for a in &report.allocations {
-                        log::error!("leaked GPU allocation {:?} ({} bytes)", a.name, a.size);
-                    }
-                    self.messages.bump();
+            let report = self.allocator().generate_report();
+            if !report.allocations.is_empty() {
+                for a in &report.allocations {
+                    log::error!("leaked GPU allocation {:?} ({} bytes)", a.name, a.size);
                 }
+                self.messages.bump();
             }
             ManuallyDrop::drop(&mut self.allocator);
-            if self.owned.is_some() {
+            if self.owns_device() {
                 self.device.destroy_device(None);
             }
         }

@@ -6,6 +6,7 @@ use std::ffi::CStr;
 
 use ash::vk;
 
+#[cfg(feature = "app")]
 use crate::error::{Error, Result};
 
 /// What an application needs of a device, beyond Vulkan 1.3 with synchronization2, dynamic
@@ -25,7 +26,8 @@ pub struct Requirements {
 }
 
 /// What `--device` resolved to, for reports.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DeviceChoice {
     pub index: usize,
     pub name: String,
@@ -36,6 +38,130 @@ pub struct DeviceChoice {
 
 /// Device extensions an application's device must enable.
 pub const REQUIRED_DEVICE_EXTENSIONS: [&CStr; 1] = [ash::khr::push_descriptor::NAME];
+
+/// What an application's device was created with, as far as this crate needs to know:
+/// Vulkan cannot be asked which extensions and features a device enabled, so the
+/// application says ([`EnabledFeatures::of`] reads it from the create info it used). What
+/// the crate calls is then checked against it, and against the function pointers the
+/// device hands out, before anything is made.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct EnabledFeatures {
+    /// `VK_KHR_push_descriptor` is among the enabled extensions.
+    pub push_descriptor: bool,
+    /// Vulkan 1.3's `synchronization2`.
+    pub synchronization2: bool,
+    /// Vulkan 1.3's `dynamicRendering`.
+    pub dynamic_rendering: bool,
+    /// Vulkan 1.3's `maintenance4`.
+    pub maintenance4: bool,
+    /// Vulkan 1.2's `separateDepthStencilLayouts`.
+    pub separate_depth_stencil_layouts: bool,
+    /// `shaderStorageImageExtendedFormats`: the compute backends write R16F and RG16F
+    /// storage images (without it, the raster backends alone run).
+    pub shader_storage_image_extended_formats: bool,
+    /// Vulkan 1.2's `shaderOutputLayer` and `shaderOutputViewportIndex`: the raster-layered
+    /// backend (without them, the others run).
+    pub shader_output_layer: bool,
+}
+
+impl EnabledFeatures {
+    /// Everything the crate can use: what [`REQUIRED_DEVICE_EXTENSIONS`] and
+    /// [`required_features`] enable, with the two optional features.
+    pub const ALL: EnabledFeatures = EnabledFeatures {
+        push_descriptor: true,
+        synchronization2: true,
+        dynamic_rendering: true,
+        maintenance4: true,
+        separate_depth_stencil_layouts: true,
+        shader_storage_image_extended_formats: true,
+        shader_output_layer: true,
+    };
+
+    /// What a device created with `info` enabled: its extension names, `pEnabledFeatures`
+    /// and the feature structures of its `pNext` chain (Vulkan 1.2 and 1.3 features,
+    /// `VkPhysicalDeviceFeatures2`, and the single-feature structures these replaced).
+    ///
+    /// # Safety
+    /// Every pointer in `info` must be valid, as `vkCreateDevice` requires of it: the
+    /// extension names (`enabled_extension_count` NUL-terminated strings), the `pNext`
+    /// chain (well-formed structures, each with its true `sType`) and `pEnabledFeatures`.
+    pub unsafe fn of(info: &vk::DeviceCreateInfo) -> EnabledFeatures {
+        let mut e = EnabledFeatures::default();
+        let on = |b: vk::Bool32| b == vk::TRUE;
+        if !info.pp_enabled_extension_names.is_null() {
+            for i in 0..info.enabled_extension_count as usize {
+                // SAFETY: the caller's contract: `enabled_extension_count` valid C strings.
+                let name = unsafe { CStr::from_ptr(*info.pp_enabled_extension_names.add(i)) };
+                e.push_descriptor |= name == ash::khr::push_descriptor::NAME;
+            }
+        }
+        // SAFETY: the caller's contract: a valid features structure, or null.
+        if let Some(f) = unsafe { info.p_enabled_features.as_ref() } {
+            e.shader_storage_image_extended_formats |= on(f.shader_storage_image_extended_formats);
+        }
+        let mut next = info.p_next.cast::<vk::BaseInStructure>();
+        // SAFETY: the caller's contract: a well-formed chain, each link null or a live
+        // structure that begins with `s_type` and `p_next` (each cast below: the one its
+        // `s_type` names).
+        while let Some(base) = unsafe { next.as_ref() } {
+            match base.s_type {
+                vk::StructureType::PHYSICAL_DEVICE_VULKAN_1_2_FEATURES => {
+                    // SAFETY: see above.
+                    let f = unsafe { &*next.cast::<vk::PhysicalDeviceVulkan12Features>() };
+                    e.separate_depth_stencil_layouts |= on(f.separate_depth_stencil_layouts);
+                    e.shader_output_layer |= on(f.shader_output_layer) && on(f.shader_output_viewport_index);
+                }
+                vk::StructureType::PHYSICAL_DEVICE_VULKAN_1_3_FEATURES => {
+                    // SAFETY: see above.
+                    let f = unsafe { &*next.cast::<vk::PhysicalDeviceVulkan13Features>() };
+                    e.synchronization2 |= on(f.synchronization2);
+                    e.dynamic_rendering |= on(f.dynamic_rendering);
+                    e.maintenance4 |= on(f.maintenance4);
+                }
+                vk::StructureType::PHYSICAL_DEVICE_FEATURES_2 => {
+                    // SAFETY: see above.
+                    let f = unsafe { &*next.cast::<vk::PhysicalDeviceFeatures2>() };
+                    e.shader_storage_image_extended_formats |= on(f.features.shader_storage_image_extended_formats);
+                }
+                vk::StructureType::PHYSICAL_DEVICE_SYNCHRONIZATION_2_FEATURES => {
+                    // SAFETY: see above.
+                    e.synchronization2 |= on(unsafe { &*next.cast::<vk::PhysicalDeviceSynchronization2Features>() }.synchronization2);
+                }
+                vk::StructureType::PHYSICAL_DEVICE_DYNAMIC_RENDERING_FEATURES => {
+                    // SAFETY: see above.
+                    e.dynamic_rendering |= on(unsafe { &*next.cast::<vk::PhysicalDeviceDynamicRenderingFeatures>() }.dynamic_rendering);
+                }
+                vk::StructureType::PHYSICAL_DEVICE_MAINTENANCE_4_FEATURES => {
+                    // SAFETY: see above.
+                    e.maintenance4 |= on(unsafe { &*next.cast::<vk::PhysicalDeviceMaintenance4Features>() }.maintenance4);
+                }
+                vk::StructureType::PHYSICAL_DEVICE_SEPARATE_DEPTH_STENCIL_LAYOUTS_FEATURES => {
+                    // SAFETY: see above.
+                    let f = unsafe { &*next.cast::<vk::PhysicalDeviceSeparateDepthStencilLayoutsFeatures>() };
+                    e.separate_depth_stencil_layouts |= on(f.separate_depth_stencil_layouts);
+                }
+                _ => {}
+            }
+            next = base.p_next;
+        }
+        e
+    }
+
+    /// The required ones that are off, by their Vulkan names.
+    pub fn missing(&self) -> Vec<&'static str> {
+        [
+            (self.push_descriptor, "the VK_KHR_push_descriptor extension"),
+            (self.synchronization2, "the synchronization2 feature"),
+            (self.dynamic_rendering, "the dynamicRendering feature"),
+            (self.maintenance4, "the maintenance4 feature"),
+            (self.separate_depth_stencil_layouts, "the separateDepthStencilLayouts feature"),
+        ]
+        .into_iter()
+        .filter(|(on, _)| !on)
+        .map(|(_, name)| name)
+        .collect()
+    }
+}
 
 /// The Vulkan 1.2 and 1.3 features an application's device must enable (chain both into
 /// its `VkDeviceCreateInfo`).
@@ -78,6 +204,7 @@ pub fn version_string(v: u32) -> String {
     format!("{}.{}.{}", vk::api_version_major(v), vk::api_version_minor(v), vk::api_version_patch(v))
 }
 
+#[cfg(feature = "app")]
 fn type_rank(t: vk::PhysicalDeviceType) -> u32 {
     match t {
         vk::PhysicalDeviceType::DISCRETE_GPU => 0,
@@ -98,6 +225,7 @@ pub fn offers_extension(instance: &ash::Instance, physical: vk::PhysicalDevice, 
 /// The device `wanted` names (an index or part of a name), or else the best that has
 /// everything `requirements` asks: a discrete GPU before an integrated one, before a CPU.
 /// It comes with its graphics queue family and that family's timestamp bits.
+#[cfg(feature = "app")]
 pub fn choose(instance: &ash::Instance, wanted: Option<&str>, requirements: &Requirements) -> Result<(Candidate, (u32, u32))> {
     // SAFETY: plain enumeration on a live instance.
     let physicals = unsafe { instance.enumerate_physical_devices() }.map_err(|_| Error::NoDevice)?;

@@ -4,11 +4,11 @@
 //! device.
 
 use std::ffi::{c_void, CStr};
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 
 use ash::vk;
 
+use super::messages::MessageCounter;
 use crate::error::{Error, Result, VkContext};
 
 const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
@@ -21,23 +21,6 @@ fn loader() -> Result<ash::Entry> {
     // is the one this process is meant to use.
     let entry = ENTRY.get_or_init(|| unsafe { ash::Entry::load() }.map_err(|e| e.to_string()));
     entry.clone().map_err(Error::Loader)
-}
-
-/// Counts validation messages; shared with the debug callback through a raw pointer.
-#[derive(Debug, Default)]
-pub struct MessageCounter {
-    count: AtomicUsize,
-}
-
-impl MessageCounter {
-    pub fn count(&self) -> usize {
-        self.count.load(Ordering::SeqCst)
-    }
-
-    /// Counts a failure found outside the layer (a leaked allocation) as a message.
-    pub fn bump(&self) {
-        self.count.fetch_add(1, Ordering::SeqCst);
-    }
 }
 
 type DebugMessenger = Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>;

@@ -199,7 +199,12 @@ impl Image {
 
     /// Wraps an application's image and its view of everything (single level and layer),
     /// last left in `state`: nothing is created, and nothing is destroyed on drop.
-    pub fn external(gpu: &Arc<Gpu>, raw: vk::Image, view: vk::ImageView, desc: ImageDesc, state: State) -> Image {
+    ///
+    /// # Safety
+    /// `raw` and `view` must be an image of `gpu`'s device and a view of all of it, made as
+    /// `desc` describes, left in `state`, and alive as long as the wrapper and any command
+    /// recorded with it.
+    pub unsafe fn external(gpu: &Arc<Gpu>, raw: vk::Image, view: vk::ImageView, desc: ImageDesc, state: State) -> Image {
         Image {
             _live: Live::new(),
             gpu: gpu.clone(),

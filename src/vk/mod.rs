@@ -9,21 +9,31 @@
 pub mod commands;
 pub mod context;
 pub mod device;
+#[cfg(feature = "app")]
 pub mod instance;
 pub mod live;
+pub mod marks;
 pub mod memory;
+pub mod messages;
 pub mod pass;
 pub mod pipeline;
+#[cfg(feature = "app")]
 pub mod readback;
 pub mod record;
 pub mod shader;
 pub mod stats;
+#[cfg(feature = "app")]
 pub mod swapchain;
 pub mod sync;
 pub mod timer;
+#[cfg(feature = "app")]
 pub mod ui;
 pub mod upload;
 
-pub use context::{Gpu, GpuOptions};
-pub use device::{DeviceChoice, Requirements};
+pub use context::Gpu;
+#[cfg(feature = "app")]
+pub use context::GpuOptions;
+#[cfg(feature = "app")]
+pub use device::DeviceChoice;
+pub use device::Requirements;
 pub use memory::{Buffer, Image, ImageDesc};

@@ -12,6 +12,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
+use super::commands::Recording;
 use super::pipeline::{ComputeDesc, Descriptor, FullscreenDesc, Pipeline, SceneDesc};
 use super::record::Recorder;
 use super::shader::{Output, Program, Shader, ShaderBindings, ShaderStage, TwinProgram, Use};
@@ -99,7 +100,7 @@ impl Fullscreen {
         let d = &rec.gpu.device;
         // SAFETY: cmd is recording; the attachments are in COLOR_ATTACHMENT_OPTIMAL and the
         // inputs in SHADER_READ_ONLY_OPTIMAL (declared in `prepare`, flushed since).
-        unsafe { d.cmd_begin_rendering(rec.cmd, &info) };
+        unsafe { d.cmd_begin_rendering(rec.cmd.raw(), &info) };
         set_viewport(d, rec.cmd, bound.extent);
         self.pipeline.bind(rec.cmd);
         self.pipeline.push_descriptors(rec.cmd, &bound.descriptors);
@@ -107,8 +108,8 @@ impl Fullscreen {
         // SAFETY: inside the rendering begun above, with a complete pipeline bound; a layered
         // pipeline's instance i writes layer i, inside the rendering's layer count.
         unsafe {
-            d.cmd_draw(rec.cmd, 3, bound.layers, 0, 0);
-            d.cmd_end_rendering(rec.cmd);
+            d.cmd_draw(rec.cmd.raw(), 3, bound.layers, 0, 0);
+            d.cmd_end_rendering(rec.cmd.raw());
         }
     }
 }
@@ -335,30 +336,30 @@ impl ScenePass {
             .depth_attachment(&depth_attachment);
         let d = &rec.gpu.device;
         // SAFETY: cmd is recording; the attachments are in their attachment layouts (above).
-        unsafe { d.cmd_begin_rendering(rec.cmd, &info) };
+        unsafe { d.cmd_begin_rendering(rec.cmd.raw(), &info) };
         set_viewport(d, rec.cmd, extent);
         self.pipeline.bind(rec.cmd);
         self.pipeline.push_constants(rec.cmd, push);
         // SAFETY: inside the rendering begun above; the buffers are live and, by `Geometry`'s
         // contract, every draw range lies inside the index buffer.
         unsafe {
-            d.cmd_bind_vertex_buffers(rec.cmd, 0, &[geometry.vertices.raw], &[0]);
-            d.cmd_bind_index_buffer(rec.cmd, geometry.indices.raw, 0, vk::IndexType::UINT32);
+            d.cmd_bind_vertex_buffers(rec.cmd.raw(), 0, &[geometry.vertices.raw], &[0]);
+            d.cmd_bind_index_buffer(rec.cmd.raw(), geometry.indices.raw, 0, vk::IndexType::UINT32);
             for &(first, count) in geometry.draws {
-                d.cmd_draw_indexed(rec.cmd, count, 1, first, 0, 0);
+                d.cmd_draw_indexed(rec.cmd.raw(), count, 1, first, 0, 0);
             }
-            d.cmd_end_rendering(rec.cmd);
+            d.cmd_end_rendering(rec.cmd.raw());
         }
     }
 }
 
-pub fn set_viewport(device: &ash::Device, cmd: vk::CommandBuffer, extent: vk::Extent2D) {
+pub fn set_viewport(device: &ash::Device, cmd: Recording<'_>, extent: vk::Extent2D) {
     let viewport =
         vk::Viewport { x: 0.0, y: 0.0, width: extent.width as f32, height: extent.height as f32, min_depth: 0.0, max_depth: 1.0 };
     let scissor = vk::Rect2D { offset: vk::Offset2D::default(), extent };
     // SAFETY: cmd is recording and the pipeline declares both states dynamic.
     unsafe {
-        device.cmd_set_viewport(cmd, 0, &[viewport]);
-        device.cmd_set_scissor(cmd, 0, &[scissor]);
+        device.cmd_set_viewport(cmd.raw(), 0, &[viewport]);
+        device.cmd_set_scissor(cmd.raw(), 0, &[scissor]);
     }
 }

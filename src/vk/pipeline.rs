@@ -9,6 +9,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
+use super::commands::Recording;
 use super::live::Live;
 use super::memory::Sampler;
 use super::shader::{BindingInfo, BindingKind, Shader, ShaderStage};
@@ -300,14 +301,14 @@ impl Pipeline {
         Ok(pipelines[0])
     }
 
-    pub fn dispatch(&self, cmd: vk::CommandBuffer, groups: (u32, u32, u32)) {
+    pub fn dispatch(&self, cmd: Recording<'_>, groups: (u32, u32, u32)) {
         // SAFETY: cmd is recording with this compute pipeline bound and its descriptors pushed.
-        unsafe { self.gpu.device.cmd_dispatch(cmd, groups.0, groups.1, groups.2) };
+        unsafe { self.gpu.device.cmd_dispatch(cmd.raw(), groups.0, groups.1, groups.2) };
     }
 
-    pub fn bind(&self, cmd: vk::CommandBuffer) {
+    pub fn bind(&self, cmd: Recording<'_>) {
         // SAFETY: cmd is recording and the pipeline is live.
-        unsafe { self.gpu.device.cmd_bind_pipeline(cmd, self.bind_point, self.raw) };
+        unsafe { self.gpu.device.cmd_bind_pipeline(cmd.raw(), self.bind_point, self.raw) };
     }
 
     /// The reflected bindings that `push_descriptors` fills, in order.
@@ -316,7 +317,7 @@ impl Pipeline {
     }
 
     /// Binds `descriptors` at bindings 0..n through a push descriptor.
-    pub fn push_descriptors(&self, cmd: vk::CommandBuffer, descriptors: &[Descriptor]) {
+    pub fn push_descriptors(&self, cmd: Recording<'_>, descriptors: &[Descriptor]) {
         if descriptors.is_empty() {
             return;
         }
@@ -353,17 +354,17 @@ impl Pipeline {
             .collect();
         // SAFETY: cmd is recording; the layout was created with the push-descriptor flag
         // and these bindings; the resources stay alive until the frame completes.
-        unsafe { self.gpu.push_descriptor.cmd_push_descriptor_set(cmd, self.bind_point, self.layout, 0, &writes) };
+        unsafe { self.gpu.push_descriptor.cmd_push_descriptor_set(cmd.raw(), self.bind_point, self.layout, 0, &writes) };
     }
 
     /// Pushes `bytes` as the shader's push constants (nothing if it declares none).
-    pub fn push_constants(&self, cmd: vk::CommandBuffer, bytes: &[u8]) {
+    pub fn push_constants(&self, cmd: Recording<'_>, bytes: &[u8]) {
         if self.push_constant_bytes == 0 {
             return;
         }
         let size = bytes.len().min(self.push_constant_bytes as usize);
         // SAFETY: cmd is recording; the range was declared with this size and stages.
-        unsafe { self.gpu.device.cmd_push_constants(cmd, self.layout, self.stages, 0, &bytes[..size]) };
+        unsafe { self.gpu.device.cmd_push_constants(cmd.raw(), self.layout, self.stages, 0, &bytes[..size]) };
     }
 }
 

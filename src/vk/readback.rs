@@ -26,7 +26,7 @@ pub fn record_copy(rec: &mut Recorder, image: &Image, layer: u32) -> Result<Buff
         .image_extent(vk::Extent3D { width: image.desc.width, height: image.desc.height, depth: 1 });
     // SAFETY: cmd is recording; the image is in TRANSFER_SRC_OPTIMAL (barrier above) and the
     // buffer holds exactly one tightly packed layer.
-    unsafe { rec.gpu.device.cmd_copy_image_to_buffer(rec.cmd, image.raw, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, buffer.raw, &[region]) };
+    unsafe { rec.gpu.device.cmd_copy_image_to_buffer(rec.cmd.raw(), image.raw, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, buffer.raw, &[region]) };
     rec.barriers.buffer(buffer.raw, State::TransferDst, State::HostRead);
     Ok(buffer)
 }

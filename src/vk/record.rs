@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
+use super::commands::Recording;
 use super::memory::Image;
 use super::pipeline::Descriptor;
 use super::shader::{Output, ShaderStage, Use};
@@ -14,7 +15,7 @@ use super::Gpu;
 
 pub struct Recorder<'a> {
     pub gpu: &'a Arc<Gpu>,
-    pub cmd: vk::CommandBuffer,
+    pub cmd: Recording<'a>,
     /// Barriers declared and not yet issued (`flush`).
     pub barriers: Barriers,
     pub timer: Option<&'a mut GpuTimer>,
@@ -23,7 +24,9 @@ pub struct Recorder<'a> {
 }
 
 impl<'a> Recorder<'a> {
-    pub fn new(gpu: &'a Arc<Gpu>, cmd: vk::CommandBuffer, timer: Option<&'a mut GpuTimer>) -> Recorder<'a> {
+    /// A recorder of commands into `cmd`, a command buffer of `gpu`'s device (one its pools
+    /// began, or one vouched for by `Recording::from_raw`).
+    pub fn new(gpu: &'a Arc<Gpu>, cmd: Recording<'a>, timer: Option<&'a mut GpuTimer>) -> Recorder<'a> {
         Recorder { gpu, cmd, barriers: Barriers::new(), timer, touched: Vec::new() }
     }
 
@@ -99,7 +102,7 @@ impl<'a> Recorder<'a> {
         self.flush();
         let range = image.range(&image.whole());
         // SAFETY: cmd is recording; the image is in TRANSFER_DST_OPTIMAL (barrier above).
-        unsafe { self.gpu.device.cmd_clear_color_image(self.cmd, image.raw, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &value, &[range]) };
+        unsafe { self.gpu.device.cmd_clear_color_image(self.cmd.raw(), image.raw, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &value, &[range]) };
     }
 
     /// Copies level 0 of layer `src_layer` of `src` into level `level` of single-layer `dst`
@@ -123,7 +126,7 @@ impl<'a> Recorder<'a> {
         // region lies inside both (the caller's contract: equal sizes).
         unsafe {
             self.gpu.device.cmd_copy_image(
-                self.cmd,
+                self.cmd.raw(),
                 src.raw,
                 vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
                 dst.raw,

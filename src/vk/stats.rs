@@ -23,7 +23,8 @@ pub fn offered(instance: &ash::Instance, physical: vk::PhysicalDevice) -> bool {
 }
 
 /// One compiled shader stage of a pipeline and the driver's numbers for it.
-#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Executable {
     pub name: String,
     pub description: String,
@@ -34,11 +35,12 @@ pub struct Executable {
 
 /// A pipeline's executables, under the name of the shader it was built from and the
 /// specialisation constants it was built with.
-#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PipelineStatistics {
     pub shader: String,
     /// (constant id, value), as the pipeline was specialised.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub constants: Vec<(u32, u32)>,
     pub executables: Vec<Executable>,
 }

@@ -108,7 +108,7 @@ impl Swapchain {
             Error::DeviceUnsupported { name: gpu.choice.name.clone(), missing: "a B8G8R8A8_UNORM or R8G8B8A8_UNORM swapchain".into() }
         })?;
         if !modes.contains(&present_mode) {
-            return Err(Error::InvalidParameter(format!("present mode {present_mode:?} is not supported here (available: {modes:?})")));
+            return Err(Error::Usage(format!("present mode {present_mode:?} is not supported here (available: {modes:?})")));
         }
         let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
         if !caps.supported_usage_flags.contains(usage) {

@@ -8,6 +8,8 @@ use std::ops::Range;
 
 use ash::vk;
 
+use super::commands::Recording;
+
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub enum State {
     Undefined,
@@ -129,6 +131,7 @@ fn usage(state: State) -> Usage {
 /// Barriers collected and issued together in one `vkCmdPipelineBarrier2`.
 #[derive(Default)]
 pub struct Barriers {
+    memory: Vec<vk::MemoryBarrier2<'static>>,
     images: Vec<vk::ImageMemoryBarrier2<'static>>,
     buffers: Vec<vk::BufferMemoryBarrier2<'static>>,
 }
@@ -195,6 +198,20 @@ impl Barriers {
         }
     }
 
+    /// Every resource's accesses in `from` before every access in `to` after (a global
+    /// memory barrier).
+    pub fn memory(&mut self, from: State, to: State) -> &mut Self {
+        let (src, dst) = (usage(from), usage(to));
+        self.memory.push(
+            vk::MemoryBarrier2::default()
+                .src_stage_mask(src.stage)
+                .src_access_mask(src.access)
+                .dst_stage_mask(dst.stage)
+                .dst_access_mask(dst.access),
+        );
+        self
+    }
+
     /// A buffer that a copy wrote, made visible to the host (or to `to`).
     pub fn buffer(&mut self, buffer: vk::Buffer, from: State, to: State) -> &mut Self {
         let (src, dst) = (usage(from), usage(to));
@@ -213,13 +230,17 @@ impl Barriers {
         self
     }
 
-    pub fn record(&mut self, device: &ash::Device, cmd: vk::CommandBuffer) {
-        if self.images.is_empty() && self.buffers.is_empty() {
+    pub fn record(&mut self, device: &ash::Device, cmd: Recording<'_>) {
+        if self.memory.is_empty() && self.images.is_empty() && self.buffers.is_empty() {
             return;
         }
-        let info = vk::DependencyInfo::default().image_memory_barriers(&self.images).buffer_memory_barriers(&self.buffers);
+        let info = vk::DependencyInfo::default()
+            .memory_barriers(&self.memory)
+            .image_memory_barriers(&self.images)
+            .buffer_memory_barriers(&self.buffers);
         // SAFETY: cmd is recording; every barrier names a live image or buffer.
-        unsafe { device.cmd_pipeline_barrier2(cmd, &info) };
+        unsafe { device.cmd_pipeline_barrier2(cmd.raw(), &info) };
+        self.memory.clear();
         self.images.clear();
         self.buffers.clear();
     }

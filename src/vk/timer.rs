@@ -10,6 +10,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
+use super::commands::Recording;
 use super::live::Live;
 use super::Gpu;
 use crate::error::{Error, Result, VkContext};
@@ -18,7 +19,8 @@ use crate::error::{Error, Result, VkContext};
 pub const FRAME: &str = "frame";
 
 /// A finished scope: name, depth of nesting, and GPU time in milliseconds.
-#[derive(Clone, Debug, serde::Serialize)]
+#[derive(Clone, Debug)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct ScopeTime {
     pub name: String,
     pub depth: u32,
@@ -66,27 +68,27 @@ impl GpuTimer {
     }
 
     /// Starts a frame's recording: resets the pool inside the command buffer.
-    pub fn reset(&mut self, cmd: vk::CommandBuffer) {
+    pub fn reset(&mut self, cmd: Recording<'_>) {
         // SAFETY: cmd is recording; the previous results of this pool were read already.
-        unsafe { self.gpu.device.cmd_reset_query_pool(cmd, self.pool, 0, self.capacity) };
+        unsafe { self.gpu.device.cmd_reset_query_pool(cmd.raw(), self.pool, 0, self.capacity) };
         self.next = 0;
         self.scopes.clear();
         self.open.clear();
         self.last_end = None;
     }
 
-    fn stamp(&mut self, cmd: vk::CommandBuffer) -> u32 {
+    fn stamp(&mut self, cmd: Recording<'_>) -> u32 {
         let q = self.next;
         assert!(q < self.capacity, "more timestamps than the pool holds");
         // ALL_COMMANDS: the stamp is taken once everything recorded before it is done,
         // so consecutive scopes do not overlap and their times add up.
         // SAFETY: cmd is recording; q was reset by reset() in this command buffer.
-        unsafe { self.gpu.device.cmd_write_timestamp2(cmd, vk::PipelineStageFlags2::ALL_COMMANDS, self.pool, q) };
+        unsafe { self.gpu.device.cmd_write_timestamp2(cmd.raw(), vk::PipelineStageFlags2::ALL_COMMANDS, self.pool, q) };
         self.next += 1;
         q
     }
 
-    pub fn begin(&mut self, cmd: vk::CommandBuffer, name: impl Into<String>) {
+    pub fn begin(&mut self, cmd: Recording<'_>, name: impl Into<String>) {
         let q = match self.last_end.take() {
             Some(q) => q,
             None => self.stamp(cmd),
@@ -95,7 +97,7 @@ impl GpuTimer {
         self.open.push(self.scopes.len() - 1);
     }
 
-    pub fn end(&mut self, cmd: vk::CommandBuffer) {
+    pub fn end(&mut self, cmd: Recording<'_>) {
         let q = match self.last_end {
             Some(q) => q,
             None => self.stamp(cmd),

@@ -72,10 +72,10 @@ impl EguiPass {
             .color_attachments(&color);
         // SAFETY: cmd is recording outside any rendering; the target is in
         // COLOR_ATTACHMENT_OPTIMAL (the barrier flushed above).
-        unsafe { self.gpu.device.cmd_begin_rendering(rec.cmd, &info) };
-        let drawn = self.renderer.cmd_draw(rec.cmd, extent, frame.pixels_per_point, &frame.primitives);
+        unsafe { self.gpu.device.cmd_begin_rendering(rec.cmd.raw(), &info) };
+        let drawn = self.renderer.cmd_draw(rec.cmd.raw(), extent, frame.pixels_per_point, &frame.primitives);
         // SAFETY: ends the rendering begun above, on the same command buffer.
-        unsafe { self.gpu.device.cmd_end_rendering(rec.cmd) };
+        unsafe { self.gpu.device.cmd_end_rendering(rec.cmd.raw()) };
         drawn.map_err(|e| panel_error("drawing", e))
     }
 }

@@ -18,7 +18,7 @@ pub fn buffer(gpu: &Arc<Gpu>, pool: &CommandPool, name: &str, data: &[u8], usage
     pool.run_once(|cmd| {
         let region = vk::BufferCopy { src_offset: 0, dst_offset: 0, size: data.len() as u64 };
         // SAFETY: cmd is recording; both buffers are live and large enough.
-        unsafe { gpu.device.cmd_copy_buffer(cmd, staging.raw, buffer.raw, &[region]) };
+        unsafe { gpu.device.cmd_copy_buffer(cmd.raw(), staging.raw, buffer.raw, &[region]) };
         // A fence orders the host, not device memory: later submissions need the
         // copy made visible to them explicitly.
         Barriers::new().buffer(buffer.raw, State::TransferDst, State::AnyRead).record(&gpu.device, cmd);
@@ -39,7 +39,7 @@ pub fn image(gpu: &Arc<Gpu>, pool: &CommandPool, image: &Image, data: &[u8], to:
         // SAFETY: cmd is recording; the image is in TRANSFER_DST_OPTIMAL and the
         // staging buffer holds one tightly packed layer.
         unsafe {
-            gpu.device.cmd_copy_buffer_to_image(cmd, staging.raw, image.raw, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &[region]);
+            gpu.device.cmd_copy_buffer_to_image(cmd.raw(), staging.raw, image.raw, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &[region]);
         }
         Barriers::new().image(image, to).record(&gpu.device, cmd);
         Ok(())

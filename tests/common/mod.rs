@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use deinterleaved_ssao::api::{ExternalDevice, ImageInfo, ImageState, InputImage};
+use deinterleaved_ssao::api::{AoContext, AoFrame, AoInputs, AoOutput, EnabledFeatures, ExternalDevice, ImageInfo, ImageState, InputImage};
 use deinterleaved_ssao::renderer::{Frame, Renderer};
 use deinterleaved_ssao::scene::{self, Camera, Scene};
 use deinterleaved_ssao::ssao::reference::Grid;
@@ -72,7 +72,7 @@ pub fn sibenik_camera(scene: &Scene) -> Camera {
 /// `mode` seen by `camera`, every intermediate image poisoned first.
 pub fn settings(mode: Mode, camera: Camera, params: AoParams) -> Frame {
     let mut frame = Frame::new(&camera, mode, params);
-    frame.ao.poison = true;
+    frame.look.poison = true;
     frame
 }
 
@@ -147,10 +147,86 @@ pub fn external(gpu: &Gpu) -> ExternalDevice<'_> {
         device: &gpu.device,
         queue_family_index: gpu.queue_family,
         queue: gpu.queue,
-        allocator: None,
-        shader_storage_image_extended_formats: gpu.storage_unsupported.is_none(),
-        shader_output_layer: gpu.output_layer,
+        api_version: ash::vk::API_VERSION_1_3,
+        // What Gpu::new enables: everything required, and the optional features the device has.
+        enabled: EnabledFeatures {
+            shader_storage_image_extended_formats: gpu.storage_unsupported.is_none(),
+            shader_output_layer: gpu.output_layer,
+            ..EnabledFeatures::ALL
+        },
     }
+}
+
+/// A command buffer to record into: one of this crate's, or a raw one the test made.
+pub trait Commands {
+    fn raw_commands(self) -> ash::vk::CommandBuffer;
+}
+
+impl Commands for ash::vk::CommandBuffer {
+    fn raw_commands(self) -> ash::vk::CommandBuffer {
+        self
+    }
+}
+
+impl Commands for deinterleaved_ssao::vk::commands::Recording<'_> {
+    fn raw_commands(self) -> ash::vk::CommandBuffer {
+        self.raw()
+    }
+}
+
+/// `context.record`, as the tests call it.
+pub fn record(
+    context: &AoContext,
+    cmd: impl Commands,
+    inputs: &AoInputs,
+    output: AoOutput,
+    frame: &AoFrame,
+) -> deinterleaved_ssao::Result<()> {
+    // SAFETY: every test records into a command buffer of the context's device that is
+    // recording outside any rendering, hands it images of that device described by the
+    // create infos they were made with, and submits it (or not) before the context drops,
+    // waiting for it.
+    unsafe { context.record(cmd.raw_commands(), inputs, output, frame) }
+}
+
+/// The program's path.
+pub const PROGRAM: &str = env!("CARGO_BIN_EXE_deinterleaved-ssao");
+
+/// The program, run from the repository's root.
+pub fn program() -> std::process::Command {
+    let mut c = std::process::Command::new(PROGRAM);
+    c.current_dir(env!("CARGO_MANIFEST_DIR"));
+    c
+}
+
+/// The program on the test device, with `args`.
+pub fn program_on_test_device(args: &[&str]) -> std::process::Command {
+    let mut c = program();
+    c.args(["--device", &test_device()]).args(args);
+    c
+}
+
+/// `args` (a program and its arguments) in a virtual X server of 1280x800; fails unless
+/// xvfb-run is installed (Debian: xvfb; scripts/setup.sh installs it).
+pub fn under_xvfb(args: &[&str]) -> std::process::Command {
+    let have = std::process::Command::new("sh").args(["-c", "command -v xvfb-run"]).output().map(|o| o.status.success()).unwrap_or(false);
+    assert!(have, "xvfb-run is needed for the window tests (Debian: xvfb); scripts/setup.sh installs it");
+    let mut c = std::process::Command::new("xvfb-run");
+    c.args(["-a", "-s", "-screen 0 1280x800x24"]).args(args).current_dir(env!("CARGO_MANIFEST_DIR"));
+    c
+}
+
+/// A path for `name` in this test binary's own temporary folder, this process's alone.
+pub fn temp_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("{}-{name}", std::process::id()))
+}
+
+/// An empty folder for `name` (emptied if it was there), this process's alone.
+pub fn temp_dir(name: &str) -> PathBuf {
+    let dir = temp_path(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("a temporary folder");
+    dir
 }
 
 /// The path of example `name`, which `cargo test` builds beside the test binaries' `deps`.

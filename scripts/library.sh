@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# The library as another renderer depends on it (`default-features = false`): built alone,
+# with none of the program's crates among its dependencies, linted, documented with
+# warnings denied, and its example (its own device, no allocator) run under the Khronos
+# validation layer with synchronization validation, on lavapipe.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+. scripts/env.sh
+app_crates='^(winit|ash-window|egui|egui-winit|egui-ash-renderer|egui_plot|plotters|gltf|obvhs|clap|indicatif|serde_json|image|anyhow|env_logger|rayon) '
+deps="$(cargo tree --locked --no-default-features -e normal --prefix none | sed 's/ (\*)//' | sort -u)"
+if grep -E "$app_crates" <<<"$deps"; then
+    echo "library.sh: the library alone depends on the program's crates above" >&2
+    exit 1
+fi
+echo "library.sh: the library alone has $(wc -l <<<"$deps") crates in its tree (itself included)"
+cargo clippy --release --locked --no-default-features --lib --examples -- -D warnings
+RUSTDOCFLAGS="-D warnings" cargo doc --release --locked --no-deps --no-default-features
+cargo build --release --locked --no-default-features --example minimal
+VK_ICD_FILENAMES="${VK_ICD_FILENAMES:-/usr/share/vulkan/icd.d/lvp_icd.x86_64.json}" \
+    "$CARGO_TARGET_DIR/release/examples/minimal" --validate --size 161x97 --output "${TMPDIR:-/tmp}/minimal-ao.pgm"

@@ -1,0 +1,47 @@
+// The technique's parameters, each declared once: its field and type, its kind and range
+// (and the viewer's slider), its command-line flag, its preset per estimator (in
+// `Estimator::ALL`'s order: disk, gtao), the estimators that read it, where the tuner may
+// move it, and, for one the shaders read as it is, its push-constant member. The crate
+// reads this file as `ssao::params` (the `AoParams` struct, presets, validation and the
+// `PARAMETERS` table that the command line, the viewer and the tuner iterate); build.rs
+// reads it too and adds the `gpu` members to the GLSL push-constant block. A new parameter
+// is a row here and its use in `glsl/`. (Plain comments: the file is included in two
+// places.)
+
+ao_parameters! {
+    /// AO radius in metres.
+    radius: f32 = number { range: (0.01, 100.0), slider: (0.01, 3.0) },
+        flag "radius", preset [2.0, 2.0], for [Disk, Gtao];
+    /// Scene units per metre: 100 for a scene modelled in centimetres.
+    units_per_metre: f32 = number { range: (1e-4, 1e4) },
+        flag "units-per-metre", preset [1.0, 1.0], for [Disk, Gtao];
+    /// The estimator's radius is the AO radius times this.
+    radius_multiplier: f32 = number { range: (0.1, 10.0), slider: (0.1, 3.0) },
+        flag "radius-multiplier", preset [1.0, 1.055], for [Disk, Gtao], tune (0.5, 3.0);
+    /// Disk: a sample counts only where it rises more than this (sine) above the tangent
+    /// plane.
+    bias: f32 = number { range: (0.0, 0.5), slider: (0.0, 0.5) },
+        flag "bias", preset [0.2, 0.2], for [Disk], tune (0.0, 0.5);
+    /// GTAO: the share of the radius over which a sample's weight fades out, up to it.
+    falloff_range: f32 = number { range: (0.01, 1.0), slider: (0.01, 1.0) },
+        flag "falloff-range", preset [0.6, 0.372], for [Gtao], tune (0.05, 1.0);
+    /// GTAO: how much sooner a sample behind the centre fades than one beside it (0: as
+    /// soon), against the horizons that thin occluders would otherwise cast.
+    thin_occluder: f32 = number { range: (0.0, 1.0), slider: (0.0, 1.0) },
+        flag "thin-occluder", preset [0.0, 0.0], for [Gtao], tune (0.0, 1.0);
+    /// GTAO: steps along each side of a slice in its search for the horizon.
+    steps: u32 = count { range: (1, 32), slider: (1, 16) },
+        flag "steps", preset [4, 4], for [Gtao], gpu gtao_steps;
+    /// The exponent applied to the AO last.
+    power: f32 = number { range: (0.0, 4.0), slider: (0.0, 4.0) },
+        flag "power", preset [2.0, 1.419], for [Disk, Gtao], tune (0.5, 3.0);
+    /// The cross-bilateral blur after the AO passes.
+    blur: bool = switch {},
+        flag "blur", preset [true, true], for [Disk, Gtao];
+    /// Cross-bilateral blur sharpness, per metre of depth difference.
+    sharpness: f32 = number { range: (0.0, 16.0), slider: (0.0, 16.0) },
+        flag "sharpness", preset [8.0, 8.0], for [Disk, Gtao];
+    /// Per-pixel jitter from the 4x4 table; without, every pixel samples the same way.
+    randomize: bool = switch {},
+        flag "randomize", preset [true, true], for [Disk, Gtao];
+}
