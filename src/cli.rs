@@ -7,11 +7,12 @@ use glam::Vec3;
 
 use crate::error::{Error, Result};
 use crate::projection::{DepthDesc, DepthFormat, ZConvention};
+use crate::ssao::Level;
 use crate::renderer::Frame;
 use crate::scene::{self, Camera, Scene};
 use crate::ssao::config::{ShaderVariant, SAMPLE_COUNTS};
 use crate::ssao::params::{Kind, Parameter, Value, PARAMETERS};
-use crate::ssao::{AoDesc, AoParams, Backend, Estimator, Mode, MsaaAo, Normals, Show};
+use crate::ssao::{AoDesc, AoParams, Backend, Estimator, Mode, MsaaAo, Normals, Preset, Show};
 
 /// Parses `WxH`, rejecting zero.
 pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -111,13 +112,31 @@ impl SceneArgs {
 /// and `--no-flag`. Each left out takes the estimator's preset.
 #[derive(Clone, Debug, Default)]
 pub struct AoArgs {
+    /// `--preset`: a quality level's GTAO parameters, under the flags given beside it.
+    pub preset: Option<Preset>,
     given: Vec<(&'static Parameter, Value)>,
 }
 
 impl AoArgs {
-    /// `estimator`'s preset with what the arguments give.
+    /// The estimators to run of those `asked` for: GTAO alone under a preset.
+    pub fn estimators(&self, asked: &[Estimator]) -> Vec<Estimator> {
+        match self.preset {
+            Some(_) => vec![Estimator::Gtao],
+            None => asked.to_vec(),
+        }
+    }
+
+    /// Whether any frame asks for the history (the stage must keep one).
+    pub fn history(&self, estimators: &[Estimator]) -> bool {
+        self.estimators(estimators).into_iter().any(|e| self.params(e).history)
+    }
+
+    /// `estimator`'s preset (or the quality level's, for GTAO) with what the arguments give.
     pub fn params(&self, estimator: Estimator) -> AoParams {
-        let mut p = AoParams::preset(estimator);
+        let mut p = match (self.preset, estimator) {
+            (Some(preset), Estimator::Gtao) => preset.params(),
+            _ => AoParams::preset(estimator),
+        };
         for (parameter, value) in &self.given {
             (parameter.set)(&mut p, *value);
         }
@@ -127,7 +146,7 @@ impl AoArgs {
     /// The parameters of every estimator in `estimators`, refused (with the allowed range)
     /// where out of range.
     pub fn validated(&self, estimators: &[Estimator]) -> Result<Vec<AoParams>> {
-        estimators
+        self.estimators(estimators)
             .iter()
             .map(|&e| {
                 let p = self.params(e);
@@ -157,7 +176,13 @@ fn parameter_help(p: &Parameter) -> String {
 impl clap::Args for AoArgs {
     fn augment_args(cmd: clap::Command) -> clap::Command {
         use clap::{Arg, ArgAction};
-        PARAMETERS.iter().fold(cmd, |cmd, p| {
+        let levels: Vec<&str> = Preset::ALL.iter().map(|p| p.name()).collect();
+        let preset = Arg::new("preset").long("preset").value_name("LEVEL").value_parser(clap::value_parser!(Preset)).help(format!(
+            "A quality level ({}): GTAO with its slices, steps, jitter sequence and history, in its mode; the flags \
+             given beside it override its values (docs/quality.md has the measurements each was chosen from)",
+            levels.join(", ")
+        ));
+        PARAMETERS.iter().fold(cmd.arg(preset), |cmd, p| {
             let arg = Arg::new(p.field).long(p.flag).help(parameter_help(p));
             match p.kind {
                 Kind::Number { .. } => cmd.arg(arg.value_name("X").allow_negative_numbers(true).value_parser(clap::value_parser!(f32))),
@@ -186,6 +211,9 @@ impl clap::FromArgMatches for AoArgs {
     }
 
     fn update_from_arg_matches(&mut self, matches: &clap::ArgMatches) -> std::result::Result<(), clap::Error> {
+        if let Some(preset) = matches.get_one::<Preset>("preset") {
+            self.preset = Some(*preset);
+        }
         for p in PARAMETERS {
             let value = match p.kind {
                 Kind::Number { .. } => matches.get_one::<f32>(p.field).copied().map(Value::Number),
@@ -299,14 +327,17 @@ impl FrameArgs {
     /// The technique's parameters for the frame's estimator, refused with their allowed
     /// range when out of it.
     pub fn validated(&self) -> Result<AoParams> {
-        let params = self.ao.params(self.estimator);
+        let estimator = self.ao.estimators(&[self.estimator])[0];
+        let params = self.ao.params(estimator);
         params.validate()?;
         Ok(params)
     }
 
-    /// `base` with this frame's MSAA, normals and depth.
+    /// `base` with this frame's MSAA, normals and depth, and a history where the frame keeps
+    /// one.
     pub fn desc(&self, base: &AoDesc) -> AoDesc {
-        self.depth.apply(AoDesc { samples: self.msaa, normals: self.normals, variant: self.variant, ..*base })
+        let history = base.history || self.ao.history(&[self.estimator]);
+        self.depth.apply(AoDesc { samples: self.msaa, normals: self.normals, variant: self.variant, history, ..*base })
     }
 
     /// The frame these arguments ask for, seen by `camera`.
@@ -565,4 +596,69 @@ pub struct QualityArgs {
     pub evaluations: usize,
     #[command(flatten)]
     pub ao: AoArgs,
+}
+
+/// What `converge` measures.
+#[derive(Args, Clone, Debug)]
+pub struct ConvergeArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// Hemisphere rays per pixel of the still camera's reference.
+    #[arg(long, default_value = "256", value_parser = parse_spp)]
+    pub spp: u32,
+    /// The levels measured (none: every frame alike; or the presets).
+    #[arg(long, value_enum, value_delimiter = ',', default_values_t = [Level::None, Level::Low, Level::Medium, Level::High, Level::Ultra])]
+    pub levels: Vec<Level>,
+    #[arg(long, value_enum, value_delimiter = ',', default_values_t = [Mode::Deinterleaved, Mode::Full])]
+    pub modes: Vec<Mode>,
+    #[arg(long, value_enum, default_value = "raster")]
+    pub backend: Backend,
+    /// Frame counts after which the still camera's error is measured.
+    #[arg(long, value_delimiter = ',', default_values_t = [1u32, 2, 4, 8, 16, 32])]
+    pub checkpoints: Vec<u32>,
+    /// Also sweep GTAO's slices (2, 4, 8) x steps (2, 3, 4, 6, 8), each with a jitter
+    /// sequence and a history of this many frames, measured after as many: the frontier.
+    #[arg(long, value_name = "FRAMES")]
+    pub sweep: Option<u32>,
+    /// Warm-up frames of each cost measurement.
+    #[arg(long, default_value_t = 5)]
+    pub cost_warmup: u32,
+    /// Measured frames of each cost measurement.
+    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..))]
+    pub cost_frames: u32,
+    /// Also move the camera this many frames (forward, a fast turn, sideways), each frame
+    /// against its own reference, with and without the history.
+    #[arg(long)]
+    pub path_frames: Option<u32>,
+    #[arg(long, default_value = "480x270", value_parser = parse_size)]
+    pub path_size: (u32, u32),
+    /// Hemisphere rays per pixel of each moving frame's reference.
+    #[arg(long, default_value = "32", value_parser = parse_spp)]
+    pub path_spp: u32,
+    /// The level whose history the moving camera measures.
+    #[arg(long, value_enum, default_value = "high")]
+    pub path_level: Level,
+    /// A PNG of a few moving frames: truth, without the history, with it.
+    #[arg(long)]
+    pub strip: Option<PathBuf>,
+    /// Also fit each preset's power to the truth over `quality --tune`'s views (the held-out
+    /// ones reported), each after --fit-frames still frames.
+    #[arg(long)]
+    pub fit_power: bool,
+    /// Where the shared scenes are, for --fit-power.
+    #[arg(long, default_value = "../shared/scenes")]
+    pub shared: PathBuf,
+    #[arg(long, default_value = "640x360", value_parser = parse_size)]
+    pub fit_size: (u32, u32),
+    #[arg(long, default_value = "128", value_parser = parse_spp)]
+    pub fit_spp: u32,
+    #[arg(long, default_value_t = 8)]
+    pub fit_frames: u32,
+    #[arg(long, default_value = "converge.json")]
+    pub json: PathBuf,
+    /// An SVG of the frontier (with --sweep).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
 }

@@ -46,6 +46,9 @@ enum Command {
     Truth(Box<deinterleaved_ssao::cli::TruthArgs>),
     /// Compare modes with the ray-traced reference: a table, JSON and a PNG panel.
     Quality(Box<deinterleaved_ssao::cli::QualityArgs>),
+    /// AO that converges over frames, against the ray-traced reference: each level after
+    /// 1, 2, 4, ... frames of a still camera, the slices x steps frontier, a moving camera.
+    Converge(Box<deinterleaved_ssao::cli::ConvergeArgs>),
     /// What the driver compiled: every pipeline of the AO stage created, its registers and
     /// instruction counts read (VK_KHR_pipeline_executable_properties), nothing run.
     ShaderStats(deinterleaved_ssao::cli::ShaderStatsArgs),
@@ -66,6 +69,10 @@ struct RenderArgs {
     size: (u32, u32),
     #[arg(long, default_value = "out.png")]
     output: PathBuf,
+    /// Frames of a still camera to render (frame 0, 1, ... of the jitter sequence, the
+    /// history converging); the last is written.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=4096))]
+    frames: u64,
     #[command(flatten)]
     frame: deinterleaved_ssao::cli::FrameArgs,
 }
@@ -154,6 +161,42 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
             })
         }
         Command::Quality(args) if args.tune => with_gpu(cli, |gpu| tune(gpu, args, &base_desc(cli))),
+        Command::Converge(args) => {
+            if let Some(strip) = &args.strip {
+                output::check_png(strip, "--strip")?;
+            }
+            let scene = args.scene.load()?;
+            let camera = args.scene.camera(&scene)?;
+            let path = args.path_frames.map(|frames| quality::converge::PathRequest {
+                frames,
+                size: args.path_size,
+                spp: args.path_spp,
+                level: args.path_level,
+                strip: args.strip.clone(),
+            });
+            let request = quality::converge::ConvergeRequest {
+                size: args.size,
+                spp: args.spp,
+                levels: args.levels.clone(),
+                modes: args.modes.clone(),
+                backend: args.backend,
+                checkpoints: args.checkpoints.clone(),
+                sweep: args.sweep,
+                cost: deinterleaved_ssao::bench::Plan { warmup: args.cost_warmup, frames: args.cost_frames, detail: false },
+                path,
+                fit: args.fit_power.then(|| quality::converge::FitRequest {
+                    shared: args.shared.clone(),
+                    size: args.fit_size,
+                    spp: args.fit_spp,
+                    frames: args.fit_frames,
+                }),
+                json: args.json.clone(),
+                plot: args.plot.clone(),
+            };
+            with_gpu(cli, |gpu| {
+                quality::converge::run(gpu, &scene, camera, &request, &base_desc(cli)).map(|_| ()).map_err(anyhow::Error::from)
+            })
+        }
         Command::Quality(args) => {
             output::check_png(&args.panel, "--panel")?;
             let scene = args.scene.load()?;
@@ -190,7 +233,8 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
             let camera = args.depth.camera(&args.scene, &scene)?;
             let gpu_options = GpuOptions { pipeline_stats: args.pipeline_stats, ..gpu_options(cli) };
             with_gpu_options(&gpu_options, |gpu| {
-                let desc = args.depth.apply(AoDesc { normals: args.normals, ..base_desc(cli) });
+                let history = args.ao.history(&args.estimators);
+                let desc = args.depth.apply(AoDesc { normals: args.normals, history, ..base_desc(cli) });
                 deinterleaved_ssao::bench::run(gpu, &scene, camera, args, &desc).map_err(anyhow::Error::from)
             })
         }
@@ -226,8 +270,11 @@ fn render(gpu: &Arc<Gpu>, args: &RenderArgs, base: &AoDesc) -> anyhow::Result<()
     let camera = args.frame.depth.camera(&args.scene, &scene)?;
     let (width, height) = args.size;
     let renderer = Renderer::new(gpu, &scene, &AoDesc { width, height, ..args.frame.desc(base) })?;
-    let frame = args.frame.frame(params, &camera);
-    renderer.render(&frame)?;
+    let mut frame = args.frame.frame(params, &camera);
+    for k in 0..args.frames {
+        frame.ao.temporal.index = k;
+        renderer.render(&frame)?;
+    }
     let (settings, look) = (&frame.ao, &frame.look);
     let rgba = match look.show {
         Show::Depth => depth_to_grey(&readback::read_f32(gpu, &renderer.pool, &renderer.targets().full.view_z, 0)?, camera.far),

@@ -28,7 +28,7 @@ const LAYERS: &[(&str, u32)] = &[
     ("renderer", 6),
     ("cli", 7),
     ("bench", 8),
-    ("quality", 8),
+    ("quality", 9),
     ("viewer", 9),
 ];
 

@@ -193,20 +193,6 @@ fn assert_within(e: &Errors, what: &str) {
     assert!(e.max <= MAX_TOL, "{what}: max error {}/255", e.max);
 }
 
-/// `errors` of AO values against the reference's, both 0..1.
-fn errors_f32(got: &[f32], want: &[f32]) -> Errors {
-    assert_eq!(got.len(), want.len());
-    let (mut max, mut sum, mut over) = (0f32, 0f64, 0usize);
-    for (i, (g, w)) in got.iter().zip(want).enumerate() {
-        assert!(g.is_finite() && w.is_finite(), "AO at {i}: GPU {g}, reference {w}");
-        let e = (g - w).abs() * 255.0;
-        max = max.max(e);
-        sum += f64::from(e);
-        over += usize::from(e > 2.0);
-    }
-    Errors { max, mean: (sum / got.len() as f64) as f32, over_2: over as f32 / got.len() as f32 }
-}
-
 fn no_blur() -> AoParams {
     AoParams { blur: false, ..AoParams::default() }
 }
@@ -236,6 +222,17 @@ fn every_mode_matches_reference_without_randomization_and_with_other_parameters(
     let scene = default_scene();
     let params = AoParams { randomize: false, radius: 0.7, bias: 0.05, power: 1.3, sharpness: 2.0, ..AoParams::default() };
     check(&Mode::ALL, 203, 117, params, &scene, scene.default_camera());
+}
+
+/// GTAO's slices and steps at run time: counts other than the four slices of the
+/// direction table, more and fewer steps, each within the reference's tolerance.
+#[test]
+fn other_slice_and_step_counts_match_reference() {
+    let scene = default_scene();
+    for (slices, steps) in [(2, 3), (8, 6), (5, 1)] {
+        let params = AoParams { slices, steps, ..AoParams::preset(Estimator::Gtao) };
+        check(&[Mode::Full, Mode::Random, Mode::Deinterleaved], 97, 61, params, &scene, scene.default_camera());
+    }
 }
 
 #[test]

@@ -4,7 +4,7 @@
 // - disk: the original sample's 8 directions x 4 steps of disk sampling, HBAO-style, with
 //   bias, quadratic radius falloff and the 1/(1-bias) scale;
 // - gtao: the horizon-based, cosine-weighted slice integral of Jimenez et al. 2016 (GTAO),
-//   GTAO_SLICES slices of pc.gtao_steps steps on each side.
+//   pc.gtao_slices slices of pc.gtao_steps steps on each side.
 // Both take their rotation and step offset from the same jitter entry, so a deinterleaved
 // layer pass samples every texel the same way, whichever estimator.
 // Needs `vec3 ao_sample_pos(vec2 offset, float ray_px, out ivec2 pixel)` from the includer:
@@ -86,9 +86,11 @@ float gtao_horizon(vec3 p, vec3 view, vec3 sample_pos, float low) {
     return mix(low, dot(delta, view) / dist, weight);
 }
 
-// Per slice k of GTAO_SLICES (visited from g_first_direction on in the random mode):
-// direction k of the first half of the disk's directions, rotated by the jitter, so the jitter table's rotations (within one direction's sector)
-// spread the slices of neighbouring pixels over the half circle. Both sides' horizons are
+// Per slice k of pc.gtao_slices (visited from g_first_direction on in the random mode):
+// with GTAO_SLICES (4) slices, direction k of the first half of the disk's directions,
+// rotated by the jitter, so the jitter table's rotations (within one direction's sector)
+// spread the slices of neighbouring pixels over the half circle; with another count S, the
+// directions pi k / S, rotated by the jitter's angle scaled to their spacing pi / S. Both sides' horizons are
 // searched in pc.gtao_steps steps, quadratically spaced from one texel to the radius, the
 // first offset by the jitter's step offset; the horizons start at the normal's hemisphere
 // (so the integral never leaves it) and the visibility is cosine-weighted by the normal
@@ -96,10 +98,18 @@ float gtao_horizon(vec3 p, vec3 view, vec3 sample_pos, float low) {
 float estimate_gtao(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) {
     vec3 view = orthographic() ? vec3(0.0, 0.0, -1.0) : normalize(-p);
     float visibility = 0.0;
-    for (int slice = 0; slice < GTAO_SLICES; ++slice) {
+    int slices = int(pc.gtao_slices);
+    bool table = slices == GTAO_SLICES;
+    vec2 rotation = jitter.xy;
+    if (!table) {
+        float turn = atan(jitter.y, jitter.x) * float(GTAO_SLICES) / float(slices);
+        rotation = vec2(cos(turn), sin(turn));
+    }
+    for (int slice = 0; slice < slices; ++slice) {
         // The random mode's order: each jitter entry starts at its own slice.
-        int k = SHUFFLED_DIRECTIONS ? (slice + g_first_direction) & (GTAO_SLICES - 1) : slice;
-        vec2 dir = rotate_direction(DIRECTIONS[k], jitter.xy);
+        int k = SHUFFLED_DIRECTIONS ? (slice + g_first_direction) % slices : slice;
+        float at = PI * float(k) / float(slices);
+        vec2 dir = rotate_direction(table ? DIRECTIONS[k] : vec2(cos(at), sin(at)), rotation);
         // The slice plane holds the view vector and the direction.
         vec3 along = vec3(dir, 0.0) - dot(dir, view.xy) * view;
         vec3 axis = normalize(cross(along, view));
@@ -117,7 +127,7 @@ float estimate_gtao(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) 
         for (int s = 0; s < steps; ++s) {
             // The step offset moves on by the golden ratio from step to step and slice to
             // slice, so the steps of one pixel do not line up.
-            float noise = fract(jitter.z + float(k + s * GTAO_SLICES) * 0.618034);
+            float noise = fract(jitter.z + float(k + s * slices) * 0.618034);
             float t = (float(s) + noise) / float(steps);
             float ray_px = t * t * radius_px + 1.0;
             ivec2 pixel;
@@ -131,7 +141,7 @@ float estimate_gtao(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) 
         float arcs = gtao_arc(h_pos, gamma, cos_gamma, sin_gamma) + gtao_arc(h_neg, gamma, cos_gamma, sin_gamma);
         visibility += projected_length * arcs;
     }
-    return clamp(visibility / float(GTAO_SLICES), 0.0, 1.0);
+    return clamp(visibility / float(slices), 0.0, 1.0);
 }
 
 // The frame's estimator (a pipeline's specialisation constant): AO, 1 unoccluded.

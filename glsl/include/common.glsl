@@ -9,6 +9,9 @@
 
 bool orthographic() { return (pc.flags & FLAG_ORTHO) != 0; }
 
+// The depth mip chain's last level, packed into the flags.
+int max_mip_level() { return (pc.flags >> FLAGS_MIP_SHIFT) & 63; }
+
 ivec2 full_max() { return ivec2(pc.full_size) - 1; }
 
 // A normal as the RGBA8 normal targets store it (n * 0.5 + 0.5), not renormalized.

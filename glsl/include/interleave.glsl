@@ -20,3 +20,7 @@ ivec2 layer_offset(int layer) { return ivec2(uint(layer) % uint(INTERLEAVE), uin
 ivec2 layer_pixel(ivec2 q, int layer) { return q * INTERLEAVE + layer_offset(layer); }
 // The jitter table entry of full-resolution pixel px, as a texel of the 4x4 jitter texture.
 ivec2 jitter_texel(ivec2 px) { return ivec2(uvec2(px) % uint(JITTER_SIZE)); }
+
+// Entry `entry` of this frame's table: the jitter texture holds the temporal sequence's
+// tables one under the other.
+ivec2 frame_jitter_texel(ivec2 entry) { return entry + ivec2(0, JITTER_SIZE * pc.jitter_frame); }

@@ -66,5 +66,5 @@ float layer_ao(ivec2 q) {
 vec4 layer_jitter(sampler2D jitter_tex, ivec2 q) {
     if ((pc.flags & FLAG_RANDOMIZE) == 0) return vec4(1.0, 0.0, 1.0, 1.0);
     ivec2 entry = INTERLEAVE == JITTER_SIZE ? layer_offset(g_layer) : jitter_texel(layer_pixel(q, g_layer));
-    return texelFetch(jitter_tex, entry, 0);
+    return texelFetch(jitter_tex, frame_jitter_texel(entry), 0);
 }

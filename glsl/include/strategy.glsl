@@ -18,4 +18,4 @@ int first_direction(ivec2 entry) { return (3 * entry.x + 2 * entry.y) & 7; }
 // The largest texel of mip level `level` of a full-resolution image (sizes max(1, n >> k)).
 ivec2 level_max(int level) { return max(ivec2(pc.full_size) >> level, ivec2(1)) - 1; }
 
-int tap_level(float ray_px) { return clamp(findMSB(int(ray_px)) - LOG_MAX_OFFSET, 0, pc.max_mip_level); }
+int tap_level(float ray_px) { return clamp(findMSB(int(ray_px)) - LOG_MAX_OFFSET, 0, max_mip_level()); }

@@ -119,6 +119,13 @@
 //!   that, any order is safe: each frame's first barrier waits for every earlier command on
 //!   the queue, so frames may be submitted in another order than recorded, a recorded one
 //!   submitted again or never. Two contexts share nothing and may run at once.
+//! - **With the history on** (`AoParams::history`, on a context made with
+//!   `AoDesc::history`), each frame reads the history the frame recorded before it wrote:
+//!   submit those frames in the order they were recorded, each once, and say in
+//!   `AoFrame::temporal` how the camera moved (`Motion::Views`) and when to forget
+//!   (`reset`: a cut, a jump, a new projection). The jitter sequence
+//!   (`AoParams::jitter_frames`) needs nothing of the order: frame `temporal.index` samples
+//!   with table `index mod jitter_frames`.
 //! - **`resize` and drop wait for the device to be idle** (`vkDeviceWaitIdle`, so no other
 //!   thread may be submitting to any of its queues then); pending frames are finished
 //!   before their images go. Inputs of the old size are refused after a resize.
@@ -126,6 +133,15 @@
 //!   itself (its creation's upload, `resize`, drop) it returns or keeps a typed
 //!   `Error::Vulkan { result: ERROR_DEVICE_LOST, .. }`: drop never panics or hangs after a
 //!   loss, and what it could not report is in [`unreported_failure`].
+//!
+//! # Over frames
+//!
+//! AO that converges: [`Preset`]s (low, medium, high, ultra; `AoFrame::preset`) choose
+//! GTAO's slices and steps, a sequence of jitter tables (16 patterns a frame, a new 16 each
+//! frame) and a history that accumulates the AO where the reprojected surface is the same
+//! (depth and normal tests, a neighbourhood clamp, at most `history_frames` frames).
+//! docs/quality.md has the error each reaches against the ray-traced truth after 1, 2, 4,
+//! ... frames and its cost.
 //!
 //! # Conventions
 //!
@@ -153,9 +169,11 @@ use crate::vk::{Gpu, Image, ImageDesc};
 
 pub use crate::error::{unreported_failure, Error, Result};
 pub use crate::projection::{DepthDesc, DepthFormat, Projection, ZConvention};
-pub use crate::ssao::config::{AoDesc, AoFrame, MsaaAo, Normals, ShaderVariant, DEFAULT_WORKGROUP, NORMALS_FORMATS, SAMPLE_COUNTS};
+pub use crate::ssao::config::{
+    AoDesc, AoFrame, Motion, MsaaAo, Normals, ShaderVariant, Temporal, DEFAULT_WORKGROUP, NORMALS_FORMATS, SAMPLE_COUNTS,
+};
 pub use crate::ssao::params::{Kind as ParameterKind, Parameter, Value as ParameterValue, PARAMETERS};
-pub use crate::ssao::{AoParams, Backend, Estimator, Mode};
+pub use crate::ssao::{AoParams, Backend, Estimator, Mode, Preset};
 pub use crate::vk::context::ExternalDevice;
 pub use crate::vk::device::{required_features, EnabledFeatures, REQUIRED_DEVICE_EXTENSIONS};
 pub use check::ImageInfo;
@@ -250,18 +268,13 @@ impl AoContext {
     pub unsafe fn new(device: &ExternalDevice, desc: &AoDesc) -> Result<AoContext> {
         // SAFETY: the caller's contract, passed on.
         let gpu = unsafe { Gpu::from_external(device, &crate::ssao::device::requirements()) }?;
-        AoContext::on_gpu(&gpu, desc)
+        AoContext::make(&gpu, desc)
     }
 
     /// A context on a device this crate made (`vk::Gpu::new`): the program's and the tests'.
     #[cfg(feature = "app")]
     #[doc(hidden)]
     pub fn on_gpu(gpu: &std::sync::Arc<Gpu>, desc: &AoDesc) -> Result<AoContext> {
-        Self::make(gpu, desc)
-    }
-
-    #[cfg(not(feature = "app"))]
-    fn on_gpu(gpu: &std::sync::Arc<Gpu>, desc: &AoDesc) -> Result<AoContext> {
         Self::make(gpu, desc)
     }
 

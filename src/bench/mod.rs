@@ -71,7 +71,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, base
         let msaa_ao: &[MsaaAo] = if samples > 1 { &args.msaa_ao } else { &[MsaaAo::PerSample] };
         let mut variants = Vec::new();
         for &backend in &args.backends {
-            for &estimator in &args.estimators {
+            for estimator in args.ao.estimators(&args.estimators) {
                 for &shader in &args.variants {
                     for &mode in &args.modes {
                         for &msaa_ao in msaa_ao {

@@ -3,6 +3,7 @@
 //! the baseline mode: a table, a JSON report and a PNG panel of the images and their
 //! errors. `tune` fits an estimator's free parameters to the references of several views.
 
+pub mod converge;
 pub mod metrics;
 pub mod panel;
 pub mod tune;

@@ -14,6 +14,7 @@ use crate::projection::DepthFormat;
 use crate::scene::{Camera, Scene};
 use crate::ssao::stage::{AoStage, StageInputs, LINEAR_DEPTH_SCOPE};
 use crate::ssao::targets::{self, Targets, NORMAL_FORMAT, OUTPUT_FORMAT};
+use crate::ssao::config::Motion;
 use crate::ssao::{device, AoDesc, AoFrame, AoParams, Backend, Look, Mode, MsaaAo, Normals, PassConstants};
 use crate::vk::commands::{CommandPool, Recording};
 use crate::vk::record::Recorder;
@@ -42,6 +43,22 @@ impl Frame {
     pub fn look(&mut self, camera: &Camera) {
         self.view = camera.view();
         self.ao.projection = camera.projection();
+    }
+
+    /// The next frame, seen by `camera`: the next jitter table of the sequence, and the
+    /// camera's motion from this frame's view for the history (forgotten where the
+    /// projection changed).
+    pub fn next(&mut self, camera: &Camera) {
+        let (previous, projection) = (self.view, self.ao.projection);
+        self.look(camera);
+        let t = &mut self.ao.temporal;
+        t.index += 1;
+        t.motion = if self.view == previous {
+            Motion::Still
+        } else {
+            Motion::Views { current: self.view.to_cols_array_2d(), previous: previous.to_cols_array_2d() }
+        };
+        t.reset = self.ao.projection != projection;
     }
 }
 

@@ -9,6 +9,7 @@ use super::backend::Backend;
 use super::interface::{VARIANT_LAYER_POSITION, VARIANT_TEXEL_CENTRE};
 use super::mode::Mode;
 use super::params::AoParams;
+use super::preset::Preset;
 use crate::names::named_enum;
 use crate::projection::{DepthDesc, Projection};
 
@@ -70,19 +71,23 @@ named_enum! {
         /// The view-space normals the AO passes use (N * 0.5 + 0.5): reconstructed, or the
         /// given ones with G-buffer normals.
         Normals = "normals",
+        /// The frames each pixel's history holds, black none and white 32 or more (with the
+        /// history on).
+        History = "history",
     }
 }
 
 impl Show {
     /// The composite shader's mode (glsl/include/pass/composite.glsl).
     pub fn shader_mode(self) -> i32 {
-        use super::interface::{SHOW_AO, SHOW_COMPOSITE, SHOW_DEPTH, SHOW_DIFF, SHOW_NORMALS};
+        use super::interface::{SHOW_AO, SHOW_COMPOSITE, SHOW_DEPTH, SHOW_DIFF, SHOW_HISTORY, SHOW_NORMALS};
         match self {
             Show::Ao => SHOW_AO,
             Show::Composite => SHOW_COMPOSITE,
             Show::Diff => SHOW_DIFF,
             Show::Depth => SHOW_DEPTH,
             Show::Normals => SHOW_NORMALS,
+            Show::History => SHOW_HISTORY,
         }
     }
 }
@@ -213,6 +218,9 @@ pub struct AoDesc {
     pub workgroup: (u32, u32),
     /// Cheaper arithmetic to measure (`ShaderVariant::DEFAULT`: none).
     pub variant: ShaderVariant,
+    /// Keep a history, so that frames may accumulate their AO over time
+    /// (`AoParams::history`): two full-resolution RGBA16F images and a small buffer.
+    pub history: bool,
 }
 
 impl Default for AoDesc {
@@ -228,6 +236,7 @@ impl Default for AoDesc {
             output_format: vk::Format::R8_UNORM,
             workgroup: DEFAULT_WORKGROUP,
             variant: ShaderVariant::DEFAULT,
+            history: false,
         }
     }
 }
@@ -239,6 +248,36 @@ impl AoDesc {
             MsaaAo::PerSample => self.samples,
             MsaaAo::Sample0 => 1,
         }
+    }
+}
+
+/// How the camera moved since the frame before: what the history reprojects by.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Motion {
+    /// It did not.
+    Still,
+    /// The world-to-view matrices of this frame and of the one before (right-handed, -z
+    /// forward, y up; column-major, `m[column][row]`). Both frames are taken to have this
+    /// frame's projection: reset the history where it changed.
+    Views { current: [[f32; 4]; 4], previous: [[f32; 4]; 4] },
+}
+
+/// A frame's place in time, for AO that converges over frames.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Temporal {
+    /// The frame's number: it samples with jitter table `index mod AoParams::jitter_frames`
+    /// (index 0, 1, 2, ... from one frame to the next).
+    pub index: u64,
+    /// How the camera moved since the frame before.
+    pub motion: Motion,
+    /// Forget the history: a cut, another scene, a jump of the camera or of its projection.
+    pub reset: bool,
+}
+
+impl Default for Temporal {
+    /// Frame 0, a still camera.
+    fn default() -> Self {
+        Temporal { index: 0, motion: Motion::Still, reset: false }
     }
 }
 
@@ -255,6 +294,9 @@ pub struct AoFrame {
     pub projection: Projection,
     /// With MSAA: AO for every sample, or sample 0's for all.
     pub msaa_ao: MsaaAo,
+    /// Its place in time: the jitter table of the sequence, the camera's motion for the
+    /// history.
+    pub temporal: Temporal,
 }
 
 impl AoFrame {
@@ -263,9 +305,14 @@ impl AoFrame {
         AoFrame::of(Mode::Deinterleaved, AoParams::default(), projection)
     }
 
+    /// `preset`'s mode and parameters, on the raster backend.
+    pub fn preset(preset: Preset, projection: Projection) -> AoFrame {
+        AoFrame::of(preset.mode(), preset.params(), projection)
+    }
+
     /// `mode` with `params`, on the raster backend.
     pub fn of(mode: Mode, params: AoParams, projection: Projection) -> AoFrame {
-        AoFrame { mode, backend: Backend::Raster, params, projection, msaa_ao: MsaaAo::PerSample }
+        AoFrame { mode, backend: Backend::Raster, params, projection, msaa_ao: MsaaAo::PerSample, temporal: Temporal::default() }
     }
 }
 

@@ -2,7 +2,9 @@
 //! every pass of the stage is told, computed once per frame and varied per pass.
 
 use super::estimator::Estimator;
-use super::interface::{PassConstants, FLAG_FINITE_FAR, FLAG_LINEAR_DEPTH, FLAG_ORTHO, FLAG_RANDOMIZE, FLAG_STANDARD_Z};
+use super::interface::{
+    PassConstants, FLAGS_MIP_SHIFT, FLAGS_SAMPLES_SHIFT, FLAG_FINITE_FAR, FLAG_LINEAR_DEPTH, FLAG_ORTHO, FLAG_RANDOMIZE, FLAG_STANDARD_Z,
+};
 use super::interleave::Interleave;
 use super::params::{AoParams, GpuParameters};
 use crate::projection::{DepthDesc, Projection, ZConvention};
@@ -24,7 +26,7 @@ impl PassConstants {
             Estimator::Disk => [-1.0 / (r * r), params.bias, 1.0 / (1.0 - params.bias), 0.0],
             Estimator::Gtao => [-1.0 / (r * params.falloff_range), 1.0 / params.falloff_range, 1.0 + params.thin_occluder, 0.0],
         };
-        PassConstants {
+        let mut c = PassConstants {
             full_size: [w, h],
             inv_full_size: [1.0 / w, 1.0 / h],
             tan_half: [tan_y * w / h, tan_y],
@@ -40,13 +42,14 @@ impl PassConstants {
             layer: 0,
             mode: 0,
             flags,
-            max_mip_level: 0,
             sample_index: 0,
-            samples: 1,
             split_x: -1,
+            jitter_frame: 0,
             lens: [-1, -1],
             params: GpuParameters::of(params),
-        }
+        };
+        c.set_samples(1);
+        c
     }
 
     /// The constants of the passes over `interleave`'s layers.
@@ -65,6 +68,24 @@ impl PassConstants {
     pub fn with_mode(mut self, mode: i32) -> PassConstants {
         self.mode = mode;
         self
+    }
+
+    /// The MSAA samples the composite resolves (in `flags`).
+    pub fn samples(&self) -> u32 {
+        ((self.flags >> FLAGS_SAMPLES_SHIFT) & 15) as u32
+    }
+
+    pub fn set_samples(&mut self, samples: u32) {
+        self.flags = (self.flags & !(15 << FLAGS_SAMPLES_SHIFT)) | ((samples as i32 & 15) << FLAGS_SAMPLES_SHIFT);
+    }
+
+    /// The depth mip chain's last level (in `flags`).
+    pub fn max_mip_level(&self) -> i32 {
+        (self.flags >> FLAGS_MIP_SHIFT) & 63
+    }
+
+    pub fn set_max_mip_level(&mut self, level: i32) {
+        self.flags = (self.flags & !(63 << FLAGS_MIP_SHIFT)) | ((level & 63) << FLAGS_MIP_SHIFT);
     }
 
     pub fn randomize(&self) -> bool {

@@ -19,6 +19,10 @@ shader_interface! {
         FLAG_FINITE_FAR: i32 = 16;
         /// `flags`: the depth input is linear view depth already.
         FLAG_LINEAR_DEPTH: i32 = 32;
+        /// `flags` bits 8 to 11: the MSAA samples the composite resolves.
+        FLAGS_SAMPLES_SHIFT: i32 = 8;
+        /// `flags` bits 12 to 17: the depth mip chain's last level.
+        FLAGS_MIP_SHIFT: i32 = 12;
 
         /// The composite's `mode`: AO only.
         SHOW_AO: i32 = 0;
@@ -30,6 +34,10 @@ shader_interface! {
         SHOW_DEPTH: i32 = 3;
         /// The composite's `mode`: the normals the AO passes read.
         SHOW_NORMALS: i32 = 4;
+        /// The composite's `mode`: the frames each pixel's history holds.
+        SHOW_HISTORY: i32 = 5;
+        /// The history view's white: this many frames or more.
+        HISTORY_VIEW_FRAMES: i32 = 32;
 
         /// A per-axis blur pass's `mode`: horizontal.
         BLUR_AXIS_X: i32 = 0;
@@ -53,8 +61,9 @@ shader_interface! {
         ESTIMATOR_DISK: i32 = 0;
         /// The estimator of an AO pass: the horizon-based slice integral (GTAO).
         ESTIMATOR_GTAO: i32 = 1;
-        /// GTAO's slices per pixel: the first half of the disk's directions, so that the
-        /// jitter table's rotation (within one direction's sector) spreads them evenly.
+        /// The GTAO slice count whose directions are the first half of the disk's, so that
+        /// the jitter table's rotation (within one direction's sector) spreads them evenly;
+        /// other counts (`AoParams::slices`) space theirs pi / slices apart.
         GTAO_SLICES: i32 = 4;
 
         /// Specialisation constant: a compute shader's workgroup width.
@@ -114,17 +123,16 @@ shader_interface! {
         mode: int,
         /// FLAG_* bits.
         flags: int,
-        /// The depth mip chain's last level.
-        max_mip_level: int,
         /// The MSAA sample a per-sample pass works on.
         sample_index: int,
-        /// MSAA samples the composite resolves.
-        samples: int,
         /// The composite's magnifier centre, in pixels (-1: none). (Before split_x, where
         /// an ivec2 needs no padding in the block.)
         lens: ivec2,
         /// The composite shows the compared mode right of this column (-1: not split).
         split_x: int,
+        /// The jitter table of this frame's place in its temporal sequence (a row of 4x4
+        /// tables in the jitter texture; 0 without a sequence).
+        jitter_frame: int,
         /// The technique's parameters that the shaders read as they are, each under its
         /// table name (the `gpu` rows of params_table.rs, in order).
         params: parameters,

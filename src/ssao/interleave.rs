@@ -11,7 +11,7 @@
 mod constants {
     include!("interleave_constants.rs");
 }
-pub use constants::{FACTORS, JITTER_SIZE, MAX_ATTACHMENTS};
+pub use constants::{FACTORS, JITTER_SEQUENCE, JITTER_SIZE, MAX_ATTACHMENTS};
 
 use super::interface::{INTERLEAVE_CONSTANT_ID, JITTER_SIZE_CONSTANT_ID};
 use crate::error::{Error, Result};

@@ -9,7 +9,7 @@
 use rand_mt::Mt;
 
 use super::interface::NUM_DIRECTIONS;
-use super::interleave::{JITTER_ENTRIES, JITTER_SIZE};
+use super::interleave::{JITTER_ENTRIES, JITTER_SEQUENCE, JITTER_SIZE};
 
 pub const SEED: u32 = 5489;
 
@@ -41,6 +41,30 @@ impl JitterTable {
 
     pub fn entry(&self, index: usize) -> Jitter {
         self.0[index]
+    }
+
+    /// Table `k` of a temporal sequence (table 0 is this one): every entry's rotation turned
+    /// on and its step offset moved on by the R2 sequence's `k`-th point (Roberts 2018, the
+    /// plastic number's powers), the turn within one direction's sector. Over the sequence
+    /// each pixel's rotations and offsets cover their ranges evenly, whatever its entry, and
+    /// a deinterleaved layer still has one jitter per frame. A turn past the sector maps
+    /// the disk's eight directions (and GTAO's four slices, lines through the pixel) onto
+    /// themselves relabelled, so the sampling stays what its angle says.
+    pub fn for_frame(&self, k: u32) -> JitterTable {
+        if k == 0 {
+            return *self;
+        }
+        const A1: f64 = 0.754_877_666_246_692_7;
+        const A2: f64 = 0.569_840_290_998_053_2;
+        let (u, v) = ((f64::from(k) * A1).fract(), (f64::from(k) * A2).fract());
+        let turn = (2.0 * std::f64::consts::PI * u / f64::from(NUM_DIRECTIONS)) as f32;
+        let (c, s) = (turn.cos(), turn.sin());
+        JitterTable(self.0.map(|[cos_a, sin_a, step, spare]| [cos_a * c - sin_a * s, sin_a * c + cos_a * s, (step + v as f32).fract(), spare]))
+    }
+
+    /// Every table of the temporal sequence, in order: what the jitter texture holds.
+    pub fn sequence(&self) -> Vec<JitterTable> {
+        (0..JITTER_SEQUENCE).map(|k| self.for_frame(k)).collect()
     }
 }
 

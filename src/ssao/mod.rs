@@ -8,12 +8,14 @@ pub mod config;
 pub mod constants;
 pub mod device;
 pub mod estimator;
+pub mod history;
 pub mod interface;
 pub mod interleave;
 pub mod jitter;
 pub mod mode;
 pub mod params;
 pub mod passes;
+pub mod preset;
 #[cfg(feature = "app")]
 pub mod reference;
 pub mod stage;
@@ -33,5 +35,8 @@ pub use interface::PassConstants;
 pub use interleave::Interleave;
 pub use mode::Mode;
 pub use params::AoParams;
+#[cfg(feature = "app")]
+pub use preset::Level;
+pub use preset::Preset;
 #[cfg(feature = "app")]
 pub use stage::AoStage;

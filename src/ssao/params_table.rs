@@ -29,6 +29,10 @@ ao_parameters! {
     /// soon), against the horizons that thin occluders would otherwise cast.
     thin_occluder: f32 = number { range: (0.0, 1.0), slider: (0.0, 1.0) },
         flag "thin-occluder", preset [0.0, 0.0], for [Gtao], tune (0.0, 1.0);
+    /// GTAO: slices per pixel, each a plane through the view direction searched on both
+    /// sides.
+    slices: u32 = count { range: (1, 16), slider: (1, 16) },
+        flag "slices", preset [4, 4], for [Gtao], gpu gtao_slices;
     /// GTAO: steps along each side of a slice in its search for the horizon.
     steps: u32 = count { range: (1, 32), slider: (1, 16) },
         flag "steps", preset [4, 4], for [Gtao], gpu gtao_steps;
@@ -44,4 +48,27 @@ ao_parameters! {
     /// Per-pixel jitter from the 4x4 table; without, every pixel samples the same way.
     randomize: bool = switch {},
         flag "randomize", preset [true, true], for [Disk, Gtao];
+    /// Jitter tables in the temporal sequence: frame k samples with table k mod this (1:
+    /// the one table, every frame alike), so N frames see 16 N patterns.
+    jitter_frames: u32 = count { range: (1, 64), slider: (1, 64) },
+        flag "jitter-frames", preset [1, 1], for [Disk, Gtao];
+    /// Accumulate the AO over frames: each frame's AO blended into the last frames'
+    /// reprojected history, where the surface is the same (needs AoDesc::history).
+    history: bool = switch {},
+        flag "history", preset [false, false], for [Disk, Gtao];
+    /// The history's memory: a pixel's AO is the mean of at most this many frames.
+    history_frames: u32 = count { range: (1, 256), slider: (1, 64) },
+        flag "history-frames", preset [16, 16], for [Disk, Gtao];
+    /// How far the history's AO may lie outside the range of this frame's AO over the
+    /// pixel and its four nearest (AO units; 1: no clamp).
+    history_margin: f32 = number { range: (0.0, 1.0), slider: (0.0, 0.5) },
+        flag "history-margin", preset [0.1, 0.1], for [Disk, Gtao];
+    /// The relative view-depth difference beyond which a reprojected pixel is another
+    /// surface.
+    history_depth: f32 = number { range: (0.001, 1.0), slider: (0.005, 0.2) },
+        flag "history-depth", preset [0.03, 0.03], for [Disk, Gtao];
+    /// The cosine between this frame's normal and the history's below which the surface
+    /// changed.
+    history_normal: f32 = number { range: (-1.0, 1.0), slider: (0.0, 1.0) },
+        flag "history-normal", preset [0.8, 0.8], for [Disk, Gtao];
 }

@@ -16,6 +16,7 @@ use super::interface::{
 use super::interleave::{jitter_index, Interleave};
 use super::jitter::{first_direction, Jitter, JitterTable, UNRANDOMIZED};
 use super::mode::{Layout, Mode, Order, Taps};
+use super::history::TemporalData;
 use super::params::AoParams;
 
 /// The same f32 values as the literals of glsl/include/ao.glsl.
@@ -254,10 +255,14 @@ fn estimate_gtao(
 ) -> f32 {
     let view = if c.orthographic() { Vec3::new(0.0, 0.0, -1.0) } else { (-p).normalize() };
     let mut visibility = 0.0;
-    let slices = GTAO_SLICES as usize;
+    let slices = c.params.gtao_slices as usize;
+    let table = slices == GTAO_SLICES as usize;
+    let turn = jitter[1].atan2(jitter[0]) * GTAO_SLICES as f32 / slices as f32;
+    let rotation = if table { jitter } else { [turn.cos(), turn.sin(), jitter[2], jitter[3]] };
     for slice in 0..slices {
         let k = (slice + first_slice) % slices;
-        let dir = rotate(DIRECTIONS[k], jitter);
+        let at = std::f32::consts::PI * k as f32 / slices as f32;
+        let dir = rotate(if table { DIRECTIONS[k] } else { Vec2::new(at.cos(), at.sin()) }, rotation);
         let along = Vec3::new(dir.x, dir.y, 0.0) - dir.dot(Vec2::new(view.x, view.y)) * view;
         let axis = along.cross(view).normalize();
         let projected = n - axis * n.dot(axis);
@@ -269,7 +274,7 @@ fn estimate_gtao(
         let (mut horizon_pos, mut horizon_neg) = (low_pos, low_neg);
         let steps = c.params.gtao_steps as usize;
         for s in 0..steps {
-            let noise = (jitter[2] + (k + s * GTAO_SLICES as usize) as f32 * 0.618034).fract();
+            let noise = (jitter[2] + (k + s * slices) as f32 * 0.618034).fract();
             let t = (s as f32 + noise) / steps as f32;
             let ray_px = t * t * radius_px + 1.0;
             let (pos, pixel) = sample((ray_px * dir + 0.5).floor(), ray_px);
@@ -284,7 +289,7 @@ fn estimate_gtao(
         let (h_pos, h_neg) = (gtao_acos(horizon_pos), -gtao_acos(horizon_neg));
         visibility += projected_length * (gtao_arc(h_pos, gamma, cos_gamma, sin_gamma) + gtao_arc(h_neg, gamma, cos_gamma, sin_gamma));
     }
-    (visibility / GTAO_SLICES as f32).clamp(0.0, 1.0)
+    (visibility / slices as f32).clamp(0.0, 1.0)
 }
 
 /// glsl/include/pass/downsample.glsl: texel q of the coarser level is texel
@@ -332,7 +337,7 @@ pub fn ao_full(
         TapSource::FullRes => view_z.at(sx, sy),
         TapSource::HalfRes(half) => half.clamped(sx >> 1, sy >> 1),
         TapSource::Mips(chain) => {
-            let level = tap_level(ray_px, c.max_mip_level);
+            let level = tap_level(ray_px, c.max_mip_level());
             chain[level].clamped(sx >> level, sy >> level)
         }
     };
@@ -431,6 +436,104 @@ pub fn blur(ao_z: &Grid<[f32; 2]>, c: &PassConstants, axis: (i32, i32)) -> Grid<
     })
 }
 
+/// `normal_code` of glsl/include/pass/history.glsl: a unit normal as a whole number from 0
+/// to 1023 (octahedral, 32 x 32 cells).
+pub fn normal_code(n: Vec3) -> f32 {
+    let sign = |v: Vec2| Vec2::new(if v.x >= 0.0 { 1.0 } else { -1.0 }, if v.y >= 0.0 { 1.0 } else { -1.0 });
+    let mut p = Vec2::new(n.x, n.y) / (n.x.abs() + n.y.abs() + n.z.abs());
+    if n.z < 0.0 {
+        p = (Vec2::ONE - Vec2::new(p.y, p.x).abs()) * sign(p);
+    }
+    let cell = ((p * 0.5 + 0.5) * 32.0).floor().clamp(Vec2::ZERO, Vec2::splat(31.0));
+    cell.x * 32.0 + cell.y
+}
+
+/// `normal_of_code` of glsl/include/pass/history.glsl: the normal at the centre of the
+/// code's cell.
+pub fn normal_of_code(code: f32) -> Vec3 {
+    let sign = |v: Vec2| Vec2::new(if v.x >= 0.0 { 1.0 } else { -1.0 }, if v.y >= 0.0 { 1.0 } else { -1.0 });
+    let cell = Vec2::new((code / 32.0).floor(), code - 32.0 * (code / 32.0).floor());
+    let p = (cell + 0.5) / 16.0 - 1.0;
+    let mut n = Vec3::new(p.x, p.y, 1.0 - p.x.abs() - p.y.abs());
+    if n.z < 0.0 {
+        let xy = (Vec2::ONE - Vec2::new(n.y, n.x).abs()) * sign(Vec2::new(n.x, n.y));
+        n = Vec3::new(xy.x, xy.y, n.z);
+    }
+    n.normalize()
+}
+
+/// `history_normal` of glsl/include/pass/history.glsl: from the next neighbour on each
+/// axis (the previous at the last column or row).
+fn history_normal(view_z: &Grid<f32>, c: &PassConstants, (x, y): (i32, i32), p: Vec3) -> Vec3 {
+    let ax = if x + 1 < view_z.width as i32 { 1 } else { -1 };
+    let ay = if y + 1 < view_z.height as i32 { 1 } else { -1 };
+    let dx = (view_pos(c, x + ax, y, view_z.at(x + ax, y)) - p) * ax as f32;
+    let dy = (view_pos(c, x, y + ay, view_z.at(x, y + ay)) - p) * ay as f32;
+    let n = dy.cross(dx);
+    let len2 = n.dot(n);
+    if len2 > 0.0 {
+        n * (1.0 / len2.sqrt())
+    } else {
+        Vec3::new(0.0, 0.0, -1.0)
+    }
+}
+
+/// The history pass (glsl/include/pass/history.glsl): this frame's (AO, z) blended into
+/// `previous` (None: nothing to read, as a reset), the camera's motion and the limits from
+/// `data`. Returns (AO, z, frames, normal code) per pixel, as the RGBA16F history holds it.
+pub fn history(ao_z: &Grid<[f32; 2]>, view_z: &Grid<f32>, previous: Option<&Grid<[f32; 4]>>, data: &TemporalData, c: &PassConstants) -> Grid<[f32; 4]> {
+    let reproject = glam::Mat4::from_cols_array_2d(&data.reproject);
+    let [most, margin, depth_tolerance, least_cosine] = data.limits;
+    let (w, h) = (ao_z.width as i32, ao_z.height as i32);
+    Grid::from_fn(ao_z.width, ao_z.height, |x, y| {
+        let now = ao_z.at(x, y);
+        let z = view_z.at(x, y);
+        let p = view_pos(c, x, y, z);
+        let n = history_normal(view_z, c, (x, y), p);
+        let (mut lo, mut hi) = (now[0], now[0]);
+        for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
+            let a = ao_z.clamped(x + dx, y + dy)[0];
+            lo = lo.min(a);
+            hi = hi.max(a);
+        }
+        let (mut weight, mut then_ao, mut then_frames) = (0.0f32, 0.0f32, 0.0f32);
+        let q = reproject.transform_point3(p);
+        if let (0, Some(previous), true) = (data.state[0], previous, c.orthographic() || q.z > 0.0) {
+            let (inv, tan) = (Vec2::from(c.inv_full_size), Vec2::from(c.tan_half));
+            let (scale, bias) = (2.0 * inv * tan, (inv - 1.0) * tan);
+            let xy = if c.orthographic() { Vec2::new(q.x, q.y) } else { Vec2::new(q.x, q.y) / q.z };
+            let at = (xy - bias) / scale;
+            let base = at.floor();
+            let f = at - base;
+            let n_then = glam::Mat3::from_mat4(reproject) * n;
+            for i in 0..4 {
+                let (ox, oy) = (i & 1, i >> 1);
+                let (tx, ty) = (base.x as i32 + ox, base.y as i32 + oy);
+                if tx < 0 || ty < 0 || tx >= w || ty >= h {
+                    continue;
+                }
+                let t = previous.at(tx, ty);
+                let same = t[2] >= 1.0 && (t[1] - q.z).abs() <= depth_tolerance * q.z && n_then.dot(normal_of_code(t[3])) >= least_cosine;
+                let wt = (if ox == 1 { f.x } else { 1.0 - f.x }) * (if oy == 1 { f.y } else { 1.0 - f.y });
+                if same && wt > 0.0 {
+                    weight += wt;
+                    then_ao += wt * t[0];
+                    then_frames += wt * t[2];
+                }
+            }
+        }
+        let valid = weight >= 0.25;
+        let frames = if valid { (then_frames / weight + 1.0).min(most) } else { 1.0 };
+        let ao = if valid {
+            let kept = (then_ao / weight).clamp(lo - margin, hi + margin);
+            kept + (now[0] - kept) / frames
+        } else {
+            now[0]
+        };
+        [quantize_f16(ao), now[1], quantize_f16(frames), normal_code(n)]
+    })
+}
+
 /// Everything the reference computes for one mode.
 pub struct Reference {
     pub view_z: Grid<f32>,
@@ -452,7 +555,7 @@ pub fn run(mode: Mode, depth: &Grid<f32>, c: &PassConstants, params: &AoParams) 
 /// with G-buffer normals, the encoded normals the AO passes read.
 pub fn run_from_view_z(mode: Mode, view_z: Grid<f32>, gbuffer: Option<&Grid<[u8; 4]>>, c: &PassConstants, params: &AoParams) -> Reference {
     let (estimator, blur_on) = (params.estimator, params.blur);
-    let table = if c.randomize() { JitterTable::randomized() } else { JitterTable::uniform() };
+    let table = if c.randomize() { JitterTable::randomized().for_frame(c.jitter_frame as u32) } else { JitterTable::uniform() };
     let normals = match gbuffer {
         Some(g) => g.clone(),
         None => {
@@ -471,7 +574,7 @@ pub fn run_from_view_z(mode: Mode, view_z: Grid<f32>, gbuffer: Option<&Grid<[u8;
                     TapSource::HalfRes(&half)
                 }
                 Taps::MipChain => {
-                    chain = mips(&view_z, c.max_mip_level as u32 + 1);
+                    chain = mips(&view_z, c.max_mip_level() as u32 + 1);
                     TapSource::Mips(&chain)
                 }
             };

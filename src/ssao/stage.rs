@@ -14,13 +14,15 @@ use super::config::{AoDesc, AoFrame, Look, MsaaAo, Normals, ShaderVariant, Show}
 use super::device;
 use super::estimator::Estimator;
 use super::interface::{PassConstants, FLAG_AO_SAMPLE0};
-use super::interleave::{Interleave, JITTER_SIZE};
-use super::jitter::JitterTable;
+use super::interleave::{Interleave, JITTER_SEQUENCE, JITTER_SIZE};
+use super::jitter::{Jitter, JitterTable};
 use super::mode::{Layout, Mode, Taps};
 use super::passes::ao_full::{AoFullPass, FullResInputs};
 use super::passes::ao_layers::{AoLayersPass, LayerInputs};
 use super::passes::blur::{Axis, BlurPass};
 use super::passes::downsample::DownsamplePass;
+use super::passes::history::{HistoryInputs, HistoryPass};
+use super::history::{History, TemporalData};
 use super::passes::normals::NormalsInputs;
 use super::passes::{composite, deinterleave, linearize, normals, normals_deinterleave, reinterleave, reinterleave_blur, Builder};
 use super::targets::{Targets, JITTER_FORMAT};
@@ -33,7 +35,7 @@ use crate::vk::shader::{Output, Read};
 use crate::vk::sync::{State, Tracked as _};
 #[cfg(feature = "app")]
 use crate::vk::readback;
-use crate::vk::{upload, Gpu, Image, ImageDesc};
+use crate::vk::{upload, Buffer, Gpu, Image, ImageDesc};
 
 /// What a frame of the AO stage reads: the depth (`samples` samples, in `depth`'s format)
 /// and, with given normals, the normals (as many samples, RGBA8 n * 0.5 + 0.5 in the AO
@@ -88,8 +90,17 @@ pub struct Passes {
     /// One per full-resolution layout a mode uses and estimator.
     full_res: Vec<AoFullPass>,
     blur: BlurPass,
+    history: HistoryPass,
     composite: composite::CompositePass,
     layered: Vec<LayeredPasses>,
+}
+
+/// The history one frame reads and writes, and its data.
+#[derive(Clone, Copy)]
+struct Keep<'a> {
+    previous: &'a Image,
+    next: &'a Image,
+    data: &'a Buffer,
 }
 
 /// The images one frame's passes use beside the stage's targets.
@@ -109,6 +120,8 @@ pub struct AoStage {
     /// The randomized jitter table, drawn once, and as a texture.
     jitter: JitterTable,
     jitter_texture: Image,
+    /// Where the stage keeps a history (`AoDesc::history`): which image is which, the data.
+    history: Option<History>,
     targets: Targets,
     pub gpu: Arc<Gpu>,
 }
@@ -153,6 +166,7 @@ impl Passes {
                 .map(|shape| AoFullPass::new(&b, shape, desc.normals))
                 .collect::<Result<_>>()?,
             blur: BlurPass::new(&b)?,
+            history: HistoryPass::new(&b)?,
             composite: composite::CompositePass::new(&b, desc.output_format)?,
             layered,
         })
@@ -167,20 +181,16 @@ impl AoStage {
         Self::check_device(gpu, desc)?;
         let targets = Targets::new(gpu, desc, &Self::interleaves())?;
         let jitter = JitterTable::randomized();
-        let jitter_texture = Image::new(
-            gpu,
-            ImageDesc::new(
-                "jitter",
-                JITTER_FORMAT,
-                JITTER_SIZE,
-                JITTER_SIZE,
-                vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST,
-            ),
-        )?;
+        // The temporal sequence's tables one under the other.
+        let height = JITTER_SIZE * JITTER_SEQUENCE;
+        let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST;
+        let jitter_texture = Image::new(gpu, ImageDesc::new("jitter", JITTER_FORMAT, JITTER_SIZE, height, usage))?;
+        let tables: Vec<Jitter> = jitter.sequence().iter().flat_map(|t| t.0).collect();
         // Read by the full-res pass and by the layer passes, on either units.
-        upload::image(gpu, pool, &jitter_texture, bytemuck::cast_slice(&jitter.0), State::ShaderSampled)?;
+        upload::image(gpu, pool, &jitter_texture, bytemuck::cast_slice(&tables), State::ShaderSampled)?;
         let passes = Passes::new(gpu, desc)?;
-        Ok(AoStage { desc: *desc, passes, jitter, jitter_texture, targets, gpu: gpu.clone() })
+        let history = desc.history.then(|| History::new(gpu)).transpose()?;
+        Ok(AoStage { desc: *desc, passes, jitter, jitter_texture, history, targets, gpu: gpu.clone() })
     }
 
     /// Refuses what `desc` asks and the device cannot run: a workgroup shape (where it runs
@@ -232,6 +242,13 @@ impl AoStage {
         &self.targets
     }
 
+    /// The history image the last frame that kept the history wrote (what the next reads).
+    pub fn history_written(&self) -> Option<&Image> {
+        let (history, images) = (self.history.as_ref()?, self.targets.history.as_ref()?);
+        let ((read, _), filled) = history.images();
+        filled.then(|| images.get(read))
+    }
+
     pub fn width(&self) -> u32 {
         self.targets.width
     }
@@ -244,14 +261,17 @@ impl AoStage {
     /// reference, `ssao::reference`, takes to check a frame).
     pub fn constants(&self, frame: &AoFrame, look: &Look) -> PassConstants {
         let mut c = PassConstants::new(&frame.params, (&frame.projection, &self.desc.depth), self.width(), self.height());
-        c.max_mip_level = self.targets.full.z_mips.desc.levels as i32 - 1;
-        c.samples = self.desc.samples as i32;
+        c.set_max_mip_level(self.targets.full.z_mips.desc.levels as i32 - 1);
+        c.set_samples(self.desc.samples);
         if let Some(split) = look.shown_split() {
             c.split_x = split.divider.min(self.width() - 1) as i32;
             c.lens = split.lens.map_or([-1, -1], |(x, y)| [x.min(self.width() - 1) as i32, y.min(self.height() - 1) as i32]);
         }
         if frame.msaa_ao == MsaaAo::Sample0 {
             c.flags |= FLAG_AO_SAMPLE0;
+        }
+        if frame.params.randomize {
+            c.jitter_frame = (frame.temporal.index % u64::from(frame.params.jitter_frames.max(1))) as i32;
         }
         c
     }
@@ -276,6 +296,20 @@ impl AoStage {
     pub fn check_frame(&self, frame: &AoFrame) -> Result<()> {
         self.check_backend(frame.backend)?;
         frame.params.validate()?;
+        if frame.params.history && self.history.is_none() {
+            return Err(Error::InvalidParameter {
+                field: "AoParams::history",
+                value: "on".into(),
+                why: "needs a stage that keeps a history (AoDesc::history)".into(),
+            });
+        }
+        if frame.params.history && self.ao_samples(frame.msaa_ao) > 1 {
+            return Err(Error::InvalidParameter {
+                field: "AoFrame::msaa_ao",
+                value: frame.msaa_ao.name().into(),
+                why: "keeps no history (each sample's AO would need its own): use sample0 with the history".into(),
+            });
+        }
         frame.projection.validate().map_err(|why| Error::InvalidParameter {
             field: "AoFrame::projection",
             value: format!("{:?}", frame.projection),
@@ -297,6 +331,9 @@ impl AoStage {
         let desc = AoDesc { width, height, ..self.desc };
         self.targets = Targets::new(&self.gpu, &desc, &Self::interleaves())?;
         self.desc = desc;
+        if let Some(h) = &self.history {
+            h.forget();
+        }
         Ok(())
     }
 
@@ -307,8 +344,18 @@ impl AoStage {
         let t = &self.targets;
         let c = self.constants(frame, look);
         let units = frame.backend.units();
+        // The history this frame keeps (its data written before any pass reads it).
+        let keep = match (&self.history, &t.history) {
+            (Some(h), Some(images)) if frame.params.history && !matches!(look.show, Show::Depth | Show::Normals) => {
+                let ((read, write), filled) = h.images();
+                let data = TemporalData::new(&frame.params, &frame.temporal, !filled);
+                rec.update_buffer(&h.data, bytemuck::bytes_of(&data));
+                Some(Keep { previous: images.get(read), next: images.get(write), data: &h.data })
+            }
+            _ => None,
+        };
         if look.poison {
-            self.poison(rec);
+            self.poison(rec, keep.map(|k| k.previous));
         }
         let p = &self.passes;
         // With one sample, given normals are read where they are; with MSAA, a pass copies
@@ -340,16 +387,25 @@ impl AoStage {
             if compares {
                 // Each mode's share of the frame, timed apart.
                 for (k, mode) in [frame.mode, look.against].into_iter().enumerate() {
-                    rec.scope(mode.name(), |rec| self.record_ao(rec, mode, (frame, images), t.result(k).output_layer(s), &c))?;
+                    // The history is the frame's mode's.
+                    let keep = keep.filter(|_| k == 0);
+                    rec.scope(mode.name(), |rec| self.record_ao(rec, mode, (frame, images, keep), t.result(k).output_layer(s), &c))?;
                 }
             } else {
-                self.record_ao(rec, frame.mode, (frame, images), t.full.ao.output_layer(s), &c)?;
+                self.record_ao(rec, frame.mode, (frame, images, keep), t.full.ao.output_layer(s), &c)?;
             }
+        }
+        if let (Some(h), Some(_)) = (&self.history, keep) {
+            h.advance();
         }
         let compared = compares.then(|| t.full.compared_ao.sampled());
         // A swapchain image is no storage image: into one, the last pass draws.
         let composite_units = if output.desc.usage.contains(vk::ImageUsageFlags::STORAGE) { units } else { Units::Raster };
-        let composite_inputs = (t.full.ao.sampled(), compared, t.full.view_z.sampled(), images.normals.sampled());
+        let shown = match (look.show, keep) {
+            (Show::History, Some(keep)) => keep.next.sampled(),
+            _ => images.normals.sampled(),
+        };
+        let composite_inputs = (t.full.ao.sampled(), compared, t.full.view_z.sampled(), shown);
         rec.scope("composite", |rec| p.composite.record(rec, composite_units, composite_inputs, output.output(), look.show, &c));
         Ok(())
     }
@@ -370,14 +426,16 @@ impl AoStage {
         &self,
         rec: &mut Recorder,
         mode: Mode,
-        (frame, images): (&AoFrame, FrameImages),
+        (frame, images, keep): (&AoFrame, FrameImages, Option<Keep>),
         out: Output,
         c: &PassConstants,
     ) -> Result<()> {
         let (t, p) = (&self.targets, &self.passes);
         let backend = frame.backend;
         let units = backend.units();
-        let (blur, estimator) = (frame.params.blur, frame.params.estimator);
+        // With a history, the AO goes into `out` unblurred, and the blur follows the
+        // history pass (below).
+        let (blur, estimator) = (frame.params.blur && keep.is_none(), frame.params.estimator);
         let stage = ao_stage_scope(mode);
         let view_z = t.full.view_z.sampled_layer(c.sample_index as u32);
         let gbuffer = self.desc.normals == Normals::Gbuffer;
@@ -394,7 +452,7 @@ impl AoStage {
                 rec.scope(&stage, |rec| pass.record(rec, units, &inputs, unblurred, c));
                 match (blur, fused) {
                     (true, true) => rec.scope("blur", |rec| p.blur.record_tiled(rec, t.full.ao_tmp.sampled(), out, c)),
-                    (true, false) => self.record_blur_axes(rec, units, out, c),
+                    (true, false) => self.record_blur_axes(rec, units, (out.read(), out), c),
                     (false, _) => {}
                 }
             }
@@ -412,7 +470,7 @@ impl AoStage {
                 }
                 rec.scope("reinterleave", |rec| lp.reinterleave.record(rec, units, (&l.ao, view_z), out, &lc));
                 if blur {
-                    self.record_blur_axes(rec, units, out, c);
+                    self.record_blur_axes(rec, units, (out.read(), out), c);
                 }
             }
             (Layout::Deinterleaved(il), Schedule::FusedCompute) => {
@@ -432,7 +490,23 @@ impl AoStage {
                 }
             }
         }
+        if let Some(keep) = keep {
+            self.record_history(rec, units, (keep, frame.params.blur, backend.schedule() == Schedule::FusedCompute), (out, view_z), c);
+        }
         Ok(())
+    }
+
+    /// The history pass over this frame's unblurred AO in `out` (and `view_z`), into the
+    /// next history image; then the blur (or, without, a copy) from there back into `out`.
+    fn record_history(&self, rec: &mut Recorder, units: Units, (keep, blur, fused): (Keep, bool, bool), (out, view_z): (Output, Read), c: &PassConstants) {
+        let p = &self.passes;
+        let inputs = HistoryInputs { ao_z: out.read(), view_z, previous: keep.previous.sampled(), data: keep.data };
+        rec.scope("history", |rec| p.history.record(rec, units, inputs, keep.next.output(), c));
+        match (blur, fused) {
+            (true, true) => rec.scope("blur", |rec| p.blur.record_tiled(rec, keep.next.sampled(), out, c)),
+            (true, false) => self.record_blur_axes(rec, units, (keep.next.sampled(), out), c),
+            (false, _) => rec.scope("history ao", |rec| p.history.record_result(rec, units, keep.next.sampled(), out, c)),
+        }
     }
 
     /// What a full-resolution mode's taps read, built first where it is not the linear
@@ -469,9 +543,9 @@ impl AoStage {
     }
 
     /// The blur in the paper's shape: X from `ao` into the temporary, Y back into `ao`.
-    fn record_blur_axes(&self, rec: &mut Recorder, units: Units, ao: Output, c: &PassConstants) {
+    fn record_blur_axes(&self, rec: &mut Recorder, units: Units, (input, ao): (Read, Output), c: &PassConstants) {
         let (tmp, blur) = (&self.targets.full.ao_tmp, &self.passes.blur);
-        rec.scope("blur x", |rec| blur.record_axis(rec, units, ao.read(), tmp.output(), Axis::X, c));
+        rec.scope("blur x", |rec| blur.record_axis(rec, units, input, tmp.output(), Axis::X, c));
         rec.scope("blur y", |rec| blur.record_axis(rec, units, tmp.sampled(), ao, Axis::Y, c));
     }
 
@@ -483,8 +557,10 @@ impl AoStage {
             .ok_or_else(|| Error::Internal(format!("no {interleave} passes were built for this renderer")))
     }
 
-    fn poison(&self, rec: &mut Recorder) {
-        for image in self.targets.iter() {
+    /// Every intermediate image to NaN (the output to magenta), but the history a frame
+    /// reads (`keep`).
+    fn poison(&self, rec: &mut Recorder, keep: Option<&Image>) {
+        for image in self.targets.iter().filter(|i| !keep.is_some_and(|k| std::ptr::eq(*i, k))) {
             let value = if std::ptr::eq(image, &self.targets.output) { [1.0, 0.0, 1.0, 0.0] } else { [f32::NAN; 4] };
             rec.clear(image, vk::ClearColorValue { float32: value });
         }

@@ -10,6 +10,7 @@ use std::sync::Arc;
 use ash::vk;
 
 use super::config::AoDesc;
+use super::history::HISTORY_FORMAT;
 use super::interleave::Interleave;
 use super::mode::{Mode, Taps};
 use crate::error::{Error, Result};
@@ -156,6 +157,28 @@ targets! {
 }
 
 targets! {
+    /// The history's two images, each frame writing one and reading the other, where the
+    /// stage keeps a history (`AoDesc::history`).
+    struct HistoryTargets {
+        /// One of the pair.
+        a: "history a", HISTORY_FORMAT, (Full, One, 1), Intermediate, needed by |_| true;
+        /// The other.
+        b: "history b", HISTORY_FORMAT, (Full, One, 1), Intermediate, needed by |_| true;
+    }
+}
+
+impl<I> HistoryTargets<I> {
+    /// Image 0 or 1 of the pair.
+    pub fn get(&self, which: usize) -> &I {
+        if which == 0 {
+            &self.a
+        } else {
+            &self.b
+        }
+    }
+}
+
+targets! {
     /// The layer arrays of one interleave factor.
     struct LayerTargets {
         /// View depth, deinterleaved.
@@ -177,18 +200,22 @@ pub struct Targets<I = Image> {
     pub layers: Vec<(Interleave, LayerTargets<I>)>,
     /// The stage's own output image, in the description's output format.
     pub output: I,
+    /// The history's pair, where the stage keeps one.
+    pub history: Option<HistoryTargets<I>>,
 }
 
 impl<I> Targets<I> {
     /// Every image, the output last.
     pub fn iter(&self) -> impl Iterator<Item = &I> {
-        self.full.iter().chain(self.layers.iter().flat_map(|(_, l)| l.iter())).chain([&self.output])
+        let history = self.history.iter().flat_map(HistoryTargets::iter);
+        self.full.iter().chain(self.layers.iter().flat_map(|(_, l)| l.iter())).chain(history).chain([&self.output])
     }
 
     /// The images a frame of `mode` reads or writes, the output among them.
     pub fn needed_by(&self, mode: Mode) -> impl Iterator<Item = &I> {
         let layers = self.layers.iter().filter(move |(il, _)| mode.interleave() == Some(*il));
-        self.full.needed_by(mode).chain(layers.flat_map(move |(_, l)| l.needed_by(mode))).chain([&self.output])
+        let history = self.history.iter().flat_map(move |h| h.needed_by(mode));
+        self.full.needed_by(mode).chain(layers.flat_map(move |(_, l)| l.needed_by(mode))).chain(history).chain([&self.output])
     }
 
     /// Result `which`: 0 the frame's mode's AO, 1 the compared mode's.
@@ -202,7 +229,9 @@ impl<I> Targets<I> {
 
     fn map<J>(self, mut f: impl FnMut(I) -> Result<J>) -> Result<Targets<J>> {
         let layers = self.layers.into_iter().map(|(il, l)| Ok((il, l.map(&mut f)?))).collect::<Result<Vec<_>>>()?;
-        Ok(Targets { width: self.width, height: self.height, full: self.full.map(&mut f)?, layers, output: f(self.output)? })
+        let full = self.full.map(&mut f)?;
+        let history = self.history.map(|h| h.map(&mut f)).transpose()?;
+        Ok(Targets { width: self.width, height: self.height, full, layers, output: f(self.output)?, history })
     }
 }
 
@@ -213,7 +242,8 @@ impl Targets<ImageDesc> {
         let frame = Frame { desc, storage, interleave: None };
         let layers = interleaves.iter().map(|&il| (il, LayerTargets::plan(&Frame { desc, storage, interleave: Some(il) }))).collect();
         let output = describe(&frame, "output", desc.output_format, (Size::Full, Layers::One, 1), Usage::Output);
-        Targets { width: desc.width, height: desc.height, full: FullTargets::plan(&frame), layers, output }
+        let history = desc.history.then(|| HistoryTargets::plan(&frame));
+        Targets { width: desc.width, height: desc.height, full: FullTargets::plan(&frame), layers, output, history }
     }
 
     /// Bytes the images take, before the device's alignment and padding.

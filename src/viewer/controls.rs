@@ -8,7 +8,7 @@ use winit::keyboard::KeyCode;
 use crate::renderer::Frame;
 use crate::scene::Camera;
 use crate::ssao::params::Parameter;
-use crate::ssao::{Backend, Estimator, Mode, MsaaAo, Show};
+use crate::ssao::{AoParams, Backend, Estimator, Mode, MsaaAo, Preset, Show};
 
 /// The keys, as printed at start and on H.
 pub fn help() -> String {
@@ -22,6 +22,7 @@ keys: W A S D move, Q E down/up, Shift faster, hold a mouse button and drag to l
       X: split view on/off (drag the divider)                  L: magnifier 8x at the cursor
       K: MSAA 1 / 2 / 4 / 8             J: AO per sample / of sample 0
       Y: perspective / orthographic     G: normals from depth / G-buffer
+      N: history on/off                 Backspace: forget the history     F: next preset
       P: screenshot (PNG)               H: this help           Esc: quit",
         modes.join(", ")
     )
@@ -114,6 +115,8 @@ pub enum Action {
     TogglePanel,
     ToggleSplit,
     ToggleLens,
+    /// Forget the history (the next frame starts it again).
+    ResetHistory,
     Quit,
 }
 
@@ -146,6 +149,14 @@ pub fn apply_key(code: KeyCode, s: &mut Frame) -> Action {
             }
         }
         KeyCode::KeyB => p.blur = !p.blur,
+        KeyCode::KeyN => p.history = !p.history,
+        KeyCode::Backspace => return Action::ResetHistory,
+        KeyCode::KeyF => {
+            let now = Preset::ALL.iter().position(|preset| preset.params() == *p);
+            let preset = Preset::ALL[now.map_or(0, |i| (i + 1) % Preset::ALL.len())];
+            *p = AoParams { radius: p.radius, units_per_metre: p.units_per_metre, ..preset.params() };
+            s.ao.mode = preset.mode();
+        }
         KeyCode::KeyC => {
             s.ao.backend = match s.ao.backend {
                 Backend::Raster => Backend::FusedCompute,

@@ -62,7 +62,9 @@ pub fn run(gpu: &Arc<Gpu>, event_loop: EventLoop<()>, scene: Scene, args: &ViewA
     let settings = args.frame.frame(params, &camera);
     println!("{}", controls::help());
     let split = SplitState { on: !args.no_split, at: args.split, lens: args.lens };
-    let mut app = App { gpu, scene, args, desc: *desc, camera, settings, split, window: None, error: None, frames: 0 };
+    // The panel may turn the history on at any time: keep one.
+    let desc = AoDesc { history: true, ..*desc };
+    let mut app = App { gpu, scene, args, desc, camera, settings, split, window: None, error: None, frames: 0 };
     event_loop.set_control_flow(ControlFlow::Poll);
     event_loop.run_app(&mut app).map_err(|e| Error::Window(format!("the event loop failed: {e}")))?;
     match app.error {
@@ -128,6 +130,8 @@ struct WindowState {
     cursor: Option<(f64, f64)>,
     /// The split view's divider follows the mouse.
     dragging_divider: bool,
+    /// The next frame forgets the history (Backspace).
+    reset_history: bool,
 }
 
 impl ApplicationHandler for App<'_> {
@@ -173,6 +177,7 @@ impl ApplicationHandler for App<'_> {
                         Action::TogglePanel => w.panel.visible = !w.panel.visible,
                         Action::ToggleSplit => self.split.on = !self.split.on,
                         Action::ToggleLens => self.split.lens = !self.split.lens,
+                        Action::ResetHistory => w.reset_history = true,
                         Action::Screenshot => w.screenshot_requested = Some(PathBuf::from(format!("screenshot-{}.png", self.frames))),
                         _ => {}
                     }
@@ -281,6 +286,7 @@ impl App<'_> {
             last_tick: Instant::now(),
             cursor: None,
             dragging_divider: false,
+            reset_history: false,
         })
     }
 
@@ -305,7 +311,10 @@ impl App<'_> {
         let dt = (now - w.last_tick).as_secs_f32().min(0.1);
         w.last_tick = now;
         w.fly.update(dt);
-        self.settings.look(&w.fly.camera);
+        // The next frame of the jitter sequence, the camera's motion for the history.
+        let reset = std::mem::take(&mut w.reset_history);
+        self.settings.next(&w.fly.camera);
+        self.settings.ao.temporal.reset |= reset;
         let (ui, requests) = w.layout_panel(&mut self.settings, &mut self.split, (&self.scene, &self.desc));
         self.apply(requests);
         let Some(w) = self.window.as_mut() else { return Ok(()) };

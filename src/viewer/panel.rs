@@ -16,7 +16,7 @@ use crate::error::Result;
 use crate::ssao::config::SAMPLE_COUNTS;
 use crate::renderer::Frame;
 use crate::ssao::params::{Kind, Value, PARAMETERS};
-use crate::ssao::{AoParams, Backend, Estimator, Mode, MsaaAo, Normals, Show};
+use crate::ssao::{AoParams, Backend, Estimator, Mode, MsaaAo, Normals, Preset, Show};
 use crate::vk::record::Recorder;
 use crate::vk::ui::{EguiPass, UiFrame};
 use crate::vk::{Gpu, Image};
@@ -188,6 +188,18 @@ fn draw(ctx: &egui::Context, m: &mut Model, v: View, requests: &mut Vec<Request>
                 s.ao.params = s.ao.params.with_estimator(estimator);
             }
             choose(ui, "view", &mut s.look.show, &Show::ALL, |x| x.name().to_string());
+            ui.horizontal(|ui| {
+                ui.label("preset");
+                for preset in Preset::ALL {
+                    if ui.button(preset.name()).on_hover_text(preset.about()).clicked() {
+                        let p = &s.ao.params;
+                        s.ao.params = AoParams { radius: p.radius, units_per_metre: p.units_per_metre, ..preset.params() };
+                        s.ao.mode = preset.mode();
+                    }
+                }
+            });
+            let history = if s.ao.params.history { "history on" } else { "history off (N)" };
+            ui.label(format!("frame {}, jitter table {} of {}, {history}", s.ao.temporal.index, s.ao.temporal.index % u64::from(s.ao.params.jitter_frames), s.ao.params.jitter_frames));
             ui.horizontal(|ui| {
                 ui.checkbox(&mut m.split.on, "split view");
                 ui.add_enabled(m.split.on, egui::Checkbox::new(&mut m.split.lens, "magnifier 8x"));

@@ -105,6 +105,18 @@ impl<'a> Recorder<'a> {
         unsafe { self.gpu.device.cmd_clear_color_image(self.cmd.raw(), image.raw, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &value, &[range]) };
     }
 
+    /// Writes `bytes` (at most 65536, a multiple of 4) to the start of `buffer`, after every
+    /// earlier read of it on the queue and before every later one.
+    pub fn update_buffer(&mut self, buffer: &super::Buffer, bytes: &[u8]) {
+        self.barriers.buffer(buffer.raw, State::AnyRead, State::TransferDst);
+        self.flush();
+        // SAFETY: cmd is recording outside any rendering (a recorder's contract); the buffer
+        // is live with TRANSFER_DST usage, and the callers' data is small and 4-byte sized.
+        unsafe { self.gpu.device.cmd_update_buffer(self.cmd.raw(), buffer.raw, 0, bytes) };
+        // Issued with the next batch, before the first pass that reads it.
+        self.barriers.buffer(buffer.raw, State::TransferDst, State::AnyRead);
+    }
+
     /// Copies level 0 of layer `src_layer` of `src` into level `level` of single-layer `dst`
     /// (the same size and format), replacing what that level held.
     pub fn copy_to_level(&mut self, (src, src_layer): (&Image, u32), dst: &Image, level: u32) {

@@ -125,6 +125,20 @@ pub fn errors(got: &Grid<[u8; 4]>, want: &Grid<f32>) -> Errors {
     Errors { max, mean: (sum / n as f64) as f32, over_2: over as f32 / n as f32 }
 }
 
+/// `errors` of AO values against the reference's, both 0..1.
+pub fn errors_f32(got: &[f32], want: &[f32]) -> Errors {
+    assert_eq!(got.len(), want.len());
+    let (mut max, mut sum, mut over) = (0f32, 0f64, 0usize);
+    for (i, (g, w)) in got.iter().zip(want).enumerate() {
+        assert!(g.is_finite() && w.is_finite(), "AO at {i}: GPU {g}, reference {w}");
+        let e = (g - w).abs() * 255.0;
+        max = max.max(e);
+        sum += f64::from(e);
+        over += usize::from(e > 2.0);
+    }
+    Errors { max, mean: (sum / got.len() as f64) as f32, over_2: over as f32 / got.len() as f32 }
+}
+
 /// |got - want| x 16 as a grey PNG, for looking at where a comparison failed.
 pub fn save_error_image(got: &Grid<[u8; 4]>, want: &Grid<f32>, path: &Path) {
     let pixels: Vec<u8> = got.data.iter().zip(&want.data).map(|(g, w)| ((g[0] as f32 - w * 255.0).abs() * 16.0).min(255.0) as u8).collect();

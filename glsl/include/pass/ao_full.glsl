@@ -47,7 +47,7 @@ vec2 ao_full(ivec2 px) {
     vec3 n = reconstruct_normal(g_center);
 #endif
     bool randomize = (pc.flags & FLAG_RANDOMIZE) != 0;
-    vec4 jitter = randomize ? texelFetch(jitter_tex, jitter_texel(g_center), 0) : vec4(1.0, 0.0, 1.0, 1.0);
+    vec4 jitter = randomize ? texelFetch(jitter_tex, frame_jitter_texel(jitter_texel(g_center)), 0) : vec4(1.0, 0.0, 1.0, 1.0);
     if (SHUFFLED_DIRECTIONS && randomize) g_first_direction = first_direction(jitter_texel(g_center));
     float ao = estimate_ao(p, g_center, n, jitter, screen_radius(1.0, z));
     return quantize_f16(vec2(ao, z));

@@ -8,7 +8,8 @@
 layout(set = 0, binding = 0) uniform sampler2DArray ao_a_tex;
 layout(set = 0, binding = 1) uniform sampler2DArray ao_b_tex;
 layout(set = 0, binding = 2) uniform sampler2DArray view_z_tex;
-layout(set = 0, binding = 3) uniform sampler2D normals_tex;
+// The normals (SHOW_NORMALS) or the history (SHOW_HISTORY: its frames in .b).
+layout(set = 0, binding = 3) uniform sampler2D shown_tex;
 
 // Depth view: grey falling off as exp(-z / (DEPTH_RADII * radius)), so that what the AO
 // radius can reach reads at any scene scale.
@@ -47,7 +48,8 @@ vec4 sample_color(ivec2 px, bool compared) {
         float g = exp(-z / (DEPTH_RADII * pc.radius));
         return vec4(g, g, g, 1.0);
     }
-    if (pc.mode == SHOW_NORMALS) return vec4(texelFetch(normals_tex, px, 0).rgb, 1.0);
+    if (pc.mode == SHOW_NORMALS) return vec4(texelFetch(shown_tex, px, 0).rgb, 1.0);
+    if (pc.mode == SHOW_HISTORY) return vec4(vec3(min(texelFetch(shown_tex, px, 0).b / float(HISTORY_VIEW_FRAMES), 1.0)), 1.0);
     float ao = shown_ao(px, compared);
     if (pc.mode == SHOW_DIFF) {
         float d = min(abs(ao - final_ao(ao_b_tex, px)) * DIFF_SCALE, 1.0);
@@ -69,8 +71,9 @@ vec4 sample_color(ivec2 px, bool compared) {
 
 vec4 resolve(ivec2 px, bool compared) {
     vec4 sum = vec4(0.0);
-    for (g_sample = 0; g_sample < pc.samples; ++g_sample) sum += sample_color(px, compared);
-    return sum / float(pc.samples);
+    int samples = (pc.flags >> FLAGS_SAMPLES_SHIFT) & 15;
+    for (g_sample = 0; g_sample < samples; ++g_sample) sum += sample_color(px, compared);
+    return sum / float(samples);
 }
 
 vec4 composite(ivec2 px) {

@@ -65,7 +65,7 @@ impl AoLayersPass {
         rec.flush();
         for (layer, b) in bound.iter().enumerate() {
             let (ox, oy) = self.interleave.offset(layer as u32);
-            let constants = c.with_layer(layer as i32, table.entry(interleave::jitter_index(ox, oy)));
+            let constants = c.with_layer(layer as i32, table.for_frame(c.jitter_frame as u32).entry(interleave::jitter_index(ox, oy)));
             rec.detail_scope(&format!("ao layer {layer:02}"), |rec| self.per_layer.record(rec, b, bytemuck::bytes_of(&constants)));
         }
     }

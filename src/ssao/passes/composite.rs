@@ -26,19 +26,19 @@ impl CompositePass {
         Ok(Self { plain: b.twin(output_format, &[jitter])?, split: b.twin(output_format, &[jitter, (SPLIT_VIEW_CONSTANT_ID, 1)])? })
     }
 
-    /// Every input but the normals has a layer per sample; `ao_b` (the compared mode's
-    /// result) is read only for `Show::Diff` and the split view, the normals only for
-    /// `Show::Normals`.
+    /// Every input but `shown` has a layer per sample; `ao_b` (the compared mode's result)
+    /// is read only for `Show::Diff` and the split view, `shown` only for `Show::Normals`
+    /// (the normals) and `Show::History` (the history).
     pub fn record(
         &self,
         rec: &mut Recorder,
         units: Units,
-        (ao_a, ao_b, view_z, normals): (Read, Option<Read>, Read, Read),
+        (ao_a, ao_b, view_z, shown): (Read, Option<Read>, Read, Read),
         out: Output,
         show: Show,
         c: &PassConstants,
     ) {
-        let inputs = composite::Inputs { ao_a_tex: ao_a, ao_b_tex: ao_b.unwrap_or(ao_a), view_z_tex: view_z, normals_tex: normals };
+        let inputs = composite::Inputs { ao_a_tex: ao_a, ao_b_tex: ao_b.unwrap_or(ao_a), view_z_tex: view_z, shown_tex: shown };
         let pass = if c.split_x >= 0 { &self.split } else { &self.plain };
         pass.run(rec, units, inputs, out, bytemuck::bytes_of(&c.with_mode(show.shader_mode())));
     }

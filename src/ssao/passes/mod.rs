@@ -8,6 +8,7 @@ pub mod blur;
 pub mod composite;
 pub mod deinterleave;
 pub mod downsample;
+pub mod history;
 pub mod linearize;
 pub mod normals;
 pub mod normals_deinterleave;

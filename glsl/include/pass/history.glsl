@@ -1,0 +1,114 @@
+// The history: this frame's AO blended into the previous frames', reprojected. Each pixel's
+// view position is carried into the previous frame's view space by the camera's motion and
+// looked up there (the four pixels around it, bilinearly); of those that saw the same
+// surface (their view depth within a relative tolerance, their normal within an angle), the
+// weighted accumulated AO,
+// clamped to the range of this frame's neighbourhood widened by a margin, is blended with this
+// frame's as a running mean of at most `limits.x` frames. (The neighbourhood is the plus of
+// the pixel and its four nearest.) Elsewhere (a disocclusion, the
+// image's border, a reset) the history starts again from this frame. The result is
+// (AO, view depth, frames accumulated, the normal's code): its first two channels are what
+// the blur reads. src/ssao/reference.rs mirrors it.
+#define PASS_OUTPUT vec4
+#define PASS_FORMAT rgba16f
+layout(set = 0, binding = 0) uniform sampler2D ao_z_tex;
+layout(set = 0, binding = 1) uniform sampler2D view_z_tex;
+layout(set = 0, binding = 2) uniform sampler2D history_tex;
+layout(set = 0, binding = 3, std430) readonly buffer TemporalData {
+    // This frame's view space (the AO passes') to the previous frame's.
+    mat4 reproject;
+    // (most frames, margin, relative depth tolerance, least normal cosine)
+    vec4 limits;
+    // (1: forget the history, 0, 0, 0)
+    ivec4 state;
+} temporal;
+
+float view_z_at(ivec2 px) { return texelFetch(view_z_tex, px, 0).r; }
+
+// The surface's normal for the history's test, from one neighbour on each axis (the next,
+// or at the image's last column or row the previous): half the fetches of the AO passes'
+// reconstruction, which picks the shorter of both sides; the two differ only at depth
+// edges, where the history is rejected either way.
+vec3 history_normal(ivec2 px, vec3 p) {
+    ivec2 size = ivec2(pc.full_size);
+    ivec2 ax = px.x + 1 < size.x ? ivec2(1, 0) : ivec2(-1, 0);
+    ivec2 ay = px.y + 1 < size.y ? ivec2(0, 1) : ivec2(0, -1);
+    vec3 dx = (view_pos(px + ax, view_z_at(px + ax)) - p) * float(ax.x);
+    vec3 dy = (view_pos(px + ay, view_z_at(px + ay)) - p) * float(ay.y);
+    vec3 n = cross(dy, dx);
+    float len2 = dot(n, n);
+    return len2 > 0.0 ? n * inversesqrt(len2) : vec3(0.0, 0.0, -1.0);
+}
+
+vec2 sign_not_zero(vec2 v) { return vec2(v.x >= 0.0 ? 1.0 : -1.0, v.y >= 0.0 ? 1.0 : -1.0); }
+
+// A unit normal as a whole number from 0 to 1023 (octahedral, 32 x 32 cells): exact in a
+// 16-bit float channel.
+float normal_code(vec3 n) {
+    vec2 p = n.xy / (abs(n.x) + abs(n.y) + abs(n.z));
+    if (n.z < 0.0) p = (1.0 - abs(p.yx)) * sign_not_zero(p);
+    vec2 cell = clamp(floor((p * 0.5 + 0.5) * 32.0), 0.0, 31.0);
+    return cell.x * 32.0 + cell.y;
+}
+
+// The normal at the centre of code's cell.
+vec3 normal_of_code(float code) {
+    vec2 cell = vec2(floor(code / 32.0), code - 32.0 * floor(code / 32.0));
+    vec2 p = (cell + 0.5) / 16.0 - 1.0;
+    vec3 n = vec3(p, 1.0 - abs(p.x) - abs(p.y));
+    if (n.z < 0.0) n.xy = (1.0 - abs(n.yx)) * sign_not_zero(n.xy);
+    return normalize(n);
+}
+
+vec4 history(ivec2 px) {
+    vec2 now = texelFetch(ao_z_tex, px, 0).rg;
+    float z = view_z_at(px);
+    vec3 p = view_pos(px, z);
+    vec3 n = history_normal(px, p);
+    // The neighbourhood: the pixel and its four nearest (a plus: the corners add little to
+    // the range of AO this noisy, and cost as much again).
+    float lo = now.x;
+    float hi = now.x;
+    const ivec2 NEAREST[4] = ivec2[](ivec2(1, 0), ivec2(-1, 0), ivec2(0, 1), ivec2(0, -1));
+    for (int i = 0; i < 4; ++i) {
+        float a = texelFetch(ao_z_tex, clamp(px + NEAREST[i], ivec2(0), full_max()), 0).r;
+        lo = min(lo, a);
+        hi = max(hi, a);
+    }
+    // The previous frame's history at the reprojected position: the four pixels around it,
+    // bilinearly weighted, each kept only where it saw the same surface.
+    float weight = 0.0;
+    float then_ao = 0.0;
+    float then_frames = 0.0;
+    vec3 q = (temporal.reproject * vec4(p, 1.0)).xyz;
+    if (temporal.state.x == 0 && (orthographic() || q.z > 0.0)) {
+        vec2 scale = 2.0 * pc.inv_full_size * pc.tan_half;
+        vec2 bias = (pc.inv_full_size - 1.0) * pc.tan_half;
+        vec2 at = ((orthographic() ? q.xy : q.xy / q.z) - bias) / scale;
+        vec2 base = floor(at);
+        vec2 f = at - base;
+        vec3 n_then = mat3(temporal.reproject) * n;
+        for (int i = 0; i < 4; ++i) {
+            ivec2 o = ivec2(i & 1, i >> 1);
+            ivec2 tap = ivec2(base) + o;
+            if (any(lessThan(tap, ivec2(0))) || any(greaterThan(tap, full_max()))) continue;
+            vec4 h = texelFetch(history_tex, tap, 0);
+            bool same = h.z >= 1.0 && abs(h.y - q.z) <= temporal.limits.z * q.z && dot(n_then, normal_of_code(h.w)) >= temporal.limits.w;
+            float w = (o.x == 1 ? f.x : 1.0 - f.x) * (o.y == 1 ? f.y : 1.0 - f.y);
+            if (same && w > 0.0) {
+                weight += w;
+                then_ao += w * h.x;
+                then_frames += w * h.z;
+            }
+        }
+    }
+    // Too little of the history is this surface's: start again from this frame.
+    bool valid = weight >= 0.25;
+    float frames = valid ? min(then_frames / weight + 1.0, temporal.limits.x) : 1.0;
+    float ao = now.x;
+    if (valid) {
+        float kept = clamp(then_ao / weight, lo - temporal.limits.y, hi + temporal.limits.y);
+        ao = kept + (now.x - kept) / frames;
+    }
+    return vec4(quantize_f16(ao), now.y, quantize_f16(frames), normal_code(n));
+}
