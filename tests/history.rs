@@ -44,7 +44,8 @@ fn the_history_matches_the_reference_frame_by_frame() {
 }
 
 fn check(r: &Renderer, mode: Mode, backend: Backend, estimator: Estimator, start: Camera) {
-    let params = AoParams { history: true, jitter_frames: 4, history_frames: 8, ..AoParams::preset(estimator) };
+    // history_motion strong enough that the moving camera caps the frames held.
+    let params = AoParams { history: true, jitter_frames: 4, history_frames: 8, history_motion: 4.0, ..AoParams::preset(estimator) };
     let mut previous: Option<Grid<[f32; 4]>> = None;
     for k in 0..FRAMES {
         let camera = camera_at(start, k);
@@ -79,6 +80,9 @@ fn check(r: &Renderer, mode: Mode, backend: Backend, estimator: Estimator, start
         if k > 0 {
             let kept = got.data.iter().filter(|v| v[2] > 1.0).count();
             assert!(kept * 2 > n, "{what}: only {kept} of {n} pixels kept their history");
+            // The motion caps what a pixel holds below the k + 1 frames a still one would.
+            let capped = got.data.iter().filter(|v| v[2] > 1.0 && v[2] < k as f32 + 0.99).count();
+            assert!(k < 2 || capped * 4 > n, "{what}: only {capped} of {n} pixels held fewer frames for moving");
         }
         assert_errors(&ao_errors, &what);
         // A count or a code differs only where a test sits on its threshold.

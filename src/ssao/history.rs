@@ -30,6 +30,8 @@ pub struct TemporalData {
     pub limits: [f32; 4],
     /// (1: forget the history, 0, 0, 0).
     pub state: [i32; 4],
+    /// (how much faster a moving surface forgets, 0, 0, 0).
+    pub motion: [f32; 4],
 }
 
 impl TemporalData {
@@ -40,6 +42,7 @@ impl TemporalData {
             reproject: reprojection(&temporal.motion).to_cols_array_2d(),
             limits: [params.history_frames as f32, params.history_margin, params.history_depth, params.history_normal],
             state: [i32::from(forget || temporal.reset), 0, 0, 0],
+            motion: [params.history_motion, 0.0, 0.0, 0.0],
         }
     }
 }

@@ -71,4 +71,10 @@ ao_parameters! {
     /// changed.
     history_normal: f32 = number { range: (-1.0, 1.0), slider: (0.0, 1.0) },
         flag "history-normal", preset [0.8, 0.8], for [Disk, Gtao];
+    /// How much faster a moving surface forgets: its history holds at most
+    /// history_frames / (1 + this x the pixels it moved since the last frame), because each
+    /// frame of motion resamples the history and smooths it (0: as many frames moving as
+    /// still).
+    history_motion: f32 = number { range: (0.0, 16.0), slider: (0.0, 4.0) },
+        flag "history-motion", preset [0.0, 0.0], for [Disk, Gtao];
 }

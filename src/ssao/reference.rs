@@ -497,6 +497,7 @@ pub fn history(ao_z: &Grid<[f32; 2]>, view_z: &Grid<f32>, previous: Option<&Grid
             hi = hi.max(a);
         }
         let (mut weight, mut then_ao, mut then_frames) = (0.0f32, 0.0f32, 0.0f32);
+        let mut most = most;
         let q = reproject.transform_point3(p);
         if let (0, Some(previous), true) = (data.state[0], previous, c.orthographic() || q.z > 0.0) {
             let (inv, tan) = (Vec2::from(c.inv_full_size), Vec2::from(c.tan_half));
@@ -505,6 +506,7 @@ pub fn history(ao_z: &Grid<[f32; 2]>, view_z: &Grid<f32>, previous: Option<&Grid
             let at = (xy - bias) / scale;
             let base = at.floor();
             let f = at - base;
+            most = (most / (1.0 + data.motion[0] * (at - Vec2::new(x as f32, y as f32)).length())).max(1.0);
             let n_then = glam::Mat3::from_mat4(reproject) * n;
             for i in 0..4 {
                 let (ox, oy) = (i & 1, i >> 1);

@@ -4,7 +4,8 @@
 // surface (their view depth within a relative tolerance, their normal within an angle), the
 // weighted accumulated AO,
 // clamped to the range of this frame's neighbourhood widened by a margin, is blended with this
-// frame's as a running mean of at most `limits.x` frames. (The neighbourhood is the plus of
+// frame's as a running mean of at most `limits.x` frames, fewer the further the surface
+// moved (`motion.x`). (The neighbourhood is the plus of
 // the pixel and its four nearest.) Elsewhere (a disocclusion, the
 // image's border, a reset) the history starts again from this frame. The result is
 // (AO, view depth, frames accumulated, the normal's code): its first two channels are what
@@ -21,6 +22,8 @@ layout(set = 0, binding = 3, std430) readonly buffer TemporalData {
     vec4 limits;
     // (1: forget the history, 0, 0, 0)
     ivec4 state;
+    // (how much faster a moving surface forgets, 0, 0, 0)
+    vec4 motion;
 } temporal;
 
 float view_z_at(ivec2 px) { return texelFetch(view_z_tex, px, 0).r; }
@@ -80,6 +83,7 @@ vec4 history(ivec2 px) {
     float weight = 0.0;
     float then_ao = 0.0;
     float then_frames = 0.0;
+    float most = temporal.limits.x;
     vec3 q = (temporal.reproject * vec4(p, 1.0)).xyz;
     if (temporal.state.x == 0 && (orthographic() || q.z > 0.0)) {
         vec2 scale = 2.0 * pc.inv_full_size * pc.tan_half;
@@ -87,6 +91,9 @@ vec4 history(ivec2 px) {
         vec2 at = ((orthographic() ? q.xy : q.xy / q.z) - bias) / scale;
         vec2 base = floor(at);
         vec2 f = at - base;
+        // Each frame of motion resamples the history bilinearly, which smooths it: the
+        // further the surface moved, the fewer frames it keeps.
+        most = max(1.0, most / (1.0 + temporal.motion.x * length(at - vec2(px))));
         vec3 n_then = mat3(temporal.reproject) * n;
         for (int i = 0; i < 4; ++i) {
             ivec2 o = ivec2(i & 1, i >> 1);
@@ -104,7 +111,7 @@ vec4 history(ivec2 px) {
     }
     // Too little of the history is this surface's: start again from this frame.
     bool valid = weight >= 0.25;
-    float frames = valid ? min(then_frames / weight + 1.0, temporal.limits.x) : 1.0;
+    float frames = valid ? min(then_frames / weight + 1.0, most) : 1.0;
     float ao = now.x;
     if (valid) {
         float kept = clamp(then_ao / weight, lo - temporal.limits.y, hi + temporal.limits.y);
