@@ -125,7 +125,7 @@ phase_variants() {
         echo "variants: this build has none; skipped" | tee "$results/variants.txt"
         return
     fi
-    local list=default,texel-centre+layer-position,pass-workgroups,texel-centre+layer-position+pass-workgroups
+    local list=default,select-centre,texel-centre+layer-position,texel-centre+layer-position+select-centre,pass-workgroups
     run variants bench --variants "$list" --estimators disk,gtao --modes deinterleaved --backends raster,compute \
         --sizes 1920x1080,3840x2160 --warmup 10 --frames 80 --json "$results/variants.json" --csv "$results/variants.csv"
 }

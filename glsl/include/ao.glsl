@@ -17,6 +17,9 @@ vec3 ao_sample_pos(vec2 offset, float ray_px, out ivec2 pixel);
 layout(constant_id = SHUFFLED_CONSTANT_ID) const bool SHUFFLED_DIRECTIONS = false;
 layout(constant_id = ESTIMATOR_CONSTANT_ID) const int ESTIMATOR = ESTIMATOR_DISK;
 int g_first_direction = 0;
+// Whether a sample's test for the centre selects its term (computed anyway) rather than
+// branching around it: a layer pass's VARIANT_SELECT_CENTRE, false elsewhere.
+bool g_select_centre = false;
 
 // cos/sin of 2*pi*k/8, written out so that GPU and CPU use the same numbers.
 const vec2 DIRECTIONS[NUM_DIRECTIONS] = vec2[](
@@ -50,7 +53,12 @@ float estimate_disk(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) 
             // A sample clamped back onto the centre pixel occludes nothing. Tested on the
             // pixel, not on s == p: a compiler may round the two positions differently,
             // and the direction of that rounding noise would count as occlusion.
-            if (pixel != centre) sum += ao_contribution(p, n, sample_pos);
+            if (g_select_centre) {
+                float contribution = ao_contribution(p, n, sample_pos);
+                sum += pixel != centre ? contribution : 0.0;
+            } else if (pixel != centre) {
+                sum += ao_contribution(p, n, sample_pos);
+            }
             ray_px += step_px;
         }
     }
@@ -84,6 +92,16 @@ float gtao_horizon(vec3 p, vec3 view, vec3 sample_pos, float low) {
     float compensated = length(vec3(delta.xy, delta.z * pc.estimator.z));
     float weight = clamp(compensated * pc.estimator.x + pc.estimator.y, 0.0, 1.0);
     return mix(low, dot(delta, view) / dist, weight);
+}
+
+// The horizon so far, raised by a sample that is not the centre (`counts`).
+float gtao_max_horizon(float horizon, bool counts, vec3 p, vec3 view, vec3 sample_pos, float low) {
+    if (g_select_centre) {
+        float h = gtao_horizon(p, view, sample_pos, low);
+        return counts ? max(horizon, h) : horizon;
+    }
+    if (counts) horizon = max(horizon, gtao_horizon(p, view, sample_pos, low));
+    return horizon;
 }
 
 // Per slice k of pc.gtao_slices (visited from g_first_direction on in the random mode):
@@ -132,9 +150,9 @@ float estimate_gtao(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) 
             float ray_px = t * t * radius_px + 1.0;
             ivec2 pixel;
             vec3 pos = ao_sample_pos(floor(ray_px * dir + 0.5), ray_px, pixel);
-            if (pixel != centre) horizon_pos = max(horizon_pos, gtao_horizon(p, view, pos, low_pos));
+            horizon_pos = gtao_max_horizon(horizon_pos, pixel != centre, p, view, pos, low_pos);
             pos = ao_sample_pos(floor(-ray_px * dir + 0.5), ray_px, pixel);
-            if (pixel != centre) horizon_neg = max(horizon_neg, gtao_horizon(p, view, pos, low_neg));
+            horizon_neg = gtao_max_horizon(horizon_neg, pixel != centre, p, view, pos, low_neg);
         }
         float h_pos = gtao_acos(horizon_pos);
         float h_neg = -gtao_acos(horizon_neg);

@@ -19,12 +19,13 @@ vec3 decode_normal(vec4 e) { return e.xyz * 2.0 - 1.0; }
 
 // ((px + 0.5) / size * 2 - 1) * tan_half * z, folded to one multiply-add per axis: the AO
 // passes call this for every sample, and on some GPUs they are arithmetic-bound. An
-// orthographic view has no division by depth: x and y are the pixel's alone.
+// orthographic view has no division by depth: x and y are the pixel's alone (scaled by 1,
+// exactly: one select per sample instead of one per axis).
 vec3 view_pos(ivec2 px, float z) {
     vec2 scale = 2.0 * pc.inv_full_size * pc.tan_half;
     vec2 bias = (pc.inv_full_size - 1.0) * pc.tan_half;
     vec2 xy = vec2(px) * scale + bias;
-    return vec3(orthographic() ? xy : xy * z, z);
+    return vec3(xy * (orthographic() ? 1.0 : z), z);
 }
 
 // The AO radius in pixels of a pass whose texels are 1/scale pixels apart, at view depth z:

@@ -33,7 +33,7 @@ vec3 ao_sample_pos(vec2 offset, float ray_px, out ivec2 pixel) {
     vec3 p;
     if (variant(VARIANT_LAYER_POSITION)) {
         vec2 xy = min(vec2(q) * g_layer_scale + g_layer_bias, g_layer_max);
-        p = vec3(orthographic() ? xy : xy * z, z);
+        p = vec3(xy * (orthographic() ? 1.0 : z), z);
     } else {
         p = view_pos(full_pixel(q), z);
     }
@@ -45,6 +45,7 @@ vec3 ao_sample_pos(vec2 offset, float ray_px, out ivec2 pixel) {
 
 float layer_ao(ivec2 q) {
     g_q = q;
+    g_select_centre = variant(VARIANT_SELECT_CENTRE);
     g_layer_offset = layer_offset(g_layer);
     // view_pos's per-axis scale and bias, for a layer's texel (INTERLEAVE pixels apart).
     vec2 scale = 2.0 * pc.inv_full_size * pc.tan_half;

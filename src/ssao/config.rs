@@ -6,7 +6,7 @@
 use ash::vk;
 
 use super::backend::Backend;
-use super::interface::{VARIANT_LAYER_POSITION, VARIANT_TEXEL_CENTRE};
+use super::interface::{VARIANT_LAYER_POSITION, VARIANT_SELECT_CENTRE, VARIANT_TEXEL_CENTRE};
 use super::mode::Mode;
 use super::params::AoParams;
 use super::preset::Preset;
@@ -128,13 +128,17 @@ impl ShaderVariant {
     pub const TEXEL_CENTRE: ShaderVariant = ShaderVariant(VARIANT_TEXEL_CENTRE as u32);
     /// The layer passes place samples from their layer texels with one multiply-add per axis.
     pub const LAYER_POSITION: ShaderVariant = ShaderVariant(VARIANT_LAYER_POSITION as u32);
+    /// The layer passes select each sample's term by the centre test instead of branching
+    /// around it (no branch per sample; every term computed).
+    pub const SELECT_CENTRE: ShaderVariant = ShaderVariant(VARIANT_SELECT_CENTRE as u32);
     /// Per-pass compute workgroups: 8x8 for normals + deinterleave, 32x8 for the batched
     /// layer passes (each shape measured best for its pass on an H100).
     pub const PASS_WORKGROUPS: ShaderVariant = ShaderVariant(1 << 8);
     /// Each variant alone, with its name.
-    pub const EACH: [(ShaderVariant, &'static str); 3] = [
+    pub const EACH: [(ShaderVariant, &'static str); 4] = [
         (ShaderVariant::TEXEL_CENTRE, "texel-centre"),
         (ShaderVariant::LAYER_POSITION, "layer-position"),
+        (ShaderVariant::SELECT_CENTRE, "select-centre"),
         (ShaderVariant::PASS_WORKGROUPS, "pass-workgroups"),
     ];
 
@@ -148,7 +152,7 @@ impl ShaderVariant {
 
     /// The bits the layer passes' GLSL reads (VARIANT_CONSTANT_ID).
     pub(crate) fn shader_bits(self) -> u32 {
-        self.0 & (VARIANT_TEXEL_CENTRE | VARIANT_LAYER_POSITION) as u32
+        self.0 & (VARIANT_TEXEL_CENTRE | VARIANT_LAYER_POSITION | VARIANT_SELECT_CENTRE) as u32
     }
 
     /// "default", or its variants' names joined by '+'.

@@ -90,6 +90,9 @@ shader_interface! {
         /// A layer pass places a sample from its layer texel with one multiply-add and a min
         /// per axis, not from the full-resolution pixel it stands for.
         VARIANT_LAYER_POSITION: i32 = 2;
+        /// A layer pass computes every sample's term and selects it by the centre test,
+        /// instead of branching around the term.
+        VARIANT_SELECT_CENTRE: i32 = 4;
     }
 
     /// The push constants of every full-screen and compute pass.
