@@ -118,6 +118,9 @@ float estimate_gtao(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) 
     float visibility = 0.0;
     int slices = int(pc.gtao_slices);
     bool table = slices == GTAO_SLICES;
+    int steps = int(pc.gtao_steps);
+    // Hoisted by hand: the drivers' compilers leave a loop's invariants inside it.
+    float inv_steps = 1.0 / float(steps);
     vec2 rotation = jitter.xy;
     if (!table) {
         float turn = atan(jitter.y, jitter.x) * float(GTAO_SLICES) / float(slices);
@@ -141,12 +144,11 @@ float estimate_gtao(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) 
         float low_neg = sin_gamma;
         float horizon_pos = low_pos;
         float horizon_neg = low_neg;
-        int steps = int(pc.gtao_steps);
         for (int s = 0; s < steps; ++s) {
             // The step offset moves on by the golden ratio from step to step and slice to
             // slice, so the steps of one pixel do not line up.
             float noise = fract(jitter.z + float(k + s * slices) * 0.618034);
-            float t = (float(s) + noise) / float(steps);
+            float t = (float(s) + noise) * inv_steps;
             float ray_px = t * t * radius_px + 1.0;
             ivec2 pixel;
             vec3 pos = ao_sample_pos(floor(ray_px * dir + 0.5), ray_px, pixel);

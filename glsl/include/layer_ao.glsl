@@ -17,6 +17,8 @@ int g_layer;
 vec4 g_jitter;
 ivec2 g_q;
 ivec2 g_layer_offset;
+// The layer's last texel, computed once: GTAO's loop would convert it on every step.
+ivec2 g_layer_last;
 // VARIANT_LAYER_POSITION: view x, y of texel q (at depth 1) = q * scale + bias, at most
 // those of the image's last pixel (where the reference clamps the pixel itself).
 vec2 g_layer_scale;
@@ -28,7 +30,7 @@ bool variant(int bit) { return (VARIANT & bit) != 0; }
 ivec2 full_pixel(ivec2 q) { return min(q * INTERLEAVE + g_layer_offset, full_max()); }
 
 vec3 ao_sample_pos(vec2 offset, float ray_px, out ivec2 pixel) {
-    ivec2 q = clamp(g_q + ivec2(offset), ivec2(0), ivec2(pc.layer_size) - 1);
+    ivec2 q = clamp(g_q + ivec2(offset), ivec2(0), g_layer_last);
     float z = layer_z_at(q);
     vec3 p;
     if (variant(VARIANT_LAYER_POSITION)) {
@@ -47,6 +49,7 @@ float layer_ao(ivec2 q) {
     g_q = q;
     g_select_centre = variant(VARIANT_SELECT_CENTRE);
     g_layer_offset = layer_offset(g_layer);
+    g_layer_last = ivec2(pc.layer_size) - 1;
     // view_pos's per-axis scale and bias, for a layer's texel (INTERLEAVE pixels apart).
     vec2 scale = 2.0 * pc.inv_full_size * pc.tan_half;
     vec2 bias = (pc.inv_full_size - 1.0) * pc.tan_half;
