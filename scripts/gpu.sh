@@ -8,8 +8,8 @@
 # SCENES  the folder that holds sibenik/sibenik.gltf (../shared/scenes)
 # OUT     where the results go: OUT/gpu-results.tar.gz, one .txt/.json/.csv per phase
 #         (repacked after every phase), and OUT/gpu.log, everything the run printed
-# PHASE   any of: info strategies estimators variants msaa stats gbuffer validate reference ab
-#         (default: all of them, in that order)
+# PHASE   any of: info strategies estimators variants presets msaa stats gbuffer validate
+#         reference ab (default: all of them, in that order)
 #
 # DEBS=DIR unpacks the Debian packages in DIR (the Vulkan loader, the validation layer)
 # into / first, for a machine that has the GPU driver but not the loader. Each phase runs
@@ -22,7 +22,7 @@ scenes="$(realpath "$2")"
 out="$(realpath -m "$3")"
 shift 3
 phases=("$@")
-((${#phases[@]})) || phases=(info strategies estimators variants msaa stats gbuffer validate reference ab)
+((${#phases[@]})) || phases=(info strategies estimators variants presets msaa stats gbuffer validate reference ab)
 phase_limit="${PHASE_LIMIT:-240}"
 deadline=$((SECONDS + ${TOTAL_LIMIT:-540}))
 mkdir -p "$out"
@@ -64,7 +64,8 @@ run() {
     pack
 }
 
-bench() { "$bin" bench "${S[@]}" "$@"; }
+# An array, not a shell function: `timeout` runs programs, and a function's name is not one.
+bench=("$bin" bench "${S[@]}")
 
 phase_info() {
     run info bash -c "nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm,memory.total --format=csv 2>&1; \
@@ -73,33 +74,50 @@ phase_info() {
 
 # Every cache strategy x backend x size x radius (docs/strategies.md).
 phase_strategies() {
-    run strategies bench --modes "$ALL_MODES" --backends raster,raster-layered,compute \
+    run strategies "${bench[@]}" --modes "$ALL_MODES" --backends raster,raster-layered,compute \
         --sizes 1920x1080,3840x2160 --radii 0.5,1,2,4 --warmup 10 --frames 40 --no-layer-times --counters \
         --json "$results/strategies.json" --csv "$results/strategies.csv" --plot "$results/strategies.svg"
 }
 
 # The MSAA x mode table at 1080p (docs/benchmarks.md).
 phase_msaa() {
-    run msaa bench --modes full,deinterleaved --backends raster,compute --sizes 1920x1080 \
+    run msaa "${bench[@]}" --modes full,deinterleaved --backends raster,compute --sizes 1920x1080 \
         --msaa 1,2,4,8 --msaa-ao per-sample,sample0 --warmup 10 --frames 60 --no-layer-times \
         --json "$results/msaa.json" --csv "$results/msaa.csv"
 }
 
 # G-buffer normals against reconstructed ones.
 phase_gbuffer() {
-    run gbuffer bench --modes full,deinterleaved --backends raster,compute --sizes 1920x1080,3840x2160 \
+    run gbuffer "${bench[@]}" --modes full,deinterleaved --backends raster,compute --sizes 1920x1080,3840x2160 \
         --normals gbuffer --warmup 10 --frames 60 --json "$results/gbuffer.json" --csv "$results/gbuffer.csv"
 }
 
 # What the driver compiled, every pipeline of every mode and backend (and, where the build
 # has them, every estimator and shader variant), with the 4K times beside it.
 phase_stats() {
-    run stats bench --modes "$ALL_MODES" --backends raster,raster-layered,compute,compute-per-layer \
+    run stats "${bench[@]}" --modes "$ALL_MODES" --backends raster,raster-layered,compute,compute-per-layer \
         --sizes 3840x2160 --warmup 10 --frames 60 --pipeline-stats --json "$results/stats.json"
     if "$bin" --help | grep -q shader-stats; then
         run shader-stats "$bin" shader-stats --json "$results/shader-stats.json"
         run shader-stats-variant "$bin" shader-stats --variant texel-centre+layer-position --json "$results/shader-stats-variant.json"
+        if "$bin" bench --list-variants | grep -qx select-centre; then
+            run shader-stats-select-centre "$bin" shader-stats --variant select-centre --json "$results/shader-stats-select-centre.json"
+        fi
     fi
+}
+
+# Every preset, full-resolution against deinterleaved: the cost of each quality level and
+# of its history pass (docs/quality.md).
+phase_presets() {
+    if ! "$bin" bench --help | grep -q -- '--preset'; then
+        echo "presets: this build has none; skipped" | tee "$results/presets.txt"
+        return
+    fi
+    local p
+    for p in low medium high ultra; do
+        run "preset-$p" "${bench[@]}" --preset "$p" --modes full,deinterleaved --backends raster,compute \
+            --sizes 1920x1080,3840x2160 --warmup 10 --frames 40 --no-layer-times --json "$results/preset-$p.json"
+    done
 }
 
 # Validation and synchronization validation on this driver.
@@ -114,7 +132,7 @@ phase_estimators() {
         echo "estimators: this build has one estimator; skipped" | tee "$results/estimators.txt"
         return
     fi
-    run estimators bench --estimators disk,gtao --modes full,deinterleaved --backends raster,compute \
+    run estimators "${bench[@]}" --estimators disk,gtao --modes full,deinterleaved --backends raster,compute \
         --sizes 1920x1080,3840x2160 --warmup 10 --frames 60 --json "$results/estimators.json" --csv "$results/estimators.csv"
 }
 
@@ -126,7 +144,7 @@ phase_variants() {
         return
     fi
     local list=default,select-centre,texel-centre+layer-position,texel-centre+layer-position+select-centre,pass-workgroups
-    run variants bench --variants "$list" --estimators disk,gtao --modes deinterleaved --backends raster,compute \
+    run variants "${bench[@]}" --variants "$list" --estimators disk,gtao --modes deinterleaved --backends raster,compute \
         --sizes 1920x1080,3840x2160 --warmup 10 --frames 80 --json "$results/variants.json" --csv "$results/variants.csv"
 }
 
@@ -156,7 +174,7 @@ phase_ab() {
     local args=(--modes full,deinterleaved --backends raster,compute --sizes 3840x2160 --warmup 10 --frames 80)
     for round in 1 2; do
         run "ab-baseline-$round" "$BASELINE" bench "${S[@]}" "${args[@]}"
-        run "ab-new-$round" bench "${args[@]}"
+        run "ab-new-$round" "${bench[@]}" "${args[@]}"
     done
 }
 
