@@ -1,8 +1,8 @@
 //! The build's side of the declarations the crate and its GLSL share: the constants and the
 //! push-constant block of `src/ssao/interface_constants.rs`, and the parameters of
 //! `src/ssao/params_table.rs` that the shaders read as they are. [`glsl`] writes them out as
-//! the include `interface.glsl`: a `#define` per constant and the `Push` block, with the
-//! declarations' doc comments.
+//! the include `interface.glsl`: a `#define` per constant, the `Push` block and the
+//! history's data struct, with the declarations' doc comments.
 
 /// The parameter table's rows with a `gpu` member: (member, GLSL type, doc lines).
 mod parameters {
@@ -47,6 +47,8 @@ macro_rules! shader_interface {
         constants { $( $(#[doc = $cdoc:literal])* $name:ident : $ty:ty = $value:literal; )* }
         $(#[doc = $pdoc:literal])*
         push_constants $push:ident { $( $(#[doc = $fdoc:literal])* $field:ident : $glsl:ident, )* }
+        $(#[doc = $bdoc:literal])*
+        buffer $buf:ident { $( $(#[doc = $bfdoc:literal])* $bfield:ident : $bglsl:ident, )* }
     ) => {
         /// The text of `interface.glsl`.
         pub fn glsl() -> String {
@@ -72,6 +74,13 @@ macro_rules! shader_interface {
                 }
             )*
             s += "} pc;\n";
+            $( s += &format!("//{}\n", $bdoc); )*
+            s += &format!("struct {} {{\n", stringify!($buf));
+            $(
+                $( s += &format!("    //{}\n", $bfdoc); )*
+                s += &format!("    {} {};\n", stringify!($bglsl), stringify!($bfield));
+            )*
+            s += "};\n";
             s
         }
     };
@@ -88,12 +97,21 @@ mod tests {
         let text = glsl();
         assert!(text.contains("#define BLUR_RADIUS 3\n"), "{text}");
         assert!(text.contains("layout(push_constant) uniform Push {\n"));
-        let block = &text[text.find("uniform Push").unwrap_or(0)..];
+        let start = text.find("uniform Push").unwrap_or(0);
+        let block = &text[start..text.find("} pc;\n").map_or(text.len(), |end| end + 6)];
         let members: Vec<&str> = block.lines().map(str::trim).filter(|l| !l.starts_with("//") && l.ends_with(';')).collect();
         assert_eq!(members.first(), Some(&"vec2 full_size;"));
         let last = gpu_members().last().map(|(m, ty, _)| format!("{ty} {m};"));
         assert_eq!(members.iter().rev().nth(1).map(|s| s.to_string()), last, "{block}");
         assert_eq!(members.last(), Some(&"} pc;"));
+    }
+
+    #[test]
+    fn the_history_data_is_a_struct_after_the_block() {
+        let text = glsl();
+        let after = &text[text.find("} pc;\n").unwrap_or(0)..];
+        assert!(after.contains("struct TemporalData {\n"), "{after}");
+        assert!(after.contains("    mat4 reproject;\n") && after.contains("    ivec4 state;\n"), "{after}");
     }
 
     #[test]

@@ -11,6 +11,7 @@ layout(set = 0, binding = 2) uniform sampler2D jitter_tex;
 layout(set = 0, binding = 3, r16f) uniform writeonly image2DArray out_layers;
 #include "layer_ao.glsl"
 float layer_z_at(ivec2 q) { return texelFetch(layer_z_array, ivec3(q, g_layer), 0).r; }
+float layer_tap_z_at(ivec2 t) { return texelFetch(layer_z_array, ivec3(t, g_tap_layer), 0).r; }
 vec3 layer_normal(ivec2 q, ivec2 px) { return decode_normal(texelFetch(layer_normals, ivec3(q, g_layer), 0)); }
 void main() {
     ivec3 q = ivec3(gl_GlobalInvocationID);

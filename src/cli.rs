@@ -133,10 +133,15 @@ impl AoArgs {
 
     /// `estimator`'s preset (or the quality level's, for GTAO) with what the arguments give.
     pub fn params(&self, estimator: Estimator) -> AoParams {
-        let mut p = match (self.preset, estimator) {
+        let p = match (self.preset, estimator) {
             (Some(preset), Estimator::Gtao) => preset.params(),
             _ => AoParams::preset(estimator),
         };
+        self.over(p)
+    }
+
+    /// `p` with what the arguments give.
+    pub fn over(&self, mut p: AoParams) -> AoParams {
         for (parameter, value) in &self.given {
             (parameter.set)(&mut p, *value);
         }
@@ -661,4 +666,8 @@ pub struct ConvergeArgs {
     /// An SVG of the frontier (with --sweep).
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// The AO parameters, over each level's (`--preset` is refused: the levels are
+    /// `--levels` and `--path-level`).
+    #[command(flatten)]
+    pub ao: AoArgs,
 }

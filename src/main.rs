@@ -121,6 +121,7 @@ fn describe(e: &anyhow::Error) -> String {
 fn gpu_options(cli: &Cli) -> GpuOptions {
     GpuOptions {
         validate: cli.validate,
+        best_practices: false,
         device: cli.device.clone(),
         surface_extensions: Vec::new(),
         requirements: deinterleaved_ssao::ssao::device::requirements(),
@@ -165,6 +166,9 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
             if let Some(strip) = &args.strip {
                 output::check_png(strip, "--strip")?;
             }
+            if args.ao.preset.is_some() {
+                anyhow::bail!("converge measures the levels --levels and --path-level name: --preset is not one of its options");
+            }
             let scene = args.scene.load()?;
             let camera = args.scene.camera(&scene)?;
             let path = args.path_frames.map(|frames| quality::converge::PathRequest {
@@ -172,12 +176,13 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
                 size: args.path_size,
                 spp: args.path_spp,
                 level: args.path_level,
+                params: args.ao.over(args.path_level.params()),
                 strip: args.strip.clone(),
             });
             let request = quality::converge::ConvergeRequest {
                 size: args.size,
                 spp: args.spp,
-                levels: args.levels.clone(),
+                levels: args.levels.iter().map(|&l| (l, args.ao.over(l.params()))).collect(),
                 modes: args.modes.clone(),
                 backend: args.backend,
                 checkpoints: args.checkpoints.clone(),
@@ -272,7 +277,7 @@ fn render(gpu: &Arc<Gpu>, args: &RenderArgs, base: &AoDesc) -> anyhow::Result<()
     let renderer = Renderer::new(gpu, &scene, &AoDesc { width, height, ..args.frame.desc(base) })?;
     let mut frame = args.frame.frame(params, &camera);
     for k in 0..args.frames {
-        frame.ao.temporal.index = k;
+        frame.ao.temporal.index = Some(k);
         renderer.render(&frame)?;
     }
     let (settings, look) = (&frame.ao, &frame.look);

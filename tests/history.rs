@@ -3,18 +3,25 @@
 //! and rejected) and the jitter sequence, at an odd size, every intermediate poisoned first.
 //! Frame k's reference starts from the GPU's own history of frame k - 1, so it is exact for
 //! that frame: the accumulated AO, the frame counts, the normals' codes and the final,
-//! blurred AO are each held to it.
+//! blurred AO are each held to it. And through the library API as an application records
+//! it, under the validation layer's best-practices checks: the history keeps its contents
+//! from frame to frame, and a still camera converges with nothing passed but the frame.
 
 mod common;
 
+use ash::vk;
 use common::*;
-use deinterleaved_ssao::api::{Motion, Temporal};
+use deinterleaved_ssao::api::{
+    AoContext, AoFrame, AoInputs, AoOutput, DepthDesc, DepthFormat, ImageState, Motion, Preset, Temporal, ZConvention,
+};
 use deinterleaved_ssao::renderer::Renderer;
 use deinterleaved_ssao::scene::Camera;
 use deinterleaved_ssao::ssao::history::TemporalData;
 use deinterleaved_ssao::ssao::reference::{self, Grid};
 use deinterleaved_ssao::ssao::{AoDesc, AoParams, Backend, Estimator, Mode};
-use deinterleaved_ssao::vk::readback;
+use deinterleaved_ssao::vk::commands::CommandPool;
+use deinterleaved_ssao::vk::sync::State;
+use deinterleaved_ssao::vk::{readback, upload, GpuOptions, Image, ImageDesc};
 
 const FRAMES: u64 = 4;
 
@@ -44,8 +51,15 @@ fn the_history_matches_the_reference_frame_by_frame() {
 }
 
 fn check(r: &Renderer, mode: Mode, backend: Backend, estimator: Estimator, start: Camera) {
-    // history_motion strong enough that the moving camera caps the frames held.
-    let params = AoParams { history: true, jitter_frames: 4, history_frames: 8, history_motion: 4.0, ..AoParams::preset(estimator) };
+    // history_motion strong enough that the moving camera caps the frames held; GTAO as the
+    // presets run it (no blur, so the young history's filter), with the variance clamp and
+    // the layer shift.
+    let base = AoParams { history: true, jitter_frames: 4, history_frames: 8, history_motion: 4.0, ..AoParams::preset(estimator) };
+    let params = if estimator == Estimator::Gtao {
+        AoParams { blur: false, history_variance: 1.5, history_filter: 4, layer_shift: true, ..base }
+    } else {
+        base
+    };
     let mut previous: Option<Grid<[f32; 4]>> = None;
     for k in 0..FRAMES {
         let camera = camera_at(start, k);
@@ -56,7 +70,7 @@ fn check(r: &Renderer, mode: Mode, backend: Backend, estimator: Estimator, start
             _ => Motion::Views { current: camera.view().to_cols_array_2d(), previous: camera_at(start, k - 1).view().to_cols_array_2d() },
         };
         // Frame 0 forgets whatever an earlier case left.
-        frame.ao.temporal = Temporal { index: k, motion, reset: k == 0 };
+        frame.ao.temporal = Temporal { index: Some(k), motion, reset: k == 0 };
         r.render(&frame).expect("render");
         let c = r.constants(&frame);
         assert_eq!(c.jitter_frame as u64, k % 4, "frame {k} samples with table {k} of 4");
@@ -88,12 +102,18 @@ fn check(r: &Renderer, mode: Mode, backend: Backend, estimator: Estimator, start
         // A count or a code differs only where a test sits on its threshold.
         assert!(frames_off * 100 <= n, "{what}: {frames_off} frame counts differ");
         assert!(codes_off * 100 <= n, "{what}: {codes_off} normal codes differ");
-        // The final AO: the blur over the history's (AO, z), then the power.
-        let rg = Grid { width: 97, height: 61, data: got.data.iter().map(|v| [v[0], v[1]]).collect() };
-        let blurred = reference::blur(&reference::blur(&rg, &c, (1, 0)), &c, (0, 1));
-        let final_want: Vec<f32> = blurred.data.iter().map(|v| v[0].powf(c.power)).collect();
+        // The final AO: the blur over the history's (AO, z) or, without, the young history's
+        // filter; then the power.
+        let shown = if params.blur {
+            let rg = Grid { width: 97, height: 61, data: got.data.iter().map(|v| [v[0], v[1]]).collect() };
+            reference::blur(&reference::blur(&rg, &c, (1, 0)), &c, (0, 1))
+        } else {
+            reference::history_ao(&got, &data)
+        };
+        let final_want: Vec<f32> = shown.data.iter().map(|v| v[0].powf(c.power)).collect();
         let final_got = r.read_final_ao(0, params.power).expect("readback");
-        assert_errors(&errors_f32(&final_got, &final_want), &format!("{what}, blurred"));
+        let shown_what = if params.blur { "blurred" } else { "filtered where young" };
+        assert_errors(&errors_f32(&final_got, &final_want), &format!("{what}, {shown_what}"));
         previous = Some(got);
     }
 }
@@ -102,4 +122,74 @@ fn assert_errors(e: &Errors, what: &str) {
     assert!(e.mean <= 0.5, "{what}: mean error {}/255", e.mean);
     assert!(e.over_2 <= 0.002, "{what}: {}% of pixels over 2/255", e.over_2 * 100.0);
     assert!(e.max <= 8.0, "{what}: max error {}/255", e.max);
+}
+
+/// What the best-practices checks say when a barrier moves an image out of `UNDEFINED`
+/// (discarding what it held) into a layout that is only read.
+const UNDEFINED_TO_READ: &str = "TransitionUndefinedToReadOnly";
+
+/// The high preset through `AoContext`, as an application records it: a still camera,
+/// frames recorded and submitted one after the other with the frame's defaults (no index,
+/// no motion), on every mode and backend. No barrier moves an image out of `UNDEFINED` into
+/// a read (the history the frame before wrote, above all); the jitter tables advance by
+/// themselves; and the history holds every frame recorded.
+#[test]
+fn through_the_api_the_history_keeps_its_contents_and_counts_its_frames() {
+    const API_FRAMES: u32 = 6;
+    let (w, h) = (45, 29);
+    let scene = default_scene();
+    let camera = scene.default_camera();
+    with_gpu_options(&GpuOptions { best_practices: true, ..test_gpu_options() }, |gpu| {
+        // The application's depth: the renderer's linear view depth of the default scene.
+        let r = Renderer::new(gpu, &scene, &Renderer::default_desc(w, h)).expect("renderer");
+        r.render(&settings(Mode::Full, camera, AoParams::default())).expect("render");
+        let view_z = read_f32(&r, &r.targets().full.view_z, 0);
+        drop(r);
+        let pool = CommandPool::new(gpu).expect("pool");
+        let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST;
+        let depth_image = Image::new(gpu, ImageDesc::new("app depth", vk::Format::R32_SFLOAT, w, h, usage)).expect("depth");
+        upload::image(gpu, &pool, &depth_image, bytemuck::cast_slice(&view_z.data), State::ShaderSampled).expect("upload");
+        let inputs = AoInputs { depth: input(&depth_image, ImageState::ShaderReadOnly), normals: None };
+        let depth = DepthDesc { format: DepthFormat::LinearR32Sfloat, z: ZConvention::Reversed };
+        let desc = AoDesc { width: w, height: h, depth, history: true, ..Default::default() };
+        let messages = gpu.messages();
+        for mode in Mode::ALL {
+            for backend in Backend::ALL {
+                // SAFETY: the handles are the test device's, which outlives the context.
+                let context = unsafe { AoContext::new(&external(gpu), &desc) }.expect("context");
+                let frame = AoFrame { mode, backend, ..AoFrame::preset(Preset::High, camera.projection()) };
+                let what = format!("{} {}", mode.name(), backend.name());
+                let advice_before = messages.advice().len();
+                let mut ran = true;
+                for k in 0..API_FRAMES {
+                    let c = context.constants(&frame);
+                    assert_eq!(c.jitter_frame as u32, k % frame.params.jitter_frames, "{what}: frame {k}'s jitter table");
+                    match pool.run_once(|cmd| record(&context, cmd, &inputs, AoOutput::Owned, &frame)) {
+                        Err(deinterleaved_ssao::Error::DeviceUnsupported { .. }) => {
+                            println!("{what}: not offered by this device");
+                            ran = false;
+                            break;
+                        }
+                        other => other.expect("record and run"),
+                    }
+                }
+                let advice: Vec<String> = messages.advice().split_off(advice_before);
+                let undefined_reads = advice.iter().filter(|m| m.contains(UNDEFINED_TO_READ)).count();
+                assert_eq!(undefined_reads, 0, "{what}: {undefined_reads} read(s) of an image moved out of UNDEFINED");
+                if !ran {
+                    continue;
+                }
+                let written = context.history_written().expect("a history was written");
+                let history = readback::read_rgba16f(gpu, &pool, written, 0).expect("readback");
+                let full = history.iter().filter(|v| v[2] == API_FRAMES as f32).count();
+                let mut names: Vec<&String> = advice.iter().collect();
+                names.sort();
+                names.dedup();
+                println!("{what}: {full} of {} pixels hold all {API_FRAMES} frames; best-practices advice: {names:?}", history.len());
+                // A pixel whose four taps straddle a depth edge may lose a frame to its
+                // neighbour's shorter history; a history thrown away would hold one.
+                assert!(full * 100 >= history.len() * 97, "{what}: only {full} of {} pixels hold every frame", history.len());
+            }
+        }
+    });
 }

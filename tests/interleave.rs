@@ -45,7 +45,7 @@ fn round_trip(il: Interleave, how: Deinterleave, (w, h): (u32, u32)) {
         let pool = CommandPool::new(gpu).expect("pool");
         let sampler = Arc::new(Sampler::nearest(gpu).expect("sampler"));
         let b = Builder { gpu, sampler: &sampler, workgroup: Some(DEFAULT_WORKGROUP) };
-        let t = Targets::new(gpu, &AoDesc { width: w, height: h, ..AoDesc::default() }, &[il]).expect("targets");
+        let t = Targets::new(gpu, &AoDesc { width: w, height: h, ..AoDesc::default() }, &[il], 0).expect("targets");
         let layers = t.layers(il).expect("layer targets");
         let depth = depth_image(w, h);
         upload::image(gpu, &pool, &t.full.view_z, bytemuck::cast_slice(&depth.data), State::ShaderSampled).expect("upload");

@@ -42,6 +42,8 @@ struct Case {
     depth: (DepthDesc, bool),
     /// The shaders' arithmetic (each variant is held to the same reference).
     variant: ShaderVariant,
+    /// The frame's index in its jitter sequence.
+    frame: u64,
 }
 
 const ONE_SAMPLE: Case = Case {
@@ -50,6 +52,7 @@ const ONE_SAMPLE: Case = Case {
     msaa_ao: MsaaAo::PerSample,
     depth: (DepthDesc { format: DepthFormat::D32Sfloat, z: ZConvention::Reversed }, false),
     variant: ShaderVariant::DEFAULT,
+    frame: 0,
 };
 
 /// Every mode in `modes` on every backend, each against the reference, on one renderer.
@@ -84,12 +87,12 @@ fn check_case(
 fn check_backend(r: &Renderer, case: Case, backend: Backend, mode: Mode, params: AoParams, camera: Camera) {
     let (width, height) = (r.width(), r.height());
     let mut s = settings(mode, camera, params.clone());
-    (s.ao.backend, s.ao.msaa_ao) = (backend, case.msaa_ao);
+    (s.ao.backend, s.ao.msaa_ao, s.ao.temporal.index) = (backend, case.msaa_ao, Some(case.frame));
     r.render(&s).expect("render");
     let c = r.constants(&s);
     let (depth_desc, finite_far) = case.depth;
     let what = format!(
-        "{} {} {} {} {width}x{height} blur {} {}x {} {:?} {} {:?}{}",
+        "{} {} {} {} {width}x{height} blur {} {}x {} {:?} {} {:?}{} frame {}{}",
         case.variant.name(),
         params.estimator.name(),
         backend.name(),
@@ -100,7 +103,9 @@ fn check_backend(r: &Renderer, case: Case, backend: Backend, mode: Mode, params:
         case.msaa_ao,
         depth_desc.format.name(),
         depth_desc.z,
-        if finite_far { " finite far" } else { "" }
+        if finite_far { " finite far" } else { "" },
+        case.frame,
+        if params.layer_shift { " layer shift" } else { "" }
     );
     if r.samples() == 1 {
         check_view_z(r, &c, depth_desc.format, &what);
@@ -333,6 +338,31 @@ fn every_depth_format_z_convention_and_projection_matches_reference() {
                 check_case(case, &[Mode::Full, Mode::Deinterleaved], (97, 61), AoParams::default(), &scene, camera);
             }
         }
+    }
+}
+
+/// The layer shift over a jitter sequence: frames whose taps come from another layer (each
+/// direction of displacement, with and without a carry into the next block) in both
+/// deinterleaved modes, every backend and estimator, and every shader variant, at odd sizes
+/// whose last layer texels lie past the image.
+#[test]
+fn the_layer_shift_matches_reference_frame_by_frame() {
+    let scene = default_scene();
+    let params = AoParams { layer_shift: true, jitter_frames: 16, ..no_blur() };
+    let modes = [Mode::Deinterleaved2x2, Mode::Deinterleaved];
+    for frame in [1, 2, 6, 13] {
+        check_case(Case { frame, ..ONE_SAMPLE }, &modes, (97, 61), params.clone(), &scene, scene.default_camera());
+    }
+    let all = ShaderVariant::EACH.iter().fold(ShaderVariant::DEFAULT, |a, &(v, _)| a.union(v));
+    for variant in ShaderVariant::EACH.iter().map(|&(v, _)| v).chain([all]) {
+        check_case(
+            Case { frame: 5, variant, ..ONE_SAMPLE },
+            &[Mode::Deinterleaved],
+            (45, 29),
+            params.clone(),
+            &scene,
+            scene.default_camera(),
+        );
     }
 }
 

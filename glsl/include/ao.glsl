@@ -17,6 +17,10 @@ vec3 ao_sample_pos(vec2 offset, float ray_px, out ivec2 pixel);
 layout(constant_id = SHUFFLED_CONSTANT_ID) const bool SHUFFLED_DIRECTIONS = false;
 layout(constant_id = ESTIMATOR_CONSTANT_ID) const int ESTIMATOR = ESTIMATOR_DISK;
 int g_first_direction = 0;
+// Where a sample's offset rounds to a whole texel: floor(v + g_snap). A layer pass whose
+// taps come from a displaced layer (the layer shift) rounds to that layer's texels, whose
+// pixels lie the displacement away: 0.5 - displacement / INTERLEAVE.
+vec2 g_snap = vec2(0.5);
 // Whether a sample's test for the centre selects its term (computed anyway) rather than
 // branching around it: a layer pass's VARIANT_SELECT_CENTRE, false elsewhere.
 bool g_select_centre = false;
@@ -47,7 +51,7 @@ float estimate_disk(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) 
         float ray_px = jitter.z * step_px + 1.0;
         for (int s = 0; s < NUM_STEPS; ++s) {
             // floor(x + 0.5) rather than round(): GLSL leaves round()'s halves open.
-            vec2 offset = floor(ray_px * dir + 0.5);
+            vec2 offset = floor(ray_px * dir + g_snap);
             ivec2 pixel;
             vec3 sample_pos = ao_sample_pos(offset, ray_px, pixel);
             // A sample clamped back onto the centre pixel occludes nothing. Tested on the
@@ -151,9 +155,9 @@ float estimate_gtao(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) 
             float t = (float(s) + noise) * inv_steps;
             float ray_px = t * t * radius_px + 1.0;
             ivec2 pixel;
-            vec3 pos = ao_sample_pos(floor(ray_px * dir + 0.5), ray_px, pixel);
+            vec3 pos = ao_sample_pos(floor(ray_px * dir + g_snap), ray_px, pixel);
             horizon_pos = gtao_max_horizon(horizon_pos, pixel != centre, p, view, pos, low_pos);
-            pos = ao_sample_pos(floor(-ray_px * dir + 0.5), ray_px, pixel);
+            pos = ao_sample_pos(floor(-ray_px * dir + g_snap), ray_px, pixel);
             horizon_neg = gtao_max_horizon(horizon_neg, pixel != centre, p, view, pos, low_neg);
         }
         float h_pos = gtao_acos(horizon_pos);

@@ -1,19 +1,29 @@
 // AO of one texel of one layer of the deinterleaved path: it reads that layer of the depth
 // array only, so neighbouring pixels fetch neighbouring texels. The includer binds the
-// layer's depth and defines `float layer_z_at(ivec2 q)` and `vec3 layer_normal(ivec2 q,
+// layer's depth and defines `float layer_z_at(ivec2 q)`, `float layer_tap_z_at(ivec2 t)`
+// (texel t of the layer the taps come from: g_tap_layer) and `vec3 layer_normal(ivec2 q,
 // ivec2 px)` (the normal of full-res pixel px, which texel q of the layer stands for), and
-// says which layer and jitter through g_layer and g_jitter. The VARIANT bits choose cheaper
-// arithmetic for the samples (src/ssao/config.rs, `ShaderVariant`); with none set, every
-// sample is placed at the full-resolution pixel its texel stands for, as the CPU reference
-// places it.
+// says which layer and jitter through g_layer and g_jitter. With the layer shift
+// (FLAG_LAYER_SHIFT) the taps of a frame come from one other layer, the layer of the
+// pixels this frame's displacement reaches, each tap rounded to that layer's texels: still
+// one layer per pass, and over the sequence's frames every pixel offset; without, from the
+// pass's own layer. The VARIANT bits choose cheaper arithmetic for the samples
+// (src/ssao/config.rs, `ShaderVariant`); with none set, every sample is placed at the
+// full-resolution pixel its texel stands for, as the CPU reference places it.
 
 #include "interleave.glsl"
 
 layout(constant_id = VARIANT_CONSTANT_ID) const int VARIANT = 0;
 
 float layer_z_at(ivec2 q);
+float layer_tap_z_at(ivec2 t);
 vec3 layer_normal(ivec2 q, ivec2 px);
 int g_layer;
+// The layer the taps come from, its offset in the block, and the texel of it that holds
+// the centre's displaced pixel.
+int g_tap_layer;
+ivec2 g_tap_offset;
+ivec2 g_tap_q;
 vec4 g_jitter;
 ivec2 g_q;
 ivec2 g_layer_offset;
@@ -28,18 +38,27 @@ vec2 g_layer_max;
 bool variant(int bit) { return (VARIANT & bit) != 0; }
 
 ivec2 full_pixel(ivec2 q) { return min(q * INTERLEAVE + g_layer_offset, full_max()); }
+ivec2 tap_pixel(ivec2 t) { return min(t * INTERLEAVE + g_tap_offset, full_max()); }
+
+// This frame's displacement of the taps (src/ssao/interleave.rs `Interleave::shift`, which
+// PassConstants::for_interleave writes into the flags): two bits of two's complement each.
+ivec2 layer_shift() {
+    ivec2 bits = ivec2(pc.flags >> FLAGS_TAP_SHIFT, pc.flags >> (FLAGS_TAP_SHIFT + 2)) & 3;
+    return (bits ^ 2) - 2;
+}
 
 vec3 ao_sample_pos(vec2 offset, float ray_px, out ivec2 pixel) {
-    ivec2 q = clamp(g_q + ivec2(offset), ivec2(0), g_layer_last);
-    float z = layer_z_at(q);
+    ivec2 t = clamp(g_tap_q + ivec2(offset), ivec2(0), g_layer_last);
+    float z = layer_tap_z_at(t);
     vec3 p;
     if (variant(VARIANT_LAYER_POSITION)) {
-        vec2 xy = min(vec2(q) * g_layer_scale + g_layer_bias, g_layer_max);
+        vec2 xy = min(vec2(t) * g_layer_scale + g_layer_bias, g_layer_max);
         p = vec3(xy * (orthographic() ? 1.0 : z), z);
     } else {
-        p = view_pos(full_pixel(q), z);
+        p = view_pos(tap_pixel(t), z);
     }
-    pixel = variant(VARIANT_TEXEL_CENTRE) ? q : full_pixel(q);
+    // Texels stand for the centre's grid only where the taps come from its own layer.
+    pixel = variant(VARIANT_TEXEL_CENTRE) && g_tap_layer == g_layer ? t : tap_pixel(t);
     return p;
 }
 
@@ -49,19 +68,28 @@ float layer_ao(ivec2 q) {
     g_q = q;
     g_select_centre = variant(VARIANT_SELECT_CENTRE);
     g_layer_offset = layer_offset(g_layer);
+    ivec2 shift = layer_shift();
+    // A tap rounds to the displaced layer's texels, so that the displacement adds no bias.
+    g_snap = 0.5 - vec2(shift) / float(INTERLEAVE);
+    // Unsigned (the shift is at least -INTERLEAVE / 2), so that / and % are a shift and a mask.
+    uvec2 displaced = uvec2(g_layer_offset + shift + INTERLEAVE);
+    g_tap_offset = ivec2(displaced % uint(INTERLEAVE));
+    g_tap_layer = g_tap_offset.y * INTERLEAVE + g_tap_offset.x;
+    g_tap_q = g_q + ivec2(displaced / uint(INTERLEAVE)) - 1;
     g_layer_last = ivec2(pc.layer_size) - 1;
     // view_pos's per-axis scale and bias, for a layer's texel (INTERLEAVE pixels apart).
     vec2 scale = 2.0 * pc.inv_full_size * pc.tan_half;
     vec2 bias = (pc.inv_full_size - 1.0) * pc.tan_half;
     g_layer_scale = scale * float(INTERLEAVE);
-    g_layer_bias = vec2(g_layer_offset) * scale + bias;
+    // (VARIANT_LAYER_POSITION places taps, which stand for the tap layer's pixels.)
+    g_layer_bias = vec2(g_tap_offset) * scale + bias;
     g_layer_max = vec2(full_max()) * scale + bias;
     ivec2 px = full_pixel(g_q);
     float z = layer_z_at(g_q);
     vec3 n = layer_normal(g_q, px);
     // The radius in texels of the layer, whose texels are INTERLEAVE pixels apart.
     float radius_px = screen_radius(1.0 / float(INTERLEAVE), z);
-    ivec2 centre = variant(VARIANT_TEXEL_CENTRE) ? g_q : px;
+    ivec2 centre = variant(VARIANT_TEXEL_CENTRE) && g_tap_layer == g_layer ? g_q : px;
     return quantize_f16(estimate_ao(view_pos(px, z), centre, n, g_jitter, radius_px));
 }
 

@@ -121,11 +121,19 @@
 //!   submitted again or never. Two contexts share nothing and may run at once.
 //! - **With the history on** (`AoParams::history`, on a context made with
 //!   `AoDesc::history`), each frame reads the history the frame recorded before it wrote:
-//!   submit those frames in the order they were recorded, each once, and say in
-//!   `AoFrame::temporal` how the camera moved (`Motion::Views`) and when to forget
-//!   (`reset`: a cut, a jump, a new projection). The jitter sequence
-//!   (`AoParams::jitter_frames`) needs nothing of the order: frame `temporal.index` samples
-//!   with table `index mod jitter_frames`.
+//!   submit those frames in the order they were recorded, each once. The history's two
+//!   images stay in `SHADER_READ_ONLY_OPTIMAL` between frames (from the context's creation
+//!   and each `resize` on), so their contents survive on every driver whatever else runs
+//!   between two frames. A still camera needs nothing more: leave `AoFrame::temporal` at its
+//!   default. When the camera moves, say how in `temporal.motion` (`Motion::Views`: this
+//!   frame's and the previous frame's world-to-view matrices; the projection is taken to be
+//!   this frame's in both, so a change of projection wants `reset`), and set
+//!   `temporal.reset` on a cut, a jump or another scene. Objects that move on their own are
+//!   not reprojected: where one moved, the depth and normal tests reject its history.
+//! - **The jitter sequence** (`AoParams::jitter_frames`): frame `temporal.index` samples
+//!   with table `index mod jitter_frames`; with the index left `None` (the default) the
+//!   context counts the frames it recorded, so that recording one frame after the other is
+//!   enough to converge. Give an index only to tie the sequence to your own frame numbers.
 //! - **`resize` and drop wait for the device to be idle** (`vkDeviceWaitIdle`, so no other
 //!   thread may be submitting to any of its queues then); pending frames are finished
 //!   before their images go. Inputs of the old size are refused after a resize.
@@ -138,8 +146,10 @@
 //!
 //! AO that converges: [`Preset`]s (low, medium, high, ultra; `AoFrame::preset`) choose
 //! GTAO's slices and steps, a sequence of jitter tables (16 patterns a frame, a new 16 each
-//! frame) and a history that accumulates the AO where the reprojected surface is the same
-//! (depth and normal tests, a neighbourhood clamp, at most `history_frames` frames).
+//! frame; while the camera is still, the layer passes' taps displaced from frame to frame
+//! so that they reach every pixel offset, `layer_shift`) and a history that accumulates the
+//! AO where the reprojected surface is the same (depth and normal tests, a neighbourhood
+//! clamp, at most `history_frames` frames, a young history filtered, `history_filter`).
 //! docs/quality.md has the error each reaches against the ray-traced truth after 1, 2, 4,
 //! ... frames and its cost.
 //!
@@ -308,7 +318,9 @@ impl AoContext {
     /// must give inputs of the new size (others are refused).
     pub fn resize(&mut self, width: u32, height: u32) -> Result<()> {
         self.stage.gpu.wait_idle()?;
-        self.stage.resize(width, height)
+        // Clearing the new history is one submission, waited for.
+        let pool = CommandPool::new(&self.stage.gpu)?;
+        self.stage.resize(&pool, width, height)
     }
 
     /// Records one frame's AO into `cmd`: every barrier from the inputs' states on, the AO
@@ -373,6 +385,15 @@ impl AoContext {
     pub fn frames_not_run(&self) -> Result<Vec<u64>> {
         self.stage.gpu.wait_idle()?;
         Ok(self.marks.never_ran())
+    }
+
+    /// The history image the latest frame that kept the history wrote: the tests'. Reading
+    /// it back leaves it in another layout than the one frames expect: only before the
+    /// context goes.
+    #[cfg(feature = "app")]
+    #[doc(hidden)]
+    pub fn history_written(&self) -> Option<&Image> {
+        self.stage.history_written()
     }
 
     /// The constants every pass of `frame` is given (what the CPU reference takes to check

@@ -35,13 +35,16 @@ pub struct PathRequest {
     pub spp: u32,
     /// The level that keeps a history, against `Level::None`.
     pub level: Level,
+    /// Its parameters (the level's, under the command line's flags).
+    pub params: AoParams,
     pub strip: Option<PathBuf>,
 }
 
 pub struct ConvergeRequest {
     pub size: (u32, u32),
     pub spp: u32,
-    pub levels: Vec<Level>,
+    /// Each level with its parameters (the level's, under the command line's flags).
+    pub levels: Vec<(Level, AoParams)>,
     pub modes: Vec<Mode>,
     pub backend: Backend,
     /// Frame counts at which the still camera's error is measured.
@@ -73,6 +76,9 @@ pub struct Cost {
     pub ao_pipeline_ms: f64,
     pub ao_pipeline_p95_ms: f64,
     pub history_ms: f64,
+    /// The pass that turns the history into the AO result where no blur follows (the young
+    /// history's filter), in the blur's place.
+    pub history_result_ms: f64,
 }
 
 #[derive(Clone, Debug, serde::Serialize)]
@@ -164,7 +170,7 @@ fn still_frames(r: &Renderer, camera: &Camera, (mode, backend): (Mode, Backend),
     let last = checkpoints.iter().copied().max().unwrap_or(1);
     let mut out = Vec::new();
     for k in 0..last {
-        frame.ao.temporal.index = u64::from(k);
+        frame.ao.temporal.index = Some(u64::from(k));
         frame.ao.temporal.reset = k == 0;
         r.render(&frame)?;
         if checkpoints.contains(&(k + 1)) {
@@ -178,8 +184,13 @@ fn cost(r: &Renderer, camera: &Camera, (mode, backend): (Mode, Backend), params:
     let variant = Variant { backend, mode, estimator: params.estimator, shader: r.desc().variant, msaa_ao: Default::default() };
     let results = crate::bench::measure_variants(r, params, camera, &[variant], plan)?;
     let run = results.first().ok_or_else(|| Error::Internal("a cost measurement returned no result".into()))?;
-    let history = run.passes.iter().find(|p| p.name == "history").map_or(0.0, |p| p.stats.median_ms);
-    Ok(Cost { ao_pipeline_ms: run.ao_pipeline.median_ms, ao_pipeline_p95_ms: run.ao_pipeline.p95_ms, history_ms: history })
+    let pass = |name: &str| run.passes.iter().find(|p| p.name == name).map_or(0.0, |p| p.stats.median_ms);
+    Ok(Cost {
+        ao_pipeline_ms: run.ao_pipeline.median_ms,
+        ao_pipeline_p95_ms: run.ao_pipeline.p95_ms,
+        history_ms: pass("history"),
+        history_result_ms: pass("history ao"),
+    })
 }
 
 pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, request: &ConvergeRequest, base: &AoDesc) -> Result<ConvergeReport> {
@@ -190,7 +201,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, request: &ConvergeRequ
     if checkpoints.is_empty() || checkpoints[0] == 0 || request.levels.is_empty() || request.modes.is_empty() {
         return Err(Error::Usage("converge needs at least one level, one mode and frame counts of 1 or more".into()));
     }
-    let levels: Vec<(Level, AoParams)> = request.levels.iter().map(|&l| (l, l.params())).collect();
+    let levels = request.levels.clone();
     for (_, p) in &levels {
         p.validate()?;
     }
@@ -393,7 +404,7 @@ fn run_path(gpu: &Arc<Gpu>, scene: &Scene, start: &Camera, p: &PathRequest, back
     let r = Renderer::new(gpu, scene, &AoDesc { width, height, history: true, ..*base })?;
     // Against the same level without its history and jitter sequence, blurred (what one
     // frame of it looks best as).
-    let moving = p.level.params();
+    let moving = p.params.clone();
     let plain = AoParams { history: false, jitter_frames: 1, blur: true, ..moving.clone() };
     let radius = scene.radius();
     let mut history_frame = Frame::new(start, Mode::Deinterleaved, moving.clone());
@@ -489,18 +500,21 @@ impl ConvergeReport {
                 c.correlation
             );
         }
-        let _ = writeln!(out, "\ncost (AO pipeline, median / p95 ms; the history pass, median ms):");
+        let _ = writeln!(out, "\ncost (AO pipeline, median / p95 ms; the history pass and its result pass, median ms):");
         for c in &self.costs {
             let x = &c.cost;
+            let share = |ms: f64| 100.0 * ms / x.ao_pipeline_ms.max(1e-9);
             let _ = writeln!(
                 out,
-                "{:<7} {:<14} {:>9.3} / {:>9.3} ms, history {:>7.3} ms ({:.1}%)",
+                "{:<7} {:<14} {:>9.3} / {:>9.3} ms, history {:>7.3} ms ({:.1}%), result {:>7.3} ms ({:.1}%)",
                 c.level.name(),
                 c.mode.name(),
                 x.ao_pipeline_ms,
                 x.ao_pipeline_p95_ms,
                 x.history_ms,
-                100.0 * x.history_ms / x.ao_pipeline_ms.max(1e-9)
+                share(x.history_ms),
+                x.history_result_ms,
+                share(x.history_result_ms)
             );
         }
         if !self.frontier.is_empty() {

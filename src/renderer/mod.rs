@@ -36,7 +36,10 @@ impl Frame {
     /// `mode` with `params`, seen by `camera`: AO only, on the raster backend, compared
     /// (in a diff) with the mode's default.
     pub fn new(camera: &Camera, mode: Mode, params: AoParams) -> Frame {
-        Frame { view: camera.view(), ao: AoFrame::of(mode, params, camera.projection()), look: Look::ao(mode) }
+        let mut ao = AoFrame::of(mode, params, camera.projection());
+        // The project's tools number their frames themselves (`next`).
+        ao.temporal.index = Some(0);
+        Frame { view: camera.view(), ao, look: Look::ao(mode) }
     }
 
     /// The same frame seen by `camera`: its view and its projection.
@@ -52,7 +55,7 @@ impl Frame {
         let (previous, projection) = (self.view, self.ao.projection);
         self.look(camera);
         let t = &mut self.ao.temporal;
-        t.index += 1;
+        t.index = Some(t.index.map_or(0, |i| i + 1));
         t.motion = if self.view == previous {
             Motion::Still
         } else {
@@ -110,7 +113,7 @@ impl Renderer {
         let (depth_desc, gbuffer_desc) = engine_images(desc);
         let own = depth_desc.bytes() + gbuffer_desc.as_ref().map_or(0, ImageDesc::bytes);
         // Every image of the frame must fit before any is made.
-        targets::check_memory(gpu, desc, AoStage::plan(gpu, desc).memory_estimate() + own)?;
+        targets::check_memory(gpu, desc, AoStage::memory_estimate(gpu, desc) + own)?;
         let pool = CommandPool::new(gpu)?;
         let stage = AoStage::new(gpu, &pool, desc)?;
         let depth = Image::new(gpu, depth_desc)?;
@@ -181,7 +184,7 @@ impl Renderer {
     /// New images for another size (waits for the GPU first).
     pub fn resize(&mut self, width: u32, height: u32) -> Result<()> {
         self.gpu.wait_idle()?;
-        self.stage.resize(width, height)?;
+        self.stage.resize(&self.pool, width, height)?;
         let (depth, gbuffer) = engine_images(self.desc());
         self.depth = Image::new(&self.gpu, depth)?;
         self.gbuffer = gbuffer.map(|d| Image::new(&self.gpu, d)).transpose()?;

@@ -270,8 +270,10 @@ pub enum Motion {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Temporal {
     /// The frame's number: it samples with jitter table `index mod AoParams::jitter_frames`
-    /// (index 0, 1, 2, ... from one frame to the next).
-    pub index: u64,
+    /// (index 0, 1, 2, ... from one frame to the next). None: the count of frames the stage
+    /// (the `AoContext`) recorded before this one, so that a caller who only records a frame
+    /// after the other gets the sequence.
+    pub index: Option<u64>,
     /// How the camera moved since the frame before.
     pub motion: Motion,
     /// Forget the history: a cut, another scene, a jump of the camera or of its projection.
@@ -279,9 +281,9 @@ pub struct Temporal {
 }
 
 impl Default for Temporal {
-    /// Frame 0, a still camera.
+    /// The stage's own frame count, a still camera.
     fn default() -> Self {
-        Temporal { index: 0, motion: Motion::Still, reset: false }
+        Temporal { index: None, motion: Motion::Still, reset: false }
     }
 }
 

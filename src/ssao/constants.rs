@@ -3,7 +3,8 @@
 
 use super::estimator::Estimator;
 use super::interface::{
-    PassConstants, FLAGS_MIP_SHIFT, FLAGS_SAMPLES_SHIFT, FLAG_FINITE_FAR, FLAG_LINEAR_DEPTH, FLAG_ORTHO, FLAG_RANDOMIZE, FLAG_STANDARD_Z,
+    PassConstants, FLAGS_MIP_SHIFT, FLAGS_SAMPLES_SHIFT, FLAGS_TAP_SHIFT, FLAG_FINITE_FAR, FLAG_LAYER_SHIFT, FLAG_LINEAR_DEPTH, FLAG_ORTHO,
+    FLAG_RANDOMIZE, FLAG_STANDARD_Z,
 };
 use super::interleave::Interleave;
 use super::params::{AoParams, GpuParameters};
@@ -20,7 +21,8 @@ impl PassConstants {
             | flag(projection.is_orthographic(), FLAG_ORTHO)
             | flag(depth.z == ZConvention::Standard, FLAG_STANDARD_Z)
             | flag(projection.finite_far(), FLAG_FINITE_FAR)
-            | flag(depth.format.is_linear(), FLAG_LINEAR_DEPTH);
+            | flag(depth.format.is_linear(), FLAG_LINEAR_DEPTH)
+            | flag(params.layer_shift, FLAG_LAYER_SHIFT);
         let r = params.effective_radius();
         let estimator = match params.estimator {
             Estimator::Disk => [-1.0 / (r * r), params.bias, 1.0 / (1.0 - params.bias), 0.0],
@@ -52,10 +54,14 @@ impl PassConstants {
         c
     }
 
-    /// The constants of the passes over `interleave`'s layers.
+    /// The constants of the passes over `interleave`'s layers: its layer size, and this
+    /// frame's displacement of their taps (computed here once, not per pixel).
     pub fn for_interleave(mut self, interleave: Interleave) -> PassConstants {
         let (lw, lh) = interleave.layer_size(self.full_size[0] as u32, self.full_size[1] as u32);
         self.layer_size = [lw as f32, lh as f32];
+        let (dx, dy) = self.layer_shift(interleave);
+        let bits = (dx & 3) | ((dy & 3) << 2);
+        self.flags = (self.flags & !(15 << FLAGS_TAP_SHIFT)) | (bits << FLAGS_TAP_SHIFT);
         self
     }
 
@@ -94,6 +100,16 @@ impl PassConstants {
 
     pub fn orthographic(&self) -> bool {
         self.flags & FLAG_ORTHO != 0
+    }
+
+    /// The displacement of the layer passes' taps this frame (`Interleave::shift`), in
+    /// pixels: none without `AoParams::layer_shift` or a jitter sequence.
+    pub fn layer_shift(&self, interleave: Interleave) -> (i32, i32) {
+        if self.flags & FLAG_LAYER_SHIFT != 0 {
+            interleave.shift(self.jitter_frame as u32)
+        } else {
+            (0, 0)
+        }
     }
 
     pub fn flag(&self, flag: i32) -> bool {

@@ -1,8 +1,11 @@
-//! The history that lets AO converge over frames: two full-resolution images the stage
-//! writes in turn (each frame reads the one the frame before wrote), and the per-frame data
-//! its pass reads from a small buffer (`TemporalData`, written into the frame's command
-//! buffer): the camera's motion as a transform between the frames' view spaces, and the
-//! parameters' limits. glsl/include/pass/history.glsl is the pass.
+//! The history that lets AO converge over frames, as one thing: the two full-resolution
+//! images a stage writes in turn (each frame reads the one the frame before wrote), which
+//! of them holds a history, the per-frame data its pass reads (`TemporalData`, declared
+//! with the shader interface and written into the frame's command buffer), and the rule
+//! that keeps its contents from one frame to the next on every driver: between frames both
+//! images rest in `SHADER_READ_ONLY_OPTIMAL`, from their creation on (they are cleared to
+//! "no history" then), so no frame ever moves history contents out of `UNDEFINED`, whatever
+//! order its command buffer runs in. glsl/include/pass/history.glsl is the pass.
 
 use std::cell::Cell;
 use std::sync::Arc;
@@ -13,26 +16,14 @@ use gpu_allocator::MemoryLocation;
 
 use super::config::{Motion, Temporal};
 use super::params::AoParams;
+use super::targets::HistoryTargets;
 use crate::error::Result;
-use crate::vk::{Buffer, Gpu};
+use crate::vk::commands::CommandPool;
+use crate::vk::record::Recorder;
+use crate::vk::sync::{Contents, State, Tracked as _};
+use crate::vk::{Buffer, Gpu, Image, ImageDesc};
 
-/// (AO, view depth, frames accumulated, the normal's code).
-pub const HISTORY_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
-
-/// The history pass's buffer, as glsl/include/pass/history.glsl declares it (std430).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct TemporalData {
-    /// This frame's view space (the AO passes': x right, y down, z forward) to the previous
-    /// frame's, column-major.
-    pub reproject: [[f32; 4]; 4],
-    /// (most frames, margin, relative depth tolerance, least normal cosine).
-    pub limits: [f32; 4],
-    /// (1: forget the history, 0, 0, 0).
-    pub state: [i32; 4],
-    /// (how much faster a moving surface forgets, 0, 0, 0).
-    pub motion: [f32; 4],
-}
+pub use super::interface::TemporalData;
 
 impl TemporalData {
     /// What a frame with `params` at `temporal` gives the pass; `forget`: no history to read
@@ -42,7 +33,7 @@ impl TemporalData {
             reproject: reprojection(&temporal.motion).to_cols_array_2d(),
             limits: [params.history_frames as f32, params.history_margin, params.history_depth, params.history_normal],
             state: [i32::from(forget || temporal.reset), 0, 0, 0],
-            motion: [params.history_motion, 0.0, 0.0, 0.0],
+            motion: [params.history_motion, params.history_variance, params.history_filter as f32, 0.0],
         }
     }
 }
@@ -60,11 +51,21 @@ pub fn reprojection(motion: &Motion) -> Mat4 {
     }
 }
 
-/// Which history image a frame reads and which it writes, whether there is one to read,
-/// and the buffer of its data.
+/// What one frame that keeps the history reads and writes.
+#[derive(Clone, Copy)]
+pub struct HistoryFrame<'a> {
+    /// What the frame before wrote (cleared to "no history" where none did).
+    pub previous: &'a Image,
+    /// What this frame writes, every texel.
+    pub next: &'a Image,
+    /// This frame's `TemporalData`, written before any pass reads it.
+    pub data: &'a Buffer,
+}
+
+/// A stage's history: its image pair, which one holds a history, and its data buffer.
 pub struct History {
-    /// Written by each frame that keeps the history, before its history pass.
-    pub data: Buffer,
+    images: HistoryTargets,
+    data: Buffer,
     /// The image the next frame writes (0 or 1); it reads the other.
     next: Cell<usize>,
     /// Whether the other holds a frame's history.
@@ -72,28 +73,74 @@ pub struct History {
 }
 
 impl History {
-    pub fn new(gpu: &Arc<Gpu>) -> Result<History> {
+    /// The pair `plan` declares, made and cleared (one submission through `pool`, waited for).
+    pub fn new(gpu: &Arc<Gpu>, pool: &CommandPool, plan: HistoryTargets<ImageDesc>) -> Result<History> {
         let usage = vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
         let data = Buffer::new(gpu, "history data", std::mem::size_of::<TemporalData>() as u64, usage, MemoryLocation::GpuOnly)?;
-        Ok(History { data, next: Cell::new(0), filled: Cell::new(false) })
+        let images = Self::make_images(gpu, pool, plan)?;
+        Ok(History { images, data, next: Cell::new(0), filled: Cell::new(false) })
     }
 
-    /// (the image this frame reads, the one it writes), and whether the one it reads holds
-    /// a history.
-    pub fn images(&self) -> ((usize, usize), bool) {
-        let next = self.next.get();
-        ((1 - next, next), self.filled.get())
-    }
-
-    /// A frame that kept the history was recorded: the next reads what it wrote.
-    pub fn advance(&self) {
-        self.next.set(1 - self.next.get());
-        self.filled.set(true);
-    }
-
-    /// The images were made anew (a resize): nothing to read.
-    pub fn forget(&self) {
+    /// A new pair for another size (the caller makes sure no pending frame uses the old):
+    /// nothing to read.
+    pub fn resize(&mut self, gpu: &Arc<Gpu>, pool: &CommandPool, plan: HistoryTargets<ImageDesc>) -> Result<()> {
+        self.images = Self::make_images(gpu, pool, plan)?;
         self.filled.set(false);
+        Ok(())
+    }
+
+    /// Both images made, zero (no frame accumulated: every texel fails the history's test)
+    /// and at rest.
+    fn make_images(gpu: &Arc<Gpu>, pool: &CommandPool, plan: HistoryTargets<ImageDesc>) -> Result<HistoryTargets> {
+        let images = plan.make(gpu)?;
+        pool.run_once(|cmd| {
+            let mut rec = Recorder::new(gpu, cmd, None);
+            for image in images.iter() {
+                rec.clear(image, vk::ClearColorValue { float32: [0.0; 4] });
+            }
+            Self::rest_images(&images, &mut rec);
+            rec.flush();
+            Ok(())
+        })?;
+        Ok(images)
+    }
+
+    /// The images of frame `frame`, and its data recorded into `rec`; the images to read and
+    /// write swap once the frame is recorded (`end`).
+    pub fn begin(&self, rec: &mut Recorder, params: &AoParams, temporal: &Temporal) -> HistoryFrame<'_> {
+        let (read, write) = (1 - self.next.get(), self.next.get());
+        let data = TemporalData::new(params, temporal, !self.filled.get());
+        rec.update_buffer(&self.data, bytemuck::bytes_of(&data));
+        HistoryFrame { previous: self.images.get(read), next: self.images.get(write), data: &self.data }
+    }
+
+    /// The frame is recorded: both images back at rest, and, where it kept the history
+    /// (`begin` was called), the next frame reads what it wrote.
+    pub fn end(&self, rec: &mut Recorder, kept: bool) {
+        Self::rest_images(&self.images, rec);
+        if kept {
+            self.next.set(1 - self.next.get());
+            self.filled.set(true);
+        }
+    }
+
+    fn rest_images(images: &HistoryTargets, rec: &mut Recorder) {
+        for image in images.iter() {
+            rec.transition(image, &image.whole(), State::ShaderSampled, Contents::Keep);
+        }
+    }
+
+    /// The image the last frame that kept the history wrote (what the next reads), if any.
+    pub fn written(&self) -> Option<&Image> {
+        self.filled.get().then(|| self.images.get(1 - self.next.get()))
+    }
+
+    /// Both images at rest after whatever ran before on the queue: the next frame's first
+    /// barriers wait for every earlier command, keeping the contents.
+    pub fn forget_states(&self) {
+        for image in self.images.iter() {
+            image.states().reset(State::SampledAfterAny);
+        }
     }
 }
 

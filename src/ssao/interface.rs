@@ -21,6 +21,12 @@ macro_rules! rust_type {
     (ivec2) => {
         [i32; 2]
     };
+    (ivec4) => {
+        [i32; 4]
+    };
+    (mat4) => {
+        [[f32; 4]; 4]
+    };
     (parameters) => {
         super::params::GpuParameters
     };
@@ -33,6 +39,8 @@ macro_rules! shader_interface {
         constants { $( $(#[doc = $cdoc:literal])* $name:ident : $ty:ty = $value:literal; )* }
         $(#[doc = $pdoc:literal])*
         push_constants $push:ident { $( $(#[doc = $fdoc:literal])* $field:ident : $glsl:ident, )* }
+        $(#[doc = $bdoc:literal])*
+        buffer $buf:ident { $( $(#[doc = $bfdoc:literal])* $bfield:ident : $bglsl:ident, )* }
     ) => {
         $( $(#[doc = $cdoc])* pub const $name: $ty = $value; )*
 
@@ -45,6 +53,16 @@ macro_rules! shader_interface {
 
         /// Every member of the push-constant block with its byte offset, in block order.
         pub const PUSH_MEMBERS: &[(&str, usize)] = &[$( (stringify!($field), std::mem::offset_of!($push, $field)), )*];
+
+        $(#[doc = $bdoc])*
+        ///
+        /// `#[repr(C)]`: its members are all 16-byte aligned, where std430 puts them too.
+        #[repr(C)]
+        #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+        pub struct $buf { $( $(#[doc = $bfdoc])* pub $bfield: rust_type!($bglsl), )* }
+
+        /// Every member of the buffer struct with its byte offset, in order.
+        pub const BUFFER_MEMBERS: &[(&str, usize)] = &[$( (stringify!($bfield), std::mem::offset_of!($buf, $bfield)), )*];
     };
 }
 
@@ -101,6 +119,18 @@ mod tests {
                 _ => vec![(name, offset)],
             })
             .collect()
+    }
+
+    /// std430 places a vec4, ivec4 or mat4 member at the next multiple of 16 bytes: where
+    /// `#[repr(C)]` places arrays of four 4-byte scalars that follow one another.
+    #[test]
+    fn the_history_data_is_laid_out_as_std430() {
+        let mut end = 0;
+        for &(name, offset) in BUFFER_MEMBERS {
+            assert_eq!(offset, end, "{name}");
+            end = offset + if name == "reproject" { 64 } else { 16 };
+        }
+        assert_eq!(std::mem::size_of::<TemporalData>(), end);
     }
 
     #[test]

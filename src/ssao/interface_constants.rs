@@ -19,10 +19,17 @@ shader_interface! {
         FLAG_FINITE_FAR: i32 = 16;
         /// `flags`: the depth input is linear view depth already.
         FLAG_LINEAR_DEPTH: i32 = 32;
+        /// `flags`: the layer passes take their taps from the layer this frame's shift names
+        /// (`AoParams::layer_shift`, src/ssao/interleave.rs `Interleave::shift`), which
+        /// `PassConstants::for_interleave` writes into the FLAGS_TAP_SHIFT bits.
+        FLAG_LAYER_SHIFT: i32 = 64;
         /// `flags` bits 8 to 11: the MSAA samples the composite resolves.
         FLAGS_SAMPLES_SHIFT: i32 = 8;
         /// `flags` bits 12 to 17: the depth mip chain's last level.
         FLAGS_MIP_SHIFT: i32 = 12;
+        /// `flags` bits 18 to 21: a layer pass's displacement of its taps this frame, x then
+        /// y, each two bits of two's complement (-2 to 1; 0: none).
+        FLAGS_TAP_SHIFT: i32 = 18;
 
         /// The composite's `mode`: AO only.
         SHOW_AO: i32 = 0;
@@ -139,5 +146,21 @@ shader_interface! {
         /// The technique's parameters that the shaders read as they are, each under its
         /// table name (the `gpu` rows of params_table.rs, in order).
         params: parameters,
+    }
+
+    /// The history pass's per-frame data (a storage buffer, std430), written into the
+    /// frame's command buffer before the pass reads it.
+    buffer TemporalData {
+        /// This frame's view space (the AO passes': x right, y down, z forward) to the
+        /// previous frame's, column-major.
+        reproject: mat4,
+        /// (most frames, margin, relative depth tolerance, least normal cosine).
+        limits: vec4,
+        /// (1: forget the history, 0, 0, 0).
+        state: ivec4,
+        /// (how much faster a moving surface forgets, the variance clamp's width in standard
+        /// deviations (0: the plus's range), the frames below which the unblurred result is
+        /// filtered (0: never), 0).
+        motion: vec4,
     }
 }

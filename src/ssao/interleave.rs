@@ -88,6 +88,36 @@ impl Interleave {
         (qx * self.0 + ox, qy * self.0 + oy)
     }
 
+    /// The displacement, in pixels, of every layer pass's taps in frame `k` of a jitter
+    /// sequence with the layer shift on (glsl/include/layer_ao.glsl `layer_shift`): point
+    /// `k mod layers` of the n x n ordered dither (Bayer) order, each component taken into
+    /// -n/2 .. n/2 - 1. Consecutive frames lie far apart in the block, and over n x n frames
+    /// the taps of a layer reach every residue of it. Frame 0 is not displaced.
+    pub fn shift(self, k: u32) -> (i32, i32) {
+        let k = k % self.layers();
+        let (mut s, mut bit, mut i) = ((0, 0), self.0 >> 1, 0);
+        while bit > 0 {
+            let (b0, b1) = ((k >> i) & 1, (k >> (i + 1)) & 1);
+            s = (s.0 + (b0 ^ b1) * bit, s.1 + b0 * bit);
+            bit >>= 1;
+            i += 2;
+        }
+        let half = self.0 / 2;
+        let centre = |v: u32| ((v + half) % self.0) as i32 - half as i32;
+        (centre(s.0), centre(s.1))
+    }
+
+    /// Where the taps of `layer`'s pass come from under displacement `d`: the layer that
+    /// holds the displaced pixels, and the texel offset (-1, 0 or 1 per axis) from a texel
+    /// of `layer` to the one of that layer that holds its displaced pixel.
+    pub fn tap_layer(self, layer: u32, d: (i32, i32)) -> (u32, (i32, i32)) {
+        let (ox, oy) = self.offset(layer);
+        let n = self.0 as i32;
+        let (ux, uy) = (ox as i32 + d.0, oy as i32 + d.1);
+        let (px, py) = (ux.rem_euclid(n), uy.rem_euclid(n));
+        ((py * n + px) as u32, (ux.div_euclid(n), uy.div_euclid(n)))
+    }
+
     /// Colour attachments per deinterleave draw, and the number of draws.
     pub fn draws(self) -> (u32, u32) {
         let per_draw = self.layers().min(MAX_ATTACHMENTS);
@@ -136,6 +166,31 @@ mod tests {
             assert_eq!(per_draw * draws, il.layers());
             assert!(per_draw <= MAX_ATTACHMENTS);
         }
+    }
+
+    #[test]
+    fn the_shifts_of_a_sequence_reach_every_residue_and_start_unshifted() {
+        for il in Interleave::all() {
+            let n = il.factor() as i32;
+            assert_eq!(il.shift(0), (0, 0));
+            let mut residues: Vec<(i32, i32)> = (0..il.layers()).map(|k| il.shift(k)).map(|(x, y)| (x.rem_euclid(n), y.rem_euclid(n))).collect();
+            residues.sort_unstable();
+            residues.dedup();
+            assert_eq!(residues.len() as u32, il.layers(), "{il}");
+            for layer in 0..il.layers() {
+                for k in 0..il.layers() {
+                    let d = il.shift(k);
+                    let (tap, (cx, cy)) = il.tap_layer(layer, d);
+                    // Texel (5, 3) of `layer` displaced by d is texel (5, 3) + carry of `tap`.
+                    let (x, y) = il.pixel_of(layer, 5, 3);
+                    let want = (x as i32 + d.0, y as i32 + d.1);
+                    let (tx, ty) = il.pixel_of(tap, (5 + cx) as u32, (3 + cy) as u32);
+                    assert_eq!((tx as i32, ty as i32), want, "{il} layer {layer} frame {k}");
+                }
+            }
+        }
+        assert_eq!(Interleave::finest().shift(1), (-2, -2));
+        assert_eq!(Interleave::finest().shift(4), (1, 1));
     }
 
     #[test]

@@ -52,6 +52,14 @@ ao_parameters! {
     /// the one table, every frame alike), so N frames see 16 N patterns.
     jitter_frames: u32 = count { range: (1, 64), slider: (1, 64) },
         flag "jitter-frames", preset [1, 1], for [Disk, Gtao];
+    /// Deinterleaved modes over a jitter sequence, while the camera is still: frame k's
+    /// layer passes take their taps from another layer than their own, a displacement of
+    /// the k-th point of the ordered dither of the n x n block (each pass still reads one
+    /// layer), so that over n x n frames a pixel's taps reach every pixel offset, as at full
+    /// resolution, instead of its own layer's pixels alone. Frame 0 is unshifted; so is a
+    /// frame whose camera moved (it carries each surface across the layers by itself).
+    layer_shift: bool = switch {},
+        flag "layer-shift", preset [false, false], for [Disk, Gtao];
     /// Accumulate the AO over frames: each frame's AO blended into the last frames'
     /// reprojected history, where the surface is the same (needs AoDesc::history).
     history: bool = switch {},
@@ -77,4 +85,14 @@ ao_parameters! {
     /// still).
     history_motion: f32 = number { range: (0.0, 16.0), slider: (0.0, 4.0) },
         flag "history-motion", preset [0.0, 0.0], for [Disk, Gtao];
+    /// The history's clamp from this frame's statistics: its AO kept within the mean of the
+    /// pixel's 3 x 3 neighbourhood plus or minus this many standard deviations, widened by
+    /// history_margin (0: the range of the pixel and its four nearest, widened by the margin).
+    history_variance: f32 = number { range: (0.0, 8.0), slider: (0.0, 4.0) },
+        flag "history-variance", preset [0.0, 0.0], for [Disk, Gtao];
+    /// Where no blur follows the history: a pixel whose history holds fewer frames than
+    /// this is averaged with its 3 x 3 neighbours of the same surface, fully after one frame
+    /// (a disocclusion), less with every frame, not at all from this many on (0: never).
+    history_filter: u32 = count { range: (0, 64), slider: (0, 32) },
+        flag "history-filter", preset [0, 0], for [Disk, Gtao];
 }

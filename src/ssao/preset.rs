@@ -43,11 +43,25 @@ impl Preset {
     }
 
     /// Its parameters: GTAO's fitted preset with the preset's slices, steps, jitter
-    /// sequence and history, and no blur: once the history holds a few frames, the blur
-    /// only takes detail away (measured: docs/quality.md).
+    /// sequence and history; no blur (once the history holds a few frames, the blur only
+    /// takes detail away) but a young history's filter (up to 8 frames: a disocclusion no
+    /// longer shows one frame's noise); and the layer shift (still, over 8 frames, it takes
+    /// a third of what deinterleaving costs against full resolution away). Each measured in
+    /// docs/quality.md.
     pub fn params(self) -> AoParams {
         let (slices, steps, jitter_frames, history_frames, power) = self.shape();
-        AoParams { slices, steps, jitter_frames, history: true, history_frames, blur: false, power, ..AoParams::preset(Estimator::Gtao) }
+        AoParams {
+            slices,
+            steps,
+            jitter_frames,
+            layer_shift: true,
+            history: true,
+            history_frames,
+            history_filter: 8,
+            blur: false,
+            power,
+            ..AoParams::preset(Estimator::Gtao)
+        }
     }
 
     /// The mode it runs in: the paper's, deinterleaved 4x4, at every level (it stays within

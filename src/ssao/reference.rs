@@ -166,6 +166,8 @@ pub struct Sampling {
     pub jitter: Jitter,
     pub first_direction: usize,
     pub estimator: Estimator,
+    /// glsl/include/ao.glsl's `g_snap`: an offset rounds to floor(v + snap).
+    pub snap: Vec2,
 }
 
 /// The estimators of glsl/include/ao.glsl; `sample` gives the (clamped) sample `offset`
@@ -182,8 +184,8 @@ pub fn estimate_ao(
         return 1.0;
     }
     match sampling.estimator {
-        Estimator::Disk => estimate_disk(c, centre, n, (sampling.jitter, sampling.first_direction), radius_px, sample),
-        Estimator::Gtao => estimate_gtao(c, centre, n, (sampling.jitter, sampling.first_direction), radius_px, sample),
+        Estimator::Disk => estimate_disk(c, centre, n, (sampling.jitter, sampling.first_direction, sampling.snap), radius_px, sample),
+        Estimator::Gtao => estimate_gtao(c, centre, n, (sampling.jitter, sampling.first_direction, sampling.snap), radius_px, sample),
     }
 }
 
@@ -195,7 +197,7 @@ fn estimate_disk(
     c: &PassConstants,
     (p, centre): Sample,
     n: Vec3,
-    (jitter, first_direction): (Jitter, usize),
+    (jitter, first_direction, snap): (Jitter, usize, Vec2),
     radius_px: f32,
     sample: impl Fn(Vec2, f32) -> Sample,
 ) -> f32 {
@@ -205,7 +207,7 @@ fn estimate_disk(
         let dir = rotate(DIRECTIONS[(k + first_direction) % DIRECTIONS.len()], jitter);
         let mut ray_px = jitter[2] * step_px + 1.0;
         for _ in 0..NUM_STEPS {
-            let offset = (ray_px * dir + 0.5).floor();
+            let offset = (ray_px * dir + snap).floor();
             let (s, pixel) = sample(offset, ray_px);
             if pixel != centre {
                 sum += ao_contribution(c, p, n, s);
@@ -249,7 +251,7 @@ fn estimate_gtao(
     c: &PassConstants,
     (p, centre): Sample,
     n: Vec3,
-    (jitter, first_slice): (Jitter, usize),
+    (jitter, first_slice, snap): (Jitter, usize, Vec2),
     radius_px: f32,
     sample: impl Fn(Vec2, f32) -> Sample,
 ) -> f32 {
@@ -277,11 +279,11 @@ fn estimate_gtao(
             let noise = (jitter[2] + (k + s * slices) as f32 * 0.618034).fract();
             let t = (s as f32 + noise) / steps as f32;
             let ray_px = t * t * radius_px + 1.0;
-            let (pos, pixel) = sample((ray_px * dir + 0.5).floor(), ray_px);
+            let (pos, pixel) = sample((ray_px * dir + snap).floor(), ray_px);
             if pixel != centre {
                 horizon_pos = horizon_pos.max(gtao_horizon(c, p, view, pos, low_pos));
             }
-            let (pos, pixel) = sample((-ray_px * dir + 0.5).floor(), ray_px);
+            let (pos, pixel) = sample((-ray_px * dir + snap).floor(), ray_px);
             if pixel != centre {
                 horizon_neg = horizon_neg.max(gtao_horizon(c, p, view, pos, low_neg));
             }
@@ -348,7 +350,7 @@ pub fn ao_full(
         let index = jitter_index(x as u32, y as u32);
         let jitter = if randomize { table.entry(index) } else { UNRANDOMIZED };
         let first_direction = if randomize && order == Order::Shuffled { first_direction(index) } else { 0 };
-        let sampling = Sampling { jitter, first_direction, estimator };
+        let sampling = Sampling { jitter, first_direction, estimator, snap: Vec2::splat(0.5) };
         estimate_ao(c, (p, (x, y)), n, sampling, screen_radius(c, 1.0, z), |o, ray_px| {
             let (sx, sy) = (x + o.x as i32, y + o.y as i32);
             let (sx, sy) = (sx.clamp(0, view_z.width as i32 - 1), sy.clamp(0, view_z.height as i32 - 1));
@@ -388,14 +390,17 @@ pub fn ao_layers(
 ) -> Vec<Grid<f32>> {
     let (w, h) = (normals.width as i32, normals.height as i32);
     let randomize = c.randomize();
+    let shift = c.layer_shift(interleave);
     (0..interleave.layers())
         .map(|l| {
             let lz = &layer_z[l as usize];
+            // The taps' layer: this one, or the one this frame's shift names.
+            let (tap, (cx, cy)) = interleave.tap_layer(l, shift);
+            let tz = &layer_z[tap as usize];
             let unclamped = |qx: i32, qy: i32| interleave.pixel_of(l, qx as u32, qy as u32);
-            let full_pixel = |qx: i32, qy: i32| {
-                let (x, y) = unclamped(qx, qy);
-                ((x as i32).min(w - 1), (y as i32).min(h - 1))
-            };
+            let clamp_pixel = |(x, y): (u32, u32)| ((x as i32).min(w - 1), (y as i32).min(h - 1));
+            let full_pixel = |qx: i32, qy: i32| clamp_pixel(unclamped(qx, qy));
+            let tap_pixel = |tx: i32, ty: i32| clamp_pixel(interleave.pixel_of(tap, tx as u32, ty as u32));
             Grid::from_fn(lz.width, lz.height, |qx, qy| {
                 let (px, py) = full_pixel(qx, qy);
                 let z = lz.at(qx, qy);
@@ -403,11 +408,12 @@ pub fn ao_layers(
                 let (ux, uy) = unclamped(qx, qy);
                 let jitter = if randomize { table.entry(jitter_index(ux, uy)) } else { UNRANDOMIZED };
                 let radius_px = screen_radius(c, 1.0 / interleave.factor() as f32, z);
-                let sampling = Sampling { jitter, first_direction: 0, estimator };
+                let snap = Vec2::splat(0.5) - Vec2::new(shift.0 as f32, shift.1 as f32) / interleave.factor() as f32;
+                let sampling = Sampling { jitter, first_direction: 0, estimator, snap };
                 estimate_ao(c, (view_pos(c, px, py, z), (px, py)), n, sampling, radius_px, |o, _| {
-                    let (sx, sy) = ((qx + o.x as i32).clamp(0, lz.width as i32 - 1), (qy + o.y as i32).clamp(0, lz.height as i32 - 1));
-                    let (fx, fy) = full_pixel(sx, sy);
-                    (view_pos(c, fx, fy, lz.at(sx, sy)), (fx, fy))
+                    let (sx, sy) = ((qx + o.x as i32 + cx).clamp(0, lz.width as i32 - 1), (qy + o.y as i32 + cy).clamp(0, lz.height as i32 - 1));
+                    let (fx, fy) = tap_pixel(sx, sy);
+                    (view_pos(c, fx, fy, tz.at(sx, sy)), (fx, fy))
                 })
             })
         })
@@ -491,10 +497,25 @@ pub fn history(ao_z: &Grid<[f32; 2]>, view_z: &Grid<f32>, previous: Option<&Grid
         let p = view_pos(c, x, y, z);
         let n = history_normal(view_z, c, (x, y), p);
         let (mut lo, mut hi) = (now[0], now[0]);
-        for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
-            let a = ao_z.clamped(x + dx, y + dy)[0];
-            lo = lo.min(a);
-            hi = hi.max(a);
+        let gamma = data.motion[1];
+        if gamma > 0.0 {
+            let (mut sum, mut sum2) = (0.0f32, 0.0f32);
+            for dy in -1..=1 {
+                for dx in -1..=1 {
+                    let a = ao_z.clamped(x + dx, y + dy)[0];
+                    sum += a;
+                    sum2 += a * a;
+                }
+            }
+            let mean = sum / 9.0;
+            let deviation = (sum2 / 9.0 - mean * mean).max(0.0).sqrt();
+            (lo, hi) = (mean - gamma * deviation, mean + gamma * deviation);
+        } else {
+            for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
+                let a = ao_z.clamped(x + dx, y + dy)[0];
+                lo = lo.min(a);
+                hi = hi.max(a);
+            }
         }
         let (mut weight, mut then_ao, mut then_frames) = (0.0f32, 0.0f32, 0.0f32);
         let mut most = most;
@@ -533,6 +554,33 @@ pub fn history(ao_z: &Grid<[f32; 2]>, view_z: &Grid<f32>, previous: Option<&Grid
             now[0]
         };
         [quantize_f16(ao), now[1], quantize_f16(frames), normal_code(n)]
+    })
+}
+
+/// glsl/include/pass/history_ao.glsl: the history's (AO, z) as the AO result where no blur
+/// follows, a pixel younger than `data.motion[2]` frames averaged with its neighbours of the
+/// same surface.
+pub fn history_ao(history: &Grid<[f32; 4]>, data: &TemporalData) -> Grid<[f32; 2]> {
+    let young = data.motion[2];
+    Grid::from_fn(history.width, history.height, |x, y| {
+        let h = history.at(x, y);
+        if h[2] >= young {
+            return [h[0], h[1]];
+        }
+        let strength = ((young - h[2]) / (young - 1.0).max(1.0)).clamp(0.0, 1.0);
+        let (mut sum, mut weight) = (h[0], 1.0f32);
+        for dy in -1..=1 {
+            for dx in -1..=1 {
+                if (dx, dy) == (0, 0) {
+                    continue;
+                }
+                let n = history.clamped(x + dx, y + dy);
+                let w = if (n[1] - h[1]).abs() <= data.limits[2] * h[1] { strength } else { 0.0 };
+                sum += w * n[0];
+                weight += w;
+            }
+        }
+        [quantize_f16(sum / weight), h[1]]
     })
 }
 

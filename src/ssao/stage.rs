@@ -5,15 +5,16 @@
 //! which shape and on which units. No pass decides that for itself. The project's renderer
 //! (`crate::renderer`) and the library API (`crate::api`) both hold one.
 
+use std::cell::Cell;
 use std::sync::Arc;
 
 use ash::vk;
 
 use super::backend::{Backend, Schedule};
-use super::config::{AoDesc, AoFrame, Look, MsaaAo, Normals, ShaderVariant, Show};
+use super::config::{AoDesc, AoFrame, Look, Motion, MsaaAo, Normals, ShaderVariant, Show};
 use super::device;
 use super::estimator::Estimator;
-use super::interface::{PassConstants, FLAG_AO_SAMPLE0};
+use super::interface::{PassConstants, FLAG_AO_SAMPLE0, FLAG_LAYER_SHIFT};
 use super::interleave::{Interleave, JITTER_SEQUENCE, JITTER_SIZE};
 use super::jitter::{Jitter, JitterTable};
 use super::mode::{Layout, Mode, Taps};
@@ -22,10 +23,10 @@ use super::passes::ao_layers::{AoLayersPass, LayerInputs};
 use super::passes::blur::{Axis, BlurPass};
 use super::passes::downsample::DownsamplePass;
 use super::passes::history::{HistoryInputs, HistoryPass};
-use super::history::{History, TemporalData};
+use super::history::{History, HistoryFrame};
 use super::passes::normals::NormalsInputs;
 use super::passes::{composite, deinterleave, linearize, normals, normals_deinterleave, reinterleave, reinterleave_blur, Builder};
-use super::targets::{Targets, JITTER_FORMAT};
+use super::targets::{HistoryTargets, Targets, JITTER_FORMAT};
 use crate::error::{Error, Result};
 use crate::vk::commands::CommandPool;
 use crate::vk::memory::Sampler;
@@ -35,7 +36,7 @@ use crate::vk::shader::{Output, Read};
 use crate::vk::sync::{State, Tracked as _};
 #[cfg(feature = "app")]
 use crate::vk::readback;
-use crate::vk::{upload, Buffer, Gpu, Image, ImageDesc};
+use crate::vk::{upload, Gpu, Image, ImageDesc};
 
 /// What a frame of the AO stage reads: the depth (`samples` samples, in `depth`'s format)
 /// and, with given normals, the normals (as many samples, RGBA8 n * 0.5 + 0.5 in the AO
@@ -95,14 +96,6 @@ pub struct Passes {
     layered: Vec<LayeredPasses>,
 }
 
-/// The history one frame reads and writes, and its data.
-#[derive(Clone, Copy)]
-struct Keep<'a> {
-    previous: &'a Image,
-    next: &'a Image,
-    data: &'a Buffer,
-}
-
 /// The images one frame's passes use beside the stage's targets.
 #[derive(Clone, Copy)]
 struct FrameImages<'a> {
@@ -120,8 +113,10 @@ pub struct AoStage {
     /// The randomized jitter table, drawn once, and as a texture.
     jitter: JitterTable,
     jitter_texture: Image,
-    /// Where the stage keeps a history (`AoDesc::history`): which image is which, the data.
+    /// Where the stage keeps a history (`AoDesc::history`): its images, state and data.
     history: Option<History>,
+    /// Frames recorded so far: the index of a frame that names none (`Temporal::index`).
+    recorded: Cell<u64>,
     targets: Targets,
     pub gpu: Arc<Gpu>,
 }
@@ -179,7 +174,7 @@ impl AoStage {
     /// could not fit its memory.
     pub fn new(gpu: &Arc<Gpu>, pool: &CommandPool, desc: &AoDesc) -> Result<AoStage> {
         Self::check_device(gpu, desc)?;
-        let targets = Targets::new(gpu, desc, &Self::interleaves())?;
+        let (targets, history_plan) = Self::make_targets(gpu, desc)?;
         let jitter = JitterTable::randomized();
         // The temporal sequence's tables one under the other.
         let height = JITTER_SIZE * JITTER_SEQUENCE;
@@ -189,8 +184,8 @@ impl AoStage {
         // Read by the full-res pass and by the layer passes, on either units.
         upload::image(gpu, pool, &jitter_texture, bytemuck::cast_slice(&tables), State::ShaderSampled)?;
         let passes = Passes::new(gpu, desc)?;
-        let history = desc.history.then(|| History::new(gpu)).transpose()?;
-        Ok(AoStage { desc: *desc, passes, jitter, jitter_texture, history, targets, gpu: gpu.clone() })
+        let history = history_plan.map(|plan| History::new(gpu, pool, plan)).transpose()?;
+        Ok(AoStage { desc: *desc, passes, jitter, jitter_texture, history, recorded: Cell::new(0), targets, gpu: gpu.clone() })
     }
 
     /// Refuses what `desc` asks and the device cannot run: a workgroup shape (where it runs
@@ -209,9 +204,27 @@ impl AoStage {
         device::check_depth(gpu, desc.depth)
     }
 
-    /// The images a stage for `desc` would make on `gpu`.
+    /// The images a stage for `desc` would make on `gpu` (but the history's pair).
     pub fn plan(gpu: &Gpu, desc: &AoDesc) -> Targets<ImageDesc> {
         Targets::plan(desc, &Self::interleaves(), gpu.storage_unsupported.is_none())
+    }
+
+    /// Bytes of every image a stage for `desc` would make on `gpu`, the history's among them.
+    pub fn memory_estimate(gpu: &Gpu, desc: &AoDesc) -> u64 {
+        Self::plan(gpu, desc).memory_estimate() + Self::history_plan(gpu, desc).map_or(0, |h| h.bytes())
+    }
+
+    /// The history's pair for `desc`, where it keeps one.
+    fn history_plan(gpu: &Gpu, desc: &AoDesc) -> Option<HistoryTargets<ImageDesc>> {
+        HistoryTargets::for_desc(desc, gpu.storage_unsupported.is_none())
+    }
+
+    /// The targets for `desc`, refused up front where they and the history's pair (planned
+    /// here, made by `History`) could not fit the device's memory.
+    fn make_targets(gpu: &Arc<Gpu>, desc: &AoDesc) -> Result<(Targets, Option<HistoryTargets<ImageDesc>>)> {
+        let history = Self::history_plan(gpu, desc);
+        let targets = Targets::new(gpu, desc, &Self::interleaves(), history.as_ref().map_or(0, HistoryTargets::bytes))?;
+        Ok((targets, history))
     }
 
     /// Every interleave factor a mode uses, once.
@@ -244,9 +257,12 @@ impl AoStage {
 
     /// The history image the last frame that kept the history wrote (what the next reads).
     pub fn history_written(&self) -> Option<&Image> {
-        let (history, images) = (self.history.as_ref()?, self.targets.history.as_ref()?);
-        let ((read, _), filled) = history.images();
-        filled.then(|| images.get(read))
+        self.history.as_ref()?.written()
+    }
+
+    /// The index `frame` samples with: its own, or the count of frames recorded before it.
+    fn frame_index(&self, frame: &AoFrame) -> u64 {
+        frame.temporal.index.unwrap_or(self.recorded.get())
     }
 
     pub fn width(&self) -> u32 {
@@ -271,7 +287,12 @@ impl AoStage {
             c.flags |= FLAG_AO_SAMPLE0;
         }
         if frame.params.randomize {
-            c.jitter_frame = (frame.temporal.index % u64::from(frame.params.jitter_frames.max(1))) as i32;
+            c.jitter_frame = (self.frame_index(frame) % u64::from(frame.params.jitter_frames.max(1))) as i32;
+        }
+        // A moving camera carries each surface across the layers by itself; the shift then
+        // only adds a pattern that changes from frame to frame (measured: docs/quality.md).
+        if frame.temporal.motion != Motion::Still {
+            c.flags &= !FLAG_LAYER_SHIFT;
         }
         c
     }
@@ -317,23 +338,29 @@ impl AoStage {
         })
     }
 
-    /// Every target in [`State::Unknown`]: the next frame's first barriers then wait for
-    /// every command before them on the queue, whichever frame those came from.
+    /// Every target in [`State::Unknown`], the history's pair at rest after anything: the
+    /// next frame's first barriers then wait for every command before them on the queue,
+    /// whichever frame those came from, and keep what the history holds.
     pub fn forget_states(&self) {
         for image in self.targets.iter() {
             image.states().reset(State::Unknown);
         }
+        if let Some(h) = &self.history {
+            h.forget_states();
+        }
     }
 
-    /// New targets for another size. The caller makes sure no recorded frame that uses the
+    /// New targets for another size, and a history with nothing to read (`pool` clears it:
+    /// one submission, waited for). The caller makes sure no recorded frame that uses the
     /// old ones is still pending.
-    pub fn resize(&mut self, width: u32, height: u32) -> Result<()> {
+    pub fn resize(&mut self, pool: &CommandPool, width: u32, height: u32) -> Result<()> {
         let desc = AoDesc { width, height, ..self.desc };
-        self.targets = Targets::new(&self.gpu, &desc, &Self::interleaves())?;
-        self.desc = desc;
-        if let Some(h) = &self.history {
-            h.forget();
+        let (targets, history_plan) = Self::make_targets(&self.gpu, &desc)?;
+        self.targets = targets;
+        if let (Some(h), Some(plan)) = (&mut self.history, history_plan) {
+            h.resize(&self.gpu, pool, plan)?;
         }
+        self.desc = desc;
         Ok(())
     }
 
@@ -345,17 +372,14 @@ impl AoStage {
         let c = self.constants(frame, look);
         let units = frame.backend.units();
         // The history this frame keeps (its data written before any pass reads it).
-        let keep = match (&self.history, &t.history) {
-            (Some(h), Some(images)) if frame.params.history && !matches!(look.show, Show::Depth | Show::Normals) => {
-                let ((read, write), filled) = h.images();
-                let data = TemporalData::new(&frame.params, &frame.temporal, !filled);
-                rec.update_buffer(&h.data, bytemuck::bytes_of(&data));
-                Some(Keep { previous: images.get(read), next: images.get(write), data: &h.data })
+        let keep = match &self.history {
+            Some(h) if frame.params.history && !matches!(look.show, Show::Depth | Show::Normals) => {
+                Some(h.begin(rec, &frame.params, &frame.temporal))
             }
             _ => None,
         };
         if look.poison {
-            self.poison(rec, keep.map(|k| k.previous));
+            self.poison(rec, keep.map(|k| k.next));
         }
         let p = &self.passes;
         // With one sample, given normals are read where they are; with MSAA, a pass copies
@@ -395,18 +419,22 @@ impl AoStage {
                 self.record_ao(rec, frame.mode, (frame, images, keep), t.full.ao.output_layer(s), &c)?;
             }
         }
-        if let (Some(h), Some(_)) = (&self.history, keep) {
-            h.advance();
-        }
         let compared = compares.then(|| t.full.compared_ao.sampled());
         // A swapchain image is no storage image: into one, the last pass draws.
         let composite_units = if output.desc.usage.contains(vk::ImageUsageFlags::STORAGE) { units } else { Units::Raster };
+        // What the normals and history views show; elsewhere unread, so bound to an image
+        // every frame writes (the normals are not written in every mode).
         let shown = match (look.show, keep) {
             (Show::History, Some(keep)) => keep.next.sampled(),
-            _ => images.normals.sampled(),
+            (Show::Normals, _) => images.normals.sampled(),
+            _ => t.full.view_z.sampled_layer(0),
         };
         let composite_inputs = (t.full.ao.sampled(), compared, t.full.view_z.sampled(), shown);
         rec.scope("composite", |rec| p.composite.record(rec, composite_units, composite_inputs, output.output(), look.show, &c));
+        if let Some(h) = &self.history {
+            h.end(rec, keep.is_some());
+        }
+        self.recorded.set(self.recorded.get() + 1);
         Ok(())
     }
 
@@ -426,7 +454,7 @@ impl AoStage {
         &self,
         rec: &mut Recorder,
         mode: Mode,
-        (frame, images, keep): (&AoFrame, FrameImages, Option<Keep>),
+        (frame, images, keep): (&AoFrame, FrameImages, Option<HistoryFrame>),
         out: Output,
         c: &PassConstants,
     ) -> Result<()> {
@@ -498,14 +526,14 @@ impl AoStage {
 
     /// The history pass over this frame's unblurred AO in `out` (and `view_z`), into the
     /// next history image; then the blur (or, without, a copy) from there back into `out`.
-    fn record_history(&self, rec: &mut Recorder, units: Units, (keep, blur, fused): (Keep, bool, bool), (out, view_z): (Output, Read), c: &PassConstants) {
+    fn record_history(&self, rec: &mut Recorder, units: Units, (keep, blur, fused): (HistoryFrame, bool, bool), (out, view_z): (Output, Read), c: &PassConstants) {
         let p = &self.passes;
         let inputs = HistoryInputs { ao_z: out.read(), view_z, previous: keep.previous.sampled(), data: keep.data };
         rec.scope("history", |rec| p.history.record(rec, units, inputs, keep.next.output(), c));
         match (blur, fused) {
             (true, true) => rec.scope("blur", |rec| p.blur.record_tiled(rec, keep.next.sampled(), out, c)),
             (true, false) => self.record_blur_axes(rec, units, (keep.next.sampled(), out), c),
-            (false, _) => rec.scope("history ao", |rec| p.history.record_result(rec, units, keep.next.sampled(), out, c)),
+            (false, _) => rec.scope("history ao", |rec| p.history.record_result(rec, units, (keep.next.sampled(), keep.data), out, c)),
         }
     }
 
@@ -557,10 +585,10 @@ impl AoStage {
             .ok_or_else(|| Error::Internal(format!("no {interleave} passes were built for this renderer")))
     }
 
-    /// Every intermediate image to NaN (the output to magenta), but the history a frame
-    /// reads (`keep`).
-    fn poison(&self, rec: &mut Recorder, keep: Option<&Image>) {
-        for image in self.targets.iter().filter(|i| !keep.is_some_and(|k| std::ptr::eq(*i, k))) {
+    /// Every intermediate image to NaN (the output to magenta), and the history image the
+    /// frame writes (`next`): never the one it reads.
+    fn poison(&self, rec: &mut Recorder, next: Option<&Image>) {
+        for image in self.targets.iter().chain(next) {
             let value = if std::ptr::eq(image, &self.targets.output) { [1.0, 0.0, 1.0, 0.0] } else { [f32::NAN; 4] };
             rec.clear(image, vk::ClearColorValue { float32: value });
         }

@@ -10,7 +10,6 @@ use std::sync::Arc;
 use ash::vk;
 
 use super::config::AoDesc;
-use super::history::HISTORY_FORMAT;
 use super::interleave::Interleave;
 use super::mode::{Mode, Taps};
 use crate::error::{Error, Result};
@@ -26,6 +25,8 @@ pub const AO_Z_FORMAT: vk::Format = vk::Format::R16G16_SFLOAT;
 /// compute passes write as a storage image.
 pub const OUTPUT_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 pub const JITTER_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
+/// The history's (AO, view depth, frames accumulated, the normal's code).
+pub const HISTORY_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 /// Levels of the depth mip chain: SAO's MAX_MIP_LEVEL of 5, fewer where the image is small.
 pub const MIP_LEVELS: u32 = 6;
 
@@ -158,7 +159,7 @@ targets! {
 
 targets! {
     /// The history's two images, each frame writing one and reading the other, where the
-    /// stage keeps a history (`AoDesc::history`).
+    /// stage keeps a history (`AoDesc::history`); `ssao::history::History` owns them.
     struct HistoryTargets {
         /// One of the pair.
         a: "history a", HISTORY_FORMAT, (Full, One, 1), Intermediate, needed by |_| true;
@@ -175,6 +176,24 @@ impl<I> HistoryTargets<I> {
         } else {
             &self.b
         }
+    }
+}
+
+impl HistoryTargets<ImageDesc> {
+    /// The pair for `desc`, where it keeps a history; `storage`: whether compute passes
+    /// write them. (`ssao::history::History` owns the images made from it.)
+    pub fn for_desc(desc: &AoDesc, storage: bool) -> Option<HistoryTargets<ImageDesc>> {
+        desc.history.then(|| HistoryTargets::plan(&Frame { desc, storage, interleave: None }))
+    }
+
+    /// The images.
+    pub fn make(self, gpu: &Arc<Gpu>) -> Result<HistoryTargets> {
+        self.map(&mut |d| Image::new(gpu, d))
+    }
+
+    /// Bytes the pair takes, before the device's alignment and padding.
+    pub fn bytes(&self) -> u64 {
+        self.iter().map(ImageDesc::bytes).sum()
     }
 }
 
@@ -200,22 +219,18 @@ pub struct Targets<I = Image> {
     pub layers: Vec<(Interleave, LayerTargets<I>)>,
     /// The stage's own output image, in the description's output format.
     pub output: I,
-    /// The history's pair, where the stage keeps one.
-    pub history: Option<HistoryTargets<I>>,
 }
 
 impl<I> Targets<I> {
     /// Every image, the output last.
     pub fn iter(&self) -> impl Iterator<Item = &I> {
-        let history = self.history.iter().flat_map(HistoryTargets::iter);
-        self.full.iter().chain(self.layers.iter().flat_map(|(_, l)| l.iter())).chain(history).chain([&self.output])
+        self.full.iter().chain(self.layers.iter().flat_map(|(_, l)| l.iter())).chain([&self.output])
     }
 
     /// The images a frame of `mode` reads or writes, the output among them.
     pub fn needed_by(&self, mode: Mode) -> impl Iterator<Item = &I> {
         let layers = self.layers.iter().filter(move |(il, _)| mode.interleave() == Some(*il));
-        let history = self.history.iter().flat_map(move |h| h.needed_by(mode));
-        self.full.needed_by(mode).chain(layers.flat_map(move |(_, l)| l.needed_by(mode))).chain(history).chain([&self.output])
+        self.full.needed_by(mode).chain(layers.flat_map(move |(_, l)| l.needed_by(mode))).chain([&self.output])
     }
 
     /// Result `which`: 0 the frame's mode's AO, 1 the compared mode's.
@@ -230,8 +245,7 @@ impl<I> Targets<I> {
     fn map<J>(self, mut f: impl FnMut(I) -> Result<J>) -> Result<Targets<J>> {
         let layers = self.layers.into_iter().map(|(il, l)| Ok((il, l.map(&mut f)?))).collect::<Result<Vec<_>>>()?;
         let full = self.full.map(&mut f)?;
-        let history = self.history.map(|h| h.map(&mut f)).transpose()?;
-        Ok(Targets { width: self.width, height: self.height, full, layers, output: f(self.output)?, history })
+        Ok(Targets { width: self.width, height: self.height, full, layers, output: f(self.output)? })
     }
 }
 
@@ -242,8 +256,7 @@ impl Targets<ImageDesc> {
         let frame = Frame { desc, storage, interleave: None };
         let layers = interleaves.iter().map(|&il| (il, LayerTargets::plan(&Frame { desc, storage, interleave: Some(il) }))).collect();
         let output = describe(&frame, "output", desc.output_format, (Size::Full, Layers::One, 1), Usage::Output);
-        let history = desc.history.then(|| HistoryTargets::plan(&frame));
-        Targets { width: desc.width, height: desc.height, full: FullTargets::plan(&frame), layers, output, history }
+        Targets { width: desc.width, height: desc.height, full: FullTargets::plan(&frame), layers, output }
     }
 
     /// Bytes the images take, before the device's alignment and padding.
@@ -255,9 +268,10 @@ impl Targets<ImageDesc> {
 impl Targets {
     /// The images for `desc` with layer arrays for each of `interleaves`, refused up front
     /// when they could not fit the device's memory.
-    pub fn new(gpu: &Arc<Gpu>, desc: &AoDesc, interleaves: &[Interleave]) -> Result<Targets> {
+    /// `also`: bytes of the other images made with them (the history's pair).
+    pub fn new(gpu: &Arc<Gpu>, desc: &AoDesc, interleaves: &[Interleave], also: u64) -> Result<Targets> {
         let plan = Targets::plan(desc, interleaves, gpu.storage_unsupported.is_none());
-        check_memory(gpu, desc, plan.memory_estimate())?;
+        check_memory(gpu, desc, plan.memory_estimate() + also)?;
         plan.map(|d| Image::new(gpu, d))
     }
 

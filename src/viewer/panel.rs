@@ -199,7 +199,8 @@ fn draw(ctx: &egui::Context, m: &mut Model, v: View, requests: &mut Vec<Request>
                 }
             });
             let history = if s.ao.params.history { "history on" } else { "history off (N)" };
-            ui.label(format!("frame {}, jitter table {} of {}, {history}", s.ao.temporal.index, s.ao.temporal.index % u64::from(s.ao.params.jitter_frames), s.ao.params.jitter_frames));
+            let index = s.ao.temporal.index.unwrap_or(0);
+            ui.label(format!("frame {index}, jitter table {} of {}, {history}", index % u64::from(s.ao.params.jitter_frames), s.ao.params.jitter_frames));
             ui.horizontal(|ui| {
                 ui.checkbox(&mut m.split.on, "split view");
                 ui.add_enabled(m.split.on, egui::Checkbox::new(&mut m.split.lens, "magnifier 8x"));

@@ -25,6 +25,9 @@ use crate::error::{Error, Result, VkContext};
 pub struct GpuOptions {
     /// Khronos validation with synchronization validation; every message is counted.
     pub validate: bool,
+    /// With `validate`, the layer's best-practices checks too, their messages kept by name
+    /// (`MessageCounter::advice`) rather than counted.
+    pub best_practices: bool,
     /// A device index or a case-insensitive part of its name.
     pub device: Option<String>,
     /// Instance extensions a window surface needs (empty when headless).
@@ -114,7 +117,7 @@ impl Gpu {
     #[cfg(feature = "app")]
     pub fn new(options: &GpuOptions) -> Result<Arc<Gpu>> {
         let messages = Arc::new(MessageCounter::default());
-        let owned = Instance::new(options.validate, &options.surface_extensions, messages.clone())?;
+        let owned = Instance::new(options.validate, options.best_practices, &options.surface_extensions, messages.clone())?;
         let instance = &owned.instance;
         let (candidate, (queue_family, timestamp_valid_bits)) = device::choose(instance, options.device.as_deref(), &options.requirements)?;
         let physical = candidate.physical;

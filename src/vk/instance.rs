@@ -37,8 +37,9 @@ pub struct Instance {
 impl Instance {
     /// A Vulkan 1.3 instance with `extensions` (a window surface's); with `validate`, the
     /// Khronos layer with synchronization validation, every warning and error counted in
-    /// `messages`.
-    pub fn new(validate: bool, extensions: &[&'static CStr], messages: Arc<MessageCounter>) -> Result<Instance> {
+    /// `messages`; with `best_practices` too, the layer's best-practices checks, each
+    /// message kept by name in `messages` as advice (not counted).
+    pub fn new(validate: bool, best_practices: bool, extensions: &[&'static CStr], messages: Arc<MessageCounter>) -> Result<Instance> {
         let entry = loader()?;
         let mut layers: Vec<*const i8> = Vec::new();
         let mut extensions: Vec<*const i8> = extensions.iter().map(|e| e.as_ptr()).collect();
@@ -58,7 +59,10 @@ impl Instance {
             .application_name(c"deinterleaved-ssao")
             .engine_name(c"deinterleaved-ssao")
             .api_version(vk::API_VERSION_1_3);
-        let enabled_features = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
+        let mut enabled_features = vec![vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
+        if best_practices {
+            enabled_features.push(vk::ValidationFeatureEnableEXT::BEST_PRACTICES);
+        }
         let mut validation_features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&enabled_features);
         let user_data = Arc::as_ptr(&messages) as *mut c_void;
         let mut messenger_info = messenger_create_info(user_data);
@@ -132,17 +136,25 @@ unsafe extern "system" fn debug_callback(
     data: *const vk::DebugUtilsMessengerCallbackDataEXT<'_>,
     user_data: *mut c_void,
 ) -> vk::Bool32 {
-    // SAFETY: the layer passes a valid callback struct for the duration of the call.
-    let message = unsafe { data.as_ref() }
-        .and_then(|d| (!d.p_message.is_null()).then(|| unsafe { CStr::from_ptr(d.p_message) }))
-        .map(|m| m.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    // SAFETY: the layer passes a valid callback struct for the duration of the call, its
+    // strings null or NUL-terminated.
+    let text = |p: *const std::ffi::c_char| unsafe { (!p.is_null()).then(|| CStr::from_ptr(p).to_string_lossy().into_owned()) };
+    // SAFETY: as above.
+    let data = unsafe { data.as_ref() };
+    let message = data.and_then(|d| text(d.p_message)).unwrap_or_default();
+    let name = data.and_then(|d| text(d.p_message_id_name)).unwrap_or_default();
+    // SAFETY: user_data is the Arc<MessageCounter> held by the Instance (or by the
+    // instance set-up), which outlives the messenger.
+    let counter = unsafe { (user_data as *const MessageCounter).as_ref() };
     let counted = severity.intersects(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR | vk::DebugUtilsMessageSeverityFlagsEXT::WARNING);
-    if counted {
+    if name.contains("BestPractices-") {
+        log::debug!("[best practices] {message}");
+        if let Some(counter) = counter {
+            counter.advise(&name);
+        }
+    } else if counted {
         log::error!("[validation {kind:?} {severity:?}] {message}");
-        // SAFETY: user_data is the Arc<MessageCounter> held by the Instance (or by the
-        // instance set-up), which outlives the messenger.
-        if let Some(counter) = unsafe { (user_data as *const MessageCounter).as_ref() } {
+        if let Some(counter) = counter {
             counter.bump();
         }
     } else {

@@ -29,6 +29,10 @@ pub enum State {
     /// Anything any earlier command on the queue did, its contents not needed: where an
     /// image starts a frame whose command buffer may run after any other's.
     Unknown,
+    /// In `SHADER_READ_ONLY_OPTIMAL` after anything any earlier command on the queue did:
+    /// where an image whose contents outlive a frame (the history) starts a frame whose
+    /// command buffer may run after any other's. Every frame leaves it in that layout.
+    SampledAfterAny,
 }
 
 impl State {
@@ -124,6 +128,7 @@ fn usage(state: State) -> Usage {
         State::HostRead => (S::HOST, A::HOST_READ, L::UNDEFINED),
         State::AnyRead => (S::ALL_COMMANDS, A::MEMORY_READ, L::UNDEFINED),
         State::Unknown => (S::ALL_COMMANDS, A::MEMORY_READ | A::MEMORY_WRITE, L::UNDEFINED),
+        State::SampledAfterAny => (S::ALL_COMMANDS, A::MEMORY_READ | A::MEMORY_WRITE, L::SHADER_READ_ONLY_OPTIMAL),
     };
     Usage { stage, access, layout }
 }

@@ -30,8 +30,13 @@ pub fn test_gpu_options() -> GpuOptions {
 /// Runs `f` with a validated device; fails if validation said anything, including at
 /// device destruction (leaked objects).
 pub fn with_gpu<T>(f: impl FnOnce(&Arc<Gpu>) -> T) -> T {
+    with_gpu_options(&test_gpu_options(), f)
+}
+
+/// `with_gpu` on a device made with `options`.
+pub fn with_gpu_options<T>(options: &GpuOptions, f: impl FnOnce(&Arc<Gpu>) -> T) -> T {
     let _ = env_logger::builder().is_test(true).try_init();
-    let gpu = match Gpu::new(&test_gpu_options()) {
+    let gpu = match Gpu::new(options) {
         Ok(g) => g,
         Err(e) => panic!("no usable Vulkan device for the tests ({}): {e}", test_device()),
     };

@@ -3,7 +3,8 @@
 // looked up there (the four pixels around it, bilinearly); of those that saw the same
 // surface (their view depth within a relative tolerance, their normal within an angle), the
 // weighted accumulated AO,
-// clamped to the range of this frame's neighbourhood widened by a margin, is blended with this
+// clamped to the range of this frame's neighbourhood (or to its mean plus or minus a number of
+// standard deviations) widened by a margin, is blended with this
 // frame's as a running mean of at most `limits.x` frames, fewer the further the surface
 // moved (`motion.x`). (The neighbourhood is the plus of
 // the pixel and its four nearest.) Elsewhere (a disocclusion, the
@@ -15,16 +16,8 @@
 layout(set = 0, binding = 0) uniform sampler2D ao_z_tex;
 layout(set = 0, binding = 1) uniform sampler2D view_z_tex;
 layout(set = 0, binding = 2) uniform sampler2D history_tex;
-layout(set = 0, binding = 3, std430) readonly buffer TemporalData {
-    // This frame's view space (the AO passes') to the previous frame's.
-    mat4 reproject;
-    // (most frames, margin, relative depth tolerance, least normal cosine)
-    vec4 limits;
-    // (1: forget the history, 0, 0, 0)
-    ivec4 state;
-    // (how much faster a moving surface forgets, 0, 0, 0)
-    vec4 motion;
-} temporal;
+// TemporalData: the interface's struct (src/ssao/interface_constants.rs).
+layout(set = 0, binding = 3, std430) readonly buffer TemporalBlock { TemporalData data; } temporal;
 
 float view_z_at(ivec2 px) { return texelFetch(view_z_tex, px, 0).r; }
 
@@ -69,23 +62,41 @@ vec4 history(ivec2 px) {
     vec3 p = view_pos(px, z);
     vec3 n = history_normal(px, p);
     // The neighbourhood: the pixel and its four nearest (a plus: the corners add little to
-    // the range of AO this noisy, and cost as much again).
+    // the range of AO this noisy, and cost as much again); or, with the variance clamp, the
+    // mean and deviation of the 3 x 3 around it.
     float lo = now.x;
     float hi = now.x;
-    const ivec2 NEAREST[4] = ivec2[](ivec2(1, 0), ivec2(-1, 0), ivec2(0, 1), ivec2(0, -1));
-    for (int i = 0; i < 4; ++i) {
-        float a = texelFetch(ao_z_tex, clamp(px + NEAREST[i], ivec2(0), full_max()), 0).r;
-        lo = min(lo, a);
-        hi = max(hi, a);
+    float gamma = temporal.data.motion.y;
+    if (gamma > 0.0) {
+        float sum = 0.0;
+        float sum2 = 0.0;
+        for (int dy = -1; dy <= 1; ++dy) {
+            for (int dx = -1; dx <= 1; ++dx) {
+                float a = texelFetch(ao_z_tex, clamp(px + ivec2(dx, dy), ivec2(0), full_max()), 0).r;
+                sum += a;
+                sum2 += a * a;
+            }
+        }
+        float mean = sum / 9.0;
+        float deviation = sqrt(max(sum2 / 9.0 - mean * mean, 0.0));
+        lo = mean - gamma * deviation;
+        hi = mean + gamma * deviation;
+    } else {
+        const ivec2 NEAREST[4] = ivec2[](ivec2(1, 0), ivec2(-1, 0), ivec2(0, 1), ivec2(0, -1));
+        for (int i = 0; i < 4; ++i) {
+            float a = texelFetch(ao_z_tex, clamp(px + NEAREST[i], ivec2(0), full_max()), 0).r;
+            lo = min(lo, a);
+            hi = max(hi, a);
+        }
     }
     // The previous frame's history at the reprojected position: the four pixels around it,
     // bilinearly weighted, each kept only where it saw the same surface.
     float weight = 0.0;
     float then_ao = 0.0;
     float then_frames = 0.0;
-    float most = temporal.limits.x;
-    vec3 q = (temporal.reproject * vec4(p, 1.0)).xyz;
-    if (temporal.state.x == 0 && (orthographic() || q.z > 0.0)) {
+    float most = temporal.data.limits.x;
+    vec3 q = (temporal.data.reproject * vec4(p, 1.0)).xyz;
+    if (temporal.data.state.x == 0 && (orthographic() || q.z > 0.0)) {
         vec2 scale = 2.0 * pc.inv_full_size * pc.tan_half;
         vec2 bias = (pc.inv_full_size - 1.0) * pc.tan_half;
         vec2 at = ((orthographic() ? q.xy : q.xy / q.z) - bias) / scale;
@@ -93,14 +104,14 @@ vec4 history(ivec2 px) {
         vec2 f = at - base;
         // Each frame of motion resamples the history bilinearly, which smooths it: the
         // further the surface moved, the fewer frames it keeps.
-        most = max(1.0, most / (1.0 + temporal.motion.x * length(at - vec2(px))));
-        vec3 n_then = mat3(temporal.reproject) * n;
+        most = max(1.0, most / (1.0 + temporal.data.motion.x * length(at - vec2(px))));
+        vec3 n_then = mat3(temporal.data.reproject) * n;
         for (int i = 0; i < 4; ++i) {
             ivec2 o = ivec2(i & 1, i >> 1);
             ivec2 tap = ivec2(base) + o;
             if (any(lessThan(tap, ivec2(0))) || any(greaterThan(tap, full_max()))) continue;
             vec4 h = texelFetch(history_tex, tap, 0);
-            bool same = h.z >= 1.0 && abs(h.y - q.z) <= temporal.limits.z * q.z && dot(n_then, normal_of_code(h.w)) >= temporal.limits.w;
+            bool same = h.z >= 1.0 && abs(h.y - q.z) <= temporal.data.limits.z * q.z && dot(n_then, normal_of_code(h.w)) >= temporal.data.limits.w;
             float w = (o.x == 1 ? f.x : 1.0 - f.x) * (o.y == 1 ? f.y : 1.0 - f.y);
             if (same && w > 0.0) {
                 weight += w;
@@ -114,7 +125,7 @@ vec4 history(ivec2 px) {
     float frames = valid ? min(then_frames / weight + 1.0, most) : 1.0;
     float ao = now.x;
     if (valid) {
-        float kept = clamp(then_ao / weight, lo - temporal.limits.y, hi + temporal.limits.y);
+        float kept = clamp(then_ao / weight, lo - temporal.data.limits.y, hi + temporal.data.limits.y);
         ao = kept + (now.x - kept) / frames;
     }
     return vec4(quantize_f16(ao), now.y, quantize_f16(frames), normal_code(n));

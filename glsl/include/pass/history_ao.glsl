@@ -1,6 +1,29 @@
 // The history's (AO, view depth), where no blur follows it: the AO result as the blur would
-// have read it.
+// have read it. A young history (fewer frames than `motion.z`: just disoccluded, or
+// restarted) is noisy, so its AO is averaged with its 3 x 3 neighbours of the same surface
+// (view depth within the history's tolerance), each weighted by how young the pixel is:
+// fully after one frame, not at all from motion.z frames on. The history itself keeps the
+// unfiltered mean. src/ssao/reference.rs mirrors it.
 #define PASS_OUTPUT vec2
 #define PASS_FORMAT rg16f
 layout(set = 0, binding = 0) uniform sampler2D history_tex;
-vec2 history_ao(ivec2 px) { return texelFetch(history_tex, px, 0).rg; }
+// TemporalData: the interface's struct (src/ssao/interface_constants.rs).
+layout(set = 0, binding = 1, std430) readonly buffer TemporalBlock { TemporalData data; } temporal;
+vec2 history_ao(ivec2 px) {
+    vec4 h = texelFetch(history_tex, px, 0);
+    float young = temporal.data.motion.z;
+    if (h.z >= young) return h.xy;
+    float strength = clamp((young - h.z) / max(young - 1.0, 1.0), 0.0, 1.0);
+    float sum = h.x;
+    float weight = 1.0;
+    for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+            if (dx == 0 && dy == 0) continue;
+            vec2 n = texelFetch(history_tex, clamp(px + ivec2(dx, dy), ivec2(0), full_max()), 0).xy;
+            float w = abs(n.y - h.y) <= temporal.data.limits.z * h.y ? strength : 0.0;
+            sum += w * n.x;
+            weight += w;
+        }
+    }
+    return vec2(quantize_f16(sum / weight), h.y);
+}

@@ -4,7 +4,9 @@
 //! its own barrier (naming that layer alone), all issued together before the first pass: the
 //! passes touch disjoint layers, so nothing orders them. The raster-layered schedule draws
 //! every layer pass as one instanced draw writing `gl_Layer`, and the fused compute schedule
-//! runs every layer in one dispatch over z, each workgroup still reading one layer.
+//! runs every layer in one dispatch over z, each workgroup still reading one layer. With the
+//! layer shift (`AoParams::layer_shift`) a pass takes its taps from the one layer this
+//! frame's displacement names (`Interleave::tap_layer`) instead of its own.
 
 use super::{built, Builder};
 use crate::error::Result;
@@ -52,12 +54,14 @@ impl AoLayersPass {
     /// One pass per layer. `table`: the jitter a pass of a one-entry layer gets as a push
     /// constant. `c`: the constants for this pass's interleave.
     pub fn record_per_layer(&self, rec: &mut Recorder, units: Units, i: &LayerInputs, out: &Image, table: &JitterTable, c: &PassConstants) {
+        let shift = c.layer_shift(self.interleave);
         let bound: Vec<_> = (0..self.interleave.layers())
             .map(|layer| {
                 let inputs = ao_layer::Inputs {
                     layer_z_tex: i.layer_z.sampled_layer(layer),
                     normal_tex: i.normals.sampled(),
                     jitter_tex: i.jitter.sampled(),
+                    tap_z_tex: i.layer_z.sampled_layer(self.interleave.tap_layer(layer, shift).0),
                 };
                 self.per_layer.prepare(rec, units, inputs, out.output_layer(layer))
             })

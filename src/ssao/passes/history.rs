@@ -1,13 +1,12 @@
 //! The history: this frame's AO blended into the reprojected history of the frames before
 //! (glsl/include/pass/history.glsl), and, where no blur follows, its (AO, z) as the AO
-//! result (glsl/include/pass/history_ao.glsl).
+//! result, a young history filtered (glsl/include/pass/history_ao.glsl).
 
 use super::Builder;
 use crate::error::Result;
 use crate::shaders::{history, history_ao};
-use crate::ssao::history::HISTORY_FORMAT;
 use crate::ssao::interface::PassConstants;
-use crate::ssao::targets::AO_Z_FORMAT;
+use crate::ssao::targets::{AO_Z_FORMAT, HISTORY_FORMAT};
 use crate::vk::pass::{TwinPass, Units};
 use crate::vk::record::Recorder;
 use crate::vk::shader::{Output, Read};
@@ -38,8 +37,8 @@ impl HistoryPass {
         self.history.run(rec, units, inputs, next, bytemuck::bytes_of(c));
     }
 
-    /// The history's (AO, z) into `out`, where no blur reads it.
-    pub fn record_result(&self, rec: &mut Recorder, units: Units, history: Read, out: Output, c: &PassConstants) {
-        self.copy.run(rec, units, history_ao::Inputs { history_tex: history }, out, bytemuck::bytes_of(c));
+    /// The history's (AO, z) into `out`, where no blur reads it (a young one filtered).
+    pub fn record_result(&self, rec: &mut Recorder, units: Units, (history, data): (Read, &Buffer), out: Output, c: &PassConstants) {
+        self.copy.run(rec, units, history_ao::Inputs { history_tex: history, temporal: data.storage() }, out, bytemuck::bytes_of(c));
     }
 }
