@@ -384,6 +384,15 @@ pub fn fit_powers(gpu: &Arc<Gpu>, fit: &FitRequest, backend: Backend, base: &AoD
     Ok(fits)
 }
 
+/// The parts of the path, each with the share of the frames where it begins.
+pub const PATH_PARTS: [(&str, f32); 3] = [("forward", 0.0), ("the turn", 0.5), ("sideways", 0.625)];
+
+/// Which of `PATH_PARTS` frame `k` of `frames` is in.
+pub fn path_part(k: u32, frames: u32) -> usize {
+    let t = k as f32 / frames.max(1) as f32;
+    PATH_PARTS.iter().rposition(|&(_, start)| t >= start).unwrap_or(0)
+}
+
 /// The camera of frame `k` of `frames` along the path: forward along its view for the
 /// first half (an eighth of the scene's radius), a fast turn (70 degrees over an eighth of
 /// the frames), then sideways (a thirtieth of the radius).
@@ -559,6 +568,20 @@ impl ConvergeReport {
                 100.0 * mean_of(&p.frames, |f| f.health.restarted),
                 mean_of(&p.frames, |f| f.health.mean_frames)
             );
+            let count = p.frames.len() as u32;
+            for (part, (name, _)) in PATH_PARTS.iter().enumerate() {
+                let frames: Vec<&PathFrame> = p.frames.iter().filter(|f| path_part(f.frame, count) == part).collect();
+                let gains: Vec<f64> = frames.iter().map(|f| f.history.fitted.psnr_db - f.still.fitted.psnr_db).collect();
+                let (Some(first), Some(last)) = (frames.first(), frames.last()) else { continue };
+                let least = gains.iter().copied().fold(f64::INFINITY, f64::min);
+                let most = gains.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                let mean = gains.iter().sum::<f64>() / gains.len() as f64;
+                let _ = writeln!(
+                    out,
+                    "  {name:<9} frames {:>3}-{:<3}: gain {mean:+.2} dB (least {least:+.2}, most {most:+.2})",
+                    first.frame, last.frame
+                );
+            }
         }
         out
     }
@@ -603,4 +626,16 @@ impl ConvergeReport {
 
 fn mean_of(frames: &[PathFrame], f: impl Fn(&PathFrame) -> f64) -> f64 {
     frames.iter().map(f).sum::<f64>() / frames.len().max(1) as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_path_parts_follow_the_camera_path() {
+        // 120 frames: forward 0-59, the turn 60-74, sideways 75-119.
+        let parts: Vec<usize> = [0, 59, 60, 74, 75, 119].iter().map(|&k| path_part(k, 120)).collect();
+        assert_eq!(parts, [0, 0, 1, 1, 2, 2]);
+    }
 }
