@@ -81,17 +81,16 @@ impl History {
         Ok(History { images, data, next: Cell::new(0), filled: Cell::new(false) })
     }
 
-    /// A new pair for another size (the caller makes sure no pending frame uses the old):
-    /// nothing to read.
-    pub fn resize(&mut self, gpu: &Arc<Gpu>, pool: &CommandPool, plan: HistoryTargets<ImageDesc>) -> Result<()> {
-        self.images = Self::make_images(gpu, pool, plan)?;
+    /// The pair made for another size (`make_images`) in place of this one (the caller makes
+    /// sure no pending frame uses the old): nothing to read.
+    pub fn replace_images(&mut self, images: HistoryTargets) {
+        self.images = images;
         self.filled.set(false);
-        Ok(())
     }
 
     /// Both images made, zero (no frame accumulated: every texel fails the history's test)
     /// and at rest.
-    fn make_images(gpu: &Arc<Gpu>, pool: &CommandPool, plan: HistoryTargets<ImageDesc>) -> Result<HistoryTargets> {
+    pub fn make_images(gpu: &Arc<Gpu>, pool: &CommandPool, plan: HistoryTargets<ImageDesc>) -> Result<HistoryTargets> {
         let images = plan.make(gpu)?;
         pool.run_once(|cmd| {
             let mut rec = Recorder::new(gpu, cmd, None);

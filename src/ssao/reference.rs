@@ -391,6 +391,8 @@ pub fn ao_layers(
     let (w, h) = (normals.width as i32, normals.height as i32);
     let randomize = c.randomize();
     let shift = c.layer_shift(interleave);
+    // A tap rounds to the lattice of the layer it comes from (glsl/include/ao.glsl g_snap).
+    let snap = Vec2::splat(0.5) - Vec2::new(shift.0 as f32, shift.1 as f32) / interleave.factor() as f32;
     (0..interleave.layers())
         .map(|l| {
             let lz = &layer_z[l as usize];
@@ -408,7 +410,6 @@ pub fn ao_layers(
                 let (ux, uy) = unclamped(qx, qy);
                 let jitter = if randomize { table.entry(jitter_index(ux, uy)) } else { UNRANDOMIZED };
                 let radius_px = screen_radius(c, 1.0 / interleave.factor() as f32, z);
-                let snap = Vec2::splat(0.5) - Vec2::new(shift.0 as f32, shift.1 as f32) / interleave.factor() as f32;
                 let sampling = Sampling { jitter, first_direction: 0, estimator, snap };
                 estimate_ao(c, (view_pos(c, px, py, z), (px, py)), n, sampling, radius_px, |o, _| {
                     let (sx, sy) = ((qx + o.x as i32 + cx).clamp(0, lz.width as i32 - 1), (qy + o.y as i32 + cy).clamp(0, lz.height as i32 - 1));

@@ -351,15 +351,16 @@ impl AoStage {
     }
 
     /// New targets for another size, and a history with nothing to read (`pool` clears it:
-    /// one submission, waited for). The caller makes sure no recorded frame that uses the
-    /// old ones is still pending.
+    /// one submission, waited for); where either cannot be made, the stage stays as it was.
+    /// The caller makes sure no recorded frame that uses the old ones is still pending.
     pub fn resize(&mut self, pool: &CommandPool, width: u32, height: u32) -> Result<()> {
         let desc = AoDesc { width, height, ..self.desc };
         let (targets, history_plan) = Self::make_targets(&self.gpu, &desc)?;
-        self.targets = targets;
-        if let (Some(h), Some(plan)) = (&mut self.history, history_plan) {
-            h.resize(&self.gpu, pool, plan)?;
+        let history_images = history_plan.map(|plan| History::make_images(&self.gpu, pool, plan)).transpose()?;
+        if let (Some(h), Some(images)) = (&mut self.history, history_images) {
+            h.replace_images(images);
         }
+        self.targets = targets;
         self.desc = desc;
         Ok(())
     }
