@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 use crate::projection::{DepthDesc, DepthFormat, ZConvention};
 use crate::ssao::Level;
 use crate::renderer::Frame;
-use crate::scene::{self, Camera, Scene};
+use crate::scene::{self, Animation, Camera, Scene};
 use crate::ssao::config::{ShaderVariant, SAMPLE_COUNTS};
 use crate::ssao::params::{Kind, Parameter, Value, PARAMETERS};
 use crate::ssao::{AoDesc, AoParams, Backend, Estimator, Mode, MsaaAo, Normals, Preset, Show};
@@ -256,6 +256,9 @@ pub fn flag_of(field: &str) -> Option<String> {
 /// sets it.
 pub fn for_the_command_line(error: &Error) -> Option<String> {
     match error {
+        Error::InvalidParameter { field: "AoDesc::velocity", .. } => {
+            Some("--motion-vectors needs a history (--history, or a --preset, which keeps one)".into())
+        }
         Error::InvalidParameter { field, value, why } => flag_of(field).map(|flag| format!("{flag} {value} {why}")),
         _ => None,
     }
@@ -296,6 +299,14 @@ pub struct FrameArgs {
     /// none).
     #[arg(long, default_value = "default", value_parser = ShaderVariant::parse)]
     pub variant: ShaderVariant,
+    /// The scene's node of this name slides and turns on its own from frame to frame (the
+    /// project's scene: "crate in the open").
+    #[arg(long, value_name = "NODE")]
+    pub animate: Option<String>,
+    /// The depth pre-pass draws motion vectors, and the history reprojects by them (needs
+    /// --history; one sample, reconstructed normals).
+    #[arg(long)]
+    pub motion_vectors: bool,
     #[command(flatten)]
     pub ao: AoArgs,
 }
@@ -342,7 +353,14 @@ impl FrameArgs {
     /// one.
     pub fn desc(&self, base: &AoDesc) -> AoDesc {
         let history = base.history || self.ao.history(&[self.estimator]);
-        self.depth.apply(AoDesc { samples: self.msaa, normals: self.normals, variant: self.variant, history, ..*base })
+        let velocity = self.motion_vectors.then_some(ash::vk::Format::R16G16_SFLOAT);
+        self.depth.apply(AoDesc { samples: self.msaa, normals: self.normals, variant: self.variant, history, velocity, ..*base })
+    }
+
+    /// The object `--animate` names in `scene`, if any.
+    pub fn animation(&self, scene: &Scene) -> Result<Option<Animation>> {
+        let units_per_metre = self.ao.params(self.estimator).units_per_metre;
+        self.animate.as_deref().map(|node| Animation::new(scene, node, units_per_metre)).transpose()
     }
 
     /// The frame these arguments ask for, seen by `camera`.
@@ -596,9 +614,18 @@ pub struct QualityArgs {
     /// Where the shared scenes are (Sibenik, the Cornell box, FlightHelmet), for --tune.
     #[arg(long, default_value = "../shared/scenes")]
     pub shared: PathBuf,
-    /// With --tune: objective evaluations at most, per estimator.
+    /// With --tune: objective evaluations at most, per estimator (per fit).
     #[arg(long, default_value_t = 120)]
     pub evaluations: usize,
+    /// With --tune: also fit once per scene on the other scenes' views alone, and report
+    /// each scene's error with the parameters that never saw it beside the whole fit's.
+    #[arg(long)]
+    pub leave_one_scene_out: bool,
+    /// With --tune: the error is multiplied by 1 + this x the squared distance of the
+    /// parameters from where they start (each as a share of its range), which keeps them
+    /// near the starting values (0: a free fit).
+    #[arg(long, default_value_t = 0.0)]
+    pub tune_penalty: f64,
     #[command(flatten)]
     pub ao: AoArgs,
 }
@@ -648,6 +675,14 @@ pub struct ConvergeArgs {
     /// A PNG of a few moving frames: truth, without the history, with it.
     #[arg(long)]
     pub strip: Option<PathBuf>,
+    /// Along the path, the scene's node of this name slides and turns on its own (the
+    /// project's scene: "crate in the open"); its pixels are reported apart.
+    #[arg(long, value_name = "NODE")]
+    pub animate: Option<String>,
+    /// With --animate: the renderer draws motion vectors and the history reprojects by them
+    /// (without, by the camera's motion alone).
+    #[arg(long, requires = "animate")]
+    pub motion_vectors: bool,
     /// Also fit each preset's power to the truth over `quality --tune`'s views (the held-out
     /// ones reported), each after --fit-frames still frames.
     #[arg(long)]

@@ -70,7 +70,7 @@ struct RenderArgs {
     #[arg(long, default_value = "out.png")]
     output: PathBuf,
     /// Frames of a still camera to render (frame 0, 1, ... of the jitter sequence, the
-    /// history converging); the last is written.
+    /// history converging, the --animate object moving); the last is written.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=4096))]
     frames: u64,
     #[command(flatten)]
@@ -171,13 +171,19 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
             }
             let scene = args.scene.load()?;
             let camera = args.scene.camera(&scene)?;
+            let path_params = args.ao.over(args.path_level.params());
+            let animation = match &args.animate {
+                Some(node) => Some((scene::Animation::new(&scene, node, path_params.units_per_metre)?, args.motion_vectors)),
+                None => None,
+            };
             let path = args.path_frames.map(|frames| quality::converge::PathRequest {
                 frames,
                 size: args.path_size,
                 spp: args.path_spp,
                 level: args.path_level,
-                params: args.ao.over(args.path_level.params()),
+                params: path_params,
                 strip: args.strip.clone(),
+                animation,
             });
             let request = quality::converge::ConvergeRequest {
                 size: args.size,
@@ -274,10 +280,11 @@ fn render(gpu: &Arc<Gpu>, args: &RenderArgs, base: &AoDesc) -> anyhow::Result<()
     let scene = args.scene.load()?;
     let camera = args.frame.depth.camera(&args.scene, &scene)?;
     let (width, height) = args.size;
-    let renderer = Renderer::new(gpu, &scene, &AoDesc { width, height, ..args.frame.desc(base) })?;
+    let animation = args.frame.animation(&scene)?;
+    let renderer = Renderer::with_animation(gpu, &scene, &AoDesc { width, height, ..args.frame.desc(base) }, animation)?;
     let mut frame = args.frame.frame(params, &camera);
     for k in 0..args.frames {
-        frame.ao.temporal.index = Some(k);
+        (frame.ao.temporal.index, frame.time) = (Some(k), k);
         renderer.render(&frame)?;
     }
     let (settings, look) = (&frame.ao, &frame.look);
@@ -309,6 +316,8 @@ fn tune(gpu: &Arc<Gpu>, args: &deinterleaved_ssao::cli::QualityArgs, base: &AoDe
             mode: args.modes[0],
             backend: args.backends[0],
             evaluations: args.evaluations,
+            leave_one_scene_out: args.leave_one_scene_out,
+            penalty: args.tune_penalty,
         };
         let report = quality::tune::tune(gpu, &request, &start, base)?;
         println!("{}", report.table());

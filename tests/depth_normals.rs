@@ -19,6 +19,7 @@ fn quad_scene(corners: [Vec3; 4]) -> Scene {
         normals: vec![None; 4],
         indices: vec![0, 1, 2, 0, 2, 3],
         draws: vec![DrawRange { first_index: 0, index_count: 6 }],
+        draw_nodes: vec!["quad".into()],
         min,
         max,
         camera: None,

@@ -15,7 +15,7 @@ use deinterleaved_ssao::api::{
     AoContext, AoFrame, AoInputs, AoOutput, DepthDesc, DepthFormat, ImageState, Motion, Preset, Temporal, ZConvention,
 };
 use deinterleaved_ssao::renderer::Renderer;
-use deinterleaved_ssao::scene::Camera;
+use deinterleaved_ssao::scene::{Animation, Camera};
 use deinterleaved_ssao::ssao::history::TemporalData;
 use deinterleaved_ssao::ssao::reference::{self, Grid};
 use deinterleaved_ssao::ssao::{AoDesc, AoParams, Backend, Estimator, Mode};
@@ -58,7 +58,9 @@ fn check(r: &Renderer, mode: Mode, backend: Backend, estimator: Estimator, start
     let params = if estimator == Estimator::Gtao {
         AoParams { blur: false, history_variance: 1.5, history_filter: 4, layer_shift: true, ..base }
     } else {
-        base
+        // The blurred disk with the sharp resampling (the moving camera's fractions make it
+        // differ from the bilinear one).
+        AoParams { history_sharp: true, ..base }
     };
     let mut previous: Option<Grid<[f32; 4]>> = None;
     for k in 0..FRAMES {
@@ -70,18 +72,32 @@ fn check(r: &Renderer, mode: Mode, backend: Backend, estimator: Estimator, start
             _ => Motion::Views { current: camera.view().to_cols_array_2d(), previous: camera_at(start, k - 1).view().to_cols_array_2d() },
         };
         // Frame 0 forgets whatever an earlier case left.
-        frame.ao.temporal = Temporal { index: Some(k), motion, reset: k == 0 };
+        frame.ao.temporal = Temporal { index: Some(k), motion, reset: k == 0, ..Temporal::default() };
         r.render(&frame).expect("render");
         let c = r.constants(&frame);
         assert_eq!(c.jitter_frame as u64, k % 4, "frame {k} samples with table {k} of 4");
         let what = format!("{} {} {} frame {k}", estimator.name(), backend.name(), mode.name());
         let view_z = read_f32(r, &r.targets().full.view_z, 0);
         let raw = reference::run_from_view_z(mode, view_z.clone(), None, &c, &AoParams { blur: false, ..params.clone() });
-        let data = TemporalData::new(&params, &frame.ao.temporal, k == 0);
-        let want = reference::history(&raw.ao_z, &view_z, previous.as_ref(), &data, &c);
+        let data = TemporalData::new(&params, &frame.ao.temporal, k == 0, false);
+        let want = reference::history((&raw.ao_z, &view_z), previous.as_ref(), None, &data, &c);
         let written = r.stage().history_written().expect("a history was written");
         let got = Grid { width: 97, height: 61, data: readback::read_rgba16f(&r.gpu, &r.pool, written, 0).expect("readback") };
         let n = got.data.len();
+        if params.history_sharp && k > 0 {
+            // The test tells the two resamplings apart: the GPU is nearer the sharp one.
+            let soft = reference::history(
+                (&raw.ao_z, &view_z),
+                previous.as_ref(),
+                None,
+                &TemporalData { motion: [data.motion[0], data.motion[1], data.motion[2], 0.0], ..data },
+                &c,
+            );
+            let ao = |g: &Grid<[f32; 4]>| g.data.iter().map(|v| v[0]).collect::<Vec<_>>();
+            let (sharp_off, soft_off) = (errors_f32(&ao(&got), &ao(&want)).mean, errors_f32(&ao(&got), &ao(&soft)).mean);
+            println!("{what}: AO mean error {sharp_off:.4}/255 against the sharp resampling, {soft_off:.4}/255 against the bilinear");
+            assert!(sharp_off * 2.0 < soft_off, "{what}: the sharp resampling is not told apart from the bilinear");
+        }
         let ao_errors = errors_f32(&got.data.iter().map(|v| v[0]).collect::<Vec<_>>(), &want.data.iter().map(|v| v[0]).collect::<Vec<_>>());
         // The counts are weighted means of the taps' (in 16-bit floats): a step of the last bit
         // either way is the same count.
@@ -118,6 +134,67 @@ fn check(r: &Renderer, mode: Mode, backend: Backend, estimator: Estimator, start
     }
 }
 
+/// The node of the project's scene that the motion-vector test moves.
+const MOVING: &str = "crate in the open";
+
+/// With motion vectors, the history follows what moves on its own: the colonnade's crate in
+/// the open slides and turns while the camera moves, on every mode and backend. Each
+/// frame's history matches the reference fed the GPU's own motion vectors, and the vectors
+/// matter: without them, the reference restarts the crate's history where the GPU keeps
+/// it.
+#[test]
+fn motion_vectors_carry_the_history_of_an_object_that_moves() {
+    let scene = default_scene();
+    let start = scene.default_camera();
+    let animation = Animation::new(&scene, MOVING, 1.0).expect("the scene has the crate");
+    with_gpu(|gpu| {
+        let desc = AoDesc { history: true, velocity: Some(vk::Format::R16G16_SFLOAT), ..Renderer::default_desc(97, 61) };
+        let r = Renderer::with_animation(gpu, &scene, &desc, Some(animation.clone())).expect("renderer");
+        let params =
+            AoParams { history: true, jitter_frames: 4, history_frames: 8, history_sharp: true, ..AoParams::preset(Estimator::Disk) };
+        for mode in [Mode::Full, Mode::Deinterleaved] {
+            for backend in Backend::ALL.into_iter().filter(|&b| r.check_backend(b).is_ok()) {
+                let mut previous: Option<Grid<[f32; 4]>> = None;
+                let mut frame = settings(mode, camera_at(start, 0), params.clone());
+                frame.ao.backend = backend;
+                frame.ao.temporal.reset = true;
+                for k in 0..FRAMES {
+                    if k > 0 {
+                        frame.next(&camera_at(start, k));
+                    }
+                    r.render(&frame).expect("render");
+                    let c = r.constants(&frame);
+                    let what = format!("{} {} frame {k}, moving crate", backend.name(), mode.name());
+                    let view_z = read_f32(&r, &r.targets().full.view_z, 0);
+                    let velocity = r.velocity.as_ref().expect("the renderer draws motion vectors");
+                    let velocity =
+                        Grid { width: 97, height: 61, data: readback::read_rg16f(&r.gpu, &r.pool, velocity, 0).expect("readback") };
+                    let raw = reference::run_from_view_z(mode, view_z.clone(), None, &c, &AoParams { blur: false, ..params.clone() });
+                    let mut temporal = frame.ao.temporal;
+                    temporal.velocity_scale = [97.0, 61.0];
+                    let data = TemporalData::new(&params, &temporal, k == 0, true);
+                    let want = reference::history((&raw.ao_z, &view_z), previous.as_ref(), Some(&velocity), &data, &c);
+                    let camera_only = TemporalData { state: [data.state[0], 0, 0, 0], ..data };
+                    let without = reference::history((&raw.ao_z, &view_z), previous.as_ref(), None, &camera_only, &c);
+                    let written = r.stage().history_written().expect("a history was written");
+                    let got = Grid { width: 97, height: 61, data: readback::read_rgba16f(&r.gpu, &r.pool, written, 0).expect("readback") };
+                    let ao = |g: &Grid<[f32; 4]>| g.data.iter().map(|v| v[0]).collect::<Vec<_>>();
+                    let e = errors_f32(&ao(&got), &ao(&want));
+                    let n = got.data.len();
+                    let frames_off = got.data.iter().zip(&want.data).filter(|(g, w)| (g[2] - w[2]).abs() > 0.01 * w[2]).count();
+                    // Pixels the motion vectors keep and the camera's motion alone restarts.
+                    let carried = want.data.iter().zip(&without.data).filter(|(w, o)| w[2] > 1.5 && o[2] < 1.5).count();
+                    println!("{what}: AO max {:.2}/255 mean {:.4}/255; counts differ at {frames_off} of {n}; {carried} pixels kept only by the vectors", e.max, e.mean);
+                    assert_errors(&e, &what);
+                    assert!(frames_off * 100 <= n, "{what}: {frames_off} frame counts differ");
+                    assert!(k == 0 || carried >= 10, "{what}: only {carried} pixels owe their history to the motion vectors");
+                    previous = Some(got);
+                }
+            }
+        }
+    });
+}
+
 fn assert_errors(e: &Errors, what: &str) {
     assert!(e.mean <= 0.5, "{what}: mean error {}/255", e.mean);
     assert!(e.over_2 <= 0.002, "{what}: {}% of pixels over 2/255", e.over_2 * 100.0);
@@ -149,7 +226,7 @@ fn through_the_api_the_history_keeps_its_contents_and_counts_its_frames() {
         let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST;
         let depth_image = Image::new(gpu, ImageDesc::new("app depth", vk::Format::R32_SFLOAT, w, h, usage)).expect("depth");
         upload::image(gpu, &pool, &depth_image, bytemuck::cast_slice(&view_z.data), State::ShaderSampled).expect("upload");
-        let inputs = AoInputs { depth: input(&depth_image, ImageState::ShaderReadOnly), normals: None };
+        let inputs = AoInputs { depth: input(&depth_image, ImageState::ShaderReadOnly), normals: None, velocity: None };
         let depth = DepthDesc { format: DepthFormat::LinearR32Sfloat, z: ZConvention::Reversed };
         let desc = AoDesc { width: w, height: h, depth, history: true, ..Default::default() };
         let messages = gpu.messages();

@@ -208,7 +208,7 @@ fn depth_images_that_do_not_match_the_description_are_refused() {
         let context = AoContext::on_gpu(gpu, &d24_desc()).expect("context");
         let good = AppImage::new(gpu, Spec::depth());
         let wrong = |spec: Spec| AppImage::new(gpu, spec);
-        let depth = |image: &AppImage, state| AoInputs { depth: image.input(state), normals: None };
+        let depth = |image: &AppImage, state| AoInputs { depth: image.input(state), normals: None, velocity: None };
         let cases: Vec<Case> = vec![
             (
                 "D32 for D24S8",
@@ -310,7 +310,7 @@ fn depth_images_that_do_not_match_the_description_are_refused() {
             for (case, image, state, error) in &cases {
                 refused(gpu, case, record(&context, cmd, &depth(image, *state), AoOutput::Owned, &frame()), *error);
             }
-            let null = |i: InputImage| AoInputs { depth: i, normals: None };
+            let null = |i: InputImage| AoInputs { depth: i, normals: None, velocity: None };
             refused(
                 gpu,
                 "no image",
@@ -349,8 +349,11 @@ fn normals_that_do_not_match_the_description_are_refused() {
         let plain = AoContext::on_gpu(gpu, &d24_desc()).expect("context without normals");
         let depth = AppImage::new(gpu, Spec::depth());
         let good = AppImage::new(gpu, Spec::colour(f16));
-        let with =
-            |n: Option<&AppImage>, state| AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: n.map(|n| n.input(state)) };
+        let with = |n: Option<&AppImage>, state| AoInputs {
+            depth: depth.input(ImageState::ShaderReadOnly),
+            normals: n.map(|n| n.input(state)),
+            velocity: None,
+        };
         let cases: Vec<Case> = vec![
             (
                 "RGBA8 for RGBA16F",
@@ -403,6 +406,79 @@ fn normals_that_do_not_match_the_description_are_refused() {
     });
 }
 
+/// Motion vectors given where none were described, none where they were, and wrong ones.
+#[test]
+fn motion_vectors_that_do_not_match_the_description_are_refused() {
+    with_gpu(|gpu| {
+        use vk::ImageUsageFlags as U;
+        let pool = CommandPool::new(gpu).expect("pool");
+        let rg16 = vk::Format::R16G16_SFLOAT;
+        let with_history = AoDesc { history: true, ..d24_desc() };
+        let context = AoContext::on_gpu(gpu, &AoDesc { velocity: Some(rg16), ..with_history }).expect("context");
+        let plain = AoContext::on_gpu(gpu, &with_history).expect("context without motion vectors");
+        let depth = AppImage::new(gpu, Spec::depth());
+        let good = AppImage::new(gpu, Spec::colour(rg16));
+        let with = |v: Option<&AppImage>, state| AoInputs {
+            depth: depth.input(ImageState::ShaderReadOnly),
+            normals: None,
+            velocity: v.map(|v| v.input(state)),
+        };
+        let cases: Vec<Case> = vec![
+            (
+                "RG32F for RG16F",
+                AppImage::new(gpu, Spec::colour(vk::Format::R32G32_SFLOAT)),
+                ImageState::ColorAttachment,
+                ("velocity", "format", "R32G32_SFLOAT"),
+            ),
+            (
+                "half the size",
+                AppImage::new(gpu, Spec { size: (W / 2, H / 2), ..Spec::colour(rg16) }),
+                ImageState::ColorAttachment,
+                ("velocity", "size", "48x30"),
+            ),
+            (
+                "4 samples",
+                AppImage::new(gpu, Spec { samples: vk::SampleCountFlags::TYPE_4, ..Spec::colour(rg16) }),
+                ImageState::ColorAttachment,
+                ("velocity", "sample count", "4"),
+            ),
+            (
+                "not SAMPLED",
+                AppImage::new(gpu, Spec { usage: U::COLOR_ATTACHMENT, ..Spec::colour(rg16) }),
+                ImageState::ColorAttachment,
+                ("velocity", "usage", "COLOR_ATTACHMENT"),
+            ),
+        ];
+        pool.run_once(|cmd| {
+            to_shader_read(gpu, cmd, &depth);
+            to_shader_read(gpu, cmd, &good);
+            let history = AoFrame { params: AoParams { history: true, ..AoParams::default() }, ..frame() };
+            record(&context, cmd, &with(Some(&good), ImageState::ShaderReadOnly), AoOutput::Owned, &history).expect("the right vectors run");
+            refused(gpu, "no motion vectors", record(&context, cmd, &with(None, ImageState::ShaderReadOnly), AoOutput::Owned, &history), ("velocity", "presence", "none given"));
+            refused(gpu, "vectors not described", record(&plain, cmd, &with(Some(&good), ImageState::ShaderReadOnly), AoOutput::Owned, &history), ("velocity", "presence", "given"));
+            let depth_as_velocity = AoInputs { velocity: Some(depth.input(ImageState::ShaderReadOnly)), ..with(None, ImageState::ShaderReadOnly) };
+            refused_as(gpu, "the depth as motion vectors", record(&context, cmd, &depth_as_velocity, AoOutput::Owned, &history), |e| {
+                matches!(e, Error::InvalidInput { image: "velocity", field: "image handle", given, .. } if given.starts_with("the depth image"))
+            });
+            for (case, image, state, error) in &cases {
+                refused(gpu, case, record(&context, cmd, &with(Some(image), *state), AoOutput::Owned, &history), *error);
+            }
+            Ok(())
+        })
+        .expect("the frame");
+        let check =
+            |case: &str, desc: AoDesc, ok: &dyn Fn(&Error) -> bool| refused_as(gpu, case, AoContext::on_gpu(gpu, &desc).map(drop), ok);
+        check("motion vectors without a history", AoDesc { velocity: Some(rg16), ..d24_desc() }, &|e| {
+            matches!(e, Error::InvalidParameter { field: "AoDesc::velocity", .. })
+        });
+        check(
+            "one-channel motion vectors",
+            AoDesc { velocity: Some(vk::Format::R16_SFLOAT), ..with_history },
+            &|e| matches!(e, Error::InvalidInput { image: "velocity", field: "format", given, .. } if given == "R16_SFLOAT"),
+        );
+    });
+}
+
 /// Outputs of the wrong format, size, sample count, usage or state.
 #[test]
 fn outputs_that_do_not_match_the_description_are_refused() {
@@ -411,7 +487,7 @@ fn outputs_that_do_not_match_the_description_are_refused() {
         let pool = CommandPool::new(gpu).expect("pool");
         let context = AoContext::on_gpu(gpu, &d24_desc()).expect("context");
         let depth = AppImage::new(gpu, Spec::depth());
-        let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None };
+        let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None };
         let r8 = vk::Format::R8_UNORM;
         let good = AppImage::new(gpu, Spec::colour(r8));
         let cases: Vec<Case> = vec![
@@ -538,7 +614,7 @@ fn frames_the_context_cannot_run_are_refused() {
     with_gpu(|gpu| {
         let pool = CommandPool::new(gpu).expect("pool");
         let depth = AppImage::new(gpu, Spec::depth());
-        let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None };
+        let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None };
         let enabled = EnabledFeatures { shader_storage_image_extended_formats: false, shader_output_layer: false, ..EnabledFeatures::ALL };
         let bare = deinterleaved_ssao::api::ExternalDevice { enabled, ..external(gpu) };
         // SAFETY: the test device's handles, which outlive the context.
@@ -586,15 +662,27 @@ fn inputs_of_the_old_size_after_a_resize_are_refused() {
         let new = AppImage::new(gpu, Spec { size: (W + 8, H + 4), ..Spec::depth() });
         pool.run_once(|cmd| {
             to_shader_read(gpu, cmd, &old);
-            record(&context, cmd, &AoInputs { depth: old.input(ImageState::ShaderReadOnly), normals: None }, AoOutput::Owned, &frame())
+            record(
+                &context,
+                cmd,
+                &AoInputs { depth: old.input(ImageState::ShaderReadOnly), normals: None, velocity: None },
+                AoOutput::Owned,
+                &frame(),
+            )
         })
         .expect("a frame at the old size");
         context.resize(W + 8, H + 4).expect("resize");
         pool.run_once(|cmd| {
-            let stale = AoInputs { depth: old.input(ImageState::ShaderReadOnly), normals: None };
+            let stale = AoInputs { depth: old.input(ImageState::ShaderReadOnly), normals: None, velocity: None };
             refused(gpu, "the old size's depth", record(&context, cmd, &stale, AoOutput::Owned, &frame()), ("depth", "size", "97x61"));
             to_shader_read(gpu, cmd, &new);
-            record(&context, cmd, &AoInputs { depth: new.input(ImageState::ShaderReadOnly), normals: None }, AoOutput::Owned, &frame())
+            record(
+                &context,
+                cmd,
+                &AoInputs { depth: new.input(ImageState::ShaderReadOnly), normals: None, velocity: None },
+                AoOutput::Owned,
+                &frame(),
+            )
         })
         .expect("a frame at the new size");
     });
@@ -621,8 +709,14 @@ fn frames_submitted_in_another_order_or_again_run_clean() {
             unsafe { d.begin_command_buffer(cmd, &vk::CommandBufferBeginInfo::default()) }.expect("begin");
             to_shader_read(gpu, cmd, &depth);
             let f = AoFrame { mode, ..frame() };
-            record(&context, cmd, &AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None }, AoOutput::Owned, &f)
-                .expect("record");
+            record(
+                &context,
+                cmd,
+                &AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None },
+                AoOutput::Owned,
+                &f,
+            )
+            .expect("record");
             // SAFETY: recording.
             unsafe { d.end_command_buffer(cmd) }.expect("end");
         }
@@ -738,7 +832,7 @@ fn an_output_that_is_an_input_is_refused() {
         let pool = CommandPool::new(gpu).expect("pool");
         let context = AoContext::on_gpu(gpu, &d24_desc()).expect("context");
         let depth = AppImage::new(gpu, Spec::depth());
-        let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None };
+        let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None };
         let aliased = AoOutput::External(InputImage {
             info: ImageInfo { format: vk::Format::R8_UNORM, ..depth.info },
             ..depth.input(ImageState::Undefined)
@@ -756,7 +850,11 @@ fn an_output_that_is_an_input_is_refused() {
         })
         .expect("an empty submission");
         let gbuffer = AoContext::on_gpu(gpu, &AoDesc { normals: Normals::Gbuffer, ..d24_desc() }).expect("context");
-        let same = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: Some(depth.input(ImageState::ShaderReadOnly)) };
+        let same = AoInputs {
+            depth: depth.input(ImageState::ShaderReadOnly),
+            normals: Some(depth.input(ImageState::ShaderReadOnly)),
+            velocity: None,
+        };
         pool.run_once(|cmd| {
             let r = record(&gbuffer, cmd, &same, AoOutput::Owned, &frame());
             refused_as(gpu, "the depth as the normals", r, |e| {
@@ -776,7 +874,7 @@ fn a_recorded_frame_that_never_ran_is_named() {
         let pool = CommandPool::new(gpu).expect("pool");
         let context = AoContext::on_gpu(gpu, &d24_desc()).expect("context");
         let depth = AppImage::new(gpu, Spec::depth());
-        let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None };
+        let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None };
         pool.run_once(|cmd| {
             to_shader_read(gpu, cmd, &depth);
             record(&context, cmd, &inputs, AoOutput::Owned, &frame())

@@ -22,6 +22,7 @@ fn quads(quads: &[[Vec3; 4]]) -> Scene {
         draws: vec![DrawRange { first_index: 0, index_count: indices.len() as u32 }],
         positions,
         indices,
+        draw_nodes: vec!["quads".into()],
         min,
         max,
         camera: None,

@@ -101,15 +101,21 @@ struct Needs {
 }
 
 /// Refuses, before anything is recorded, images that do not match the context's
-/// description `d`: missing or unexpected normals, an output that is an input's image (or
-/// normals the depth's), and each image against what its role needs.
+/// description `d`: missing or unexpected normals or motion vectors, an output that is an
+/// input's image (or an input another's), and each image against what its role needs.
 pub fn frame_images(d: &AoDesc, inputs: &AoInputs, output: &AoOutput) -> Result<()> {
     let depth = inputs.depth.image;
     if let Some(n) = inputs.normals.filter(|n| n.image == depth && depth != vk::Image::null()) {
         return Err(invalid("normals", "image handle", "an image other than the depth's", format!("the depth's own, {:?}", n.image)));
     }
+    let others = [Some(("depth", depth)), inputs.normals.map(|n| ("normals", n.image))];
+    if let Some(v) = inputs.velocity {
+        if let Some((name, image)) = others.into_iter().flatten().find(|&(_, i)| i == v.image && i != vk::Image::null()) {
+            return Err(invalid("velocity", "image handle", "an image no other input is", format!("the {name} image, {image:?}")));
+        }
+    }
     if let AoOutput::External(out) = output {
-        let inputs = [Some(("depth", depth)), inputs.normals.map(|n| ("normals", n.image))];
+        let inputs = [others[0], others[1], inputs.velocity.map(|v| ("velocity", v.image))];
         if let Some((name, image)) = inputs.into_iter().flatten().find(|&(_, i)| i == out.image && i != vk::Image::null()) {
             return Err(invalid("output", "image handle", "an image no input is", format!("the {name} image, {image:?}")));
         }
@@ -122,6 +128,14 @@ pub fn frame_images(d: &AoDesc, inputs: &AoInputs, output: &AoOutput) -> Result<
             ("none (it was made for Normals::Depth)", "given")
         };
         return Err(invalid("normals", "presence", expected, given));
+    }
+    if inputs.velocity.is_some() != d.velocity.is_some() {
+        let (expected, given) = if d.velocity.is_some() {
+            ("motion vectors (it was made with AoDesc::velocity)", "none given")
+        } else {
+            ("none (it was made without AoDesc::velocity)", "given")
+        };
+        return Err(invalid("velocity", "presence", expected, given));
     }
     let linear = d.depth.format.is_linear();
     check(
@@ -144,6 +158,20 @@ pub fn frame_images(d: &AoDesc, inputs: &AoInputs, output: &AoOutput) -> Result<
                 format: d.normals_format,
                 size: (d.width, d.height),
                 samples: d.samples,
+                usage: vk::ImageUsageFlags::SAMPLED,
+                aspect: vk::ImageAspectFlags::COLOR,
+                states: &READ_COLOUR,
+            },
+        )?;
+    }
+    if let (Some(velocity), Some(format)) = (&inputs.velocity, d.velocity) {
+        check(
+            velocity,
+            &Needs {
+                image: "velocity",
+                format,
+                size: (d.width, d.height),
+                samples: 1,
                 usage: vk::ImageUsageFlags::SAMPLED,
                 aspect: vk::ImageAspectFlags::COLOR,
                 states: &READ_COLOUR,

@@ -21,7 +21,7 @@
 //! let frame = AoFrame::new(Projection::Perspective { fov_y: 0.8, near: 0.1, far: 500.0, infinite: false });
 //! // ImageInfo::new(&image_create_info, &view_create_info): how each image was made.
 //! let inputs = AoInputs { depth: InputImage { image: depth.0, view: depth.1, state: ImageState::DepthAttachment, info: depth.2 },
-//!                         normals: None };
+//!                         normals: None, velocity: None };
 //! let output = AoOutput::External(InputImage { image: ao.0, view: ao.1, state: ImageState::ShaderReadOnly, info: ao.2 });
 //! // SAFETY: `cmd` is recording, the images are live and described truthfully, and the
 //! // command buffer is submitted (if at all) while `context` lives.
@@ -49,6 +49,7 @@
 //! |---|---|---|
 //! | depth | the layout and last writer its [`ImageState`] names (a depth attachment: the depth aspect in `DEPTH_ATTACHMENT_OPTIMAL`, written by the fragment tests; a stencil aspect is never touched) | `SHADER_READ_ONLY_OPTIMAL`; last read by the fragment or compute shader stage: a later write must wait for `FRAGMENT_SHADER \| COMPUTE_SHADER` |
 //! | normals (optional) | as its [`ImageState`] names | as the depth |
+//! | motion vectors (optional) | as its [`ImageState`] names | as the depth |
 //! | output (yours) | as its [`ImageState`] names; its contents are discarded | `SHADER_READ_ONLY_OPTIMAL`; its writes visible to `FRAGMENT_SHADER \| COMPUTE_SHADER` sampled reads |
 //!
 //! Every barrier between those states is recorded by `record` (synchronization2), and
@@ -72,24 +73,26 @@
 //! | a depth format the device cannot sample | `DeviceUnsupported` |
 //! | an output format not in [`OUTPUT_FORMATS`], or one the device cannot render and sample | `InvalidInput` (`output`, `format`); `DeviceUnsupported` |
 //! | a normals format not in [`NORMALS_FORMATS`], or one the device cannot sample | `InvalidInput` (`normals`, `format`); `DeviceUnsupported` |
+//! | motion vectors (`AoDesc::velocity`) without a history (`AoDesc::history`) | `InvalidParameter` (`AoDesc::velocity`) |
+//! | a motion-vector format not in [`VELOCITY_FORMATS`], or one the device cannot sample | `InvalidInput` (`velocity`, `format`); `DeviceUnsupported` |
 //! | a compute workgroup past the device's limits, or whose shared-memory tiles do not fit | `InvalidParameter` (`AoDesc::workgroup`) |
 //!
 //! `AoContext::record` refuses each image whose [`ImageInfo`] does not match the
 //! description, as `Error::InvalidInput { image, field, expected, given }` (`image` is
-//! `depth`, `normals` or `output`):
+//! `depth`, `normals`, `velocity` or `output`):
 //!
 //! | field | what it must be |
 //! |---|---|
-//! | `presence` | normals given exactly when the description says `Normals::Gbuffer` |
-//! | `image handle`, `view handle` | not `VK_NULL_HANDLE`; the output not the image of an input (nor the normals the depth's) |
-//! | `format`, `view format` | the description's depth format, normals format or output format, in the image and in the view |
+//! | `presence` | normals given exactly when the description says `Normals::Gbuffer`; motion vectors exactly when it has `velocity` |
+//! | `image handle`, `view handle` | not `VK_NULL_HANDLE`; the output not the image of an input (nor one input another's) |
+//! | `format`, `view format` | the description's depth, normals, motion-vector or output format, in the image and in the view |
 //! | `size` | the description's width x height (level 0); after `resize`, the new one |
-//! | `sample count` | the description's for the depth and the normals, 1 for the output |
+//! | `sample count` | the description's for the depth and the normals, 1 for the motion vectors and the output |
 //! | `usage` | `SAMPLED`; the output `COLOR_ATTACHMENT` too (the last pass into your image is a draw, whatever the backend) |
 //! | `view type` | `TYPE_2D` |
 //! | `view aspect` | `DEPTH` alone for a depth format (a D24S8 view with the stencil aspect is refused), `COLOR` otherwise |
 //! | `view levels`, `view layers` | level 0 and layer 0 alone (`REMAINING_*` counts resolved from the image's) |
-//! | `state` | depth: `DepthAttachment` or `ShaderReadOnly` (linear depth: `ColorAttachment`, `ComputeWrite` or `ShaderReadOnly`); normals as linear depth; output any but `DepthAttachment`; and one its usage allows (`DepthAttachment` needs `DEPTH_STENCIL_ATTACHMENT`, `ColorAttachment` `COLOR_ATTACHMENT`, `ComputeWrite` `STORAGE`) |
+//! | `state` | depth: `DepthAttachment` or `ShaderReadOnly` (linear depth: `ColorAttachment`, `ComputeWrite` or `ShaderReadOnly`); normals and motion vectors as linear depth; output any but `DepthAttachment`; and one its usage allows (`DepthAttachment` needs `DEPTH_STENCIL_ATTACHMENT`, `ColorAttachment` `COLOR_ATTACHMENT`, `ComputeWrite` `STORAGE`) |
 //!
 //! It also refuses a frame whose backend the device was not made for (`DeviceUnsupported`:
 //! compute without `shaderStorageImageExtendedFormats`, `RasterLayered` without
@@ -128,8 +131,15 @@
 //!   default. When the camera moves, say how in `temporal.motion` (`Motion::Views`: this
 //!   frame's and the previous frame's world-to-view matrices; the projection is taken to be
 //!   this frame's in both, so a change of projection wants `reset`), and set
-//!   `temporal.reset` on a cut, a jump or another scene. Objects that move on their own are
-//!   not reprojected: where one moved, the depth and normal tests reject its history.
+//!   `temporal.reset` on a cut, a jump or another scene. Objects that move on their own
+//!   keep their history only with motion vectors (`AoDesc::velocity`, `AoInputs::velocity`,
+//!   their convention in `Temporal::velocity_scale`): the history is then looked up where
+//!   the vectors say each pixel's surface was, while its depth and normal tests stay the
+//!   camera's (an object that moves toward or away from the camera by more than
+//!   `history_depth` of its distance in a frame starts again). Without vectors, where an
+//!   object moved, those tests reject its history. The occlusion a moving object casts on
+//!   what stands still is not tracked: there the history keeps the old shadow for a few
+//!   frames, within the neighbourhood clamp (`history_margin`).
 //! - **The jitter sequence** (`AoParams::jitter_frames`): frame `temporal.index` samples
 //!   with table `index mod jitter_frames`; with the index left `None` (the default) the
 //!   context counts the frames it recorded, so that recording one frame after the other is
@@ -180,7 +190,7 @@ use crate::vk::{Gpu, Image, ImageDesc};
 pub use crate::error::{unreported_failure, Error, Result};
 pub use crate::projection::{DepthDesc, DepthFormat, Projection, ZConvention};
 pub use crate::ssao::config::{
-    AoDesc, AoFrame, Motion, MsaaAo, Normals, ShaderVariant, Temporal, DEFAULT_WORKGROUP, NORMALS_FORMATS, SAMPLE_COUNTS,
+    AoDesc, AoFrame, Motion, MsaaAo, Normals, ShaderVariant, Temporal, DEFAULT_WORKGROUP, NORMALS_FORMATS, SAMPLE_COUNTS, VELOCITY_FORMATS,
 };
 pub use crate::ssao::params::{Kind as ParameterKind, Parameter, Value as ParameterValue, PARAMETERS};
 pub use crate::ssao::{AoParams, Backend, Estimator, Mode, Preset};
@@ -242,6 +252,9 @@ pub struct AoInputs {
     pub depth: InputImage,
     /// The normals, where the description says they are given.
     pub normals: Option<InputImage>,
+    /// The motion vectors, where the description says they are given (`AoDesc::velocity`;
+    /// their convention: `Temporal::velocity_scale`).
+    pub velocity: Option<InputImage>,
 }
 
 /// Where one frame's AO goes.
@@ -354,6 +367,10 @@ impl AoContext {
         let sampled = vk::ImageUsageFlags::SAMPLED;
         let depth = wrap("depth (application's)", &inputs.depth, d.depth.format.vk(), sampled, samples);
         let normals = inputs.normals.map(|n| wrap("normals (application's)", &n, d.normals_format, sampled, samples));
+        let velocity = inputs
+            .velocity
+            .zip(d.velocity)
+            .map(|(v, format)| wrap("velocity (application's)", &v, format, sampled, vk::SampleCountFlags::TYPE_1));
         let external = match output {
             AoOutput::Owned => None,
             AoOutput::External(o) => Some(wrap(
@@ -372,8 +389,18 @@ impl AoContext {
         let cmd = unsafe { Recording::from_raw(cmd) };
         let mut rec = Recorder::new(gpu, cmd, None);
         self.marks.record(&mut rec);
-        self.stage.record(&mut rec, StageInputs { depth: &depth, normals: normals.as_ref() }, out, frame, &Look::ao(frame.mode))?;
+        self.stage.record(
+            &mut rec,
+            StageInputs { depth: &depth, normals: normals.as_ref(), velocity: velocity.as_ref() },
+            out,
+            frame,
+            &Look::ao(frame.mode),
+        )?;
         rec.transition(out, &out.whole(), State::ShaderSampled, Contents::Keep);
+        // A frame without the history never reads the vectors: they leave as documented.
+        if let Some(v) = &velocity {
+            rec.transition(v, &v.whole(), State::ShaderSampled, Contents::Keep);
+        }
         rec.flush();
         Ok(())
     }

@@ -22,7 +22,7 @@ use super::metrics::{self, Comparison};
 use crate::bench::{Plan, Variant};
 use crate::error::{Error, Result};
 use crate::renderer::{Frame, Renderer};
-use crate::scene::{Camera, Scene};
+use crate::scene::{Animation, Camera, Scene};
 use crate::ssao::{AoDesc, AoParams, Backend, Estimator, Level, Mode, Preset};
 use crate::truth::{self, Truth, TruthParams};
 use crate::vk::Gpu;
@@ -38,6 +38,9 @@ pub struct PathRequest {
     /// Its parameters (the level's, under the command line's flags).
     pub params: AoParams,
     pub strip: Option<PathBuf>,
+    /// The object that moves on its own along the path (each frame's truth traced with it
+    /// where it stands), and whether the history reprojects by the renderer's motion vectors.
+    pub animation: Option<(Animation, bool)>,
 }
 
 pub struct ConvergeRequest {
@@ -103,6 +106,25 @@ pub struct PathFrame {
     pub still: Comparison,
     pub history: Comparison,
     pub health: HistoryHealth,
+    /// With a moving object: the same over its pixels and those it left since the frame
+    /// before (where a trail would show) alone.
+    pub object: Option<ObjectFrame>,
+}
+
+impl PathFrame {
+    /// The history's gain (fitted PSNR, dB); None where the frame saw nothing of the scene.
+    pub fn gain(&self) -> Option<f64> {
+        Some(self.history.fitted.psnr_db - self.still.fitted.psnr_db).filter(|g| g.is_finite())
+    }
+}
+
+/// A moving object's share of a path frame.
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct ObjectFrame {
+    /// The pixels compared: the object's now and the frame before.
+    pub pixels: usize,
+    pub still: Comparison,
+    pub history: Comparison,
 }
 
 /// What the history held after a frame: whether a loss is rejection (many pixels started
@@ -410,7 +432,9 @@ pub fn path_camera(start: &Camera, radius: f32, k: u32, frames: u32) -> Camera {
 
 fn run_path(gpu: &Arc<Gpu>, scene: &Scene, start: &Camera, p: &PathRequest, backend: Backend, base: &AoDesc) -> Result<PathReport> {
     let (width, height) = p.size;
-    let r = Renderer::new(gpu, scene, &AoDesc { width, height, history: true, ..*base })?;
+    let velocity = p.animation.as_ref().is_some_and(|(_, v)| *v).then_some(ash::vk::Format::R16G16_SFLOAT);
+    let animation = p.animation.as_ref().map(|(a, _)| a);
+    let r = Renderer::with_animation(gpu, scene, &AoDesc { width, height, history: true, velocity, ..*base }, animation.cloned())?;
     // Against the same level without its history and jitter sequence, blurred (what one
     // frame of it looks best as).
     let moving = p.params.clone();
@@ -423,7 +447,8 @@ fn run_path(gpu: &Arc<Gpu>, scene: &Scene, start: &Camera, p: &PathRequest, back
     let shown: Vec<u32> = [0.25, 0.5, 0.6, 0.75, 1.0].iter().map(|f| ((f * p.frames as f32) as u32).min(p.frames - 1)).collect();
     for k in 0..p.frames {
         let camera = path_camera(start, radius, k, p.frames);
-        let (truth, covered) = reference(scene, &camera, p.size, p.spp, &moving)?;
+        let posed = animation.map(|a| a.posed(scene, u64::from(k)));
+        let (truth, covered) = reference(posed.as_ref().unwrap_or(scene), &camera, p.size, p.spp, &moving)?;
         if k == 0 {
             history_frame.look(&camera);
             history_frame.ao.temporal.reset = true;
@@ -436,6 +461,7 @@ fn run_path(gpu: &Arc<Gpu>, scene: &Scene, start: &Camera, p: &PathRequest, back
         let with = r.read_final_ao(0, moving.power)?;
         let mut still_frame = Frame::new(&camera, Mode::Deinterleaved, plain.clone());
         still_frame.ao.backend = backend;
+        still_frame.time = u64::from(k);
         r.render(&still_frame)?;
         let without = r.read_final_ao(0, plain.power)?;
         let history = metrics::compare(&with, &truth.ao, &covered, p.size);
@@ -447,19 +473,43 @@ fn run_path(gpu: &Arc<Gpu>, scene: &Scene, start: &Camera, p: &PathRequest, back
             100.0 * health.restarted,
             health.mean_frames
         );
+        let object = animation.map(|a| {
+            let seen = |k: u32, camera: &Camera| object_pixels(a, scene, k, camera, &truth, p.size);
+            let (now, before) = (seen(k, &camera), seen(k.saturating_sub(1), &path_camera(start, radius, k.saturating_sub(1), p.frames)));
+            let mask: Vec<bool> = now.iter().zip(&before).zip(&covered).map(|((&n, &b), &c)| (n || b) && c).collect();
+            let pixels = mask.iter().filter(|&&m| m).count();
+            ObjectFrame { pixels, still: metrics::compare(&without, &truth.ao, &mask, p.size), history: metrics::compare(&with, &truth.ao, &mask, p.size) }
+        });
         if shown.contains(&k) {
             strip.push(StripRow { truth: truth.ao.clone(), without, with });
         }
-        frames.push(PathFrame { frame: k, still, history, health });
+        frames.push(PathFrame { frame: k, still, history, health, object });
     }
-    let gains: Vec<f64> = frames.iter().map(|f| f.history.fitted.psnr_db - f.still.fitted.psnr_db).collect();
-    let mean_gain_db = gains.iter().sum::<f64>() / gains.len().max(1) as f64;
-    let (worst_frame, worst_gain_db) = gains.iter().enumerate().fold((0, f64::INFINITY), |w, (i, &g)| if g < w.1 { (i as u32, g) } else { w });
+    let gains: Vec<(u32, f64)> = frames.iter().filter_map(|f| f.gain().map(|g| (f.frame, g))).collect();
+    let mean_gain_db = gains.iter().map(|g| g.1).sum::<f64>() / gains.len().max(1) as f64;
+    let (worst_frame, worst_gain_db) = gains.iter().copied().fold((0, f64::INFINITY), |w, g| if g.1 < w.1 { g } else { w });
     if let Some(path) = &p.strip {
         write_strip(path, p.size, &strip)?;
         println!("wrote {}", path.display());
     }
     Ok(PathReport { level: p.level, size: p.size, spp: p.spp, frames, mean_gain_db, worst_gain_db, worst_frame })
+}
+
+/// The pixels where `a`'s object, posed at frame `k`, is what `camera`'s primary ray hits
+/// (`truth` holds the whole scene's hits of this frame's camera).
+fn object_pixels(a: &Animation, scene: &Scene, k: u32, camera: &Camera, truth: &Truth, (width, height): (u32, u32)) -> Vec<bool> {
+    let tracer = crate::truth::Tracer::new(&a.posed_alone(scene, u64::from(k)));
+    let rays = crate::truth::PrimaryRays::new(camera, width, height);
+    let forward = camera.forward.normalize();
+    (0..height)
+        .flat_map(|y| (0..width).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let (origin, dir) = rays.ray(x, y);
+            let scene_z = truth.view_z[(y * width + x) as usize];
+            let limit = if scene_z.is_nan() { f32::MAX } else { scene_z / dir.dot(forward) * 1.001 };
+            tracer.closest(origin, dir, limit).is_some()
+        })
+        .collect()
 }
 
 /// One frame of the path's strip: its truth, the level without its history, with it.
@@ -568,11 +618,28 @@ impl ConvergeReport {
                 100.0 * mean_of(&p.frames, |f| f.health.restarted),
                 mean_of(&p.frames, |f| f.health.mean_frames)
             );
+            let empty = p.frames.iter().filter(|f| f.gain().is_none()).count();
+            if empty > 0 {
+                let _ = writeln!(out, "  {empty} frames saw nothing of the scene (the sky alone): left out of every gain");
+            }
+            let objects: Vec<(u32, &ObjectFrame)> = p.frames.iter().filter_map(|f| f.object.as_ref().map(|o| (f.frame, o))).collect();
+            if !objects.is_empty() {
+                let gains: Vec<(u32, f64)> =
+                    objects.iter().filter(|(_, o)| o.pixels > 0).map(|(k, o)| (*k, o.history.fitted.psnr_db - o.still.fitted.psnr_db)).collect();
+                let mean = gains.iter().map(|g| g.1).sum::<f64>() / gains.len().max(1) as f64;
+                let worst = gains.iter().copied().fold((0, f64::INFINITY), |w, g| if g.1 < w.1 { g } else { w });
+                let pixels = objects.iter().map(|(_, o)| o.pixels).sum::<usize>() as f64 / objects.len() as f64;
+                let _ = writeln!(
+                    out,
+                    "  the moving object (its pixels and those it left, {pixels:.0} a frame): gain {mean:+.2} dB, worst frame {} ({:+.2} dB)",
+                    worst.0, worst.1
+                );
+            }
             let count = p.frames.len() as u32;
             for (part, (name, _)) in PATH_PARTS.iter().enumerate() {
                 let frames: Vec<&PathFrame> = p.frames.iter().filter(|f| path_part(f.frame, count) == part).collect();
-                let gains: Vec<f64> = frames.iter().map(|f| f.history.fitted.psnr_db - f.still.fitted.psnr_db).collect();
-                let (Some(first), Some(last)) = (frames.first(), frames.last()) else { continue };
+                let gains: Vec<f64> = frames.iter().filter_map(|f| f.gain()).collect();
+                let (Some(first), Some(last), false) = (frames.first(), frames.last(), gains.is_empty()) else { continue };
                 let least = gains.iter().copied().fold(f64::INFINITY, f64::min);
                 let most = gains.iter().copied().fold(f64::NEG_INFINITY, f64::max);
                 let mean = gains.iter().sum::<f64>() / gains.len() as f64;

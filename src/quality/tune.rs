@@ -82,8 +82,28 @@ pub struct TuneRequest {
     /// The mode and backend the fit renders (the estimator's preset serves every mode).
     pub mode: Mode,
     pub backend: Backend,
-    /// Objective evaluations at most.
+    /// Objective evaluations at most (per fit).
     pub evaluations: usize,
+    /// Also fit once per scene without its views, each scene measured with the fit that
+    /// never saw it.
+    pub leave_one_scene_out: bool,
+    /// The error is multiplied by 1 + this x the squared distance from `start` in the unit
+    /// cube of the free parameters' ranges (0: a free fit).
+    pub penalty: f64,
+}
+
+/// A scene's training views measured with the fit on every scene and with the fit on all
+/// the others (leave one scene out).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct LeftOut {
+    pub scene: String,
+    pub views: usize,
+    /// The parameters fitted without the scene's views.
+    pub params: AoParams,
+    /// Its views' mean squared error as rendered, as PSNR: with the whole fit, with the
+    /// fit that left it out.
+    pub in_fit_db: f64,
+    pub left_out_db: f64,
 }
 
 /// One view's error against its reference, before and after the fit.
@@ -105,7 +125,10 @@ pub struct TuneReport {
     pub untuned: AoParams,
     pub tuned: AoParams,
     pub evaluations: usize,
+    pub penalty: f64,
     pub views: Vec<ViewResult>,
+    /// With `leave_one_scene_out`: each training scene apart.
+    pub left_out: Vec<LeftOut>,
 }
 
 /// A free parameter: a row of the parameter table with the range the tuner searches.
@@ -185,20 +208,66 @@ impl Loaded {
     }
 }
 
-/// The mean squared error as rendered, over the training views.
-fn objective(views: &[Loaded], params: &AoParams, request: &TuneRequest) -> Result<f64> {
-    let training: Vec<&Loaded> = views.iter().filter(|v| !v.view.held_out).collect();
+/// The mean squared error as rendered, over `views`.
+fn mean_squared_error(views: &[&Loaded], params: &AoParams, request: &TuneRequest) -> Result<f64> {
     let mut sum = 0.0;
-    for v in &training {
+    for v in views {
         sum += 10f64.powf(-v.compare(params, request)?.raw.psnr_db / 10.0);
     }
-    Ok(sum / training.len().max(1) as f64)
+    Ok(sum / views.len().max(1) as f64)
+}
+
+/// The scene a view is of.
+fn scene_name(view: &View) -> &'static str {
+    match view.scene {
+        Source::Project(name) | Source::Shared(name) => name,
+    }
 }
 
 /// Fits `request.estimator`'s free parameters, starting from `start`, and reports every
-/// view before and after.
+/// view before and after (and, where asked, each scene left out of a fit of its own).
 pub fn tune(gpu: &Arc<Gpu>, request: &TuneRequest, start: &AoParams, base: &AoDesc) -> Result<TuneReport> {
     let views = VIEWS.iter().map(|v| load(gpu, v, request, base)).collect::<Result<Vec<_>>>()?;
+    let training: Vec<&Loaded> = views.iter().filter(|v| !v.view.held_out).collect();
+    let (tuned, evaluations) = fit(&training, request, start)?;
+    let mut results = Vec::new();
+    for v in &views {
+        results.push(ViewResult {
+            name: v.view.name.to_string(),
+            held_out: v.view.held_out,
+            untuned: v.compare(start, request)?,
+            tuned: v.compare(&tuned, request)?,
+        });
+    }
+    let mut left_out = Vec::new();
+    if request.leave_one_scene_out {
+        let mut scenes: Vec<&str> = training.iter().map(|v| scene_name(&v.view)).collect();
+        scenes.dedup();
+        for scene in scenes {
+            let (theirs, others): (Vec<&Loaded>, Vec<&Loaded>) = training.iter().partition(|v| scene_name(&v.view) == scene);
+            log::info!("tune {}: fitting without {scene}", request.estimator.name());
+            let (params, _) = fit(&others, request, start)?;
+            let db = |p: &AoParams| mean_squared_error(&theirs, p, request).map(|e| -10.0 * e.log10());
+            left_out.push(LeftOut { scene: scene.to_string(), views: theirs.len(), in_fit_db: db(&tuned)?, left_out_db: db(&params)?, params });
+        }
+    }
+    Ok(TuneReport {
+        estimator: request.estimator,
+        size: request.size,
+        spp: request.spp,
+        mode: request.mode,
+        backend: request.backend,
+        untuned: start.clone(),
+        tuned,
+        evaluations,
+        penalty: request.penalty,
+        views: results,
+        left_out,
+    })
+}
+
+/// The free parameters fitted to `views` from `start`, and the evaluations it took.
+fn fit(views: &[&Loaded], request: &TuneRequest, start: &AoParams) -> Result<(AoParams, usize)> {
     let free = free_parameters(request.estimator);
     // The search runs in the unit cube, each axis one parameter's range.
     let to_params = |x: &[f64]| {
@@ -213,33 +282,14 @@ pub fn tune(gpu: &Arc<Gpu>, request: &TuneRequest, start: &AoParams, base: &AoDe
     let mut f = |x: &[f64]| -> Result<f64> {
         evaluations += 1;
         let params = to_params(x);
-        let value = objective(&views, &params, request)?;
+        let moved: f64 = x.iter().zip(&origin).map(|(x, o)| (x.clamp(0.0, 1.0) - o).powi(2)).sum();
+        let value = mean_squared_error(views, &params, request)? * (1.0 + request.penalty * moved);
         let at: Vec<String> = free.iter().map(|f| format!("{} {:.4}", f.name(), f.get(&params))).collect();
         log::info!("tune {}: mean squared error {value:.6} at {}", request.estimator.name(), at.join(", "));
         Ok(value)
     };
     let best = nelder_mead(&mut f, &origin, 0.15, request.evaluations)?;
-    let tuned = to_params(&best);
-    let mut results = Vec::new();
-    for v in &views {
-        results.push(ViewResult {
-            name: v.view.name.to_string(),
-            held_out: v.view.held_out,
-            untuned: v.compare(start, request)?,
-            tuned: v.compare(&tuned, request)?,
-        });
-    }
-    Ok(TuneReport {
-        estimator: request.estimator,
-        size: request.size,
-        spp: request.spp,
-        mode: request.mode,
-        backend: request.backend,
-        untuned: start.clone(),
-        tuned,
-        evaluations,
-        views: results,
-    })
+    Ok((to_params(&best), evaluations))
 }
 
 /// Nelder-Mead from `start` with a simplex of side `step`, at most `budget` evaluations.
@@ -317,6 +367,22 @@ impl TuneReport {
             let c = |c: &Comparison| format!("{:>6.2} / {:>6.2} dB  r {:.3}", c.raw.psnr_db, c.fitted.psnr_db, c.correlation);
             let role = if v.held_out { "held out" } else { "training" };
             let _ = writeln!(out, "{:<24} {:<9} | {} | {}", v.name, role, c(&v.untuned), c(&v.tuned));
+        }
+        if !self.left_out.is_empty() {
+            let _ = writeln!(out, "\nleave one scene out (its training views' error as rendered, PSNR):");
+            let _ = writeln!(out, "{:<32} {:>5} | {:>8} | {:>8} | {:>6} | fitted without it", "scene", "views", "in fit", "left out", "cost");
+            for l in &self.left_out {
+                let _ = writeln!(
+                    out,
+                    "{:<32} {:>5} | {:>6.2}dB | {:>6.2}dB | {:>+6.2} | {}",
+                    l.scene,
+                    l.views,
+                    l.in_fit_db,
+                    l.left_out_db,
+                    l.left_out_db - l.in_fit_db,
+                    p(&l.params)
+                );
+            }
         }
         out
     }

@@ -14,7 +14,8 @@ use glam::Mat4;
 use crate::error::Result;
 use crate::projection::{DepthDesc, ZConvention};
 use crate::scene::Scene;
-use crate::shaders::{scene_gbuffer_frag, scene_gbuffer_vert, scene_vert};
+use crate::scene::Animation;
+use crate::shaders::{scene_gbuffer_frag, scene_gbuffer_vert, scene_velocity_frag, scene_velocity_vert, scene_vert};
 use crate::ssao::config::Normals;
 use crate::ssao::targets::NORMAL_FORMAT;
 use crate::vk::commands::CommandPool;
@@ -26,79 +27,112 @@ use crate::vk::{upload, Buffer, Gpu, Image};
 /// Where nothing was drawn: the normal that faces the eye, encoded.
 const BACKGROUND_NORMAL: [f32; 4] = [0.5, 0.5, 0.0, 1.0];
 
+/// What the pass writes beside the depth.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Writes {
+    Depth,
+    /// G-buffer normals (`NORMAL_FORMAT`).
+    Normals,
+    /// Motion vectors (UV units, the previous frame's position minus this one's).
+    Velocity,
+}
+
+/// Where the scene is seen from this frame and was the frame before, and where the
+/// moving object stands in each (world to world).
+#[derive(Clone, Copy, Debug)]
+pub struct Views {
+    pub view_proj: Mat4,
+    pub view: Mat4,
+    pub previous_view_proj: Mat4,
+    pub object: Mat4,
+    pub previous_object: Mat4,
+}
+
 pub struct DepthPass {
     pass: ScenePass,
-    normals: Normals,
+    writes: Writes,
     clear: f32,
     vertices: Buffer,
     indices: Buffer,
-    /// (first index, index count) of every draw.
-    draws: Vec<(u32, u32)>,
+    /// (first index, index count, 1 for the moving object's draws) of every draw.
+    draws: Vec<(u32, u32, usize)>,
 }
 
 impl DepthPass {
     /// The pass for `samples` samples of `depth`'s format and Z convention, with G-buffer
-    /// normals where `normals` says so.
+    /// normals where `normals` says so, or motion vectors in `velocity`'s format; the draws
+    /// `animation` moves get its transform.
     pub fn new(
         gpu: &Arc<Gpu>,
         pool: &CommandPool,
-        scene: &Scene,
-        (normals, samples): (Normals, vk::SampleCountFlags),
+        (scene, animation): (&Scene, Option<&Animation>),
+        (normals, velocity, samples): (Normals, Option<vk::Format>, vk::SampleCountFlags),
         depth: DepthDesc,
     ) -> Result<DepthPass> {
         let reversed = depth.z == ZConvention::Reversed;
         let depth_compare = if reversed { vk::CompareOp::GREATER } else { vk::CompareOp::LESS };
-        let (desc, vertices): (SceneDesc, Vec<[f32; 3]>) = match normals {
-            Normals::Depth => (
-                SceneDesc {
-                    vertex: &scene_vert::SHADER,
-                    fragment: None,
-                    vertex_vec3s: 1,
-                    depth_format: depth.format.vk(),
-                    depth_compare,
-                    color_formats: &[],
-                    samples,
-                },
-                scene.positions.iter().map(|p| p.to_array()).collect(),
-            ),
+        let writes = match (normals, velocity) {
+            (Normals::Gbuffer, _) => Writes::Normals,
+            (Normals::Depth, Some(_)) => Writes::Velocity,
+            (Normals::Depth, None) => Writes::Depth,
+        };
+        let scene_desc = |vertex, fragment, vertex_vec3s, color_formats| SceneDesc {
+            vertex,
+            fragment,
+            vertex_vec3s,
+            depth_format: depth.format.vk(),
+            depth_compare,
+            color_formats,
+            samples,
+        };
+        let positions = || scene.positions.iter().map(|p| p.to_array()).collect::<Vec<_>>();
+        let velocity_formats = [velocity.unwrap_or(vk::Format::R16G16_SFLOAT)];
+        let (desc, vertices): (SceneDesc, Vec<[f32; 3]>) = match writes {
+            Writes::Depth => (scene_desc(&scene_vert::SHADER, None, 1, &[]), positions()),
+            Writes::Velocity => {
+                (scene_desc(&scene_velocity_vert::SHADER, Some(&scene_velocity_frag::SHADER), 1, &velocity_formats), positions())
+            }
             // Position and normal interleaved; zero where the primitive has no normals.
-            Normals::Gbuffer => (
-                SceneDesc {
-                    vertex: &scene_gbuffer_vert::SHADER,
-                    fragment: Some(&scene_gbuffer_frag::SHADER),
-                    vertex_vec3s: 2,
-                    depth_format: depth.format.vk(),
-                    depth_compare,
-                    color_formats: &[NORMAL_FORMAT],
-                    samples,
-                },
+            Writes::Normals => (
+                scene_desc(&scene_gbuffer_vert::SHADER, Some(&scene_gbuffer_frag::SHADER), 2, &[NORMAL_FORMAT]),
                 scene.positions.iter().zip(&scene.normals).flat_map(|(p, n)| [p.to_array(), n.unwrap_or_default().to_array()]).collect(),
             ),
         };
+        let moves = |d: usize| animation.is_some_and(|a| a.moves(d));
         Ok(DepthPass {
             pass: ScenePass::new(gpu, &desc)?,
-            normals,
+            writes,
             // The far end of the depth range.
             clear: if reversed { 0.0 } else { 1.0 },
             vertices: upload::buffer(gpu, pool, "vertices", bytemuck::cast_slice(&vertices), vk::BufferUsageFlags::VERTEX_BUFFER)?,
             indices: upload::buffer(gpu, pool, "indices", bytemuck::cast_slice(&scene.indices), vk::BufferUsageFlags::INDEX_BUFFER)?,
             // The loader checked every range against the index list.
-            draws: scene.draws.iter().map(|d| (d.first_index, d.index_count)).collect(),
+            draws: scene.draws.iter().enumerate().map(|(i, d)| (d.first_index, d.index_count, usize::from(moves(i)))).collect(),
         })
     }
 
-    /// Draws with `view_proj` (`view` alone turns the normals); `normals`: the G-buffer
-    /// normal target, where the pass was built for one.
-    pub fn record(&self, rec: &mut Recorder, (depth, normals): (&Image, Option<&Image>), view_proj: Mat4, view: Mat4) {
+    /// Draws as `views` say; `color`: the G-buffer normal or motion-vector target, where
+    /// the pass was built for one.
+    pub fn record(&self, rec: &mut Recorder, (depth, color): (&Image, Option<&Image>), views: &Views) {
         let geometry = Geometry { vertices: &self.vertices, indices: &self.indices, draws: &self.draws };
-        let view_proj = view_proj.to_cols_array();
-        let color = normals.map(|image| SceneColor { image, clear: BACKGROUND_NORMAL });
-        match self.normals {
-            Normals::Depth => self.pass.record(rec, (depth, self.clear), None, &geometry, bytemuck::bytes_of(&view_proj)),
-            Normals::Gbuffer => {
-                let push: [[f32; 16]; 2] = [view_proj, view.to_cols_array()];
-                self.pass.record(rec, (depth, self.clear), color, &geometry, bytemuck::bytes_of(&push));
-            }
-        }
+        let target = |clear| color.map(|image| SceneColor { image, clear });
+        let pass = (depth, self.clear);
+        // The still scene's push constants, then the moving object's.
+        let (first, second): ([[f32; 16]; 2], [[f32; 16]; 2]) = match self.writes {
+            Writes::Depth => ([views.view_proj.to_cols_array(), [0.0; 16]], [(views.view_proj * views.object).to_cols_array(), [0.0; 16]]),
+            Writes::Normals => (
+                [views.view_proj.to_cols_array(), views.view.to_cols_array()],
+                [(views.view_proj * views.object).to_cols_array(), (views.view * views.object).to_cols_array()],
+            ),
+            Writes::Velocity => (
+                [views.view_proj.to_cols_array(), views.previous_view_proj.to_cols_array()],
+                [(views.view_proj * views.object).to_cols_array(), (views.previous_view_proj * views.previous_object).to_cols_array()],
+            ),
+        };
+        // The depth-only shader reads the first matrix alone (the pipeline pushes what its
+        // shader declares).
+        let pushes = [bytemuck::bytes_of(&first), bytemuck::bytes_of(&second)];
+        let clear = if self.writes == Writes::Normals { BACKGROUND_NORMAL } else { [0.0; 4] };
+        self.pass.record(rec, pass, target(clear), &geometry, &pushes);
     }
 }

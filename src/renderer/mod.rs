@@ -11,7 +11,7 @@ use glam::Mat4;
 
 use crate::error::{Error, Result};
 use crate::projection::DepthFormat;
-use crate::scene::{Camera, Scene};
+use crate::scene::{Animation, Camera, Scene};
 use crate::ssao::stage::{AoStage, StageInputs, LINEAR_DEPTH_SCOPE};
 use crate::ssao::targets::{self, Targets, NORMAL_FORMAT, OUTPUT_FORMAT};
 use crate::ssao::config::Motion;
@@ -30,6 +30,8 @@ pub struct Frame {
     pub ao: AoFrame,
     /// What the last pass shows of it.
     pub look: Look,
+    /// The frames since the first: the moving object's clock (`Renderer::with_animation`).
+    pub time: u64,
 }
 
 impl Frame {
@@ -39,7 +41,7 @@ impl Frame {
         let mut ao = AoFrame::of(mode, params, camera.projection());
         // The project's tools number their frames themselves (`next`).
         ao.temporal.index = Some(0);
-        Frame { view: camera.view(), ao, look: Look::ao(mode) }
+        Frame { view: camera.view(), ao, look: Look::ao(mode), time: 0 }
     }
 
     /// The same frame seen by `camera`: its view and its projection.
@@ -54,6 +56,7 @@ impl Frame {
     pub fn next(&mut self, camera: &Camera) {
         let (previous, projection) = (self.view, self.ao.projection);
         self.look(camera);
+        self.time += 1;
         let t = &mut self.ao.temporal;
         t.index = Some(t.index.map_or(0, |i| i + 1));
         t.motion = if self.view == previous {
@@ -88,6 +91,10 @@ pub struct Renderer {
     pub depth: Image,
     /// With G-buffer normals, the depth pre-pass's normals (as many samples).
     pub gbuffer: Option<Image>,
+    /// With motion vectors (`AoDesc::velocity`), the depth pre-pass's.
+    pub velocity: Option<Image>,
+    /// The object that moves on its own, if any.
+    animation: Option<Animation>,
     stage: AoStage,
     pub pool: CommandPool,
     pub gpu: Arc<Gpu>,
@@ -103,24 +110,43 @@ impl Renderer {
     /// The renderer for `scene` as `desc` describes its frames (the depth pre-pass draws
     /// `desc.depth`, with `desc.samples` and, with G-buffer normals, the scene's normals).
     pub fn new(gpu: &Arc<Gpu>, scene: &Scene, desc: &AoDesc) -> Result<Renderer> {
+        Self::with_animation(gpu, scene, desc, None)
+    }
+
+    /// As `new`, with `animation`'s object moving from frame to frame (`Frame::time`); with
+    /// `desc.velocity`, the depth pre-pass draws motion vectors, which the history
+    /// reprojects by.
+    pub fn with_animation(gpu: &Arc<Gpu>, scene: &Scene, desc: &AoDesc, animation: Option<Animation>) -> Result<Renderer> {
         if desc.depth.format == DepthFormat::LinearR32Sfloat {
             return Err(Error::Usage(
                 "the depth pre-pass writes hardware depth: linear-r32f is an input of the library API".into(),
             ));
         }
+        if desc.velocity.is_some() && (desc.samples > 1 || desc.normals == Normals::Gbuffer) {
+            return Err(Error::Usage(
+                "the renderer draws motion vectors with one sample and reconstructed normals (the library takes them with either)"
+                    .into(),
+            ));
+        }
         device::check_depth_attachment(gpu, desc.depth.format)?;
         AoStage::check_device(gpu, desc)?;
-        let (depth_desc, gbuffer_desc) = engine_images(desc);
-        let own = depth_desc.bytes() + gbuffer_desc.as_ref().map_or(0, ImageDesc::bytes);
+        let (depth_desc, colour_desc) = engine_images(desc);
+        let own = depth_desc.bytes() + colour_desc.as_ref().map_or(0, ImageDesc::bytes);
         // Every image of the frame must fit before any is made.
         targets::check_memory(gpu, desc, AoStage::memory_estimate(gpu, desc) + own)?;
         let pool = CommandPool::new(gpu)?;
         let stage = AoStage::new(gpu, &pool, desc)?;
         let depth = Image::new(gpu, depth_desc)?;
-        let gbuffer = gbuffer_desc.map(|d| Image::new(gpu, d)).transpose()?;
+        let colour = colour_desc.map(|d| Image::new(gpu, d)).transpose()?;
+        let (gbuffer, velocity) = if desc.velocity.is_some() { (None, colour) } else { (colour, None) };
         let samples = vk::SampleCountFlags::from_raw(desc.samples);
-        let depth_pass = depth::DepthPass::new(gpu, &pool, scene, (desc.normals, samples), desc.depth)?;
-        Ok(Renderer { depth_pass, depth, gbuffer, stage, pool, gpu: gpu.clone() })
+        let depth_pass = depth::DepthPass::new(gpu, &pool, (scene, animation.as_ref()), (desc.normals, desc.velocity, samples), desc.depth)?;
+        Ok(Renderer { depth_pass, depth, gbuffer, velocity, animation, stage, pool, gpu: gpu.clone() })
+    }
+
+    /// The object that moves on its own, if any.
+    pub fn animation(&self) -> Option<&Animation> {
+        self.animation.as_ref()
     }
 
     /// What the renderer draws (and was resized to).
@@ -185,9 +211,10 @@ impl Renderer {
     pub fn resize(&mut self, width: u32, height: u32) -> Result<()> {
         self.gpu.wait_idle()?;
         self.stage.resize(&self.pool, width, height)?;
-        let (depth, gbuffer) = engine_images(self.desc());
+        let (depth, colour) = engine_images(self.desc());
         self.depth = Image::new(&self.gpu, depth)?;
-        self.gbuffer = gbuffer.map(|d| Image::new(&self.gpu, d)).transpose()?;
+        let colour = colour.map(|d| Image::new(&self.gpu, d)).transpose()?;
+        (self.gbuffer, self.velocity) = if self.desc().velocity.is_some() { (None, colour) } else { (colour, None) };
         Ok(())
     }
 
@@ -204,12 +231,33 @@ impl Renderer {
         if let Some(timer) = rec.timer.as_deref_mut() {
             timer.reset(cmd);
         }
-        let aspect = self.width() as f32 / self.height() as f32;
-        let view_proj = frame.ao.projection.matrix(aspect, self.desc().depth.z) * frame.view;
-        rec.scope(DEPTH_PREPASS_SCOPE, |rec| self.depth_pass.record(rec, (&self.depth, self.gbuffer.as_ref()), view_proj, frame.view));
-        let inputs = StageInputs { depth: &self.depth, normals: self.gbuffer.as_ref() };
-        self.stage.record(&mut rec, inputs, output, &frame.ao, &frame.look)?;
+        let views = self.views(frame);
+        let colour = self.gbuffer.as_ref().or(self.velocity.as_ref());
+        rec.scope(DEPTH_PREPASS_SCOPE, |rec| self.depth_pass.record(rec, (&self.depth, colour), &views));
+        let inputs = StageInputs { depth: &self.depth, normals: self.gbuffer.as_ref(), velocity: self.velocity.as_ref() };
+        // The depth pre-pass draws motion vectors in UV units.
+        let mut ao = frame.ao.clone();
+        ao.temporal.velocity_scale = [self.width() as f32, self.height() as f32];
+        self.stage.record(&mut rec, inputs, output, &ao, &frame.look)?;
         Ok(FrameFootprint { memory_bytes: rec.memory_used(), images: rec.touched() })
+    }
+
+    /// Where `frame` is seen from, and was the frame before (its camera's motion), and where
+    /// the moving object stands then and now.
+    fn views(&self, frame: &Frame) -> depth::Views {
+        let projection = frame.ao.projection.matrix(self.width() as f32 / self.height() as f32, self.desc().depth.z);
+        let previous_view = match frame.ao.temporal.motion {
+            Motion::Views { previous, .. } => Mat4::from_cols_array_2d(&previous),
+            Motion::Still => frame.view,
+        };
+        let object = |k: u64| self.animation.as_ref().map_or(Mat4::IDENTITY, |a| a.transform(k));
+        depth::Views {
+            view_proj: projection * frame.view,
+            view: frame.view,
+            previous_view_proj: projection * previous_view,
+            object: object(frame.time),
+            previous_object: object(frame.time.saturating_sub(1)),
+        }
     }
 
     /// The final AO (power applied) of result `which` (0: the frame's mode, 1: the compared
@@ -229,7 +277,8 @@ impl Renderer {
     }
 }
 
-/// The depth pre-pass's images: the depth, and with G-buffer normals their target.
+/// The depth pre-pass's images: the depth, and with G-buffer normals their target (or with
+/// motion vectors, theirs).
 fn engine_images(desc: &AoDesc) -> (ImageDesc, Option<ImageDesc>) {
     use vk::ImageUsageFlags as U;
     let (width, height) = (desc.width, desc.height);
@@ -238,10 +287,15 @@ fn engine_images(desc: &AoDesc) -> (ImageDesc, Option<ImageDesc>) {
     let readable = if desc.samples == 1 { U::TRANSFER_SRC } else { U::empty() };
     let format = desc.depth.format.vk();
     let depth = ImageDesc::new("depth", format, width, height, U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED | readable).samples(samples);
-    let gbuffer = (desc.normals == Normals::Gbuffer).then(|| {
-        ImageDesc::new("g-buffer normals", NORMAL_FORMAT, width, height, U::COLOR_ATTACHMENT | U::SAMPLED | readable).samples(samples)
+    let colour = match (desc.normals, desc.velocity) {
+        (Normals::Gbuffer, _) => Some(("g-buffer normals", NORMAL_FORMAT)),
+        (Normals::Depth, Some(format)) => Some(("motion vectors", format)),
+        (Normals::Depth, None) => None,
+    };
+    let colour = colour.map(|(name, format)| {
+        ImageDesc::new(name, format, width, height, U::COLOR_ATTACHMENT | U::SAMPLED | readable).samples(samples)
     });
-    (depth, gbuffer)
+    (depth, colour)
 }
 
 impl Drop for Renderer {

@@ -138,7 +138,7 @@ pub fn colonnade() -> (Value, Vec<u8>) {
         b.cube("crate", Vec3::new(-11.9, 0.6, 1.5), Vec3::new(1.2, 1.2, 2.2), 0.0),
         b.cube("bench", Vec3::new(-12.1, 0.25, 5.0), Vec3::new(0.8, 0.5, 3.0), 0.0),
         b.cube("crate", Vec3::new(4.0, 0.45, -7.55), Vec3::new(2.0, 0.9, 0.9), 0.0),
-        b.cube("crate", Vec3::new(-3.0, 0.4, 2.5), Vec3::splat(0.8), 30.0),
+        b.cube("crate in the open", Vec3::new(-3.0, 0.4, 2.5), Vec3::splat(0.8), 30.0),
         b.cube("crate", Vec3::new(-2.3, 0.25, 3.2), Vec3::splat(0.5), -15.0),
     ];
     roots.push(b.node("crates", Vec3::ZERO, Quat::IDENTITY, Vec3::ONE, false, crates));

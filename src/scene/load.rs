@@ -43,6 +43,8 @@ pub struct Scene {
     pub normals: Vec<Option<Vec3>>,
     pub indices: Vec<u32>,
     pub draws: Vec<DrawRange>,
+    /// The name of the node each draw is of (`""` where it has none), in `draws`' order.
+    pub draw_nodes: Vec<String>,
     pub min: Vec3,
     pub max: Vec3,
     pub camera: Option<Camera>,
@@ -139,6 +141,7 @@ pub fn parse(bytes: &[u8], files: &dyn Files, options: &LoadOptions) -> Result<L
         normals: Vec::new(),
         indices: Vec::new(),
         draws: Vec::new(),
+        draw_nodes: Vec::new(),
         min: Vec3::splat(f32::MAX),
         max: Vec3::splat(f32::MIN),
         camera: None,
@@ -167,6 +170,7 @@ pub fn parse(bytes: &[u8], files: &dyn Files, options: &LoadOptions) -> Result<L
                 if let Some(skipped) = added {
                     warnings.push(format!("{what} skipped: {skipped}"));
                 }
+                out.draw_nodes.resize(out.draws.len(), node.name.clone().unwrap_or_default());
             }
         }
         if let Some(c) = node.camera {

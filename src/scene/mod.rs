@@ -2,12 +2,14 @@
 //! space), the camera, and the generator of the project's own default scene.
 
 mod accessor;
+pub mod animation;
 pub mod camera;
 pub mod files;
 pub mod generate;
 pub mod load;
 
 pub use camera::Camera;
+pub use animation::Animation;
 pub use load::{load, load_with, DrawRange, LoadOptions, Loaded, Scene};
 
 /// The project's default scene, relative to the crate root.

@@ -197,6 +197,10 @@ pub const NORMALS_FORMATS: [vk::Format; 10] = [
     vk::Format::R64G64B64A64_SFLOAT,
 ];
 
+/// The formats given motion vectors may have: two float channels, read as they are (then
+/// scaled by `Temporal::velocity_scale`).
+pub const VELOCITY_FORMATS: [vk::Format; 2] = [vk::Format::R16G16_SFLOAT, vk::Format::R32G32_SFLOAT];
+
 /// What an AO stage is made for. Everything here is fixed for the stage's life but the
 /// size (`resize`).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -225,6 +229,10 @@ pub struct AoDesc {
     /// Keep a history, so that frames may accumulate their AO over time
     /// (`AoParams::history`): two full-resolution RGBA16F images and a small buffer.
     pub history: bool,
+    /// Motion vectors given each frame (`AoInputs::velocity`), one sample, in this format
+    /// (one of [`VELOCITY_FORMATS`]): the history reprojects by them, so that what moves on
+    /// its own keeps its history. None: by the camera's motion alone. Needs `history`.
+    pub velocity: Option<vk::Format>,
 }
 
 impl Default for AoDesc {
@@ -241,6 +249,7 @@ impl Default for AoDesc {
             workgroup: DEFAULT_WORKGROUP,
             variant: ShaderVariant::DEFAULT,
             history: false,
+            velocity: None,
         }
     }
 }
@@ -278,12 +287,20 @@ pub struct Temporal {
     pub motion: Motion,
     /// Forget the history: a cut, another scene, a jump of the camera or of its projection.
     pub reset: bool,
+    /// What the given motion vectors (`AoInputs::velocity`) are multiplied by to give, in
+    /// pixels of the full-resolution image (x right, y down), where each pixel's surface was
+    /// in the previous frame minus where it is now: `[1.0, 1.0]` for vectors in that
+    /// convention, `[-width, -height]` for UV-space vectors that point from the previous
+    /// position to this one (this minus previous), `[-width / 2, height / 2]` for the same
+    /// in NDC with y up. The program's renderer writes previous minus this in UV units, and
+    /// passes `[width, height]`.
+    pub velocity_scale: [f32; 2],
 }
 
 impl Default for Temporal {
     /// The stage's own frame count, a still camera.
     fn default() -> Self {
-        Temporal { index: None, motion: Motion::Still, reset: false }
+        Temporal { index: None, motion: Motion::Still, reset: false, velocity_scale: [1.0, 1.0] }
     }
 }
 

@@ -3,7 +3,7 @@
 
 use ash::vk;
 
-use super::config::{Normals, NORMALS_FORMATS, SAMPLE_COUNTS};
+use super::config::{AoDesc, Normals, NORMALS_FORMATS, SAMPLE_COUNTS, VELOCITY_FORMATS};
 use super::interleave::MAX_ATTACHMENTS;
 use super::targets::{AO_Z_FORMAT, JITTER_FORMAT, LAYER_AO_FORMAT, LAYER_Z_FORMAT, NORMAL_FORMAT, OUTPUT_FORMAT, VIEW_Z_FORMAT};
 use crate::error::{Error, Result};
@@ -89,6 +89,28 @@ pub fn check_normals(gpu: &Gpu, normals: Normals, format: vk::Format) -> Result<
         });
     }
     check_format(gpu, format, vk::FormatFeatureFlags::SAMPLED_IMAGE, "sampled (the normals)")
+}
+
+/// Refuses given motion vectors the stage cannot read (a format not among
+/// [`VELOCITY_FORMATS`], or one the device cannot sample) or has no use for (no history).
+pub fn check_velocity(gpu: &Gpu, desc: &AoDesc) -> Result<()> {
+    let Some(format) = desc.velocity else { return Ok(()) };
+    if !desc.history {
+        return Err(Error::InvalidParameter {
+            field: "AoDesc::velocity",
+            value: format!("{format:?}"),
+            why: "needs AoDesc::history (the motion vectors reproject the history)".into(),
+        });
+    }
+    if !VELOCITY_FORMATS.contains(&format) {
+        return Err(Error::InvalidInput {
+            image: "velocity",
+            field: "format",
+            expected: "a two-channel float format (api::VELOCITY_FORMATS)".into(),
+            given: format!("{format:?}"),
+        });
+    }
+    check_format(gpu, format, vk::FormatFeatureFlags::SAMPLED_IMAGE, "sampled (the motion vectors)")
 }
 
 /// Refuses an output format the stage cannot draw its last pass to and sample (its own

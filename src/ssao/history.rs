@@ -27,13 +27,14 @@ pub use super::interface::TemporalData;
 
 impl TemporalData {
     /// What a frame with `params` at `temporal` gives the pass; `forget`: no history to read
-    /// (the first frame, or a reset).
-    pub fn new(params: &AoParams, temporal: &Temporal, forget: bool) -> TemporalData {
+    /// (the first frame, or a reset); `velocity`: the frame gives motion vectors.
+    pub fn new(params: &AoParams, temporal: &Temporal, forget: bool, velocity: bool) -> TemporalData {
         TemporalData {
             reproject: reprojection(&temporal.motion).to_cols_array_2d(),
             limits: [params.history_frames as f32, params.history_margin, params.history_depth, params.history_normal],
-            state: [i32::from(forget || temporal.reset), 0, 0, 0],
-            motion: [params.history_motion, params.history_variance, params.history_filter as f32, 0.0],
+            state: [i32::from(forget || temporal.reset), i32::from(velocity), 0, 0],
+            motion: [params.history_motion, params.history_variance, params.history_filter as f32, if params.history_sharp { 1.0 } else { 0.0 }],
+            velocity: [temporal.velocity_scale[0], temporal.velocity_scale[1], 0.0, 0.0],
         }
     }
 }
@@ -106,9 +107,9 @@ impl History {
 
     /// The images of frame `frame`, and its data recorded into `rec`; the images to read and
     /// write swap once the frame is recorded (`end`).
-    pub fn begin(&self, rec: &mut Recorder, params: &AoParams, temporal: &Temporal) -> HistoryFrame<'_> {
+    pub fn begin(&self, rec: &mut Recorder, params: &AoParams, temporal: &Temporal, velocity: bool) -> HistoryFrame<'_> {
         let (read, write) = (1 - self.next.get(), self.next.get());
-        let data = TemporalData::new(params, temporal, !self.filled.get());
+        let data = TemporalData::new(params, temporal, !self.filled.get(), velocity);
         rec.update_buffer(&self.data, bytemuck::bytes_of(&data));
         HistoryFrame { previous: self.images.get(read), next: self.images.get(write), data: &self.data }
     }

@@ -156,11 +156,13 @@ shader_interface! {
         reproject: mat4,
         /// (most frames, margin, relative depth tolerance, least normal cosine).
         limits: vec4,
-        /// (1: forget the history, 0, 0, 0).
+        /// (1: forget the history, 1: reproject by the given motion vectors, 0, 0).
         state: ivec4,
         /// (how much faster a moving surface forgets, the variance clamp's width in standard
         /// deviations (0: the plus's range), the frames below which the unblurred result is
-        /// filtered (0: never), 0).
+        /// filtered (0: never), 1: resample with Catmull-Rom where every tap agrees).
         motion: vec4,
+        /// (the motion vectors' scale to pixels in x and y, 0, 0): `Temporal::velocity_scale`.
+        velocity: vec4,
     }
 }

@@ -90,6 +90,11 @@ ao_parameters! {
     /// history_margin (0: the range of the pixel and its four nearest, widened by the margin).
     history_variance: f32 = number { range: (0.0, 8.0), slider: (0.0, 4.0) },
         flag "history-variance", preset [0.0, 0.0], for [Disk, Gtao];
+    /// Resample the reprojected history with a Catmull-Rom kernel (its 12 taps that carry
+    /// weight) where every tap saw the same surface, bilinearly elsewhere: a moving camera
+    /// resamples the history every frame, and the bilinear kernel smooths it each time.
+    history_sharp: bool = switch {},
+        flag "history-sharp", preset [false, false], for [Disk, Gtao];
     /// Where no blur follows the history: a pixel whose history holds fewer frames than
     /// this is averaged with its 3 x 3 neighbours of the same surface, fully after one frame
     /// (a disocclusion), less with every frame, not at all from this many on (0: never).

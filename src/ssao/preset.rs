@@ -45,9 +45,11 @@ impl Preset {
     /// Its parameters: GTAO's fitted preset with the preset's slices, steps, jitter
     /// sequence and history; no blur (once the history holds a few frames, the blur only
     /// takes detail away) but a young history's filter (up to 8 frames: a disocclusion no
-    /// longer shows one frame's noise); and the layer shift (still, over 8 frames, it takes
-    /// a third of what deinterleaving costs against full resolution away). Each measured in
-    /// docs/quality.md.
+    /// longer shows one frame's noise); the layer shift (still, over 8 frames, it takes
+    /// a third of what deinterleaving costs against full resolution away); and a tight
+    /// clamp (a margin of 0.02 beyond this frame's neighbourhood: on a moving camera the
+    /// history lags the view-dependent AO, and the tighter box pulls it back, for 0.01 dB of
+    /// a still camera's convergence). Each measured in docs/quality.md.
     pub fn params(self) -> AoParams {
         let (slices, steps, jitter_frames, history_frames, power) = self.shape();
         AoParams {
@@ -58,6 +60,7 @@ impl Preset {
             history: true,
             history_frames,
             history_filter: 8,
+            history_margin: 0.02,
             blur: false,
             power,
             ..AoParams::preset(Estimator::Gtao)

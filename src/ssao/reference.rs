@@ -486,9 +486,16 @@ fn history_normal(view_z: &Grid<f32>, c: &PassConstants, (x, y): (i32, i32), p: 
 }
 
 /// The history pass (glsl/include/pass/history.glsl): this frame's (AO, z) blended into
-/// `previous` (None: nothing to read, as a reset), the camera's motion and the limits from
-/// `data`. Returns (AO, z, frames, normal code) per pixel, as the RGBA16F history holds it.
-pub fn history(ao_z: &Grid<[f32; 2]>, view_z: &Grid<f32>, previous: Option<&Grid<[f32; 4]>>, data: &TemporalData, c: &PassConstants) -> Grid<[f32; 4]> {
+/// `previous` (None: nothing to read, as a reset), the camera's motion (or, where
+/// `data.state[1]` says so, `velocity`'s motion vectors) and the limits from `data`. Returns
+/// (AO, z, frames, normal code) per pixel, as the RGBA16F history holds it.
+pub fn history(
+    (ao_z, view_z): (&Grid<[f32; 2]>, &Grid<f32>),
+    previous: Option<&Grid<[f32; 4]>>,
+    velocity: Option<&Grid<[f32; 2]>>,
+    data: &TemporalData,
+    c: &PassConstants,
+) -> Grid<[f32; 4]> {
     let reproject = glam::Mat4::from_cols_array_2d(&data.reproject);
     let [most, margin, depth_tolerance, least_cosine] = data.limits;
     let (w, h) = (ao_z.width as i32, ao_z.height as i32);
@@ -525,24 +532,37 @@ pub fn history(ao_z: &Grid<[f32; 2]>, view_z: &Grid<f32>, previous: Option<&Grid
             let (inv, tan) = (Vec2::from(c.inv_full_size), Vec2::from(c.tan_half));
             let (scale, bias) = (2.0 * inv * tan, (inv - 1.0) * tan);
             let xy = if c.orthographic() { Vec2::new(q.x, q.y) } else { Vec2::new(q.x, q.y) / q.z };
-            let at = (xy - bias) / scale;
+            let at = match (data.state[1], velocity) {
+                (0, _) | (_, None) => (xy - bias) / scale,
+                (_, Some(v)) => Vec2::new(x as f32, y as f32) + Vec2::from(v.at(x, y)) * Vec2::new(data.velocity[0], data.velocity[1]),
+            };
             let base = at.floor();
             let f = at - base;
             most = (most / (1.0 + data.motion[0] * (at - Vec2::new(x as f32, y as f32)).length())).max(1.0);
             let n_then = glam::Mat3::from_mat4(reproject) * n;
-            for i in 0..4 {
-                let (ox, oy) = (i & 1, i >> 1);
-                let (tx, ty) = (base.x as i32 + ox, base.y as i32 + oy);
+            let tap = |(dx, dy): (i32, i32)| {
+                let (tx, ty) = (base.x as i32 + dx, base.y as i32 + dy);
                 if tx < 0 || ty < 0 || tx >= w || ty >= h {
-                    continue;
+                    return None;
                 }
                 let t = previous.at(tx, ty);
                 let same = t[2] >= 1.0 && (t[1] - q.z).abs() <= depth_tolerance * q.z && n_then.dot(normal_of_code(t[3])) >= least_cosine;
+                same.then_some(t)
+            };
+            let mut centre = [None; 4];
+            for (i, kept) in centre.iter_mut().enumerate() {
+                let (ox, oy) = ((i & 1) as i32, (i >> 1) as i32);
+                *kept = tap((ox, oy));
                 let wt = (if ox == 1 { f.x } else { 1.0 - f.x }) * (if oy == 1 { f.y } else { 1.0 - f.y });
-                if same && wt > 0.0 {
+                if let (Some(t), true) = (*kept, wt > 0.0) {
                     weight += wt;
                     then_ao += wt * t[0];
                     then_frames += wt * t[2];
+                }
+            }
+            if data.motion[3] > 0.0 {
+                if let Some(sharp) = catmull_rom_mean(centre, f, tap) {
+                    then_ao = sharp * weight;
                 }
             }
         }
@@ -556,6 +576,36 @@ pub fn history(ao_z: &Grid<[f32; 2]>, view_z: &Grid<f32>, previous: Option<&Grid
         };
         [quantize_f16(ao), now[1], quantize_f16(frames), normal_code(n)]
     })
+}
+
+/// The Catmull-Rom weights of the texels at -1, 0, 1, 2 for a point t past 0.
+fn catmull_rom(t: f32) -> [f32; 4] {
+    let (t2, t3) = (t * t, t * t * t);
+    [-0.5 * t + t2 - 0.5 * t3, 1.0 - 2.5 * t2 + 1.5 * t3, 0.5 * t + 2.0 * t2 - 1.5 * t3, 0.5 * (t3 - t2)]
+}
+
+/// The history's sharp resampling: the Catmull-Rom mean of the 4 x 4 around the
+/// reprojected point less its corners, clamped to the four nearest, where every tap saw the
+/// surface (`tap` gives a texel that did); None elsewhere.
+fn catmull_rom_mean(centre: [Option<[f32; 4]>; 4], f: Vec2, tap: impl Fn((i32, i32)) -> Option<[f32; 4]>) -> Option<f32> {
+    const OUTER: [(i32, i32); 8] = [(-1, 0), (-1, 1), (2, 0), (2, 1), (0, -1), (1, -1), (0, 2), (1, 2)];
+    let (wx, wy) = (catmull_rom(f.x), catmull_rom(f.y));
+    let centre = centre.map(|t| t.map(|t| t[0]));
+    let centre: [f32; 4] = [centre[0]?, centre[1]?, centre[2]?, centre[3]?];
+    let (mut sum, mut total) = (0.0f32, 0.0f32);
+    for (i, ao) in centre.iter().enumerate() {
+        let wt = wx[1 + (i & 1)] * wy[1 + (i >> 1)];
+        sum += wt * ao;
+        total += wt;
+    }
+    for (dx, dy) in OUTER {
+        let ao = tap((dx, dy))?[0];
+        let wt = wx[(dx + 1) as usize] * wy[(dy + 1) as usize];
+        sum += wt * ao;
+        total += wt;
+    }
+    let (lo, hi) = centre.iter().fold((f32::MAX, f32::MIN), |(lo, hi), &a| (lo.min(a), hi.max(a)));
+    Some((sum / total).clamp(lo, hi))
 }
 
 /// glsl/include/pass/history_ao.glsl: the history's (AO, z) as the AO result where no blur

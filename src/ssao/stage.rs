@@ -38,13 +38,14 @@ use crate::vk::sync::{State, Tracked as _};
 use crate::vk::readback;
 use crate::vk::{upload, Gpu, Image, ImageDesc};
 
-/// What a frame of the AO stage reads: the depth (`samples` samples, in `depth`'s format)
-/// and, with given normals, the normals (as many samples, RGBA8 n * 0.5 + 0.5 in the AO
-/// passes' view space).
+/// What a frame of the AO stage reads: the depth (`samples` samples, in `depth`'s format),
+/// with given normals, the normals (as many samples, RGBA8 n * 0.5 + 0.5 in the AO
+/// passes' view space), and with given motion vectors, those (one sample).
 #[derive(Clone, Copy)]
 pub struct StageInputs<'a> {
     pub depth: &'a Image,
     pub normals: Option<&'a Image>,
+    pub velocity: Option<&'a Image>,
 }
 
 /// The timer scope of a mode's AO passes (the "AO stage" of the benchmark).
@@ -103,6 +104,8 @@ struct FrameImages<'a> {
     normals: &'a Image,
     /// Given multisampled normals, of which the normals pass copies one sample a time.
     gbuffer: Option<&'a Image>,
+    /// Given motion vectors, which the history reprojects by.
+    velocity: Option<&'a Image>,
 }
 
 /// Owns the passes and targets for one size. Fields drop in declaration order: everything
@@ -200,6 +203,7 @@ impl AoStage {
         }
         device::check_samples(gpu, desc.samples, desc.normals)?;
         device::check_normals(gpu, desc.normals, desc.normals_format)?;
+        device::check_velocity(gpu, desc)?;
         device::check_output(gpu, desc.output_format)?;
         device::check_depth(gpu, desc.depth)
     }
@@ -375,7 +379,7 @@ impl AoStage {
         // The history this frame keeps (its data written before any pass reads it).
         let keep = match &self.history {
             Some(h) if frame.params.history && !matches!(look.show, Show::Depth | Show::Normals) => {
-                Some(h.begin(rec, &frame.params, &frame.temporal))
+                Some(h.begin(rec, &frame.params, &frame.temporal, inputs.velocity.is_some()))
             }
             _ => None,
         };
@@ -386,8 +390,8 @@ impl AoStage {
         // With one sample, given normals are read where they are; with MSAA, a pass copies
         // each sample's into the stage's own image.
         let images = match (inputs.normals, self.samples()) {
-            (Some(given), 1) => FrameImages { normals: given, gbuffer: None },
-            (given, _) => FrameImages { normals: &t.full.normals, gbuffer: given },
+            (Some(given), 1) => FrameImages { normals: given, gbuffer: None, velocity: inputs.velocity },
+            (given, _) => FrameImages { normals: &t.full.normals, gbuffer: given, velocity: inputs.velocity },
         };
         // The frame, pass by pass; with MSAA, everything runs once per sample (each
         // sample's linear depth, normals and AO into its own layer), and the composite
@@ -520,16 +524,26 @@ impl AoStage {
             }
         }
         if let Some(keep) = keep {
-            self.record_history(rec, units, (keep, frame.params.blur, backend.schedule() == Schedule::FusedCompute), (out, view_z), c);
+            self.record_history(rec, units, (keep, frame.params.blur, backend.schedule() == Schedule::FusedCompute), (out, view_z, images.velocity), c);
         }
         Ok(())
     }
 
-    /// The history pass over this frame's unblurred AO in `out` (and `view_z`), into the
-    /// next history image; then the blur (or, without, a copy) from there back into `out`.
-    fn record_history(&self, rec: &mut Recorder, units: Units, (keep, blur, fused): (HistoryFrame, bool, bool), (out, view_z): (Output, Read), c: &PassConstants) {
+    /// The history pass over this frame's unblurred AO in `out` (and `view_z`, the given
+    /// motion vectors), into the next history image; then the blur (or, without, a copy)
+    /// from there back into `out`.
+    fn record_history(
+        &self,
+        rec: &mut Recorder,
+        units: Units,
+        (keep, blur, fused): (HistoryFrame, bool, bool),
+        (out, view_z, velocity): (Output, Read, Option<&Image>),
+        c: &PassConstants,
+    ) {
         let p = &self.passes;
-        let inputs = HistoryInputs { ao_z: out.read(), view_z, previous: keep.previous.sampled(), data: keep.data };
+        // Without motion vectors the binding is never read: any image this frame samples.
+        let velocity = velocity.map_or(view_z, Image::sampled);
+        let inputs = HistoryInputs { ao_z: out.read(), view_z, previous: keep.previous.sampled(), velocity, data: keep.data };
         rec.scope("history", |rec| p.history.record(rec, units, inputs, keep.next.output(), c));
         match (blur, fused) {
             (true, true) => rec.scope("blur", |rec| p.blur.record_tiled(rec, keep.next.sampled(), out, c)),

@@ -64,7 +64,8 @@ pub fn run(gpu: &Arc<Gpu>, event_loop: EventLoop<()>, scene: Scene, args: &ViewA
     let split = SplitState { on: !args.no_split, at: args.split, lens: args.lens };
     // The panel may turn the history on at any time: keep one.
     let desc = AoDesc { history: true, ..*desc };
-    let mut app = App { gpu, scene, args, desc, camera, settings, split, window: None, error: None, frames: 0 };
+    let animation = args.frame.animation(&scene)?;
+    let mut app = App { gpu, scene, animation, args, desc, camera, settings, split, window: None, error: None, frames: 0 };
     event_loop.set_control_flow(ControlFlow::Poll);
     event_loop.run_app(&mut app).map_err(|e| Error::Window(format!("the event loop failed: {e}")))?;
     match app.error {
@@ -76,6 +77,8 @@ pub fn run(gpu: &Arc<Gpu>, event_loop: EventLoop<()>, scene: Scene, args: &ViewA
 struct App<'a> {
     gpu: &'a Arc<Gpu>,
     scene: Scene,
+    /// The object `--animate` moves.
+    animation: Option<crate::scene::Animation>,
     args: &'a ViewArgs,
     /// What the renderer is built with (its size and output format the window's).
     desc: AoDesc,
@@ -255,7 +258,7 @@ impl App<'_> {
         let format = swapchain.as_ref().map_or(crate::vk::swapchain::PREFERRED_FORMATS[0], |s| s.format);
         let extent = swapchain.as_ref().map_or(vk::Extent2D { width: w, height: h }, |s| s.extent);
         let desc = AoDesc { width: extent.width, height: extent.height, output_format: format, ..self.desc };
-        let renderer = Renderer::new(self.gpu, &self.scene, &desc)?;
+        let renderer = Renderer::with_animation(self.gpu, &self.scene, &desc, self.animation.clone())?;
         renderer.check_backend(self.settings.ao.backend)?;
         let pool = CommandPool::new(self.gpu)?;
         let panel = Panel::new(self.gpu, &window, format, FRAMES_IN_FLIGHT, !self.args.no_panel)?;
@@ -413,7 +416,8 @@ impl WindowState {
         self.finish_all()?;
         let current = self.renderer.desc();
         let desc = AoDesc { width: current.width, height: current.height, output_format: current.output_format, ..*desc };
-        self.renderer = Renderer::new(&self.renderer.gpu, scene, &desc)?;
+        let animation = self.renderer.animation().cloned();
+        self.renderer = Renderer::with_animation(&self.renderer.gpu, scene, &desc, animation)?;
         Ok(())
     }
 

@@ -278,12 +278,12 @@ pub struct ScenePass {
     pipeline: Pipeline,
 }
 
-/// The geometry a scene pass draws: 32-bit indices, and (first index, index count) per
-/// draw, every range inside the index buffer.
+/// The geometry a scene pass draws: 32-bit indices, and (first index, index count, which
+/// push constants) per draw, every range inside the index buffer.
 pub struct Geometry<'a> {
     pub vertices: &'a super::Buffer,
     pub indices: &'a super::Buffer,
-    pub draws: &'a [(u32, u32)],
+    pub draws: &'a [(u32, u32, usize)],
 }
 
 /// A colour target of a scene pass and the value it is cleared to.
@@ -297,14 +297,15 @@ impl ScenePass {
         Ok(ScenePass { pipeline: Pipeline::scene(gpu, desc)? })
     }
 
-    /// Clears `depth` to `clear` (and `color` to its value) and draws `geometry`.
+    /// Clears `depth` to `clear` (and `color` to its value) and draws `geometry`, each draw
+    /// with the push constants it names in `pushes`.
     pub fn record(
         &self,
         rec: &mut Recorder,
         (depth, clear): (&super::Image, f32),
         color: Option<SceneColor>,
         geometry: &Geometry,
-        push: &[u8],
+        pushes: &[&[u8]],
     ) {
         rec.transition(depth, &depth.whole(), super::sync::State::DepthAttachment, Contents::Discard);
         if let Some(c) = &color {
@@ -339,17 +340,23 @@ impl ScenePass {
         unsafe { d.cmd_begin_rendering(rec.cmd.raw(), &info) };
         set_viewport(d, rec.cmd, extent);
         self.pipeline.bind(rec.cmd);
-        self.pipeline.push_constants(rec.cmd, push);
-        // SAFETY: inside the rendering begun above; the buffers are live and, by `Geometry`'s
-        // contract, every draw range lies inside the index buffer.
+        // SAFETY: inside the rendering begun above; the buffers are live.
         unsafe {
             d.cmd_bind_vertex_buffers(rec.cmd.raw(), 0, &[geometry.vertices.raw], &[0]);
             d.cmd_bind_index_buffer(rec.cmd.raw(), geometry.indices.raw, 0, vk::IndexType::UINT32);
-            for &(first, count) in geometry.draws {
-                d.cmd_draw_indexed(rec.cmd.raw(), count, 1, first, 0, 0);
-            }
-            d.cmd_end_rendering(rec.cmd.raw());
         }
+        let mut pushed = None;
+        for &(first, count, push) in geometry.draws {
+            if pushed != Some(push) {
+                self.pipeline.push_constants(rec.cmd, pushes[push]);
+                pushed = Some(push);
+            }
+            // SAFETY: inside the rendering begun above; by `Geometry`'s contract every draw
+            // range lies inside the index buffer.
+            unsafe { d.cmd_draw_indexed(rec.cmd.raw(), count, 1, first, 0, 0) };
+        }
+        // SAFETY: the rendering begun above.
+        unsafe { d.cmd_end_rendering(rec.cmd.raw()) };
     }
 }
 

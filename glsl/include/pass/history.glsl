@@ -1,6 +1,8 @@
 // The history: this frame's AO blended into the previous frames', reprojected. Each pixel's
 // view position is carried into the previous frame's view space by the camera's motion and
-// looked up there (the four pixels around it, bilinearly); of those that saw the same
+// looked up there, or where the given motion vectors say it was (the four pixels around it,
+// bilinearly; or, sharper, Catmull-Rom over the
+// 4 x 4 around it where all of them agree); of those that saw the same
 // surface (their view depth within a relative tolerance, their normal within an angle), the
 // weighted accumulated AO,
 // clamped to the range of this frame's neighbourhood (or to its mean plus or minus a number of
@@ -18,6 +20,9 @@ layout(set = 0, binding = 1) uniform sampler2D view_z_tex;
 layout(set = 0, binding = 2) uniform sampler2D history_tex;
 // TemporalData: the interface's struct (src/ssao/interface_constants.rs).
 layout(set = 0, binding = 3, std430) readonly buffer TemporalBlock { TemporalData data; } temporal;
+// Given motion vectors (state.y): times velocity.xy, where the pixel's surface was in the
+// previous frame minus where it is, in pixels. Unread otherwise.
+layout(set = 0, binding = 4) uniform sampler2D velocity_tex;
 
 float view_z_at(ivec2 px) { return texelFetch(view_z_tex, px, 0).r; }
 
@@ -56,6 +61,23 @@ vec3 normal_of_code(float code) {
     return normalize(n);
 }
 
+// The history's texel at tap (h) and whether it saw the surface now at view depth z with
+// normal n_then (both in the previous frame's view space): inside the image, a history
+// held, the depth within the relative tolerance, the normal within the angle.
+bool history_tap(ivec2 tap, float z, vec3 n_then, out vec4 h) {
+    h = vec4(0.0);
+    if (any(lessThan(tap, ivec2(0))) || any(greaterThan(tap, full_max()))) return false;
+    h = texelFetch(history_tex, tap, 0);
+    return h.z >= 1.0 && abs(h.y - z) <= temporal.data.limits.z * z && dot(n_then, normal_of_code(h.w)) >= temporal.data.limits.w;
+}
+
+// The Catmull-Rom weights of the four texels at -1, 0, 1, 2 for a point t (0 to 1) past 0.
+vec4 catmull_rom(float t) {
+    float t2 = t * t;
+    float t3 = t2 * t;
+    return vec4(-0.5 * t + t2 - 0.5 * t3, 1.0 - 2.5 * t2 + 1.5 * t3, 0.5 * t + 2.0 * t2 - 1.5 * t3, 0.5 * (t3 - t2));
+}
+
 vec4 history(ivec2 px) {
     vec2 now = texelFetch(ao_z_tex, px, 0).rg;
     float z = view_z_at(px);
@@ -90,7 +112,8 @@ vec4 history(ivec2 px) {
         }
     }
     // The previous frame's history at the reprojected position: the four pixels around it,
-    // bilinearly weighted, each kept only where it saw the same surface.
+    // bilinearly weighted, each kept only where it saw the same surface; with the sharp
+    // resampling, where all four and the eight beside them did, their Catmull-Rom mean.
     float weight = 0.0;
     float then_ao = 0.0;
     float then_frames = 0.0;
@@ -100,23 +123,55 @@ vec4 history(ivec2 px) {
         vec2 scale = 2.0 * pc.inv_full_size * pc.tan_half;
         vec2 bias = (pc.inv_full_size - 1.0) * pc.tan_half;
         vec2 at = ((orthographic() ? q.xy : q.xy / q.z) - bias) / scale;
+        // Motion vectors carry what moved on its own too; the depth and normal tests stay
+        // the camera's.
+        if (temporal.data.state.y != 0) at = vec2(px) + texelFetch(velocity_tex, px, 0).xy * temporal.data.velocity.xy;
         vec2 base = floor(at);
         vec2 f = at - base;
-        // Each frame of motion resamples the history bilinearly, which smooths it: the
-        // further the surface moved, the fewer frames it keeps.
+        // Each frame of motion resamples the history, which smooths it: the further the
+        // surface moved, the fewer frames it keeps.
         most = max(1.0, most / (1.0 + temporal.data.motion.x * length(at - vec2(px))));
         vec3 n_then = mat3(temporal.data.reproject) * n;
+        bool all_same = true;
+        vec4 centre = vec4(0.0);
         for (int i = 0; i < 4; ++i) {
             ivec2 o = ivec2(i & 1, i >> 1);
-            ivec2 tap = ivec2(base) + o;
-            if (any(lessThan(tap, ivec2(0))) || any(greaterThan(tap, full_max()))) continue;
-            vec4 h = texelFetch(history_tex, tap, 0);
-            bool same = h.z >= 1.0 && abs(h.y - q.z) <= temporal.data.limits.z * q.z && dot(n_then, normal_of_code(h.w)) >= temporal.data.limits.w;
+            vec4 h;
+            bool same = history_tap(ivec2(base) + o, q.z, n_then, h);
+            all_same = all_same && same;
+            centre[i] = h.x;
             float w = (o.x == 1 ? f.x : 1.0 - f.x) * (o.y == 1 ? f.y : 1.0 - f.y);
             if (same && w > 0.0) {
                 weight += w;
                 then_ao += w * h.x;
                 then_frames += w * h.z;
+            }
+        }
+        if (temporal.data.motion.w > 0.0 && all_same) {
+            vec4 wx = catmull_rom(f.x);
+            vec4 wy = catmull_rom(f.y);
+            float sum = 0.0;
+            float total = 0.0;
+            for (int i = 0; i < 4; ++i) {
+                float w = wx[1 + (i & 1)] * wy[1 + (i >> 1)];
+                sum += w * centre[i];
+                total += w;
+            }
+            // The 4 x 4 less its corners, whose weights are below 0.6%.
+            const ivec2 OUTER[8] = ivec2[](ivec2(-1, 0), ivec2(-1, 1), ivec2(2, 0), ivec2(2, 1), ivec2(0, -1), ivec2(1, -1), ivec2(0, 2), ivec2(1, 2));
+            for (int i = 0; i < 8 && all_same; ++i) {
+                vec4 h;
+                all_same = history_tap(ivec2(base) + OUTER[i], q.z, n_then, h);
+                float w = wx[OUTER[i].x + 1] * wy[OUTER[i].y + 1];
+                sum += w * h.x;
+                total += w;
+            }
+            if (all_same) {
+                // The kernel's negative lobes overshoot at a crease: kept within the four
+                // nearest.
+                float lo4 = min(min(centre.x, centre.y), min(centre.z, centre.w));
+                float hi4 = max(max(centre.x, centre.y), max(centre.z, centre.w));
+                then_ao = clamp(sum / total, lo4, hi4) * weight;
             }
         }
     }

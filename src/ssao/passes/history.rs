@@ -13,11 +13,13 @@ use crate::vk::shader::{Output, Read};
 use crate::vk::Buffer;
 
 /// What the history pass reads: this frame's unblurred (AO, z), its view depth (for the
-/// normal), the previous frame's history and the frame's data.
+/// normal), the previous frame's history, the motion vectors and the frame's data.
 pub struct HistoryInputs<'a> {
     pub ao_z: Read<'a>,
     pub view_z: Read<'a>,
     pub previous: Read<'a>,
+    /// The given motion vectors (anything sampled where none are given: unread then).
+    pub velocity: Read<'a>,
     pub data: &'a Buffer,
 }
 
@@ -33,7 +35,7 @@ impl HistoryPass {
 
     /// The new history into `next`.
     pub fn record(&self, rec: &mut Recorder, units: Units, i: HistoryInputs, next: Output, c: &PassConstants) {
-        let inputs = history::Inputs { ao_z_tex: i.ao_z, view_z_tex: i.view_z, history_tex: i.previous, temporal: i.data.storage() };
+        let inputs = history::Inputs { ao_z_tex: i.ao_z, view_z_tex: i.view_z, history_tex: i.previous, velocity_tex: i.velocity, temporal: i.data.storage() };
         self.history.run(rec, units, inputs, next, bytemuck::bytes_of(c));
     }
 
