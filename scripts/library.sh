@@ -17,5 +17,11 @@ echo "library.sh: the library alone has $(wc -l <<<"$deps") crates in its tree (
 cargo clippy --release --locked --no-default-features --lib --examples -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --release --locked --no-deps --no-default-features
 cargo build --release --locked --no-default-features --example minimal
+# Fault injection is the tests' (the `fault-injection` feature): the library alone reads
+# no environment to fail its calls.
+if grep -q DSSAO_FAIL_VULKAN_CALL "$CARGO_TARGET_DIR/release/examples/minimal"; then
+    echo "library.sh: the library alone still reads DSSAO_FAIL_VULKAN_CALL" >&2
+    exit 1
+fi
 VK_ICD_FILENAMES="${VK_ICD_FILENAMES:-/usr/share/vulkan/icd.d/lvp_icd.x86_64.json}" \
     "$CARGO_TARGET_DIR/release/examples/minimal" --validate --size 161x97 --output "${TMPDIR:-/tmp}/minimal-ao.pgm"

@@ -104,7 +104,8 @@ fn vulkan_message(call: &str, result: vk::Result) -> String {
 }
 
 /// Attaches the name of the Vulkan call to a raw `vk::Result`. Every checked Vulkan result
-/// passes through here, which is also where the tests inject failures (`inject`).
+/// passes through here, which is also where the tests inject failures (`inject`, with the
+/// `fault-injection` feature).
 pub trait VkContext<T> {
     fn vk(self, call: &'static str) -> Result<T>;
 }
@@ -113,7 +114,10 @@ impl<T> VkContext<T> for std::result::Result<T, vk::Result> {
     fn vk(self, call: &'static str) -> Result<T> {
         // Only a call that made nothing (a submit, a wait, a bind) fails by injection: it
         // happens after the real call, and a creation that fails must leave no object.
+        #[cfg(feature = "fault-injection")]
         let injected = if std::mem::size_of::<T>() == 0 { inject::failure() } else { None };
+        #[cfg(not(feature = "fault-injection"))]
+        let injected: Option<vk::Result> = None;
         let result = match injected {
             Some(injected) => Err(injected),
             None => self,
@@ -150,7 +154,9 @@ pub fn log_teardown(what: &str, e: &Error) {
 /// `DSSAO_FAIL_VULKAN_CALL=N:device-lost` (or `N:out-of-memory`) the N-th checked Vulkan call
 /// of the process that creates nothing (a submit, a wait, a bind, a begin or end) fails so,
 /// once, whatever the driver said; `N:panic` panics there instead (a stand-in for a bug, to
-/// test what the binary does with one).
+/// test what the binary does with one). Only with the `fault-injection` feature, which the
+/// test script turns on: a release build reads no environment.
+#[cfg(feature = "fault-injection")]
 mod inject {
     use std::sync::atomic::{AtomicU64, Ordering};
     use std::sync::OnceLock;

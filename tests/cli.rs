@@ -180,6 +180,9 @@ fn quality_and_truth_write_their_files_under_validation() {
 /// non-zero exit: no panic, no hang, no second message.
 #[test]
 fn a_lost_or_full_gpu_at_any_call_is_one_clear_error() {
+    if !cfg!(feature = "fault-injection") {
+        panic!("this test injects Vulkan failures: run the tests with --features fault-injection (scripts/test.sh does)");
+    }
     let png = tmp("lost.png");
     let render = |plan: &str| run(&["render", "--size", "64x36", "--output", &png], &[("DSSAO_FAIL_VULKAN_CALL", plan)]);
     let mut failed = 0;

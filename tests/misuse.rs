@@ -745,6 +745,9 @@ fn frames_submitted_in_another_order_or_again_run_clean() {
 /// `error:` line, a non-zero exit, no validation message, no panic and no hang.
 #[test]
 fn the_embed_example_reports_each_failure_in_one_line() {
+    if !cfg!(feature = "fault-injection") {
+        panic!("this test injects Vulkan failures: run the tests with --features fault-injection (scripts/test.sh does)");
+    }
     let embed = example("embed");
     let device = test_device();
     let png = temp_path("misuse-embed.png");
