@@ -622,17 +622,22 @@ impl ConvergeReport {
             if empty > 0 {
                 let _ = writeln!(out, "  {empty} frames saw nothing of the scene (the sky alone): left out of every gain");
             }
-            let objects: Vec<(u32, &ObjectFrame)> = p.frames.iter().filter_map(|f| f.object.as_ref().map(|o| (f.frame, o))).collect();
-            if !objects.is_empty() {
-                let gains: Vec<(u32, f64)> =
-                    objects.iter().filter(|(_, o)| o.pixels > 0).map(|(k, o)| (*k, o.history.fitted.psnr_db - o.still.fitted.psnr_db)).collect();
-                let mean = gains.iter().map(|g| g.1).sum::<f64>() / gains.len().max(1) as f64;
-                let worst = gains.iter().copied().fold((0, f64::INFINITY), |w, g| if g.1 < w.1 { g } else { w });
-                let pixels = objects.iter().map(|(_, o)| o.pixels).sum::<usize>() as f64 / objects.len() as f64;
+            let seen: Vec<&ObjectFrame> = p.frames.iter().filter_map(|f| f.object.as_ref()).filter(|o| o.pixels > 0).collect();
+            if !seen.is_empty() {
+                // Raw error pooled over every frame the object is in view: the fitted PSNR of
+                // a few thousand pixels swings by decibels from one frame to the next.
+                let pixels: usize = seen.iter().map(|o| o.pixels).sum();
+                let pooled = |c: fn(&ObjectFrame) -> &Comparison| {
+                    let mse = seen.iter().map(|o| 10f64.powf(-c(o).raw.psnr_db / 10.0) * o.pixels as f64).sum::<f64>() / pixels as f64;
+                    -10.0 * mse.log10()
+                };
+                let (without, with) = (pooled(|o| &o.still), pooled(|o| &o.history));
                 let _ = writeln!(
                     out,
-                    "  the moving object (its pixels and those it left, {pixels:.0} a frame): gain {mean:+.2} dB, worst frame {} ({:+.2} dB)",
-                    worst.0, worst.1
+                    "  the moving object (its pixels and those it left, {:.0} a frame over the {} frames it is in view): raw PSNR pooled {without:.2} dB without the history, {with:.2} dB with ({:+.2} dB)",
+                    pixels as f64 / seen.len() as f64,
+                    seen.len(),
+                    with - without
                 );
             }
             let count = p.frames.len() as u32;
