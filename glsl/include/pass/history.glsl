@@ -1,18 +1,16 @@
 // The history: this frame's AO blended into the previous frames', reprojected. Each pixel's
 // view position is carried into the previous frame's view space by the camera's motion and
-// looked up there, or where the given motion vectors say it was (the four pixels around it,
-// bilinearly; or, sharper, Catmull-Rom over the
-// 4 x 4 around it where all of them agree); of those that saw the same
-// surface (their view depth within a relative tolerance, their normal within an angle), the
-// weighted accumulated AO,
-// clamped to the range of this frame's neighbourhood (or to its mean plus or minus a number of
-// standard deviations) widened by a margin, is blended with this
-// frame's as a running mean of at most `limits.x` frames, fewer the further the surface
-// moved (`motion.x`). (The neighbourhood is the plus of
-// the pixel and its four nearest.) Elsewhere (a disocclusion, the
-// image's border, a reset) the history starts again from this frame. The result is
-// (AO, view depth, frames accumulated, the normal's code): its first two channels are what
-// the blur reads. src/ssao/reference.rs mirrors it.
+// looked up there, or where the given motion vectors say it was: the four pixels around
+// it, bilinearly (or, sharper, Catmull-Rom over the 4 x 4 around it where all of them
+// agree). Of those that saw the same surface (their view depth within a relative
+// tolerance, their normal within an angle), the weighted accumulated AO, clamped to the
+// range of this frame's neighbourhood (the plus of the pixel and its four nearest; or its
+// 3 x 3's mean plus or minus a number of standard deviations) widened by a margin, is
+// blended with this frame's as a running mean of at most `limits.x` frames, fewer the
+// further the surface moved (`motion.x`). Elsewhere (a disocclusion, the image's border, a
+// reset) the history starts again from this frame. The result is (AO, view depth, frames
+// accumulated, the normal's code): its first two channels are what the blur reads.
+// src/ssao/reference.rs mirrors it.
 #define PASS_OUTPUT vec4
 #define PASS_FORMAT rgba16f
 layout(set = 0, binding = 0) uniform sampler2D ao_z_tex;
