@@ -471,12 +471,13 @@ fn run() -> Result<()> {
     png.save(&args.output).with_context(|| format!("cannot write {}", args.output.display()))?;
     println!("wrote {} ({w}x{h}, AO of the default scene from D24S8 standard-Z depth)", args.output.display());
 
-    // Teardown: the context first (it waits for the device; a failure there, such as a
-    // lost device, is kept for us to report), then the engine with our own objects.
-    drop(context);
-    if let Some(failure) = deinterleaved_ssao::error::unreported_failure() {
-        bail!("{failure}");
+    // Teardown: the context first (our fence said its frame finished, so nothing of it is
+    // pending), then the engine with our own objects.
+    let pending = context.pending_frames();
+    if !pending.is_empty() {
+        bail!("frames {pending:?} of the AO context never finished");
     }
+    drop(context);
     drop(engine);
     let messages = VALIDATION_MESSAGES.load(Ordering::SeqCst);
     if messages > 0 {

@@ -15,7 +15,14 @@ if grep -E "$app_crates" <<<"$deps"; then
 fi
 echo "library.sh: the library alone has $(wc -l <<<"$deps") crates in its tree (itself included)"
 cargo clippy --release --locked --no-default-features --lib --examples -- -D warnings
-RUSTDOCFLAGS="-D warnings" cargo doc --release --locked --no-deps --no-default-features
+# Everything a library user can reach is documented.
+RUSTDOCFLAGS="-D warnings -D missing_docs" cargo doc --release --locked --no-deps --no-default-features
+# No safe entry point waits on the application's queues or device: the only waits left in
+# the library are the creation's (an unsafe fn) and the program's own device's.
+if grep -n "wait_idle()" src/api/*.rs; then
+    echo "library.sh: the library API waits on the device or a queue" >&2
+    exit 1
+fi
 cargo build --release --locked --no-default-features --example minimal
 # Fault injection is the tests' (the `fault-injection` feature): the library alone reads
 # no environment to fail its calls.

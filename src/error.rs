@@ -6,6 +6,7 @@ use std::path::PathBuf;
 
 use ash::vk;
 
+/// The crate's result: its [`Error`] unless said otherwise.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 /// Everything that can go wrong, each with a message that names the problem. The library's
@@ -16,31 +17,87 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
-    /// A Vulkan call failed.
+    /// A Vulkan call failed: the call's name and what it returned (also the error's
+    /// `source`).
     #[error("{}", vulkan_message(call, *result))]
-    Vulkan { call: &'static str, result: vk::Result },
-    /// GPU memory for one of the library's own images or buffers could not be allocated.
-    #[error("GPU memory allocation failed: {0}")]
-    Allocation(String),
-    /// The device lacks something the library needs: a feature, an extension, a format, a
-    /// limit; `missing` names each.
-    #[error("Vulkan device {name:?} cannot run this: {missing}")]
-    DeviceUnsupported { name: String, missing: String },
+    Vulkan {
+        /// The Vulkan command, `vkQueueSubmit2` say.
+        call: &'static str,
+        /// What it returned.
+        #[source]
+        result: vk::Result,
+    },
+    /// GPU memory for one of the library's own images or buffers could not be allocated
+    /// (gpu-allocator's error is the source).
+    #[error("GPU memory allocation failed: {source}")]
+    Allocation {
+        /// What the allocator said.
+        #[source]
+        source: gpu_allocator::AllocationError,
+    },
+    /// The device lacks something the library needs: each missing feature, extension,
+    /// format or limit, one entry apiece.
+    #[error("Vulkan device {name:?} cannot run this: {}", missing.join("; "))]
+    DeviceUnsupported {
+        /// The device's name.
+        name: String,
+        /// What it lacks, one thing an entry.
+        missing: Vec<String>,
+    },
+    /// Frames the context recorded have not been seen finished on the GPU, and what was
+    /// asked needs them done (a resize), or more of them are pending than the context
+    /// watches at once. Wait for their submissions first (or, for frames that will never be
+    /// submitted, `AoContext::discard_pending_frames`).
+    #[error("{} frame(s) the AO context recorded have not finished on the GPU (recorded as frame(s) {}): wait for their submissions to finish first, or discard frames that will never be submitted", frames.len(), list(frames))]
+    FramesPending {
+        /// The pending frames, by their order of recording (from 1).
+        frames: Vec<u64>,
+    },
     /// An image size the device cannot make, or whose images would not fit its memory.
     #[error("impossible size {width}x{height}: {reason}")]
-    InvalidSize { width: u32, height: u32, reason: String },
+    InvalidSize {
+        /// The width asked for.
+        width: u32,
+        /// The height asked for.
+        height: u32,
+        /// The limit it passes, or the memory it needs.
+        reason: String,
+    },
     /// A value the caller set is out of its range or contradicts another: the field as the
     /// API names it (`AoParams::radius`, `AoDesc::samples`), the value, and what is wrong
     /// with it (`is out of range: allowed 0.01 to 100`).
     #[error("{field} = {value} {why}")]
-    InvalidParameter { field: &'static str, value: String, why: String },
+    InvalidParameter {
+        /// The field, as the API spells it.
+        field: &'static str,
+        /// The value given.
+        value: String,
+        /// What is wrong with it.
+        why: String,
+    },
     /// An image given to the AO stage does not match what it was made for: which image,
     /// which property of it, what the stage needs and what it was given.
     #[error("the {image} image's {field}: {given}; the AO context needs {expected}")]
-    InvalidInput { image: &'static str, field: &'static str, expected: String, given: String },
+    InvalidInput {
+        /// `depth`, `normals`, `velocity` or `output`.
+        image: &'static str,
+        /// The property: `format`, `size`, `usage`, ...
+        field: &'static str,
+        /// What the context needs.
+        expected: String,
+        /// What it was given.
+        given: String,
+    },
     /// A name that names none of a choice's options (`"fulll".parse::<Mode>()`).
     #[error("{given:?} is not a {kind} ({names})")]
-    UnknownName { kind: &'static str, given: String, names: String },
+    UnknownName {
+        /// What kind of name (`mode`).
+        kind: &'static str,
+        /// The name given.
+        given: String,
+        /// The names there are.
+        names: String,
+    },
     /// A bug: two parts of this crate disagree (a shader and the pass that binds it).
     #[error("internal error: {0}")]
     Internal(String),
@@ -76,8 +133,19 @@ pub enum Error {
 }
 
 impl From<gpu_allocator::AllocationError> for Error {
-    fn from(e: gpu_allocator::AllocationError) -> Error {
-        Error::Allocation(e.to_string())
+    fn from(source: gpu_allocator::AllocationError) -> Error {
+        Error::Allocation { source }
+    }
+}
+
+fn list(frames: &[u64]) -> String {
+    frames.iter().map(u64::to_string).collect::<Vec<_>>().join(", ")
+}
+
+impl Error {
+    /// `DeviceUnsupported` for device `name`, lacking each of `missing`.
+    pub(crate) fn unsupported<S: Into<String>>(name: &str, missing: impl IntoIterator<Item = S>) -> Error {
+        Error::DeviceUnsupported { name: name.to_string(), missing: missing.into_iter().map(Into::into).collect() }
     }
 }
 
@@ -122,32 +190,8 @@ impl<T> VkContext<T> for std::result::Result<T, vk::Result> {
             Some(injected) => Err(injected),
             None => self,
         };
-        result.map_err(|result| {
-            let e = Error::Vulkan { call, result };
-            if result == vk::Result::ERROR_DEVICE_LOST {
-                let _ = DEVICE_LOST.set(e.to_string());
-            }
-            e
-        })
+        result.map_err(|result| Error::Vulkan { call, result })
     }
-}
-
-/// The first device loss of the process, whatever returned it, and the first error met
-/// while tearing down, where no error can be returned: either still fails the run
-/// (`unreported_failure`).
-static DEVICE_LOST: std::sync::OnceLock<String> = std::sync::OnceLock::new();
-static TEARDOWN: std::sync::OnceLock<String> = std::sync::OnceLock::new();
-
-/// What went wrong that no caller was told: a device loss, or a failure while tearing down.
-pub fn unreported_failure() -> Option<&'static str> {
-    DEVICE_LOST.get().or(TEARDOWN.get()).map(String::as_str)
-}
-
-/// Keeps an error met while tearing down, where it cannot be returned, for the binary to
-/// report once (`unreported_failure`).
-pub fn log_teardown(what: &str, e: &Error) {
-    log::debug!("{what}: {e}");
-    let _ = TEARDOWN.set(e.to_string());
 }
 
 /// Failures a driver will not produce on demand, made on demand: with

@@ -86,7 +86,8 @@
 //! message names that check: reaching it is a bug, and no input reaches it. One the crate
 //! cannot prove where it stands (a pass looked up among those built) is returned as
 //! `Error::Internal`. Nothing is `unwrap`ped on a Vulkan result, and a drop that fails
-//! keeps its error for `error::unreported_failure` instead of panicking.
+//! keeps its error with its device (`vk::Gpu::failures`, the program's to report) instead of
+//! panicking; the library API keeps no state beyond its context.
 //!
 //! ## `unsafe`
 //! Every Vulkan call is in `vk/`; outside it, only the library API's entry points that take

@@ -260,11 +260,11 @@ fn with_gpu(cli: &Cli, f: impl FnOnce(&Arc<Gpu>) -> anyhow::Result<()>) -> anyho
 
 fn with_gpu_options(options: &GpuOptions, f: impl FnOnce(&Arc<Gpu>) -> anyhow::Result<()>) -> anyhow::Result<()> {
     let gpu = Gpu::new(options)?;
-    let messages = gpu.messages();
+    let (messages, failures) = (gpu.messages(), gpu.failures());
     let result = f(&gpu);
     drop(gpu);
     result?;
-    if let Some(failure) = deinterleaved_ssao::error::unreported_failure() {
+    if let Some(failure) = failures.first() {
         bail!("{failure}");
     }
     let count = messages.count();
@@ -289,7 +289,7 @@ fn render(gpu: &Arc<Gpu>, args: &RenderArgs, base: &AoDesc) -> anyhow::Result<()
     }
     let (settings, look) = (&frame.ao, &frame.look);
     let rgba = match look.show {
-        Show::Depth => depth_to_grey(&readback::read_f32(gpu, &renderer.pool, &renderer.targets().full.view_z, 0)?, camera.far),
+        Show::Depth => depth_to_grey(&readback::read_f32(gpu, &renderer.pool, renderer.targets().full.view_z(), 0)?, camera.far),
         Show::Normals => readback::read_layer(gpu, &renderer.pool, renderer.normals(), 0)?,
         _ => renderer.read_output()?,
     };

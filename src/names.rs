@@ -41,6 +41,12 @@ macro_rules! named_enum {
             }
         }
 
+        impl $crate::names::Named for $name {
+            fn all() -> &'static [$name] {
+                &$name::ALL
+            }
+        }
+
         impl std::fmt::Display for $name {
             fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
                 f.write_str(self.name())
@@ -88,6 +94,88 @@ macro_rules! named_enum {
 }
 
 pub(crate) use named_enum;
+
+/// A choice declared by `named_enum!`: its variants, in order.
+pub trait Named: Copy + PartialEq + std::fmt::Display + 'static {
+    /// Every variant, in declaration order.
+    fn all() -> &'static [Self];
+}
+
+/// A set of a choice's variants (the modes a context records, say).
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Set<T>(u32, std::marker::PhantomData<fn() -> T>);
+
+impl<T: Named> Set<T> {
+    /// No variant.
+    pub const EMPTY: Set<T> = Set(0, std::marker::PhantomData);
+
+    /// Exactly `items`.
+    pub fn of(items: &[T]) -> Set<T> {
+        items.iter().fold(Self::EMPTY, |s, &t| s.with(t))
+    }
+
+    /// Every variant.
+    pub fn all() -> Set<T> {
+        Self::of(T::all())
+    }
+
+    /// This set and `item`.
+    pub fn with(self, item: T) -> Set<T> {
+        Set(self.0 | 1 << Self::bit(item), std::marker::PhantomData)
+    }
+
+    /// Whether `item` is in it.
+    pub fn contains(self, item: T) -> bool {
+        self.0 & (1 << Self::bit(item)) != 0
+    }
+
+    /// Its variants, in declaration order.
+    pub fn iter(self) -> impl Iterator<Item = T> {
+        T::all().iter().copied().filter(move |&t| self.contains(t))
+    }
+
+    /// How many variants it holds.
+    pub fn len(self) -> usize {
+        self.0.count_ones() as usize
+    }
+
+    /// Whether it holds none.
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    fn bit(item: T) -> u32 {
+        T::all().iter().position(|&t| t == item).map_or(31, |i| i as u32)
+    }
+}
+
+impl<T: Named> std::fmt::Debug for Set<T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_set().entries(self.iter().map(|t| t.to_string())).finish()
+    }
+}
+
+impl<T: Named> std::fmt::Display for Set<T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let names: Vec<String> = self.iter().map(|t| t.to_string()).collect();
+        f.write_str(&names.join(", "))
+    }
+}
+
+#[cfg(feature = "serde")]
+impl<T: Named + serde::Serialize> serde::Serialize for Set<T> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.iter())
+    }
+}
+
+#[cfg(feature = "serde")]
+impl<'de, T: Named + serde::Deserialize<'de>> serde::Deserialize<'de> for Set<T> {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Set<T>, D::Error> {
+        let items = <Vec<T> as serde::Deserialize>::deserialize(d)?;
+        Ok(Set::of(&items))
+    }
+}
 
 /// The first sentence of a doc comment's text (rustdoc's lines joined), trimmed.
 pub const fn first_sentence(doc: &'static str) -> &'static str {

@@ -29,7 +29,7 @@ fn scene_view_z(gpu: &Arc<Gpu>, (w, h): (u32, u32), ortho: bool) -> (Grid<f32>, 
     let camera = if ortho { camera.orthographic_at((scene.centre() - camera.eye).dot(camera.forward)) } else { camera };
     let r = Renderer::new(gpu, &scene, &Renderer::default_desc(w, h)).expect("renderer");
     r.render(&settings(Mode::Full, camera, AoParams::default())).expect("render");
-    (read_f32(&r, &r.targets().full.view_z, 0), Camera { finite_far: true, ..camera }.projection())
+    (read_f32(&r, r.targets().full.view_z(), 0), Camera { finite_far: true, ..camera }.projection())
 }
 
 /// Hardware depth for view depth `z` in `format` and `z`'s convention, as the
@@ -76,7 +76,7 @@ fn run_frame(
     upload::image(gpu, &pool, &depth_image, depth_bytes, State::ShaderSampled).expect("upload");
     let out =
         Image::new(gpu, ImageDesc::new("app ao", output_format, w, h, U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_SRC)).expect("output");
-    let desc = AoDesc { width: w, height: h, depth, output_format, ..AoDesc::default() };
+    let desc = AoDesc { width: w, height: h, depth, output_format, ..AoDesc::default() }.with_frame(frame);
     // SAFETY: the handles are the test device's, which outlives the context.
     let context = unsafe { AoContext::new(&external(gpu), &desc) }.expect("context");
     let inputs = AoInputs { depth: input(&depth_image, ImageState::ShaderReadOnly), normals: None, velocity: None };
@@ -192,11 +192,11 @@ fn r16f_and_owned_outputs_hold_the_same_ao() {
         )
         .expect("depth");
         upload::image(gpu, &pool, &image, &bytes, State::ShaderSampled).expect("upload");
-        let desc = AoDesc { width: size.0, height: size.1, ..AoDesc::default() };
+        let desc = AoDesc { width: size.0, height: size.1, owned_output: true, ..AoDesc::default() }.with_frame(&frame);
         let context = AoContext::on_gpu(gpu, &desc).expect("context");
         let inputs = AoInputs { depth: input(&image, ImageState::ShaderReadOnly), normals: None, velocity: None };
         pool.run_once(|cmd| record(&context, cmd, &inputs, AoOutput::Owned, &frame)).expect("record");
-        let (raw, view) = context.output();
+        let (raw, view) = context.output().expect("an output of its own");
         let owned_desc = ImageDesc::new("owned", vk::Format::R8_UNORM, size.0, size.1, vk::ImageUsageFlags::SAMPLED);
         // SAFETY: the context's output image and view, which outlive the wrapper.
         let owned = unsafe { Image::external(gpu, raw, view, owned_desc, State::ShaderSampled) };

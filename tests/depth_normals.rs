@@ -49,7 +49,7 @@ fn frontal_plane_has_constant_depth_and_faces_the_camera() {
         with_gpu(|gpu| {
             let r = Renderer::new(gpu, &plane, &Renderer::default_desc(w, h)).expect("renderer");
             render_normals(&r, origin_camera());
-            let z = read_f32(&r, &r.targets().full.view_z, 0);
+            let z = read_f32(&r, r.targets().full.view_z(), 0);
             for (i, v) in z.data.iter().enumerate() {
                 assert!((v - 5.0).abs() < 5e-5, "{w}x{h}: pixel {i} has view z {v}, want 5");
             }
@@ -75,7 +75,7 @@ fn ground_plane_depth_and_normal_are_analytic() {
         let r = Renderer::new(gpu, &ground, &Renderer::default_desc(w, h)).expect("renderer");
         let camera = origin_camera();
         render_normals(&r, camera);
-        let z = read_f32(&r, &r.targets().full.view_z, 0);
+        let z = read_f32(&r, r.targets().full.view_z(), 0);
         let normals = read_rgba8(&r, r.normals());
         let tan = camera.tan_half_fov_y();
         let mut checked = 0;
@@ -122,7 +122,7 @@ fn shared_scenes_render_with_depth_inside_their_bounds() {
         with_gpu(|gpu| {
             let r = Renderer::new(gpu, &scene, &Renderer::default_desc(641, 359)).expect("renderer");
             r.render(&settings(Mode::Deinterleaved, camera, AoParams::default())).expect("render");
-            let z = read_f32(&r, &r.targets().full.view_z, 0);
+            let z = read_f32(&r, r.targets().full.view_z(), 0);
             let surface: Vec<f32> = z.data.iter().copied().filter(|&v| v < camera.far).collect();
             assert!(surface.len() > z.data.len() / 10, "{file}: only {} pixels hit the scene", surface.len());
             for v in surface {
@@ -155,7 +155,7 @@ fn gbuffer_normals_of_a_plane_are_analytic_given_or_flat() {
             let desc = AoDesc { normals: Normals::Gbuffer, ..Renderer::default_desc(w, h) };
             let r = Renderer::new(gpu, &ground(normal), &desc).expect("renderer");
             render_normals(&r, origin_camera());
-            let z = read_f32(&r, &r.targets().full.view_z, 0);
+            let z = read_f32(&r, r.targets().full.view_z(), 0);
             let normals = read_rgba8(&r, r.normals());
             let mut checked = 0;
             for y in 0..h as i32 {
@@ -185,7 +185,7 @@ fn msaa_samples_have_the_depth_of_their_positions() {
         render_normals(&r, camera);
         let tan = camera.tan_half_fov_y();
         for (s, (_, sy)) in STANDARD_4X.iter().enumerate() {
-            let z = read_f32(&r, &r.targets().full.view_z, s as u32);
+            let z = read_f32(&r, r.targets().full.view_z(), s as u32);
             for y in 0..h as i32 {
                 let ndc_y = (y as f32 + sy) / h as f32 * 2.0 - 1.0;
                 let want = 1.0 / (ndc_y * tan);

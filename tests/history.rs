@@ -77,7 +77,7 @@ fn check(r: &Renderer, mode: Mode, backend: Backend, estimator: Estimator, start
         let c = r.constants(&frame);
         assert_eq!(c.jitter_frame as u64, k % 4, "frame {k} samples with table {k} of 4");
         let what = format!("{} {} {} frame {k}", estimator.name(), backend.name(), mode.name());
-        let view_z = read_f32(r, &r.targets().full.view_z, 0);
+        let view_z = read_f32(r, r.targets().full.view_z(), 0);
         let raw = reference::run_from_view_z(mode, view_z.clone(), None, &c, &AoParams { blur: false, ..params.clone() });
         let data = TemporalData::new(&params, &frame.ao.temporal, k == 0, false);
         let want = reference::history((&raw.ao_z, &view_z), previous.as_ref(), None, &data, &c);
@@ -165,7 +165,7 @@ fn motion_vectors_carry_the_history_of_an_object_that_moves() {
                     r.render(&frame).expect("render");
                     let c = r.constants(&frame);
                     let what = format!("{} {} frame {k}, moving crate", backend.name(), mode.name());
-                    let view_z = read_f32(&r, &r.targets().full.view_z, 0);
+                    let view_z = read_f32(&r, r.targets().full.view_z(), 0);
                     let velocity = r.velocity.as_ref().expect("the renderer draws motion vectors");
                     let velocity =
                         Grid { width: 97, height: 61, data: readback::read_rg16f(&r.gpu, &r.pool, velocity, 0).expect("readback") };
@@ -220,7 +220,7 @@ fn through_the_api_the_history_keeps_its_contents_and_counts_its_frames() {
         // The application's depth: the renderer's linear view depth of the default scene.
         let r = Renderer::new(gpu, &scene, &Renderer::default_desc(w, h)).expect("renderer");
         r.render(&settings(Mode::Full, camera, AoParams::default())).expect("render");
-        let view_z = read_f32(&r, &r.targets().full.view_z, 0);
+        let view_z = read_f32(&r, r.targets().full.view_z(), 0);
         drop(r);
         let pool = CommandPool::new(gpu).expect("pool");
         let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST;
@@ -232,9 +232,10 @@ fn through_the_api_the_history_keeps_its_contents_and_counts_its_frames() {
         let messages = gpu.messages();
         for mode in Mode::ALL {
             for backend in Backend::ALL {
+                let frame = AoFrame { mode, backend, ..AoFrame::preset(Preset::High, camera.projection()) };
+                let desc = AoDesc { owned_output: true, ..desc.with_frame(&frame) };
                 // SAFETY: the handles are the test device's, which outlives the context.
                 let context = unsafe { AoContext::new(&external(gpu), &desc) }.expect("context");
-                let frame = AoFrame { mode, backend, ..AoFrame::preset(Preset::High, camera.projection()) };
                 let what = format!("{} {}", mode.name(), backend.name());
                 let advice_before = messages.advice().len();
                 let mut ran = true;

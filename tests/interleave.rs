@@ -17,7 +17,7 @@ use deinterleaved_ssao::ssao::passes::normals_deinterleave::NormalsDeinterleaveP
 use deinterleaved_ssao::ssao::passes::reinterleave::ReinterleavePass;
 use deinterleaved_ssao::ssao::passes::Builder;
 use deinterleaved_ssao::ssao::reference::{self, Grid};
-use deinterleaved_ssao::ssao::targets::Targets;
+use deinterleaved_ssao::ssao::targets::{Targets, Uses};
 use deinterleaved_ssao::ssao::{AoDesc, AoParams, Interleave, Normals, PassConstants};
 use deinterleaved_ssao::vk::commands::CommandPool;
 use deinterleaved_ssao::vk::memory::Sampler;
@@ -45,10 +45,11 @@ fn round_trip(il: Interleave, how: Deinterleave, (w, h): (u32, u32)) {
         let pool = CommandPool::new(gpu).expect("pool");
         let sampler = Arc::new(Sampler::nearest(gpu).expect("sampler"));
         let b = Builder { gpu, sampler: &sampler, workgroup: Some(DEFAULT_WORKGROUP) };
-        let t = Targets::new(gpu, &AoDesc { width: w, height: h, ..AoDesc::default() }, &[il], 0).expect("targets");
+        let desc = AoDesc { width: w, height: h, ..AoDesc::default() }.with_everything();
+        let t = Targets::new(gpu, Uses { desc: &desc, compare: false }, 0).expect("targets");
         let layers = t.layers(il).expect("layer targets");
         let depth = depth_image(w, h);
-        upload::image(gpu, &pool, &t.full.view_z, bytemuck::cast_slice(&depth.data), State::ShaderSampled).expect("upload");
+        upload::image(gpu, &pool, t.full.view_z(), bytemuck::cast_slice(&depth.data), State::ShaderSampled).expect("upload");
         let camera = Camera::framing(glam::Vec3::splat(-1.0), glam::Vec3::splat(1.0));
         let c = PassConstants::new(&AoParams::default(), (&camera.projection(), &DepthDesc::default()), w, h).for_interleave(il);
         let deinterleave = DeinterleavePass::new(&b, il).expect("deinterleave");
@@ -56,26 +57,26 @@ fn round_trip(il: Interleave, how: Deinterleave, (w, h): (u32, u32)) {
         let reinterleave = ReinterleavePass::new(&b, il).expect("reinterleave");
         pool.run_once(|cmd| {
             let mut rec = Recorder::new(gpu, cmd, None);
-            let view_z = t.full.view_z.sampled_layer(0);
+            let view_z = t.full.view_z().sampled_layer(0);
             match how {
-                Deinterleave::Draws => deinterleave.record(&mut rec, Units::Raster, view_z, &layers.z, &c),
-                Deinterleave::Dispatches => deinterleave.record(&mut rec, Units::Compute, view_z, &layers.z, &c),
+                Deinterleave::Draws => deinterleave.record(&mut rec, Units::Raster, view_z, layers.z(), &c),
+                Deinterleave::Dispatches => deinterleave.record(&mut rec, Units::Compute, view_z, layers.z(), &c),
                 Deinterleave::FusedWithNormals => {
-                    fused.record(&mut rec, (view_z, t.full.normals.sampled()), (&layers.z, &layers.normals), &c)
+                    fused.record(&mut rec, (view_z, t.full.normals().sampled()), (layers.z(), layers.normals()), &c)
                 }
             }
             // The depth layers stand in for AO layers: the re-interleave reads any layers.
-            reinterleave.record(&mut rec, Units::Raster, (&layers.z, view_z), t.full.ao.output_layer(0), &c);
+            reinterleave.record(&mut rec, Units::Raster, (layers.z(), view_z), t.full.ao().output_layer(0), &c);
             Ok(())
         })
         .expect("submit");
 
         let want = reference::deinterleave(&depth, il);
         for (i, layer) in want.iter().enumerate() {
-            let got = readback::read_f32(gpu, &pool, &layers.z, i as u32).expect("readback");
+            let got = readback::read_f32(gpu, &pool, layers.z(), i as u32).expect("readback");
             assert_eq!(got, layer.data, "{il} {how:?} {w}x{h}: layer {i}");
         }
-        let back = readback::read_rg16f(gpu, &pool, &t.full.ao, 0).expect("readback");
+        let back = readback::read_rg16f(gpu, &pool, t.full.ao(), 0).expect("readback");
         for (i, (got, want)) in back.iter().zip(&depth.data).enumerate() {
             assert_eq!(got[0].to_bits(), want.to_bits(), "{il} {how:?} {w}x{h}: pixel {i} came back as {}, not {want}", got[0]);
         }

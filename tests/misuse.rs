@@ -173,6 +173,7 @@ fn frame() -> AoFrame {
 
 fn d24_desc() -> AoDesc {
     AoDesc { width: W, height: H, depth: DepthDesc { format: DepthFormat::D24UnormS8Uint, z: ZConvention::Standard }, ..AoDesc::default() }
+        .with_everything()
 }
 
 /// `result` must be an error that `expected` accepts, and the validation layer must have
@@ -572,7 +573,7 @@ fn descriptions_the_device_cannot_run_are_refused() {
             Some(n) => check(
                 "a sample count the device cannot sample",
                 AoDesc { samples: n, ..d24_desc() },
-                &|e| matches!(e, Error::DeviceUnsupported { missing, .. } if missing.contains(&format!("{n}x MSAA"))),
+                &|e| matches!(e, Error::DeviceUnsupported { missing, .. } if missing.iter().any(|m| m.contains(&format!("{n}x MSAA")))),
             ),
             None => println!("NOT RUN: a sample count the device cannot sample (it samples 1, 2, 4 and 8)"),
         }
@@ -594,7 +595,7 @@ fn descriptions_the_device_cannot_run_are_refused() {
             Some(f) => check(
                 "normals the device cannot sample",
                 gbuffer(f),
-                &|e| matches!(e, Error::DeviceUnsupported { missing, .. } if missing.contains(&format!("{f:?}"))),
+                &|e| matches!(e, Error::DeviceUnsupported { missing, .. } if missing.iter().any(|m| m.contains(&format!("{f:?}")))),
             ),
             None => println!("NOT RUN: normals the device cannot sample (it samples every normals format)"),
         }
@@ -620,7 +621,12 @@ fn frames_the_context_cannot_run_are_refused() {
         // SAFETY: the test device's handles, which outlive the context.
         let context = unsafe { AoContext::new(&bare, &d24_desc()) }.expect("context");
         let unsupported = |case: &str, r: Result<(), Error>, needle: &str| {
-            refused_as(gpu, case, r, |e| matches!(e, Error::DeviceUnsupported { missing, .. } if missing.contains(needle)));
+            refused_as(
+                gpu,
+                case,
+                r,
+                |e| matches!(e, Error::DeviceUnsupported { missing, .. } if missing.iter().any(|m| m.contains(needle))),
+            );
         };
         let invalid = |case: &str, r: Result<(), Error>, named: &str| {
             refused_as(gpu, case, r, |e| matches!(e, Error::InvalidParameter { field, .. } if *field == named));
@@ -685,6 +691,36 @@ fn inputs_of_the_old_size_after_a_resize_are_refused() {
             )
         })
         .expect("a frame at the new size");
+    });
+}
+
+/// With a history, a resize makes images no submission cleared: the frames recorded
+/// before one of them is seen finished clear them from UNDEFINED (two in one command
+/// buffer here), the frames after read them at rest; synchronization validation, the
+/// oracle, finds no layout mismatch either way.
+#[test]
+fn the_history_after_a_resize_is_cleared_by_the_frames_themselves() {
+    with_gpu(|gpu| {
+        let pool = CommandPool::new(gpu).expect("pool");
+        let mut context = AoContext::on_gpu(gpu, &AoDesc { history: true, ..d24_desc() }).expect("context");
+        let projection = Projection::Perspective { fov_y: 0.8, near: 0.1, far: 200.0, infinite: false };
+        let with_history = AoFrame::preset(deinterleaved_ssao::api::Preset::High, projection);
+        let run = |depth: &AppImage, frames: usize, context: &AoContext| {
+            pool.run_once(|cmd| {
+                to_shader_read(gpu, cmd, depth);
+                for _ in 0..frames {
+                    let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None };
+                    record(context, cmd, &inputs, AoOutput::Owned, &with_history)?;
+                }
+                Ok(())
+            })
+        };
+        run(&AppImage::new(gpu, Spec::depth()), 1, &context).expect("a frame before the resize");
+        context.resize(W + 8, H + 4).expect("resize");
+        let new = AppImage::new(gpu, Spec { size: (W + 8, H + 4), ..Spec::depth() });
+        run(&new, 2, &context).expect("two frames before any since the resize finished");
+        run(&new, 2, &context).expect("two frames after");
+        assert_eq!(context.pending_frames(), Vec::<u64>::new());
     });
 }
 
@@ -815,7 +851,12 @@ fn a_device_without_push_descriptors_is_refused() {
         let refusal = |case: &str, external: &deinterleaved_ssao::api::ExternalDevice, needle: &str| {
             // SAFETY: live handles of the test's instance; the context is never made.
             let made = unsafe { AoContext::new(external, &d24_desc()) }.map(drop);
-            refused_as(gpu, case, made, |e| matches!(e, Error::DeviceUnsupported { missing, .. } if missing.contains(needle)));
+            refused_as(
+                gpu,
+                case,
+                made,
+                |e| matches!(e, Error::DeviceUnsupported { missing, .. } if missing.iter().any(|m| m.contains(needle))),
+            );
         };
         refusal("push descriptors not enabled, as said", &plain, "VK_KHR_push_descriptor");
         let lying = deinterleaved_ssao::api::ExternalDevice { enabled: EnabledFeatures::ALL, ..plain };
@@ -869,13 +910,14 @@ fn an_output_that_is_an_input_is_refused() {
     });
 }
 
-/// A frame recorded and never submitted is named before the context goes (and dropping
-/// it warns); frames that ran are not.
+/// A frame recorded and never submitted stays pending (no wait: it is read from the
+/// context's own marks), a resize is refused while it is, and once the caller discards it
+/// the resize and the drop go ahead; frames that ran are not pending.
 #[test]
-fn a_recorded_frame_that_never_ran_is_named() {
+fn a_recorded_frame_that_never_ran_is_pending_until_discarded() {
     with_gpu(|gpu| {
         let pool = CommandPool::new(gpu).expect("pool");
-        let context = AoContext::on_gpu(gpu, &d24_desc()).expect("context");
+        let mut context = AoContext::on_gpu(gpu, &d24_desc()).expect("context");
         let depth = AppImage::new(gpu, Spec::depth());
         let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None };
         pool.run_once(|cmd| {
@@ -883,7 +925,7 @@ fn a_recorded_frame_that_never_ran_is_named() {
             record(&context, cmd, &inputs, AoOutput::Owned, &frame())
         })
         .expect("a frame that runs");
-        assert_eq!(context.frames_not_run().expect("idle"), Vec::<u64>::new());
+        assert_eq!(context.pending_frames(), Vec::<u64>::new());
         let info = vk::CommandPoolCreateInfo::default().queue_family_index(gpu.queue_family);
         // SAFETY: plain object creation on the test device; destroyed below.
         let raw_pool = unsafe { gpu.device.create_command_pool(&info, None) }.expect("pool");
@@ -895,8 +937,18 @@ fn a_recorded_frame_that_never_ran_is_named() {
         record(&context, cmd, &inputs, AoOutput::Owned, &frame()).expect("a frame never submitted");
         // SAFETY: recording.
         unsafe { gpu.device.end_command_buffer(cmd) }.expect("end");
-        assert_eq!(context.frames_not_run().expect("idle"), vec![2], "the second frame never ran");
+        assert_eq!(context.pending_frames(), vec![2], "the second frame never ran");
+        match context.resize(W + 4, H) {
+            Err(Error::FramesPending { frames }) => assert_eq!(frames, vec![2]),
+            other => panic!("a resize with a pending frame: {other:?}"),
+        }
+        // SAFETY: the command buffer is never submitted; its pool is destroyed below.
+        assert_eq!(unsafe { context.discard_pending_frames() }, vec![2]);
+        assert_eq!(context.pending_frames(), Vec::<u64>::new());
+        context.resize(W + 4, H).expect("a resize with nothing pending");
+        let started = std::time::Instant::now();
         drop(context);
+        assert!(started.elapsed() < std::time::Duration::from_secs(1), "the drop waited for a discarded frame");
         // SAFETY: the command buffer was never submitted; destroying the pool frees it.
         unsafe { gpu.device.destroy_command_pool(raw_pool, None) };
     });

@@ -118,7 +118,7 @@ fn check_backend(r: &Renderer, case: Case, backend: Backend, mode: Mode, params:
     let checked = if gbuffer.is_some() && r.samples() > 1 { last..ao_samples } else { 0..ao_samples };
     let mut resolved: Option<Grid<f32>> = None;
     for sample in checked.clone() {
-        let view_z = read_f32(r, &r.targets().full.view_z, sample);
+        let view_z = read_f32(r, r.targets().full.view_z(), sample);
         let want = reference::run_from_view_z(mode, view_z.clone(), gbuffer.as_ref(), &c.for_sample(sample), &params);
         if sample == last {
             check_intermediates(r, backend, mode, &want, &view_z, &what);
@@ -134,7 +134,7 @@ fn check_backend(r: &Renderer, case: Case, backend: Backend, mode: Mode, params:
     if checked.len() as u32 == ao_samples {
         let mut want = resolved.expect("at least one sample");
         want.data.iter_mut().for_each(|v| *v /= ao_samples as f32);
-        let got = read_rgba8(r, &r.targets().output);
+        let got = read_rgba8(r, r.output());
         let e = errors(&got, &want);
         println!("{what} output: max {:.2}/255, mean {:.4}/255, {:.4}% of pixels over 2/255", e.max, e.mean, e.over_2 * 100.0);
         if !within(&e) {
@@ -152,7 +152,7 @@ fn check_backend(r: &Renderer, case: Case, backend: Backend, mode: Mode, params:
 /// moves the view depth by (a GPU may convert UNORM to float one ulp off the CPU).
 fn check_view_z(r: &Renderer, c: &deinterleaved_ssao::ssao::PassConstants, format: DepthFormat, what: &str) {
     let depth = readback::read_depth(&r.gpu, &r.pool, &r.depth, 0).expect("readback");
-    let view_z = read_f32(r, &r.targets().full.view_z, 0);
+    let view_z = read_f32(r, r.targets().full.view_z(), 0);
     let step = match format {
         DepthFormat::D16Unorm => 1.0 / 65_535.0,
         DepthFormat::D24UnormS8Uint => 1.0 / 16_777_215.0,
@@ -173,7 +173,7 @@ fn check_intermediates(r: &Renderer, backend: Backend, mode: Mode, want: &refere
     // The fused compute schedule keeps its normals deinterleaved: compare them layer by
     // layer, edge texels included.
     let (got, wanted) = if backend == Backend::FusedCompute {
-        let layers = (0..il.layers()).map(|i| read_rgba8_layer(r, &lt.normals, i));
+        let layers = (0..il.layers()).map(|i| read_rgba8_layer(r, lt.normals(), i));
         (layers.flat_map(|l| l.data).collect(), reference::deinterleave(&want.normals, il).into_iter().flat_map(|l| l.data).collect())
     } else {
         (read_rgba8(r, r.normals()).data, want.normals.data.clone())
@@ -184,7 +184,7 @@ fn check_intermediates(r: &Renderer, backend: Backend, mode: Mode, want: &refere
     assert!(off as f32 <= got.len() as f32 * 0.001, "{what}: {off} normals differ by more than 1/255");
     // The deinterleaved depth is an exact copy of view z, layer by layer.
     for (i, layer) in reference::deinterleave(view_z, il).iter().enumerate() {
-        assert_eq!(&read_f32(r, &lt.z, i as u32), layer, "{what}: depth layer {i}");
+        assert_eq!(&read_f32(r, lt.z(), i as u32), layer, "{what}: depth layer {i}");
     }
 }
 

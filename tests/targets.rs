@@ -1,14 +1,17 @@
-//! The intermediate images are declared once (`ssao::targets`), each with the modes that
-//! need it; a frame of any mode, on any backend, in a diff or not, with one sample or four,
+//! The intermediate images are declared once (`ssao::targets`), each with the frames that
+//! need it. A frame of any mode, on any backend, in a diff or not, with one sample or four,
 //! with normals reconstructed or given, touches no intermediate image its declaration says
-//! the frame's modes do without.
+//! the frame does without; and a stage made for some modes, backends and estimators makes
+//! no image that none of the frames it allows touches.
 
 mod common;
 
 use ash::vk;
 use common::*;
+use deinterleaved_ssao::api::{AoContext, Set};
 use deinterleaved_ssao::renderer::{Frame, Renderer};
-use deinterleaved_ssao::ssao::{AoDesc, AoParams, Backend, Mode, Normals, Show};
+use deinterleaved_ssao::ssao::targets::Uses;
+use deinterleaved_ssao::ssao::{AoDesc, AoParams, Backend, Estimator, Mode, Normals, Show};
 
 #[test]
 fn every_image_a_frame_uses_is_declared_needed_by_its_mode() {
@@ -30,7 +33,9 @@ fn every_image_a_frame_uses_is_declared_needed_by_its_mode() {
                         (frame.ao.backend, frame.look.show) = (backend, show);
                         // A diff computes the compared mode too.
                         let modes = if frame.look.compares() { vec![mode, frame.look.against] } else { vec![mode] };
-                        let needed: Vec<vk::Image> = modes.iter().flat_map(|&m| targets.needed_by(m)).map(|i| i.raw).collect();
+                        let only = AoDesc { modes: Set::of(&modes), backends: Set::of(&[backend]), ..desc };
+                        let uses = Uses { desc: &only, compare: frame.look.compares() };
+                        let needed: Vec<vk::Image> = targets.needed_by(&uses).map(|i| i.raw).collect();
                         let used = r.pool.run_once(|cmd| r.record(cmd, &frame, None)).expect("frame").images;
                         for image in used.iter().filter(|i| declared.contains(i)) {
                             let which = targets.iter().find(|i| i.raw == *image).map_or("?", |i| i.desc.name.as_str());
@@ -47,5 +52,118 @@ fn every_image_a_frame_uses_is_declared_needed_by_its_mode() {
                 }
             }
         }
+    });
+}
+
+/// A stage made for a few modes, backends and estimators (with and without a history,
+/// given normals, MSAA) makes only images that the frames it allows touch: every frame it
+/// allows is recorded, and every image it made must be among those the frames used.
+#[test]
+fn no_image_is_made_that_no_allowed_frame_touches() {
+    let scene = default_scene();
+    let camera = scene.default_camera();
+    with_gpu(|gpu| {
+        let base = AoDesc { width: 61, height: 37, ..Renderer::default_desc(61, 37) };
+        let deinterleaved = AoDesc { modes: Set::of(&[Mode::Deinterleaved]), ..base };
+        let cases = [
+            (
+                "deinterleaved, raster, disk",
+                AoDesc { backends: Set::of(&[Backend::Raster]), estimators: Set::of(&[Estimator::Disk]), ..deinterleaved },
+            ),
+            (
+                "deinterleaved, fused compute, GTAO, history",
+                AoDesc {
+                    backends: Set::of(&[Backend::FusedCompute]),
+                    estimators: Set::of(&[Estimator::Gtao]),
+                    history: true,
+                    ..deinterleaved
+                },
+            ),
+            (
+                "full and mip, compute per pass",
+                AoDesc { modes: Set::of(&[Mode::Full, Mode::Mip]), backends: Set::of(&[Backend::ComputePerPass]), ..base },
+            ),
+            (
+                "mixed-res and 2x2, given normals, 4x",
+                AoDesc {
+                    modes: Set::of(&[Mode::MixedRes, Mode::Deinterleaved2x2]),
+                    backends: Set::of(&[Backend::Raster, Backend::RasterLayered]),
+                    normals: Normals::Gbuffer,
+                    samples: 4,
+                    ..base
+                },
+            ),
+            ("everything", base),
+        ];
+        for (case, desc) in cases {
+            let r = Renderer::new(gpu, &scene, &desc).expect("renderer");
+            let mut used: Vec<vk::Image> = Vec::new();
+            let mut ran = 0;
+            for mode in desc.modes.iter() {
+                for backend in desc.backends.iter().filter(|&b| r.check_backend(b).is_ok()) {
+                    for estimator in desc.estimators.iter() {
+                        // With two modes or more, the renderer's views compare them.
+                        let against = desc.modes.iter().find(|&m| m != mode);
+                        for (history, against) in [(false, None), (desc.history, None), (false, against)] {
+                            let mut frame = Frame::new(&camera, mode, AoParams { history, ..AoParams::preset(estimator) });
+                            frame.ao.backend = backend;
+                            if let Some(against) = against {
+                                (frame.look.show, frame.look.against) = (Show::Diff, against);
+                            }
+                            used.extend(r.pool.run_once(|cmd| r.record(cmd, &frame, None)).expect("frame").images);
+                            ran += 1;
+                        }
+                    }
+                }
+            }
+            if ran == 0 {
+                println!("NOT RUN: {case} (the device runs none of its backends)");
+                continue;
+            }
+            for image in r.stage_images() {
+                assert!(
+                    used.contains(&image.raw),
+                    "{case}: {:?} was made, and no frame the description allows touched it",
+                    image.desc.name
+                );
+            }
+            println!("{case}: {} images, every one touched by one of {ran} frames", r.stage_images().count());
+        }
+    });
+}
+
+/// What a context for the paper's method at 1920x1080 (D32 depth, R8 output, the defaults)
+/// makes, by name, with the memory its readout gives; the history adds its pair.
+#[test]
+fn a_deinterleaved_context_makes_what_its_frames_use_and_says_how_much() {
+    with_gpu(|gpu| {
+        let desc = AoDesc { width: 1920, height: 1080, ..AoDesc::default() };
+        let names = |d: &AoDesc| {
+            let context = AoContext::on_gpu(gpu, d).expect("context");
+            let memory = context.memory();
+            let mib = memory.total() as f64 / f64::from(1 << 20);
+            for i in &memory.images {
+                println!(
+                    "  {:<28} {:?} {}x{}x{} {:.2} MiB",
+                    i.name,
+                    i.format,
+                    i.extent.0,
+                    i.extent.1,
+                    i.layers,
+                    i.bytes as f64 / f64::from(1 << 20)
+                );
+            }
+            println!("{} images, {mib:.1} MiB", memory.images.len());
+            (memory.images.iter().map(|i| i.name.clone()).collect::<Vec<_>>(), memory.total())
+        };
+        let (plain, bytes) = names(&desc);
+        assert_eq!(plain, ["view z", "normals", "ao", "ao blur tmp", "deinterleaved z 4x4", "deinterleaved ao 4x4"]);
+        let (with_history, history_bytes) = names(&AoDesc { history: true, ..desc });
+        assert_eq!(with_history[..6], plain[..]);
+        assert_eq!(with_history[6..], ["history a", "history b"]);
+        // Texels alone: 5 images of 4 bytes a pixel, the AO layers of 2, the history's 8 each.
+        let pixels = 1920 * 1080;
+        assert!(bytes >= pixels * (5 * 4 + 2), "{bytes} bytes bound");
+        assert!(history_bytes - bytes >= pixels * 16, "{} bytes for the history", history_bytes - bytes);
     });
 }

@@ -51,7 +51,7 @@ fn the_primary_hits_depth_is_the_gpu_depth_pre_pass_linear_depth() {
         let gpu_z = with_gpu(|gpu| {
             let r = Renderer::new(gpu, &scene, &Renderer::default_desc(w, h)).expect("renderer");
             r.render(&settings(Mode::Full, camera, AoParams::default())).expect("render");
-            read_f32(&r, &r.targets().full.view_z, 0).data
+            read_f32(&r, r.targets().full.view_z(), 0).data
         });
         let traced = trace(&scene, &camera, &TruthParams { width: w, height: h, radius: 1.0, spp: 1 });
         let (mut covered, mut agree, mut coverage_differs) = (0, 0, 0);

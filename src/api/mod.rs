@@ -126,7 +126,8 @@
 //!   `AoDesc::history`), each frame reads the history the frame recorded before it wrote:
 //!   submit those frames in the order they were recorded, each once. The history's two
 //!   images stay in `SHADER_READ_ONLY_OPTIMAL` between frames (from the context's creation
-//!   and each `resize` on), so their contents survive on every driver whatever else runs
+//!   on; after a `resize`, frames clear them from `UNDEFINED` until one of them has been
+//!   seen finished), so their contents survive on every driver whatever else runs
 //!   between two frames. A still camera needs nothing more: leave `AoFrame::temporal` at its
 //!   default. When the camera moves, say how in `temporal.motion` (`Motion::Views`: this
 //!   frame's and the previous frame's world-to-view matrices; the projection is taken to be
@@ -144,13 +145,22 @@
 //!   with table `index mod jitter_frames`; with the index left `None` (the default) the
 //!   context counts the frames it recorded, so that recording one frame after the other is
 //!   enough to converge. Give an index only to tie the sequence to your own frame numbers.
-//! - **`resize` and drop wait for the device to be idle** (`vkDeviceWaitIdle`, so no other
-//!   thread may be submitting to any of its queues then); pending frames are finished
-//!   before their images go. Inputs of the old size are refused after a resize.
-//! - **A lost device** is yours to see at your submit or fence; where the context waits
-//!   itself (its creation's upload, `resize`, drop) it returns or keeps a typed
-//!   `Error::Vulkan { result: ERROR_DEVICE_LOST, .. }`: drop never panics or hangs after a
-//!   loss, and what it could not report is in [`unreported_failure`].
+//! - **Nothing but creation touches your queue.** `AoContext::new` submits one upload to
+//!   `ExternalDevice::queue` and waits for it (its `# Safety` keeps the queue from other
+//!   threads then); after it, no call submits, and none waits on a queue or the device.
+//!   Each recorded frame ends with a mark the GPU writes once the frame's commands are done
+//!   (an 8-byte buffer write after a barrier on everything before it):
+//!   [`AoContext::pending_frames`] reads them without waiting. `resize` is refused
+//!   (`Error::FramesPending`) while a recorded frame has not finished, so wait for your
+//!   fence first; the drop waits at most [`DROP_WAIT`] for them, and leaves the context's
+//!   objects alive (a leak, never a use after free) where some are still pending then.
+//!   Frames recorded and never to be submitted are yours to declare
+//!   ([`AoContext::discard_pending_frames`], `unsafe`). Inputs of the old size are refused
+//!   after a resize.
+//! - **A lost device** is yours to see at your submit or fence; the context's frames then
+//!   never finish: discard them (`discard_pending_frames`) before dropping the context, or
+//!   it leaves its objects alive. The context keeps no state beyond itself: two contexts
+//!   (or two devices) never see each other's failures.
 //!
 //! # Over frames
 //!
@@ -177,6 +187,9 @@
 
 mod check;
 
+use std::cell::Cell;
+use std::mem::ManuallyDrop;
+
 use ash::vk;
 
 use crate::ssao::stage::{AoStage, StageInputs};
@@ -187,12 +200,18 @@ use crate::vk::record::Recorder;
 use crate::vk::sync::{Contents, State};
 use crate::vk::{Gpu, Image, ImageDesc};
 
-pub use crate::error::{unreported_failure, Error, Result};
+pub use crate::error::{Error, Result};
+pub use crate::names::{Named, Set};
 pub use crate::projection::{DepthDesc, DepthFormat, Projection, ZConvention};
-pub use crate::ssao::config::{
-    AoDesc, AoFrame, Motion, MsaaAo, Normals, ShaderVariant, Temporal, DEFAULT_WORKGROUP, NORMALS_FORMATS, SAMPLE_COUNTS, VELOCITY_FORMATS,
-};
-pub use crate::ssao::params::{Kind as ParameterKind, Parameter, Value as ParameterValue, PARAMETERS};
+pub use crate::ssao::config::{AoDesc, AoFrame, Motion, MsaaAo, Normals, Temporal, NORMALS_FORMATS, SAMPLE_COUNTS, VELOCITY_FORMATS};
+
+/// What the description's `variant` and `workgroup` choose: cheaper arithmetic and compute
+/// workgroup shapes the benchmark measures against the defaults. Leave them at their
+/// defaults unless a measurement on your GPU says otherwise; they may change in any
+/// release.
+pub mod experimental {
+    pub use crate::ssao::config::{ShaderVariant, DEFAULT_WORKGROUP};
+}
 pub use crate::ssao::{AoParams, Backend, Estimator, Mode, Preset};
 pub use crate::vk::context::ExternalDevice;
 pub use crate::vk::device::{required_features, EnabledFeatures, REQUIRED_DEVICE_EXTENSIONS};
@@ -267,14 +286,32 @@ pub enum AoOutput {
 }
 
 /// The AO stage on your device: its pipelines, its intermediate images and (optionally
-/// used) an output image of its own. Dropping it waits for the device to be idle, since
-/// its objects may still be in use by a submitted frame, and warns of recorded frames that
-/// never ran (their command buffers must not be submitted after).
+/// used) an output image of its own.
+///
+/// It never waits on your queues. Each frame it records ends by marking itself finished
+/// (a small write the GPU makes once the frame's commands are done), and what needs the
+/// GPU to be done with the context's objects looks at those marks: [`resize`] refuses
+/// while a recorded frame has not finished, and dropping the context waits (up to
+/// [`DROP_WAIT`]) for them; a frame that is still pending after that (recorded and never
+/// submitted, or the device lost) makes the drop leave every object of the context alive
+/// rather than destroy what the GPU may still use. [`pending_frames`] says, without
+/// waiting, which frames have not finished, and [`discard_pending_frames`] is your word
+/// that they never will run.
+///
+/// [`resize`]: AoContext::resize
+/// [`pending_frames`]: AoContext::pending_frames
+/// [`discard_pending_frames`]: AoContext::discard_pending_frames
 pub struct AoContext {
-    /// Which recorded frames ran: dropped before the stage, with the device.
-    marks: Marks,
-    stage: AoStage,
+    /// Which recorded frames finished: dropped before the stage, with the device.
+    marks: ManuallyDrop<Marks>,
+    stage: ManuallyDrop<AoStage>,
+    /// The serial of the first frame recorded since creation or the latest resize: once
+    /// one such frame has finished, the history's images are at rest.
+    since_resize: Cell<u64>,
 }
+
+/// The longest dropping an [`AoContext`] waits for frames it recorded to finish on the GPU.
+pub const DROP_WAIT: std::time::Duration = std::time::Duration::from_secs(5);
 
 impl AoContext {
     /// A context on your device.
@@ -311,8 +348,8 @@ impl AoContext {
             });
         }
         let pool = CommandPool::new(gpu)?;
-        let stage = AoStage::new(gpu, &pool, desc)?;
-        Ok(AoContext { marks: Marks::new(gpu)?, stage })
+        let stage = AoStage::new(gpu, &pool, desc, false)?;
+        Ok(AoContext { marks: ManuallyDrop::new(Marks::new(gpu)?), stage: ManuallyDrop::new(stage), since_resize: Cell::new(1) })
     }
 
     /// The description it was made with (and resized to).
@@ -320,20 +357,26 @@ impl AoContext {
         self.stage.desc()
     }
 
-    /// The context's own output image and its view (what [`AoOutput::Owned`] writes).
-    pub fn output(&self) -> (vk::Image, vk::ImageView) {
-        let o = &self.stage.targets().output;
-        (o.raw, o.view)
+    /// The context's own output image and its view (what [`AoOutput::Owned`] writes),
+    /// where it was made with one (`AoDesc::owned_output`). They live until the context is
+    /// resized or dropped: commands of yours that read them must have finished by then.
+    pub fn output(&self) -> Option<(vk::Image, vk::ImageView)> {
+        self.stage.targets().output().map(|o| (o.raw, o.view))
     }
 
-    /// New intermediate images (and own output) for another size. It waits for the device
-    /// to be idle first, since a submitted frame may still use the old ones; frames after it
-    /// must give inputs of the new size (others are refused).
+    /// New intermediate images (and own output) for another size; frames after it must give
+    /// inputs of the new size (others are refused). It waits for nothing and submits
+    /// nothing: while a frame the context recorded has not finished on the GPU (wait for
+    /// your submission's fence first), it is refused as `Error::FramesPending`, and the
+    /// context stays as it was. The history starts again.
     pub fn resize(&mut self, width: u32, height: u32) -> Result<()> {
-        self.stage.gpu.wait_idle()?;
-        // Clearing the new history is one submission, waited for.
-        let pool = CommandPool::new(&self.stage.gpu)?;
-        self.stage.resize(&pool, width, height)
+        let frames = self.marks.pending();
+        if !frames.is_empty() {
+            return Err(Error::FramesPending { frames });
+        }
+        self.stage.resize(width, height)?;
+        self.since_resize.set(self.marks.next());
+        Ok(())
     }
 
     /// Records one frame's AO into `cmd`: every barrier from the inputs' states on, the AO
@@ -355,7 +398,18 @@ impl AoContext {
     pub unsafe fn record(&self, cmd: vk::CommandBuffer, inputs: &AoInputs, output: AoOutput, frame: &AoFrame) -> Result<()> {
         let d = self.stage.desc();
         check::frame_images(d, inputs, &output)?;
+        if matches!(output, AoOutput::Owned) && self.stage.targets().output().is_none() {
+            return Err(Error::InvalidParameter {
+                field: "AoDesc::owned_output",
+                value: "false".into(),
+                why: "means the context has no output of its own: give AoOutput::External, or make it with owned_output".into(),
+            });
+        }
         self.stage.check_frame(frame)?;
+        if self.marks.finished_since(self.since_resize.get()) {
+            self.stage.settle_history();
+        }
+        let serial = self.marks.begin()?;
         let samples = vk::SampleCountFlags::from_raw(d.samples);
         let gpu = &self.stage.gpu;
         let wrap = |name: &str, i: &InputImage, format: vk::Format, usage: vk::ImageUsageFlags, samples: vk::SampleCountFlags| {
@@ -381,14 +435,17 @@ impl AoContext {
                 vk::SampleCountFlags::TYPE_1,
             )),
         };
-        let out = external.as_ref().unwrap_or(&self.stage.targets().output);
+        let out = match (&external, self.stage.targets().output()) {
+            (Some(external), _) => external,
+            (None, Some(own)) => own,
+            (None, None) => unreachable!("an owned output without one was refused above"),
+        };
         // Frames may run in another order than they were recorded in, or a recorded one
         // not at all: each starts from whatever came before it on the queue.
         self.stage.forget_states();
         // SAFETY: the caller's contract on `cmd`.
         let cmd = unsafe { Recording::from_raw(cmd) };
         let mut rec = Recorder::new(gpu, cmd, None);
-        self.marks.record(&mut rec);
         self.stage.record(
             &mut rec,
             StageInputs { depth: &depth, normals: normals.as_ref(), velocity: velocity.as_ref() },
@@ -402,16 +459,33 @@ impl AoContext {
             rec.transition(v, &v.whole(), State::ShaderSampled, Contents::Keep);
         }
         rec.flush();
+        self.marks.record_end(&mut rec, serial);
         Ok(())
     }
 
-    /// Which of the latest 64 frames recorded by this context never ran on the GPU (by
-    /// their order of recording, from 1): their command buffers must not be submitted once
-    /// the context is dropped. It waits for the device to be idle first, as drop does; a
-    /// frame submitted later than this call is counted as not run.
-    pub fn frames_not_run(&self) -> Result<Vec<u64>> {
-        self.stage.gpu.wait_idle()?;
-        Ok(self.marks.never_ran())
+    /// Every image the context made (only those the frames its description allows touch:
+    /// its modes, backends, normals, history and own output) and the memory bound to each.
+    pub fn memory(&self) -> MemoryReport {
+        MemoryReport { images: self.stage.images().map(image_memory).collect() }
+    }
+
+    /// The frames this context recorded that have not been seen finished on the GPU, by
+    /// their order of recording (from 1): recorded and not submitted, or submitted and still
+    /// running. It waits for nothing. At most [`MAX_PENDING_FRAMES`] may be pending at once:
+    /// `record` refuses another (`Error::FramesPending`).
+    pub fn pending_frames(&self) -> Vec<u64> {
+        self.marks.pending()
+    }
+
+    /// Forgets the pending frames (returned, as `pending_frames` names them), so that a
+    /// resize or the drop need not wait for them: for frames recorded and never to be
+    /// submitted, or after the device was lost.
+    ///
+    /// # Safety
+    /// None of those frames' command buffers is pending on the GPU, or is submitted after
+    /// this call (reset or free them).
+    pub unsafe fn discard_pending_frames(&self) -> Vec<u64> {
+        self.marks.discard()
     }
 
     /// The history image the latest frame that kept the history wrote: the tests'. Reading
@@ -432,23 +506,72 @@ impl AoContext {
     }
 }
 
+/// One image an [`AoContext`] made, and the device memory bound to it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ImageMemory {
+    /// What it holds (`deinterleaved z 4x4`, `history a`).
+    pub name: String,
+    /// Its format.
+    pub format: vk::Format,
+    /// Its size, in texels of level 0.
+    pub extent: (u32, u32),
+    /// Array layers (a layer per interleave layer or per MSAA sample).
+    pub layers: u32,
+    /// Bytes bound to it, the device's alignment and padding included.
+    pub bytes: u64,
+}
+
+/// The device memory an [`AoContext`]'s images take ([`AoContext::memory`]). Its buffers
+/// (the history's per-frame data and the frames' marks) take under 1 KiB besides, and
+/// its pipelines whatever the driver keeps for them.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct MemoryReport {
+    /// Every image, the intermediate ones first, then the history's.
+    pub images: Vec<ImageMemory>,
+}
+
+impl MemoryReport {
+    /// Bytes bound to all of them.
+    pub fn total(&self) -> u64 {
+        self.images.iter().map(|i| i.bytes).sum()
+    }
+}
+
+fn image_memory(i: &Image) -> ImageMemory {
+    let d = &i.desc;
+    ImageMemory { name: d.name.clone(), format: d.format, extent: (d.width, d.height), layers: d.layers, bytes: i.bound_bytes() }
+}
+
+/// How many frames may be pending (recorded, not seen finished) at once.
+pub const MAX_PENDING_FRAMES: u64 = crate::vk::marks::SLOTS;
+
 impl Drop for AoContext {
     fn drop(&mut self) {
-        if let Err(e) = self.stage.gpu.wait_idle() {
-            crate::error::log_teardown("waiting before the AO context goes", &e);
-            return;
+        let start = std::time::Instant::now();
+        let mut pending = self.marks.pending();
+        while !pending.is_empty() && start.elapsed() < DROP_WAIT {
+            std::thread::sleep(std::time::Duration::from_millis(1));
+            pending = self.marks.pending();
         }
-        let never = self.marks.never_ran();
-        if !never.is_empty() {
-            // The one place the library reports rather than returns: a drop has no caller to
-            // hand an error to.
-            let list: Vec<String> = never.iter().map(u64::to_string).collect();
+        if !pending.is_empty() {
+            // A drop has no caller to hand an error to; `pending_frames` told it before.
+            let list: Vec<String> = pending.iter().map(u64::to_string).collect();
             log::warn!(
-                "an AoContext is dropped with {} recorded frame(s) that never ran on the GPU (recorded as frame(s) {}): their \
-                 command buffers refer to objects destroyed now, so reset or free them; never submit them",
-                never.len(),
+                "an AoContext is dropped with {} recorded frame(s) that have not finished on the GPU after {:?} (recorded as \
+                 frame(s) {}): its objects are left alive, since the GPU may still use them (discard_pending_frames before the \
+                 drop, for frames that will never be submitted)",
+                pending.len(),
+                DROP_WAIT,
                 list.join(", ")
             );
+            return;
+        }
+        // SAFETY: dropped once, here, and never used after; every frame that used them has
+        // finished (or was discarded on the caller's word). The marks go before the stage,
+        // which holds the device's last reference.
+        unsafe {
+            ManuallyDrop::drop(&mut self.marks);
+            ManuallyDrop::drop(&mut self.stage);
         }
     }
 }

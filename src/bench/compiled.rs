@@ -77,11 +77,10 @@ pub fn describe(constants: &[(u32, u32)], default_workgroup: (u32, u32)) -> Stri
 /// and writes it to `json`.
 pub fn run(gpu: &Arc<Gpu>, desc: &AoDesc, json: Option<&Path>) -> Result<CompiledReport> {
     let Some(statistics) = &gpu.statistics else {
-        return Err(Error::DeviceUnsupported {
-            name: gpu.choice.name.clone(),
-            missing: "VK_KHR_pipeline_executable_properties with its pipelineExecutableInfo feature (no compiled statistics to read)"
-                .into(),
-        });
+        return Err(Error::unsupported(
+            &gpu.choice.name,
+            ["VK_KHR_pipeline_executable_properties with its pipelineExecutableInfo feature (no compiled statistics to read)"],
+        ));
     };
     let passes = Passes::new(gpu, desc)?;
     let mut collected = statistics.collect()?;

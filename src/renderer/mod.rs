@@ -13,7 +13,7 @@ use crate::error::{Error, Result};
 use crate::projection::DepthFormat;
 use crate::scene::{Animation, Camera, Scene};
 use crate::ssao::stage::{AoStage, StageInputs, LINEAR_DEPTH_SCOPE};
-use crate::ssao::targets::{self, Targets, NORMAL_FORMAT, OUTPUT_FORMAT};
+use crate::ssao::targets::{self, Targets, Uses, NORMAL_FORMAT, OUTPUT_FORMAT};
 use crate::ssao::config::Motion;
 use crate::ssao::{device, AoDesc, AoFrame, AoParams, Backend, Look, Mode, MsaaAo, Normals, PassConstants};
 use crate::vk::commands::{CommandPool, Recording};
@@ -104,7 +104,7 @@ impl Renderer {
     /// What the renderer draws `width` x `height` frames with unless told otherwise: RGBA8
     /// out (a PNG's pixels), one sample, reversed-Z D32 depth, reconstructed normals.
     pub fn default_desc(width: u32, height: u32) -> AoDesc {
-        AoDesc { width, height, output_format: OUTPUT_FORMAT, ..AoDesc::default() }
+        AoDesc { width, height, output_format: OUTPUT_FORMAT, ..AoDesc::default() }.with_everything()
     }
 
     /// The renderer for `scene` as `desc` describes its frames (the depth pre-pass draws
@@ -133,9 +133,13 @@ impl Renderer {
         let (depth_desc, colour_desc) = engine_images(desc);
         let own = depth_desc.bytes() + colour_desc.as_ref().map_or(0, ImageDesc::bytes);
         // Every image of the frame must fit before any is made.
-        targets::check_memory(gpu, desc, AoStage::memory_estimate(gpu, desc) + own)?;
+        // The renderer writes into the stage's own output; with two modes or more, its views
+        // compare them.
+        let desc = &AoDesc { owned_output: true, ..*desc };
+        let uses = Uses { desc, compare: desc.modes.len() > 1 };
+        targets::check_memory(gpu, desc, AoStage::memory_estimate(gpu, uses) + own)?;
         let pool = CommandPool::new(gpu)?;
-        let stage = AoStage::new(gpu, &pool, desc)?;
+        let stage = AoStage::new(gpu, &pool, desc, uses.compare)?;
         let depth = Image::new(gpu, depth_desc)?;
         let colour = colour_desc.map(|d| Image::new(gpu, d)).transpose()?;
         let (gbuffer, velocity) = if desc.velocity.is_some() { (None, colour) } else { (colour, None) };
@@ -187,7 +191,7 @@ impl Renderer {
     pub fn normals(&self) -> &Image {
         match (&self.gbuffer, self.samples()) {
             (Some(g), 1) => g,
-            _ => &self.targets().full.normals,
+            _ => self.targets().full.normals(),
         }
     }
 
@@ -210,7 +214,8 @@ impl Renderer {
     /// New images for another size (waits for the GPU first).
     pub fn resize(&mut self, width: u32, height: u32) -> Result<()> {
         self.gpu.wait_idle()?;
-        self.stage.resize(&self.pool, width, height)?;
+        self.stage.resize(width, height)?;
+        self.stage.clear_history(&self.pool)?;
         let (depth, colour) = engine_images(self.desc());
         self.depth = Image::new(&self.gpu, depth)?;
         let colour = colour.map(|d| Image::new(&self.gpu, d)).transpose()?;
@@ -218,9 +223,22 @@ impl Renderer {
         Ok(())
     }
 
-    /// Records one frame into `cmd`; the result lands in `targets().output`.
+    /// Every image the stage made (its targets, then the history's pair).
+    pub fn stage_images(&self) -> impl Iterator<Item = &Image> {
+        self.stage.images()
+    }
+
+    /// The stage's own output, where the renderer's frames land.
+    pub fn output(&self) -> &Image {
+        match self.stage.targets().output() {
+            Some(output) => output,
+            None => unreachable!("Renderer::with_animation makes its stage with an output of its own"),
+        }
+    }
+
+    /// Records one frame into `cmd`; the result lands in `output()`.
     pub fn record(&self, cmd: Recording<'_>, frame: &Frame, timer: Option<&mut GpuTimer>) -> Result<FrameFootprint> {
-        self.record_to(cmd, frame, timer, &self.targets().output)
+        self.record_to(cmd, frame, timer, self.output())
     }
 
     /// Records one frame whose last pass writes `output` (the targets' size, the format the
@@ -273,7 +291,7 @@ impl Renderer {
 
     /// The output as RGBA8, row by row.
     pub fn read_output(&self) -> Result<Vec<u8>> {
-        readback::read_layer(&self.gpu, &self.pool, &self.targets().output, 0)
+        readback::read_layer(&self.gpu, &self.pool, self.output(), 0)
     }
 }
 
@@ -302,7 +320,7 @@ impl Drop for Renderer {
     fn drop(&mut self) {
         // Owned objects may still be in use by the last submitted frame.
         if let Err(e) = self.gpu.wait_idle() {
-            crate::error::log_teardown("waiting before the renderer goes", &e);
+            self.gpu.log_teardown("waiting before the renderer goes", &e);
         }
     }
 }

@@ -6,11 +6,12 @@
 use ash::vk;
 
 use super::backend::Backend;
+use super::estimator::Estimator;
 use super::interface::{VARIANT_LAYER_POSITION, VARIANT_SELECT_CENTRE, VARIANT_TEXEL_CENTRE};
 use super::mode::Mode;
 use super::params::AoParams;
 use super::preset::Preset;
-use crate::names::named_enum;
+use crate::names::{named_enum, Set};
 use crate::projection::{DepthDesc, Projection};
 
 /// 16x16 measured fastest on an H100 (docs/benchmarks.md): 8x8 groups starve the small
@@ -123,6 +124,7 @@ impl TryFrom<String> for ShaderVariant {
 }
 
 impl ShaderVariant {
+    /// None: the arithmetic the reference tests hold exact.
     pub const DEFAULT: ShaderVariant = ShaderVariant(0);
     /// The layer passes test "is this sample the centre" on layer texels.
     pub const TEXEL_CENTRE: ShaderVariant = ShaderVariant(VARIANT_TEXEL_CENTRE as u32);
@@ -142,10 +144,12 @@ impl ShaderVariant {
         (ShaderVariant::PASS_WORKGROUPS, "pass-workgroups"),
     ];
 
+    /// Whether every variant of `other` is among these.
     pub fn contains(self, other: ShaderVariant) -> bool {
         self.0 & other.0 == other.0
     }
 
+    /// These variants and `other`'s.
     pub fn union(self, other: ShaderVariant) -> ShaderVariant {
         ShaderVariant(self.0 | other.0)
     }
@@ -233,6 +237,18 @@ pub struct AoDesc {
     /// (one of [`VELOCITY_FORMATS`]): the history reprojects by them, so that what moves on
     /// its own keeps its history. None: by the camera's motion alone. Needs `history`.
     pub velocity: Option<vk::Format>,
+    /// The modes its frames may use (`AoFrame::mode`): only their images and pipelines are
+    /// made, and a frame of another is refused. Default: the paper's method alone.
+    pub modes: Set<Mode>,
+    /// The estimators its frames may use (`AoParams::estimator`). Default: the disk alone
+    /// (the presets use GTAO: [`AoDesc::with_frame`] adds what a frame uses).
+    pub estimators: Set<Estimator>,
+    /// The backends its frames may use (`AoFrame::backend`); the compute ones make their
+    /// images storage images. Default: raster alone.
+    pub backends: Set<Backend>,
+    /// Whether frames may write the context's own output image (`AoOutput::Owned`);
+    /// without, it is not made. Default: no.
+    pub owned_output: bool,
 }
 
 impl Default for AoDesc {
@@ -250,11 +266,33 @@ impl Default for AoDesc {
             variant: ShaderVariant::DEFAULT,
             history: false,
             velocity: None,
+            modes: Set::of(&[Mode::Deinterleaved]),
+            estimators: Set::of(&[Estimator::Disk]),
+            backends: Set::of(&[Backend::Raster]),
+            owned_output: false,
         }
     }
 }
 
 impl AoDesc {
+    /// This description, with what `frame` uses among what its frames may: its mode,
+    /// estimator and backend, and a history where it keeps one.
+    pub fn with_frame(self, frame: &AoFrame) -> AoDesc {
+        AoDesc {
+            modes: self.modes.with(frame.mode),
+            estimators: self.estimators.with(frame.params.estimator),
+            backends: self.backends.with(frame.backend),
+            history: self.history || frame.params.history,
+            ..self
+        }
+    }
+
+    /// This description, for frames of every mode, estimator and backend (and with the
+    /// context's own output): what a tool that switches between them needs.
+    pub fn with_everything(self) -> AoDesc {
+        AoDesc { modes: Set::all(), estimators: Set::all(), backends: Set::all(), owned_output: true, ..self }
+    }
+
     /// Samples that get their own AO pipeline under `msaa_ao`.
     pub fn ao_samples(&self, msaa_ao: MsaaAo) -> u32 {
         match msaa_ao {
@@ -272,7 +310,12 @@ pub enum Motion {
     /// The world-to-view matrices of this frame and of the one before (right-handed, -z
     /// forward, y up; column-major, `m[column][row]`). Both frames are taken to have this
     /// frame's projection: reset the history where it changed.
-    Views { current: [[f32; 4]; 4], previous: [[f32; 4]; 4] },
+    Views {
+        /// This frame's world-to-view matrix.
+        current: [[f32; 4]; 4],
+        /// The previous frame's.
+        previous: [[f32; 4]; 4],
+    },
 }
 
 /// A frame's place in time, for AO that converges over frames.

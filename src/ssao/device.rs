@@ -64,7 +64,7 @@ pub fn check_samples(gpu: &Gpu, samples: u32, normals: Normals) -> Result<()> {
     if missing.is_empty() {
         return Ok(());
     }
-    Err(Error::DeviceUnsupported { name: gpu.choice.name.clone(), missing: format!("{samples}x MSAA: {}", missing.join("; ")) })
+    Err(Error::unsupported(&gpu.choice.name, missing.iter().map(|m| format!("{samples}x MSAA: {m}"))))
 }
 
 /// "1, 4" for a mask of sample counts.
@@ -133,7 +133,7 @@ fn check_format(gpu: &Gpu, format: vk::Format, needed: vk::FormatFeatureFlags, w
     if gpu.format_properties(format).optimal_tiling_features.contains(needed) {
         return Ok(());
     }
-    Err(Error::DeviceUnsupported { name: gpu.choice.name.clone(), missing: format!("{format:?} {what} with optimal tiling") })
+    Err(Error::unsupported(&gpu.choice.name, [format!("{format:?} {what} with optimal tiling")]))
 }
 
 /// Refuses a workgroup shape the device cannot run.

@@ -5,7 +5,10 @@
 //! that keeps its contents from one frame to the next on every driver: between frames both
 //! images rest in `SHADER_READ_ONLY_OPTIMAL`, from their creation on (they are cleared to
 //! "no history" then), so no frame ever moves history contents out of `UNDEFINED`, whatever
-//! order its command buffer runs in. glsl/include/pass/history.glsl is the pass.
+//! order its command buffer runs in. Images made for a new size without a submission of
+//! their own are "unsettled": until the owner has seen a frame since then finish
+//! (`settle`), every frame clears both from `UNDEFINED` before anything reads them, which
+//! is valid in any order the frames run. glsl/include/pass/history.glsl is the pass.
 
 use std::cell::Cell;
 use std::sync::Arc;
@@ -71,6 +74,9 @@ pub struct History {
     next: Cell<usize>,
     /// Whether the other holds a frame's history.
     filled: Cell<bool>,
+    /// Whether both images are known to be at rest (cleared, or left so by a frame that
+    /// has finished); until then each frame clears them first (`prepare`).
+    settled: Cell<bool>,
 }
 
 impl History {
@@ -78,31 +84,50 @@ impl History {
     pub fn new(gpu: &Arc<Gpu>, pool: &CommandPool, plan: HistoryTargets<ImageDesc>) -> Result<History> {
         let usage = vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
         let data = Buffer::new(gpu, "history data", std::mem::size_of::<TemporalData>() as u64, usage, MemoryLocation::GpuOnly)?;
-        let images = Self::make_images(gpu, pool, plan)?;
-        Ok(History { images, data, next: Cell::new(0), filled: Cell::new(false) })
+        let history = History { images: plan.make(gpu)?, data, next: Cell::new(0), filled: Cell::new(false), settled: Cell::new(false) };
+        history.clear(pool)?;
+        Ok(history)
     }
 
-    /// The pair made for another size (`make_images`) in place of this one (the caller makes
-    /// sure no pending frame uses the old): nothing to read.
+    /// The pair made for another size (`HistoryTargets::make`) in place of this one (the
+    /// caller makes sure no pending frame uses the old): nothing to read, and unsettled.
     pub fn replace_images(&mut self, images: HistoryTargets) {
         self.images = images;
         self.filled.set(false);
+        self.settled.set(false);
     }
 
-    /// Both images made, zero (no frame accumulated: every texel fails the history's test)
-    /// and at rest.
-    pub fn make_images(gpu: &Arc<Gpu>, pool: &CommandPool, plan: HistoryTargets<ImageDesc>) -> Result<HistoryTargets> {
-        let images = plan.make(gpu)?;
+    /// Both images zero (no frame accumulated: every texel fails the history's test) and at
+    /// rest, now: one submission through `pool`, waited for.
+    pub fn clear(&self, pool: &CommandPool) -> Result<()> {
         pool.run_once(|cmd| {
-            let mut rec = Recorder::new(gpu, cmd, None);
-            for image in images.iter() {
-                rec.clear(image, vk::ClearColorValue { float32: [0.0; 4] });
-            }
-            Self::rest_images(&images, &mut rec);
+            let mut rec = Recorder::new(pool.gpu(), cmd, None);
+            self.clear_images(&mut rec);
             rec.flush();
             Ok(())
         })?;
-        Ok(images)
+        self.settle();
+        Ok(())
+    }
+
+    /// A frame since the images were made has finished: they are at rest from now on.
+    pub fn settle(&self) {
+        self.settled.set(true);
+    }
+
+    /// The start of every frame: where the images may still be unwritten, both cleared
+    /// from `UNDEFINED` and put to rest.
+    pub fn prepare(&self, rec: &mut Recorder) {
+        if !self.settled.get() {
+            self.clear_images(rec);
+        }
+    }
+
+    fn clear_images(&self, rec: &mut Recorder) {
+        for image in self.images.iter() {
+            rec.clear(image, vk::ClearColorValue { float32: [0.0; 4] });
+        }
+        Self::rest_images(&self.images, rec);
     }
 
     /// The images of frame `frame`, and its data recorded into `rec`; the images to read and
@@ -130,16 +155,23 @@ impl History {
         }
     }
 
+    /// Both images.
+    pub fn images(&self) -> impl Iterator<Item = &Image> {
+        self.images.iter()
+    }
+
     /// The image the last frame that kept the history wrote (what the next reads), if any.
     pub fn written(&self) -> Option<&Image> {
         self.filled.get().then(|| self.images.get(1 - self.next.get()))
     }
 
     /// Both images at rest after whatever ran before on the queue: the next frame's first
-    /// barriers wait for every earlier command, keeping the contents.
+    /// barriers wait for every earlier command, keeping the contents (or, unsettled,
+    /// discarding them).
     pub fn forget_states(&self) {
+        let state = if self.settled.get() { State::SampledAfterAny } else { State::Unknown };
         for image in self.images.iter() {
-            image.states().reset(State::SampledAfterAny);
+            image.states().reset(state);
         }
     }
 }

@@ -26,7 +26,7 @@ use super::passes::history::{HistoryInputs, HistoryPass};
 use super::history::{History, HistoryFrame};
 use super::passes::normals::NormalsInputs;
 use super::passes::{composite, deinterleave, linearize, normals, normals_deinterleave, reinterleave, reinterleave_blur, Builder};
-use super::targets::{HistoryTargets, Targets, JITTER_FORMAT};
+use super::targets::{self, HistoryTargets, Targets, Uses, JITTER_FORMAT, MIP_LEVELS};
 use crate::error::{Error, Result};
 use crate::vk::commands::CommandPool;
 use crate::vk::memory::Sampler;
@@ -120,14 +120,16 @@ pub struct AoStage {
     history: Option<History>,
     /// Frames recorded so far: the index of a frame that names none (`Temporal::index`).
     recorded: Cell<u64>,
+    /// Whether frames may compute a second mode for comparison (the program's views).
+    compare: bool,
     targets: Targets,
     pub gpu: Arc<Gpu>,
 }
 
 impl Passes {
-    /// The passes of a stage for `desc`.
+    /// The passes of a stage for `desc`: those of its modes, estimators and backends.
     pub fn new(gpu: &Arc<Gpu>, desc: &AoDesc) -> Result<Passes> {
-        let compute = gpu.storage_unsupported.is_none();
+        let compute = targets::storage(gpu, Uses { desc, compare: false });
         let sampler = Arc::new(Sampler::nearest(gpu)?);
         let b = Builder { gpu, sampler: &sampler, workgroup: compute.then_some(desc.workgroup) };
         // The per-pass shapes, where the variant asks for them.
@@ -135,21 +137,21 @@ impl Passes {
         let pass_workgroups = desc.variant.contains(ShaderVariant::PASS_WORKGROUPS);
         let deinterleaving = if pass_workgroups { per_pass(PASS_WORKGROUPS.0) } else { per_pass(desc.workgroup) };
         let layers = if pass_workgroups { per_pass(PASS_WORKGROUPS.1) } else { per_pass(desc.workgroup) };
-        let layered = AoStage::interleaves()
+        let layered = targets::interleaves(desc)
             .into_iter()
             .map(|il| {
                 Ok(LayeredPasses {
                     interleave: il,
                     deinterleave: deinterleave::DeinterleavePass::new(&b, il)?,
                     normals_deinterleave: normals_deinterleave::NormalsDeinterleavePass::new(&deinterleaving, il, desc.normals)?,
-                    ao_layers: Estimator::ALL.iter().map(|&e| AoLayersPass::new(&layers, il, e, desc.variant)).collect::<Result<_>>()?,
+                    ao_layers: desc.estimators.iter().map(|e| AoLayersPass::new(&layers, il, e, desc.variant)).collect::<Result<_>>()?,
                     reinterleave: reinterleave::ReinterleavePass::new(&b, il)?,
                     reinterleave_blur: reinterleave_blur::ReinterleaveBlurPass::new(&b, il)?,
                 })
             })
             .collect::<Result<Vec<_>>>()?;
         let mut full_res_layouts: Vec<Layout> = Vec::new();
-        for layout in Mode::ALL.map(Mode::layout) {
+        for layout in desc.modes.iter().map(Mode::layout) {
             if matches!(layout, Layout::FullRes { .. }) && !full_res_layouts.contains(&layout) {
                 full_res_layouts.push(layout);
             }
@@ -160,7 +162,7 @@ impl Passes {
             downsample: DownsamplePass::new(&b)?,
             full_res: full_res_layouts
                 .into_iter()
-                .flat_map(|l| Estimator::ALL.map(|e| (l, e)))
+                .flat_map(|l| desc.estimators.iter().map(move |e| (l, e)))
                 .map(|shape| AoFullPass::new(&b, shape, desc.normals))
                 .collect::<Result<_>>()?,
             blur: BlurPass::new(&b)?,
@@ -172,12 +174,13 @@ impl Passes {
 }
 
 impl AoStage {
-    /// The stage `desc` describes; `pool` uploads the jitter table (one submission, waited
-    /// for). Refused before anything is made: what the device cannot run, and images that
-    /// could not fit its memory.
-    pub fn new(gpu: &Arc<Gpu>, pool: &CommandPool, desc: &AoDesc) -> Result<AoStage> {
+    /// The stage `desc` describes (`compare`: its frames may compute a second mode beside
+    /// theirs, the program's views); `pool` uploads the jitter table and clears the history
+    /// (one submission each, waited for). Refused before anything is made: what the device
+    /// cannot run, and images that could not fit its memory.
+    pub fn new(gpu: &Arc<Gpu>, pool: &CommandPool, desc: &AoDesc, compare: bool) -> Result<AoStage> {
         Self::check_device(gpu, desc)?;
-        let (targets, history_plan) = Self::make_targets(gpu, desc)?;
+        let (targets, history_plan) = Self::make_targets(gpu, Uses { desc, compare })?;
         let jitter = JitterTable::randomized();
         // The temporal sequence's tables one under the other.
         let height = JITTER_SIZE * JITTER_SEQUENCE;
@@ -188,13 +191,14 @@ impl AoStage {
         upload::image(gpu, pool, &jitter_texture, bytemuck::cast_slice(&tables), State::ShaderSampled)?;
         let passes = Passes::new(gpu, desc)?;
         let history = history_plan.map(|plan| History::new(gpu, pool, plan)).transpose()?;
-        Ok(AoStage { desc: *desc, passes, jitter, jitter_texture, history, recorded: Cell::new(0), targets, gpu: gpu.clone() })
+        Ok(AoStage { desc: *desc, passes, jitter, jitter_texture, history, recorded: Cell::new(0), compare, targets, gpu: gpu.clone() })
     }
 
     /// Refuses what `desc` asks and the device cannot run: a workgroup shape (where it runs
     /// compute passes), a sample count, the normals', output's and depth's formats.
     pub fn check_device(gpu: &Gpu, desc: &AoDesc) -> Result<()> {
-        if gpu.storage_unsupported.is_none() {
+        check_allowed(desc)?;
+        if targets::storage(gpu, Uses { desc, compare: false }) {
             device::check_workgroup(gpu, desc.workgroup)?;
             if desc.variant.contains(ShaderVariant::PASS_WORKGROUPS) {
                 device::check_workgroup(gpu, PASS_WORKGROUPS.0)?;
@@ -208,35 +212,25 @@ impl AoStage {
         device::check_depth(gpu, desc.depth)
     }
 
-    /// The images a stage for `desc` would make on `gpu` (but the history's pair).
-    pub fn plan(gpu: &Gpu, desc: &AoDesc) -> Targets<ImageDesc> {
-        Targets::plan(desc, &Self::interleaves(), gpu.storage_unsupported.is_none())
+    /// Bytes of every image a stage for `uses` would make on `gpu`, the history's among
+    /// them.
+    pub fn memory_estimate(gpu: &Gpu, uses: Uses) -> u64 {
+        let storage = targets::storage(gpu, uses);
+        Targets::plan(uses, storage).memory_estimate() + HistoryTargets::for_desc(uses.desc, storage).map_or(0, |h| h.bytes())
     }
 
-    /// Bytes of every image a stage for `desc` would make on `gpu`, the history's among them.
-    pub fn memory_estimate(gpu: &Gpu, desc: &AoDesc) -> u64 {
-        Self::plan(gpu, desc).memory_estimate() + Self::history_plan(gpu, desc).map_or(0, |h| h.bytes())
-    }
-
-    /// The history's pair for `desc`, where it keeps one.
-    fn history_plan(gpu: &Gpu, desc: &AoDesc) -> Option<HistoryTargets<ImageDesc>> {
-        HistoryTargets::for_desc(desc, gpu.storage_unsupported.is_none())
-    }
-
-    /// The targets for `desc`, refused up front where they and the history's pair (planned
+    /// The targets for `uses`, refused up front where they and the history's pair (planned
     /// here, made by `History`) could not fit the device's memory.
-    fn make_targets(gpu: &Arc<Gpu>, desc: &AoDesc) -> Result<(Targets, Option<HistoryTargets<ImageDesc>>)> {
-        let history = Self::history_plan(gpu, desc);
-        let targets = Targets::new(gpu, desc, &Self::interleaves(), history.as_ref().map_or(0, HistoryTargets::bytes))?;
+    fn make_targets(gpu: &Arc<Gpu>, uses: Uses) -> Result<(Targets, Option<HistoryTargets<ImageDesc>>)> {
+        let history = HistoryTargets::for_desc(uses.desc, targets::storage(gpu, uses));
+        let targets = Targets::new(gpu, uses, history.as_ref().map_or(0, HistoryTargets::bytes))?;
         Ok((targets, history))
     }
 
-    /// Every interleave factor a mode uses, once.
-    fn interleaves() -> Vec<Interleave> {
-        let mut interleaves: Vec<Interleave> = Mode::ALL.iter().filter_map(|m| m.interleave()).collect();
-        interleaves.sort();
-        interleaves.dedup();
-        interleaves
+    /// Every image the stage made, with the bytes bound to it: the targets, then the
+    /// history's pair.
+    pub fn images(&self) -> impl Iterator<Item = &Image> {
+        self.targets.iter().chain(self.history.iter().flat_map(History::images))
     }
 
     /// What the stage was made for (and resized to).
@@ -281,7 +275,9 @@ impl AoStage {
     /// reference, `ssao::reference`, takes to check a frame).
     pub fn constants(&self, frame: &AoFrame, look: &Look) -> PassConstants {
         let mut c = PassConstants::new(&frame.params, (&frame.projection, &self.desc.depth), self.width(), self.height());
-        c.set_max_mip_level(self.targets.full.z_mips.desc.levels as i32 - 1);
+        // The mip chain's levels, whether or not this stage made it (the shaders read it
+        // only in the mip mode).
+        c.set_max_mip_level(ImageDesc::new("", vk::Format::R32_SFLOAT, self.width(), self.height(), vk::ImageUsageFlags::SAMPLED).levels(MIP_LEVELS).levels as i32 - 1);
         c.set_samples(self.desc.samples);
         if let Some(split) = look.shown_split() {
             c.split_x = split.divider.min(self.width() - 1) as i32;
@@ -309,16 +305,29 @@ impl AoStage {
             _ => None,
         };
         match missing {
-            Some(missing) => Err(Error::DeviceUnsupported {
-                name: self.gpu.choice.name.clone(),
-                missing: format!("{missing} (for the {} backend)", backend.name()),
-            }),
+            Some(missing) => Err(Error::unsupported(&self.gpu.choice.name, [format!("{missing} (for the {} backend)", backend.name())])),
             None => Ok(()),
         }
     }
 
-    /// Refuses a frame this stage cannot compute, before anything is recorded.
+    /// Refuses a frame this stage cannot compute, before anything is recorded: one of a
+    /// mode, estimator or backend it was not made for among them.
     pub fn check_frame(&self, frame: &AoFrame) -> Result<()> {
+        let d = &self.desc;
+        let not_made_for = |field: &'static str, value: &str, set: &str, list: String| Error::InvalidParameter {
+            field,
+            value: value.to_string(),
+            why: format!("is not among what the context was made for ({set}: {list}): add it there"),
+        };
+        if !d.modes.contains(frame.mode) {
+            return Err(not_made_for("AoFrame::mode", frame.mode.name(), "AoDesc::modes", d.modes.to_string()));
+        }
+        if !d.estimators.contains(frame.params.estimator) {
+            return Err(not_made_for("AoParams::estimator", frame.params.estimator.name(), "AoDesc::estimators", d.estimators.to_string()));
+        }
+        if !d.backends.contains(frame.backend) {
+            return Err(not_made_for("AoFrame::backend", frame.backend.name(), "AoDesc::backends", d.backends.to_string()));
+        }
         self.check_backend(frame.backend)?;
         frame.params.validate()?;
         if frame.params.history && self.history.is_none() {
@@ -354,13 +363,14 @@ impl AoStage {
         }
     }
 
-    /// New targets for another size, and a history with nothing to read (`pool` clears it:
-    /// one submission, waited for); where either cannot be made, the stage stays as it was.
-    /// The caller makes sure no recorded frame that uses the old ones is still pending.
-    pub fn resize(&mut self, pool: &CommandPool, width: u32, height: u32) -> Result<()> {
+    /// New targets for another size, and a history with nothing to read, unsettled (frames
+    /// clear it until `settle_history`, or `clear_history` clears it now); where either
+    /// cannot be made, the stage stays as it was. It submits nothing. The caller makes sure
+    /// no recorded frame that uses the old ones is still pending.
+    pub fn resize(&mut self, width: u32, height: u32) -> Result<()> {
         let desc = AoDesc { width, height, ..self.desc };
-        let (targets, history_plan) = Self::make_targets(&self.gpu, &desc)?;
-        let history_images = history_plan.map(|plan| History::make_images(&self.gpu, pool, plan)).transpose()?;
+        let (targets, history_plan) = Self::make_targets(&self.gpu, Uses { desc: &desc, compare: self.compare })?;
+        let history_images = history_plan.map(|plan| plan.make(&self.gpu)).transpose()?;
         if let (Some(h), Some(images)) = (&mut self.history, history_images) {
             h.replace_images(images);
         }
@@ -369,13 +379,36 @@ impl AoStage {
         Ok(())
     }
 
+    /// A frame recorded since the latest resize has finished: the history's images are at
+    /// rest from now on.
+    pub fn settle_history(&self) {
+        if let Some(h) = &self.history {
+            h.settle();
+        }
+    }
+
+    /// The history cleared and at rest now (one submission through `pool`, waited for).
+    pub fn clear_history(&self, pool: &CommandPool) -> Result<()> {
+        self.history.as_ref().map_or(Ok(()), |h| h.clear(pool))
+    }
+
     /// Records one frame into `rec`: from `inputs` to `output` (the targets' size, the
     /// format the stage was made for), left a colour attachment or storage image.
     /// `look` says what the last pass writes: the AO, or what the project's tools show.
     pub fn record(&self, rec: &mut Recorder, inputs: StageInputs, output: &Image, frame: &AoFrame, look: &Look) -> Result<()> {
+        if look.compares() && !(self.compare && self.desc.modes.contains(look.against)) {
+            return Err(Error::InvalidParameter {
+                field: "Look::against",
+                value: look.against.name().into(),
+                why: format!("is not a mode this stage compares with (it was made for {})", self.desc.modes),
+            });
+        }
         let t = &self.targets;
         let c = self.constants(frame, look);
         let units = frame.backend.units();
+        if let Some(h) = &self.history {
+            h.prepare(rec);
+        }
         // The history this frame keeps (its data written before any pass reads it).
         let keep = match &self.history {
             Some(h) if frame.params.history && !matches!(look.show, Show::Depth | Show::Normals) => {
@@ -391,14 +424,19 @@ impl AoStage {
         // each sample's into the stage's own image.
         let images = match (inputs.normals, self.samples()) {
             (Some(given), 1) => FrameImages { normals: given, gbuffer: None, velocity: inputs.velocity },
-            (given, _) => FrameImages { normals: &t.full.normals, gbuffer: given, velocity: inputs.velocity },
+            // Not made where no pass writes them (full-resolution passes and the fused
+            // deinterleaved schedule reconstruct their own, reading none): the linear depth
+            // stands in, unread.
+            (given, _) => {
+                FrameImages { normals: t.full.normals.as_ref().unwrap_or(t.full.view_z()), gbuffer: given, velocity: inputs.velocity }
+            }
         };
         // The frame, pass by pass; with MSAA, everything runs once per sample (each
         // sample's linear depth, normals and AO into its own layer), and the composite
         // resolves.
         rec.scope(LINEAR_DEPTH_SCOPE, |rec| {
             for s in 0..self.samples() {
-                p.linearize.record(rec, units, inputs.depth, t.full.view_z.output_layer(s), &c.for_sample(s));
+                p.linearize.record(rec, units, inputs.depth, t.full.view_z().output_layer(s), &c.for_sample(s));
             }
         });
         let compares = look.compares();
@@ -421,10 +459,10 @@ impl AoStage {
                     rec.scope(mode.name(), |rec| self.record_ao(rec, mode, (frame, images, keep), t.result(k).output_layer(s), &c))?;
                 }
             } else {
-                self.record_ao(rec, frame.mode, (frame, images, keep), t.full.ao.output_layer(s), &c)?;
+                self.record_ao(rec, frame.mode, (frame, images, keep), t.full.ao().output_layer(s), &c)?;
             }
         }
-        let compared = compares.then(|| t.full.compared_ao.sampled());
+        let compared = compares.then(|| t.full.compared_ao().sampled());
         // A swapchain image is no storage image: into one, the last pass draws.
         let composite_units = if output.desc.usage.contains(vk::ImageUsageFlags::STORAGE) { units } else { Units::Raster };
         // What the normals and history views show; elsewhere unread, so bound to an image
@@ -432,9 +470,9 @@ impl AoStage {
         let shown = match (look.show, keep) {
             (Show::History, Some(keep)) => keep.next.sampled(),
             (Show::Normals, _) => images.normals.sampled(),
-            _ => t.full.view_z.sampled_layer(0),
+            _ => t.full.view_z().sampled_layer(0),
         };
-        let composite_inputs = (t.full.ao.sampled(), compared, t.full.view_z.sampled(), shown);
+        let composite_inputs = (t.full.ao().sampled(), compared, t.full.view_z().sampled(), shown);
         rec.scope("composite", |rec| p.composite.record(rec, composite_units, composite_inputs, output.output(), look.show, &c));
         if let Some(h) = &self.history {
             h.end(rec, keep.is_some());
@@ -443,13 +481,15 @@ impl AoStage {
         Ok(())
     }
 
-    /// The full-resolution normals of sample `c.sample_index` into `targets.full.normals`,
+    /// The full-resolution normals of sample `c.sample_index` into `targets.full.normals()`,
     /// where a pass writes them.
     fn record_normals(&self, rec: &mut Recorder, units: Units, images: FrameImages, c: &PassConstants) {
         let (t, normals) = (&self.targets, &self.passes.normals);
-        let inputs = NormalsInputs { view_z: t.full.view_z.sampled_layer(c.sample_index as u32), gbuffer: images.gbuffer };
-        if let Some(scope) = normals.scope() {
-            rec.scope(scope, |rec| normals.record(rec, units, inputs, &t.full.normals, c));
+        let inputs = NormalsInputs { view_z: t.full.view_z().sampled_layer(c.sample_index as u32), gbuffer: images.gbuffer };
+        // Not made where no frame the stage allows reads them (a look at the normals of a
+        // full-resolution mode then shows the stand-in).
+        if let (Some(scope), Some(out)) = (normals.scope(), t.full.normals.as_ref()) {
+            rec.scope(scope, |rec| normals.record(rec, units, inputs, out, c));
         }
     }
 
@@ -470,7 +510,7 @@ impl AoStage {
         // history pass (below).
         let (blur, estimator) = (frame.params.blur && keep.is_none(), frame.params.estimator);
         let stage = ao_stage_scope(mode);
-        let view_z = t.full.view_z.sampled_layer(c.sample_index as u32);
+        let view_z = t.full.view_z().sampled_layer(c.sample_index as u32);
         let gbuffer = self.desc.normals == Normals::Gbuffer;
         match (mode.layout(), backend.schedule()) {
             (layout @ Layout::FullRes { taps, .. }, schedule) => {
@@ -480,11 +520,11 @@ impl AoStage {
                 let taps = self.record_taps(rec, units, taps, view_z, c);
                 let inputs = FullResInputs { view_z, jitter: &self.jitter_texture, taps, normals: images.normals.sampled() };
                 let fused = schedule == Schedule::FusedCompute;
-                let unblurred = if blur && fused { t.full.ao_tmp.output() } else { out };
+                let unblurred = if blur && fused { t.full.ao_tmp().output() } else { out };
                 let pass = self.full_res(layout, estimator)?;
                 rec.scope(&stage, |rec| pass.record(rec, units, &inputs, unblurred, c));
                 match (blur, fused) {
-                    (true, true) => rec.scope("blur", |rec| p.blur.record_tiled(rec, t.full.ao_tmp.sampled(), out, c)),
+                    (true, true) => rec.scope("blur", |rec| p.blur.record_tiled(rec, t.full.ao_tmp().sampled(), out, c)),
                     (true, false) => self.record_blur_axes(rec, units, (out.read(), out), c),
                     (false, _) => {}
                 }
@@ -493,15 +533,15 @@ impl AoStage {
                 let (l, lp, lc) = (t.layers(il)?, self.layered(il)?, c.for_interleave(il));
                 let ao_layers = lp.ao_layers(estimator)?;
                 self.record_normals(rec, units, images, c);
-                rec.scope("deinterleave", |rec| lp.deinterleave.record(rec, units, view_z, &l.z, &lc));
-                let inputs = LayerInputs { layer_z: &l.z, normals: images.normals, jitter: &self.jitter_texture };
+                rec.scope("deinterleave", |rec| lp.deinterleave.record(rec, units, view_z, l.z(), &lc));
+                let inputs = LayerInputs { layer_z: l.z(), normals: images.normals, jitter: &self.jitter_texture };
                 if schedule == Schedule::LayeredDraw {
-                    rec.scope(&stage, |rec| ao_layers.record_layered(rec, &inputs, &l.ao, &lc));
+                    rec.scope(&stage, |rec| ao_layers.record_layered(rec, &inputs, l.ao(), &lc));
                 } else {
                     let jitter = if c.randomize() { self.jitter } else { JitterTable::uniform() };
-                    rec.scope(&stage, |rec| ao_layers.record_per_layer(rec, units, &inputs, &l.ao, &jitter, &lc));
+                    rec.scope(&stage, |rec| ao_layers.record_per_layer(rec, units, &inputs, l.ao(), &jitter, &lc));
                 }
-                rec.scope("reinterleave", |rec| lp.reinterleave.record(rec, units, (&l.ao, view_z), out, &lc));
+                rec.scope("reinterleave", |rec| lp.reinterleave.record(rec, units, (l.ao(), view_z), out, &lc));
                 if blur {
                     self.record_blur_axes(rec, units, (out.read(), out), c);
                 }
@@ -512,14 +552,14 @@ impl AoStage {
                     self.record_normals(rec, units, images, c);
                 }
                 let nd = &lp.normals_deinterleave;
-                rec.scope(nd.scope(), |rec| nd.record(rec, (view_z, images.normals.sampled()), (&l.z, &l.normals), &lc));
-                let inputs = LayerInputs { layer_z: &l.z, normals: &l.normals, jitter: &self.jitter_texture };
+                rec.scope(nd.scope(), |rec| nd.record(rec, (view_z, images.normals.sampled()), (l.z(), l.normals()), &lc));
+                let inputs = LayerInputs { layer_z: l.z(), normals: l.normals(), jitter: &self.jitter_texture };
                 let ao_layers = lp.ao_layers(estimator)?;
-                rec.scope(&stage, |rec| ao_layers.record_batched(rec, &inputs, &l.ao, &lc));
+                rec.scope(&stage, |rec| ao_layers.record_batched(rec, &inputs, l.ao(), &lc));
                 if blur {
-                    rec.scope("reinterleave + blur", |rec| lp.reinterleave_blur.record(rec, (&l.ao, view_z), out, &lc));
+                    rec.scope("reinterleave + blur", |rec| lp.reinterleave_blur.record(rec, (l.ao(), view_z), out, &lc));
                 } else {
-                    rec.scope("reinterleave", |rec| lp.reinterleave.record(rec, units, (&l.ao, view_z), out, &lc));
+                    rec.scope("reinterleave", |rec| lp.reinterleave.record(rec, units, (l.ao(), view_z), out, &lc));
                 }
             }
         }
@@ -561,18 +601,18 @@ impl AoStage {
         match taps {
             Taps::FullRes => view_z,
             Taps::HalfRes => {
-                rec.scope("half-res depth", |rec| down.record(rec, units, view_z, t.full.half_z.output(), c));
-                t.full.half_z.sampled()
+                rec.scope("half-res depth", |rec| down.record(rec, units, view_z, t.full.half_z().output(), c));
+                t.full.half_z().sampled()
             }
             Taps::MipChain => {
                 rec.scope("depth mips", |rec| {
-                    let mips = &t.full.z_mips;
-                    rec.copy_to_level((&t.full.view_z, c.sample_index as u32), mips, 0);
+                    let mips = t.full.z_mips();
+                    rec.copy_to_level((t.full.view_z(), c.sample_index as u32), mips, 0);
                     for level in 1..mips.desc.levels {
                         down.record(rec, units, mips.sampled_level(level - 1), mips.output_level(level), c);
                     }
                 });
-                t.full.z_mips.sampled()
+                t.full.z_mips().sampled()
             }
         }
     }
@@ -587,7 +627,7 @@ impl AoStage {
 
     /// The blur in the paper's shape: X from `ao` into the temporary, Y back into `ao`.
     fn record_blur_axes(&self, rec: &mut Recorder, units: Units, (input, ao): (Read, Output), c: &PassConstants) {
-        let (tmp, blur) = (&self.targets.full.ao_tmp, &self.passes.blur);
+        let (tmp, blur) = (self.targets.full.ao_tmp(), &self.passes.blur);
         rec.scope("blur x", |rec| blur.record_axis(rec, units, input, tmp.output(), Axis::X, c));
         rec.scope("blur y", |rec| blur.record_axis(rec, units, tmp.sampled(), ao, Axis::Y, c));
     }
@@ -604,7 +644,8 @@ impl AoStage {
     /// frame writes (`next`): never the one it reads.
     fn poison(&self, rec: &mut Recorder, next: Option<&Image>) {
         for image in self.targets.iter().chain(next) {
-            let value = if std::ptr::eq(image, &self.targets.output) { [1.0, 0.0, 1.0, 0.0] } else { [f32::NAN; 4] };
+            let own_output = self.targets.output().is_some_and(|o| std::ptr::eq(image, o));
+            let value = if own_output { [1.0, 0.0, 1.0, 0.0] } else { [f32::NAN; 4] };
             rec.clear(image, vk::ClearColorValue { float32: value });
         }
     }
@@ -622,4 +663,19 @@ impl AoStage {
         let ao_z = readback::read_rg16f(&self.gpu, pool, self.targets.result(which), sample)?;
         Ok(ao_z.iter().map(|v| v[0].powf(power)).collect())
     }
+}
+
+/// Refuses a description that allows no frame: no mode, estimator or backend.
+fn check_allowed(desc: &AoDesc) -> Result<()> {
+    let empty = |field: &'static str| Error::InvalidParameter { field, value: "{}".into(), why: "allows no frame: name one at least".into() };
+    if desc.modes.is_empty() {
+        return Err(empty("AoDesc::modes"));
+    }
+    if desc.estimators.is_empty() {
+        return Err(empty("AoDesc::estimators"));
+    }
+    if desc.backends.is_empty() {
+        return Err(empty("AoDesc::backends"));
+    }
+    Ok(())
 }

@@ -1,17 +1,19 @@
 //! Every image one frame of the AO stage needs, each declared once, where its format, size
-//! rule, layers, levels, usage and the modes that need it are written together: the plan
+//! rule, layers, levels, usage and the frames that need it are written together: the plan
 //! (`Targets<ImageDesc>`, what the memory check sums), the images made from it, the list
-//! the poisoning clears and the modes' needs all follow from that one declaration. The
-//! depth (and any given normals) are the depth pre-pass's: the renderer's, or an
-//! application's.
+//! the poisoning clears and the frames' needs all follow from that one declaration. An
+//! image no frame the description allows would touch (its modes, backends, normals, own
+//! output) is not made at all. The depth (and any given normals) are the depth pre-pass's:
+//! the renderer's, or an application's.
 
 use std::sync::Arc;
 
 use ash::vk;
 
-use super::config::AoDesc;
+use super::backend::{Backend, Schedule};
+use super::config::{AoDesc, Normals};
 use super::interleave::Interleave;
-use super::mode::{Mode, Taps};
+use super::mode::{Layout, Mode, Taps};
 use crate::error::{Error, Result};
 use crate::vk::{Gpu, Image, ImageDesc};
 
@@ -61,8 +63,40 @@ enum Usage {
     Output,
 }
 
+/// The frames a stage allows, which the declarations' needs are asked of: its
+/// description, and whether the program compares two modes in one frame.
+#[derive(Clone, Copy)]
+pub struct Uses<'a> {
+    pub desc: &'a AoDesc,
+    /// A second mode's AO in the same frame (the program's diff and split views).
+    pub compare: bool,
+}
+
+impl Uses<'_> {
+    fn any_mode(&self, f: impl Fn(Mode) -> bool) -> bool {
+        self.desc.modes.iter().any(f)
+    }
+
+    fn any_pair(&self, f: impl Fn(Mode, Backend) -> bool) -> bool {
+        self.desc.modes.iter().any(|m| self.desc.backends.iter().any(|b| f(m, b)))
+    }
+
+    /// Whether a compute backend is among the allowed.
+    pub fn compute(&self) -> bool {
+        self.desc.backends.iter().any(|b| b.units() == crate::vk::pass::Units::Compute)
+    }
+}
+
+/// Whether `mode` on `backend` is the fused deinterleaved schedule (normals with the
+/// deinterleave, the blur with the re-interleave: neither full-resolution image between).
+fn fused_layers(mode: Mode, backend: Backend) -> bool {
+    matches!(mode.layout(), Layout::Deinterleaved(_)) && backend.schedule() == Schedule::FusedCompute
+}
+
 /// What a declaration's rules are applied to.
+#[derive(Clone, Copy)]
 struct Frame<'a> {
+    uses: Uses<'a>,
     desc: &'a AoDesc,
     /// Whether compute passes run here (and write storage images).
     storage: bool,
@@ -97,9 +131,10 @@ fn describe(f: &Frame, name: &str, format: vk::Format, (size, layers, levels): (
 }
 
 /// A set of images, one field each: `$field: "name", FORMAT, (Size, Layers, levels),
-/// Usage, needed by |mode| ...;`. Generates the struct (of `ImageDesc` as the plan, of
-/// `Image` once made), its plan, the list of its images, the map from one to the other
-/// and the images a mode needs.
+/// Usage, needed by |uses| ...;`. Generates the struct (of `ImageDesc` as the plan, of
+/// `Image` once made; a field None where no allowed frame needs it), its plan, the list of
+/// its images, an accessor per image, the map from one to the other and the images a set
+/// of frames needs.
 macro_rules! targets {
     ($(#[doc = $sdoc:literal])* struct $set:ident {
         $( $(#[doc = $doc:literal])* $field:ident: $name:literal, $format:expr, ($size:ident, $layers:ident, $levels:expr), $usage:ident,
@@ -107,29 +142,42 @@ macro_rules! targets {
     }) => {
         $(#[doc = $sdoc])*
         pub struct $set<I = Image> {
-            $( $(#[doc = $doc])* pub $field: I, )*
+            $( $(#[doc = $doc])* pub $field: Option<I>, )*
         }
 
         impl $set<ImageDesc> {
             fn plan(f: &Frame) -> Self {
-                $set { $( $field: describe(f, $name, $format, (Size::$size, Layers::$layers, $levels), Usage::$usage), )* }
+                $set { $( $field: ($needs)(&f.uses).then(|| describe(f, $name, $format, (Size::$size, Layers::$layers, $levels), Usage::$usage)), )* }
             }
         }
 
         impl<I> $set<I> {
-            /// Every image of the set, in declaration order.
+            /// Every image of the set that was made, in declaration order.
             pub fn iter(&self) -> impl Iterator<Item = &I> {
-                [$( &self.$field ),*].into_iter()
+                [$( self.$field.as_ref() ),*].into_iter().flatten()
             }
 
-            /// The images a frame of `mode` reads or writes (some only on some backends).
-            pub fn needed_by(&self, mode: Mode) -> impl Iterator<Item = &I> {
-                let needed = [$( ($needs)(mode) ),*];
-                self.iter().zip(needed).filter(|&(_, needed)| needed).map(|(image, _)| image)
+            $(
+                $(#[doc = $doc])*
+                ///
+                /// Made for every frame the stage allows that needs it: `AoStage::check_frame`
+                /// refuses the others, so a frame never asks for one that was not made.
+                pub fn $field(&self) -> &I {
+                    match &self.$field {
+                        Some(image) => image,
+                        None => unreachable!(concat!("the ", $name, " image is asked for by a frame AoStage::check_frame should have refused")),
+                    }
+                }
+            )*
+
+            /// The images frames of `uses` read or write (some only on some backends).
+            pub fn needed_by(&self, uses: &Uses) -> impl Iterator<Item = &I> {
+                let needed = [$( ($needs)(uses) ),*];
+                [$( self.$field.as_ref() ),*].into_iter().zip(needed).filter_map(|(image, needed)| image.filter(|_| needed))
             }
 
             fn map<J>(self, f: &mut impl FnMut(I) -> Result<J>) -> Result<$set<J>> {
-                Ok($set { $( $field: f(self.$field)?, )* })
+                Ok($set { $( $field: self.$field.map(&mut *f).transpose()?, )* })
             }
         }
     };
@@ -139,21 +187,31 @@ targets! {
     /// The full-resolution images.
     struct FullTargets {
         /// The linear view depth, a layer per sample.
-        view_z: "view z", VIEW_Z_FORMAT, (Full, PerSample, 1), Intermediate, needed by |_| true;
+        view_z: "view z", VIEW_Z_FORMAT, (Full, PerSample, 1), Intermediate, needed by |_: &Uses| true;
         /// The mixed-resolution mode's taps: view depth at half resolution (mip level 1's size).
-        half_z: "half-res z", VIEW_Z_FORMAT, (Half, One, 1), Intermediate, needed by |m: Mode| m.taps() == Some(Taps::HalfRes);
+        half_z: "half-res z", VIEW_Z_FORMAT, (Half, One, 1), Intermediate,
+            needed by |u: &Uses| u.any_mode(|m| m.taps() == Some(Taps::HalfRes));
         /// The mip mode's taps: view depth and its SAO mip chain.
-        z_mips: "z mips", VIEW_Z_FORMAT, (Full, One, MIP_LEVELS), Intermediate, needed by |m: Mode| m.taps() == Some(Taps::MipChain);
-        /// The normals the AO passes read (one sample's): reconstructed, or with given
-        /// multisampled normals that sample's copy (the fused compute schedule writes normal
-        /// layers instead).
-        normals: "normals", NORMAL_FORMAT, (Full, One, 1), Intermediate, needed by |_| true;
+        z_mips: "z mips", VIEW_Z_FORMAT, (Full, One, MIP_LEVELS), Intermediate,
+            needed by |u: &Uses| u.any_mode(|m| m.taps() == Some(Taps::MipChain));
+        /// The normals the AO passes read (one sample's): reconstructed for the layer
+        /// passes, or with given multisampled normals that sample's copy (given with one
+        /// sample, they are read where they are; full-resolution passes reconstruct their
+        /// own, and the fused deinterleaved schedule its normal layers).
+        normals: "normals", NORMAL_FORMAT, (Full, One, 1), Intermediate,
+            needed by |u: &Uses| match (u.desc.normals, u.desc.samples) {
+                (Normals::Gbuffer, 1) => false,
+                (Normals::Gbuffer, _) => true,
+                (Normals::Depth, _) => u.any_pair(|m, b| matches!(m.layout(), Layout::Deinterleaved(_)) && !fused_layers(m, b)),
+            };
         /// The frame's AO result (AO, z), a layer per sample.
-        ao: "ao", AO_Z_FORMAT, (Full, PerSample, 1), Intermediate, needed by |_| true;
+        ao: "ao", AO_Z_FORMAT, (Full, PerSample, 1), Intermediate, needed by |_: &Uses| true;
         /// The compared mode's result, in a diff or the split view.
-        compared_ao: "ao (compared mode)", AO_Z_FORMAT, (Full, PerSample, 1), Intermediate, needed by |_| true;
-        /// The blur's intermediate axis.
-        ao_tmp: "ao blur tmp", AO_Z_FORMAT, (Full, One, 1), Intermediate, needed by |_| true;
+        compared_ao: "ao (compared mode)", AO_Z_FORMAT, (Full, PerSample, 1), Intermediate, needed by |u: &Uses| u.compare;
+        /// The blur's intermediate axis (the fused deinterleaved schedule blurs through
+        /// shared memory instead).
+        ao_tmp: "ao blur tmp", AO_Z_FORMAT, (Full, One, 1), Intermediate,
+            needed by |u: &Uses| u.any_pair(|m, b| !fused_layers(m, b));
     }
 }
 
@@ -162,9 +220,9 @@ targets! {
     /// stage keeps a history (`AoDesc::history`); `ssao::history::History` owns them.
     struct HistoryTargets {
         /// One of the pair.
-        a: "history a", HISTORY_FORMAT, (Full, One, 1), Intermediate, needed by |_| true;
+        a: "history a", HISTORY_FORMAT, (Full, One, 1), Intermediate, needed by |_: &Uses| true;
         /// The other.
-        b: "history b", HISTORY_FORMAT, (Full, One, 1), Intermediate, needed by |_| true;
+        b: "history b", HISTORY_FORMAT, (Full, One, 1), Intermediate, needed by |_: &Uses| true;
     }
 }
 
@@ -172,9 +230,9 @@ impl<I> HistoryTargets<I> {
     /// Image 0 or 1 of the pair.
     pub fn get(&self, which: usize) -> &I {
         if which == 0 {
-            &self.a
+            self.a()
         } else {
-            &self.b
+            self.b()
         }
     }
 }
@@ -183,7 +241,8 @@ impl HistoryTargets<ImageDesc> {
     /// The pair for `desc`, where it keeps a history; `storage`: whether compute passes
     /// write them. (`ssao::history::History` owns the images made from it.)
     pub fn for_desc(desc: &AoDesc, storage: bool) -> Option<HistoryTargets<ImageDesc>> {
-        desc.history.then(|| HistoryTargets::plan(&Frame { desc, storage, interleave: None }))
+        let uses = Uses { desc, compare: false };
+        desc.history.then(|| HistoryTargets::plan(&Frame { uses, desc, storage, interleave: None }))
     }
 
     /// The images.
@@ -201,11 +260,12 @@ targets! {
     /// The layer arrays of one interleave factor.
     struct LayerTargets {
         /// View depth, deinterleaved.
-        z: "deinterleaved z", LAYER_Z_FORMAT, (Layer, PerInterleaveLayer, 1), Intermediate, needed by |_| true;
+        z: "deinterleaved z", LAYER_Z_FORMAT, (Layer, PerInterleaveLayer, 1), Intermediate, needed by |_: &Uses| true;
         /// The fused compute schedule's normals, deinterleaved like the depth.
-        normals: "deinterleaved normals", NORMAL_FORMAT, (Layer, PerInterleaveLayer, 1), Intermediate, needed by |_| true;
+        normals: "deinterleaved normals", NORMAL_FORMAT, (Layer, PerInterleaveLayer, 1), Intermediate,
+            needed by |u: &Uses| u.desc.backends.contains(Backend::FusedCompute);
         /// The layers' AO.
-        ao: "deinterleaved ao", LAYER_AO_FORMAT, (Layer, PerInterleaveLayer, 1), Intermediate, needed by |_| true;
+        ao: "deinterleaved ao", LAYER_AO_FORMAT, (Layer, PerInterleaveLayer, 1), Intermediate, needed by |_: &Uses| true;
     }
 }
 
@@ -215,47 +275,55 @@ pub struct Targets<I = Image> {
     pub width: u32,
     pub height: u32,
     pub full: FullTargets<I>,
-    /// One set per interleave factor a mode uses, with its factor.
+    /// One set per interleave factor an allowed mode uses, with its factor.
     pub layers: Vec<(Interleave, LayerTargets<I>)>,
-    /// The stage's own output image, in the description's output format.
-    pub output: I,
+    /// The stage's own output image, in the description's output format, where frames may
+    /// write it (`AoDesc::owned_output`).
+    output: Option<I>,
 }
 
 impl<I> Targets<I> {
     /// Every image, the output last.
     pub fn iter(&self) -> impl Iterator<Item = &I> {
-        self.full.iter().chain(self.layers.iter().flat_map(|(_, l)| l.iter())).chain([&self.output])
+        self.full.iter().chain(self.layers.iter().flat_map(|(_, l)| l.iter())).chain(&self.output)
     }
 
-    /// The images a frame of `mode` reads or writes, the output among them.
-    pub fn needed_by(&self, mode: Mode) -> impl Iterator<Item = &I> {
-        let layers = self.layers.iter().filter(move |(il, _)| mode.interleave() == Some(*il));
-        self.full.needed_by(mode).chain(layers.flat_map(move |(_, l)| l.needed_by(mode))).chain([&self.output])
+    /// The images frames of `uses` read or write (the output where they may write it).
+    pub fn needed_by<'a>(&'a self, uses: &'a Uses) -> impl Iterator<Item = &'a I> {
+        let layers = self.layers.iter().filter(move |(il, _)| uses.any_mode(|m| m.interleave() == Some(*il)));
+        let output = self.output.as_ref().filter(|_| uses.desc.owned_output);
+        self.full.needed_by(uses).chain(layers.flat_map(move |(_, l)| l.needed_by(uses))).chain(output)
+    }
+
+    /// The stage's own output, where frames may write it (`AoDesc::owned_output`).
+    pub fn output(&self) -> Option<&I> {
+        self.output.as_ref()
     }
 
     /// Result `which`: 0 the frame's mode's AO, 1 the compared mode's.
     pub fn result(&self, which: usize) -> &I {
         if which == 0 {
-            &self.full.ao
+            self.full.ao()
         } else {
-            &self.full.compared_ao
+            self.full.compared_ao()
         }
     }
 
     fn map<J>(self, mut f: impl FnMut(I) -> Result<J>) -> Result<Targets<J>> {
         let layers = self.layers.into_iter().map(|(il, l)| Ok((il, l.map(&mut f)?))).collect::<Result<Vec<_>>>()?;
         let full = self.full.map(&mut f)?;
-        Ok(Targets { width: self.width, height: self.height, full, layers, output: f(self.output)? })
+        Ok(Targets { width: self.width, height: self.height, full, layers, output: self.output.map(f).transpose()? })
     }
 }
 
 impl Targets<ImageDesc> {
-    /// The images for `desc` with layer arrays for each of `interleaves`; `storage`:
-    /// whether compute passes write them.
-    pub fn plan(desc: &AoDesc, interleaves: &[Interleave], storage: bool) -> Targets<ImageDesc> {
-        let frame = Frame { desc, storage, interleave: None };
-        let layers = interleaves.iter().map(|&il| (il, LayerTargets::plan(&Frame { desc, storage, interleave: Some(il) }))).collect();
-        let output = describe(&frame, "output", desc.output_format, (Size::Full, Layers::One, 1), Usage::Output);
+    /// The images frames of `uses` need, with layer arrays for each interleave factor their
+    /// modes use; `storage`: whether compute passes write them.
+    pub fn plan(uses: Uses, storage: bool) -> Targets<ImageDesc> {
+        let desc = uses.desc;
+        let frame = Frame { uses, desc, storage, interleave: None };
+        let layers = interleaves(desc).into_iter().map(|il| (il, LayerTargets::plan(&Frame { interleave: Some(il), ..frame }))).collect();
+        let output = desc.owned_output.then(|| describe(&frame, "output", desc.output_format, (Size::Full, Layers::One, 1), Usage::Output));
         Targets { width: desc.width, height: desc.height, full: FullTargets::plan(&frame), layers, output }
     }
 
@@ -265,13 +333,21 @@ impl Targets<ImageDesc> {
     }
 }
 
+/// Every interleave factor an allowed mode of `desc` uses, once, in order.
+pub fn interleaves(desc: &AoDesc) -> Vec<Interleave> {
+    let mut interleaves: Vec<Interleave> = desc.modes.iter().filter_map(Mode::interleave).collect();
+    interleaves.sort();
+    interleaves.dedup();
+    interleaves
+}
+
 impl Targets {
-    /// The images for `desc` with layer arrays for each of `interleaves`, refused up front
-    /// when they could not fit the device's memory.
-    /// `also`: bytes of the other images made with them (the history's pair).
-    pub fn new(gpu: &Arc<Gpu>, desc: &AoDesc, interleaves: &[Interleave], also: u64) -> Result<Targets> {
-        let plan = Targets::plan(desc, interleaves, gpu.storage_unsupported.is_none());
-        check_memory(gpu, desc, plan.memory_estimate() + also)?;
+    /// The images frames of `uses` need (`plan`), refused up front when they could not fit
+    /// the device's memory. `also`: bytes of the other images made with them (the history's
+    /// pair).
+    pub fn new(gpu: &Arc<Gpu>, uses: Uses, also: u64) -> Result<Targets> {
+        let plan = Targets::plan(uses, storage(gpu, uses));
+        check_memory(gpu, uses.desc, plan.memory_estimate() + also)?;
         plan.map(|d| Image::new(gpu, d))
     }
 
@@ -283,6 +359,12 @@ impl Targets {
             .map(|(_, l)| l)
             .ok_or_else(|| Error::Internal(format!("no {interleave} layer targets were made for this stage")))
     }
+}
+
+/// Whether the images are written as storage images: where compute backends are allowed
+/// and the device can write the formats so.
+pub fn storage(gpu: &Gpu, uses: Uses) -> bool {
+    gpu.storage_unsupported.is_none() && uses.compute()
 }
 
 /// Refuses a size the device cannot make images of.

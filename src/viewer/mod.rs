@@ -107,7 +107,7 @@ impl Drop for InFlight {
     fn drop(&mut self) {
         // The semaphore (dropped after this) may still be waited on by the last submission.
         if let Err(e) = self.slot.wait() {
-            crate::error::log_teardown("waiting for a frame in flight", &e);
+            self.slot.gpu().log_teardown("waiting for a frame in flight", &e);
         }
     }
 }

@@ -59,6 +59,11 @@ impl CommandPool {
     }
 
     /// Records `f` into a fresh command buffer, submits it and waits for it.
+    /// The device it allocates on.
+    pub fn gpu(&self) -> &Arc<Gpu> {
+        &self.gpu
+    }
+
     pub fn run_once<T>(&self, f: impl FnOnce(Recording<'_>) -> Result<T>) -> Result<T> {
         let mut slot = FrameSlot::new(self)?;
         let cmd = slot.begin()?;
@@ -91,6 +96,11 @@ pub struct FrameSlot {
 }
 
 impl FrameSlot {
+    /// The device it records for.
+    pub fn gpu(&self) -> &Arc<Gpu> {
+        &self.gpu
+    }
+
     pub fn new(pool: &CommandPool) -> Result<FrameSlot> {
         let gpu = pool.gpu.clone();
         let cmd = pool.allocate()?;
@@ -147,7 +157,7 @@ impl FrameSlot {
 impl Drop for FrameSlot {
     fn drop(&mut self) {
         if let Err(e) = self.wait() {
-            crate::error::log_teardown("waiting for a frame at teardown", &e);
+            self.gpu.log_teardown("waiting for a frame at teardown", &e);
         }
         // SAFETY: the fence is no longer in use after the wait.
         unsafe { self.gpu.device.destroy_fence(self.fence, None) };

@@ -39,6 +39,22 @@ pub struct GpuOptions {
     pub pipeline_stats: bool,
 }
 
+/// The first failure of one `Gpu` that could not be returned (one met while tearing down):
+/// per device, never shared between two.
+#[derive(Debug, Default)]
+pub struct Failures(std::sync::OnceLock<String>);
+
+impl Failures {
+    fn keep(&self, what: String) {
+        let _ = self.0.set(what);
+    }
+
+    /// The first such failure, if any.
+    pub fn first(&self) -> Option<&str> {
+        self.0.get().map(String::as_str)
+    }
+}
+
 pub struct Gpu {
     pub device: ash::Device,
     pub push_descriptor: ash::khr::push_descriptor::Device,
@@ -59,6 +75,8 @@ pub struct Gpu {
     allocator: ManuallyDrop<Arc<Mutex<Allocator>>>,
     debug_device: Option<ash::ext::debug_utils::Device>,
     messages: Arc<MessageCounter>,
+    /// What went wrong where no caller could be told (a teardown's wait).
+    failures: Arc<Failures>,
     /// Whether anything was ever submitted to the queue (else there is nothing to wait for,
     /// and a device that cannot run anything, such as a null driver, is never asked to).
     submitted: AtomicBool,
@@ -78,12 +96,18 @@ pub struct Gpu {
 /// The crate allocates its own memory on it (its own gpu-allocator instance), whatever
 /// the application allocates with.
 pub struct ExternalDevice<'a> {
+    /// The Vulkan library's entry points the instance was made with.
     pub entry: &'a ash::Entry,
+    /// The instance.
     pub instance: &'a ash::Instance,
     /// The `apiVersion` the instance was created with (`VkApplicationInfo`).
     pub api_version: u32,
+    /// The physical device the device was made on.
     pub physical_device: vk::PhysicalDevice,
+    /// The device.
     pub device: &'a ash::Device,
+    /// The family of `queue` (graphics, compute and timestamps): the context's command
+    /// buffers must come from a pool of it.
     pub queue_family_index: u32,
     /// A queue of that family; creation submits one upload to it and waits for it.
     pub queue: vk::Queue,
@@ -178,6 +202,7 @@ impl Gpu {
             output_layer,
             allocator: ManuallyDrop::new(Arc::new(Mutex::new(allocator))),
             messages,
+            failures: Arc::default(),
             submitted: AtomicBool::new(false),
             instance: instance.clone(),
             entry: owned.entry.clone(),
@@ -224,7 +249,7 @@ impl Gpu {
             }
         }
         if !missing.is_empty() {
-            return Err(Error::DeviceUnsupported { name: candidate.name, missing: missing.join("; ") });
+            return Err(Error::DeviceUnsupported { name: candidate.name, missing });
         }
         let timestamp_valid_bits = family.map_or(0, |(_, bits)| bits);
         let storage_unsupported = if enabled.shader_storage_image_extended_formats {
@@ -249,6 +274,7 @@ impl Gpu {
             allocator: ManuallyDrop::new(Arc::new(Mutex::new(allocator))),
             debug_device: None,
             messages: Arc::new(MessageCounter::default()),
+            failures: Arc::default(),
             submitted: AtomicBool::new(false),
             instance: instance.clone(),
             entry: external.entry.clone(),
@@ -275,6 +301,18 @@ impl Gpu {
         self.messages.clone()
     }
 
+    /// What went wrong with this device that no caller was told, kept past the `Gpu`.
+    pub fn failures(&self) -> Arc<Failures> {
+        self.failures.clone()
+    }
+
+    /// Keeps an error met while tearing down, where it cannot be returned, for the owner of
+    /// this device to report (`Failures::first`).
+    pub fn log_teardown(&self, what: &str, e: &crate::error::Error) {
+        log::debug!("{what}: {e}");
+        self.failures.keep(format!("{what}: {e}"));
+    }
+
     /// Names a handle in validation messages (a no-op without validation).
     pub fn name<H: vk::Handle>(&self, handle: H, name: &str) {
         if let (Some(debug), Ok(name)) = (&self.debug_device, CString::new(name)) {
@@ -293,12 +331,22 @@ impl Gpu {
         false
     }
 
+    /// Waits until the GPU is idle: the whole device where it is this `Gpu`'s own, else the
+    /// one queue the crate was given (an application's other queues are none of its
+    /// business). Only the program and an `unsafe` entry point whose contract holds the
+    /// queue call it.
     pub fn wait_idle(&self) -> Result<()> {
         if !self.submitted.load(Ordering::Acquire) {
             return Ok(());
         }
-        // SAFETY: the device is live; no other thread records or submits.
-        unsafe { self.device.device_wait_idle() }.vk("vkDeviceWaitIdle")
+        if self.owns_device() {
+            // SAFETY: the device is live and the program's own: no other thread submits.
+            unsafe { self.device.device_wait_idle() }.vk("vkDeviceWaitIdle")
+        } else {
+            // SAFETY: the application's queue, which the caller's contract keeps from other
+            // threads for the call (only `AoContext::new` submits to it).
+            unsafe { self.device.queue_wait_idle(self.queue) }.vk("vkQueueWaitIdle")
+        }
     }
 
     /// Notes a submission to the queue (every one goes through `commands::FrameSlot`).

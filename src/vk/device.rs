@@ -250,13 +250,13 @@ pub fn choose(instance: &ash::Instance, wanted: Option<&str>, requirements: &Req
             .unwrap_or(&candidates[0]),
     };
     if !chosen.missing.is_empty() {
-        return Err(Error::DeviceUnsupported { name: chosen.name.clone(), missing: chosen.missing.join("; ") });
+        return Err(Error::DeviceUnsupported { name: chosen.name.clone(), missing: chosen.missing.clone() });
     }
     // Candidates are listed in enumeration order, so a candidate's index is its position.
     let chosen = candidates.swap_remove(chosen.index);
     match chosen.queue_family {
         Some(queue) => Ok((chosen, queue)),
-        None => Err(Error::DeviceUnsupported { name: chosen.name.clone(), missing: "a graphics+compute queue with timestamps".into() }),
+        None => Err(Error::unsupported(&chosen.name, ["a graphics+compute queue with timestamps"])),
     }
 }
 

@@ -177,6 +177,11 @@ pub struct Image {
 }
 
 impl Image {
+    /// Bytes of device memory bound to it (0 for an image owned elsewhere).
+    pub fn bound_bytes(&self) -> u64 {
+        self.allocation.as_ref().map_or(0, Allocation::size)
+    }
+
     /// Wraps an image owned elsewhere (a swapchain image) with a view and state tracking.
     pub fn borrowed(gpu: &Arc<Gpu>, raw: vk::Image, desc: ImageDesc) -> Result<Image> {
         let mut image = Image {

@@ -39,10 +39,7 @@ impl Surface {
         let supported = unsafe { loader.get_physical_device_surface_support(gpu.physical, gpu.queue_family, raw) }.unwrap_or(false);
         let surface = Surface { _live: Live::new(), _gpu: gpu.clone(), loader, raw };
         if !supported {
-            return Err(Error::DeviceUnsupported {
-                name: gpu.choice.name.clone(),
-                missing: "presentation to this window from the graphics queue".into(),
-            });
+            return Err(Error::unsupported(&gpu.choice.name, ["presentation to this window from the graphics queue"]));
         }
         Ok(surface)
     }
@@ -105,17 +102,14 @@ impl Swapchain {
             return Ok(None);
         }
         let format = PREFERRED_FORMATS.iter().find_map(|f| formats.iter().find(|s| s.format == *f)).ok_or_else(|| {
-            Error::DeviceUnsupported { name: gpu.choice.name.clone(), missing: "a B8G8R8A8_UNORM or R8G8B8A8_UNORM swapchain".into() }
+            Error::unsupported(&gpu.choice.name, ["a B8G8R8A8_UNORM or R8G8B8A8_UNORM swapchain"])
         })?;
         if !modes.contains(&present_mode) {
             return Err(Error::Usage(format!("present mode {present_mode:?} is not supported here (available: {modes:?})")));
         }
         let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
         if !caps.supported_usage_flags.contains(usage) {
-            return Err(Error::DeviceUnsupported {
-                name: gpu.choice.name.clone(),
-                missing: "swapchain images usable as attachment and copy source".into(),
-            });
+            return Err(Error::unsupported(&gpu.choice.name, ["swapchain images usable as attachment and copy source"]));
         }
         let count = if caps.max_image_count == 0 { caps.min_image_count + 1 } else { (caps.min_image_count + 1).min(caps.max_image_count) };
         let info = vk::SwapchainCreateInfoKHR::default()
@@ -186,7 +180,7 @@ impl Drop for Swapchain {
     fn drop(&mut self) {
         // Presentation may still wait on the semaphores: the device must be idle first.
         if let Err(e) = self.gpu.wait_idle() {
-            crate::error::log_teardown("waiting before the swapchain goes", &e);
+            self.gpu.log_teardown("waiting before the swapchain goes", &e);
         }
         self.images.clear();
         // SAFETY: the device is idle, so nothing uses the semaphores or the swapchain.

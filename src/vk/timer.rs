@@ -46,7 +46,7 @@ pub struct GpuTimer {
 impl GpuTimer {
     pub fn new(gpu: &Arc<Gpu>, capacity: u32) -> Result<GpuTimer> {
         if gpu.timestamp_valid_bits == 0 {
-            return Err(Error::DeviceUnsupported { name: gpu.choice.name.clone(), missing: "timestamp queries".into() });
+            return Err(Error::unsupported(&gpu.choice.name, ["timestamp queries"]));
         }
         let info = vk::QueryPoolCreateInfo::default().query_type(vk::QueryType::TIMESTAMP).query_count(capacity);
         // SAFETY: a valid create info on a live device.

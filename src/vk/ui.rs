@@ -84,7 +84,7 @@ impl Drop for EguiPass {
     fn drop(&mut self) {
         // The renderer's buffers and textures may be in use by a frame still in flight.
         if let Err(e) = self.gpu.wait_idle() {
-            crate::error::log_teardown("waiting before the panel's renderer goes", &e);
+            self.gpu.log_teardown("waiting before the panel's renderer goes", &e);
         }
     }
 }
