@@ -18,16 +18,15 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use deinterleaved_ssao::api::{
     required_features, AoContext, AoDesc, AoFrame, AoInputs, AoOutput, EnabledFeatures, ExternalDevice, ImageInfo, ImageState, InputImage,
-    Projection, REQUIRED_DEVICE_EXTENSIONS,
+    REQUIRED_DEVICE_EXTENSIONS,
 };
 use deinterleaved_ssao::ash::{self, vk};
 
+#[path = "shared/depth_scene.rs"]
+mod depth_scene;
+
 const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 const AO_FORMAT: vk::Format = vk::Format::R8_UNORM;
-const NEAR: f32 = 0.1;
-/// The infinite projection's background depth (what the AO stage takes for "far").
-const FAR: f32 = 1000.0;
-const FOV_Y: f32 = 1.0;
 
 static MESSAGES: AtomicUsize = AtomicUsize::new(0);
 
@@ -363,33 +362,6 @@ impl Drop for HostBuffer<'_> {
     }
 }
 
-/// The view depth of pixel (x, y) looking down -z from the origin: a floor at y = -1, a
-/// wall at z = -7 and a sphere resting on the floor (None: the pixel sees nothing).
-fn scene_depth(x: u32, y: u32, (w, h): (u32, u32)) -> Option<f32> {
-    let tan = (FOV_Y * 0.5).tan();
-    let dir =
-        [(2.0 * (x as f32 + 0.5) / w as f32 - 1.0) * tan * w as f32 / h as f32, (1.0 - 2.0 * (y as f32 + 0.5) / h as f32) * tan, -1.0];
-    let mut t = f32::INFINITY;
-    if dir[1] < 0.0 {
-        t = t.min(-1.0 / dir[1]);
-    }
-    t = t.min(7.0);
-    // The sphere: centre (0.6, -0.3, -4.5), radius 0.7.
-    let (c, r) = ([0.6f32, -0.3, -4.5], 0.7f32);
-    let b: f32 = (0..3).map(|i| dir[i] * c[i]).sum();
-    let a: f32 = dir.iter().map(|d| d * d).sum();
-    let cc: f32 = c.iter().map(|v| v * v).sum::<f32>() - r * r;
-    let disc = b * b - a * cc;
-    if disc >= 0.0 {
-        let hit = (b - disc.sqrt()) / a;
-        if hit > 0.0 {
-            t = t.min(hit);
-        }
-    }
-    // dir.z is -1: the view depth is the ray parameter.
-    t.is_finite().then_some(t)
-}
-
 fn image_barrier(
     image: vk::Image,
     aspect: vk::ImageAspectFlags,
@@ -420,11 +392,9 @@ fn run(args: &Args) -> Result<()> {
     let pixels = u64::from(w) * u64::from(h);
     let staging = HostBuffer::new(&context, pixels * 4, vk::BufferUsageFlags::TRANSFER_SRC)?;
     let readback = HostBuffer::new(&context, pixels, vk::BufferUsageFlags::TRANSFER_DST)?;
-    // Reversed Z with an infinite far plane: depth = near / view depth (0 where nothing is).
+    let depth_texels = depth_scene::reversed_depth((w, h));
     staging.with_mapped(|bytes| {
-        for (i, texel) in bytes.chunks_exact_mut(4).enumerate() {
-            let (x, y) = (i as u32 % w, i as u32 / w);
-            let d = scene_depth(x, y, (w, h)).map_or(0.0, |z| NEAR / z);
+        for (texel, d) in bytes.chunks_exact_mut(4).zip(&depth_texels) {
             texel.copy_from_slice(&d.to_le_bytes());
         }
     })?;
@@ -440,24 +410,9 @@ fn run(args: &Args) -> Result<()> {
     drop(ao);
 
     let ao_bytes = readback.with_mapped(|bytes| bytes.to_vec())?;
-    let at = |x: f32, y: f32| ao_bytes[(y as u32 * w + x as u32) as usize] as f32 / 255.0;
-    // Where the sphere meets the floor (just in front of it), and high on the open wall.
-    let project = |p: [f32; 3]| {
-        let tan = (FOV_Y * 0.5).tan();
-        let (ndc_x, ndc_y) = (p[0] / -p[2] / (tan * w as f32 / h as f32), p[1] / -p[2] / tan);
-        ((ndc_x + 1.0) * 0.5 * w as f32, (1.0 - ndc_y) * 0.5 * h as f32)
-    };
-    let (cx, cy) = project([0.6, -0.97, -3.75]);
-    let (ox, oy) = project([-2.0, 1.2, -7.0]);
-    let (contact, open) = (at(cx, cy), at(ox, oy));
-    let mean = ao_bytes.iter().map(|&b| f64::from(b)).sum::<f64>() / (pixels as f64 * 255.0);
-    println!("AO {w}x{h}: mean {mean:.3}, at the sphere's contact {contact:.3}, on the open wall {open:.3}");
-    write_pgm(&args.output, (w, h), &ao_bytes)?;
+    depth_scene::write_pgm(&args.output, (w, h), &ao_bytes)?;
     println!("wrote {}", args.output);
-    if contact >= open - 0.1 {
-        return Err(format!("the contact ({contact:.3}) is not darker than the open wall ({open:.3})"));
-    }
-    Ok(())
+    depth_scene::check(&ao_bytes, (w, h))
 }
 
 /// One command buffer: upload the depth, the AO stage, copy the AO out; submitted and
@@ -506,7 +461,7 @@ fn record_and_run(
         (shaders, A::SHADER_SAMPLED_READ, L::SHADER_READ_ONLY_OPTIMAL),
     )]);
     let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None };
-    let frame = AoFrame::new(Projection::Perspective { fov_y: FOV_Y, near: NEAR, far: FAR, infinite: true });
+    let frame = AoFrame::new(depth_scene::projection());
     // SAFETY: cmd is recording outside any rendering, from a pool of the context's family;
     // the images are live, described by the create infos they were made with, and outlive
     // the submission, which is waited for before the AO context drops.
@@ -550,11 +505,4 @@ fn record_and_run(
         d.destroy_fence(fence, None);
     }
     result
-}
-
-/// The AO as a binary PGM (8-bit grey), a format any image viewer opens.
-fn write_pgm(path: &str, (w, h): (u32, u32), grey: &[u8]) -> Result<()> {
-    let mut bytes = format!("P5\n{w} {h}\n255\n").into_bytes();
-    bytes.extend_from_slice(grey);
-    std::fs::write(path, bytes).map_err(|e| format!("cannot write {path}: {e}"))
 }

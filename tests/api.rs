@@ -234,3 +234,27 @@ fn the_embed_example_matches_the_binary() {
     let worst = a.iter().zip(&b).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(0);
     assert!(worst <= 1, "the example's AO differs from the binary's by up to {worst}/255");
 }
+
+/// The wgpu example (wgpu draws the depth, the library records into a wgpu command encoder
+/// through the hal interop) under validation writes the same AO, byte for byte, as the
+/// minimal example (its own ash device) on the same depth, both on lavapipe.
+#[test]
+fn the_wgpu_example_matches_the_minimal_one() {
+    let dir = temp_dir("wgpu-vs-minimal");
+    let icd = std::env::var("VK_ICD_FILENAMES").unwrap_or_else(|_| "/usr/share/vulkan/icd.d/lvp_icd.x86_64.json".into());
+    let run = |name: &str| {
+        let output = dir.join(format!("{name}.pgm"));
+        let status = std::process::Command::new(example(name))
+            .args(["--validate", "--size", "161x97", "--output"])
+            .arg(&output)
+            .env("VK_ICD_FILENAMES", &icd)
+            .status()
+            .expect("the example runs");
+        assert!(status.success(), "{name} failed (a validation message counts)");
+        std::fs::read(&output).expect("its AO")
+    };
+    let (wgpu, minimal) = (run("wgpu_app"), run("minimal"));
+    assert_eq!(wgpu.len(), minimal.len());
+    let differ = wgpu.iter().zip(&minimal).filter(|(a, b)| a != b).count();
+    assert_eq!(differ, 0, "the wgpu example's AO differs from the minimal one's in {differ} bytes");
+}

@@ -76,6 +76,7 @@
 //! | motion vectors (`AoDesc::velocity`) without a history (`AoDesc::history`) | `InvalidParameter` (`AoDesc::velocity`) |
 //! | a motion-vector format not in [`VELOCITY_FORMATS`], or one the device cannot sample | `InvalidInput` (`velocity`, `format`); `DeviceUnsupported` |
 //! | a compute workgroup past the device's limits, or whose shared-memory tiles do not fit | `InvalidParameter` (`AoDesc::workgroup`) |
+//! | no mode, estimator or backend allowed | `InvalidParameter` (`AoDesc::modes`, `estimators`, `backends`) |
 //!
 //! `AoContext::record` refuses each image whose [`ImageInfo`] does not match the
 //! description, as `Error::InvalidInput { image, field, expected, given }` (`image` is
@@ -94,7 +95,11 @@
 //! | `view levels`, `view layers` | level 0 and layer 0 alone (`REMAINING_*` counts resolved from the image's) |
 //! | `state` | depth: `DepthAttachment` or `ShaderReadOnly` (linear depth: `ColorAttachment`, `ComputeWrite` or `ShaderReadOnly`); normals and motion vectors as linear depth; output any but `DepthAttachment`; and one its usage allows (`DepthAttachment` needs `DEPTH_STENCIL_ATTACHMENT`, `ColorAttachment` `COLOR_ATTACHMENT`, `ComputeWrite` `STORAGE`) |
 //!
-//! It also refuses a frame whose backend the device was not made for (`DeviceUnsupported`:
+//! It also refuses a frame of a mode, estimator or backend the description does not allow
+//! (`InvalidParameter`: `AoFrame::mode`, `AoParams::estimator`, `AoFrame::backend`), an
+//! `AoOutput::Owned` without `AoDesc::owned_output` (`InvalidParameter`), more than
+//! [`MAX_PENDING_FRAMES`] frames not yet seen finished (`FramesPending`), a frame whose
+//! backend the device was not made for (`DeviceUnsupported`:
 //! compute without `shaderStorageImageExtendedFormats`, `RasterLayered` without
 //! `shaderOutputLayer`), parameters out of range (`InvalidParameter`, naming the
 //! `AoParams` field) and a projection no depth comes from (`InvalidParameter`,

@@ -12,6 +12,8 @@ pub mod stats;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
+use ash::vk;
+
 use crate::cli::BenchArgs;
 use crate::error::Result;
 use crate::renderer::{Frame, Renderer};
@@ -124,7 +126,9 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, base
                 crate::vk::live::resident_kib()
             );
             for (variant, (frames, memory)) in samples {
-                results.push(RunResult::new((width, height, msaa), radius, variant, memory, &frames));
+                let mut result = RunResult::new((width, height, msaa), radius, variant, memory, &frames);
+                result.library_memory_bytes = library_bytes(gpu, renderer.desc(), variant, &params);
+                results.push(result);
             }
             for p in &params {
                 quality.extend(agreement_with_baseline(renderer, p, &camera, args, radius)?);
@@ -215,6 +219,25 @@ pub struct Plan {
     pub warmup: u32,
     pub frames: u32,
     pub detail: bool,
+}
+
+/// Bytes of the images a library context made for `variant` alone would make (its mode,
+/// backend and estimator, a history where its parameters keep one; no own output), before
+/// the device's alignment: what `AoContext::memory` reports, less padding.
+fn library_bytes(gpu: &Gpu, desc: &AoDesc, variant: Variant, params: &[AoParams]) -> u64 {
+    use crate::names::Set;
+    let history = params.iter().any(|p| p.estimator == variant.estimator && p.history);
+    let alone = AoDesc {
+        modes: Set::of(&[variant.mode]),
+        estimators: Set::of(&[variant.estimator]),
+        backends: Set::of(&[variant.backend]),
+        owned_output: false,
+        history,
+        velocity: None,
+        output_format: vk::Format::R8_UNORM,
+        ..*desc
+    };
+    crate::ssao::stage::AoStage::memory_estimate(gpu, crate::ssao::targets::Uses { desc: &alone, compare: false })
 }
 
 /// The benchmark's measurement of `variants` at the renderer's size and sample count,

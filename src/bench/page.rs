@@ -243,10 +243,14 @@ fn write_breakdown(h: &mut String, g: &Group, runs: &[&RunResult]) {
             let _ = writeln!(h, "</tr>");
         }
         type Cell = fn(&RunResult) -> String;
-        let rows: [(&str, Cell); 3] = [
+        let rows: [(&str, Cell); 4] = [
             ("<b>AO stage</b> (p95)", |r| format!("{:.3} ({:.3})", r.ao_stage.median_ms, r.ao_stage.p95_ms)),
             ("<b>AO pipeline</b> (p95)", |r| format!("{:.3} ({:.3})", r.ao_pipeline.median_ms, r.ao_pipeline.p95_ms)),
             ("GPU memory (MiB)", |r| format!("{:.1}", r.gpu_memory_bytes as f64 / 1048576.0)),
+            ("library context (MiB)", |r| match r.library_memory_bytes {
+                0 => "&ndash;".into(),
+                b => format!("{:.1}", b as f64 / 1048576.0),
+            }),
         ];
         for (label, cell) in rows {
             let _ = write!(h, "<tr><td>{label}</td>");

@@ -57,6 +57,11 @@ pub struct RunResult {
     pub mode: Mode,
     /// GPU memory of every image this variant's frame reads or writes.
     pub gpu_memory_bytes: u64,
+    /// Bytes of the images a library context made for this variant alone makes (its
+    /// mode, backend and estimator, its history; R8 output of the caller's), before the
+    /// device's alignment. 0 in files written before it was measured.
+    #[serde(default)]
+    pub library_memory_bytes: u64,
     pub passes: Vec<PassResult>,
     /// Everything after the linear depth, per frame.
     pub ao_pipeline: Stats,
@@ -120,6 +125,7 @@ impl RunResult {
             setup: Setup { width, height, samples, msaa_ao, radius_m, backend, estimator, variant: shader },
             mode,
             gpu_memory_bytes,
+            library_memory_bytes: 0,
             passes,
             ao_pipeline,
             ao_stage,
@@ -492,12 +498,13 @@ fn write_runs(out: &mut String, runs: &[&RunResult]) {
         }
         let _ = writeln!(out, "{line}");
     }
-    let summary: [(&str, &CellFn<'_>); 5] = [
+    let summary: [(&str, &CellFn<'_>); 6] = [
         ("AO stage", &|r| cell(Some(&r.ao_stage))),
         ("AO pipeline (after z)", &|r| cell(Some(&r.ao_pipeline))),
         ("frame", &|r| cell(Some(&r.frame))),
         ("unattributed (mean)", &|r| format!("{:>8.3}{:>18}", r.unattributed_mean_ms, "")),
         ("GPU memory (MiB)", &|r| format!("{:>8.1}{:>18}", r.gpu_memory_bytes as f64 / 1048576.0, "")),
+        ("library context (MiB)", &|r| format!("{:>8.1}{:>18}", r.library_memory_bytes as f64 / 1048576.0, "")),
     ];
     for (label, f) in summary {
         let mut line = format!("{label:<24}");
