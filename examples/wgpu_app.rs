@@ -10,8 +10,8 @@
 //! ```
 //!
 //! What wgpu must be told, since the library's device needs more than wgpu enables: wgpu
-//! 31 (`wgpu-hal` 31, on ash 0.38 like the library; wgpu 23 to 31 pair with it, wgpu 22
-//! and older with an earlier ash) creates its device with its own feature structures, and
+//! 31 (`wgpu-hal` 31, on ash 0.38 like the library; wgpu 22 to 31 are on ash 0.38, 0.21 and
+//! older on ash 0.37) creates its device with its own feature structures, and
 //! `open_with_callback` cannot turn on `maintenance4`, which wgpu chains switched off.
 //! So the device is made here, with wgpu's extensions and feature chain
 //! (`required_device_extensions`, `physical_device_features`) plus `VK_KHR_push_descriptor`,

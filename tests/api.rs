@@ -108,7 +108,8 @@ fn assert_close(got: &[f32], want: &[f32], what: &str) {
 }
 
 /// Every depth format x Z convention x projection an application may hand over, through
-/// its own handles: the AO against the reference of the depth it wrote.
+/// its own handles: the AO against the reference of the depth it wrote (each frame on a
+/// context made for it alone, as an application's would be).
 #[test]
 fn every_depth_input_through_the_api_matches_reference() {
     let size = (97, 61);
@@ -121,7 +122,15 @@ fn every_depth_input_through_the_api_matches_reference() {
                         continue;
                     }
                     let depth = DepthDesc { format, z };
-                    for (mode, backend) in [(Mode::Full, Backend::Raster), (Mode::Deinterleaved, Backend::FusedCompute)] {
+                    // The library's deinterleaved raster and per-pass compute frames keep the
+                    // blur's temporary in the normals' memory: held to the reference too.
+                    let cases = [
+                        (Mode::Full, Backend::Raster),
+                        (Mode::Deinterleaved, Backend::FusedCompute),
+                        (Mode::Deinterleaved, Backend::Raster),
+                        (Mode::Deinterleaved, Backend::ComputePerPass),
+                    ];
+                    for (mode, backend) in cases {
                         let frame = AoFrame { mode, backend, ..AoFrame::new(projection) };
                         let bytes = encode(&view_z, &projection, depth);
                         let (got, c) = run_frame(gpu, (size, depth, &bytes), vk::Format::R8_UNORM, &frame);

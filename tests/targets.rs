@@ -133,7 +133,8 @@ fn no_image_is_made_that_no_allowed_frame_touches() {
 }
 
 /// What a context for the paper's method at 1920x1080 (D32 depth, R8 output, the defaults)
-/// makes, by name, with the memory its readout gives; the history adds its pair.
+/// makes, by name, with the memory its readout gives: the blur's temporary in the normals'
+/// memory, at most 40 MiB in all; the history adds its pair.
 #[test]
 fn a_deinterleaved_context_makes_what_its_frames_use_and_says_how_much() {
     with_gpu(|gpu| {
@@ -143,17 +144,13 @@ fn a_deinterleaved_context_makes_what_its_frames_use_and_says_how_much() {
             let memory = context.memory();
             let mib = memory.total() as f64 / f64::from(1 << 20);
             for i in &memory.images {
-                println!(
-                    "  {:<28} {:?} {}x{}x{} {:.2} MiB",
-                    i.name,
-                    i.format,
-                    i.extent.0,
-                    i.extent.1,
-                    i.layers,
-                    i.bytes as f64 / f64::from(1 << 20)
-                );
+                let shared = if i.shared { " (shared)" } else { "" };
+                let size = i.bytes as f64 / f64::from(1 << 20);
+                println!("  {:<28} {:?} {}x{}x{} {size:.2} MiB{shared}", i.name, i.format, i.extent.0, i.extent.1, i.layers);
             }
             println!("{} images, {mib:.1} MiB", memory.images.len());
+            let shared: Vec<&str> = memory.images.iter().filter(|i| i.shared && i.bytes == 0).map(|i| i.name.as_str()).collect();
+            assert_eq!(shared, ["ao blur tmp"], "the blur's temporary lives in the normals' memory");
             (memory.images.iter().map(|i| i.name.clone()).collect::<Vec<_>>(), memory.total())
         };
         let (plain, bytes) = names(&desc);
@@ -161,9 +158,11 @@ fn a_deinterleaved_context_makes_what_its_frames_use_and_says_how_much() {
         let (with_history, history_bytes) = names(&AoDesc { history: true, ..desc });
         assert_eq!(with_history[..6], plain[..]);
         assert_eq!(with_history[6..], ["history a", "history b"]);
-        // Texels alone: 5 images of 4 bytes a pixel, the AO layers of 2, the history's 8 each.
+        // Texels alone: 4 images of 4 bytes a pixel (the blur's temporary in the normals'),
+        // the AO layers of 2, the history's 8 each.
         let pixels = 1920 * 1080;
-        assert!(bytes >= pixels * (5 * 4 + 2), "{bytes} bytes bound");
+        assert!(bytes >= pixels * (4 * 4 + 2), "{bytes} bytes bound");
+        assert!(bytes <= 40 << 20, "{bytes} bytes bound: more than 40 MiB");
         assert!(history_bytes - bytes >= pixels * 16, "{} bytes for the history", history_bytes - bytes);
     });
 }

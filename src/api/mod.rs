@@ -522,8 +522,12 @@ pub struct ImageMemory {
     pub extent: (u32, u32),
     /// Array layers (a layer per interleave layer or per MSAA sample).
     pub layers: u32,
-    /// Bytes bound to it, the device's alignment and padding included.
+    /// Bytes bound to it, the device's alignment and padding included; 0 for an image in
+    /// the memory of the one listed before it (`shared`).
     pub bytes: u64,
+    /// Whether it shares its memory with another image of the context, one a frame never
+    /// uses at the same time (the blur's temporary in the normals' memory).
+    pub shared: bool,
 }
 
 /// The device memory an [`AoContext`]'s images take ([`AoContext::memory`]). Its buffers
@@ -544,7 +548,14 @@ impl MemoryReport {
 
 fn image_memory(i: &Image) -> ImageMemory {
     let d = &i.desc;
-    ImageMemory { name: d.name.clone(), format: d.format, extent: (d.width, d.height), layers: d.layers, bytes: i.bound_bytes() }
+    ImageMemory {
+        name: d.name.clone(),
+        format: d.format,
+        extent: (d.width, d.height),
+        layers: d.layers,
+        bytes: i.bound_bytes(),
+        shared: i.aliased(),
+    }
 }
 
 /// How many frames may be pending (recorded, not seen finished) at once.

@@ -280,6 +280,8 @@ pub struct Targets<I = Image> {
     /// The stage's own output image, in the description's output format, where frames may
     /// write it (`AoDesc::owned_output`).
     output: Option<I>,
+    /// Whether the blur's temporary shares the full normals' memory (`alias_blur_tmp`).
+    shared_tmp: bool,
 }
 
 impl<I> Targets<I> {
@@ -312,7 +314,7 @@ impl<I> Targets<I> {
     fn map<J>(self, mut f: impl FnMut(I) -> Result<J>) -> Result<Targets<J>> {
         let layers = self.layers.into_iter().map(|(il, l)| Ok((il, l.map(&mut f)?))).collect::<Result<Vec<_>>>()?;
         let full = self.full.map(&mut f)?;
-        Ok(Targets { width: self.width, height: self.height, full, layers, output: self.output.map(f).transpose()? })
+        Ok(Targets { width: self.width, height: self.height, full, layers, output: self.output.map(f).transpose()?, shared_tmp: self.shared_tmp })
     }
 }
 
@@ -324,12 +326,31 @@ impl Targets<ImageDesc> {
         let frame = Frame { uses, desc, storage, interleave: None };
         let layers = interleaves(desc).into_iter().map(|il| (il, LayerTargets::plan(&Frame { interleave: Some(il), ..frame }))).collect();
         let output = desc.owned_output.then(|| describe(&frame, "output", desc.output_format, (Size::Full, Layers::One, 1), Usage::Output));
-        Targets { width: desc.width, height: desc.height, full: FullTargets::plan(&frame), layers, output }
+        let full = FullTargets::plan(&frame);
+        let shared_tmp = alias_blur_tmp(uses, &full);
+        Targets { width: desc.width, height: desc.height, full, layers, output, shared_tmp }
     }
 
-    /// Bytes the images take, before the device's alignment and padding.
+    /// Bytes the images take, before the device's alignment and padding (the blur's
+    /// temporary counted once with the normals where it shares their memory).
     pub fn memory_estimate(&self) -> u64 {
-        self.iter().map(ImageDesc::bytes).sum()
+        let shared = match (&self.full.normals, &self.full.ao_tmp) {
+            (Some(n), Some(t)) if self.shared_tmp => n.bytes().min(t.bytes()),
+            _ => 0,
+        };
+        self.iter().map(ImageDesc::bytes).sum::<u64>() - shared
+    }
+}
+
+/// Whether the blur's temporary can live in the full normals' memory: a frame reads the
+/// normals for the last time (the AO passes) before the blur first writes its temporary,
+/// and writes them again before reading them, so the two are never in use at once. Not
+/// where the program compares two modes in one frame or shows the normals after the AO
+/// (its views read the normals last), and only where both are made, the same size.
+fn alias_blur_tmp(uses: Uses, full: &FullTargets<ImageDesc>) -> bool {
+    match (&full.normals, &full.ao_tmp) {
+        (Some(n), Some(t)) => !uses.compare && (n.width, n.height, n.layers, n.samples) == (t.width, t.height, t.layers, t.samples),
+        _ => false,
     }
 }
 
@@ -346,9 +367,15 @@ impl Targets {
     /// the device's memory. `also`: bytes of the other images made with them (the history's
     /// pair).
     pub fn new(gpu: &Arc<Gpu>, uses: Uses, also: u64) -> Result<Targets> {
-        let plan = Targets::plan(uses, storage(gpu, uses));
+        let mut plan = Targets::plan(uses, storage(gpu, uses));
         check_memory(gpu, uses.desc, plan.memory_estimate() + also)?;
-        plan.map(|d| Image::new(gpu, d))
+        let pair = if plan.shared_tmp { plan.full.normals.take().zip(plan.full.ao_tmp.take()) } else { None };
+        let mut targets = plan.map(|d| Image::new(gpu, d))?;
+        if let Some((normals, tmp)) = pair {
+            let (normals, tmp) = Image::new_aliased(gpu, normals, tmp)?;
+            (targets.full.normals, targets.full.ao_tmp) = (Some(normals), Some(tmp));
+        }
+        Ok(targets)
     }
 
     /// The layer arrays of `interleave`.

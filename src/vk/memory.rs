@@ -1,5 +1,6 @@
 //! GPU memory through gpu-allocator, and the owned `Buffer`, `Image` and `Sampler`.
 
+use std::sync::atomic::{AtomicU8, Ordering};
 use std::sync::Arc;
 
 use ash::vk;
@@ -170,6 +171,10 @@ pub struct Image {
     level_views: Vec<vk::ImageView>,
     allocation: Option<Allocation>,
     states: SubresourceStates,
+    /// Where it shares its memory with another image (`Image::new_aliased`): which of the
+    /// two last used it, and its own number. Using it after the other makes its contents
+    /// undefined: its states start again from `State::Unknown`.
+    alias: Option<(Arc<AtomicU8>, u8)>,
     /// False for images someone else owns (a swapchain's): only the view is ours.
     owned: bool,
     /// False where the views are someone else's too (an application's input).
@@ -193,6 +198,7 @@ impl Image {
             layer_views: Vec::new(),
             level_views: Vec::new(),
             allocation: None,
+            alias: None,
             states: SubresourceStates::new(1, 1),
             owned: false,
             owns_views: true,
@@ -219,6 +225,7 @@ impl Image {
             layer_views: Vec::new(),
             level_views: Vec::new(),
             allocation: None,
+            alias: None,
             states: SubresourceStates::all(1, 1, state),
             owned: false,
             owns_views: false,
@@ -233,7 +240,45 @@ impl Image {
     }
 
     pub fn new(gpu: &Arc<Gpu>, desc: ImageDesc) -> Result<Image> {
-        let aspect = aspect_of(desc.format);
+        let mut image = Image::unbound(gpu, desc)?;
+        // SAFETY: raw was just created on this device.
+        let requirements = unsafe { gpu.device.get_image_memory_requirements(image.raw) };
+        image.bind_new(requirements)?;
+        image.make_views()?;
+        Ok(image)
+    }
+
+    /// Two images in one allocation, for images no frame uses at the same time (the first
+    /// is read for the last time before the second is first written): whichever of them is
+    /// used starts from `State::Unknown` where the other was used since, so its barrier
+    /// waits for every earlier command and discards what the memory held. Where the device
+    /// cannot place both in one kind of memory, each gets its own.
+    pub fn new_aliased(gpu: &Arc<Gpu>, first: ImageDesc, second: ImageDesc) -> Result<(Image, Image)> {
+        let (mut a, mut b) = (Image::unbound(gpu, first)?, Image::unbound(gpu, second)?);
+        // SAFETY: both were just created on this device.
+        let (ra, rb) = unsafe { (gpu.device.get_image_memory_requirements(a.raw), gpu.device.get_image_memory_requirements(b.raw)) };
+        let memory_type_bits = ra.memory_type_bits & rb.memory_type_bits;
+        if memory_type_bits == 0 {
+            a.bind_new(ra)?;
+            b.bind_new(rb)?;
+        } else {
+            let both = vk::MemoryRequirements { size: ra.size.max(rb.size), alignment: ra.alignment.max(rb.alignment), memory_type_bits };
+            let (memory, offset) = a.bind_new(both)?;
+            // SAFETY: the allocation satisfies both images' requirements (the larger size and
+            // alignment, a memory type both allow); `a` owns it, and frees it only when it
+            // goes, with `b` beside it in the same set of images.
+            unsafe { gpu.device.bind_image_memory(b.raw, memory, offset) }.vk("vkBindImageMemory")?;
+            let owner = Arc::new(AtomicU8::new(0));
+            a.alias = Some((owner.clone(), 0));
+            b.alias = Some((owner, 1));
+        }
+        a.make_views()?;
+        b.make_views()?;
+        Ok((a, b))
+    }
+
+    /// The image, created and not yet bound to memory.
+    fn unbound(gpu: &Arc<Gpu>, desc: ImageDesc) -> Result<Image> {
         let info = vk::ImageCreateInfo::default()
             .image_type(vk::ImageType::TYPE_2D)
             .format(desc.format)
@@ -247,51 +292,65 @@ impl Image {
             .initial_layout(vk::ImageLayout::UNDEFINED);
         // SAFETY: a valid create info on a live device.
         let raw = unsafe { gpu.device.create_image(&info, None) }.vk("vkCreateImage")?;
-        let mut image = Image {
+        gpu.name(raw, &desc.name);
+        Ok(Image {
             _live: Live::new(),
             gpu: gpu.clone(),
             raw,
-            aspect,
+            aspect: aspect_of(desc.format),
             view: vk::ImageView::null(),
             layer_views: Vec::new(),
             level_views: Vec::new(),
             allocation: None,
+            alias: None,
             states: SubresourceStates::new(desc.levels, desc.layers),
             owned: true,
             owns_views: true,
             desc,
-        };
-        // SAFETY: raw was just created on this device.
-        let requirements = unsafe { gpu.device.get_image_memory_requirements(raw) };
+        })
+    }
+
+    /// Memory of `requirements` of its own, bound: its memory and offset.
+    fn bind_new(&mut self, requirements: vk::MemoryRequirements) -> Result<(vk::DeviceMemory, u64)> {
         // Owned by the image before it is bound, so that a failed bind frees it too.
-        let allocation = image.allocation.insert(gpu.allocator().allocate(&AllocationCreateDesc {
-            name: &image.desc.name,
+        let allocation = self.allocation.insert(self.gpu.allocator().allocate(&AllocationCreateDesc {
+            name: &self.desc.name,
             requirements,
             location: MemoryLocation::GpuOnly,
             linear: false,
             allocation_scheme: AllocationScheme::GpuAllocatorManaged,
         })?);
+        // SAFETY: the allocation's memory handle is live while the allocation is.
+        let (memory, offset) = (unsafe { allocation.memory() }, allocation.offset());
         // SAFETY: the allocation satisfies the image's requirements, is bound once, and its
         // memory outlives the image (see Drop).
-        unsafe { gpu.device.bind_image_memory(raw, allocation.memory(), allocation.offset()) }.vk("vkBindImageMemory")?;
-        gpu.name(raw, &image.desc.name);
+        unsafe { self.gpu.device.bind_image_memory(self.raw, memory, offset) }.vk("vkBindImageMemory")?;
+        Ok((memory, offset))
+    }
 
-        let (layers, levels) = (image.desc.layers, image.desc.levels);
-        let array = if image.desc.arrayed() { vk::ImageViewType::TYPE_2D_ARRAY } else { vk::ImageViewType::TYPE_2D };
-        image.view = image.create_view(array, &image.whole())?;
-        if image.desc.arrayed() {
+    /// Its view of everything, and of each layer and each level where it has several.
+    fn make_views(&mut self) -> Result<()> {
+        let (layers, levels) = (self.desc.layers, self.desc.levels);
+        let array = if self.desc.arrayed() { vk::ImageViewType::TYPE_2D_ARRAY } else { vk::ImageViewType::TYPE_2D };
+        self.view = self.create_view(array, &self.whole())?;
+        if self.desc.arrayed() {
             for layer in 0..layers {
-                let v = image.create_view(vk::ImageViewType::TYPE_2D, &Part { levels: 0..levels, layers: layer..layer + 1 })?;
-                image.layer_views.push(v);
+                let v = self.create_view(vk::ImageViewType::TYPE_2D, &Part { levels: 0..levels, layers: layer..layer + 1 })?;
+                self.layer_views.push(v);
             }
         }
         if levels > 1 {
             for level in 0..levels {
-                let v = image.create_view(array, &Part { levels: level..level + 1, layers: 0..layers })?;
-                image.level_views.push(v);
+                let v = self.create_view(array, &Part { levels: level..level + 1, layers: 0..layers })?;
+                self.level_views.push(v);
             }
         }
-        Ok(image)
+        Ok(())
+    }
+
+    /// Whether it shares its memory with another image.
+    pub fn aliased(&self) -> bool {
+        self.alias.is_some()
     }
 
     fn create_view(&self, view_type: vk::ImageViewType, part: &Part) -> Result<vk::ImageView> {
@@ -365,6 +424,13 @@ impl Tracked for Image {
     }
 
     fn states(&self) -> &SubresourceStates {
+        // Asked for its states is about to be used: where the other image of its memory was
+        // used since, nothing of what this one held or how it was laid out survives.
+        if let Some((owner, me)) = &self.alias {
+            if owner.swap(*me, Ordering::AcqRel) != *me {
+                self.states.reset(State::Unknown);
+            }
+        }
         &self.states
     }
 }
