@@ -32,45 +32,9 @@ static MESSAGES: AtomicUsize = AtomicUsize::new(0);
 
 type Result<T> = std::result::Result<T, String>;
 
-struct Args {
-    validate: bool,
-    size: (u32, u32),
-    output: String,
-}
-
-fn parse_args() -> Result<Args> {
-    let mut args = Args { validate: false, size: (320, 240), output: "minimal-ao.pgm".into() };
-    let mut it = std::env::args().skip(1);
-    while let Some(a) = it.next() {
-        match a.as_str() {
-            "--validate" => args.validate = true,
-            "--output" => args.output = it.next().ok_or("--output needs a path")?,
-            "--size" => {
-                let s = it.next().ok_or("--size needs WxH")?;
-                let (w, h) = s.split_once('x').ok_or_else(|| format!("{s:?} is not WxH"))?;
-                let parse = |v: &str| v.parse::<u32>().map_err(|_| format!("{s:?} is not WxH"));
-                args.size = (parse(w)?, parse(h)?);
-            }
-            other => return Err(format!("unknown argument {other:?} (--validate, --size WxH, --output FILE)")),
-        }
-    }
-    Ok(args)
-}
-
 fn main() {
-    let result = parse_args().and_then(|args| run(&args));
-    let messages = MESSAGES.load(Ordering::SeqCst);
-    match result {
-        Ok(()) if messages == 0 => {}
-        Ok(()) => {
-            eprintln!("error: {messages} validation message(s)");
-            std::process::exit(1);
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            std::process::exit(1);
-        }
-    }
+    let result = depth_scene::parse_args("minimal-ao.pgm").and_then(|args| run(&args));
+    depth_scene::exit(result, MESSAGES.load(Ordering::SeqCst))
 }
 
 unsafe extern "system" fn on_message(
@@ -379,7 +343,7 @@ fn image_barrier(
         .subresource_range(vk::ImageSubresourceRange::default().aspect_mask(aspect).level_count(1).layer_count(1))
 }
 
-fn run(args: &Args) -> Result<()> {
+fn run(args: &depth_scene::Args) -> Result<()> {
     let (w, h) = args.size;
     let context = Context::new(args.validate)?;
     let desc = AoDesc { width: w, height: h, ..AoDesc::default() };

@@ -25,8 +25,8 @@
 //! go in an encoder of their own, since wgpu refuses raw and wgpu commands in one.
 //!
 //! With `--validate` the Khronos validation layer runs with synchronization validation
-//! (wgpu's `InstanceFlags::VALIDATION`, the layer's synchronization checks through
-//! `VK_LAYER_ENABLES`), and any message it reports fails the run.
+//! (wgpu's `InstanceFlags::VALIDATION` asks for both), and any message it reports fails
+//! the run.
 
 #[path = "shared/depth_scene.rs"]
 mod depth_scene;
@@ -67,46 +67,10 @@ impl log::Log for Counter {
     fn flush(&self) {}
 }
 
-struct Args {
-    validate: bool,
-    size: (u32, u32),
-    output: String,
-}
-
-fn parse_args() -> Result<Args> {
-    let mut args = Args { validate: false, size: (320, 240), output: "wgpu-ao.pgm".into() };
-    let mut it = std::env::args().skip(1);
-    while let Some(a) = it.next() {
-        match a.as_str() {
-            "--validate" => args.validate = true,
-            "--output" => args.output = it.next().ok_or("--output needs a path")?,
-            "--size" => {
-                let s = it.next().ok_or("--size needs WxH")?;
-                let (w, h) = s.split_once('x').ok_or_else(|| format!("{s:?} is not WxH"))?;
-                let parse = |v: &str| v.parse::<u32>().map_err(|_| format!("{s:?} is not WxH"));
-                args.size = (parse(w)?, parse(h)?);
-            }
-            other => return Err(format!("unknown argument {other:?} (--validate, --size WxH, --output FILE)")),
-        }
-    }
-    Ok(args)
-}
-
 fn main() {
     let _ = log::set_logger(&Counter).map(|()| log::set_max_level(log::LevelFilter::Warn));
-    let result = parse_args().and_then(|args| run(&args));
-    let messages = MESSAGES.load(Ordering::SeqCst);
-    match result {
-        Ok(()) if messages == 0 => {}
-        Ok(()) => {
-            eprintln!("error: {messages} validation message(s)");
-            std::process::exit(1);
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            std::process::exit(1);
-        }
-    }
+    let result = depth_scene::parse_args("wgpu-ao.pgm").and_then(|args| run(&args));
+    depth_scene::exit(result, MESSAGES.load(Ordering::SeqCst))
 }
 
 /// wgpu's device, made with what the library needs besides what wgpu does, and what it
@@ -197,14 +161,10 @@ unsafe fn switch_on_maintenance4(info: &vk::DeviceCreateInfo) -> bool {
     false
 }
 
-fn run(args: &Args) -> Result<()> {
+fn run(args: &depth_scene::Args) -> Result<()> {
     let (w, h) = args.size;
-    if args.validate {
-        // Synchronization validation, which wgpu's flags do not turn on; set before the
-        // layer (or any other thread) reads the environment.
-        std::env::set_var("VK_LAYER_ENABLES", "VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT");
-    }
-    // Not `InstanceFlags::DEBUG`: its shader debug information names WGSL as the source
+    // `VALIDATION` turns on synchronization validation too, where the layer offers
+    // VK_EXT_validation_features. Not `InstanceFlags::DEBUG`: its shader debug information names WGSL as the source
     // language, which Debian 12's validation layer (1.3.239) takes for invalid SPIR-V.
     let flags = if args.validate { wgpu::InstanceFlags::VALIDATION } else { wgpu::InstanceFlags::empty() };
     let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
@@ -214,6 +174,32 @@ fn run(args: &Args) -> Result<()> {
     });
     let gpu = open(&instance)?;
     println!("wgpu on {}", gpu.adapter.get_info().name);
+
+    // The AO context on wgpu's device, made for the library's defaults (the paper's method),
+    // first: it refuses a size it cannot run before wgpu is asked for textures of it.
+    let desc = AoDesc { width: w, height: h, ..AoDesc::default() };
+    // SAFETY: the instance is on the Vulkan backend; the guard lives for the rest of the run.
+    let hal_instance = unsafe { instance.as_hal::<Vulkan>() }.ok_or("the instance is not on wgpu's Vulkan backend")?;
+    let shared = hal_instance.shared_instance();
+    // SAFETY: the adapter is on the Vulkan backend; only its handle is kept.
+    let physical = unsafe { gpu.adapter.as_hal::<Vulkan>() }.ok_or("not a Vulkan adapter")?.raw_physical_device();
+    // SAFETY: the queue is this device's, of `family`.
+    let queue = unsafe { gpu.raw.get_device_queue(gpu.family, 0) };
+    let external = ExternalDevice {
+        entry: shared.entry(),
+        instance: shared.raw_instance(),
+        // wgpu creates its instance for Vulkan 1.3 wherever the loader offers 1.1 or later.
+        api_version: if shared.instance_api_version() >= vk::API_VERSION_1_1 { vk::API_VERSION_1_3 } else { vk::API_VERSION_1_0 },
+        physical_device: physical,
+        device: &gpu.raw,
+        queue_family_index: gpu.family,
+        queue,
+        enabled: gpu.enabled,
+    };
+    // SAFETY: wgpu's handles, which outlive the context (it drops at the end of this
+    // function, before `gpu` and `instance`); the device was made with what `enabled`
+    // says. Creation submits one upload to wgpu's queue, which no other thread uses now.
+    let context = unsafe { AoContext::new(&external, &desc) }.map_err(|e| e.to_string())?;
 
     // The textures wgpu makes, as the library is told they were made.
     let extent = wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 };
@@ -235,30 +221,6 @@ fn run(args: &Args) -> Result<()> {
     let ao = texture("ao", wgpu::TextureFormat::R8Unorm, T::RENDER_ATTACHMENT | T::TEXTURE_BINDING | T::COPY_SRC);
     let depth_view = depth.create_view(&wgpu::TextureViewDescriptor { aspect: wgpu::TextureAspect::DepthOnly, ..Default::default() });
     let ao_view = ao.create_view(&wgpu::TextureViewDescriptor::default());
-
-    // The AO context on wgpu's device, made for the library's defaults (the paper's method).
-    let desc = AoDesc { width: w, height: h, ..AoDesc::default() };
-    // SAFETY: the instance is on the Vulkan backend; the guard lives for this block.
-    let hal_instance = unsafe { instance.as_hal::<Vulkan>() }.ok_or("the instance is not on wgpu's Vulkan backend")?;
-    let shared = hal_instance.shared_instance();
-    // SAFETY: the adapter is on the Vulkan backend; the guard lives for this block.
-    let physical = unsafe { gpu.adapter.as_hal::<Vulkan>() }.ok_or("not a Vulkan adapter")?.raw_physical_device();
-    // SAFETY: the queue is this device's, of `family`.
-    let queue = unsafe { gpu.raw.get_device_queue(gpu.family, 0) };
-    let external = ExternalDevice {
-        entry: shared.entry(),
-        instance: shared.raw_instance(),
-        api_version: vk::API_VERSION_1_3,
-        physical_device: physical,
-        device: &gpu.raw,
-        queue_family_index: gpu.family,
-        queue,
-        enabled: gpu.enabled,
-    };
-    // SAFETY: wgpu's handles, which outlive the context (it drops at the end of this
-    // function, before `gpu` and `instance`); the device was made with what `enabled`
-    // says. Creation submits one upload to wgpu's queue, which no other thread uses now.
-    let context = unsafe { AoContext::new(&external, &desc) }.map_err(|e| e.to_string())?;
 
     let depth_bytes: Vec<u8> = depth_scene::reversed_depth((w, h)).iter().flat_map(|d| d.to_le_bytes()).collect();
     let first = draw_depth(&gpu, (w, &depth_bytes), &depth_view, &ao_view)?;

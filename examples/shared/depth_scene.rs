@@ -1,6 +1,7 @@
-//! The depth both library-alone examples feed the AO stage (`minimal`, on ash, and
-//! `wgpu_app`, on wgpu): a floor, a wall and a sphere, ray-cast on the CPU into reversed-Z
-//! depth with an infinite far plane, and what they check and write of the AO.
+//! What the two examples of the library on a device of their own share (`minimal`, on ash,
+//! and `wgpu_app`, on wgpu): the depth they feed the AO stage (a floor, a wall and a
+//! sphere, ray-cast on the CPU into reversed-Z depth with an infinite far plane), what
+//! they check and write of the AO, and their command line.
 
 pub const NEAR: f32 = 0.1;
 /// The infinite projection's background depth (what the AO stage takes for "far").
@@ -70,4 +71,42 @@ pub fn write_pgm(path: &str, (w, h): (u32, u32), grey: &[u8]) -> Result<(), Stri
     let mut bytes = format!("P5\n{w} {h}\n255\n").into_bytes();
     bytes.extend_from_slice(grey);
     std::fs::write(path, bytes).map_err(|e| format!("cannot write {path}: {e}"))
+}
+
+/// What both examples take on their command line.
+pub struct Args {
+    pub validate: bool,
+    pub size: (u32, u32),
+    pub output: String,
+}
+
+/// `--validate`, `--size WxH` and `--output FILE` (by default `default_output`).
+pub fn parse_args(default_output: &str) -> Result<Args, String> {
+    let mut args = Args { validate: false, size: (320, 240), output: default_output.into() };
+    let mut it = std::env::args().skip(1);
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--validate" => args.validate = true,
+            "--output" => args.output = it.next().ok_or("--output needs a path")?,
+            "--size" => {
+                let s = it.next().ok_or("--size needs WxH")?;
+                let (w, h) = s.split_once('x').ok_or_else(|| format!("{s:?} is not WxH"))?;
+                let parse = |v: &str| v.parse::<u32>().map_err(|_| format!("{s:?} is not WxH"));
+                args.size = (parse(w)?, parse(h)?);
+            }
+            other => return Err(format!("unknown argument {other:?} (--validate, --size WxH, --output FILE)")),
+        }
+    }
+    Ok(args)
+}
+
+/// Ends the program: 0 where the run succeeded and validation said nothing, else one
+/// `error:` line and 1.
+pub fn exit(result: Result<(), String>, messages: usize) -> ! {
+    match result {
+        Ok(()) if messages == 0 => std::process::exit(0),
+        Ok(()) => eprintln!("error: {messages} validation message(s)"),
+        Err(e) => eprintln!("error: {e}"),
+    }
+    std::process::exit(1)
 }

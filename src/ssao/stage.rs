@@ -277,7 +277,7 @@ impl AoStage {
         let mut c = PassConstants::new(&frame.params, (&frame.projection, &self.desc.depth), self.width(), self.height());
         // The mip chain's levels, whether or not this stage made it (the shaders read it
         // only in the mip mode).
-        c.set_max_mip_level(ImageDesc::new("", vk::Format::R32_SFLOAT, self.width(), self.height(), vk::ImageUsageFlags::SAMPLED).levels(MIP_LEVELS).levels as i32 - 1);
+        c.set_max_mip_level(ImageDesc::levels_for((self.width(), self.height()), MIP_LEVELS) as i32 - 1);
         c.set_samples(self.desc.samples);
         if let Some(split) = look.shown_split() {
             c.split_x = split.divider.min(self.width() - 1) as i32;

@@ -119,8 +119,14 @@ impl ImageDesc {
 
     /// `levels` mip levels, at most as many as the size allows.
     pub fn levels(mut self, levels: u32) -> ImageDesc {
-        self.levels = levels.clamp(1, 32 - self.width.max(self.height).max(1).leading_zeros());
+        self.levels = Self::levels_for((self.width, self.height), levels);
         self
+    }
+
+    /// How many of `levels` mip levels an image of `width` x `height` has: at most as many
+    /// as halving it allows.
+    pub fn levels_for((width, height): (u32, u32), levels: u32) -> u32 {
+        levels.clamp(1, 32 - width.max(height).max(1).leading_zeros())
     }
 
     pub fn samples(mut self, samples: vk::SampleCountFlags) -> ImageDesc {
