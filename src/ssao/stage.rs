@@ -83,16 +83,18 @@ impl LayeredPasses {
     }
 }
 
-/// Every pass a stage for one description can record, in every mode, on every backend and
-/// with every estimator: all its pipelines, and nothing else (no image, no memory).
+/// Every pass a stage for one description can record, in the modes, on the backends and
+/// with the estimators it allows: all its pipelines, and nothing else (no image, no memory).
 pub struct Passes {
     linearize: linearize::LinearizePass,
     normals: normals::NormalsPass,
-    downsample: DownsamplePass,
+    /// Where a mode's taps read a half-resolution depth or a mip chain.
+    downsample: Option<DownsamplePass>,
     /// One per full-resolution layout a mode uses and estimator.
     full_res: Vec<AoFullPass>,
     blur: BlurPass,
-    history: HistoryPass,
+    /// Where the stage keeps a history.
+    history: Option<HistoryPass>,
     composite: composite::CompositePass,
     layered: Vec<LayeredPasses>,
 }
@@ -159,17 +161,33 @@ impl Passes {
         Ok(Passes {
             linearize: linearize::LinearizePass::new(&b, desc.samples)?,
             normals: normals::NormalsPass::new(&b, desc.normals, desc.samples)?,
-            downsample: DownsamplePass::new(&b)?,
+            downsample: desc.modes.iter().any(|m| matches!(m.taps(), Some(Taps::HalfRes | Taps::MipChain))).then(|| DownsamplePass::new(&b)).transpose()?,
             full_res: full_res_layouts
                 .into_iter()
                 .flat_map(|l| desc.estimators.iter().map(move |e| (l, e)))
                 .map(|shape| AoFullPass::new(&b, shape, desc.normals))
                 .collect::<Result<_>>()?,
             blur: BlurPass::new(&b)?,
-            history: HistoryPass::new(&b)?,
+            history: desc.history.then(|| HistoryPass::new(&b)).transpose()?,
             composite: composite::CompositePass::new(&b, desc.output_format)?,
             layered,
         })
+    }
+}
+
+impl Passes {
+    fn downsample(&self) -> &DownsamplePass {
+        match &self.downsample {
+            Some(pass) => pass,
+            None => unreachable!("a frame of a mode whose taps are downsampled is refused on a stage without one (AoStage::check_frame)"),
+        }
+    }
+
+    fn history(&self) -> &HistoryPass {
+        match &self.history {
+            Some(pass) => pass,
+            None => unreachable!("a frame that keeps the history is refused on a stage without one (AoStage::check_frame)"),
+        }
     }
 }
 
@@ -584,11 +602,11 @@ impl AoStage {
         // Without motion vectors the binding is never read: any image this frame samples.
         let velocity = velocity.map_or(view_z, Image::sampled);
         let inputs = HistoryInputs { ao_z: out.read(), view_z, previous: keep.previous.sampled(), velocity, data: keep.data };
-        rec.scope("history", |rec| p.history.record(rec, units, inputs, keep.next.output(), c));
+        rec.scope("history", |rec| p.history().record(rec, units, inputs, keep.next.output(), c));
         match (blur, fused) {
             (true, true) => rec.scope("blur", |rec| p.blur.record_tiled(rec, keep.next.sampled(), out, c)),
             (true, false) => self.record_blur_axes(rec, units, (keep.next.sampled(), out), c),
-            (false, _) => rec.scope("history ao", |rec| p.history.record_result(rec, units, (keep.next.sampled(), keep.data), out, c)),
+            (false, _) => rec.scope("history ao", |rec| p.history().record_result(rec, units, (keep.next.sampled(), keep.data), out, c)),
         }
     }
 
@@ -597,11 +615,11 @@ impl AoStage {
     /// of the linear depth, then one pass per level: each level is a subsample of the one
     /// above, and a level is a render target of its own size on the raster units).
     fn record_taps<'a>(&'a self, rec: &mut Recorder, units: Units, taps: Taps, view_z: Read<'a>, c: &PassConstants) -> Read<'a> {
-        let (t, down) = (&self.targets, &self.passes.downsample);
+        let t = &self.targets;
         match taps {
             Taps::FullRes => view_z,
             Taps::HalfRes => {
-                rec.scope("half-res depth", |rec| down.record(rec, units, view_z, t.full.half_z().output(), c));
+                rec.scope("half-res depth", |rec| self.passes.downsample().record(rec, units, view_z, t.full.half_z().output(), c));
                 t.full.half_z().sampled()
             }
             Taps::MipChain => {
@@ -609,7 +627,7 @@ impl AoStage {
                     let mips = t.full.z_mips();
                     rec.copy_to_level((t.full.view_z(), c.sample_index as u32), mips, 0);
                     for level in 1..mips.desc.levels {
-                        down.record(rec, units, mips.sampled_level(level - 1), mips.output_level(level), c);
+                        self.passes.downsample().record(rec, units, mips.sampled_level(level - 1), mips.output_level(level), c);
                     }
                 });
                 t.full.z_mips().sampled()
