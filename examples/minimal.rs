@@ -22,8 +22,8 @@ use deinterleaved_ssao::api::{
 };
 use deinterleaved_ssao::ash::{self, vk};
 
-#[path = "shared/depth_scene.rs"]
-mod depth_scene;
+#[path = "shared/mod.rs"]
+mod shared;
 
 const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 const AO_FORMAT: vk::Format = vk::Format::R8_UNORM;
@@ -33,8 +33,8 @@ static MESSAGES: AtomicUsize = AtomicUsize::new(0);
 type Result<T> = std::result::Result<T, String>;
 
 fn main() {
-    let result = depth_scene::parse_args("minimal-ao.pgm").and_then(|args| run(&args));
-    depth_scene::exit(result, MESSAGES.load(Ordering::SeqCst))
+    let result = shared::parse_args("minimal-ao.pgm").and_then(|args| run(&args));
+    shared::exit(result, MESSAGES.load(Ordering::SeqCst))
 }
 
 unsafe extern "system" fn on_message(
@@ -216,16 +216,7 @@ struct OwnedImage<'a> {
 impl<'a> OwnedImage<'a> {
     fn new(context: &'a Context, format: vk::Format, (w, h): (u32, u32), usage: vk::ImageUsageFlags) -> Result<OwnedImage<'a>> {
         let d = context.d();
-        let info = vk::ImageCreateInfo::default()
-            .image_type(vk::ImageType::TYPE_2D)
-            .format(format)
-            .extent(vk::Extent3D { width: w, height: h, depth: 1 })
-            .mip_levels(1)
-            .array_layers(1)
-            .samples(vk::SampleCountFlags::TYPE_1)
-            .tiling(vk::ImageTiling::OPTIMAL)
-            .usage(usage)
-            .initial_layout(vk::ImageLayout::UNDEFINED);
+        let info = shared::image_2d(format, (w, h), usage);
         // SAFETY: a valid create info on a live device.
         let image = unsafe { d.create_image(&info, None) }.map_err(vk_err("vkCreateImage"))?;
         let mut owned = OwnedImage {
@@ -326,24 +317,7 @@ impl Drop for HostBuffer<'_> {
     }
 }
 
-fn image_barrier(
-    image: vk::Image,
-    aspect: vk::ImageAspectFlags,
-    (src_stage, src_access, old): (vk::PipelineStageFlags2, vk::AccessFlags2, vk::ImageLayout),
-    (dst_stage, dst_access, new): (vk::PipelineStageFlags2, vk::AccessFlags2, vk::ImageLayout),
-) -> vk::ImageMemoryBarrier2<'static> {
-    vk::ImageMemoryBarrier2::default()
-        .src_stage_mask(src_stage)
-        .src_access_mask(src_access)
-        .dst_stage_mask(dst_stage)
-        .dst_access_mask(dst_access)
-        .old_layout(old)
-        .new_layout(new)
-        .image(image)
-        .subresource_range(vk::ImageSubresourceRange::default().aspect_mask(aspect).level_count(1).layer_count(1))
-}
-
-fn run(args: &depth_scene::Args) -> Result<()> {
+fn run(args: &shared::Args) -> Result<()> {
     let (w, h) = args.size;
     let context = Context::new(args.validate)?;
     let desc = AoDesc { width: w, height: h, ..AoDesc::default() };
@@ -356,7 +330,7 @@ fn run(args: &depth_scene::Args) -> Result<()> {
     let pixels = u64::from(w) * u64::from(h);
     let staging = HostBuffer::new(&context, pixels * 4, vk::BufferUsageFlags::TRANSFER_SRC)?;
     let readback = HostBuffer::new(&context, pixels, vk::BufferUsageFlags::TRANSFER_DST)?;
-    let depth_texels = depth_scene::reversed_depth((w, h));
+    let depth_texels = shared::reversed_depth((w, h));
     staging.with_mapped(|bytes| {
         for (texel, d) in bytes.chunks_exact_mut(4).zip(&depth_texels) {
             texel.copy_from_slice(&d.to_le_bytes());
@@ -374,9 +348,9 @@ fn run(args: &depth_scene::Args) -> Result<()> {
     drop(ao);
 
     let ao_bytes = readback.with_mapped(|bytes| bytes.to_vec())?;
-    depth_scene::write_pgm(&args.output, (w, h), &ao_bytes)?;
+    shared::write_pgm(&args.output, (w, h), &ao_bytes)?;
     println!("wrote {}", args.output);
-    depth_scene::check(&ao_bytes, (w, h))
+    shared::check(&ao_bytes, (w, h))
 }
 
 /// One command buffer: upload the depth, the AO stage, copy the AO out; submitted and
@@ -408,7 +382,7 @@ fn record_and_run(
     // SAFETY: a fresh command buffer of this device.
     unsafe { d.begin_command_buffer(cmd, &begin) }.map_err(vk_err("vkBeginCommandBuffer"))?;
     let depth_aspect = vk::ImageAspectFlags::DEPTH;
-    barrier(&[image_barrier(
+    barrier(&[shared::image_barrier(
         depth.image,
         depth_aspect,
         (S::NONE, A::NONE, L::UNDEFINED),
@@ -418,21 +392,21 @@ fn record_and_run(
     // TRANSFER_DST_OPTIMAL.
     unsafe { d.cmd_copy_buffer_to_image(cmd, staging.buffer, depth.image, L::TRANSFER_DST_OPTIMAL, &[region(depth_aspect)]) };
     let shaders = S::FRAGMENT_SHADER | S::COMPUTE_SHADER;
-    barrier(&[image_barrier(
+    barrier(&[shared::image_barrier(
         depth.image,
         depth_aspect,
         (S::COPY, A::TRANSFER_WRITE, L::TRANSFER_DST_OPTIMAL),
         (shaders, A::SHADER_SAMPLED_READ, L::SHADER_READ_ONLY_OPTIMAL),
     )]);
     let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None };
-    let frame = AoFrame::new(depth_scene::projection());
+    let frame = AoFrame::new(shared::projection());
     // SAFETY: cmd is recording outside any rendering, from a pool of the context's family;
     // the images are live, described by the create infos they were made with, and outlive
     // the submission, which is waited for before the AO context drops.
     unsafe { ao.record(cmd, &inputs, AoOutput::External(output.input(ImageState::Undefined)), &frame) }.map_err(|e| e.to_string())?;
     // The AO is shader-readable now; a copy waits for those stages, then reads it.
     let color = vk::ImageAspectFlags::COLOR;
-    barrier(&[image_barrier(
+    barrier(&[shared::image_barrier(
         output.image,
         color,
         (shaders, A::SHADER_SAMPLED_READ, L::SHADER_READ_ONLY_OPTIMAL),

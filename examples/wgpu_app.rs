@@ -28,8 +28,8 @@
 //! (wgpu's `InstanceFlags::VALIDATION` asks for both), and any message it reports fails
 //! the run.
 
-#[path = "shared/depth_scene.rs"]
-mod depth_scene;
+#[path = "shared/mod.rs"]
+mod shared;
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -69,8 +69,8 @@ impl log::Log for Counter {
 
 fn main() {
     let _ = log::set_logger(&Counter).map(|()| log::set_max_level(log::LevelFilter::Warn));
-    let result = depth_scene::parse_args("wgpu-ao.pgm").and_then(|args| run(&args));
-    depth_scene::exit(result, MESSAGES.load(Ordering::SeqCst))
+    let result = shared::parse_args("wgpu-ao.pgm").and_then(|args| run(&args));
+    shared::exit(result, MESSAGES.load(Ordering::SeqCst))
 }
 
 /// wgpu's device, made with what the library needs besides what wgpu does, and what it
@@ -161,7 +161,7 @@ unsafe fn switch_on_maintenance4(info: &vk::DeviceCreateInfo) -> bool {
     false
 }
 
-fn run(args: &depth_scene::Args) -> Result<()> {
+fn run(args: &shared::Args) -> Result<()> {
     let (w, h) = args.size;
     // `VALIDATION` turns on synchronization validation too, where the layer offers
     // VK_EXT_validation_features. Not `InstanceFlags::DEBUG`: its shader debug information names WGSL as the source
@@ -222,7 +222,7 @@ fn run(args: &depth_scene::Args) -> Result<()> {
     let depth_view = depth.create_view(&wgpu::TextureViewDescriptor { aspect: wgpu::TextureAspect::DepthOnly, ..Default::default() });
     let ao_view = ao.create_view(&wgpu::TextureViewDescriptor::default());
 
-    let depth_bytes: Vec<u8> = depth_scene::reversed_depth((w, h)).iter().flat_map(|d| d.to_le_bytes()).collect();
+    let depth_bytes: Vec<u8> = shared::reversed_depth((w, h)).iter().flat_map(|d| d.to_le_bytes()).collect();
     let first = draw_depth(&gpu, (w, &depth_bytes), &depth_view, &ao_view)?;
     let second = record_ao(&gpu, &context, (&depth, &depth_view), (&ao, &ao_view), (w, h))?;
     let padded = w.div_ceil(256) * 256;
@@ -254,9 +254,9 @@ fn run(args: &depth_scene::Args) -> Result<()> {
     };
     readback.unmap();
     drop(context);
-    depth_scene::write_pgm(&args.output, (w, h), &ao_bytes)?;
+    shared::write_pgm(&args.output, (w, h), &ao_bytes)?;
     println!("wrote {}", args.output);
-    depth_scene::check(&ao_bytes, (w, h))
+    shared::check(&ao_bytes, (w, h))
 }
 
 /// wgpu's own commands: the AO texture cleared (so that wgpu takes it as written), then
@@ -357,14 +357,7 @@ fn record_ao(
         (raw(depth).ok_or("depth")?, raw_view(depth_view).ok_or("depth view")?, raw(ao).ok_or("ao")?, raw_view(ao_view).ok_or("ao view")?);
     // How wgpu made them (its usages as Vulkan's; wgpu may add transfer usages).
     let info = |format, usage, aspect| {
-        let image = vk::ImageCreateInfo::default()
-            .image_type(vk::ImageType::TYPE_2D)
-            .format(format)
-            .extent(vk::Extent3D { width: w, height: h, depth: 1 })
-            .mip_levels(1)
-            .array_layers(1)
-            .samples(vk::SampleCountFlags::TYPE_1)
-            .usage(usage);
+        let image = shared::image_2d(format, (w, h), usage);
         let range = vk::ImageSubresourceRange::default().aspect_mask(aspect).level_count(1).layer_count(1);
         let view = vk::ImageViewCreateInfo::default().view_type(vk::ImageViewType::TYPE_2D).format(format).subresource_range(range);
         ImageInfo::new(&image, &view)
@@ -378,8 +371,13 @@ fn record_ao(
         velocity: None,
     };
     let output = AoOutput::External(InputImage { image: ao_image, view: ao_view, state: ImageState::ColorAttachment, info: ao_info });
-    let frame = AoFrame::new(depth_scene::projection());
+    let frame = AoFrame::new(shared::projection());
     let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("ao stage") });
+    let barrier = |cmd, barriers: &[vk::ImageMemoryBarrier2]| {
+        // SAFETY: `cmd` is the encoder's raw command buffer, recording outside any render
+        // pass; the images are live.
+        unsafe { gpu.raw.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(barriers)) };
+    };
     // SAFETY: the raw command buffer is recording (wgpu opened it) and is neither ended nor
     // destroyed here; nothing else uses the encoder meanwhile.
     let recorded = unsafe {
@@ -387,54 +385,22 @@ fn record_ao(
             let cmd = hal.ok_or("the encoder is not on wgpu's Vulkan backend")?.raw_handle();
             let (depth_aspect, colour) = (vk::ImageAspectFlags::DEPTH, vk::ImageAspectFlags::COLOR);
             use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as S};
-            let all = (S::ALL_COMMANDS, A::MEMORY_READ | A::MEMORY_WRITE);
-            barrier(
-                &gpu.raw,
-                cmd,
-                depth_image,
-                depth_aspect,
-                (all, L::DEPTH_STENCIL_ATTACHMENT_OPTIMAL),
-                (all, L::SHADER_READ_ONLY_OPTIMAL),
-            );
+            let (all, any) = (S::ALL_COMMANDS, A::MEMORY_READ | A::MEMORY_WRITE);
+            let (attachment, sampled) = ((all, any, L::DEPTH_STENCIL_ATTACHMENT_OPTIMAL), (all, any, L::SHADER_READ_ONLY_OPTIMAL));
+            barrier(cmd, &[shared::image_barrier(depth_image, depth_aspect, attachment, sampled)]);
             context.record(cmd, &inputs, output, &frame).map_err(|e| e.to_string())?;
             barrier(
-                &gpu.raw,
                 cmd,
-                depth_image,
-                depth_aspect,
-                (all, L::SHADER_READ_ONLY_OPTIMAL),
-                (all, L::DEPTH_STENCIL_ATTACHMENT_OPTIMAL),
+                &[
+                    shared::image_barrier(depth_image, depth_aspect, sampled, attachment),
+                    shared::image_barrier(ao_image, colour, sampled, (all, any, L::COLOR_ATTACHMENT_OPTIMAL)),
+                ],
             );
-            barrier(&gpu.raw, cmd, ao_image, colour, (all, L::SHADER_READ_ONLY_OPTIMAL), (all, L::COLOR_ATTACHMENT_OPTIMAL));
             Ok::<(), String>(())
         })
     };
     recorded?;
     Ok(encoder.finish())
-}
-
-type Access = (vk::PipelineStageFlags2, vk::AccessFlags2);
-
-/// One image barrier from `(access, layout)` to another, on the whole image.
-fn barrier(
-    d: &ash::Device,
-    cmd: vk::CommandBuffer,
-    image: vk::Image,
-    aspect: vk::ImageAspectFlags,
-    ((src_stage, src_access), old): (Access, vk::ImageLayout),
-    ((dst_stage, dst_access), new): (Access, vk::ImageLayout),
-) {
-    let barrier = [vk::ImageMemoryBarrier2::default()
-        .src_stage_mask(src_stage)
-        .src_access_mask(src_access)
-        .dst_stage_mask(dst_stage)
-        .dst_access_mask(dst_access)
-        .old_layout(old)
-        .new_layout(new)
-        .image(image)
-        .subresource_range(vk::ImageSubresourceRange::default().aspect_mask(aspect).level_count(1).layer_count(1))];
-    // SAFETY: `cmd` is recording outside any render pass (the caller's), the image is live.
-    unsafe { d.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&barrier)) };
 }
 
 /// The depth pre-pass's shaders: a full-screen triangle whose fragments write the texel

@@ -1,7 +1,10 @@
 //! What the two examples of the library on a device of their own share (`minimal`, on ash,
 //! and `wgpu_app`, on wgpu): the depth they feed the AO stage (a floor, a wall and a
 //! sphere, ray-cast on the CPU into reversed-Z depth with an infinite far plane), what
-//! they check and write of the AO, and their command line.
+//! they check and write of the AO, their command line, and the Vulkan structures both
+//! spell the same way.
+
+use deinterleaved_ssao::ash::vk;
 
 pub const NEAR: f32 = 0.1;
 /// The infinite projection's background depth (what the AO stage takes for "far").
@@ -109,4 +112,37 @@ pub fn exit(result: Result<(), String>, messages: usize) -> ! {
         Err(e) => eprintln!("error: {e}"),
     }
     std::process::exit(1)
+}
+
+/// A single-level, single-layer, single-sample 2D image of `format` and `usage`.
+pub fn image_2d(format: vk::Format, (w, h): (u32, u32), usage: vk::ImageUsageFlags) -> vk::ImageCreateInfo<'static> {
+    vk::ImageCreateInfo::default()
+        .image_type(vk::ImageType::TYPE_2D)
+        .format(format)
+        .extent(vk::Extent3D { width: w, height: h, depth: 1 })
+        .mip_levels(1)
+        .array_layers(1)
+        .samples(vk::SampleCountFlags::TYPE_1)
+        .tiling(vk::ImageTiling::OPTIMAL)
+        .usage(usage)
+        .initial_layout(vk::ImageLayout::UNDEFINED)
+}
+
+/// A barrier on all of a single-level, single-layer image, from (stage, access, layout)
+/// to another.
+pub fn image_barrier(
+    image: vk::Image,
+    aspect: vk::ImageAspectFlags,
+    (src_stage, src_access, old): (vk::PipelineStageFlags2, vk::AccessFlags2, vk::ImageLayout),
+    (dst_stage, dst_access, new): (vk::PipelineStageFlags2, vk::AccessFlags2, vk::ImageLayout),
+) -> vk::ImageMemoryBarrier2<'static> {
+    vk::ImageMemoryBarrier2::default()
+        .src_stage_mask(src_stage)
+        .src_access_mask(src_access)
+        .dst_stage_mask(dst_stage)
+        .dst_access_mask(dst_access)
+        .old_layout(old)
+        .new_layout(new)
+        .image(image)
+        .subresource_range(vk::ImageSubresourceRange::default().aspect_mask(aspect).level_count(1).layer_count(1))
 }
