@@ -227,6 +227,7 @@ fn vk_format(f: spirv::ImageFormat) -> Option<&'static str> {
         spirv::ImageFormat::R32f => "R32_SFLOAT",
         spirv::ImageFormat::R16f => "R16_SFLOAT",
         spirv::ImageFormat::Rg16f => "R16G16_SFLOAT",
+        spirv::ImageFormat::R16ui => "R16_UINT",
         spirv::ImageFormat::Rgba8 => "R8G8B8A8_UNORM",
         spirv::ImageFormat::Rgba16f => "R16G16B16A16_SFLOAT",
         spirv::ImageFormat::Rgba32f => "R32G32B32A32_SFLOAT",

@@ -1,9 +1,9 @@
 //! The history against the CPU reference, frame by frame: every mode on every backend with
 //! both estimators, a camera that moves between frames (so that pixels are reprojected, kept
 //! and rejected) and the jitter sequence, at an odd size, every intermediate poisoned first.
-//! Frame k's reference starts from the GPU's own history of frame k - 1, so it is exact for
-//! that frame: the accumulated AO, the frame counts, the normals' codes and the final,
-//! blurred AO are each held to it. And through the library API as an application records
+//! Frame k's reference starts from the GPU's own history of frame k - 1 (and that frame's
+//! linear depth), so it is exact for that frame: the accumulated AO, the frame counts and
+//! the final, blurred AO are each held to it. And through the library API as an application records
 //! it, under the validation layer's best-practices checks: the history keeps its contents
 //! from frame to frame, and a still camera converges with nothing passed but the frame.
 
@@ -16,9 +16,10 @@ use deinterleaved_ssao::api::{
 };
 use deinterleaved_ssao::renderer::Renderer;
 use deinterleaved_ssao::scene::{Animation, Camera};
-use deinterleaved_ssao::ssao::history::TemporalData;
+use deinterleaved_ssao::ssao::history::{HistoryTexel, TemporalData};
+use deinterleaved_ssao::ssao::interface::HISTORY_MAX_FRAMES;
 use deinterleaved_ssao::ssao::reference::{self, Grid};
-use deinterleaved_ssao::ssao::{AoDesc, AoParams, Backend, Estimator, Mode};
+use deinterleaved_ssao::ssao::{AoDesc, AoParams, Backend, Estimator, Mode, Show};
 use deinterleaved_ssao::vk::commands::CommandPool;
 use deinterleaved_ssao::vk::sync::State;
 use deinterleaved_ssao::vk::{readback, upload, GpuOptions, Image, ImageDesc};
@@ -62,7 +63,7 @@ fn check(r: &Renderer, mode: Mode, backend: Backend, estimator: Estimator, start
         // differ from the bilinear one).
         AoParams { history_sharp: true, ..base }
     };
-    let mut previous: Option<Grid<[f32; 4]>> = None;
+    let mut previous: Option<(Grid<u16>, Grid<f32>)> = None;
     for k in 0..FRAMES {
         let camera = camera_at(start, k);
         let mut frame = settings(mode, camera, params.clone());
@@ -80,58 +81,91 @@ fn check(r: &Renderer, mode: Mode, backend: Backend, estimator: Estimator, start
         let view_z = read_f32(r, r.targets().full.view_z(), 0);
         let raw = reference::run_from_view_z(mode, view_z.clone(), None, &c, &AoParams { blur: false, ..params.clone() });
         let data = TemporalData::new(&params, &frame.ao.temporal, k == 0, false);
-        let want = reference::history((&raw.ao_z, &view_z), previous.as_ref(), None, &data, &c);
-        let written = r.stage().history_written().expect("a history was written");
-        let got = Grid { width: 97, height: 61, data: readback::read_rgba16f(&r.gpu, &r.pool, written, 0).expect("readback") };
+        let before = previous.as_ref().map(|(t, z)| (t, z));
+        let want = reference::history((&raw.ao_z, &view_z), before, None, &data, &c);
+        let got = read_history(r, r.stage().history_written().expect("a history was written"));
         let n = got.data.len();
         if params.history_sharp && k > 0 {
             // The test tells the two resamplings apart: the GPU is nearer the sharp one.
-            let soft = reference::history(
-                (&raw.ao_z, &view_z),
-                previous.as_ref(),
-                None,
-                &TemporalData { motion: [data.motion[0], data.motion[1], data.motion[2], 0.0], ..data },
-                &c,
-            );
-            let ao = |g: &Grid<[f32; 4]>| g.data.iter().map(|v| v[0]).collect::<Vec<_>>();
+            let soft_data = TemporalData { motion: [data.motion[0], data.motion[1], data.motion[2], 0.0], ..data };
+            let soft = reference::history((&raw.ao_z, &view_z), before, None, &soft_data, &c);
             let (sharp_off, soft_off) = (errors_f32(&ao(&got), &ao(&want)).mean, errors_f32(&ao(&got), &ao(&soft)).mean);
             println!("{what}: AO mean error {sharp_off:.4}/255 against the sharp resampling, {soft_off:.4}/255 against the bilinear");
             assert!(sharp_off * 2.0 < soft_off, "{what}: the sharp resampling is not told apart from the bilinear");
         }
-        let ao_errors = errors_f32(&got.data.iter().map(|v| v[0]).collect::<Vec<_>>(), &want.data.iter().map(|v| v[0]).collect::<Vec<_>>());
-        // The counts are weighted means of the taps' (in 16-bit floats): a step of the last bit
-        // either way is the same count.
-        let frames_off = got.data.iter().zip(&want.data).filter(|(g, w)| (g[2] - w[2]).abs() > 0.01 * w[2]).count();
-        let codes_off = got.data.iter().zip(&want.data).filter(|(g, w)| g[3] != w[3]).count();
-        println!(
-            "{what}: AO max {:.2}/255 mean {:.4}/255; frame counts differ at {frames_off} of {n}, normal codes at {codes_off}",
-            ao_errors.max, ao_errors.mean
-        );
+        let ao_errors = errors_f32(&ao(&got), &ao(&want));
+        let (got_frames, want_frames) = (frames(&got), frames(&want));
+        let frames_off = got_frames.iter().zip(&want_frames).filter(|(g, w)| g != w).count();
+        println!("{what}: AO max {:.2}/255 mean {:.4}/255; frame counts differ at {frames_off} of {n}", ao_errors.max, ao_errors.mean);
         if k > 0 {
-            let kept = got.data.iter().filter(|v| v[2] > 1.0).count();
+            let kept = got_frames.iter().filter(|&&f| f > 1).count();
             assert!(kept * 2 > n, "{what}: only {kept} of {n} pixels kept their history");
             // The motion caps what a pixel holds below the k + 1 frames a still one would.
-            let capped = got.data.iter().filter(|v| v[2] > 1.0 && v[2] < k as f32 + 0.99).count();
+            let capped = got_frames.iter().filter(|&&f| f > 1 && f <= k as u32).count();
             assert!(k < 2 || capped * 4 > n, "{what}: only {capped} of {n} pixels held fewer frames for moving");
         }
         assert_errors(&ao_errors, &what);
-        // A count or a code differs only where a test sits on its threshold.
+        // A count differs only where a test sits on its threshold, or the mean of the taps'
+        // counts on a half.
         assert!(frames_off * 100 <= n, "{what}: {frames_off} frame counts differ");
-        assert!(codes_off * 100 <= n, "{what}: {codes_off} normal codes differ");
-        // The final AO: the blur over the history's (AO, z) or, without, the young history's
-        // filter; then the power.
+        // The final AO: the blur over the history's AO beside the linear depth or, without,
+        // the young history's filter; then the power.
         let shown = if params.blur {
-            let rg = Grid { width: 97, height: 61, data: got.data.iter().map(|v| [v[0], v[1]]).collect() };
-            reference::blur(&reference::blur(&rg, &c, (1, 0)), &c, (0, 1))
+            reference::blur(&reference::blur(&reference::history_ao_z(&got, &view_z), &c, (1, 0)), &c, (0, 1))
         } else {
-            reference::history_ao(&got, &data)
+            reference::history_ao(&got, &view_z, &data)
         };
         let final_want: Vec<f32> = shown.data.iter().map(|v| v[0].powf(c.power)).collect();
         let final_got = r.read_final_ao(0, params.power).expect("readback");
         let shown_what = if params.blur { "blurred" } else { "filtered where young" };
         assert_errors(&errors_f32(&final_got, &final_want), &format!("{what}, {shown_what}"));
-        previous = Some(got);
+        previous = Some((got, view_z));
     }
+}
+
+/// The history view draws what the history holds: after three frames of a still camera,
+/// the grey of 3 frames nearly everywhere, drawn (raster) and dispatched (compute).
+#[test]
+fn the_history_view_shows_the_frames_each_pixel_holds() {
+    const HELD: u32 = 3;
+    let scene = default_scene();
+    let camera = scene.default_camera();
+    with_gpu(|gpu| {
+        let desc = AoDesc { history: true, ..Renderer::default_desc(97, 61) };
+        let r = Renderer::new(gpu, &scene, &desc).expect("renderer");
+        for backend in [Backend::Raster, Backend::FusedCompute].into_iter().filter(|&b| r.check_backend(b).is_ok()) {
+            let mut frame = settings(Mode::Deinterleaved, camera, AoParams { history: true, ..AoParams::preset(Estimator::Disk) });
+            frame.ao.backend = backend;
+            frame.ao.temporal.reset = true;
+            frame.look.show = Show::History;
+            for k in 0..HELD {
+                if k > 0 {
+                    frame.next(&camera);
+                }
+                r.render(&frame).expect("render");
+            }
+            let want = (HELD as f32 / HISTORY_MAX_FRAMES as f32 * 255.0).round() as u8;
+            let shown = read_rgba8(&r, r.output());
+            let right = shown.data.iter().filter(|p| p[0].abs_diff(want) <= 1 && p[0] == p[1] && p[1] == p[2]).count();
+            println!("{}: {right} of {} pixels show {HELD} frames held", backend.name(), shown.data.len());
+            assert!(right * 100 >= shown.data.len() * 97, "{}: only {right} pixels show grey {want}", backend.name());
+        }
+    });
+}
+
+/// The texels of a history image.
+fn read_history(r: &Renderer, image: &Image) -> Grid<u16> {
+    Grid { width: image.desc.width, height: image.desc.height, data: readback::read_u16(&r.gpu, &r.pool, image, 0).expect("readback") }
+}
+
+/// The AO of every texel.
+fn ao(g: &Grid<u16>) -> Vec<f32> {
+    g.data.iter().map(|&t| HistoryTexel::unpack(t).ao).collect()
+}
+
+/// The frames every texel holds.
+fn frames(g: &Grid<u16>) -> Vec<u32> {
+    g.data.iter().map(|&t| HistoryTexel::unpack(t).frames).collect()
 }
 
 /// The node of the project's scene that the motion-vector test moves.
@@ -154,7 +188,7 @@ fn motion_vectors_carry_the_history_of_an_object_that_moves() {
             AoParams { history: true, jitter_frames: 4, history_frames: 8, history_sharp: true, ..AoParams::preset(Estimator::Disk) };
         for mode in [Mode::Full, Mode::Deinterleaved] {
             for backend in Backend::ALL.into_iter().filter(|&b| r.check_backend(b).is_ok()) {
-                let mut previous: Option<Grid<[f32; 4]>> = None;
+                let mut previous: Option<(Grid<u16>, Grid<f32>)> = None;
                 let mut frame = settings(mode, camera_at(start, 0), params.clone());
                 frame.ao.backend = backend;
                 frame.ao.temporal.reset = true;
@@ -173,22 +207,21 @@ fn motion_vectors_carry_the_history_of_an_object_that_moves() {
                     let mut temporal = frame.ao.temporal;
                     temporal.velocity_scale = [97.0, 61.0];
                     let data = TemporalData::new(&params, &temporal, k == 0, true);
-                    let want = reference::history((&raw.ao_z, &view_z), previous.as_ref(), Some(&velocity), &data, &c);
+                    let before = previous.as_ref().map(|(t, z)| (t, z));
+                    let want = reference::history((&raw.ao_z, &view_z), before, Some(&velocity), &data, &c);
                     let camera_only = TemporalData { state: [data.state[0], 0, 0, 0], ..data };
-                    let without = reference::history((&raw.ao_z, &view_z), previous.as_ref(), None, &camera_only, &c);
-                    let written = r.stage().history_written().expect("a history was written");
-                    let got = Grid { width: 97, height: 61, data: readback::read_rgba16f(&r.gpu, &r.pool, written, 0).expect("readback") };
-                    let ao = |g: &Grid<[f32; 4]>| g.data.iter().map(|v| v[0]).collect::<Vec<_>>();
+                    let without = reference::history((&raw.ao_z, &view_z), before, None, &camera_only, &c);
+                    let got = read_history(&r, r.stage().history_written().expect("a history was written"));
                     let e = errors_f32(&ao(&got), &ao(&want));
                     let n = got.data.len();
-                    let frames_off = got.data.iter().zip(&want.data).filter(|(g, w)| (g[2] - w[2]).abs() > 0.01 * w[2]).count();
+                    let frames_off = frames(&got).iter().zip(&frames(&want)).filter(|(g, w)| g != w).count();
                     // Pixels the motion vectors keep and the camera's motion alone restarts.
-                    let carried = want.data.iter().zip(&without.data).filter(|(w, o)| w[2] > 1.5 && o[2] < 1.5).count();
+                    let carried = frames(&want).iter().zip(&frames(&without)).filter(|(&w, &o)| w > 1 && o <= 1).count();
                     println!("{what}: AO max {:.2}/255 mean {:.4}/255; counts differ at {frames_off} of {n}; {carried} pixels kept only by the vectors", e.max, e.mean);
                     assert_errors(&e, &what);
                     assert!(frames_off * 100 <= n, "{what}: {frames_off} frame counts differ");
                     assert!(k == 0 || carried >= 10, "{what}: only {carried} pixels owe their history to the motion vectors");
-                    previous = Some(got);
+                    previous = Some((got, view_z));
                 }
             }
         }
@@ -258,8 +291,8 @@ fn through_the_api_the_history_keeps_its_contents_and_counts_its_frames() {
                     continue;
                 }
                 let written = context.history_written().expect("a history was written");
-                let history = readback::read_rgba16f(gpu, &pool, written, 0).expect("readback");
-                let full = history.iter().filter(|v| v[2] == API_FRAMES as f32).count();
+                let history = readback::read_u16(gpu, &pool, written, 0).expect("readback");
+                let full = history.iter().filter(|&&t| HistoryTexel::unpack(t).frames == API_FRAMES).count();
                 let mut names: Vec<&String> = advice.iter().collect();
                 names.sort();
                 names.dedup();

@@ -157,12 +157,14 @@ fn a_deinterleaved_context_makes_what_its_frames_use_and_says_how_much() {
         assert_eq!(plain, ["view z", "normals", "ao", "ao blur tmp", "deinterleaved z 4x4", "deinterleaved ao 4x4"]);
         let (with_history, history_bytes) = names(&AoDesc { history: true, ..desc });
         assert_eq!(with_history[..6], plain[..]);
-        assert_eq!(with_history[6..], ["history a", "history b"]);
+        assert_eq!(with_history[6..], ["history a", "history b", "history z"]);
         // Texels alone: 4 images of 4 bytes a pixel (the blur's temporary in the normals'),
-        // the AO layers of 2, the history's 8 each.
+        // the AO layers of 2; the history's pair 2 each, its depth 4.
         let pixels = 1920 * 1080;
         assert!(bytes >= pixels * (4 * 4 + 2), "{bytes} bytes bound");
         assert!(bytes <= 40 << 20, "{bytes} bytes bound: more than 40 MiB");
-        assert!(history_bytes - bytes >= pixels * 16, "{} bytes for the history", history_bytes - bytes);
+        let history = history_bytes - bytes;
+        assert!(history >= pixels * 8, "{history} bytes for the history");
+        assert!(history <= 16 << 20, "{history} bytes for the history: more than 16 MiB");
     });
 }

@@ -29,3 +29,16 @@ void blur_add(inout BlurSum s, int r, vec2 a, vec2 b) {
 
 // The blurred AO, truncated to f16 as its RG16F target holds it, and the centre's z.
 vec2 blur_result(BlurSum s) { return vec2(quantize_f16(s.sum / s.weight_sum), s.centre.g); }
+
+#ifdef BLUR_PER_AXIS
+// The includer's taps: (AO, z) at px, its coordinates clamped to the image.
+vec2 blur_fetch(ivec2 px);
+
+// One axis of the blur (pc.mode BLUR_AXIS_X or BLUR_AXIS_Y) at px.
+vec2 blur_axis(ivec2 px) {
+    ivec2 axis = pc.mode == BLUR_AXIS_X ? ivec2(1, 0) : ivec2(0, 1);
+    BlurSum s = blur_start(blur_fetch(px));
+    for (int r = 1; r <= BLUR_RADIUS; ++r) blur_add(s, r, blur_fetch(px + axis * r), blur_fetch(px - axis * r));
+    return blur_result(s);
+}
+#endif

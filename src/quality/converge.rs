@@ -23,6 +23,7 @@ use crate::bench::{Plan, Variant};
 use crate::error::{Error, Result};
 use crate::renderer::{Frame, Renderer};
 use crate::scene::{Animation, Camera, Scene};
+use crate::ssao::history::HistoryTexel;
 use crate::ssao::{AoDesc, AoParams, Backend, Estimator, Level, Mode, Preset};
 use crate::truth::{self, Truth, TruthParams};
 use crate::vk::Gpu;
@@ -138,12 +139,10 @@ pub struct HistoryHealth {
 }
 
 impl HistoryHealth {
-    fn of(texels: &[[f32; 4]]) -> Self {
+    fn of(texels: &[u16]) -> Self {
         let n = texels.len().max(1) as f64;
-        HistoryHealth {
-            restarted: texels.iter().filter(|t| t[2] < 1.5).count() as f64 / n,
-            mean_frames: texels.iter().map(|t| f64::from(t[2])).sum::<f64>() / n,
-        }
+        let frames = || texels.iter().map(|&t| HistoryTexel::unpack(t).frames);
+        HistoryHealth { restarted: frames().filter(|&f| f <= 1).count() as f64 / n, mean_frames: frames().map(f64::from).sum::<f64>() / n }
     }
 }
 
@@ -457,7 +456,7 @@ fn run_path(gpu: &Arc<Gpu>, scene: &Scene, start: &Camera, p: &PathRequest, back
         }
         r.render(&history_frame)?;
         let written = r.stage().history_written().ok_or_else(|| Error::Internal("a frame with its history wrote none".into()))?;
-        let health = HistoryHealth::of(&crate::vk::readback::read_rgba16f(&r.gpu, &r.pool, written, 0)?);
+        let health = HistoryHealth::of(&crate::vk::readback::read_u16(&r.gpu, &r.pool, written, 0)?);
         let with = r.read_final_ao(0, moving.power)?;
         let mut still_frame = Frame::new(&camera, Mode::Deinterleaved, plain.clone());
         still_frame.ao.backend = backend;

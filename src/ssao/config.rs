@@ -231,7 +231,9 @@ pub struct AoDesc {
     /// Cheaper arithmetic to measure (`ShaderVariant::DEFAULT`: none).
     pub variant: ShaderVariant,
     /// Keep a history, so that frames may accumulate their AO over time
-    /// (`AoParams::history`): two full-resolution RGBA16F images and a small buffer.
+    /// (`AoParams::history`): two full-resolution R16_UINT images (AO and a frame count a
+    /// texel), an R32_SFLOAT copy of the last frame's linear depth and a small buffer: 8
+    /// bytes a pixel.
     pub history: bool,
     /// Motion vectors given each frame (`AoInputs::velocity`), one sample, in this format
     /// (one of [`VELOCITY_FORMATS`]): the history reprojects by them, so that what moves on

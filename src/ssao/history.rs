@@ -1,14 +1,16 @@
 //! The history that lets AO converge over frames, as one thing: the two full-resolution
-//! images a stage writes in turn (each frame reads the one the frame before wrote), which
-//! of them holds a history, the per-frame data its pass reads (`TemporalData`, declared
-//! with the shader interface and written into the frame's command buffer), and the rule
-//! that keeps its contents from one frame to the next on every driver: between frames both
-//! images rest in `SHADER_READ_ONLY_OPTIMAL`, from their creation on (they are cleared to
-//! "no history" then), so no frame ever moves history contents out of `UNDEFINED`, whatever
-//! order its command buffer runs in. Images made for a new size without a submission of
-//! their own are "unsettled": until the owner has seen a frame since then finish
-//! (`settle`), every frame clears both from `UNDEFINED` before anything reads them, which
-//! is valid in any order the frames run. glsl/include/pass/history.glsl is the pass.
+//! texel images a stage writes in turn (each frame reads the one the frame before wrote;
+//! a texel is AO and a frame count in 16 bits, `HistoryTexel`) and the previous frame's
+//! linear depth beside them, which of the pair holds a history, the per-frame data its
+//! pass reads (`TemporalData`, declared with the shader interface and written into the
+//! frame's command buffer), and the rule that keeps its contents from one frame to the
+//! next on every driver: between frames its images rest in `SHADER_READ_ONLY_OPTIMAL`, from
+//! their creation on (they are cleared to "no history" then), so no frame ever moves
+//! history contents out of `UNDEFINED`, whatever order its command buffer runs in. Images
+//! made for a new size without a submission of their own are "unsettled": until the owner
+//! has seen a frame since then finish (`settle`), every frame clears them from `UNDEFINED`
+//! before anything reads them, which is valid in any order the frames run.
+//! glsl/include/pass/history.glsl is the pass.
 
 use std::cell::Cell;
 use std::sync::Arc;
@@ -18,6 +20,7 @@ use glam::Mat4;
 use gpu_allocator::MemoryLocation;
 
 use super::config::{Motion, Temporal};
+use super::interface::{HISTORY_AO_LEVELS, HISTORY_FRAME_BITS, HISTORY_MAX_FRAMES};
 use super::params::AoParams;
 use super::targets::HistoryTargets;
 use crate::error::Result;
@@ -55,6 +58,35 @@ pub fn reprojection(motion: &Motion) -> Mat4 {
     }
 }
 
+/// One texel of the history (glsl/include/history_texel.glsl): the accumulated AO, in
+/// 1 / `HISTORY_AO_LEVELS` steps from 0 to 1, and the frames it holds, at most
+/// `HISTORY_MAX_FRAMES`, in the low `HISTORY_FRAME_BITS` bits of an R16_UINT.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HistoryTexel {
+    pub ao: f32,
+    /// 0: no history (cleared, or not written by a frame that should have).
+    pub frames: u32,
+}
+
+impl HistoryTexel {
+    const FRAMES_MASK: u16 = (1 << HISTORY_FRAME_BITS) - 1;
+
+    /// `history_pack`: AO clamped to 0..1 and frames rounded, at most `HISTORY_MAX_FRAMES`.
+    pub fn pack(ao: f32, frames: f32) -> u16 {
+        let a = (ao.clamp(0.0, 1.0) * HISTORY_AO_LEVELS as f32 + 0.5) as u16;
+        let f = ((frames + 0.5) as u16).min(HISTORY_MAX_FRAMES as u16);
+        (a << HISTORY_FRAME_BITS) | f
+    }
+
+    /// `held_ao` and `held_frames` of the texel `bits`.
+    pub fn unpack(bits: u16) -> HistoryTexel {
+        let ao = f32::from(bits >> HISTORY_FRAME_BITS) * (1.0 / HISTORY_AO_LEVELS as f32);
+        HistoryTexel { ao, frames: u32::from(bits & Self::FRAMES_MASK) }
+    }
+}
+
+const _: () = assert!(HISTORY_AO_LEVELS == (1 << (16 - HISTORY_FRAME_BITS)) - 1 && HISTORY_MAX_FRAMES == (1 << HISTORY_FRAME_BITS) - 1);
+
 /// What one frame that keeps the history reads and writes.
 #[derive(Clone, Copy)]
 pub struct HistoryFrame<'a> {
@@ -62,11 +94,14 @@ pub struct HistoryFrame<'a> {
     pub previous: &'a Image,
     /// What this frame writes, every texel.
     pub next: &'a Image,
+    /// The linear depth of the frame before, which this frame replaces with its own once
+    /// its history pass has read it.
+    pub z: &'a Image,
     /// This frame's `TemporalData`, written before any pass reads it.
     pub data: &'a Buffer,
 }
 
-/// A stage's history: its image pair, which one holds a history, and its data buffer.
+/// A stage's history: its images, which of the pair holds a history, and its data buffer.
 pub struct History {
     images: HistoryTargets,
     data: Buffer,
@@ -97,7 +132,7 @@ impl History {
         self.settled.set(false);
     }
 
-    /// Both images zero (no frame accumulated: every texel fails the history's test) and at
+    /// Every image zero (no frame accumulated: every texel fails the history's test) and at
     /// rest, now: one submission through `pool`, waited for.
     pub fn clear(&self, pool: &CommandPool) -> Result<()> {
         pool.run_once(|cmd| {
@@ -115,8 +150,8 @@ impl History {
         self.settled.set(true);
     }
 
-    /// The start of every frame: where the images may still be unwritten, both cleared
-    /// from `UNDEFINED` and put to rest.
+    /// The start of every frame: where the images may still be unwritten, all cleared from
+    /// `UNDEFINED` and put to rest.
     pub fn prepare(&self, rec: &mut Recorder) {
         if !self.settled.get() {
             self.clear_images(rec);
@@ -125,7 +160,8 @@ impl History {
 
     fn clear_images(&self, rec: &mut Recorder) {
         for image in self.images.iter() {
-            rec.clear(image, vk::ClearColorValue { float32: [0.0; 4] });
+            // Zero as a float and as a whole number alike.
+            rec.clear(image, vk::ClearColorValue { uint32: [0; 4] });
         }
         Self::rest_images(&self.images, rec);
     }
@@ -136,13 +172,16 @@ impl History {
         let (read, write) = (1 - self.next.get(), self.next.get());
         let data = TemporalData::new(params, temporal, !self.filled.get(), velocity);
         rec.update_buffer(&self.data, bytemuck::bytes_of(&data));
-        HistoryFrame { previous: self.images.get(read), next: self.images.get(write), data: &self.data }
+        HistoryFrame { previous: self.images.get(read), next: self.images.get(write), z: self.images.z(), data: &self.data }
     }
 
-    /// The frame is recorded: both images back at rest, and, where it kept the history
+    /// The frame is recorded: its images back at rest, and, where it kept the history
     /// (`begin` was called), the next frame reads what it wrote.
     pub fn end(&self, rec: &mut Recorder, kept: bool) {
         Self::rest_images(&self.images, rec);
+        // Recorded now: the depth copy left its image in a transfer layout, and nothing
+        // later in the frame need flush the batch.
+        rec.flush();
         if kept {
             self.next.set(1 - self.next.get());
             self.filled.set(true);
@@ -155,7 +194,7 @@ impl History {
         }
     }
 
-    /// Both images.
+    /// Its images.
     pub fn images(&self) -> impl Iterator<Item = &Image> {
         self.images.iter()
     }
@@ -165,7 +204,7 @@ impl History {
         self.filled.get().then(|| self.images.get(1 - self.next.get()))
     }
 
-    /// Both images at rest after whatever ran before on the queue: the next frame's first
+    /// Its images at rest after whatever ran before on the queue: the next frame's first
     /// barriers wait for every earlier command, keeping the contents (or, unsettled,
     /// discarding them).
     pub fn forget_states(&self) {
@@ -190,5 +229,19 @@ mod tests {
         let then = m.transform_point3(glam::Vec3::new(0.0, 0.0, 5.0));
         assert!((then - glam::Vec3::new(1.0, 0.0, 5.0)).length() < 1e-5, "{then}");
         assert_eq!(reprojection(&Motion::Still), Mat4::IDENTITY);
+    }
+
+    #[test]
+    fn a_texel_keeps_its_frames_and_its_ao_to_half_a_step() {
+        for frames in 1..=HISTORY_MAX_FRAMES as u32 {
+            for i in 0..=1000 {
+                let ao = i as f32 / 1000.0;
+                let t = HistoryTexel::unpack(HistoryTexel::pack(ao, frames as f32));
+                assert_eq!(t.frames, frames);
+                assert!((t.ao - ao).abs() <= 0.5 / HISTORY_AO_LEVELS as f32 + 1e-6, "{ao} -> {}", t.ao);
+            }
+        }
+        assert_eq!(HistoryTexel::unpack(HistoryTexel::pack(2.0, 99.0)), HistoryTexel { ao: 1.0, frames: HISTORY_MAX_FRAMES as u32 });
+        assert_eq!(HistoryTexel::unpack(0).frames, 0, "a cleared texel holds no history");
     }
 }

@@ -43,8 +43,15 @@ shader_interface! {
         SHOW_NORMALS: i32 = 4;
         /// The composite's `mode`: the frames each pixel's history holds.
         SHOW_HISTORY: i32 = 5;
-        /// The history view's white: this many frames or more.
-        HISTORY_VIEW_FRAMES: i32 = 32;
+        /// The history's texel (R16_UINT, glsl/include/history_texel.glsl): the frames it
+        /// holds in its low bits, this many (0: none).
+        HISTORY_FRAME_BITS: i32 = 5;
+        /// The most frames a history texel counts (all its frame bits set). A frame blends
+        /// in at 1 / (frames held + 1), so the mean reaches one frame more than this.
+        HISTORY_MAX_FRAMES: i32 = 31;
+        /// The history texel's AO, in its other 11 bits: a whole number of steps of
+        /// 1 / HISTORY_AO_LEVELS from 0 to 1.
+        HISTORY_AO_LEVELS: i32 = 2047;
 
         /// A per-axis blur pass's `mode`: horizontal.
         BLUR_AXIS_X: i32 = 0;

@@ -64,8 +64,9 @@ ao_parameters! {
     /// reprojected history, where the surface is the same (needs AoDesc::history).
     history: bool = switch {},
         flag "history", preset [false, false], for [Disk, Gtao];
-    /// The history's memory: a pixel's AO is the mean of at most this many frames.
-    history_frames: u32 = count { range: (1, 256), slider: (1, 64) },
+    /// The history's memory: a pixel's AO is the mean of at most this many frames (32 at
+    /// most: a history texel counts up to 31 held, and this frame makes one more).
+    history_frames: u32 = count { range: (1, 32), slider: (1, 32) },
         flag "history-frames", preset [16, 16], for [Disk, Gtao];
     /// How far the history's AO may lie outside the range of this frame's AO over the
     /// pixel and its four nearest (AO units; 1: no clamp).
@@ -98,6 +99,6 @@ ao_parameters! {
     /// Where no blur follows the history: a pixel whose history holds fewer frames than
     /// this is averaged with its 3 x 3 neighbours of the same surface, fully after one frame
     /// (a disocclusion), less with every frame, not at all from this many on (0: never).
-    history_filter: u32 = count { range: (0, 64), slider: (0, 32) },
+    history_filter: u32 = count { range: (0, 32), slider: (0, 32) },
         flag "history-filter", preset [0, 0], for [Disk, Gtao];
 }

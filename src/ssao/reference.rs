@@ -16,7 +16,7 @@ use super::interface::{
 use super::interleave::{jitter_index, Interleave};
 use super::jitter::{first_direction, Jitter, JitterTable, UNRANDOMIZED};
 use super::mode::{Layout, Mode, Order, Taps};
-use super::history::TemporalData;
+use super::history::{HistoryTexel, TemporalData};
 use super::params::AoParams;
 
 /// The same f32 values as the literals of glsl/include/ao.glsl.
@@ -443,39 +443,13 @@ pub fn blur(ao_z: &Grid<[f32; 2]>, c: &PassConstants, axis: (i32, i32)) -> Grid<
     })
 }
 
-/// `normal_code` of glsl/include/pass/history.glsl: a unit normal as a whole number from 0
-/// to 1023 (octahedral, 32 x 32 cells).
-pub fn normal_code(n: Vec3) -> f32 {
-    let sign = |v: Vec2| Vec2::new(if v.x >= 0.0 { 1.0 } else { -1.0 }, if v.y >= 0.0 { 1.0 } else { -1.0 });
-    let mut p = Vec2::new(n.x, n.y) / (n.x.abs() + n.y.abs() + n.z.abs());
-    if n.z < 0.0 {
-        p = (Vec2::ONE - Vec2::new(p.y, p.x).abs()) * sign(p);
-    }
-    let cell = ((p * 0.5 + 0.5) * 32.0).floor().clamp(Vec2::ZERO, Vec2::splat(31.0));
-    cell.x * 32.0 + cell.y
-}
-
-/// `normal_of_code` of glsl/include/pass/history.glsl: the normal at the centre of the
-/// code's cell.
-pub fn normal_of_code(code: f32) -> Vec3 {
-    let sign = |v: Vec2| Vec2::new(if v.x >= 0.0 { 1.0 } else { -1.0 }, if v.y >= 0.0 { 1.0 } else { -1.0 });
-    let cell = Vec2::new((code / 32.0).floor(), code - 32.0 * (code / 32.0).floor());
-    let p = (cell + 0.5) / 16.0 - 1.0;
-    let mut n = Vec3::new(p.x, p.y, 1.0 - p.x.abs() - p.y.abs());
-    if n.z < 0.0 {
-        let xy = (Vec2::ONE - Vec2::new(n.y, n.x).abs()) * sign(Vec2::new(n.x, n.y));
-        n = Vec3::new(xy.x, xy.y, n.z);
-    }
-    n.normalize()
-}
-
-/// `history_normal` of glsl/include/pass/history.glsl: from the next neighbour on each
-/// axis (the previous at the last column or row).
-fn history_normal(view_z: &Grid<f32>, c: &PassConstants, (x, y): (i32, i32), p: Vec3) -> Vec3 {
-    let ax = if x + 1 < view_z.width as i32 { 1 } else { -1 };
-    let ay = if y + 1 < view_z.height as i32 { 1 } else { -1 };
-    let dx = (view_pos(c, x + ax, y, view_z.at(x + ax, y)) - p) * ax as f32;
-    let dy = (view_pos(c, x, y + ay, view_z.at(x, y + ay)) - p) * ay as f32;
+/// `surface_normal` of glsl/include/pass/history.glsl, from the linear depth `z`: from the
+/// next neighbour on each axis (the previous at the last column or row).
+fn surface_normal(z: &Grid<f32>, c: &PassConstants, (x, y): (i32, i32), p: Vec3) -> Vec3 {
+    let ax = if x + 1 < z.width as i32 { 1 } else { -1 };
+    let ay = if y + 1 < z.height as i32 { 1 } else { -1 };
+    let dx = (view_pos(c, x + ax, y, z.at(x + ax, y)) - p) * ax as f32;
+    let dy = (view_pos(c, x, y + ay, z.at(x, y + ay)) - p) * ay as f32;
     let n = dy.cross(dx);
     let len2 = n.dot(n);
     if len2 > 0.0 {
@@ -485,17 +459,21 @@ fn history_normal(view_z: &Grid<f32>, c: &PassConstants, (x, y): (i32, i32), p: 
     }
 }
 
+/// A history texel's (AO, frames).
+type Held = [f32; 2];
+
 /// The history pass (glsl/include/pass/history.glsl): this frame's (AO, z) blended into
-/// `previous` (None: nothing to read, as a reset), the camera's motion (or, where
-/// `data.state[1]` says so, `velocity`'s motion vectors) and the limits from `data`. Returns
-/// (AO, z, frames, normal code) per pixel, as the RGBA16F history holds it.
+/// `previous`, the history's texels and the linear depth of the frame that wrote them
+/// (None: nothing to read, as a reset), by the camera's motion (or, where
+/// `data.state[1]` says so, `velocity`'s motion vectors) and the limits from `data`.
+/// Returns the texels (`HistoryTexel`) as the R16_UINT history holds them.
 pub fn history(
     (ao_z, view_z): (&Grid<[f32; 2]>, &Grid<f32>),
-    previous: Option<&Grid<[f32; 4]>>,
+    previous: Option<(&Grid<u16>, &Grid<f32>)>,
     velocity: Option<&Grid<[f32; 2]>>,
     data: &TemporalData,
     c: &PassConstants,
-) -> Grid<[f32; 4]> {
+) -> Grid<u16> {
     let reproject = glam::Mat4::from_cols_array_2d(&data.reproject);
     let [most, margin, depth_tolerance, least_cosine] = data.limits;
     let (w, h) = (ao_z.width as i32, ao_z.height as i32);
@@ -503,7 +481,7 @@ pub fn history(
         let now = ao_z.at(x, y);
         let z = view_z.at(x, y);
         let p = view_pos(c, x, y, z);
-        let n = history_normal(view_z, c, (x, y), p);
+        let n = surface_normal(view_z, c, (x, y), p);
         let (mut lo, mut hi) = (now[0], now[0]);
         let gamma = data.motion[1];
         if gamma > 0.0 {
@@ -528,7 +506,7 @@ pub fn history(
         let (mut weight, mut then_ao, mut then_frames) = (0.0f32, 0.0f32, 0.0f32);
         let mut most = most;
         let q = reproject.transform_point3(p);
-        if let (0, Some(previous), true) = (data.state[0], previous, c.orthographic() || q.z > 0.0) {
+        if let (0, Some((texels, then_z)), true) = (data.state[0], previous, c.orthographic() || q.z > 0.0) {
             let (inv, tan) = (Vec2::from(c.inv_full_size), Vec2::from(c.tan_half));
             let (scale, bias) = (2.0 * inv * tan, (inv - 1.0) * tan);
             let xy = if c.orthographic() { Vec2::new(q.x, q.y) } else { Vec2::new(q.x, q.y) / q.z };
@@ -540,14 +518,17 @@ pub fn history(
             let f = at - base;
             most = (most / (1.0 + data.motion[0] * (at - Vec2::new(x as f32, y as f32)).length())).max(1.0);
             let n_then = glam::Mat3::from_mat4(reproject) * n;
-            let tap = |(dx, dy): (i32, i32)| {
+            let tap = |(dx, dy): (i32, i32)| -> Option<Held> {
                 let (tx, ty) = (base.x as i32 + dx, base.y as i32 + dy);
                 if tx < 0 || ty < 0 || tx >= w || ty >= h {
                     return None;
                 }
-                let t = previous.at(tx, ty);
-                let same = t[2] >= 1.0 && (t[1] - q.z).abs() <= depth_tolerance * q.z && n_then.dot(normal_of_code(t[3])) >= least_cosine;
-                same.then_some(t)
+                let t = HistoryTexel::unpack(texels.at(tx, ty));
+                let z = then_z.at(tx, ty);
+                let same = t.frames >= 1
+                    && (z - q.z).abs() <= depth_tolerance * q.z
+                    && n_then.dot(surface_normal(then_z, c, (tx, ty), view_pos(c, tx, ty, z))) >= least_cosine;
+                same.then_some([t.ao, t.frames as f32])
             };
             let mut centre = [None; 4];
             for (i, kept) in centre.iter_mut().enumerate() {
@@ -557,7 +538,7 @@ pub fn history(
                 if let (Some(t), true) = (*kept, wt > 0.0) {
                     weight += wt;
                     then_ao += wt * t[0];
-                    then_frames += wt * t[2];
+                    then_frames += wt * t[1];
                 }
             }
             if data.motion[3] > 0.0 {
@@ -574,7 +555,7 @@ pub fn history(
         } else {
             now[0]
         };
-        [quantize_f16(ao), now[1], quantize_f16(frames), normal_code(n)]
+        HistoryTexel::pack(ao, frames)
     })
 }
 
@@ -587,7 +568,7 @@ fn catmull_rom(t: f32) -> [f32; 4] {
 /// The history's sharp resampling: the Catmull-Rom mean of the 4 x 4 around the
 /// reprojected point less its corners, clamped to the four nearest, where every tap saw the
 /// surface (`tap` gives a texel that did); None elsewhere.
-fn catmull_rom_mean(centre: [Option<[f32; 4]>; 4], f: Vec2, tap: impl Fn((i32, i32)) -> Option<[f32; 4]>) -> Option<f32> {
+fn catmull_rom_mean(centre: [Option<Held>; 4], f: Vec2, tap: impl Fn((i32, i32)) -> Option<Held>) -> Option<f32> {
     const OUTER: [(i32, i32); 8] = [(-1, 0), (-1, 1), (2, 0), (2, 1), (0, -1), (1, -1), (0, 2), (1, 2)];
     let (wx, wy) = (catmull_rom(f.x), catmull_rom(f.y));
     let centre = centre.map(|t| t.map(|t| t[0]));
@@ -608,24 +589,36 @@ fn catmull_rom_mean(centre: [Option<[f32; 4]>; 4], f: Vec2, tap: impl Fn((i32, i
     Some((sum / total).clamp(lo, hi))
 }
 
+/// `history_ao_z` of glsl/include/history_texel.glsl over the image: what the blur that
+/// follows the history reads, its AO (NaN where a texel holds no frame, so unwritten)
+/// beside this frame's linear depth truncated to f16.
+pub fn history_ao_z(history: &Grid<u16>, view_z: &Grid<f32>) -> Grid<[f32; 2]> {
+    Grid::from_fn(history.width, history.height, |x, y| {
+        let t = HistoryTexel::unpack(history.at(x, y));
+        [if t.frames >= 1 { t.ao } else { f32::NAN }, quantize_f16(view_z.at(x, y))]
+    })
+}
+
 /// glsl/include/pass/history_ao.glsl: the history's (AO, z) as the AO result where no blur
 /// follows, a pixel younger than `data.motion[2]` frames averaged with its neighbours of the
 /// same surface.
-pub fn history_ao(history: &Grid<[f32; 4]>, data: &TemporalData) -> Grid<[f32; 2]> {
+pub fn history_ao(history: &Grid<u16>, view_z: &Grid<f32>, data: &TemporalData) -> Grid<[f32; 2]> {
     let young = data.motion[2];
+    let ao_z = history_ao_z(history, view_z);
     Grid::from_fn(history.width, history.height, |x, y| {
-        let h = history.at(x, y);
-        if h[2] >= young {
-            return [h[0], h[1]];
+        let h = ao_z.at(x, y);
+        let frames = HistoryTexel::unpack(history.at(x, y)).frames as f32;
+        if frames >= young {
+            return h;
         }
-        let strength = ((young - h[2]) / (young - 1.0).max(1.0)).clamp(0.0, 1.0);
+        let strength = ((young - frames) / (young - 1.0).max(1.0)).clamp(0.0, 1.0);
         let (mut sum, mut weight) = (h[0], 1.0f32);
         for dy in -1..=1 {
             for dx in -1..=1 {
                 if (dx, dy) == (0, 0) {
                     continue;
                 }
-                let n = history.clamped(x + dx, y + dy);
+                let n = ao_z.clamped(x + dx, y + dy);
                 let w = if (n[1] - h[1]).abs() <= data.limits[2] * h[1] { strength } else { 0.0 };
                 sum += w * n[0];
                 weight += w;

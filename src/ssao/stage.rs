@@ -20,7 +20,7 @@ use super::jitter::{Jitter, JitterTable};
 use super::mode::{Layout, Mode, Taps};
 use super::passes::ao_full::{AoFullPass, FullResInputs};
 use super::passes::ao_layers::{AoLayersPass, LayerInputs};
-use super::passes::blur::{Axis, BlurPass};
+use super::passes::blur::{Axis, BlurInput, BlurPass};
 use super::passes::downsample::DownsamplePass;
 use super::passes::history::{HistoryInputs, HistoryPass};
 use super::history::{History, HistoryFrame};
@@ -167,8 +167,8 @@ impl Passes {
                 .flat_map(|l| desc.estimators.iter().map(move |e| (l, e)))
                 .map(|shape| AoFullPass::new(&b, shape, desc.normals))
                 .collect::<Result<_>>()?,
-            blur: BlurPass::new(&b)?,
-            history: desc.history.then(|| HistoryPass::new(&b)).transpose()?,
+            blur: BlurPass::new(&b, desc.history)?,
+            history: desc.history.then(|| HistoryPass::new(&b, desc.output_format)).transpose()?,
             composite: composite::CompositePass::new(&b, desc.output_format)?,
             layered,
         })
@@ -483,15 +483,19 @@ impl AoStage {
         let compared = compares.then(|| t.full.compared_ao().sampled());
         // A swapchain image is no storage image: into one, the last pass draws.
         let composite_units = if output.desc.usage.contains(vk::ImageUsageFlags::STORAGE) { units } else { Units::Raster };
-        // What the normals and history views show; elsewhere unread, so bound to an image
-        // every frame writes (the normals are not written in every mode).
-        let shown = match (look.show, keep) {
-            (Show::History, Some(keep)) => keep.next.sampled(),
-            (Show::Normals, _) => images.normals.sampled(),
+        // What the normals view shows; elsewhere unread, so bound to an image every frame
+        // writes (the normals are not written in every mode).
+        let shown = match look.show {
+            Show::Normals => images.normals.sampled(),
             _ => t.full.view_z().sampled_layer(0),
         };
         let composite_inputs = (t.full.ao().sampled(), compared, t.full.view_z().sampled(), shown);
-        rec.scope("composite", |rec| p.composite.record(rec, composite_units, composite_inputs, output.output(), look.show, &c));
+        match (look.show, keep) {
+            (Show::History, Some(keep)) => {
+                rec.scope("history view", |rec| p.history().record_view(rec, composite_units, keep.next.sampled(), output.output(), &c))
+            }
+            _ => rec.scope("composite", |rec| p.composite.record(rec, composite_units, composite_inputs, output.output(), look.show, &c)),
+        }
         if let Some(h) = &self.history {
             h.end(rec, keep.is_some());
         }
@@ -542,8 +546,8 @@ impl AoStage {
                 let pass = self.full_res(layout, estimator)?;
                 rec.scope(&stage, |rec| pass.record(rec, units, &inputs, unblurred, c));
                 match (blur, fused) {
-                    (true, true) => rec.scope("blur", |rec| p.blur.record_tiled(rec, t.full.ao_tmp().sampled(), out, c)),
-                    (true, false) => self.record_blur_axes(rec, units, (out.read(), out), c),
+                    (true, true) => rec.scope("blur", |rec| p.blur.record_tiled(rec, BlurInput::AoZ(t.full.ao_tmp().sampled()), out, c)),
+                    (true, false) => self.record_blur_axes(rec, units, (BlurInput::AoZ(out.read()), out), c),
                     (false, _) => {}
                 }
             }
@@ -561,7 +565,7 @@ impl AoStage {
                 }
                 rec.scope("reinterleave", |rec| lp.reinterleave.record(rec, units, (l.ao(), view_z), out, &lc));
                 if blur {
-                    self.record_blur_axes(rec, units, (out.read(), out), c);
+                    self.record_blur_axes(rec, units, (BlurInput::AoZ(out.read()), out), c);
                 }
             }
             (Layout::Deinterleaved(il), Schedule::FusedCompute) => {
@@ -588,8 +592,9 @@ impl AoStage {
     }
 
     /// The history pass over this frame's unblurred AO in `out` (and `view_z`, the given
-    /// motion vectors), into the next history image; then the blur (or, without, a copy)
-    /// from there back into `out`.
+    /// motion vectors), into the next history image, and this frame's linear depth into the
+    /// history's for the next; then the blur (or, without, the history's result pass) from
+    /// there back into `out`.
     fn record_history(
         &self,
         rec: &mut Recorder,
@@ -601,12 +606,17 @@ impl AoStage {
         let p = &self.passes;
         // Without motion vectors the binding is never read: any image this frame samples.
         let velocity = velocity.map_or(view_z, Image::sampled);
-        let inputs = HistoryInputs { ao_z: out.read(), view_z, previous: keep.previous.sampled(), velocity, data: keep.data };
-        rec.scope("history", |rec| p.history().record(rec, units, inputs, keep.next.output(), c));
+        let inputs =
+            HistoryInputs { ao_z: out.read(), view_z, previous: keep.previous.sampled(), previous_z: keep.z.sampled(), velocity, data: keep.data };
+        rec.scope("history", |rec| {
+            p.history().record(rec, units, inputs, keep.next.output(), c);
+            rec.copy_to_level((self.targets.full.view_z(), c.sample_index as u32), keep.z, 0);
+        });
+        let history = BlurInput::History { history: keep.next.sampled(), view_z };
         match (blur, fused) {
-            (true, true) => rec.scope("blur", |rec| p.blur.record_tiled(rec, keep.next.sampled(), out, c)),
-            (true, false) => self.record_blur_axes(rec, units, (keep.next.sampled(), out), c),
-            (false, _) => rec.scope("history ao", |rec| p.history().record_result(rec, units, (keep.next.sampled(), keep.data), out, c)),
+            (true, true) => rec.scope("blur", |rec| p.blur.record_tiled(rec, history, out, c)),
+            (true, false) => self.record_blur_axes(rec, units, (history, out), c),
+            (false, _) => rec.scope("history ao", |rec| p.history().record_result(rec, units, (keep.next.sampled(), view_z, keep.data), out, c)),
         }
     }
 
@@ -643,11 +653,11 @@ impl AoStage {
             .ok_or_else(|| Error::Internal(format!("no {} pass was built for the layout {layout:?}", estimator.name())))
     }
 
-    /// The blur in the paper's shape: X from `ao` into the temporary, Y back into `ao`.
-    fn record_blur_axes(&self, rec: &mut Recorder, units: Units, (input, ao): (Read, Output), c: &PassConstants) {
+    /// The blur in the paper's shape: X from `input` into the temporary, Y into `ao`.
+    fn record_blur_axes(&self, rec: &mut Recorder, units: Units, (input, ao): (BlurInput, Output), c: &PassConstants) {
         let (tmp, blur) = (self.targets.full.ao_tmp(), &self.passes.blur);
         rec.scope("blur x", |rec| blur.record_axis(rec, units, input, tmp.output(), Axis::X, c));
-        rec.scope("blur y", |rec| blur.record_axis(rec, units, tmp.sampled(), ao, Axis::Y, c));
+        rec.scope("blur y", |rec| blur.record_axis(rec, units, BlurInput::AoZ(tmp.sampled()), ao, Axis::Y, c));
     }
 
     fn layered(&self, interleave: Interleave) -> Result<&LayeredPasses> {
@@ -661,10 +671,14 @@ impl AoStage {
     /// Every intermediate image to NaN (the output to magenta), and the history image the
     /// frame writes (`next`): never the one it reads.
     fn poison(&self, rec: &mut Recorder, next: Option<&Image>) {
-        for image in self.targets.iter().chain(next) {
+        for image in self.targets.iter() {
             let own_output = self.targets.output().is_some_and(|o| std::ptr::eq(image, o));
             let value = if own_output { [1.0, 0.0, 1.0, 0.0] } else { [f32::NAN; 4] };
             rec.clear(image, vk::ClearColorValue { float32: value });
+        }
+        // A history texel of no frames: what reads it as this frame's takes NaN for its AO.
+        if let Some(next) = next {
+            rec.clear(next, vk::ClearColorValue { uint32: [0; 4] });
         }
     }
 

@@ -27,8 +27,8 @@ pub const AO_Z_FORMAT: vk::Format = vk::Format::R16G16_SFLOAT;
 /// compute passes write as a storage image.
 pub const OUTPUT_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 pub const JITTER_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
-/// The history's (AO, view depth, frames accumulated, the normal's code).
-pub const HISTORY_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
+/// The history's texel: its AO and the frames it holds, packed (`ssao::history::HistoryTexel`).
+pub const HISTORY_FORMAT: vk::Format = vk::Format::R16_UINT;
 /// Levels of the depth mip chain: SAO's MAX_MIP_LEVEL of 5, fewer where the image is small.
 pub const MIP_LEVELS: u32 = 6;
 
@@ -216,13 +216,17 @@ targets! {
 }
 
 targets! {
-    /// The history's two images, each frame writing one and reading the other, where the
-    /// stage keeps a history (`AoDesc::history`); `ssao::history::History` owns them.
+    /// The history's images, where the stage keeps a history (`AoDesc::history`):
+    /// `ssao::history::History` owns them. Each frame writes one of the pair and reads the
+    /// other, reads the previous frame's linear depth from the third, then copies its own
+    /// there.
     struct HistoryTargets {
         /// One of the pair.
         a: "history a", HISTORY_FORMAT, (Full, One, 1), Intermediate, needed by |_: &Uses| true;
         /// The other.
         b: "history b", HISTORY_FORMAT, (Full, One, 1), Intermediate, needed by |_: &Uses| true;
+        /// The linear view depth of the last frame that kept the history (its sample 0's).
+        z: "history z", VIEW_Z_FORMAT, (Full, One, 1), Intermediate, needed by |_: &Uses| true;
     }
 }
 

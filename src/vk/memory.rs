@@ -147,9 +147,9 @@ pub fn texel_size(format: vk::Format) -> u32 {
     match format {
         vk::Format::R8G8B8A8_UNORM | vk::Format::B8G8R8A8_UNORM | vk::Format::B8G8R8A8_SRGB | vk::Format::R8G8B8A8_SRGB => 4,
         vk::Format::R32_SFLOAT | vk::Format::D32_SFLOAT | vk::Format::R16G16_SFLOAT | vk::Format::D24_UNORM_S8_UINT => 4,
-        vk::Format::R16_SFLOAT | vk::Format::D16_UNORM => 2,
+        vk::Format::R16_SFLOAT | vk::Format::R16_UINT | vk::Format::D16_UNORM => 2,
         vk::Format::R8_UNORM => 1,
-        vk::Format::R16G16B16A16_SFLOAT => 8,
+        vk::Format::R16G16B16A16_SFLOAT | vk::Format::R32G32_SFLOAT => 8,
         _ => 16,
     }
 }

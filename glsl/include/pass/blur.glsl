@@ -3,13 +3,9 @@
 // One axis of the blur per pass (pc.mode BLUR_AXIS_X or BLUR_AXIS_Y), its taps fetched from the texture.
 layout(set = 0, binding = 0) uniform sampler2D ao_z_tex;
 
+#define BLUR_PER_AXIS
 #include "blur.glsl"
 
 vec2 blur_fetch(ivec2 px) { return texelFetch(ao_z_tex, clamp(px, ivec2(0), full_max()), 0).rg; }
 
-vec2 blur(ivec2 px) {
-    ivec2 axis = pc.mode == BLUR_AXIS_X ? ivec2(1, 0) : ivec2(0, 1);
-    BlurSum s = blur_start(texelFetch(ao_z_tex, px, 0).rg);
-    for (int r = 1; r <= BLUR_RADIUS; ++r) blur_add(s, r, blur_fetch(px + axis * r), blur_fetch(px - axis * r));
-    return blur_result(s);
-}
+vec2 blur(ivec2 px) { return blur_axis(px); }

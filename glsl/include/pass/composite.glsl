@@ -8,7 +8,7 @@
 layout(set = 0, binding = 0) uniform sampler2DArray ao_a_tex;
 layout(set = 0, binding = 1) uniform sampler2DArray ao_b_tex;
 layout(set = 0, binding = 2) uniform sampler2DArray view_z_tex;
-// The normals (SHOW_NORMALS) or the history (SHOW_HISTORY: its frames in .b).
+// The normals (SHOW_NORMALS).
 layout(set = 0, binding = 3) uniform sampler2D shown_tex;
 
 // Depth view: grey falling off as exp(-z / (DEPTH_RADII * radius)), so that what the AO
@@ -49,7 +49,8 @@ vec4 sample_color(ivec2 px, bool compared) {
         return vec4(g, g, g, 1.0);
     }
     if (pc.mode == SHOW_NORMALS) return vec4(texelFetch(shown_tex, px, 0).rgb, 1.0);
-    if (pc.mode == SHOW_HISTORY) return vec4(vec3(min(texelFetch(shown_tex, px, 0).b / float(HISTORY_VIEW_FRAMES), 1.0)), 1.0);
+    // A frame that keeps no history holds none (the history view draws one that does).
+    if (pc.mode == SHOW_HISTORY) return vec4(0.0, 0.0, 0.0, 1.0);
     float ao = shown_ao(px, compared);
     if (pc.mode == SHOW_DIFF) {
         float d = min(abs(ao - final_ao(ao_b_tex, px)) * DIFF_SCALE, 1.0);

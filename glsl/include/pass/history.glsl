@@ -2,71 +2,60 @@
 // view position is carried into the previous frame's view space by the camera's motion and
 // looked up there, or where the given motion vectors say it was: the four pixels around
 // it, bilinearly (or, sharper, Catmull-Rom over the 4 x 4 around it where all of them
-// agree). Of those that saw the same surface (their view depth within a relative
-// tolerance, their normal within an angle), the weighted accumulated AO, clamped to the
-// range of this frame's neighbourhood (the plus of the pixel and its four nearest; or its
-// 3 x 3's mean plus or minus a number of standard deviations) widened by a margin, is
-// blended with this frame's as a running mean of at most `limits.x` frames, fewer the
-// further the surface moved (`motion.x`). Elsewhere (a disocclusion, the image's border, a
-// reset) the history starts again from this frame. The result is (AO, view depth, frames
-// accumulated, the normal's code): its first two channels are what the blur reads.
-// src/ssao/reference.rs mirrors it.
-#define PASS_OUTPUT vec4
-#define PASS_FORMAT rgba16f
+// agree). Of those that saw the same surface (the previous frame's view depth there within
+// a relative tolerance, its normal, reconstructed from that depth as this frame's is,
+// within an angle), the weighted accumulated AO, clamped to the range of this frame's
+// neighbourhood (the plus of the pixel and its four nearest; or its 3 x 3's mean plus or
+// minus a number of standard deviations) widened by a margin, is blended with this frame's
+// as a running mean of at most `limits.x` frames, fewer the further the surface moved
+// (`motion.x`). Elsewhere (a disocclusion, the image's border, a reset) the history starts
+// again from this frame. The result is the history's texel (glsl/include/history_texel.glsl:
+// AO and frames); the stage then copies this frame's linear depth into the history's own,
+// for the next frame's tests. src/ssao/reference.rs mirrors it.
+#define PASS_OUTPUT uint
+#define PASS_FORMAT r16ui
+#define PASS_IMAGE uimage2D
 layout(set = 0, binding = 0) uniform sampler2D ao_z_tex;
 layout(set = 0, binding = 1) uniform sampler2D view_z_tex;
-layout(set = 0, binding = 2) uniform sampler2D history_tex;
+layout(set = 0, binding = 2) uniform usampler2D history_tex;
+// The previous frame's linear view depth.
+layout(set = 0, binding = 3) uniform sampler2D history_z_tex;
 // TemporalData: the interface's struct (src/ssao/interface_constants.rs).
-layout(set = 0, binding = 3, std430) readonly buffer TemporalBlock { TemporalData data; } temporal;
+layout(set = 0, binding = 4, std430) readonly buffer TemporalBlock { TemporalData data; } temporal;
 // Given motion vectors (state.y): times velocity.xy, where the pixel's surface was in the
 // previous frame minus where it is, in pixels. Unread otherwise.
-layout(set = 0, binding = 4) uniform sampler2D velocity_tex;
+layout(set = 0, binding = 5) uniform sampler2D velocity_tex;
 
-float view_z_at(ivec2 px) { return texelFetch(view_z_tex, px, 0).r; }
+#include "history_texel.glsl"
 
-// The surface's normal for the history's test, from one neighbour on each axis (the next,
-// or at the image's last column or row the previous): half the fetches of the AO passes'
-// reconstruction, which picks the shorter of both sides; the two differ only at depth
-// edges, where the history is rejected either way.
-vec3 history_normal(ivec2 px, vec3 p) {
+// The surface's normal at px (view position p) from the linear depth z: from one neighbour
+// on each axis (the next, or at the image's last column or row the previous): half the
+// fetches of the AO passes' reconstruction, which picks the shorter of both sides; the two
+// differ only at depth edges, where the history is rejected either way.
+vec3 surface_normal(sampler2D z, ivec2 px, vec3 p) {
     ivec2 size = ivec2(pc.full_size);
     ivec2 ax = px.x + 1 < size.x ? ivec2(1, 0) : ivec2(-1, 0);
     ivec2 ay = px.y + 1 < size.y ? ivec2(0, 1) : ivec2(0, -1);
-    vec3 dx = (view_pos(px + ax, view_z_at(px + ax)) - p) * float(ax.x);
-    vec3 dy = (view_pos(px + ay, view_z_at(px + ay)) - p) * float(ay.y);
+    vec3 dx = (view_pos(px + ax, texelFetch(z, px + ax, 0).r) - p) * float(ax.x);
+    vec3 dy = (view_pos(px + ay, texelFetch(z, px + ay, 0).r) - p) * float(ay.y);
     vec3 n = cross(dy, dx);
     float len2 = dot(n, n);
     return len2 > 0.0 ? n * inversesqrt(len2) : vec3(0.0, 0.0, -1.0);
 }
 
-vec2 sign_not_zero(vec2 v) { return vec2(v.x >= 0.0 ? 1.0 : -1.0, v.y >= 0.0 ? 1.0 : -1.0); }
-
-// A unit normal as a whole number from 0 to 1023 (octahedral, 32 x 32 cells): exact in a
-// 16-bit float channel.
-float normal_code(vec3 n) {
-    vec2 p = n.xy / (abs(n.x) + abs(n.y) + abs(n.z));
-    if (n.z < 0.0) p = (1.0 - abs(p.yx)) * sign_not_zero(p);
-    vec2 cell = clamp(floor((p * 0.5 + 0.5) * 32.0), 0.0, 31.0);
-    return cell.x * 32.0 + cell.y;
-}
-
-// The normal at the centre of code's cell.
-vec3 normal_of_code(float code) {
-    vec2 cell = vec2(floor(code / 32.0), code - 32.0 * floor(code / 32.0));
-    vec2 p = (cell + 0.5) / 16.0 - 1.0;
-    vec3 n = vec3(p, 1.0 - abs(p.x) - abs(p.y));
-    if (n.z < 0.0) n.xy = (1.0 - abs(n.yx)) * sign_not_zero(n.xy);
-    return normalize(n);
-}
-
-// The history's texel at tap (h) and whether it saw the surface now at view depth z with
-// normal n_then (both in the previous frame's view space): inside the image, a history
-// held, the depth within the relative tolerance, the normal within the angle.
-bool history_tap(ivec2 tap, float z, vec3 n_then, out vec4 h) {
-    h = vec4(0.0);
+// The history at tap, h = (AO, frames), and whether it saw the surface now at view depth z
+// with normal n_then (both in the previous frame's view space): inside the image, a history
+// held, the previous frame's depth there within the relative tolerance, its normal within
+// the angle.
+bool history_tap(ivec2 tap, float z, vec3 n_then, out vec2 h) {
+    h = vec2(0.0);
     if (any(lessThan(tap, ivec2(0))) || any(greaterThan(tap, full_max()))) return false;
-    h = texelFetch(history_tex, tap, 0);
-    return h.z >= 1.0 && abs(h.y - z) <= temporal.data.limits.z * z && dot(n_then, normal_of_code(h.w)) >= temporal.data.limits.w;
+    uint texel = texelFetch(history_tex, tap, 0).r;
+    h = vec2(held_ao(texel), held_frames(texel));
+    if (h.y < 1.0) return false;
+    float then_z = texelFetch(history_z_tex, tap, 0).r;
+    if (!(abs(then_z - z) <= temporal.data.limits.z * z)) return false;
+    return dot(n_then, surface_normal(history_z_tex, tap, view_pos(tap, then_z))) >= temporal.data.limits.w;
 }
 
 // The Catmull-Rom weights of the four texels at -1, 0, 1, 2 for a point t (0 to 1) past 0.
@@ -76,11 +65,11 @@ vec4 catmull_rom(float t) {
     return vec4(-0.5 * t + t2 - 0.5 * t3, 1.0 - 2.5 * t2 + 1.5 * t3, 0.5 * t + 2.0 * t2 - 1.5 * t3, 0.5 * (t3 - t2));
 }
 
-vec4 history(ivec2 px) {
+uint history(ivec2 px) {
     vec2 now = texelFetch(ao_z_tex, px, 0).rg;
-    float z = view_z_at(px);
+    float z = texelFetch(view_z_tex, px, 0).r;
     vec3 p = view_pos(px, z);
-    vec3 n = history_normal(px, p);
+    vec3 n = surface_normal(view_z_tex, px, p);
     // The neighbourhood: the pixel and its four nearest (a plus: the corners add little to
     // the range of AO this noisy, and cost as much again); or, with the variance clamp, the
     // mean and deviation of the 3 x 3 around it.
@@ -134,7 +123,7 @@ vec4 history(ivec2 px) {
         vec4 centre = vec4(0.0);
         for (int i = 0; i < 4; ++i) {
             ivec2 o = ivec2(i & 1, i >> 1);
-            vec4 h;
+            vec2 h;
             bool same = history_tap(ivec2(base) + o, q.z, n_then, h);
             all_same = all_same && same;
             centre[i] = h.x;
@@ -142,7 +131,7 @@ vec4 history(ivec2 px) {
             if (same && w > 0.0) {
                 weight += w;
                 then_ao += w * h.x;
-                then_frames += w * h.z;
+                then_frames += w * h.y;
             }
         }
         if (temporal.data.motion.w > 0.0 && all_same) {
@@ -158,7 +147,7 @@ vec4 history(ivec2 px) {
             // The 4 x 4 less its corners, whose weights are below 0.6%.
             const ivec2 OUTER[8] = ivec2[](ivec2(-1, 0), ivec2(-1, 1), ivec2(2, 0), ivec2(2, 1), ivec2(0, -1), ivec2(1, -1), ivec2(0, 2), ivec2(1, 2));
             for (int i = 0; i < 8 && all_same; ++i) {
-                vec4 h;
+                vec2 h;
                 all_same = history_tap(ivec2(base) + OUTER[i], q.z, n_then, h);
                 float w = wx[OUTER[i].x + 1] * wy[OUTER[i].y + 1];
                 sum += w * h.x;
@@ -181,5 +170,5 @@ vec4 history(ivec2 px) {
         float kept = clamp(then_ao / weight, lo - temporal.data.limits.y, hi + temporal.data.limits.y);
         ao = kept + (now.x - kept) / frames;
     }
-    return vec4(quantize_f16(ao), now.y, quantize_f16(frames), normal_code(n));
+    return history_pack(ao, frames);
 }

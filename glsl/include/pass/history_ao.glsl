@@ -6,20 +6,25 @@
 // unfiltered mean. src/ssao/reference.rs mirrors it.
 #define PASS_OUTPUT vec2
 #define PASS_FORMAT rg16f
-layout(set = 0, binding = 0) uniform sampler2D history_tex;
+layout(set = 0, binding = 0) uniform usampler2D history_tex;
+layout(set = 0, binding = 1) uniform sampler2D view_z_tex;
 // TemporalData: the interface's struct (src/ssao/interface_constants.rs).
-layout(set = 0, binding = 1, std430) readonly buffer TemporalBlock { TemporalData data; } temporal;
+layout(set = 0, binding = 2, std430) readonly buffer TemporalBlock { TemporalData data; } temporal;
+
+#include "history_texel.glsl"
+
 vec2 history_ao(ivec2 px) {
-    vec4 h = texelFetch(history_tex, px, 0);
+    vec2 h = history_ao_z(history_tex, view_z_tex, px);
+    float frames = held_frames(texelFetch(history_tex, px, 0).r);
     float young = temporal.data.motion.z;
-    if (h.z >= young) return h.xy;
-    float strength = clamp((young - h.z) / max(young - 1.0, 1.0), 0.0, 1.0);
+    if (frames >= young) return h;
+    float strength = clamp((young - frames) / max(young - 1.0, 1.0), 0.0, 1.0);
     float sum = h.x;
     float weight = 1.0;
     for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
             if (dx == 0 && dy == 0) continue;
-            vec2 n = texelFetch(history_tex, clamp(px + ivec2(dx, dy), ivec2(0), full_max()), 0).xy;
+            vec2 n = history_ao_z(history_tex, view_z_tex, px + ivec2(dx, dy));
             float w = abs(n.y - h.y) <= temporal.data.limits.z * h.y ? strength : 0.0;
             sum += w * n.x;
             weight += w;
