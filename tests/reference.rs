@@ -126,7 +126,7 @@ fn check_backend(r: &Renderer, case: Case, backend: Backend, mode: Mode, params:
         let got = r.read_final_ao_sample(0, sample, params.power).expect("readback");
         let e = errors_f32(&got, &want.ao.data);
         println!("{what} sample {sample}: max {:.2}/255, mean {:.4}/255, {:.4}% over 2/255", e.max, e.mean, e.over_2 * 100.0);
-        assert_within(&e, &format!("{what} sample {sample}"));
+        assert_within(&e, params.estimator, &format!("{what} sample {sample}"));
         let sum = resolved.get_or_insert_with(|| Grid { width, height, data: vec![0.0; want.ao.data.len()] });
         sum.data.iter_mut().zip(&want.ao.data).for_each(|(s, w)| *s += w);
     }
@@ -137,13 +137,13 @@ fn check_backend(r: &Renderer, case: Case, backend: Backend, mode: Mode, params:
         let got = read_rgba8(r, r.output());
         let e = errors(&got, &want);
         println!("{what} output: max {:.2}/255, mean {:.4}/255, {:.4}% of pixels over 2/255", e.max, e.mean, e.over_2 * 100.0);
-        if !within(&e) {
+        if !within(&e, params.estimator) {
             let name = format!("error-{}-{}-{width}x{height}-{}x.png", backend.name(), mode.name(), case.samples);
             let path = temp_path(&name);
             save_error_image(&got, &want, &path);
             println!("per-pixel error (x16) written to {}", path.display());
         }
-        assert_within(&e, &format!("{what} output"));
+        assert_within(&e, params.estimator, &format!("{what} output"));
     }
 }
 
@@ -188,13 +188,30 @@ fn check_intermediates(r: &Renderer, backend: Backend, mode: Mode, want: &refere
     }
 }
 
-fn within(e: &Errors) -> bool {
-    e.mean <= MEAN_TOL && e.over_2 <= OVER_2_TOL && e.max <= MAX_TOL
+/// The share of pixels over 2/255 the bitmask may have: its visibility counts sectors, each
+/// 1/128 of a pixel's (2 to 4/255 after the power), and a sample whose front or back lies
+/// on a sector's edge falls to either side by the last few ulps of f32 arithmetic a GPU
+/// orders otherwise. Measured: 0.002% of the pixels in perspective, 0.16% (19 of 11703,
+/// one sector each) in the orthographic view of the project's scene with G-buffer normals,
+/// where its right angles put samples on the edges; the mean error stays as small as the
+/// other estimators'.
+const BITMASK_OVER_2_TOL: f32 = 3e-3;
+
+fn over_2_tol(estimator: Estimator) -> f32 {
+    if estimator == Estimator::Bitmask {
+        BITMASK_OVER_2_TOL
+    } else {
+        OVER_2_TOL
+    }
 }
 
-fn assert_within(e: &Errors, what: &str) {
+fn within(e: &Errors, estimator: Estimator) -> bool {
+    e.mean <= MEAN_TOL && e.over_2 <= over_2_tol(estimator) && e.max <= MAX_TOL
+}
+
+fn assert_within(e: &Errors, estimator: Estimator, what: &str) {
     assert!(e.mean <= MEAN_TOL, "{what}: mean error {}/255", e.mean);
-    assert!(e.over_2 <= OVER_2_TOL, "{what}: {}% of pixels over 2/255", e.over_2 * 100.0);
+    assert!(e.over_2 <= over_2_tol(estimator), "{what}: {}% of pixels over 2/255", e.over_2 * 100.0);
     assert!(e.max <= MAX_TOL, "{what}: max error {}/255", e.max);
 }
 
@@ -378,4 +395,30 @@ fn every_shader_variant_matches_reference() {
         check_case(case, &modes, (333, 187), AoParams::default(), &scene, scene.default_camera());
         check_case(case, &modes, (141, 83), no_blur(), &scene, scene.default_camera());
     }
+}
+
+/// What the bitmask is for, on the reference alone: a wall 10 m away with a pole 1 m in
+/// front of it. GTAO takes the pole's horizon as everything behind it, and so does the
+/// bitmask with a thickness past the gap; taken as 0.1 m deep, the pole hides only the
+/// sectors it spans, and the wall beside it is the lighter for it.
+#[test]
+fn the_bitmask_sees_past_a_thin_occluder() {
+    let (w, h) = (97u32, 61u32);
+    let pole = 46..49;
+    let view_z = Grid::from_fn(w, h, |x, _| if pole.contains(&x) { 9.0 } else { 10.0 });
+    let camera = Camera::look_at(glam::Vec3::new(0.0, 0.0, 10.0), glam::Vec3::ZERO, 60.0, 50.0);
+    let depth = DepthDesc { format: DepthFormat::LinearR32Sfloat, ..DepthDesc::default() };
+    let beside = |ao: &Grid<f32>| {
+        let near: Vec<f32> = (25..36).flat_map(|y| (40..44).chain(51..55).map(move |x| (x, y))).map(|(x, y)| ao.at(x, y)).collect();
+        near.iter().sum::<f32>() / near.len() as f32
+    };
+    let ao = |estimator: Estimator, thickness: f32| {
+        let params = AoParams { estimator, thickness, blur: false, randomize: false, power: 1.0, ..AoParams::preset(estimator) };
+        let c = deinterleaved_ssao::ssao::PassConstants::new(&params, (&camera.projection(), &depth), w, h);
+        beside(&reference::run_from_view_z(Mode::Full, view_z.clone(), None, &c, &params).ao)
+    };
+    let (gtao, thick, thin) = (ao(Estimator::Gtao, 1.0), ao(Estimator::Bitmask, 10.0), ao(Estimator::Bitmask, 0.1));
+    println!("AO beside the pole: GTAO {gtao:.3}, the bitmask with the pole 10 m deep {thick:.3}, 0.1 m deep {thin:.3}");
+    assert!(thin > thick + 0.05, "a thin pole occludes as much as a thick one: {thin} against {thick}");
+    assert!(thin > gtao + 0.01, "the thin pole occludes as much as GTAO's horizon: {thin} against {gtao}");
 }

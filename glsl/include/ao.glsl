@@ -4,7 +4,10 @@
 // - disk: the original sample's 8 directions x 4 steps of disk sampling, HBAO-style, with
 //   bias, quadratic radius falloff and the 1/(1-bias) scale;
 // - gtao: the horizon-based, cosine-weighted slice integral of Jimenez et al. 2016 (GTAO),
-//   pc.gtao_slices slices of pc.gtao_steps steps on each side.
+//   pc.gtao_slices slices of pc.gtao_steps steps on each side;
+// - bitmask: GTAO's slices and steps, each slice a mask of BITMASK_SECTORS sectors
+//   (Therrien et al. 2023): a sample occupies the sectors from its front face to a point
+//   the thickness behind it, and the slice's visibility is its free sectors' share.
 // Both take their rotation and step offset from the same jitter entry, so a deinterleaved
 // layer pass samples every texel the same way, whichever estimator.
 // Needs `vec3 ao_sample_pos(vec2 offset, float ray_px, out ivec2 pixel)` from the includer:
@@ -108,6 +111,56 @@ float gtao_max_horizon(float horizon, bool counts, vec3 p, vec3 view, vec3 sampl
     return horizon;
 }
 
+// The bitmask's slices, as estimate_gtao (below) spells them out inline: its instruction
+// count is held to a baseline (tests/shader_stats.rs), and these helpers cost it 14 more.
+//
+// A slice: the plane through the view vector and the screen direction `dir`, and the
+// normal projected into it: its length, and its angle gamma from the view vector (signed
+// toward `dir`).
+struct Slice {
+    float projected_length;
+    float cos_gamma;
+    float gamma;
+    float sin_gamma;
+};
+
+Slice gtao_slice(vec3 n, vec3 view, vec2 dir) {
+    vec3 along = vec3(dir, 0.0) - dot(dir, view.xy) * view;
+    vec3 axis = normalize(cross(along, view));
+    vec3 projected = n - axis * dot(n, axis);
+    Slice sl;
+    sl.projected_length = length(projected);
+    sl.cos_gamma = clamp(dot(projected, view) / sl.projected_length, 0.0, 1.0);
+    sl.gamma = (dot(along, projected) < 0.0 ? -1.0 : 1.0) * gtao_acos(sl.cos_gamma);
+    sl.sin_gamma = sin(sl.gamma);
+    return sl;
+}
+
+// The slice direction k of `slices` for the jitter's rotation (see estimate_gtao); `table`:
+// slices == GTAO_SLICES, which the caller tests once, outside its loop (the drivers'
+// compilers leave a loop's invariants inside it).
+vec2 gtao_direction(int k, int slices, bool table, vec2 rotation) {
+    float at = PI * float(k) / float(slices);
+    return rotate_direction(table ? DIRECTIONS[k] : vec2(cos(at), sin(at)), rotation);
+}
+
+// The rotation of the slices for `slices` (GTAO_SLICES: the jitter's own).
+vec2 gtao_rotation(int slices, vec4 jitter) {
+    if (slices == GTAO_SLICES) return jitter.xy;
+    float turn = atan(jitter.y, jitter.x) * float(GTAO_SLICES) / float(slices);
+    return vec2(cos(turn), sin(turn));
+}
+
+// The distance along step s (of 1 / inv_steps; slice k of `slices`): quadratically spaced
+// from one texel to the radius, offset by the jitter's step offset, which moves on by the
+// golden ratio from step to step and slice to slice, so the steps of one pixel do not line
+// up.
+float gtao_step_px(int s, float inv_steps, int k, int slices, float jitter_z, float radius_px) {
+    float noise = fract(jitter_z + float(k + s * slices) * 0.618034);
+    float t = (float(s) + noise) * inv_steps;
+    return t * t * radius_px + 1.0;
+}
+
 // Per slice k of pc.gtao_slices (visited from g_first_direction on in the random mode):
 // with GTAO_SLICES (4) slices, direction k of the first half of the disk's directions,
 // rotated by the jitter, so the jitter table's rotations (within one direction's sector)
@@ -168,9 +221,108 @@ float estimate_gtao(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) 
     return clamp(visibility / float(slices), 0.0, 1.0);
 }
 
+// The bitmask's frame of a slice: its normal's angle gamma from the view vector, gamma's
+// cosine and sine, and the cosine-weighted measure GTAO integrates (|sin h| cos(h - gamma)
+// dh) from gamma - pi/2 to the view vector (`low`) and over the whole half circle
+// (`total`), in closed form. The sine is sqrt(1 - cos^2): the sectors' edges are sharp, so
+// the bitmask's positions use no sin or cos a GPU may approximate (its CPU mirror agrees to
+// the last few ulps, not to an approximation's error).
+struct BitmaskSlice {
+    float gamma;
+    float cos_gamma;
+    float sin_gamma;
+    float low;
+    float total;
+};
+
+BitmaskSlice bitmask_slice(Slice sl) {
+    BitmaskSlice b;
+    b.gamma = sl.gamma;
+    b.cos_gamma = sl.cos_gamma;
+    b.sin_gamma = (sl.gamma < 0.0 ? -1.0 : 1.0) * sqrt(max(1.0 - sl.cos_gamma * sl.cos_gamma, 0.0));
+    b.low = (2.0 * b.cos_gamma + (2.0 * b.gamma - PI) * b.sin_gamma) * 0.25;
+    b.total = b.cos_gamma + b.gamma * b.sin_gamma;
+    return b;
+}
+
+// The position, 0 at gamma - pi/2 to 1 at gamma + pi/2 in that measure, of the direction
+// whose angle from the view vector has cosine c, on the side `side` (1: toward the slice's
+// direction, -1: away): gtao_arc's integral from the view vector with cos(2h - gamma)
+// expanded in c and sin h.
+float bitmask_position(float c, float side, BitmaskSlice b) {
+    float h = side * gtao_acos(c);
+    if (h >= b.gamma + HALF_PI) return 1.0;
+    if (h <= b.gamma - HALF_PI) return 0.0;
+    float sin_h = side * sqrt(max(1.0 - c * c, 0.0));
+    float cos_2h_gamma = (2.0 * c * c - 1.0) * b.cos_gamma + 2.0 * sin_h * c * b.sin_gamma;
+    float from_view = (b.cos_gamma + 2.0 * h * b.sin_gamma - cos_2h_gamma) * 0.25;
+    return clamp((b.low + side * from_view) / b.total, 0.0, 1.0);
+}
+
+// A sliver of a sector under this share does not occupy it: a sample in the tangent plane
+// (every sample of a flat floor) reaches the half circle's edge give or take rounding, and
+// would set the edge sector or not by the last bit of its arithmetic.
+const float BITMASK_SLIVER = 0.05;
+
+// The sectors from position a to b (0 to 1, a <= b): every sector the interval covers more
+// than a sliver of.
+uint bitmask_sectors(float a, float b) {
+    uint first = uint(clamp(floor(a * float(BITMASK_SECTORS) + BITMASK_SLIVER), 0.0, float(BITMASK_SECTORS)));
+    uint end = uint(clamp(ceil(b * float(BITMASK_SECTORS) - BITMASK_SLIVER), 0.0, float(BITMASK_SECTORS)));
+    if (end <= first) return 0u;
+    uint below_end = end >= 32u ? 0xFFFFFFFFu : (1u << end) - 1u;
+    return below_end & ~((1u << first) - 1u);
+}
+
+// The sectors one sample occupies on the side `side` (1: toward the slice's direction, -1:
+// away): from its front face to the point pc.estimator.z behind it along the view ray, if
+// it lies inside the radius.
+uint bitmask_sample(vec3 p, vec3 view, vec3 sample_pos, float side, BitmaskSlice sl) {
+    vec3 front = sample_pos - p;
+    float dist = length(front);
+    if (dist * pc.estimator.x + pc.estimator.y <= 0.0) return 0u;
+    vec3 away = orthographic() ? vec3(0.0, 0.0, 1.0) : normalize(sample_pos);
+    vec3 back = front + away * pc.estimator.z;
+    float a = bitmask_position(clamp(dot(front, view) / dist, -1.0, 1.0), side, sl);
+    float b = bitmask_position(clamp(dot(back, view) / length(back), -1.0, 1.0), side, sl);
+    return bitmask_sectors(min(a, b), max(a, b));
+}
+
+// GTAO's slices, directions and steps (estimate_gtao); each slice's visibility is the free
+// share of its sector mask, times the whole half circle's cosine-weighted measure.
+float estimate_bitmask(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) {
+    vec3 view = orthographic() ? vec3(0.0, 0.0, -1.0) : normalize(-p);
+    float visibility = 0.0;
+    int slices = int(pc.gtao_slices);
+    int steps = int(pc.gtao_steps);
+    // Hoisted by hand: the drivers' compilers leave a loop's invariants inside it.
+    float inv_steps = 1.0 / float(steps);
+    vec2 rotation = gtao_rotation(slices, jitter);
+    bool table = slices == GTAO_SLICES;
+    for (int slice = 0; slice < slices; ++slice) {
+        int k = SHUFFLED_DIRECTIONS ? (slice + g_first_direction) % slices : slice;
+        vec2 dir = gtao_direction(k, slices, table, rotation);
+        Slice sl = gtao_slice(n, view, dir);
+        BitmaskSlice b = bitmask_slice(sl);
+        uint occupied = 0u;
+        for (int s = 0; s < steps; ++s) {
+            float ray_px = gtao_step_px(s, inv_steps, k, slices, jitter.z, radius_px);
+            // A sample clamped back onto the centre pixel occupies nothing.
+            ivec2 pixel;
+            vec3 pos = ao_sample_pos(floor(ray_px * dir + g_snap), ray_px, pixel);
+            if (pixel != centre) occupied |= bitmask_sample(p, view, pos, 1.0, b);
+            pos = ao_sample_pos(floor(-ray_px * dir + g_snap), ray_px, pixel);
+            if (pixel != centre) occupied |= bitmask_sample(p, view, pos, -1.0, b);
+        }
+        visibility += sl.projected_length * b.total * (1.0 - float(bitCount(occupied)) / float(BITMASK_SECTORS));
+    }
+    return clamp(visibility / float(slices), 0.0, 1.0);
+}
+
 // The frame's estimator (a pipeline's specialisation constant): AO, 1 unoccluded.
 float estimate_ao(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) {
     if (radius_px < 1.0) return 1.0;
+    if (ESTIMATOR == ESTIMATOR_BITMASK) return estimate_bitmask(p, centre, n, jitter, radius_px);
     return ESTIMATOR == ESTIMATOR_GTAO ? estimate_gtao(p, centre, n, jitter, radius_px)
                                        : estimate_disk(p, centre, n, jitter, radius_px);
 }

@@ -11,11 +11,11 @@ use std::sync::Arc;
 
 use crate::error::{Error, Result};
 use crate::ssao::interface::{
-    ESTIMATOR_CONSTANT_ID, ESTIMATOR_GTAO, INTERLEAVE_CONSTANT_ID, SHUFFLED_CONSTANT_ID, SPLIT_VIEW_CONSTANT_ID, TAPS_CONSTANT_ID,
+    ESTIMATOR_CONSTANT_ID, INTERLEAVE_CONSTANT_ID, SHUFFLED_CONSTANT_ID, SPLIT_VIEW_CONSTANT_ID, TAPS_CONSTANT_ID,
     TAPS_HALF, TAPS_MIPS, WORKGROUP_X_CONSTANT_ID, WORKGROUP_Y_CONSTANT_ID,
 };
 use crate::ssao::stage::Passes;
-use crate::ssao::AoDesc;
+use crate::ssao::{AoDesc, Estimator};
 use crate::vk::stats::PipelineStatistics;
 use crate::vk::{DeviceChoice, Gpu};
 
@@ -68,7 +68,8 @@ pub fn describe(constants: &[(u32, u32)], default_workgroup: (u32, u32)) -> Stri
         words.push("split view".into());
     }
     if let Some(e) = find(ESTIMATOR_CONSTANT_ID) {
-        words.push(if e as i32 == ESTIMATOR_GTAO { "gtao".into() } else { "disk".into() });
+        let estimator = Estimator::ALL.into_iter().find(|estimator| estimator.constant().1 == e);
+        words.push(estimator.map_or_else(|| format!("estimator {e}"), |estimator| estimator.name().to_string()));
     }
     words.join(", ")
 }

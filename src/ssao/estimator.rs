@@ -1,6 +1,6 @@
 //! The AO estimators every mode can run (glsl/include/ao.glsl, mirrored by the CPU
-//! reference): the original sample's disk sampling, and the horizon-based slice integral
-//! of GTAO. Each AO pass is built once per estimator (a specialisation constant), so a
+//! reference): the original sample's disk sampling, the horizon-based slice integral of
+//! GTAO, and GTAO's slices with a visibility bitmask that knows thickness. Each AO pass is built once per estimator (a specialisation constant), so a
 //! frame picks its estimator as it picks its mode.
 
 use crate::names::named_enum;
@@ -14,6 +14,10 @@ named_enum! {
         /// The horizon-based, cosine-weighted slice integral of Jimenez et al. 2016 (GTAO):
         /// 4 slices, both horizons searched in steps on each side.
         Gtao = "gtao",
+        /// GTAO's slices and steps, each slice's visibility a mask of 32 sectors (Therrien,
+        /// Levesque and Gilet 2023): a sample occupies only the sectors between its front face
+        /// and a thickness behind it, so a thin occluder hides what is behind it alone.
+        Bitmask = "bitmask",
     }
 }
 

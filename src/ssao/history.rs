@@ -63,6 +63,7 @@ pub fn reprojection(motion: &Motion) -> Mat4 {
 /// `HISTORY_MAX_FRAMES`, in the low `HISTORY_FRAME_BITS` bits of an R16_UINT.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HistoryTexel {
+    /// The accumulated AO, 0 to 1.
     pub ao: f32,
     /// 0: no history (cleared, or not written by a frame that should have).
     pub frames: u32,

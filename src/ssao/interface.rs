@@ -75,6 +75,7 @@ impl super::estimator::Estimator {
         let value = match self {
             Estimator::Disk => ESTIMATOR_DISK,
             Estimator::Gtao => ESTIMATOR_GTAO,
+            Estimator::Bitmask => ESTIMATOR_BITMASK,
         };
         (ESTIMATOR_CONSTANT_ID, value as u32)
     }

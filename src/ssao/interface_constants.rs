@@ -75,6 +75,13 @@ shader_interface! {
         ESTIMATOR_DISK: i32 = 0;
         /// The estimator of an AO pass: the horizon-based slice integral (GTAO).
         ESTIMATOR_GTAO: i32 = 1;
+        /// The estimator of an AO pass: GTAO's slices with a visibility bitmask of
+        /// BITMASK_SECTORS sectors per slice (Therrien et al. 2023), each sample occupying the
+        /// angles from its front face to the point a thickness behind it.
+        ESTIMATOR_BITMASK: i32 = 2;
+        /// The bitmask's sectors per slice (the bits of a uint), evenly spaced in the
+        /// cosine-weighted measure of the slice's half circle around the normal.
+        BITMASK_SECTORS: i32 = 32;
         /// The GTAO slice count whose directions are the first half of the disk's, so that
         /// the jitter table's rotation (within one direction's sector) spreads them evenly;
         /// other counts (`AoParams::slices`) space theirs pi / slices apart.
@@ -122,7 +129,8 @@ shader_interface! {
         jitter: vec4,
         /// What the frame's estimator needs beside the radius. Disk: (-1 / R^2, bias,
         /// 1 / (1 - bias), 0); GTAO: (-1 / (R * falloff range), 1 / falloff range, 1 + the
-        /// thin-occluder compensation, 0).
+        /// thin-occluder compensation, 0); the bitmask: (GTAO's two, the thickness in view
+        /// units, 0).
         estimator: vec4,
         /// R, the effective radius (the AO radius times its multiplier), in view units.
         radius: float,

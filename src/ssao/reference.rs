@@ -11,7 +11,7 @@ use glam::{Vec2, Vec3};
 
 use super::estimator::Estimator;
 use super::interface::{
-    PassConstants, BLUR_RADIUS, FLAG_FINITE_FAR, FLAG_LINEAR_DEPTH, FLAG_STANDARD_Z, GTAO_SLICES, NUM_DIRECTIONS, NUM_STEPS,
+    PassConstants, BITMASK_SECTORS, BLUR_RADIUS, FLAG_FINITE_FAR, FLAG_LINEAR_DEPTH, FLAG_STANDARD_Z, GTAO_SLICES, NUM_DIRECTIONS, NUM_STEPS,
 };
 use super::interleave::{jitter_index, Interleave};
 use super::jitter::{first_direction, Jitter, JitterTable, UNRANDOMIZED};
@@ -186,6 +186,7 @@ pub fn estimate_ao(
     match sampling.estimator {
         Estimator::Disk => estimate_disk(c, centre, n, (sampling.jitter, sampling.first_direction, sampling.snap), radius_px, sample),
         Estimator::Gtao => estimate_gtao(c, centre, n, (sampling.jitter, sampling.first_direction, sampling.snap), radius_px, sample),
+        Estimator::Bitmask => estimate_bitmask(c, centre, n, (sampling.jitter, sampling.first_direction, sampling.snap), radius_px, sample),
     }
 }
 
@@ -246,6 +247,43 @@ fn gtao_horizon(c: &PassConstants, p: Vec3, view: Vec3, sample_pos: Vec3, low: f
     low * (1.0 - weight) + delta.dot(view) / dist * weight
 }
 
+/// `Slice` of glsl/include/ao.glsl: the normal projected into the slice plane through the
+/// view vector and `dir`.
+struct Slice {
+    projected_length: f32,
+    cos_gamma: f32,
+    gamma: f32,
+    sin_gamma: f32,
+}
+
+/// `gtao_slice` of glsl/include/ao.glsl.
+fn gtao_slice(n: Vec3, view: Vec3, dir: Vec2) -> Slice {
+    let along = Vec3::new(dir.x, dir.y, 0.0) - dir.dot(Vec2::new(view.x, view.y)) * view;
+    let axis = along.cross(view).normalize();
+    let projected = n - axis * n.dot(axis);
+    let projected_length = projected.length();
+    let cos_gamma = (projected.dot(view) / projected_length).clamp(0.0, 1.0);
+    let gamma = if along.dot(projected) < 0.0 { -1.0 } else { 1.0 } * gtao_acos(cos_gamma);
+    Slice { projected_length, cos_gamma, gamma, sin_gamma: gamma.sin() }
+}
+
+/// The slices' rotation and the slice direction of glsl/include/ao.glsl
+/// (`gtao_rotation`, `gtao_direction`): direction k of `slices`.
+fn gtao_direction(k: usize, slices: usize, jitter: Jitter) -> Vec2 {
+    let table = slices == GTAO_SLICES as usize;
+    let turn = jitter[1].atan2(jitter[0]) * GTAO_SLICES as f32 / slices as f32;
+    let rotation = if table { jitter } else { [turn.cos(), turn.sin(), jitter[2], jitter[3]] };
+    let at = std::f32::consts::PI * k as f32 / slices as f32;
+    rotate(if table { DIRECTIONS[k] } else { Vec2::new(at.cos(), at.sin()) }, rotation)
+}
+
+/// `gtao_step_px` of glsl/include/ao.glsl.
+fn gtao_step_px(s: usize, steps: usize, k: usize, slices: usize, jitter: Jitter, radius_px: f32) -> f32 {
+    let noise = (jitter[2] + (k + s * slices) as f32 * 0.618034).fract();
+    let t = (s as f32 + noise) / steps as f32;
+    t * t * radius_px + 1.0
+}
+
 /// `estimate_gtao` of glsl/include/ao.glsl.
 fn estimate_gtao(
     c: &PassConstants,
@@ -257,28 +295,15 @@ fn estimate_gtao(
 ) -> f32 {
     let view = if c.orthographic() { Vec3::new(0.0, 0.0, -1.0) } else { (-p).normalize() };
     let mut visibility = 0.0;
-    let slices = c.params.gtao_slices as usize;
-    let table = slices == GTAO_SLICES as usize;
-    let turn = jitter[1].atan2(jitter[0]) * GTAO_SLICES as f32 / slices as f32;
-    let rotation = if table { jitter } else { [turn.cos(), turn.sin(), jitter[2], jitter[3]] };
+    let (slices, steps) = (c.params.gtao_slices as usize, c.params.gtao_steps as usize);
     for slice in 0..slices {
         let k = (slice + first_slice) % slices;
-        let at = std::f32::consts::PI * k as f32 / slices as f32;
-        let dir = rotate(if table { DIRECTIONS[k] } else { Vec2::new(at.cos(), at.sin()) }, rotation);
-        let along = Vec3::new(dir.x, dir.y, 0.0) - dir.dot(Vec2::new(view.x, view.y)) * view;
-        let axis = along.cross(view).normalize();
-        let projected = n - axis * n.dot(axis);
-        let projected_length = projected.length();
-        let cos_gamma = (projected.dot(view) / projected_length).clamp(0.0, 1.0);
-        let gamma = if along.dot(projected) < 0.0 { -1.0 } else { 1.0 } * gtao_acos(cos_gamma);
-        let sin_gamma = gamma.sin();
+        let dir = gtao_direction(k, slices, jitter);
+        let Slice { projected_length, cos_gamma, gamma, sin_gamma } = gtao_slice(n, view, dir);
         let (low_pos, low_neg) = (-sin_gamma, sin_gamma);
         let (mut horizon_pos, mut horizon_neg) = (low_pos, low_neg);
-        let steps = c.params.gtao_steps as usize;
         for s in 0..steps {
-            let noise = (jitter[2] + (k + s * slices) as f32 * 0.618034).fract();
-            let t = (s as f32 + noise) / steps as f32;
-            let ray_px = t * t * radius_px + 1.0;
+            let ray_px = gtao_step_px(s, steps, k, slices, jitter, radius_px);
             let (pos, pixel) = sample((ray_px * dir + snap).floor(), ray_px);
             if pixel != centre {
                 horizon_pos = horizon_pos.max(gtao_horizon(c, p, view, pos, low_pos));
@@ -290,6 +315,102 @@ fn estimate_gtao(
         }
         let (h_pos, h_neg) = (gtao_acos(horizon_pos), -gtao_acos(horizon_neg));
         visibility += projected_length * (gtao_arc(h_pos, gamma, cos_gamma, sin_gamma) + gtao_arc(h_neg, gamma, cos_gamma, sin_gamma));
+    }
+    (visibility / slices as f32).clamp(0.0, 1.0)
+}
+
+const HALF_PI: f32 = std::f32::consts::FRAC_PI_2;
+
+/// `BitmaskSlice` of glsl/include/ao.glsl.
+struct BitmaskSlice {
+    gamma: f32,
+    cos_gamma: f32,
+    sin_gamma: f32,
+    low: f32,
+    total: f32,
+}
+
+/// `bitmask_slice` of glsl/include/ao.glsl.
+fn bitmask_slice(sl: &Slice) -> BitmaskSlice {
+    let (gamma, cos_gamma) = (sl.gamma, sl.cos_gamma);
+    let sin_gamma = if gamma < 0.0 { -1.0 } else { 1.0 } * (1.0 - cos_gamma * cos_gamma).max(0.0).sqrt();
+    let low = (2.0 * cos_gamma + (2.0 * gamma - PI) * sin_gamma) * 0.25;
+    BitmaskSlice { gamma, cos_gamma, sin_gamma, low, total: cos_gamma + gamma * sin_gamma }
+}
+
+/// `bitmask_position` of glsl/include/ao.glsl.
+fn bitmask_position(c: f32, side: f32, b: &BitmaskSlice) -> f32 {
+    let h = side * gtao_acos(c);
+    if h >= b.gamma + HALF_PI {
+        return 1.0;
+    }
+    if h <= b.gamma - HALF_PI {
+        return 0.0;
+    }
+    let sin_h = side * (1.0 - c * c).max(0.0).sqrt();
+    let cos_2h_gamma = (2.0 * c * c - 1.0) * b.cos_gamma + 2.0 * sin_h * c * b.sin_gamma;
+    let from_view = (b.cos_gamma + 2.0 * h * b.sin_gamma - cos_2h_gamma) * 0.25;
+    ((b.low + side * from_view) / b.total).clamp(0.0, 1.0)
+}
+
+/// `BITMASK_SLIVER` of glsl/include/ao.glsl.
+const BITMASK_SLIVER: f32 = 0.05;
+
+/// `bitmask_sectors` of glsl/include/ao.glsl.
+fn bitmask_sectors(a: f32, b: f32) -> u32 {
+    let sectors = BITMASK_SECTORS as f32;
+    let first = (a * sectors + BITMASK_SLIVER).floor().clamp(0.0, sectors) as u32;
+    let end = (b * sectors - BITMASK_SLIVER).ceil().clamp(0.0, sectors) as u32;
+    if end <= first {
+        return 0;
+    }
+    let below_end = if end >= 32 { u32::MAX } else { (1 << end) - 1 };
+    below_end & !((1u32 << first) - 1)
+}
+
+/// `bitmask_sample` of glsl/include/ao.glsl.
+fn bitmask_sample(c: &PassConstants, (p, view): (Vec3, Vec3), sample_pos: Vec3, side: f32, b: &BitmaskSlice) -> u32 {
+    let front = sample_pos - p;
+    let dist = front.length();
+    let [falloff_mul, falloff_add, thickness, _] = c.estimator;
+    if dist * falloff_mul + falloff_add <= 0.0 {
+        return 0;
+    }
+    let away = if c.orthographic() { Vec3::new(0.0, 0.0, 1.0) } else { sample_pos.normalize() };
+    let back = front + away * thickness;
+    let front_at = bitmask_position((front.dot(view) / dist).clamp(-1.0, 1.0), side, b);
+    let back_at = bitmask_position((back.dot(view) / back.length()).clamp(-1.0, 1.0), side, b);
+    bitmask_sectors(front_at.min(back_at), front_at.max(back_at))
+}
+
+/// `estimate_bitmask` of glsl/include/ao.glsl.
+fn estimate_bitmask(
+    c: &PassConstants,
+    (p, centre): Sample,
+    n: Vec3,
+    (jitter, first_slice, snap): (Jitter, usize, Vec2),
+    radius_px: f32,
+    sample: impl Fn(Vec2, f32) -> Sample,
+) -> f32 {
+    let view = if c.orthographic() { Vec3::new(0.0, 0.0, -1.0) } else { (-p).normalize() };
+    let mut visibility = 0.0;
+    let (slices, steps) = (c.params.gtao_slices as usize, c.params.gtao_steps as usize);
+    for slice in 0..slices {
+        let k = (slice + first_slice) % slices;
+        let dir = gtao_direction(k, slices, jitter);
+        let sl = gtao_slice(n, view, dir);
+        let b = bitmask_slice(&sl);
+        let mut occupied = 0u32;
+        for s in 0..steps {
+            let ray_px = gtao_step_px(s, steps, k, slices, jitter, radius_px);
+            for (side, offset) in [(1.0, ray_px * dir), (-1.0, -ray_px * dir)] {
+                let (pos, pixel) = sample((offset + snap).floor(), ray_px);
+                if pixel != centre {
+                    occupied |= bitmask_sample(c, (p, view), pos, side, &b);
+                }
+            }
+        }
+        visibility += sl.projected_length * b.total * (1.0 - occupied.count_ones() as f32 / BITMASK_SECTORS as f32);
     }
     (visibility / slices as f32).clamp(0.0, 1.0)
 }

@@ -14,8 +14,9 @@ layout(set = 0, binding = 2, std430) readonly buffer TemporalBlock { TemporalDat
 #include "history_texel.glsl"
 
 vec2 history_ao(ivec2 px) {
-    vec2 h = history_ao_z(history_tex, view_z_tex, px);
-    float frames = held_frames(texelFetch(history_tex, px, 0).r);
+    uint texel = texelFetch(history_tex, px, 0).r;
+    vec2 h = vec2(written_ao(texel), quantize_f16(texelFetch(view_z_tex, px, 0).r));
+    float frames = held_frames(texel);
     float young = temporal.data.motion.z;
     if (frames >= young) return h;
     float strength = clamp((young - frames) / max(young - 1.0, 1.0), 0.0, 1.0);
