@@ -249,6 +249,7 @@ fn gtao_horizon(c: &PassConstants, p: Vec3, view: Vec3, sample_pos: Vec3, low: f
 
 /// `Slice` of glsl/include/ao.glsl: the normal projected into the slice plane through the
 /// view vector and `dir`.
+#[derive(Clone, Copy)]
 struct Slice {
     projected_length: f32,
     cos_gamma: f32,
@@ -284,14 +285,18 @@ fn gtao_step_px(s: usize, steps: usize, k: usize, slices: usize, jitter: Jitter,
     t * t * radius_px + 1.0
 }
 
-/// `estimate_gtao` of glsl/include/ao.glsl.
-fn estimate_gtao(
+/// GTAO's sampling, which the bitmask shares: for each slice (from `first_slice` on), its
+/// frame and its samples off the centre pixel (per step, the one toward the slice's
+/// direction, side 1, then the one away, side -1), folded by `slice_visibility` into the
+/// slice's visibility; their mean, clamped.
+fn mean_over_slices(
     c: &PassConstants,
     (p, centre): Sample,
     n: Vec3,
     (jitter, first_slice, snap): (Jitter, usize, Vec2),
     radius_px: f32,
     sample: impl Fn(Vec2, f32) -> Sample,
+    slice_visibility: impl Fn(&Slice, Vec3, &mut dyn Iterator<Item = (f32, Vec3)>) -> f32,
 ) -> f32 {
     let view = if c.orthographic() { Vec3::new(0.0, 0.0, -1.0) } else { (-p).normalize() };
     let mut visibility = 0.0;
@@ -299,24 +304,44 @@ fn estimate_gtao(
     for slice in 0..slices {
         let k = (slice + first_slice) % slices;
         let dir = gtao_direction(k, slices, jitter);
-        let Slice { projected_length, cos_gamma, gamma, sin_gamma } = gtao_slice(n, view, dir);
+        let mut samples = (0..steps)
+            .flat_map(|s| {
+                let ray_px = gtao_step_px(s, steps, k, slices, jitter, radius_px);
+                [(1.0, ray_px * dir, ray_px), (-1.0, -ray_px * dir, ray_px)]
+            })
+            .filter_map(|(side, offset, ray_px)| {
+                let (pos, pixel) = sample((offset + snap).floor(), ray_px);
+                (pixel != centre).then_some((side, pos))
+            });
+        visibility += slice_visibility(&gtao_slice(n, view, dir), view, &mut samples);
+    }
+    (visibility / slices as f32).clamp(0.0, 1.0)
+}
+
+/// `estimate_gtao` of glsl/include/ao.glsl.
+fn estimate_gtao(
+    c: &PassConstants,
+    centre: Sample,
+    n: Vec3,
+    sampling: (Jitter, usize, Vec2),
+    radius_px: f32,
+    sample: impl Fn(Vec2, f32) -> Sample,
+) -> f32 {
+    let p = centre.0;
+    mean_over_slices(c, centre, n, sampling, radius_px, sample, |sl, view, samples| {
+        let Slice { projected_length, cos_gamma, gamma, sin_gamma } = *sl;
         let (low_pos, low_neg) = (-sin_gamma, sin_gamma);
         let (mut horizon_pos, mut horizon_neg) = (low_pos, low_neg);
-        for s in 0..steps {
-            let ray_px = gtao_step_px(s, steps, k, slices, jitter, radius_px);
-            let (pos, pixel) = sample((ray_px * dir + snap).floor(), ray_px);
-            if pixel != centre {
+        for (side, pos) in samples {
+            if side > 0.0 {
                 horizon_pos = horizon_pos.max(gtao_horizon(c, p, view, pos, low_pos));
-            }
-            let (pos, pixel) = sample((-ray_px * dir + snap).floor(), ray_px);
-            if pixel != centre {
+            } else {
                 horizon_neg = horizon_neg.max(gtao_horizon(c, p, view, pos, low_neg));
             }
         }
         let (h_pos, h_neg) = (gtao_acos(horizon_pos), -gtao_acos(horizon_neg));
-        visibility += projected_length * (gtao_arc(h_pos, gamma, cos_gamma, sin_gamma) + gtao_arc(h_neg, gamma, cos_gamma, sin_gamma));
-    }
-    (visibility / slices as f32).clamp(0.0, 1.0)
+        projected_length * (gtao_arc(h_pos, gamma, cos_gamma, sin_gamma) + gtao_arc(h_neg, gamma, cos_gamma, sin_gamma))
+    })
 }
 
 const HALF_PI: f32 = std::f32::consts::FRAC_PI_2;
@@ -386,33 +411,18 @@ fn bitmask_sample(c: &PassConstants, (p, view): (Vec3, Vec3), sample_pos: Vec3, 
 /// `estimate_bitmask` of glsl/include/ao.glsl.
 fn estimate_bitmask(
     c: &PassConstants,
-    (p, centre): Sample,
+    centre: Sample,
     n: Vec3,
-    (jitter, first_slice, snap): (Jitter, usize, Vec2),
+    sampling: (Jitter, usize, Vec2),
     radius_px: f32,
     sample: impl Fn(Vec2, f32) -> Sample,
 ) -> f32 {
-    let view = if c.orthographic() { Vec3::new(0.0, 0.0, -1.0) } else { (-p).normalize() };
-    let mut visibility = 0.0;
-    let (slices, steps) = (c.params.gtao_slices as usize, c.params.gtao_steps as usize);
-    for slice in 0..slices {
-        let k = (slice + first_slice) % slices;
-        let dir = gtao_direction(k, slices, jitter);
-        let sl = gtao_slice(n, view, dir);
-        let b = bitmask_slice(&sl);
-        let mut occupied = 0u32;
-        for s in 0..steps {
-            let ray_px = gtao_step_px(s, steps, k, slices, jitter, radius_px);
-            for (side, offset) in [(1.0, ray_px * dir), (-1.0, -ray_px * dir)] {
-                let (pos, pixel) = sample((offset + snap).floor(), ray_px);
-                if pixel != centre {
-                    occupied |= bitmask_sample(c, (p, view), pos, side, &b);
-                }
-            }
-        }
-        visibility += sl.projected_length * b.total * (1.0 - occupied.count_ones() as f32 / BITMASK_SECTORS as f32);
-    }
-    (visibility / slices as f32).clamp(0.0, 1.0)
+    let p = centre.0;
+    mean_over_slices(c, centre, n, sampling, radius_px, sample, |sl, view, samples| {
+        let b = bitmask_slice(sl);
+        let occupied = samples.fold(0u32, |mask, (side, pos)| mask | bitmask_sample(c, (p, view), pos, side, &b));
+        sl.projected_length * b.total * (1.0 - occupied.count_ones() as f32 / BITMASK_SECTORS as f32)
+    })
 }
 
 /// glsl/include/pass/downsample.glsl: texel q of the coarser level is texel
