@@ -8,11 +8,11 @@ use glam::Vec3;
 use crate::error::{Error, Result};
 use crate::projection::{DepthDesc, DepthFormat, ZConvention};
 use crate::ssao::Level;
-use crate::renderer::Frame;
+use crate::renderer::{Frame, Light, View};
 use crate::scene::{self, Animation, Camera, Scene};
 use crate::ssao::config::{ShaderVariant, SAMPLE_COUNTS};
 use crate::ssao::params::{Kind, Parameter, Value, PARAMETERS};
-use crate::ssao::{AoDesc, AoParams, Backend, Estimator, Mode, MsaaAo, Normals, Preset, Show};
+use crate::ssao::{AoDesc, AoParams, Backend, Estimator, Mode, MsaaAo, Normals, Preset};
 
 /// Parses `WxH`, rejecting zero.
 pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -63,12 +63,18 @@ fn parse_vec3(s: &str) -> Result<Vec3, String> {
 
 impl SceneArgs {
     pub fn load(&self) -> Result<Scene> {
-        self.load_path(&self.scene.clone().unwrap_or_else(scene::default_scene_path))
+        self.load_path(&self.scene.clone().unwrap_or_else(scene::default_scene_path), false)
     }
 
-    /// Another scene (one dropped on the viewer), loaded as this one would be.
-    pub fn load_path(&self, path: &std::path::Path) -> Result<Scene> {
-        let options = scene::LoadOptions { allow_outside: self.allow_outside_paths, ..Default::default() };
+    /// The scene with its textures decoded, for the lit views.
+    pub fn load_textured(&self) -> Result<Scene> {
+        self.load_path(&self.scene.clone().unwrap_or_else(scene::default_scene_path), true)
+    }
+
+    /// Another scene (one dropped on the viewer), loaded as this one would be, with its
+    /// textures where `textures` says.
+    pub fn load_path(&self, path: &std::path::Path, textures: bool) -> Result<Scene> {
+        let options = scene::LoadOptions { allow_outside: self.allow_outside_paths, textures, ..Default::default() };
         scene::load_with(path, &options).map(|l| l.scene)
     }
 
@@ -280,8 +286,22 @@ pub struct FrameArgs {
     /// shape); the viewer draws the last pass into the swapchain either way.
     #[arg(long, value_enum, default_value = "raster")]
     pub backend: Backend,
+    /// What the output shows: the AO stage's views, or the lit scene (direct, lit).
     #[arg(long, value_enum, default_value = "ao")]
-    pub show: Show,
+    pub show: View,
+    /// The lit views' sun: ELEVATION,AZIMUTH in degrees (above the horizon; round from +z
+    /// towards +x).
+    #[arg(long, value_name = "ELEVATION,AZIMUTH", default_value = "50,30", value_parser = parse_sun)]
+    pub sun: (f32, f32),
+    /// The lit views' sun irradiance at normal incidence (white; default 3).
+    #[arg(long, value_name = "X", default_value_t = 3.0)]
+    pub sun_intensity: f32,
+    /// The lit views' sky radiance (a little blue; default 0.3).
+    #[arg(long, value_name = "X", default_value_t = 0.3)]
+    pub sky_intensity: f32,
+    /// The lit views' exposure, before tone mapping.
+    #[arg(long, value_name = "X", default_value_t = 1.0)]
+    pub exposure: f32,
     /// MSAA samples of the depth pre-pass (1, 2, 4 or 8); the AO pipeline runs per sample
     /// and the last pass resolves, as the original sample does with 2.
     #[arg(long, default_value_t = 1, value_parser = parse_msaa)]
@@ -367,8 +387,28 @@ impl FrameArgs {
     pub fn frame(&self, params: AoParams, camera: &Camera) -> Frame {
         let mut frame = Frame::new(camera, self.mode, params);
         (frame.ao.backend, frame.ao.msaa_ao) = (self.backend, self.msaa_ao);
-        (frame.look.against, frame.look.show) = (self.against.unwrap_or(frame.look.against), self.show);
+        frame.look.against = self.against.unwrap_or(frame.look.against);
+        frame.show(self.show);
+        frame.light = self.light();
         frame
+    }
+
+    /// The sun and sky `--sun`, `--sun-intensity`, `--sky-intensity` and `--exposure` give.
+    pub fn light(&self) -> Light {
+        let d = Light::default();
+        Light {
+            sun_direction: Light::from_angles(self.sun.0, self.sun.1),
+            sun: d.sun / d.sun.max_element() * self.sun_intensity,
+            sky: d.sky / d.sky.max_element() * self.sky_intensity,
+            exposure: self.exposure,
+        }
+    }
+}
+
+fn parse_sun(s: &str) -> std::result::Result<(f32, f32), String> {
+    match parse_list::<f32>(s)?.as_slice() {
+        &[elevation, azimuth] if (-90.0..=90.0).contains(&elevation) && azimuth.is_finite() => Ok((elevation, azimuth)),
+        _ => Err(format!("{s:?} is not ELEVATION,AZIMUTH in degrees (elevation -90 to 90)")),
     }
 }
 
@@ -450,6 +490,11 @@ pub struct BenchArgs {
     /// Do not time the layer passes one by one (their timestamps serialise them).
     #[arg(long)]
     pub no_layer_times: bool,
+    /// Draw the lit view (`--show lit`: the scene's base colour, the shadowed sun, the sky
+    /// times the AO) in every frame: its passes (shadow map, lit scene, lit composite) are
+    /// timed beside the AO pipeline, which leaves them out. One sample only.
+    #[arg(long)]
+    pub lit: bool,
     /// Read hardware counters (texture cache, L1/L2) per pass where the driver offers
     /// VK_KHR_performance_query; says what it found otherwise.
     #[arg(long)]
@@ -650,6 +695,10 @@ pub struct ConvergeArgs {
     /// Frame counts after which the still camera's error is measured.
     #[arg(long, value_delimiter = ',', default_values_t = [1u32, 2, 4, 8, 16, 32])]
     pub checkpoints: Vec<u32>,
+    /// The estimator every level (and the sweep) runs: gtao, or bitmask with its own
+    /// thickness; a level is a shape of slices and steps, which the disk does not have.
+    #[arg(long, value_enum, default_value = "gtao")]
+    pub estimator: Estimator,
     /// Also sweep GTAO's slices (2, 4, 8) x steps (2, 3, 4, 6, 8), each with a jitter
     /// sequence and a history of this many frames, measured after as many: the frontier.
     #[arg(long, value_name = "FRAMES")]
@@ -705,4 +754,12 @@ pub struct ConvergeArgs {
     /// `--levels` and `--path-level`).
     #[command(flatten)]
     pub ao: AoArgs,
+}
+
+impl ConvergeArgs {
+    /// `level`'s shape with `--estimator`, then what the arguments give.
+    pub fn level_params(&self, level: Level) -> AoParams {
+        let own = AoParams::preset(self.estimator);
+        self.ao.over(AoParams { estimator: self.estimator, thickness: own.thickness, ..level.params() })
+    }
 }

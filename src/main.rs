@@ -8,9 +8,9 @@ use anyhow::{bail, Context as _};
 use clap::{Args, Parser, Subcommand};
 use deinterleaved_ssao::cli::{for_the_command_line, parse_size};
 use deinterleaved_ssao::metrics::agreement;
-use deinterleaved_ssao::renderer::Renderer;
+use deinterleaved_ssao::renderer::{Renderer, View};
 use deinterleaved_ssao::ssao::config::DEFAULT_WORKGROUP;
-use deinterleaved_ssao::ssao::{AoDesc, Show};
+use deinterleaved_ssao::ssao::{AoDesc, Estimator, Show};
 use deinterleaved_ssao::vk::{readback, Gpu, GpuOptions};
 use deinterleaved_ssao::{output, quality, scene, viewer};
 
@@ -169,9 +169,12 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
             if args.ao.preset.is_some() {
                 anyhow::bail!("converge measures the levels --levels and --path-level name: --preset is not one of its options");
             }
+            if args.estimator == Estimator::Disk {
+                anyhow::bail!("converge's levels are shapes of slices and steps: --estimator gtao or bitmask, not disk");
+            }
             let scene = args.scene.load()?;
             let camera = args.scene.camera(&scene)?;
-            let path_params = args.ao.over(args.path_level.params());
+            let path_params = args.level_params(args.path_level);
             let animation = match &args.animate {
                 Some(node) => Some((scene::Animation::new(&scene, node, path_params.units_per_metre)?, args.motion_vectors)),
                 None => None,
@@ -188,12 +191,13 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
             let request = quality::converge::ConvergeRequest {
                 size: args.size,
                 spp: args.spp,
-                levels: args.levels.iter().map(|&l| (l, args.ao.over(l.params()))).collect(),
+                levels: args.levels.iter().map(|&l| (l, args.level_params(l))).collect(),
+                estimator: args.estimator,
                 modes: args.modes.clone(),
                 backend: args.backend,
                 checkpoints: args.checkpoints.clone(),
                 sweep: args.sweep,
-                cost: deinterleaved_ssao::bench::Plan { warmup: args.cost_warmup, frames: args.cost_frames, detail: false },
+                cost: deinterleaved_ssao::bench::Plan { warmup: args.cost_warmup, frames: args.cost_frames, detail: false, lit: false },
                 path,
                 fit: args.fit_power.then(|| quality::converge::FitRequest {
                     shared: args.shared.clone(),
@@ -225,7 +229,8 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
             with_gpu(cli, |gpu| quality::run(gpu, &scene, camera, &request, &base_desc(cli)).map(|_| ()).map_err(anyhow::Error::from))
         }
         Command::View(args) => {
-            let scene = args.scene.load()?;
+            // The viewer switches to the lit views at will: their textures are loaded.
+            let scene = args.scene.load_textured()?;
             let event_loop = viewer::new_event_loop()?;
             let mut options = gpu_options(cli);
             options.surface_extensions = viewer::surface_extensions(&event_loop)?;
@@ -240,7 +245,7 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
             Ok(())
         }
         Command::Bench(args) => {
-            let scene = args.scene.load()?;
+            let scene = if args.lit { args.scene.load_textured()? } else { args.scene.load()? };
             let camera = args.depth.camera(&args.scene, &scene)?;
             let gpu_options = GpuOptions { pipeline_stats: args.pipeline_stats, ..gpu_options(cli) };
             with_gpu_options(&gpu_options, |gpu| {
@@ -277,11 +282,15 @@ fn with_gpu_options(options: &GpuOptions, f: impl FnOnce(&Arc<Gpu>) -> anyhow::R
 fn render(gpu: &Arc<Gpu>, args: &RenderArgs, base: &AoDesc) -> anyhow::Result<()> {
     output::check_png(&args.output, "--output")?;
     let params = args.frame.validated()?;
-    let scene = args.scene.load()?;
+    let lit = matches!(args.frame.show, View::Lit(_));
+    let scene = if lit { args.scene.load_textured()? } else { args.scene.load()? };
     let camera = args.frame.depth.camera(&args.scene, &scene)?;
     let (width, height) = args.size;
     let animation = args.frame.animation(&scene)?;
-    let renderer = Renderer::with_animation(gpu, &scene, &AoDesc { width, height, ..args.frame.desc(base) }, animation)?;
+    let mut renderer = Renderer::with_animation(gpu, &scene, &AoDesc { width, height, ..args.frame.desc(base) }, animation)?;
+    if lit {
+        renderer.light(&scene)?;
+    }
     let mut frame = args.frame.frame(params, &camera);
     for k in 0..args.frames {
         (frame.ao.temporal.index, frame.time) = (Some(k), k);
@@ -294,7 +303,7 @@ fn render(gpu: &Arc<Gpu>, args: &RenderArgs, base: &AoDesc) -> anyhow::Result<()
         _ => renderer.read_output()?,
     };
     write_png(&args.output, width, height, rgba)?;
-    println!("wrote {} ({width}x{height}, {} mode, --show {})", args.output.display(), settings.mode.name(), look.show.name());
+    println!("wrote {} ({width}x{height}, {} mode, --show {})", args.output.display(), settings.mode.name(), frame.shown());
     if look.show == Show::Diff {
         let power = settings.params.power;
         let g = agreement(&renderer.read_final_ao(0, power)?, &renderer.read_final_ao(1, power)?);

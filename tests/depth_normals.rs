@@ -5,25 +5,13 @@ mod common;
 
 use common::*;
 use deinterleaved_ssao::renderer::Renderer;
-use deinterleaved_ssao::scene::{Camera, DrawRange, Scene};
+use deinterleaved_ssao::scene::{Camera, Scene};
 use deinterleaved_ssao::ssao::reference::decode_normal;
 use deinterleaved_ssao::ssao::{AoDesc, AoParams, Mode, Normals, Show};
 use glam::Vec3;
 
 fn quad_scene(corners: [Vec3; 4]) -> Scene {
-    let min = corners.iter().fold(Vec3::splat(f32::MAX), |a, &c| a.min(c));
-    let max = corners.iter().fold(Vec3::splat(f32::MIN), |a, &c| a.max(c));
-    Scene {
-        path: "quad".into(),
-        positions: corners.to_vec(),
-        normals: vec![None; 4],
-        indices: vec![0, 1, 2, 0, 2, 3],
-        draws: vec![DrawRange { first_index: 0, index_count: 6 }],
-        draw_nodes: vec!["quad".into()],
-        min,
-        max,
-        camera: None,
-    }
+    Scene::of_triangles("quad", corners.to_vec(), vec![0, 1, 2, 0, 2, 3])
 }
 
 /// Camera at the origin looking down -z, 60 degree vertical field of view.

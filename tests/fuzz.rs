@@ -45,7 +45,8 @@ unsafe impl GlobalAlloc for Counting {
 static ALLOCATOR: Counting = Counting;
 
 /// A case's budget: the loader may hold this much of its own beyond the input.
-const OPTIONS: LoadOptions = LoadOptions { allow_outside: false, max_bytes: 64 << 20, max_triangles: 4_000_000 };
+// Textures too: the material and image checks are part of what a hostile file meets.
+const OPTIONS: LoadOptions = LoadOptions { allow_outside: false, max_bytes: 64 << 20, max_triangles: 4_000_000, textures: true };
 const MEMORY_LIMIT: usize = 512 << 20;
 const TIME_LIMIT: Duration = Duration::from_secs(5);
 

@@ -6,7 +6,7 @@ mod common;
 
 use common::*;
 use deinterleaved_ssao::renderer::Renderer;
-use deinterleaved_ssao::scene::{Camera, DrawRange, Scene};
+use deinterleaved_ssao::scene::{Camera, Scene};
 use deinterleaved_ssao::ssao::{AoParams, Mode};
 use deinterleaved_ssao::truth::{self, PixelTruth, Tracer, TruthParams};
 use glam::Vec3;
@@ -14,19 +14,7 @@ use glam::Vec3;
 fn quads(quads: &[[Vec3; 4]]) -> Scene {
     let positions: Vec<Vec3> = quads.iter().flatten().copied().collect();
     let indices: Vec<u32> = (0..quads.len() as u32).flat_map(|q| [0, 1, 2, 0, 2, 3].map(|i| q * 4 + i)).collect();
-    let min = positions.iter().fold(Vec3::splat(f32::MAX), |a, &p| a.min(p));
-    let max = positions.iter().fold(Vec3::splat(f32::MIN), |a, &p| a.max(p));
-    Scene {
-        path: "quads".into(),
-        normals: vec![None; positions.len()],
-        draws: vec![DrawRange { first_index: 0, index_count: indices.len() as u32 }],
-        positions,
-        indices,
-        draw_nodes: vec!["quads".into()],
-        min,
-        max,
-        camera: None,
-    }
+    Scene::of_triangles("quads", positions, indices)
 }
 
 fn floor(half: f32) -> [Vec3; 4] {

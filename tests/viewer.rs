@@ -74,8 +74,13 @@ fn the_panel_and_split_view_are_drawn() {
 
 #[test]
 fn viewer_survives_resize_and_minimise_and_matches_headless_render() {
-    let cases =
-        [("deinterleaved", "raster", "ao"), ("full", "raster", "ao"), ("deinterleaved", "compute", "ao"), ("full", "compute", "normals")];
+    let cases = [
+        ("deinterleaved", "raster", "ao"),
+        ("full", "raster", "ao"),
+        ("deinterleaved", "compute", "ao"),
+        ("full", "compute", "normals"),
+        ("deinterleaved", "raster", "lit"),
+    ];
     for (mode, backend, show) in cases {
         let args = ["--mode", mode, "--backend", backend, "--show", show];
         let name = format!("viewer-{mode}-{backend}-{show}.png");
@@ -111,7 +116,7 @@ fn the_measure_button_measures_both_modes() {
         let scene = common::default_scene();
         let renderer = Renderer::new(gpu, &scene, &Renderer::default_desc(97, 61)).expect("renderer");
         let variants = [Variant::new(Backend::Raster, Mode::Deinterleaved), Variant::new(Backend::Raster, Mode::Full)];
-        let plan = deinterleaved_ssao::bench::Plan { warmup: 1, frames: 4, detail: false };
+        let plan = deinterleaved_ssao::bench::Plan { warmup: 1, frames: 4, detail: false, lit: false };
         let results =
             deinterleaved_ssao::bench::measure_variants(&renderer, &AoParams::default(), &scene.default_camera(), &variants, plan)
                 .expect("measured");

@@ -19,6 +19,6 @@ impl Files for NoFiles {
 }
 
 fuzz_target!(|data: &[u8]| {
-    let options = LoadOptions { allow_outside: false, max_bytes: 64 << 20, max_triangles: 4_000_000 };
+    let options = LoadOptions { allow_outside: false, max_bytes: 64 << 20, max_triangles: 4_000_000, textures: true };
     let _ = parse(data, &NoFiles, &options);
 });

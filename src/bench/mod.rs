@@ -16,7 +16,7 @@ use ash::vk;
 
 use crate::cli::BenchArgs;
 use crate::error::Result;
-use crate::renderer::{Frame, Renderer};
+use crate::renderer::{Frame, LitView, Renderer, View};
 use crate::scene::{Camera, Scene};
 use crate::ssao::config::ShaderVariant;
 use crate::ssao::{AoDesc, AoParams, Backend, Estimator, Mode, MsaaAo};
@@ -101,7 +101,13 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, base
         let renderers = args
             .variants
             .iter()
-            .map(|&variant| Ok((variant, Renderer::new(gpu, scene, &AoDesc { width, height, samples: msaa, variant, ..*base })?)))
+            .map(|&variant| {
+                let mut r = Renderer::new(gpu, scene, &AoDesc { width, height, samples: msaa, variant, ..*base })?;
+                if args.lit {
+                    r.light(scene)?;
+                }
+                Ok((variant, r))
+            })
             .collect::<Result<Vec<_>>>()?;
         let renderer = &renderers[0].1;
         for &backend in &args.backends {
@@ -118,7 +124,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, base
             progress.set_message(format!("{width}x{height}{msaa_note}, radius {radius} m"));
             let params: Vec<AoParams> = estimators.iter().map(|p| AoParams { radius, ..p.clone() }).collect();
             let owners = crate::vk::live::count();
-            let plan = Plan { warmup: args.warmup, frames: args.frames, detail: !args.no_layer_times };
+            let plan = Plan { warmup: args.warmup, frames: args.frames, detail: !args.no_layer_times, lit: args.lit };
             let samples = measure(&renderers, &params, &camera, &variants, plan, &progress)?;
             log::info!(
                 "bench {width}x{height}, radius {radius}: {owners} Vulkan owners before the frames, {} after; resident {} KiB",
@@ -219,6 +225,8 @@ pub struct Plan {
     pub warmup: u32,
     pub frames: u32,
     pub detail: bool,
+    /// Every frame draws the lit view (its renderers have their lit views).
+    pub lit: bool,
 }
 
 /// Bytes of the images a library context made for `variant` alone would make (its mode,
@@ -305,6 +313,9 @@ fn measure(
         })?;
         let mut frame = Frame::new(camera, variant.mode, params.clone());
         (frame.ao.backend, frame.ao.msaa_ao) = (variant.backend, variant.msaa_ao);
+        if plan.lit {
+            frame.show(View::Lit(LitView::Lit));
+        }
         let footprint = renderer_of(variant.shader)?.record(cmd, &frame, Some(&mut slot.1))?;
         samples.entry(variant).or_default().1 = footprint.memory_bytes;
         slot.0.submit(&[], &[])?;

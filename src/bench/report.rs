@@ -7,6 +7,7 @@ use super::stats::Stats;
 use super::Variant;
 use crate::cli::BenchArgs;
 use crate::error::{Error, Result};
+use crate::renderer::lighting::LIT_SCOPES;
 use crate::renderer::BEFORE_AO;
 use crate::scene::{Camera, Scene};
 use crate::ssao::config::ShaderVariant;
@@ -117,7 +118,9 @@ impl RunResult {
             .map(|(name, depth)| PassResult { name: name.clone(), depth: *depth, stats: Stats::of(&series(&|fr| scope_ms(fr, name))) })
             .collect();
         let frame = Stats::of(&series(&|fr| scope_ms(fr, FRAME)));
-        let ao_pipeline = Stats::of(&series(&|fr| scope_ms(fr, FRAME) - BEFORE_AO.iter().map(|n| scope_ms(fr, n)).sum::<f64>()));
+        // The lit views' passes are the frame's, not the AO pipeline's.
+        let not_ao = || BEFORE_AO.iter().chain(&LIT_SCOPES);
+        let ao_pipeline = Stats::of(&series(&|fr| scope_ms(fr, FRAME) - not_ao().map(|n| scope_ms(fr, n)).sum::<f64>()));
         let stage = ao_stage_scope(mode);
         let ao_stage = Stats::of(&series(&|fr| scope_ms(fr, &stage)));
         let attributed: f64 = passes.iter().filter(|p| p.depth == 1).map(|p| p.stats.mean_ms).sum();

@@ -49,6 +49,8 @@ pub struct ConvergeRequest {
     pub spp: u32,
     /// Each level with its parameters (the level's, under the command line's flags).
     pub levels: Vec<(Level, AoParams)>,
+    /// The estimator the sweep runs (GTAO or the bitmask: shapes of slices and steps).
+    pub estimator: Estimator,
     pub modes: Vec<Mode>,
     pub backend: Backend,
     /// Frame counts at which the still camera's error is measured.
@@ -258,7 +260,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, request: &ConvergeRequ
                     history_frames: frames,
                     blur: false,
                     power: 1.0,
-                    ..AoParams::preset(Estimator::Gtao)
+                    ..AoParams::preset(request.estimator)
                 };
                 let mode = Mode::Deinterleaved;
                 let ao = still_frames(&r, &camera, (mode, request.backend), &params, &[frames])?;
@@ -541,7 +543,12 @@ impl ConvergeReport {
     pub fn table(&self) -> String {
         let mut out = String::new();
         let (w, h) = self.size;
-        let _ = writeln!(out, "{} at {w}x{h}, truth {} rays per pixel, {} backend; PSNR raw / fitted, r", self.device, self.spp, self.backend);
+        let estimator = self.levels.first().map_or("gtao", |(_, p)| p.estimator.name());
+        let _ = writeln!(
+            out,
+            "{} at {w}x{h}, truth {} rays per pixel, {} backend, estimator {estimator}; PSNR raw / fitted, r",
+            self.device, self.spp, self.backend
+        );
         let _ = writeln!(out, "\nstill camera, error after N frames:");
         let _ = writeln!(out, "{:<7} {:<14} {:<4} {:>6} | {:>8} {:>8} {:>6}", "level", "mode", "blur", "frames", "raw", "fitted", "r");
         for s in &self.still {

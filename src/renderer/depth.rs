@@ -80,10 +80,15 @@ impl DepthPass {
             vertex,
             fragment,
             vertex_vec3s,
+            stride_vec3s: vertex_vec3s,
             depth_format: depth.format.vk(),
             depth_compare,
+            depth_write: true,
+            depth_bias: None,
             color_formats,
             samples,
+            sampler: None,
+            sampler_overrides: &[],
         };
         let positions = || scene.positions.iter().map(|p| p.to_array()).collect::<Vec<_>>();
         let velocity_formats = [velocity.unwrap_or(vk::Format::R16G16_SFLOAT)];

@@ -1,8 +1,17 @@
 //! The project's own renderer: a scene's depth pre-pass (and G-buffer normals) in the
 //! format and Z convention its `AoDesc` names, then the AO stage, held directly, as an
-//! application embedding `crate::api` holds its context. `record_to` is the whole frame.
+//! application embedding `crate::api` holds its context; and, when asked for, the lit
+//! views around it (`lighting.rs`). `record_to` is the whole frame.
 
 pub mod depth;
+pub mod light;
+pub mod lighting;
+mod lit;
+mod lit_composite;
+mod shadow;
+
+pub use light::Light;
+pub use lighting::LitView;
 
 use std::sync::Arc;
 
@@ -15,7 +24,7 @@ use crate::scene::{Animation, Camera, Scene};
 use crate::ssao::stage::{AoStage, StageInputs, LINEAR_DEPTH_SCOPE};
 use crate::ssao::targets::{self, Targets, Uses, NORMAL_FORMAT, OUTPUT_FORMAT};
 use crate::ssao::config::Motion;
-use crate::ssao::{device, AoDesc, AoFrame, AoParams, Backend, Look, Mode, MsaaAo, Normals, PassConstants};
+use crate::ssao::{device, AoDesc, AoFrame, AoParams, Backend, Look, Mode, MsaaAo, Normals, PassConstants, Show};
 use crate::vk::commands::{CommandPool, Recording};
 use crate::vk::record::Recorder;
 use crate::vk::timer::GpuTimer;
@@ -32,6 +41,11 @@ pub struct Frame {
     pub look: Look,
     /// The frames since the first: the moving object's clock (`Renderer::with_animation`).
     pub time: u64,
+    /// A lit view instead of what `look` shows (the AO stage still runs as `look` says;
+    /// needs `Renderer::light`).
+    pub lit: Option<LitView>,
+    /// The sun and sky of the lit views.
+    pub light: Light,
 }
 
 impl Frame {
@@ -41,7 +55,20 @@ impl Frame {
         let mut ao = AoFrame::of(mode, params, camera.projection());
         // The project's tools number their frames themselves (`next`).
         ao.temporal.index = Some(0);
-        Frame { view: camera.view(), ao, look: Look::ao(mode), time: 0 }
+        Frame { view: camera.view(), ao, look: Look::ao(mode), time: 0, lit: None, light: Light::default() }
+    }
+
+    /// What the output shows.
+    pub fn shown(&self) -> View {
+        self.lit.map_or(View::Stage(self.look.show), View::Lit)
+    }
+
+    /// Shows `view`: a lit view runs the AO stage with its AO view under it.
+    pub fn show(&mut self, view: View) {
+        (self.look.show, self.lit) = match view {
+            View::Stage(s) => (s, None),
+            View::Lit(l) => (Show::Ao, Some(l)),
+        };
     }
 
     /// The same frame seen by `camera`: its view and its projection.
@@ -68,6 +95,57 @@ impl Frame {
     }
 }
 
+/// What a frame's output shows: one of the AO stage's views, or a lit view.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum View {
+    Stage(Show),
+    Lit(LitView),
+}
+
+impl View {
+    /// The AO stage's views, then the lit views.
+    pub const ALL: [View; 8] = [
+        View::Stage(Show::Ao),
+        View::Stage(Show::Composite),
+        View::Stage(Show::Diff),
+        View::Stage(Show::Depth),
+        View::Stage(Show::Normals),
+        View::Stage(Show::History),
+        View::Lit(LitView::Direct),
+        View::Lit(LitView::Lit),
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            View::Stage(s) => s.name(),
+            View::Lit(l) => l.name(),
+        }
+    }
+
+    pub fn about(self) -> &'static str {
+        match self {
+            View::Stage(s) => s.about(),
+            View::Lit(LitView::Direct) => "The scene's base colour under the sun, shadowed, and what it emits: the direct light (no sky)",
+            View::Lit(LitView::Lit) => "The direct light plus the sky on every surface, times its AO: the frame a renderer would show",
+        }
+    }
+}
+
+impl std::fmt::Display for View {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl clap::ValueEnum for View {
+    fn value_variants<'a>() -> &'a [Self] {
+        &View::ALL
+    }
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(clap::builder::PossibleValue::new(self.name()).help(self.about()))
+    }
+}
+
 /// What a recorded frame used.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct FrameFootprint {
@@ -86,6 +164,8 @@ pub const BEFORE_AO: [&str; 2] = [DEPTH_PREPASS_SCOPE, LINEAR_DEPTH_SCOPE];
 /// Owns the depth pre-pass, its images and the AO stage for one scene and size. Fields
 /// drop in declaration order: everything that uses the device goes before the `Gpu`.
 pub struct Renderer {
+    /// The lit views, once asked for.
+    lighting: Option<lighting::Lighting>,
     depth_pass: depth::DepthPass,
     /// The depth pre-pass's depth (`samples` samples).
     pub depth: Image,
@@ -145,7 +225,33 @@ impl Renderer {
         let (gbuffer, velocity) = if desc.velocity.is_some() { (None, colour) } else { (colour, None) };
         let samples = vk::SampleCountFlags::from_raw(desc.samples);
         let depth_pass = depth::DepthPass::new(gpu, &pool, (scene, animation.as_ref()), (desc.normals, desc.velocity, samples), desc.depth)?;
-        Ok(Renderer { depth_pass, depth, gbuffer, velocity, animation, stage, pool, gpu: gpu.clone() })
+        Ok(Renderer { lighting: None, depth_pass, depth, gbuffer, velocity, animation, stage, pool, gpu: gpu.clone() })
+    }
+
+    /// Makes the lit views of `scene` (the one the renderer draws; its textures as loaded):
+    /// its textures and materials uploaded, a shadow map, radiance and albedo images. One
+    /// sample only: the lit views shade the depth pre-pass's single sample.
+    pub fn light(&mut self, scene: &Scene) -> Result<()> {
+        if self.samples() > 1 {
+            return Err(Error::Usage(format!("the lit views draw one sample, not {} (--msaa 1)", self.samples())));
+        }
+        let desc = *self.desc();
+        let lighting = lighting::Lighting::new(
+            &self.gpu,
+            &self.pool,
+            (scene, self.animation.as_ref()),
+            desc.depth,
+            (desc.width, desc.height),
+            desc.output_format,
+        )?;
+        log::info!("lit views: {:.1} MiB of textures, shadow map and targets", lighting.memory_bytes() as f64 / (1u64 << 20) as f64);
+        self.lighting = Some(lighting);
+        Ok(())
+    }
+
+    /// Whether the lit views were made (`light`).
+    pub fn has_lighting(&self) -> bool {
+        self.lighting.is_some()
     }
 
     /// The object that moves on its own, if any.
@@ -220,6 +326,9 @@ impl Renderer {
         self.depth = Image::new(&self.gpu, depth)?;
         let colour = colour.map(|d| Image::new(&self.gpu, d)).transpose()?;
         (self.gbuffer, self.velocity) = if self.desc().velocity.is_some() { (None, colour) } else { (colour, None) };
+        if let Some(l) = &mut self.lighting {
+            l.resize(&self.gpu, width, height)?;
+        }
         Ok(())
     }
 
@@ -245,6 +354,16 @@ impl Renderer {
     /// renderer was made for), leaving it a colour attachment or storage image: the depth
     /// pre-pass, then the AO stage.
     pub fn record_to(&self, cmd: Recording<'_>, frame: &Frame, timer: Option<&mut GpuTimer>, output: &Image) -> Result<FrameFootprint> {
+        let lit = match (frame.lit, &self.lighting) {
+            (Some(view), Some(lighting)) => Some((view, lighting)),
+            (Some(view), None) => {
+                return Err(Error::Usage(format!("the {} view needs the renderer's lit views (Renderer::light)", view.name())))
+            }
+            (None, _) => None,
+        };
+        if lit.is_some() {
+            frame.light.check().map_err(Error::Usage)?;
+        }
         let mut rec = Recorder::new(&self.gpu, cmd, timer);
         if let Some(timer) = rec.timer.as_deref_mut() {
             timer.reset(cmd);
@@ -252,11 +371,19 @@ impl Renderer {
         let views = self.views(frame);
         let colour = self.gbuffer.as_ref().or(self.velocity.as_ref());
         rec.scope(DEPTH_PREPASS_SCOPE, |rec| self.depth_pass.record(rec, (&self.depth, colour), &views));
+        if let Some((_, lighting)) = lit {
+            let orthographic = matches!(frame.ao.projection, crate::projection::Projection::Orthographic { .. });
+            let f = lighting::LitFrame { light: &frame.light, view: views.view, view_proj: views.view_proj, object: views.object, orthographic };
+            lighting.record_scene(&mut rec, &self.depth, &f);
+        }
         let inputs = StageInputs { depth: &self.depth, normals: self.gbuffer.as_ref(), velocity: self.velocity.as_ref() };
         // The depth pre-pass draws motion vectors in UV units.
         let mut ao = frame.ao.clone();
         ao.temporal.velocity_scale = [self.width() as f32, self.height() as f32];
         self.stage.record(&mut rec, inputs, output, &ao, &frame.look)?;
+        if let Some((view, lighting)) = lit {
+            lighting.record_composite(&mut rec, self.targets().result(0).sampled(), output, (view, frame.ao.params.power));
+        }
         Ok(FrameFootprint { memory_bytes: rec.memory_used(), images: rec.touched() })
     }
 

@@ -14,6 +14,8 @@ use gltf::json::Root;
 pub enum Kind {
     /// VEC3 of FLOAT (POSITION, NORMAL).
     Vec3F32,
+    /// VEC2 of FLOAT, or of normalized UNSIGNED_BYTE or UNSIGNED_SHORT (TEXCOORD_n).
+    Uv,
     /// SCALAR of UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT (indices).
     Index,
 }
@@ -22,6 +24,7 @@ impl std::fmt::Display for Kind {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(match self {
             Kind::Vec3F32 => "VEC3 of FLOAT",
+            Kind::Uv => "VEC2 of FLOAT, or of normalized UNSIGNED_BYTE or UNSIGNED_SHORT",
             Kind::Index => "SCALAR of UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT",
         })
     }
@@ -86,10 +89,15 @@ fn read(root: &Root, buffers: &[Vec<u8>], index: usize, kind: Kind, max_elements
     let component = component.0;
     let (want_ty, components) = match kind {
         Kind::Vec3F32 => (Type::Vec3, 3u64),
+        Kind::Uv => (Type::Vec2, 2),
         Kind::Index => (Type::Scalar, 1),
     };
     let component_ok = match kind {
         Kind::Vec3F32 => component == ComponentType::F32 && !a.normalized,
+        Kind::Uv => {
+            (component == ComponentType::F32 && !a.normalized)
+                || (matches!(component, ComponentType::U8 | ComponentType::U16) && a.normalized)
+        }
         Kind::Index => matches!(component, ComponentType::U8 | ComponentType::U16 | ComponentType::U32),
     };
     if ty != want_ty || !component_ok {
@@ -160,6 +168,19 @@ fn read(root: &Root, buffers: &[Vec<u8>], index: usize, kind: Kind, max_elements
 pub fn read_vec3(root: &Root, buffers: &[Vec<u8>], index: usize, max_elements: u64) -> Result<Vec<[f32; 3]>, String> {
     let (_, words) = read(root, buffers, index, Kind::Vec3F32, max_elements)?;
     Ok(words.chunks_exact(3).map(|c| [f32::from_bits(c[0]), f32::from_bits(c[1]), f32::from_bits(c[2])]).collect())
+}
+
+/// Accessor `index` as texture coordinates (normalized integers mapped to 0..1).
+pub fn read_uv(root: &Root, buffers: &[Vec<u8>], index: usize, max_elements: u64) -> Result<Vec<[f32; 2]>, String> {
+    let (_, words) = read(root, buffers, index, Kind::Uv, max_elements)?;
+    // `read` checked that the accessor exists and has a valid component type.
+    let scale = match root.accessors.get(index).map(|a| a.component_type) {
+        Some(Checked::Valid(c)) if c.0 == ComponentType::U8 => Some(255.0),
+        Some(Checked::Valid(c)) if c.0 == ComponentType::U16 => Some(65535.0),
+        _ => None,
+    };
+    let value = |w: u32| scale.map_or(f32::from_bits(w), |s| w as f32 / s);
+    Ok(words.chunks_exact(2).map(|c| [value(c[0]), value(c[1])]).collect())
 }
 
 /// Accessor `index` as unsigned indices.

@@ -13,6 +13,13 @@ use base64::Engine as _;
 pub trait Files {
     /// Exactly `len` bytes from the start of the file at `path`, or why not.
     fn read(&self, path: &str, len: u64) -> Result<Vec<u8>, String>;
+
+    /// The whole file at `path` if it has at most `max` bytes, or why not (an image's
+    /// length is not in the glTF). Sources without such files refuse.
+    fn read_all(&self, path: &str, max: u64) -> Result<Vec<u8>, String> {
+        let _ = max;
+        Err(format!("{path:?}: this scene's source holds no image files"))
+    }
 }
 
 /// The files of a scene's folder on disk.
@@ -40,8 +47,9 @@ pub fn read_regular_file(path: &Path, len: u64) -> Result<Vec<u8>, String> {
     Ok(bytes)
 }
 
-impl Files for Folder {
-    fn read(&self, path: &str, len: u64) -> Result<Vec<u8>, String> {
+impl Folder {
+    /// `path` in the folder, if it exists and may be followed.
+    fn resolve(&self, path: &str) -> Result<PathBuf, String> {
         let relative = Path::new(path);
         let escapes = relative.components().any(|c| matches!(c, Component::ParentDir | Component::RootDir | Component::Prefix(_)));
         if escapes && !self.allow_outside {
@@ -59,6 +67,21 @@ impl Files for Folder {
         }
         if !full.exists() {
             return Err(format!("{path:?} is missing"));
+        }
+        Ok(full)
+    }
+}
+
+impl Files for Folder {
+    fn read(&self, path: &str, len: u64) -> Result<Vec<u8>, String> {
+        read_regular_file(&self.resolve(path)?, len)
+    }
+
+    fn read_all(&self, path: &str, max: u64) -> Result<Vec<u8>, String> {
+        let full = self.resolve(path)?;
+        let len = std::fs::metadata(&full).map_err(|e| format!("cannot read {}: {e}", full.display()))?.len();
+        if len > max {
+            return Err(format!("{path:?} has {len} bytes, more than the {max} left of the scene's budget"));
         }
         read_regular_file(&full, len)
     }

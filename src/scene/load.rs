@@ -7,7 +7,8 @@
 //! twice, by a cycle or a second parent, is refused) and every triangle primitive is baked
 //! into one world-space vertex and index list with per-draw ranges. What the renderer does
 //! not draw (lines, points, primitives without positions) is skipped with a warning naming
-//! it. Textures are not decoded: AO needs geometry only.
+//! it. Each draw keeps its material (`material.rs`); textures are decoded only when
+//! `LoadOptions::textures` asks (the lit views): AO needs geometry only.
 
 use std::path::{Path, PathBuf};
 
@@ -16,9 +17,10 @@ use gltf::json::mesh::{Mode, Semantic};
 use gltf::json::validation::Checked;
 use gltf::json::Root;
 
-use super::accessor::{read_indices, read_vec3};
+use super::accessor::{read_indices, read_uv, read_vec3};
 use super::camera::{Camera, DEFAULT_FOV_DEG};
 use super::files::{parse_uri, read_regular_file, Files, Folder, Source};
+use super::material::{self, Material, Texture};
 use crate::error::{Error, Result};
 
 /// Required extensions that change nothing about geometry, so a renderer of depth may
@@ -41,16 +43,47 @@ pub struct Scene {
     pub positions: Vec<Vec3>,
     /// World-space normals, where the glTF gives them (NORMAL is optional).
     pub normals: Vec<Option<Vec3>>,
+    /// TEXCOORD_0 of every vertex (0, 0 where the primitive has none).
+    pub uvs: Vec<[f32; 2]>,
     pub indices: Vec<u32>,
     pub draws: Vec<DrawRange>,
     /// The name of the node each draw is of (`""` where it has none), in `draws`' order.
     pub draw_nodes: Vec<String>,
+    /// Which of `materials` each draw is of, in `draws`' order.
+    pub draw_materials: Vec<usize>,
+    /// The glTF's materials, then glTF's default material (for primitives that name none).
+    pub materials: Vec<Material>,
+    /// The textures the materials use; empty unless loaded with `LoadOptions::textures`.
+    pub textures: Vec<Texture>,
     pub min: Vec3,
     pub max: Vec3,
     pub camera: Option<Camera>,
 }
 
 impl Scene {
+    /// One draw of `indices` over `positions`, named `name`: no normals, no texture
+    /// coordinates, glTF's default material, no camera (made geometry, as the tests make).
+    pub fn of_triangles(name: &str, positions: Vec<Vec3>, indices: Vec<u32>) -> Scene {
+        let min = positions.iter().fold(Vec3::splat(f32::MAX), |a, &p| a.min(p));
+        let max = positions.iter().fold(Vec3::splat(f32::MIN), |a, &p| a.max(p));
+        let n = positions.len();
+        Scene {
+            path: name.into(),
+            positions,
+            normals: vec![None; n],
+            uvs: vec![[0.0; 2]; n],
+            draws: vec![DrawRange { first_index: 0, index_count: indices.len() as u32 }],
+            indices,
+            draw_nodes: vec![name.into()],
+            draw_materials: vec![0],
+            materials: vec![Material::default()],
+            textures: Vec::new(),
+            min,
+            max,
+            camera: None,
+        }
+    }
+
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3
     }
@@ -78,11 +111,14 @@ pub struct LoadOptions {
     /// Bytes of the scene file and all its buffers together.
     pub max_bytes: u64,
     pub max_triangles: u64,
+    /// Decode the base-colour and emissive textures (the lit views); without it the
+    /// materials keep their factors alone.
+    pub textures: bool,
 }
 
 impl Default for LoadOptions {
     fn default() -> Self {
-        LoadOptions { allow_outside: false, max_bytes: 2 << 30, max_triangles: 50_000_000 }
+        LoadOptions { allow_outside: false, max_bytes: 2 << 30, max_triangles: 50_000_000, textures: false }
     }
 }
 
@@ -139,9 +175,13 @@ pub fn parse(bytes: &[u8], files: &dyn Files, options: &LoadOptions) -> Result<L
         path: PathBuf::new(),
         positions: Vec::new(),
         normals: Vec::new(),
+        uvs: Vec::new(),
         indices: Vec::new(),
         draws: Vec::new(),
         draw_nodes: Vec::new(),
+        draw_materials: Vec::new(),
+        materials: Vec::new(),
+        textures: Vec::new(),
         min: Vec3::splat(f32::MAX),
         max: Vec3::splat(f32::MIN),
         camera: None,
@@ -151,6 +191,11 @@ pub fn parse(bytes: &[u8], files: &dyn Files, options: &LoadOptions) -> Result<L
     let mut cameras = Vec::new();
     let mut visited = vec![false; root.nodes.len()];
     let mut stack: Vec<(usize, Mat4, usize)> = scene.nodes.iter().map(|n| (n.value(), Mat4::IDENTITY, 0)).collect();
+    let buffer_bytes: u64 = buffers.iter().map(|b| b.len() as u64).sum();
+    let image_budget = options.max_bytes.saturating_sub(bytes.len() as u64 + buffer_bytes);
+    (out.materials, out.textures) = material::load(&root, &buffers, files, options.textures, image_budget, &mut warnings)?;
+    let default_material = out.materials.len();
+    out.materials.push(Material::default());
     let budget = Budget { triangles: options.max_triangles, elements: options.max_bytes / 12 };
     while let Some((index, parent, depth)) = stack.pop() {
         let node = root.nodes.get(index).ok_or_else(|| format!("node {index} does not exist"))?;
@@ -171,6 +216,12 @@ pub fn parse(bytes: &[u8], files: &dyn Files, options: &LoadOptions) -> Result<L
                     warnings.push(format!("{what} skipped: {skipped}"));
                 }
                 out.draw_nodes.resize(out.draws.len(), node.name.clone().unwrap_or_default());
+                let material = match primitive.material {
+                    Some(m) if m.value() < default_material => m.value(),
+                    Some(m) => return Err(format!("{what} names material {}, which does not exist", m.value())),
+                    None => default_material,
+                };
+                out.draw_materials.resize(out.draws.len(), material);
             }
         }
         if let Some(c) = node.camera {
@@ -271,6 +322,13 @@ fn add_primitive(
     if !normals.is_empty() && normals.len() != positions.len() {
         return Err(format!("NORMAL has {} elements and POSITION {}", normals.len(), positions.len()));
     }
+    let uvs = match primitive.attributes.get(&Checked::Valid(Semantic::TexCoords(0))) {
+        Some(t) => read_uv(root, buffers, t.value(), budget.elements).map_err(|e| format!("TEXCOORD_0: {e}"))?,
+        None => Vec::new(),
+    };
+    if !uvs.is_empty() && uvs.len() != positions.len() {
+        return Err(format!("TEXCOORD_0 has {} elements and POSITION {}", uvs.len(), positions.len()));
+    }
     let local = match primitive.indices {
         Some(i) => read_indices(root, buffers, i.value(), budget.elements).map_err(|e| format!("indices: {e}"))?,
         None => (0..positions.len() as u32).collect(),
@@ -299,6 +357,12 @@ fn add_primitive(
         out.min = out.min.min(w);
         out.max = out.max.max(w);
         out.positions.push(w);
+    }
+    if uvs.is_empty() {
+        out.uvs.resize(out.uvs.len() + positions.len(), [0.0; 2]);
+    } else {
+        // A texture coordinate that is not finite samples as the first texel.
+        out.uvs.extend(uvs.iter().map(|uv| if uv[0].is_finite() && uv[1].is_finite() { *uv } else { [0.0; 2] }));
     }
     if normals.is_empty() {
         out.normals.resize(out.normals.len() + positions.len(), None);

@@ -7,10 +7,12 @@ pub mod camera;
 pub mod files;
 pub mod generate;
 pub mod load;
+pub mod material;
 
 pub use camera::Camera;
 pub use animation::Animation;
 pub use load::{load, load_with, DrawRange, LoadOptions, Loaded, Scene};
+pub use material::{Material, Texture};
 
 /// The project's default scene, relative to the crate root.
 pub const DEFAULT_SCENE: &str = "scenes/colonnade.gltf";

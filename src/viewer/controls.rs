@@ -8,7 +8,8 @@ use winit::keyboard::KeyCode;
 use crate::renderer::Frame;
 use crate::scene::Camera;
 use crate::ssao::params::Parameter;
-use crate::ssao::{AoParams, Backend, Estimator, Mode, MsaaAo, Preset, Show};
+use crate::ssao::{AoParams, Backend, Estimator, Mode, MsaaAo, Preset};
+use crate::renderer::View;
 
 /// The keys, as printed at start and on H.
 pub fn help() -> String {
@@ -165,7 +166,7 @@ pub fn apply_key(code: KeyCode, s: &mut Frame) -> Action {
         }
         KeyCode::KeyR => p.randomize = !p.randomize,
         KeyCode::KeyT => *p = p.with_estimator(next(&Estimator::ALL, p.estimator)),
-        KeyCode::KeyV => s.look.show = next(&Show::ALL, s.look.show),
+        KeyCode::KeyV => s.show(next(&View::ALL, s.shown())),
         KeyCode::Equal | KeyCode::NumpadAdd => p.radius = Parameter::clamped("radius", p.radius * 1.25),
         KeyCode::Minus | KeyCode::NumpadSubtract => p.radius = Parameter::clamped("radius", p.radius / 1.25),
         KeyCode::KeyJ => s.ao.msaa_ao = next(&MsaaAo::ALL, s.ao.msaa_ao),

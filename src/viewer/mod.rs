@@ -258,7 +258,7 @@ impl App<'_> {
         let format = swapchain.as_ref().map_or(crate::vk::swapchain::PREFERRED_FORMATS[0], |s| s.format);
         let extent = swapchain.as_ref().map_or(vk::Extent2D { width: w, height: h }, |s| s.extent);
         let desc = AoDesc { width: extent.width, height: extent.height, output_format: format, ..self.desc };
-        let renderer = Renderer::with_animation(self.gpu, &self.scene, &desc, self.animation.clone())?;
+        let renderer = lit_renderer(self.gpu, &self.scene, &desc, self.animation.clone())?;
         renderer.check_backend(self.settings.ao.backend)?;
         let pool = CommandPool::new(self.gpu)?;
         let panel = Panel::new(self.gpu, &window, format, FRAMES_IN_FLIGHT, !self.args.no_panel)?;
@@ -370,7 +370,7 @@ impl App<'_> {
     /// it was not, in the panel (the window stays open either way).
     fn load_scene(&mut self, path: &std::path::Path) {
         let Some(w) = self.window.as_mut() else { return };
-        let loaded = self.args.scene.load_path(path).and_then(|scene| {
+        let loaded = self.args.scene.load_path(path, true).and_then(|scene| {
             w.rebuild(&scene, &self.desc)?;
             Ok(scene)
         });
@@ -387,6 +387,16 @@ impl App<'_> {
             }
         }
     }
+}
+
+/// The renderer of `scene` with its lit views where it can have them (one sample); with
+/// MSAA the lit views show the AO view instead.
+fn lit_renderer(gpu: &Arc<Gpu>, scene: &Scene, desc: &AoDesc, animation: Option<crate::scene::Animation>) -> Result<Renderer> {
+    let mut renderer = Renderer::with_animation(gpu, scene, desc, animation)?;
+    if renderer.samples() == 1 {
+        renderer.light(scene)?;
+    }
+    Ok(renderer)
 }
 
 /// The sample count after `samples` (back to 1 after 8).
@@ -417,7 +427,7 @@ impl WindowState {
         let current = self.renderer.desc();
         let desc = AoDesc { width: current.width, height: current.height, output_format: current.output_format, ..*desc };
         let animation = self.renderer.animation().cloned();
-        self.renderer = Renderer::with_animation(&self.renderer.gpu, scene, &desc, animation)?;
+        self.renderer = lit_renderer(&self.renderer.gpu, scene, &desc, animation)?;
         Ok(())
     }
 
@@ -459,6 +469,10 @@ impl WindowState {
         let lens = split.lens.then_some(cursor);
         let mut frame = settings.clone();
         frame.look.split = split.on.then_some(Split { divider, lens });
+        if !self.renderer.has_lighting() {
+            // With MSAA there are no lit views: their choice shows the AO under them.
+            frame.lit = None;
+        }
         frame
     }
 
@@ -477,7 +491,7 @@ impl WindowState {
         };
         let against = frame_against;
         let variants = [variant(settings.mode), variant(against)];
-        let plan = crate::bench::Plan { warmup: 10, frames: 60, detail: false };
+        let plan = crate::bench::Plan { warmup: 10, frames: 60, detail: false, lit: false };
         let results = crate::bench::measure_variants(&self.renderer, &settings.params, &self.fly.camera, &variants, plan)?;
         let mut lines =
             vec![format!("{}x{}, {}, medians (p95) in ms:", self.renderer.width(), self.renderer.height(), settings.backend.name())];

@@ -16,7 +16,7 @@ use crate::error::Result;
 use crate::ssao::config::SAMPLE_COUNTS;
 use crate::renderer::Frame;
 use crate::ssao::params::{Kind, Value, PARAMETERS};
-use crate::ssao::{AoParams, Backend, Estimator, Mode, MsaaAo, Normals, Preset, Show};
+use crate::ssao::{AoParams, Backend, Estimator, Mode, MsaaAo, Normals, Preset};
 use crate::vk::record::Recorder;
 use crate::vk::ui::{EguiPass, UiFrame};
 use crate::vk::{Gpu, Image};
@@ -187,7 +187,10 @@ fn draw(ctx: &egui::Context, m: &mut Model, v: View, requests: &mut Vec<Request>
             if choose(ui, "estimator", &mut estimator, &Estimator::ALL, |x| x.name().to_string()) {
                 s.ao.params = s.ao.params.with_estimator(estimator);
             }
-            choose(ui, "view", &mut s.look.show, &Show::ALL, |x| x.name().to_string());
+            let mut view = s.shown();
+            if choose(ui, "view", &mut view, &crate::renderer::View::ALL, |x| x.name().to_string()) {
+                s.show(view);
+            }
             ui.horizontal(|ui| {
                 ui.label("preset");
                 for preset in Preset::ALL {

@@ -32,7 +32,7 @@ impl App<'_> {
             controls::apply_key(winit::keyboard::KeyCode::KeyT, &mut self.settings);
         }
         if frame % 97 == 41 {
-            self.scene = self.args.scene.load()?;
+            self.scene = self.args.scene.load_textured()?;
             w.rebuild(&self.scene, &self.desc)?;
         }
         Ok(())

@@ -487,6 +487,25 @@ impl Sampler {
     }
 }
 
+impl Sampler {
+    /// Trilinear filtering, repeating: what a scene's textures are sampled with (glTF's
+    /// default sampler), over every mip level.
+    pub fn trilinear_repeat(gpu: &Arc<Gpu>) -> Result<Sampler> {
+        let mode = vk::SamplerAddressMode::REPEAT;
+        let info = vk::SamplerCreateInfo::default()
+            .mag_filter(vk::Filter::LINEAR)
+            .min_filter(vk::Filter::LINEAR)
+            .mipmap_mode(vk::SamplerMipmapMode::LINEAR)
+            .address_mode_u(mode)
+            .address_mode_v(mode)
+            .address_mode_w(mode)
+            .max_lod(vk::LOD_CLAMP_NONE);
+        // SAFETY: a valid create info on a live device.
+        let raw = unsafe { gpu.device.create_sampler(&info, None) }.vk("vkCreateSampler")?;
+        Ok(Sampler { _live: Live::new(), gpu: gpu.clone(), raw })
+    }
+}
+
 impl Drop for Sampler {
     fn drop(&mut self) {
         // SAFETY: no recorded work that uses the sampler is pending.

@@ -308,17 +308,50 @@ impl ScenePass {
         pushes: &[&[u8]],
     ) {
         rec.transition(depth, &depth.whole(), super::sync::State::DepthAttachment, Contents::Discard);
-        if let Some(c) = &color {
-            rec.transition(c.image, &c.image.whole(), super::sync::State::ColorAttachment, Contents::Discard);
-        }
-        rec.flush();
         let depth_attachment = vk::RenderingAttachmentInfo::default()
             .image_view(depth.view)
             .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
             .load_op(vk::AttachmentLoadOp::CLEAR)
             .store_op(vk::AttachmentStoreOp::STORE)
             .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: clear, stencil: 0 } });
-        let color_attachments: Vec<_> = color
+        let colors: Vec<SceneColor> = color.into_iter().collect();
+        self.draw(rec, (depth, depth_attachment), &colors, geometry, (pushes, &[]));
+    }
+
+    /// Draws `geometry` over the depth `depth` holds (tested, as the pipeline says), into
+    /// `colors` (cleared first); the key of each draw names its push constants in `pushes`
+    /// and its bindings in `descriptors`.
+    pub fn record_over(
+        &self,
+        rec: &mut Recorder,
+        depth: &super::Image,
+        colors: &[SceneColor],
+        geometry: &Geometry,
+        (pushes, descriptors): (&[&[u8]], &[Vec<Descriptor>]),
+    ) {
+        rec.transition(depth, &depth.whole(), super::sync::State::DepthAttachment, Contents::Keep);
+        let depth_attachment = vk::RenderingAttachmentInfo::default()
+            .image_view(depth.view)
+            .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::LOAD)
+            .store_op(vk::AttachmentStoreOp::STORE);
+        self.draw(rec, (depth, depth_attachment), colors, geometry, (pushes, descriptors));
+    }
+
+    /// The rendering itself; the depth is in its transition (batched), the colours not yet.
+    fn draw(
+        &self,
+        rec: &mut Recorder,
+        (depth, depth_attachment): (&super::Image, vk::RenderingAttachmentInfo),
+        colors: &[SceneColor],
+        geometry: &Geometry,
+        (pushes, descriptors): (&[&[u8]], &[Vec<Descriptor>]),
+    ) {
+        for c in colors {
+            rec.transition(c.image, &c.image.whole(), super::sync::State::ColorAttachment, Contents::Discard);
+        }
+        rec.flush();
+        let color_attachments: Vec<_> = colors
             .iter()
             .map(|c| {
                 vk::RenderingAttachmentInfo::default()
@@ -346,10 +379,13 @@ impl ScenePass {
             d.cmd_bind_index_buffer(rec.cmd.raw(), geometry.indices.raw, 0, vk::IndexType::UINT32);
         }
         let mut pushed = None;
-        for &(first, count, push) in geometry.draws {
-            if pushed != Some(push) {
-                self.pipeline.push_constants(rec.cmd, pushes[push]);
-                pushed = Some(push);
+        for &(first, count, key) in geometry.draws {
+            if pushed != Some(key) {
+                self.pipeline.push_constants(rec.cmd, pushes[key]);
+                if let Some(bound) = descriptors.get(key) {
+                    self.pipeline.push_descriptors(rec.cmd, bound);
+                }
+                pushed = Some(key);
             }
             // SAFETY: inside the rendering begun above; by `Geometry`'s contract every draw
             // range lies inside the index buffer.

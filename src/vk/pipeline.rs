@@ -16,6 +16,9 @@ use super::shader::{BindingInfo, BindingKind, Shader, ShaderStage};
 use super::Gpu;
 use crate::error::{Error, Result, VkContext};
 
+/// Bindings (by their GLSL name) that take a sampler of their own instead of the pipeline's.
+pub type SamplerOverrides<'a> = &'a [(&'static str, &'a Arc<Sampler>)];
+
 /// Specialisation constants: (constant id, value), every value 32 bits.
 pub type Constants<'a> = &'a [(u32, u32)];
 
@@ -34,8 +37,8 @@ pub struct Pipeline {
     push_constant_bytes: u32,
     /// The shader whose bindings the layout holds (the fragment shader of a graphics pipeline).
     pub shader: &'static Shader,
-    /// Kept alive as long as the layout that names it.
-    _sampler: Option<Arc<Sampler>>,
+    /// Kept alive as long as the layout that names them.
+    _samplers: Vec<Arc<Sampler>>,
 }
 
 /// How a full-screen pass is built.
@@ -59,9 +62,23 @@ pub struct SceneDesc<'a> {
     pub fragment: Option<&'static Shader>,
     /// Interleaved `vec3` attributes per vertex.
     pub vertex_vec3s: u32,
+    /// `vec3`s from one vertex to the next (at least `vertex_vec3s`): a pass may read the
+    /// first attributes of a longer vertex.
+    pub stride_vec3s: u32,
     pub depth_format: vk::Format,
     /// Which fragments pass: GREATER for reversed Z, LESS for standard.
     pub depth_compare: vk::CompareOp,
+    /// Whether passing fragments write their depth (not when a pass draws over the depth
+    /// another one made).
+    pub depth_write: bool,
+    /// A constant and a slope-scaled depth bias (Vulkan's units), added to every fragment's
+    /// depth; None: no bias.
+    pub depth_bias: Option<(f32, f32)>,
+    /// The immutable sampler of every sampled binding of the fragment shader.
+    pub sampler: Option<&'a Arc<Sampler>>,
+    /// Bindings (by name) that take another sampler: a depth image read with texelFetch
+    /// needs a nearest one, since its format cannot be filtered.
+    pub sampler_overrides: SamplerOverrides<'a>,
     pub color_formats: &'a [vk::Format],
     pub samples: vk::SampleCountFlags,
 }
@@ -101,6 +118,8 @@ impl Pipeline {
             vertex: desc.vertex,
             fragment: Some(shader),
             vertex_vec3s: 0,
+            stride_vec3s: 0,
+            depth_bias: None,
             color_formats: desc.color_formats,
             blend: &blend,
             depth_format: None,
@@ -143,9 +162,23 @@ impl Pipeline {
     /// A scene's depth pre-pass: interleaved `vec3` attributes (positions first), a vertex
     /// shader of push constants alone, the depth test its description names; a fragment shader where
     /// it also writes colour targets (G-buffer normals).
+    /// A fragment shader that binds resources or takes push constants gets the layout, for
+    /// both stages (its push constants then the vertex shader's too).
     pub fn scene(gpu: &Arc<Gpu>, desc: &SceneDesc) -> Result<Pipeline> {
         let vertex = desc.vertex;
-        let mut p = Pipeline::with_layout(gpu, vertex, vk::ShaderStageFlags::VERTEX, vk::PipelineBindPoint::GRAPHICS, None)?;
+        let mut p = match desc.fragment.filter(|f| !f.bindings.is_empty() || f.push_constant_bytes > 0) {
+            Some(fragment) => {
+                if vertex.push_constant_bytes > fragment.push_constant_bytes || !vertex.bindings.is_empty() {
+                    return Err(internal(vertex, "needs push constants or bindings its fragment shader does not declare"));
+                }
+                let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+                Pipeline::with_samplers(gpu, fragment, stages, vk::PipelineBindPoint::GRAPHICS, (desc.sampler, desc.sampler_overrides))?
+            }
+            None => Pipeline::with_layout(gpu, vertex, vk::ShaderStageFlags::VERTEX, vk::PipelineBindPoint::GRAPHICS, None)?,
+        };
+        if desc.stride_vec3s < desc.vertex_vec3s {
+            return Err(internal(vertex, "has a vertex stride shorter than its attributes"));
+        }
         let outputs = desc.fragment.map_or(0, |f| f.color_outputs as usize);
         if outputs != desc.color_formats.len() {
             return Err(internal(vertex, &format!("is paired with {outputs} colour outputs, not {}", desc.color_formats.len())));
@@ -155,9 +188,11 @@ impl Pipeline {
             vertex,
             fragment: desc.fragment,
             vertex_vec3s: desc.vertex_vec3s,
+            stride_vec3s: desc.stride_vec3s,
             color_formats: desc.color_formats,
             blend: &blend,
-            depth_format: Some((desc.depth_format, desc.depth_compare)),
+            depth_format: Some((desc.depth_format, desc.depth_compare, desc.depth_write)),
+            depth_bias: desc.depth_bias,
             samples: desc.samples,
             constants: &[],
         })?;
@@ -171,24 +206,45 @@ impl Pipeline {
         bind_point: vk::PipelineBindPoint,
         sampler: Option<&Arc<Sampler>>,
     ) -> Result<Pipeline> {
+        Self::with_samplers(gpu, shader, stages, bind_point, (sampler, &[]))
+    }
+
+    fn with_samplers(
+        gpu: &Arc<Gpu>,
+        shader: &'static Shader,
+        stages: vk::ShaderStageFlags,
+        bind_point: vk::PipelineBindPoint,
+        (sampler, overrides): (Option<&Arc<Sampler>>, SamplerOverrides),
+    ) -> Result<Pipeline> {
         let samples_something = shader.bindings.iter().any(|b| matches!(b.kind, BindingKind::Sampled { .. }));
-        let immutable = match (samples_something, sampler) {
-            (true, Some(s)) => [s.raw],
-            (true, None) => return Err(internal(shader, "samples images but was given no sampler")),
-            (false, _) => [vk::Sampler::null()],
-        };
+        if let Some((name, _)) = overrides.iter().find(|(name, _)| !shader.bindings.iter().any(|b| b.name == *name)) {
+            return Err(internal(shader, &format!("has no binding {name} to give a sampler of its own")));
+        }
+        let immutable: Vec<[vk::Sampler; 1]> = shader
+            .bindings
+            .iter()
+            .map(|b| {
+                let own = overrides.iter().find(|(name, _)| *name == b.name).map(|(_, s)| *s);
+                match (matches!(b.kind, BindingKind::Sampled { .. }), own.or(sampler)) {
+                    (true, Some(s)) => Ok([s.raw]),
+                    (true, None) => Err(internal(shader, "samples images but was given no sampler")),
+                    (false, _) => Ok([vk::Sampler::null()]),
+                }
+            })
+            .collect::<Result<_>>()?;
         let bindings: Vec<_> = shader
             .bindings
             .iter()
+            .zip(&immutable)
             .enumerate()
-            .map(|(i, b)| {
+            .map(|(i, (b, immutable))| {
                 let binding = vk::DescriptorSetLayoutBinding::default()
                     .binding(i as u32)
                     .descriptor_type(b.kind.descriptor_type())
                     .descriptor_count(1)
                     .stage_flags(stages);
                 if matches!(b.kind, BindingKind::Sampled { .. }) {
-                    binding.immutable_samplers(&immutable)
+                    binding.immutable_samplers(immutable)
                 } else {
                     binding
                 }
@@ -209,7 +265,7 @@ impl Pipeline {
             stages,
             push_constant_bytes: shader.push_constant_bytes,
             shader,
-            _sampler: sampler.filter(|_| samples_something).cloned(),
+            _samplers: sampler.filter(|_| samples_something).into_iter().chain(overrides.iter().map(|(_, s)| *s)).cloned().collect(),
         };
         let ranges = [vk::PushConstantRange { stage_flags: stages, offset: 0, size: shader.push_constant_bytes }];
         let ranges = if shader.push_constant_bytes > 0 { &ranges[..] } else { &[] };
@@ -241,7 +297,7 @@ impl Pipeline {
         let vertex_bindings: Vec<_> = (d.vertex_vec3s > 0)
             .then_some(vk::VertexInputBindingDescription {
                 binding: 0,
-                stride: VEC3 * d.vertex_vec3s,
+                stride: VEC3 * d.stride_vec3s,
                 input_rate: vk::VertexInputRate::VERTEX,
             })
             .into_iter()
@@ -260,22 +316,26 @@ impl Pipeline {
         let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
         let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
         // AO needs every visible surface whatever its winding, as the original sample did.
+        let (bias_constant, bias_slope) = d.depth_bias.unwrap_or_default();
         let raster = vk::PipelineRasterizationStateCreateInfo::default()
             .polygon_mode(vk::PolygonMode::FILL)
             .cull_mode(vk::CullModeFlags::NONE)
             .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
+            .depth_bias_enable(d.depth_bias.is_some())
+            .depth_bias_constant_factor(bias_constant)
+            .depth_bias_slope_factor(bias_slope)
             .line_width(1.0);
         let multisample = vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(d.samples);
         let depth = vk::PipelineDepthStencilStateCreateInfo::default()
             .depth_test_enable(d.depth_format.is_some())
-            .depth_write_enable(d.depth_format.is_some())
-            .depth_compare_op(d.depth_format.map_or(vk::CompareOp::ALWAYS, |(_, op)| op));
+            .depth_write_enable(d.depth_format.is_some_and(|(_, _, write)| write))
+            .depth_compare_op(d.depth_format.map_or(vk::CompareOp::ALWAYS, |(_, op, _)| op));
         let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(d.blend);
         let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
         let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
         let mut rendering = vk::PipelineRenderingCreateInfo::default()
             .color_attachment_formats(d.color_formats)
-            .depth_attachment_format(d.depth_format.map_or(vk::Format::UNDEFINED, |(f, _)| f));
+            .depth_attachment_format(d.depth_format.map_or(vk::Format::UNDEFINED, |(f, _, _)| f));
         let info = vk::GraphicsPipelineCreateInfo::default()
             .flags(capture_flags(&self.gpu))
             .stages(&stages)
@@ -397,10 +457,13 @@ struct GraphicsDesc<'a> {
     fragment: Option<&'static Shader>,
     /// Interleaved `vec3` vertex attributes at locations 0, 1, ... (0: no vertex buffer).
     vertex_vec3s: u32,
+    /// The vertex stride in `vec3`s.
+    stride_vec3s: u32,
     color_formats: &'a [vk::Format],
     blend: &'a [vk::PipelineColorBlendAttachmentState],
-    /// The depth attachment's format and compare op.
-    depth_format: Option<(vk::Format, vk::CompareOp)>,
+    /// The depth attachment's format, compare op and whether it is written.
+    depth_format: Option<(vk::Format, vk::CompareOp, bool)>,
+    depth_bias: Option<(f32, f32)>,
     samples: vk::SampleCountFlags,
     constants: Constants<'a>,
 }

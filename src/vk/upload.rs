@@ -29,17 +29,38 @@ pub fn buffer(gpu: &Arc<Gpu>, pool: &CommandPool, name: &str, data: &[u8], usage
 
 /// Fills layer 0 of `image` with `data` (tightly packed texels); leaves it `to`.
 pub fn image(gpu: &Arc<Gpu>, pool: &CommandPool, image: &Image, data: &[u8], to: State) -> Result<()> {
-    let mut staging = Buffer::new(gpu, "staging", data.len() as u64, vk::BufferUsageFlags::TRANSFER_SRC, MemoryLocation::CpuToGpu)?;
-    staging.mapped_mut().copy_from_slice(data);
+    image_levels(gpu, pool, image, &[data], to)
+}
+
+/// Fills the first `levels.len()` mip levels of layer 0 of `image`, level k from
+/// `levels[k]` (tightly packed texels of that level's size); leaves it `to`.
+pub fn image_levels(gpu: &Arc<Gpu>, pool: &CommandPool, image: &Image, levels: &[&[u8]], to: State) -> Result<()> {
+    let total: usize = levels.iter().map(|l| l.len()).sum();
+    let mut staging = Buffer::new(gpu, "staging", total as u64, vk::BufferUsageFlags::TRANSFER_SRC, MemoryLocation::CpuToGpu)?;
+    let mut regions = Vec::with_capacity(levels.len());
+    let mut offset = 0;
+    for (k, data) in levels.iter().enumerate() {
+        staging.mapped_mut()[offset..offset + data.len()].copy_from_slice(data);
+        let extent = image.level_extent(k as u32);
+        regions.push(
+            vk::BufferImageCopy::default()
+                .buffer_offset(offset as u64)
+                .image_subresource(vk::ImageSubresourceLayers {
+                    aspect_mask: image.aspect,
+                    mip_level: k as u32,
+                    base_array_layer: 0,
+                    layer_count: 1,
+                })
+                .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 }),
+        );
+        offset += data.len();
+    }
     pool.run_once(|cmd| {
         Barriers::new().discard(image, State::TransferDst).record(&gpu.device, cmd);
-        let region = vk::BufferImageCopy::default()
-            .image_subresource(vk::ImageSubresourceLayers { aspect_mask: image.aspect, mip_level: 0, base_array_layer: 0, layer_count: 1 })
-            .image_extent(vk::Extent3D { width: image.desc.width, height: image.desc.height, depth: 1 });
-        // SAFETY: cmd is recording; the image is in TRANSFER_DST_OPTIMAL and the
-        // staging buffer holds one tightly packed layer.
+        // SAFETY: cmd is recording; the image is in TRANSFER_DST_OPTIMAL and the staging
+        // buffer holds each level tightly packed at its region's offset.
         unsafe {
-            gpu.device.cmd_copy_buffer_to_image(cmd.raw(), staging.raw, image.raw, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &[region]);
+            gpu.device.cmd_copy_buffer_to_image(cmd.raw(), staging.raw, image.raw, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &regions);
         }
         Barriers::new().image(image, to).record(&gpu.device, cmd);
         Ok(())

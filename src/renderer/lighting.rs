@@ -1,0 +1,262 @@
+//! The lit views: the scene's base colour and emission under a shadowed sun and a uniform
+//! sky, with the AO darkening the sky's light (a real renderer's ambient term), drawn after
+//! the AO stage into the renderer's output. The renderer owns one when asked for it
+//! (`Renderer::light`); the AO views and every measurement go without.
+//!
+//! A frame of the lit views: the shadow map (`shadow.rs`), then the scene pass over the
+//! depth pre-pass's depth into radiance and albedo (`lit.rs`), and after the AO stage the
+//! composite (`lit_composite.rs`). The radiance image holds the direct light a diffuse
+//! bounce would gather.
+
+use std::sync::Arc;
+
+use ash::vk;
+use glam::{Mat4, Vec3};
+
+use super::light::{sun_clip, Light, LightData};
+use super::lit::{DrawInputs, LitScenePass, ALBEDO_FORMAT, RADIANCE_FORMAT, VERTEX_VEC3S};
+use super::lit_composite::LitCompositePass;
+use super::shadow::{ShadowPass, SHADOW_MAP_SIZE};
+use crate::error::{Error, Result};
+use crate::projection::DepthDesc;
+use crate::scene::{Animation, Scene};
+use crate::vk::commands::CommandPool;
+use crate::vk::memory::Sampler;
+use crate::vk::pass::Geometry;
+use crate::vk::record::Recorder;
+use crate::vk::shader::Read;
+use crate::vk::sync::State;
+use crate::vk::{upload, Buffer, Gpu, Image, ImageDesc};
+
+/// What a lit view shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LitView {
+    /// The sun (shadowed) and what surfaces emit: the light a bounce would gather.
+    Direct,
+    /// The direct light plus the sky on every surface, darkened by its AO.
+    Lit,
+}
+
+impl LitView {
+    pub const ALL: [LitView; 2] = [LitView::Direct, LitView::Lit];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            LitView::Direct => "direct",
+            LitView::Lit => "lit",
+        }
+    }
+}
+
+/// The timer scopes of the lit views, in recording order.
+pub const SHADOW_SCOPE: &str = "shadow map";
+pub const LIT_SCENE_SCOPE: &str = "lit scene";
+pub const LIT_COMPOSITE_SCOPE: &str = "lit composite";
+
+/// Every timer scope of the lit views.
+pub const LIT_SCOPES: [&str; 3] = [SHADOW_SCOPE, LIT_SCENE_SCOPE, LIT_COMPOSITE_SCOPE];
+
+/// Where the scene is seen from this frame, and where its moving object stands.
+pub struct LitFrame<'a> {
+    pub light: &'a Light,
+    pub view: Mat4,
+    pub view_proj: Mat4,
+    pub object: Mat4,
+    pub orthographic: bool,
+}
+
+/// The lit views' passes and images. Fields drop in declaration order, images and buffers
+/// before the sampler their pipelines keep.
+pub struct Lighting {
+    shadow: ShadowPass,
+    scene: LitScenePass,
+    composite: LitCompositePass,
+    vertices: Buffer,
+    indices: Buffer,
+    /// (first index, index count, key into `bindings`) of every draw, grouped by key: a
+    /// draw binds and pushes only where its key differs from the last one's.
+    draws: Vec<(u32, u32, usize)>,
+    /// The draws that cast shadows, keyed 0 (still) and 1 (the moving object).
+    shadow_draws: Vec<(u32, u32, usize)>,
+    /// What the draws of each key share: whether they move, and their (base colour,
+    /// emissive) textures, into `textures`.
+    bindings: Vec<(bool, usize, usize)>,
+    /// The scene's textures, then a white texel for what has none.
+    textures: Vec<Image>,
+    materials: Buffer,
+    light: Buffer,
+    radiance: Image,
+    albedo: Image,
+    bounds: (Vec3, Vec3),
+    _sampler: Arc<Sampler>,
+}
+
+impl Lighting {
+    /// The lit views of `scene` (textures as loaded) over a depth of `depth`'s format, at
+    /// `size`, into an output of `output_format`.
+    pub fn new(
+        gpu: &Arc<Gpu>,
+        pool: &CommandPool,
+        (scene, animation): (&Scene, Option<&Animation>),
+        depth: DepthDesc,
+        (width, height): (u32, u32),
+        output_format: vk::Format,
+    ) -> Result<Lighting> {
+        let sampler = Arc::new(Sampler::trilinear_repeat(gpu)?);
+        let nearest = Arc::new(Sampler::nearest(gpu)?);
+        let material_count = scene.materials.len();
+        if material_count as u64 >= 1 << 24 {
+            return Err(Error::Usage(format!("the scene has {material_count} materials; the lit views take fewer than 2^24")));
+        }
+        // Each primitive has vertices of its own, so a vertex has its draw's material.
+        let mut vertex_material = vec![0.0f32; scene.positions.len()];
+        for (d, range) in scene.draws.iter().enumerate() {
+            let m = scene.draw_materials.get(d).copied().unwrap_or(material_count - 1) as f32;
+            let first = range.first_index as usize;
+            for &i in &scene.indices[first..first + range.index_count as usize] {
+                vertex_material[i as usize] = m;
+            }
+        }
+        let vertices: Vec<[f32; 3]> = (0..scene.positions.len())
+            .flat_map(|i| {
+                let uv = scene.uvs.get(i).copied().unwrap_or_default();
+                [scene.positions[i].to_array(), scene.normals[i].unwrap_or_default().to_array(), [uv[0], uv[1], vertex_material[i]]]
+            })
+            .collect();
+        let moving: Vec<bool> = (0..scene.draws.len()).map(|d| animation.is_some_and(|a| a.moves(d))).collect();
+        let casts = |d: usize| !scene.draw_materials.get(d).is_some_and(|&m| scene.materials[m].blend);
+        let shadow_draws = scene
+            .draws
+            .iter()
+            .enumerate()
+            .filter(|&(d, _)| casts(d))
+            .map(|(d, r)| (r.first_index, r.index_count, usize::from(moving[d])))
+            .collect();
+        let mut textures = Vec::with_capacity(scene.textures.len() + 1);
+        use vk::ImageUsageFlags as U;
+        for t in scene.textures.iter().chain(std::iter::once(&white())) {
+            let desc = ImageDesc::new(&t.name, vk::Format::R8G8B8A8_SRGB, t.width, t.height, U::SAMPLED | U::TRANSFER_DST)
+                .levels(t.levels.len() as u32);
+            let image = Image::new(gpu, desc)?;
+            let levels: Vec<&[u8]> = t.levels.iter().map(Vec::as_slice).collect();
+            upload::image_levels(gpu, pool, &image, &levels, State::FragmentSampled)?;
+            textures.push(image);
+        }
+        let white_texture = textures.len() - 1;
+        let mut bindings = Vec::new();
+        let mut draws: Vec<(u32, u32, usize)> = scene
+            .draws
+            .iter()
+            .enumerate()
+            .map(|(d, r)| {
+                let m = scene.draw_materials.get(d).map_or(crate::scene::Material::default(), |&m| scene.materials[m]);
+                let key = (moving[d], m.base_texture.unwrap_or(white_texture), m.emissive_texture.unwrap_or(white_texture));
+                let k = bindings.iter().position(|&b| b == key).unwrap_or_else(|| {
+                    bindings.push(key);
+                    bindings.len() - 1
+                });
+                (r.first_index, r.index_count, k)
+            })
+            .collect();
+        // The order of the draws does not matter (an equal-depth test, no blending).
+        draws.sort_by_key(|&(first, _, k)| (k, first));
+        let factors: Vec<[f32; 4]> = scene
+            .materials
+            .iter()
+            .flat_map(|m| [[m.base_colour[0], m.base_colour[1], m.base_colour[2], 1.0], [m.emissive[0], m.emissive[1], m.emissive[2], 0.0]])
+            .collect();
+        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        let materials = upload::buffer(gpu, pool, "materials", bytemuck::cast_slice(&factors), storage)?;
+        let light = Buffer::new(
+            gpu,
+            "light",
+            std::mem::size_of::<LightData>() as u64,
+            storage | vk::BufferUsageFlags::TRANSFER_DST,
+            gpu_allocator::MemoryLocation::GpuOnly,
+        )?;
+        let (radiance, albedo) = targets(gpu, width, height)?;
+        Ok(Lighting {
+            shadow: ShadowPass::new(gpu, VERTEX_VEC3S)?,
+            scene: LitScenePass::new(gpu, depth, (&sampler, &nearest))?,
+            composite: LitCompositePass::new(gpu, output_format, &nearest)?,
+            vertices: upload::buffer(gpu, pool, "lit vertices", bytemuck::cast_slice(&vertices), vk::BufferUsageFlags::VERTEX_BUFFER)?,
+            indices: upload::buffer(gpu, pool, "lit indices", bytemuck::cast_slice(&scene.indices), vk::BufferUsageFlags::INDEX_BUFFER)?,
+            draws,
+            shadow_draws,
+            bindings,
+            textures,
+            materials,
+            light,
+            radiance,
+            albedo,
+            bounds: (scene.min, scene.max),
+            _sampler: sampler,
+        })
+    }
+
+    /// New radiance and albedo images for another size.
+    pub fn resize(&mut self, gpu: &Arc<Gpu>, width: u32, height: u32) -> Result<()> {
+        (self.radiance, self.albedo) = targets(gpu, width, height)?;
+        Ok(())
+    }
+
+    /// Bytes of GPU memory the lit views hold beside the AO's.
+    pub fn memory_bytes(&self) -> u64 {
+        let images = self.textures.iter().chain([&self.shadow.map, &self.radiance, &self.albedo]);
+        images.map(Image::memory_size).sum()
+    }
+
+    /// The light of this frame, then the shadow map and the scene pass over `depth` (the
+    /// depth pre-pass's): before the AO stage, which does not read what they write.
+    pub fn record_scene(&self, rec: &mut Recorder, depth: &Image, f: &LitFrame) {
+        let (clip, texel) = sun_clip(f.light.sun_direction, self.bounds, SHADOW_MAP_SIZE);
+        let data = LightData::new(f.light, (clip, texel), f.view, f.orthographic);
+        rec.update_buffer(&self.light, bytemuck::bytes_of(&data));
+        let shadow_geometry = Geometry { vertices: &self.vertices, indices: &self.indices, draws: &self.shadow_draws };
+        rec.scope(SHADOW_SCOPE, |rec| self.shadow.record(rec, &shadow_geometry, clip, f.object));
+        let inputs: Vec<DrawInputs> =
+            self.bindings.iter().map(|&(_, b, e)| DrawInputs { base: &self.textures[b], emissive: &self.textures[e] }).collect();
+        let pushes: Vec<[[f32; 16]; 2]> = self
+            .bindings
+            .iter()
+            .map(|&(moving, _, _)| {
+                let object = if moving { f.object } else { Mat4::IDENTITY };
+                [(f.view_proj * object).to_cols_array(), object.to_cols_array()]
+            })
+            .collect();
+        let geometry = Geometry { vertices: &self.vertices, indices: &self.indices, draws: &self.draws };
+        rec.scope(LIT_SCENE_SCOPE, |rec| {
+            self.scene.record(
+                rec,
+                depth,
+                (&self.radiance, &self.albedo),
+                &geometry,
+                (&inputs, &pushes),
+                (&self.shadow.map, &self.light, &self.materials),
+            )
+        });
+    }
+
+    /// The composite of `view` into `output`, after the AO stage wrote `ao` (its final AO,
+    /// raised to `power` here).
+    pub fn record_composite(&self, rec: &mut Recorder, ao: Read, output: &Image, (view, power): (LitView, f32)) {
+        rec.scope(LIT_COMPOSITE_SCOPE, |rec| {
+            self.composite.record(rec, (&self.radiance, &self.albedo, ao), &self.light, output, (power, view == LitView::Lit))
+        });
+    }
+}
+
+/// The radiance and albedo targets of the scene pass.
+fn targets(gpu: &Arc<Gpu>, width: u32, height: u32) -> Result<(Image, Image)> {
+    use vk::ImageUsageFlags as U;
+    let usage = U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_SRC;
+    Ok((
+        Image::new(gpu, ImageDesc::new("radiance", RADIANCE_FORMAT, width, height, usage))?,
+        Image::new(gpu, ImageDesc::new("albedo", ALBEDO_FORMAT, width, height, usage))?,
+    ))
+}
+
+/// One white texel: the texture of a factor alone.
+fn white() -> crate::scene::Texture {
+    crate::scene::Texture { name: "white".into(), width: 1, height: 1, levels: vec![vec![255; 4]] }
+}
