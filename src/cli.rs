@@ -271,6 +271,36 @@ pub fn for_the_command_line(error: &Error) -> Option<String> {
 }
 
 /// What one frame computes: shared by `render` and `view`.
+/// The sun and the sky of the lit views and of the bounce reference.
+#[derive(Args, Clone, Debug)]
+pub struct LightArgs {
+    /// The sun: ELEVATION,AZIMUTH in degrees (above the horizon; round from +z towards +x).
+    #[arg(long, value_name = "ELEVATION,AZIMUTH", default_value = "50,30", value_parser = parse_sun)]
+    pub sun: (f32, f32),
+    /// The sun's irradiance at normal incidence (a little warm).
+    #[arg(long, value_name = "X", default_value_t = 3.0)]
+    pub sun_intensity: f32,
+    /// The sky's radiance (a little blue).
+    #[arg(long, value_name = "X", default_value_t = 0.3)]
+    pub sky_intensity: f32,
+    /// The exposure of the lit views' output, before tone mapping.
+    #[arg(long, value_name = "X", default_value_t = 1.0)]
+    pub exposure: f32,
+}
+
+impl LightArgs {
+    /// The sun and sky these arguments give (the default light's colours at their levels).
+    pub fn light(&self) -> Light {
+        let d = Light::default();
+        Light {
+            sun_direction: Light::from_angles(self.sun.0, self.sun.1),
+            sun: d.sun / d.sun.max_element() * self.sun_intensity,
+            sky: d.sky / d.sky.max_element() * self.sky_intensity,
+            exposure: self.exposure,
+        }
+    }
+}
+
 #[derive(Args, Clone, Debug)]
 pub struct FrameArgs {
     #[arg(long, value_enum, default_value = "deinterleaved")]
@@ -289,19 +319,8 @@ pub struct FrameArgs {
     /// What the output shows: the AO stage's views, or the lit scene (direct, lit).
     #[arg(long, value_enum, default_value = "ao")]
     pub show: View,
-    /// The lit views' sun: ELEVATION,AZIMUTH in degrees (above the horizon; round from +z
-    /// towards +x).
-    #[arg(long, value_name = "ELEVATION,AZIMUTH", default_value = "50,30", value_parser = parse_sun)]
-    pub sun: (f32, f32),
-    /// The lit views' sun irradiance at normal incidence (white; default 3).
-    #[arg(long, value_name = "X", default_value_t = 3.0)]
-    pub sun_intensity: f32,
-    /// The lit views' sky radiance (a little blue; default 0.3).
-    #[arg(long, value_name = "X", default_value_t = 0.3)]
-    pub sky_intensity: f32,
-    /// The lit views' exposure, before tone mapping.
-    #[arg(long, value_name = "X", default_value_t = 1.0)]
-    pub exposure: f32,
+    #[command(flatten)]
+    pub light: LightArgs,
     /// MSAA samples of the depth pre-pass (1, 2, 4 or 8); the AO pipeline runs per sample
     /// and the last pass resolves, as the original sample does with 2.
     #[arg(long, default_value_t = 1, value_parser = parse_msaa)]
@@ -389,19 +408,8 @@ impl FrameArgs {
         (frame.ao.backend, frame.ao.msaa_ao) = (self.backend, self.msaa_ao);
         frame.look.against = self.against.unwrap_or(frame.look.against);
         frame.show(self.show);
-        frame.light = self.light();
+        frame.light = self.light.light();
         frame
-    }
-
-    /// The sun and sky `--sun`, `--sun-intensity`, `--sky-intensity` and `--exposure` give.
-    pub fn light(&self) -> Light {
-        let d = Light::default();
-        Light {
-            sun_direction: Light::from_angles(self.sun.0, self.sun.1),
-            sun: d.sun / d.sun.max_element() * self.sun_intensity,
-            sky: d.sky / d.sky.max_element() * self.sky_intensity,
-            exposure: self.exposure,
-        }
     }
 }
 
@@ -623,6 +631,13 @@ pub struct TruthArgs {
     /// row; NaN where the pixel sees no surface) and PREFIX.json.
     #[arg(long, default_value = "truth")]
     pub output: PathBuf,
+    /// Trace the one-bounce reference of the lit views instead of the AO: the light one
+    /// diffuse bounce of the sun and the sky brings to each pixel's surface (PREFIX.png
+    /// tone-mapped, PREFIX.f32 RGB), with the scene's textures.
+    #[arg(long)]
+    pub bounce: bool,
+    #[command(flatten)]
+    pub light: LightArgs,
 }
 
 #[derive(Args, Clone, Debug)]

@@ -313,6 +313,43 @@ fn render(gpu: &Arc<Gpu>, args: &RenderArgs, base: &AoDesc) -> anyhow::Result<()
     Ok(())
 }
 
+/// `truth --bounce`: the one-bounce reference of the lit views, as a tone-mapped PNG and raw
+/// RGB f32 (the mean incident radiance; a surface of albedo a returns a times it).
+fn bounce_truth(args: &deinterleaved_ssao::cli::TruthArgs) -> anyhow::Result<()> {
+    let scene = args.scene.load_textured()?;
+    let camera = args.scene.camera(&scene)?;
+    let light = args.light.light();
+    light.check().map_err(anyhow::Error::msg)?;
+    let (width, height) = args.size;
+    let start = std::time::Instant::now();
+    let tracer = deinterleaved_ssao::truth::Tracer::new(&scene);
+    let pixels = deinterleaved_ssao::truth::BounceTracer::new(&tracer, &scene, light).trace(&camera, (width, height), args.spp);
+    let seconds = start.elapsed().as_secs_f64();
+    let display = deinterleaved_ssao::renderer::light::display;
+    let rgba: Vec<u8> = pixels
+        .iter()
+        .flat_map(|p| [display(p.x * light.exposure), display(p.y * light.exposure), display(p.z * light.exposure), 255])
+        .collect();
+    let mut png = args.output.clone().into_os_string();
+    png.push(".png");
+    write_png(&PathBuf::from(&png), width, height, rgba)?;
+    let mut raw = args.output.clone().into_os_string();
+    raw.push(".f32");
+    let floats: Vec<f32> = pixels.iter().flat_map(|p| p.to_array()).collect();
+    output::write(&PathBuf::from(&raw), bytemuck::cast_slice::<f32, u8>(&floats))?;
+    let mean = pixels.iter().copied().sum::<glam::Vec3>() / pixels.len().max(1) as f32;
+    println!(
+        "wrote {} and {} ({width}x{height}, {} rays per pixel, {seconds:.1} s): one bounce, mean incident radiance {:.4} {:.4} {:.4}",
+        PathBuf::from(&png).display(),
+        PathBuf::from(&raw).display(),
+        args.spp,
+        mean.x,
+        mean.y,
+        mean.z
+    );
+    Ok(())
+}
+
 /// `quality --tune`: every estimator asked for, fitted in turn; one JSON of all of them.
 fn tune(gpu: &Arc<Gpu>, args: &deinterleaved_ssao::cli::QualityArgs, base: &AoDesc) -> anyhow::Result<()> {
     let mut reports = Vec::new();
@@ -339,6 +376,9 @@ fn tune(gpu: &Arc<Gpu>, args: &deinterleaved_ssao::cli::QualityArgs, base: &AoDe
 
 /// The reference of a view: PNG (16-bit), raw f32 and a JSON header.
 fn truth(args: &deinterleaved_ssao::cli::TruthArgs) -> anyhow::Result<()> {
+    if args.bounce {
+        return bounce_truth(args);
+    }
     let scene = args.scene.load()?;
     let camera = args.scene.camera(&scene)?;
     let params = deinterleaved_ssao::ssao::AoParams { radius: args.radius, units_per_metre: args.units_per_metre, ..Default::default() };

@@ -148,3 +148,62 @@ fn a_reference_is_cached_and_read_back_the_same() {
     assert_eq!(first.ao, second.ao);
     assert_eq!(first.view_z.iter().map(|z| z.to_bits()).collect::<Vec<_>>(), second.view_z.iter().map(|z| z.to_bits()).collect::<Vec<_>>());
 }
+
+/// A floor under an emitting square ceiling (no sun, no sky): one bounce brings the point
+/// under the centre the ceiling's radiance times the share of its cosine-weighted view the
+/// square fills, the form factor of a parallel square (2/pi)(2 X/sqrt(1+X^2) atan(X/sqrt(1+X^2))),
+/// X = half side / height; and a black ceiling brings nothing.
+#[test]
+fn one_bounce_off_an_emitting_ceiling_is_its_radiance_times_the_form_factor() {
+    use deinterleaved_ssao::scene::{Light, Material};
+    use deinterleaved_ssao::truth::BounceTracer;
+    let (half, height) = (1.0f32, 1.0f32);
+    let ceiling =
+        [Vec3::new(-half, height, -half), Vec3::new(half, height, -half), Vec3::new(half, height, half), Vec3::new(-half, height, half)];
+    let mut scene = quads(&[floor(10.0), ceiling]);
+    scene.draws = vec![
+        deinterleaved_ssao::scene::DrawRange { first_index: 0, index_count: 6 },
+        deinterleaved_ssao::scene::DrawRange { first_index: 6, index_count: 6 },
+    ];
+    scene.draw_materials = vec![0, 1];
+    let emitting = Material { base_colour: [0.0; 4], emissive: [2.0, 1.0, 0.5], ..Material::default() };
+    scene.materials = vec![Material::default(), emitting, Material::default()];
+    let tracer = Tracer::new(&scene);
+    let dark = Light { sun: Vec3::ZERO, sky: Vec3::ZERO, ..Light::default() };
+    let bounce = BounceTracer::new(&tracer, &scene, dark);
+    let got = bounce.indirect_at(Vec3::ZERO, Vec3::Y, 16384, (0.1, 0.7));
+    let x = half / height;
+    let s = (1.0 + x * x).sqrt();
+    let form_factor = 2.0 / std::f32::consts::PI * 2.0 * (x / s) * (x / s).atan();
+    let want = Vec3::new(2.0, 1.0, 0.5) * form_factor;
+    println!("form factor {form_factor:.4}: want {want}, got {got}");
+    assert!((got - want).abs().max_element() < 0.01 * 2.0, "got {got}, want {want}");
+    scene.materials[1].emissive = [0.0; 3];
+    let tracer = Tracer::new(&scene);
+    let bounce = BounceTracer::new(&tracer, &scene, dark);
+    assert_eq!(bounce.indirect_at(Vec3::ZERO, Vec3::Y, 256, (0.1, 0.7)), Vec3::ZERO);
+}
+
+/// A white floor beside a white wall under a sun that lights the wall's face: the floor
+/// near the wall receives the wall's bounce, more than the floor far from it; with the sun
+/// behind the wall (its face in shadow) and no sky, the bounce near it is the floor's own
+/// light off the wall's unlit face: nothing.
+#[test]
+fn a_sunlit_wall_bounces_light_onto_the_floor_beside_it() {
+    use deinterleaved_ssao::scene::Light;
+    use deinterleaved_ssao::truth::BounceTracer;
+    // The wall: x = 0, facing +x, 4 high, 20 wide.
+    let wall = [Vec3::new(0.0, 0.0, -10.0), Vec3::new(0.0, 0.0, 10.0), Vec3::new(0.0, 4.0, 10.0), Vec3::new(0.0, 4.0, -10.0)];
+    let scene = quads(&[floor(10.0), wall]);
+    let tracer = Tracer::new(&scene);
+    let sun_on_wall = Light { sun_direction: Vec3::new(1.0, 1.0, 0.0), sun: Vec3::splat(3.0), sky: Vec3::ZERO, ..Light::default() };
+    let bounce = BounceTracer::new(&tracer, &scene, sun_on_wall);
+    let near = bounce.indirect_at(Vec3::new(0.5, 0.0, 0.0), Vec3::Y, 4096, (0.3, 0.2));
+    let far = bounce.indirect_at(Vec3::new(8.0, 0.0, 0.0), Vec3::Y, 4096, (0.3, 0.2));
+    println!("bounce near the wall {near}, far from it {far}");
+    assert!(near.x > 2.0 * far.x && near.x > 0.05, "near {near}, far {far}");
+    let sun_behind = Light { sun_direction: Vec3::new(-1.0, 1.0, 0.0), ..sun_on_wall };
+    let bounce = BounceTracer::new(&tracer, &scene, sun_behind);
+    let near = bounce.indirect_at(Vec3::new(0.5, 0.0, 0.0), Vec3::Y, 1024, (0.3, 0.2));
+    assert!(near.max_element() < 1e-6, "a wall in its own shadow bounced {near}");
+}

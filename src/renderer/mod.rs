@@ -10,7 +10,7 @@ mod lit;
 mod lit_composite;
 mod shadow;
 
-pub use light::Light;
+pub use crate::scene::Light;
 pub use lighting::LitView;
 
 use std::sync::Arc;

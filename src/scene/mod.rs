@@ -6,11 +6,13 @@ pub mod animation;
 pub mod camera;
 pub mod files;
 pub mod generate;
+pub mod light;
 pub mod load;
 pub mod material;
 
 pub use camera::Camera;
 pub use animation::Animation;
+pub use light::Light;
 pub use load::{load, load_with, DrawRange, LoadOptions, Loaded, Scene};
 pub use material::{Material, Texture};
 

@@ -9,9 +9,14 @@
 //! estimator's falloff 1 - d^2/R^2, and the reference obscurance is 1 - their mean. The
 //! directions come from the R2 low-discrepancy sequence, rotated per pixel by a hash of
 //! the pixel, so the same input always gives the same image.
+//!
+//! Beside it, the one-bounce reference of the lit views (`bounce.rs`): the diffuse light
+//! one bounce of the sun and the sky brings to each pixel's surface.
 
+mod bounce;
 mod cache;
 mod tracer;
 
+pub use bounce::BounceTracer;
 pub use cache::{cached, Truth};
 pub use tracer::{PixelTruth, PrimaryRays, Tracer, TruthParams};

@@ -80,6 +80,22 @@ impl Tracer {
         self.triangles.len()
     }
 
+    /// The corners of triangle `i` (the tracer's order, as hits name them).
+    pub fn corners(&self, i: usize) -> [Vec3; 3] {
+        let t = &self.triangles[i];
+        [v3(t.v0), v3(t.v1), v3(t.v2)]
+    }
+
+    /// Which of the scene's triangles (its index list's order) triangle `i` is.
+    pub fn scene_triangle(&self, i: usize) -> usize {
+        self.bvh.primitive_indices[i] as usize
+    }
+
+    /// The offset a ray's origin needs along the normal, against hitting its own surface.
+    pub fn origin_offset(&self) -> f32 {
+        self.offset_scale
+    }
+
     /// The closest hit along `dir` from `origin` within `t_max`.
     pub fn closest(&self, origin: Vec3, dir: Vec3, t_max: f32) -> Option<Hit> {
         let ray = Ray::new(v3a(origin), v3a(dir), 0.0, t_max);
@@ -103,14 +119,9 @@ impl Tracer {
     /// rays that hit within `radius`; `rotation` offsets the sequence (per pixel).
     pub fn ao_at(&self, p: Vec3, n: Vec3, radius: f32, spp: u32, rotation: (f32, f32)) -> f32 {
         let origin = p + n * (self.offset_scale + radius * 1e-4);
-        let (t, b) = orthonormal_basis(n);
         let mut occlusion = 0.0f64;
         for i in 0..spp {
-            let (u1, u2) = r2(i, rotation);
-            // Malley: uniform on the disk, projected up to the hemisphere.
-            let r = u1.sqrt();
-            let phi = std::f32::consts::TAU * u2;
-            let dir = t * (r * phi.cos()) + b * (r * phi.sin()) + n * (1.0 - u1).max(0.0).sqrt();
+            let dir = cosine_direction(n, r2(i, rotation));
             if let Some(hit) = self.closest(origin, dir, radius) {
                 occlusion += f64::from(1.0 - (hit.t * hit.t) / (radius * radius));
             }
@@ -194,7 +205,7 @@ impl PrimaryRays {
 }
 
 /// The R2 sequence (Roberts 2018), point `i`, rotated by `rotation` (Cranley-Patterson).
-fn r2(i: u32, rotation: (f32, f32)) -> (f32, f32) {
+pub fn r2(i: u32, rotation: (f32, f32)) -> (f32, f32) {
     const G: f64 = 1.324_717_957_244_746;
     let (a1, a2) = (1.0 / G, 1.0 / (G * G));
     let i = f64::from(i);
@@ -211,6 +222,15 @@ pub fn pixel_rotation(x: u32, y: u32) -> (f32, f32) {
     let a = hash(x.wrapping_mul(73_856_093) ^ y.wrapping_mul(19_349_663));
     let b = hash(a);
     (a as f32 / 4_294_967_296.0, b as f32 / 4_294_967_296.0)
+}
+
+/// A cosine-weighted direction about unit `n` for the point `(u1, u2)` of the unit square
+/// (Malley: uniform on the disk, projected up to the hemisphere).
+pub fn cosine_direction(n: Vec3, (u1, u2): (f32, f32)) -> Vec3 {
+    let (t, b) = orthonormal_basis(n);
+    let r = u1.sqrt();
+    let phi = std::f32::consts::TAU * u2;
+    t * (r * phi.cos()) + b * (r * phi.sin()) + n * (1.0 - u1).max(0.0).sqrt()
 }
 
 /// Two unit vectors completing `n` to an orthonormal basis (Duff et al. 2017).
