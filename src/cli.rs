@@ -118,16 +118,25 @@ impl SceneArgs {
 /// and `--no-flag`. Each left out takes the estimator's preset.
 #[derive(Clone, Debug, Default)]
 pub struct AoArgs {
-    /// `--preset`: a quality level's GTAO parameters, under the flags given beside it.
+    /// `--preset`: a quality level's GTAO (or bitmask) parameters, under the flags given
+    /// beside it.
     pub preset: Option<Preset>,
     given: Vec<(&'static Parameter, Value)>,
 }
 
 impl AoArgs {
-    /// The estimators to run of those `asked` for: GTAO alone under a preset.
+    /// The estimators to run of those `asked` for: under a preset those it shapes (GTAO,
+    /// the bitmask), GTAO where none is.
     pub fn estimators(&self, asked: &[Estimator]) -> Vec<Estimator> {
         match self.preset {
-            Some(_) => vec![Estimator::Gtao],
+            Some(preset) => {
+                let shaped: Vec<Estimator> = asked.iter().copied().filter(|&e| preset.params_for(e).is_some()).collect();
+                if shaped.is_empty() {
+                    vec![Estimator::Gtao]
+                } else {
+                    shaped
+                }
+            }
             None => asked.to_vec(),
         }
     }
@@ -137,12 +146,10 @@ impl AoArgs {
         self.estimators(estimators).into_iter().any(|e| self.params(e).history)
     }
 
-    /// `estimator`'s preset (or the quality level's, for GTAO) with what the arguments give.
+    /// `estimator`'s preset (or the quality level's, for GTAO and the bitmask) with what
+    /// the arguments give.
     pub fn params(&self, estimator: Estimator) -> AoParams {
-        let p = match (self.preset, estimator) {
-            (Some(preset), Estimator::Gtao) => preset.params(),
-            _ => AoParams::preset(estimator),
-        };
+        let p = self.preset.and_then(|preset| preset.params_for(estimator)).unwrap_or_else(|| AoParams::preset(estimator));
         self.over(p)
     }
 
@@ -189,8 +196,9 @@ impl clap::Args for AoArgs {
         use clap::{Arg, ArgAction};
         let levels: Vec<&str> = Preset::ALL.iter().map(|p| p.name()).collect();
         let preset = Arg::new("preset").long("preset").value_name("LEVEL").value_parser(clap::value_parser!(Preset)).help(format!(
-            "A quality level ({}): GTAO with its slices, steps, jitter sequence and history, in its mode; the flags \
-             given beside it override its values (docs/quality.md has the measurements each was chosen from)",
+            "A quality level ({}): GTAO with its slices, steps, jitter sequence and history, in its mode (with \
+             --estimator bitmask, the bitmask's at about the same cost); the flags given beside it override its values \
+             (docs/quality.md has the measurements each was chosen from)",
             levels.join(", ")
         ));
         PARAMETERS.iter().fold(cmd.arg(preset), |cmd, p| {
@@ -710,8 +718,9 @@ pub struct ConvergeArgs {
     /// Frame counts after which the still camera's error is measured.
     #[arg(long, value_delimiter = ',', default_values_t = [1u32, 2, 4, 8, 16, 32])]
     pub checkpoints: Vec<u32>,
-    /// The estimator every level (and the sweep) runs: gtao, or bitmask with its own
-    /// thickness; a level is a shape of slices and steps, which the disk does not have.
+    /// The estimator every level (and the sweep) runs: gtao, or bitmask (its preset of each
+    /// level: fewer steps, at about GTAO's cost); a level is a shape of slices and steps,
+    /// which the disk does not have.
     #[arg(long, value_enum, default_value = "gtao")]
     pub estimator: Estimator,
     /// Also sweep GTAO's slices (2, 4, 8) x steps (2, 3, 4, 6, 8), each with a jitter
@@ -772,9 +781,8 @@ pub struct ConvergeArgs {
 }
 
 impl ConvergeArgs {
-    /// `level`'s shape with `--estimator`, then what the arguments give.
+    /// `level` with `--estimator` (its preset of that level), then what the arguments give.
     pub fn level_params(&self, level: Level) -> AoParams {
-        let own = AoParams::preset(self.estimator);
-        self.ao.over(AoParams { estimator: self.estimator, thickness: own.thickness, ..level.params() })
+        self.ao.over(level.params_for(self.estimator).unwrap_or_else(|| level.params()))
     }
 }

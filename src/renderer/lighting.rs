@@ -105,6 +105,9 @@ impl Lighting {
         let sampler = Arc::new(Sampler::trilinear_repeat(gpu)?);
         let nearest = Arc::new(Sampler::nearest(gpu)?);
         let material_count = scene.materials.len();
+        if material_count == 0 {
+            return Err(Error::Usage("the scene has no materials (a loaded scene has glTF's default at least)".into()));
+        }
         if material_count as u64 >= 1 << 24 {
             return Err(Error::Usage(format!("the scene has {material_count} materials; the lit views take fewer than 2^24")));
         }

@@ -65,7 +65,6 @@ impl LitScenePass {
 
     /// Draws `geometry` over `depth` into `radiance` and `albedo`; draw key k binds
     /// `keys[k]`'s textures and pushes `pushes[k]` (its clip and object transforms).
-    #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
         rec: &mut Recorder,

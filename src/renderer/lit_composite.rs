@@ -45,7 +45,6 @@ impl LitCompositePass {
 
     /// `with_sky_ao`: the lit view (else the direct light alone); `ao` the stage's final
     /// AO, raised to `power`.
-    #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
         rec: &mut Recorder,

@@ -357,6 +357,12 @@ mod tests {
     fn every_preset_is_valid_and_every_field_is_in_the_table_once() {
         for e in Estimator::ALL {
             assert_eq!(AoParams::preset(e).validate().ok(), Some(()), "{e}");
+            for level in super::super::Preset::ALL {
+                if let Some(p) = level.params_for(e) {
+                    assert_eq!(p.validate().ok(), Some(()), "{e} at {level}");
+                    assert_eq!((p.estimator, p.slices, p.history_frames), (e, level.params().slices, level.params().history_frames));
+                }
+            }
         }
         let mut fields: Vec<&str> = PARAMETERS.iter().map(|p| p.field).collect();
         fields.sort_unstable();

@@ -27,6 +27,9 @@ named_enum! {
     }
 }
 
+/// The bitmask's steps at low, medium, high and ultra (`Preset::params_for`).
+const BITMASK_STEPS: [u32; 4] = [3, 4, 5, 5];
+
 impl Preset {
     /// (slices, steps, jitter tables, history frames, power). The power is each preset's
     /// own, fitted to the truth over `quality --tune`'s nine training views after 8 still
@@ -64,6 +67,35 @@ impl Preset {
             blur: false,
             power,
             ..AoParams::preset(Estimator::Gtao)
+        }
+    }
+
+    /// Steps per slice side of the visibility bitmask at this level: a bitmask sample costs
+    /// more than a horizon step (two arccosines), so at about the GTAO level's cost it takes
+    /// fewer (measured over 8 frames against the truth and in AO-pipeline cost:
+    /// docs/quality.md).
+    fn bitmask_steps(self) -> u32 {
+        match self {
+            Preset::Low => BITMASK_STEPS[0],
+            Preset::Medium => BITMASK_STEPS[1],
+            Preset::High => BITMASK_STEPS[2],
+            Preset::Ultra => BITMASK_STEPS[3],
+        }
+    }
+
+    /// Its parameters with `estimator`: GTAO's (`params`), or the visibility bitmask's at
+    /// about the same cost (the level's slices, jitter sequence, history and power, fewer
+    /// steps, the bitmask's thickness); None for the disk, which has no slices to shape.
+    pub fn params_for(self, estimator: Estimator) -> Option<AoParams> {
+        match estimator {
+            Estimator::Gtao => Some(self.params()),
+            Estimator::Bitmask => Some(AoParams {
+                estimator,
+                steps: self.bitmask_steps(),
+                thickness: AoParams::preset(Estimator::Bitmask).thickness,
+                ..self.params()
+            }),
+            _ => None,
         }
     }
 
@@ -110,6 +142,15 @@ mod level {
 
         pub fn params(self) -> AoParams {
             self.preset().map_or_else(|| AoParams::preset(Estimator::Gtao), Preset::params)
+        }
+
+        /// Its parameters with `estimator` (GTAO or the bitmask: `Preset::params_for`; the
+        /// estimator's own preset at `None`); None for the disk.
+        pub fn params_for(self, estimator: Estimator) -> Option<AoParams> {
+            match self.preset() {
+                Some(p) => p.params_for(estimator),
+                None => matches!(estimator, Estimator::Gtao | Estimator::Bitmask).then(|| AoParams::preset(estimator)),
+            }
         }
     }
 }

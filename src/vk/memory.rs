@@ -472,34 +472,24 @@ pub struct Sampler {
 impl Sampler {
     /// Nearest filtering, clamped to the edge: what every texelFetch input is bound with.
     pub fn nearest(gpu: &Arc<Gpu>) -> Result<Sampler> {
-        let mode = vk::SamplerAddressMode::CLAMP_TO_EDGE;
-        let info = vk::SamplerCreateInfo::default()
-            .mag_filter(vk::Filter::NEAREST)
-            .min_filter(vk::Filter::NEAREST)
-            .mipmap_mode(vk::SamplerMipmapMode::NEAREST)
-            .address_mode_u(mode)
-            .address_mode_v(mode)
-            .address_mode_w(mode)
-            .max_lod(0.0);
-        // SAFETY: a valid create info on a live device.
-        let raw = unsafe { gpu.device.create_sampler(&info, None) }.vk("vkCreateSampler")?;
-        Ok(Sampler { _live: Live::new(), gpu: gpu.clone(), raw })
+        Self::new(gpu, (vk::Filter::NEAREST, vk::SamplerMipmapMode::NEAREST), vk::SamplerAddressMode::CLAMP_TO_EDGE, 0.0)
     }
-}
 
-impl Sampler {
     /// Trilinear filtering, repeating: what a scene's textures are sampled with (glTF's
     /// default sampler), over every mip level.
     pub fn trilinear_repeat(gpu: &Arc<Gpu>) -> Result<Sampler> {
-        let mode = vk::SamplerAddressMode::REPEAT;
+        Self::new(gpu, (vk::Filter::LINEAR, vk::SamplerMipmapMode::LINEAR), vk::SamplerAddressMode::REPEAT, vk::LOD_CLAMP_NONE)
+    }
+
+    fn new(gpu: &Arc<Gpu>, (filter, mipmap): (vk::Filter, vk::SamplerMipmapMode), mode: vk::SamplerAddressMode, max_lod: f32) -> Result<Sampler> {
         let info = vk::SamplerCreateInfo::default()
-            .mag_filter(vk::Filter::LINEAR)
-            .min_filter(vk::Filter::LINEAR)
-            .mipmap_mode(vk::SamplerMipmapMode::LINEAR)
+            .mag_filter(filter)
+            .min_filter(filter)
+            .mipmap_mode(mipmap)
             .address_mode_u(mode)
             .address_mode_v(mode)
             .address_mode_w(mode)
-            .max_lod(vk::LOD_CLAMP_NONE);
+            .max_lod(max_lod);
         // SAFETY: a valid create info on a live device.
         let raw = unsafe { gpu.device.create_sampler(&info, None) }.vk("vkCreateSampler")?;
         Ok(Sampler { _live: Live::new(), gpu: gpu.clone(), raw })
