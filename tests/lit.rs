@@ -14,8 +14,15 @@ use glam::Vec3;
 
 const SIZE: (u32, u32) = (321, 183);
 
+/// The project's scene, every surface glTF's default white (the tests' light arithmetic).
+fn white_scene() -> scene::Scene {
+    let mut scene = default_scene();
+    scene.materials.iter_mut().for_each(|m| *m = scene::Material::default());
+    scene
+}
+
 fn lit_renderer(gpu: &std::sync::Arc<deinterleaved_ssao::vk::Gpu>, desc: &AoDesc) -> (Renderer, scene::Scene) {
-    let scene = default_scene();
+    let scene = white_scene();
     let mut r = Renderer::new(gpu, &scene, desc).expect("renderer");
     r.light(&scene).expect("the lit views");
     (r, scene)
@@ -30,7 +37,7 @@ fn the_sun_overhead_lights_the_floor_by_its_irradiance_over_pi_and_shadows_under
         frame.light = Light { sun_direction: Vec3::Y, sun: Vec3::splat(3.0), sky: Vec3::ZERO, exposure: 1.0 };
         r.render(&frame).expect("render");
         let out = read_rgba8(&r, r.output());
-        // The default scene's surfaces are glTF's default white: an upward face in the sun
+        // Every surface glTF's default white: an upward face in the sun
         // returns 3 / pi; a vertical one, or one in shadow, nothing; the background is the
         // (black) sky.
         let lit = display(3.0 / std::f32::consts::PI);
@@ -112,7 +119,9 @@ fn a_missing_texture_is_named_and_a_look_at_the_ao_does_not_read_it() {
     gltf["images"] = serde_json::json!([{ "uri": "missing-stone.png" }]);
     gltf["textures"] = serde_json::json!([{ "source": 0 }]);
     gltf["materials"] = serde_json::json!([{ "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } } }]);
-    gltf["meshes"][0]["primitives"][0]["material"] = serde_json::json!(0);
+    for mesh in gltf["meshes"].as_array_mut().expect("meshes") {
+        mesh["primitives"][0]["material"] = serde_json::json!(0);
+    }
     let path = dir.join("colonnade.gltf");
     std::fs::write(&path, serde_json::to_vec(&gltf).expect("json")).expect("write");
     let textured = LoadOptions { textures: true, ..Default::default() };

@@ -170,7 +170,16 @@ fn bad_scenes_give_one_clear_error() {
 
     let big: u64 = 1 << 40;
     let cases: Vec<(&str, Box<Edit>, &str)> = vec![
-        ("only lines", set("/meshes/0/primitives/0/mode", json!(1)), "no triangles"),
+        (
+            "only lines",
+            Box::new(|g: &mut Value, _: &mut Vec<u8>| {
+                for mesh in g["meshes"].as_array_mut().expect("meshes") {
+                    mesh["primitives"][0]["mode"] = json!(1);
+                }
+                true
+            }),
+            "no triangles",
+        ),
         (
             "truncated buffer",
             Box::new(|_, b| {

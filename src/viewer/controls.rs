@@ -153,9 +153,11 @@ pub fn apply_key(code: KeyCode, s: &mut Frame) -> Action {
         KeyCode::KeyN => p.history = !p.history,
         KeyCode::Backspace => return Action::ResetHistory,
         KeyCode::KeyF => {
-            let now = Preset::ALL.iter().position(|preset| preset.params() == *p);
+            // The bitmask keeps its own presets; the disk has none and becomes GTAO.
+            let of = |preset: Preset| preset.params_for(p.estimator).unwrap_or_else(|| preset.params());
+            let now = Preset::ALL.iter().position(|&preset| of(preset) == *p);
             let preset = Preset::ALL[now.map_or(0, |i| (i + 1) % Preset::ALL.len())];
-            *p = AoParams { radius: p.radius, units_per_metre: p.units_per_metre, ..preset.params() };
+            *p = AoParams { radius: p.radius, units_per_metre: p.units_per_metre, ..of(preset) };
             s.ao.mode = preset.mode();
         }
         KeyCode::KeyC => {

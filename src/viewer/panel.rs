@@ -196,7 +196,8 @@ fn draw(ctx: &egui::Context, m: &mut Model, v: View, requests: &mut Vec<Request>
                 for preset in Preset::ALL {
                     if ui.button(preset.name()).on_hover_text(preset.about()).clicked() {
                         let p = &s.ao.params;
-                        s.ao.params = AoParams { radius: p.radius, units_per_metre: p.units_per_metre, ..preset.params() };
+                        let shaped = preset.params_for(p.estimator).unwrap_or_else(|| preset.params());
+                        s.ao.params = AoParams { radius: p.radius, units_per_metre: p.units_per_metre, ..shaped };
                         s.ao.mode = preset.mode();
                     }
                 }
