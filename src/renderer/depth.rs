@@ -116,6 +116,11 @@ impl DepthPass {
         })
     }
 
+    /// The scene's index list on the GPU (the lit views draw with it too).
+    pub fn indices(&self) -> &Buffer {
+        &self.indices
+    }
+
     /// Draws as `views` say; `color`: the G-buffer normal or motion-vector target, where
     /// the pass was built for one.
     pub fn record(&self, rec: &mut Recorder, (depth, color): (&Image, Option<&Image>), views: &Views) {

@@ -9,9 +9,7 @@ pub use crate::scene::Light;
 /// What the lit composite writes for a linear radiance `x` (already exposed): Narkowicz's
 /// fit of the ACES curve, then sRGB encoding, as glsl/lit_composite.frag computes it.
 pub fn display(x: f32) -> u8 {
-    let t = ((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14)).clamp(0.0, 1.0);
-    let s = if t <= 0.0031308 { t * 12.92 } else { 1.055 * t.powf(1.0 / 2.4) - 0.055 };
-    (s * 255.0 + 0.5) as u8
+    crate::scene::material::linear_to_srgb(((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14)).clamp(0.0, 1.0))
 }
 
 /// The shadow map's clip transform for a sun in `direction` over a scene within `min`..`max`:

@@ -71,8 +71,9 @@ pub struct Lighting {
     shadow: ShadowPass,
     scene: LitScenePass,
     composite: LitCompositePass,
+    /// Position, normal and (u, v, material) of every vertex; the indices are the depth
+    /// pre-pass's.
     vertices: Buffer,
-    indices: Buffer,
     /// (first index, index count, key into `bindings`) of every draw, grouped by key: a
     /// draw binds and pushes only where its key differs from the last one's.
     draws: Vec<(u32, u32, usize)>,
@@ -111,14 +112,10 @@ impl Lighting {
         if material_count as u64 >= 1 << 24 {
             return Err(Error::Usage(format!("the scene has {material_count} materials; the lit views take fewer than 2^24")));
         }
-        // Each primitive has vertices of its own, so a vertex has its draw's material.
+        // Each primitive has vertices of its own, so a vertex has its triangle's material.
         let mut vertex_material = vec![0.0f32; scene.positions.len()];
-        for (d, range) in scene.draws.iter().enumerate() {
-            let m = scene.draw_materials.get(d).copied().unwrap_or(material_count - 1) as f32;
-            let first = range.first_index as usize;
-            for &i in &scene.indices[first..first + range.index_count as usize] {
-                vertex_material[i as usize] = m;
-            }
+        for (corners, &m) in scene.indices.chunks_exact(3).zip(&scene.triangle_materials()) {
+            corners.iter().for_each(|&i| vertex_material[i as usize] = m as f32);
         }
         let vertices: Vec<[f32; 3]> = (0..scene.positions.len())
             .flat_map(|i| {
@@ -127,7 +124,7 @@ impl Lighting {
             })
             .collect();
         let moving: Vec<bool> = (0..scene.draws.len()).map(|d| animation.is_some_and(|a| a.moves(d))).collect();
-        let casts = |d: usize| !scene.draw_materials.get(d).is_some_and(|&m| scene.materials[m].blend);
+        let casts = |d: usize| !scene.materials[scene.draw_material(d)].blend;
         let shadow_draws = scene
             .draws
             .iter()
@@ -152,7 +149,7 @@ impl Lighting {
             .iter()
             .enumerate()
             .map(|(d, r)| {
-                let m = scene.draw_materials.get(d).map_or(crate::scene::Material::default(), |&m| scene.materials[m]);
+                let m = scene.materials[scene.draw_material(d)];
                 let key = (moving[d], m.base_texture.unwrap_or(white_texture), m.emissive_texture.unwrap_or(white_texture));
                 let k = bindings.iter().position(|&b| b == key).unwrap_or_else(|| {
                     bindings.push(key);
@@ -183,7 +180,6 @@ impl Lighting {
             scene: LitScenePass::new(gpu, depth, (&sampler, &nearest))?,
             composite: LitCompositePass::new(gpu, output_format, &nearest)?,
             vertices: upload::buffer(gpu, pool, "lit vertices", bytemuck::cast_slice(&vertices), vk::BufferUsageFlags::VERTEX_BUFFER)?,
-            indices: upload::buffer(gpu, pool, "lit indices", bytemuck::cast_slice(&scene.indices), vk::BufferUsageFlags::INDEX_BUFFER)?,
             draws,
             shadow_draws,
             bindings,
@@ -210,12 +206,13 @@ impl Lighting {
     }
 
     /// The light of this frame, then the shadow map and the scene pass over `depth` (the
-    /// depth pre-pass's): before the AO stage, which does not read what they write.
-    pub fn record_scene(&self, rec: &mut Recorder, depth: &Image, f: &LitFrame) {
+    /// depth pre-pass's, as `indices` are): before the AO stage, which does not read what
+    /// they write.
+    pub fn record_scene(&self, rec: &mut Recorder, (depth, indices): (&Image, &Buffer), f: &LitFrame) {
         let (clip, texel) = sun_clip(f.light.sun_direction, self.bounds, SHADOW_MAP_SIZE);
         let data = LightData::new(f.light, (clip, texel), f.view, f.orthographic);
         rec.update_buffer(&self.light, bytemuck::bytes_of(&data));
-        let shadow_geometry = Geometry { vertices: &self.vertices, indices: &self.indices, draws: &self.shadow_draws };
+        let shadow_geometry = Geometry { vertices: &self.vertices, indices, draws: &self.shadow_draws };
         rec.scope(SHADOW_SCOPE, |rec| self.shadow.record(rec, &shadow_geometry, clip, f.object));
         let inputs: Vec<DrawInputs> =
             self.bindings.iter().map(|&(_, b, e)| DrawInputs { base: &self.textures[b], emissive: &self.textures[e] }).collect();
@@ -227,7 +224,7 @@ impl Lighting {
                 [(f.view_proj * object).to_cols_array(), object.to_cols_array()]
             })
             .collect();
-        let geometry = Geometry { vertices: &self.vertices, indices: &self.indices, draws: &self.draws };
+        let geometry = Geometry { vertices: &self.vertices, indices, draws: &self.draws };
         rec.scope(LIT_SCENE_SCOPE, |rec| {
             self.scene.record(
                 rec,

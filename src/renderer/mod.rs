@@ -374,7 +374,7 @@ impl Renderer {
         if let Some((_, lighting)) = lit {
             let orthographic = matches!(frame.ao.projection, crate::projection::Projection::Orthographic { .. });
             let f = lighting::LitFrame { light: &frame.light, view: views.view, view_proj: views.view_proj, object: views.object, orthographic };
-            lighting.record_scene(&mut rec, &self.depth, &f);
+            lighting.record_scene(&mut rec, (&self.depth, self.depth_pass.indices()), &f);
         }
         let inputs = StageInputs { depth: &self.depth, normals: self.gbuffer.as_ref(), velocity: self.velocity.as_ref() };
         // The depth pre-pass draws motion vectors in UV units.

@@ -84,6 +84,22 @@ impl Scene {
         }
     }
 
+    /// Which of `materials` draw `d` is of (glTF's default, the last, past `draw_materials`).
+    pub fn draw_material(&self, d: usize) -> usize {
+        self.draw_materials.get(d).copied().unwrap_or(self.materials.len().saturating_sub(1))
+    }
+
+    /// Which of `materials` every triangle is of, in the index list's order (glTF's default
+    /// where no draw covers it).
+    pub fn triangle_materials(&self) -> Vec<usize> {
+        let mut material = vec![self.materials.len().saturating_sub(1); self.triangle_count()];
+        for (d, r) in self.draws.iter().enumerate() {
+            let first = r.first_index as usize / 3;
+            material[first..first + r.index_count as usize / 3].fill(self.draw_material(d));
+        }
+        material
+    }
+
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3
     }

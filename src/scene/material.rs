@@ -177,7 +177,7 @@ fn view_bytes<'a>(root: &Root, buffers: &'a [Vec<u8>], view: usize) -> Result<&'
 }
 
 /// sRGB byte to linear, as a table (256 entries).
-fn srgb_to_linear_table() -> [f32; 256] {
+pub fn srgb_to_linear_table() -> [f32; 256] {
     std::array::from_fn(|i| {
         let c = i as f32 / 255.0;
         if c <= 0.04045 {
@@ -188,7 +188,8 @@ fn srgb_to_linear_table() -> [f32; 256] {
     })
 }
 
-fn linear_to_srgb(c: f32) -> u8 {
+/// Linear light in 0..1 to an sRGB byte.
+pub fn linear_to_srgb(c: f32) -> u8 {
     let s = if c <= 0.0031308 { c * 12.92 } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 };
     (s * 255.0 + 0.5).clamp(0.0, 255.0) as u8
 }

@@ -27,9 +27,6 @@ named_enum! {
     }
 }
 
-/// The bitmask's steps at low, medium, high and ultra (`Preset::params_for`).
-const BITMASK_STEPS: [u32; 4] = [3, 4, 5, 5];
-
 impl Preset {
     /// (slices, steps, jitter tables, history frames, power). The power is each preset's
     /// own, fitted to the truth over `quality --tune`'s nine training views after 8 still
@@ -76,10 +73,10 @@ impl Preset {
     /// docs/quality.md).
     fn bitmask_steps(self) -> u32 {
         match self {
-            Preset::Low => BITMASK_STEPS[0],
-            Preset::Medium => BITMASK_STEPS[1],
-            Preset::High => BITMASK_STEPS[2],
-            Preset::Ultra => BITMASK_STEPS[3],
+            Preset::Low => 3,
+            Preset::Medium => 4,
+            Preset::High => 5,
+            Preset::Ultra => 5,
         }
     }
 

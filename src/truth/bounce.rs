@@ -17,6 +17,7 @@ use glam::Vec3;
 use rayon::prelude::*;
 
 use super::tracer::{cosine_direction, pixel_rotation, r2, PrimaryRays, Tracer};
+use crate::scene::material::srgb_to_linear_table;
 use crate::scene::{Camera, Light, Material, Scene, Texture};
 
 /// A shadow ray passes at most this many alpha-blended surfaces.
@@ -31,23 +32,8 @@ pub struct Surfaces<'a> {
 
 impl<'a> Surfaces<'a> {
     pub fn new(scene: &'a Scene) -> Surfaces<'a> {
-        let default = scene.materials.len().saturating_sub(1);
-        let mut material = vec![default; scene.triangle_count()];
-        for (d, r) in scene.draws.iter().enumerate() {
-            let m = scene.draw_materials.get(d).copied().unwrap_or(default);
-            let first = r.first_index as usize / 3;
-            for t in &mut material[first..first + r.index_count as usize / 3] {
-                *t = m;
-            }
-        }
-        let linear = std::array::from_fn(|i| {
-            let c = i as f32 / 255.0;
-            if c <= 0.04045 {
-                c / 12.92
-            } else {
-                ((c + 0.055) / 1.055).powf(2.4)
-            }
-        });
+        let material = scene.triangle_materials();
+        let linear = srgb_to_linear_table();
         Surfaces { scene, material, linear }
     }
 
