@@ -232,8 +232,11 @@ impl ApplicationHandler for App<'_> {
                 // One more frame, captured, so the PNG is the final picture.
                 w.screenshot_requested = Some(path);
                 let (ui, _) = w.layout_panel(&mut self.settings, &mut self.split, (&self.scene, &self.desc));
-                let settings = w.frame_settings(&self.settings, self.split);
-                let result = w.draw(&settings, self.args, ui).and_then(|_| w.finish_all());
+                let result = w.make_lit_views(&self.scene, &self.settings).and_then(|_| {
+                    let settings = w.frame_settings(&self.settings, self.split);
+                    w.draw(&settings, self.args, ui)
+                });
+                let result = result.and_then(|_| w.finish_all());
                 if let Err(e) = result {
                     self.error.get_or_insert(e);
                 }
@@ -258,7 +261,7 @@ impl App<'_> {
         let format = swapchain.as_ref().map_or(crate::vk::swapchain::PREFERRED_FORMATS[0], |s| s.format);
         let extent = swapchain.as_ref().map_or(vk::Extent2D { width: w, height: h }, |s| s.extent);
         let desc = AoDesc { width: extent.width, height: extent.height, output_format: format, ..self.desc };
-        let renderer = lit_renderer(self.gpu, &self.scene, &desc, self.animation.clone())?;
+        let renderer = Renderer::with_animation(self.gpu, &self.scene, &desc, self.animation.clone())?;
         renderer.check_backend(self.settings.ao.backend)?;
         let pool = CommandPool::new(self.gpu)?;
         let panel = Panel::new(self.gpu, &window, format, FRAMES_IN_FLIGHT, !self.args.no_panel)?;
@@ -321,6 +324,7 @@ impl App<'_> {
         let (ui, requests) = w.layout_panel(&mut self.settings, &mut self.split, (&self.scene, &self.desc));
         self.apply(requests);
         let Some(w) = self.window.as_mut() else { return Ok(()) };
+        w.make_lit_views(&self.scene, &self.settings)?;
         let settings = w.frame_settings(&self.settings, self.split);
         w.draw(&settings, args, ui)?;
         if args.soak {
@@ -389,16 +393,6 @@ impl App<'_> {
     }
 }
 
-/// The renderer of `scene` with its lit views where it can have them (one sample); with
-/// MSAA the lit views show the AO view instead.
-fn lit_renderer(gpu: &Arc<Gpu>, scene: &Scene, desc: &AoDesc, animation: Option<crate::scene::Animation>) -> Result<Renderer> {
-    let mut renderer = Renderer::with_animation(gpu, scene, desc, animation)?;
-    if renderer.samples() == 1 {
-        renderer.light(scene)?;
-    }
-    Ok(renderer)
-}
-
 /// The sample count after `samples` (back to 1 after 8).
 fn next_msaa(samples: u32) -> u32 {
     SAMPLE_COUNTS.iter().position(|&n| n == samples).map_or(1, |i| SAMPLE_COUNTS[(i + 1) % SAMPLE_COUNTS.len()])
@@ -427,7 +421,7 @@ impl WindowState {
         let current = self.renderer.desc();
         let desc = AoDesc { width: current.width, height: current.height, output_format: current.output_format, ..*desc };
         let animation = self.renderer.animation().cloned();
-        self.renderer = lit_renderer(&self.renderer.gpu, scene, &desc, animation)?;
+        self.renderer = Renderer::with_animation(&self.renderer.gpu, scene, &desc, animation)?;
         Ok(())
     }
 
@@ -461,6 +455,15 @@ impl WindowState {
     }
 
     /// The frame's settings with the split view's divider and magnifier in pixels.
+    /// The lit views, made the first time a frame of this renderer shows one (textures,
+    /// shadow map and targets cost nothing until then); none with MSAA.
+    fn make_lit_views(&mut self, scene: &Scene, settings: &Frame) -> Result<()> {
+        if settings.lit.is_some() && !self.renderer.has_lighting() && self.renderer.samples() == 1 {
+            self.renderer.light(scene)?;
+        }
+        Ok(())
+    }
+
     fn frame_settings(&self, settings: &Frame, split: SplitState) -> Frame {
         let width = self.renderer.width();
         let divider = ((split.at * width as f32) as u32).min(width.saturating_sub(1));
