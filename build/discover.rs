@@ -33,7 +33,11 @@ pub fn variants() -> Vec<(&'static str, &'static str, Vec<u32>)> {
     let mut attachments: Vec<u32> = geometry::FACTORS.iter().map(|f| (f * f).min(geometry::MAX_ATTACHMENTS)).collect();
     attachments.sort();
     attachments.dedup();
-    vec![("deinterleave.frag", "ATTACHMENTS", attachments.clone()), ("deinterleave.comp", "ATTACHMENTS", attachments)]
+    vec![
+        ("deinterleave.frag", "ATTACHMENTS", attachments.clone()),
+        ("deinterleave_radiance.frag", "ATTACHMENTS", attachments.clone()),
+        ("deinterleave.comp", "ATTACHMENTS", attachments),
+    ]
 }
 
 /// `text` with `#define name value` after its `#version` line.

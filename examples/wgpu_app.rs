@@ -369,6 +369,7 @@ fn record_ao(
         depth: InputImage { image: depth_image, view: depth_view, state: ImageState::ShaderReadOnly, info: depth_info },
         normals: None,
         velocity: None,
+        radiance: None,
     };
     let output = AoOutput::External(InputImage { image: ao_image, view: ao_view, state: ImageState::ColorAttachment, info: ao_info });
     let frame = AoFrame::new(shared::projection());

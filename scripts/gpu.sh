@@ -8,8 +8,8 @@
 # SCENES  the folder that holds sibenik/sibenik.gltf (../shared/scenes)
 # OUT     where the results go: OUT/gpu-results.tar.gz, one .txt/.json/.csv per phase
 #         (repacked after every phase), and OUT/gpu.log, everything the run printed
-# PHASE   any of: info strategies estimators variants presets msaa stats gbuffer validate
-#         reference ab (default: all of them, in that order)
+# PHASE   any of: info strategies estimators variants presets indirect msaa stats gbuffer
+#         validate reference ab (default: all of them, in that order)
 #
 # DEBS=DIR unpacks the Debian packages in DIR (the Vulkan loader, the validation layer)
 # into / first, for a machine that has the GPU driver but not the loader. Each phase runs
@@ -22,7 +22,7 @@ scenes="$(realpath "$2")"
 out="$(realpath -m "$3")"
 shift 3
 phases=("$@")
-((${#phases[@]})) || phases=(info strategies estimators variants presets msaa stats gbuffer validate reference ab)
+((${#phases[@]})) || phases=(info strategies estimators variants presets indirect msaa stats gbuffer validate reference ab)
 phase_limit="${PHASE_LIMIT:-240}"
 deadline=$((SECONDS + ${TOTAL_LIMIT:-540}))
 mkdir -p "$out"
@@ -118,6 +118,20 @@ phase_presets() {
         run "preset-$p" "${bench[@]}" --preset "$p" --modes full,deinterleaved --backends raster,compute \
             --sizes 1920x1080,3840x2160 --warmup 10 --frames 40 --no-layer-times --json "$results/preset-$p.json"
     done
+}
+
+# The bitmask at the high preset's shape with and without the bounce it gathers (both under
+# the lit view), the disk AO and GTAO's high preset beside it, full-resolution against
+# deinterleaved on the raster backend (docs/quality.md, "One bounce, deinterleaved").
+phase_indirect() {
+    if ! "$bin" bench --help | grep -q -- '--indirect'; then
+        echo "indirect: this build gathers no bounce; skipped" | tee "$results/indirect.txt"
+        return
+    fi
+    local common=(--modes full,deinterleaved --backends raster --sizes 1920x1080,3840x2160 --warmup 10 --frames 40 --no-layer-times)
+    run indirect-disk "${bench[@]}" --estimators disk "${common[@]}" --json "$results/indirect-disk.json"
+    run indirect-gtao "${bench[@]}" --lit --preset high --estimators gtao,bitmask "${common[@]}" --json "$results/indirect-ao.json"
+    run indirect "${bench[@]}" --indirect --preset high --estimators bitmask "${common[@]}" --json "$results/indirect.json"
 }
 
 # Validation and synchronization validation on this driver.

@@ -324,11 +324,16 @@ pub struct FrameArgs {
     /// shape); the viewer draws the last pass into the swapchain either way.
     #[arg(long, value_enum, default_value = "raster")]
     pub backend: Backend,
-    /// What the output shows: the AO stage's views, or the lit scene (direct, lit).
+    /// What the output shows: the AO stage's views, or the lit scene (direct, lit, indirect).
     #[arg(long, value_enum, default_value = "ao")]
     pub show: View,
     #[command(flatten)]
     pub light: LightArgs,
+    /// The bitmask's samples also gather one bounce of the lit scene's direct light (in a
+    /// deinterleaved mode from a deinterleaved radiance array), which the lit and indirect
+    /// views add (needs --estimator bitmask, the raster backend and one sample).
+    #[arg(long)]
+    pub indirect: bool,
     /// MSAA samples of the depth pre-pass (1, 2, 4 or 8); the AO pipeline runs per sample
     /// and the last pass resolves, as the original sample does with 2.
     #[arg(long, default_value_t = 1, value_parser = parse_msaa)]
@@ -401,7 +406,8 @@ impl FrameArgs {
     pub fn desc(&self, base: &AoDesc) -> AoDesc {
         let history = base.history || self.ao.history(&[self.estimator]);
         let velocity = self.motion_vectors.then_some(ash::vk::Format::R16G16_SFLOAT);
-        self.depth.apply(AoDesc { samples: self.msaa, normals: self.normals, variant: self.variant, history, velocity, ..*base })
+        let indirect = self.indirect;
+        self.depth.apply(AoDesc { samples: self.msaa, normals: self.normals, variant: self.variant, history, velocity, indirect, ..*base })
     }
 
     /// The object `--animate` names in `scene`, if any.
@@ -511,6 +517,12 @@ pub struct BenchArgs {
     /// timed beside the AO pipeline, which leaves them out. One sample only.
     #[arg(long)]
     pub lit: bool,
+    /// As --lit, and the bitmask's frames on the raster backend also gather one bounce of
+    /// the lit scene's direct light beside their AO (the AO pass then writes both, and the
+    /// deinterleaved modes deinterleave the radiance and re-interleave the bounce): the AO
+    /// pipeline's times are those of AO and indirect light.
+    #[arg(long)]
+    pub indirect: bool,
     /// Read hardware counters (texture cache, L1/L2) per pass where the driver offers
     /// VK_KHR_performance_query; says what it found otherwise.
     #[arg(long)]
@@ -694,6 +706,17 @@ pub struct QualityArgs {
     /// near the starting values (0: a free fit).
     #[arg(long, default_value_t = 0.0)]
     pub tune_penalty: f64,
+    /// Compare the one bounce the bitmask gathers (with --estimators bitmask) against the
+    /// ray-traced one-bounce reference of the lit views (--spp rays, cached), per mode, as
+    /// the mean of --frames frames of the jitter sequence; the scene's textures are loaded.
+    #[arg(long)]
+    pub indirect: bool,
+    /// With --indirect: frames of the jitter sequence averaged per mode.
+    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub frames: u32,
+    /// With --indirect: the light.
+    #[command(flatten)]
+    pub light: LightArgs,
     #[command(flatten)]
     pub ao: AoArgs,
 }

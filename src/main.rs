@@ -157,7 +157,9 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
         Command::ShaderStats(args) => {
             let options = GpuOptions { pipeline_stats: true, ..gpu_options(cli) };
             with_gpu_options(&options, |gpu| {
-                let desc = AoDesc { samples: args.msaa, normals: args.normals, variant: args.variant, ..base_desc(cli) };
+                // With one sample, the one-bounce gather's pipelines too.
+                let indirect = args.msaa == 1;
+                let desc = AoDesc { samples: args.msaa, normals: args.normals, variant: args.variant, indirect, ..base_desc(cli) };
                 deinterleaved_ssao::bench::compiled::run(gpu, &desc, args.json.as_deref()).map(|_| ()).map_err(anyhow::Error::from)
             })
         }
@@ -210,6 +212,28 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
             };
             with_gpu(cli, |gpu| {
                 quality::converge::run(gpu, &scene, camera, &request, &base_desc(cli)).map(|_| ()).map_err(anyhow::Error::from)
+            })
+        }
+        Command::Quality(args) if args.indirect => {
+            output::check_png(&args.panel, "--panel")?;
+            let params = match args.ao.validated(&args.estimators)?.as_slice() {
+                [params] => params.clone(),
+                _ => anyhow::bail!("quality --indirect gathers with one estimator, the bitmask: --estimators bitmask"),
+            };
+            let scene = args.scene.load_textured()?;
+            let camera = args.scene.camera(&scene)?;
+            let request = quality::indirect::IndirectRequest {
+                size: args.size,
+                spp: args.spp,
+                modes: args.modes.clone(),
+                params,
+                frames: args.frames,
+                light: args.light.light(),
+                json: Some(args.json.clone()),
+                panel: Some(args.panel.clone()),
+            };
+            with_gpu(cli, |gpu| {
+                quality::indirect::run(gpu, &scene, camera, &request, &base_desc(cli)).map(|_| ()).map_err(anyhow::Error::from)
             })
         }
         Command::Quality(args) => {

@@ -50,6 +50,13 @@ where
     })
 }
 
+/// `value` as pretty JSON (and a final newline) into `path`, atomically.
+pub fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<()> {
+    let text = serde_json::to_string_pretty(value)
+        .map_err(|e| Error::Io { context: format!("cannot write {}", path.display()), source: e.into() })?;
+    write(path, (text + "\n").as_bytes())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

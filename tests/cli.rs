@@ -175,6 +175,30 @@ fn quality_and_truth_write_their_files_under_validation() {
     assert_clear_error(&["truth", "--spp", "0"], &env, "spp");
 }
 
+/// `quality --indirect`: the bounce of both modes against the ray-traced one, under
+/// validation, its reference cached (a second run traces nothing); the bounce wants the
+/// bitmask, and says so.
+#[test]
+fn quality_compares_the_gathered_bounce_under_validation() {
+    let cache = tmp("cli-bounce-cache");
+    let _ = std::fs::remove_dir_all(&cache);
+    let env = [("DSSAO_TRUTH_CACHE", cache.as_str())];
+    let (json, panel) = (tmp("bounce.json"), tmp("bounce.png"));
+    let args = ["--validate", "quality", "--indirect", "--estimators", "bitmask", "--size", "97x55", "--spp", "8", "--frames", "2"];
+    let out = run(&[&args[..], &["--json", &json, "--panel", &panel]].concat(), &env);
+    assert!(out.status.success(), "quality --indirect failed: {}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("one bounce") && stdout.contains("deinterleaved"), "{stdout}");
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).expect("json")).expect("valid JSON");
+    assert_eq!(report["rows"].as_array().map(Vec::len), Some(2), "full and deinterleaved");
+    let correlation = report["rows"][0]["against_reference"]["correlation"].as_f64().expect("a correlation");
+    assert!(correlation > 0.0, "the gathered bounce follows the reference: r {correlation}");
+    assert_eq!(image::open(&panel).map(|i| (i.width(), i.height())).ok(), Some((97 * 3, 55)));
+    let cached: Vec<_> = std::fs::read_dir(&cache).expect("the cache").flatten().map(|e| e.file_name()).collect();
+    assert_eq!(cached.len(), 1, "one cached bounce reference: {cached:?}");
+    assert_clear_error(&["quality", "--indirect", "--estimators", "gtao", "--size", "97x55"], &env, "bitmask");
+}
+
 /// A failure at any checked Vulkan call of a render that creates nothing (a submit, a
 /// wait, a bind; made there by DSSAO_FAIL_VULKAN_CALL) ends the run with one line and a
 /// non-zero exit: no panic, no hang, no second message.

@@ -148,3 +148,60 @@ fn sibenik_loads_its_textures_with_their_mip_chains() {
     assert_eq!(s.materials.iter().filter(|m| m.blend).count(), 1, "the glass");
     assert_eq!(s.draw_materials.len(), s.draws.len());
 }
+
+/// The bounce the bitmask gathers, in the full-resolution twin and deinterleaved (the
+/// radiance in its layers, a pass per layer), is the CPU mirror's from the same radiance,
+/// depth and constants on every pixel, at an odd size, poisoned first; and its AO is the
+/// AO pass's own.
+#[test]
+fn the_gathered_bounce_is_the_cpu_mirrors_in_either_layout() {
+    with_gpu(|gpu| {
+        let scene = default_scene();
+        let desc = AoDesc { indirect: true, ..Renderer::default_desc(SIZE.0, SIZE.1) }.with_everything();
+        let mut r = Renderer::new(gpu, &scene, &desc).expect("renderer");
+        r.light(&scene).expect("the lit views");
+        for mode in [Mode::Full, Mode::Deinterleaved] {
+            let params = AoParams { blur: false, ..AoParams::preset(Estimator::Bitmask) };
+            let mut frame = settings(mode, scene.default_camera(), params.clone());
+            frame.show(View::Lit(LitView::Indirect));
+            r.render(&frame).expect("render");
+            let got = read_rgb16f(&r, r.indirect().expect("the bounce"));
+            let radiance = read_rgb16f(&r, r.radiance().expect("the radiance"));
+            let view_z = read_f32(&r, r.targets().full.view_z(), 0);
+            let c = r.constants(&frame);
+            let want = deinterleaved_ssao::ssao::reference::indirect(mode, &view_z, &c, &radiance);
+            let (mut worst, mut sum, mut over, mut lit) = (0.0f32, 0.0f32, 0, 0);
+            for (g, w) in got.data.iter().zip(&want.data) {
+                assert!(g.is_finite(), "{}: an unwritten (poisoned) texel", mode.name());
+                // Relative to the pixel's light, at least to a twentieth.
+                let e = (*g - *w).abs().max_element() / w.max_element().max(0.05);
+                (worst, sum, over) = (worst.max(e), sum + e, over + usize::from(e > 1e-2));
+                lit += usize::from(w.max_element() > 0.01);
+            }
+            let n = got.data.len();
+            let mean = sum / n as f32;
+            println!(
+                "{}: relative difference mean {mean:.2e}, worst {worst:.2e}, {over} pixels over 1%; {lit} of {n} gather light",
+                mode.name()
+            );
+            assert!(lit > n / 10, "{}: too few pixels gather any light ({lit})", mode.name());
+            // As the AO's check allows: a sample's sector edge may round the other way on
+            // the GPU (one sector of one sample: a few percent of a pixel's light).
+            assert!(mean < 1e-4, "{}: the bounce differs from the mirror's by {mean} on average (relative)", mode.name());
+            assert!(over * 1000 < n, "{}: {over} pixels differ from the mirror's by more than 1%", mode.name());
+            assert!(worst < 0.1, "{}: a pixel's bounce differs from the mirror's by {worst} (relative)", mode.name());
+            // The AO of the gathering pass is the AO pass's.
+            let gathered_ao = r.read_final_ao(0, 1.0).expect("AO");
+            frame.show(View::Lit(LitView::Direct));
+            r.render(&frame).expect("render");
+            assert_eq!(gathered_ao, r.read_final_ao(0, 1.0).expect("AO"), "{}: the gathering pass's AO", mode.name());
+        }
+        // GTAO's lit view goes without the bounce; its indirect view is refused, naming why.
+        let mut frame = settings(Mode::Deinterleaved, scene.default_camera(), AoParams::preset(Estimator::Gtao));
+        frame.show(View::Lit(LitView::Lit));
+        r.render(&frame).expect("GTAO's lit view, no bounce");
+        frame.show(View::Lit(LitView::Indirect));
+        let e = r.render(&frame).expect_err("GTAO gathers nothing");
+        assert!(e.to_string().contains("bitmask"), "{e}");
+    });
+}

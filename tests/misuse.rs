@@ -16,7 +16,7 @@ use ash::vk;
 use common::*;
 use deinterleaved_ssao::api::{
     required_features, AoContext, AoDesc, AoFrame, AoInputs, AoOutput, AoParams, Backend, DepthDesc, DepthFormat, EnabledFeatures,
-    Estimator, ImageInfo, ImageState, InputImage, Normals, Projection, ZConvention, NORMALS_FORMATS,
+    Estimator, ImageInfo, ImageState, InputImage, Normals, Projection, Set, ZConvention, NORMALS_FORMATS,
 };
 use deinterleaved_ssao::vk::commands::CommandPool;
 use deinterleaved_ssao::vk::Gpu;
@@ -209,7 +209,7 @@ fn depth_images_that_do_not_match_the_description_are_refused() {
         let context = AoContext::on_gpu(gpu, &d24_desc()).expect("context");
         let good = AppImage::new(gpu, Spec::depth());
         let wrong = |spec: Spec| AppImage::new(gpu, spec);
-        let depth = |image: &AppImage, state| AoInputs { depth: image.input(state), normals: None, velocity: None };
+        let depth = |image: &AppImage, state| AoInputs { depth: image.input(state), normals: None, velocity: None, radiance: None };
         let cases: Vec<Case> = vec![
             (
                 "D32 for D24S8",
@@ -311,7 +311,7 @@ fn depth_images_that_do_not_match_the_description_are_refused() {
             for (case, image, state, error) in &cases {
                 refused(gpu, case, record(&context, cmd, &depth(image, *state), AoOutput::Owned, &frame()), *error);
             }
-            let null = |i: InputImage| AoInputs { depth: i, normals: None, velocity: None };
+            let null = |i: InputImage| AoInputs { depth: i, normals: None, velocity: None, radiance: None };
             refused(
                 gpu,
                 "no image",
@@ -354,6 +354,7 @@ fn normals_that_do_not_match_the_description_are_refused() {
             depth: depth.input(ImageState::ShaderReadOnly),
             normals: n.map(|n| n.input(state)),
             velocity: None,
+            radiance: None,
         };
         let cases: Vec<Case> = vec![
             (
@@ -407,6 +408,81 @@ fn normals_that_do_not_match_the_description_are_refused() {
     });
 }
 
+/// Radiance given to a context that gathers no bounce, wrong radiance, and frames that
+/// cannot gather (another estimator, another backend) are refused; the right one runs and
+/// leaves the context's bounce image. A description that cannot gather is refused too.
+#[test]
+fn radiance_that_cannot_be_gathered_is_refused() {
+    with_gpu(|gpu| {
+        use vk::ImageUsageFlags as U;
+        let pool = CommandPool::new(gpu).expect("pool");
+        let rgba16 = vk::Format::R16G16B16A16_SFLOAT;
+        let context = AoContext::on_gpu(gpu, &AoDesc { indirect: true, ..d24_desc() }).expect("context");
+        assert!(context.indirect().is_some(), "a gathering context has its bounce image");
+        let plain = AoContext::on_gpu(gpu, &d24_desc()).expect("context without the bounce");
+        assert!(plain.indirect().is_none());
+        let no_bitmask = AoDesc { indirect: true, estimators: Set::of(&[Estimator::Gtao]), ..d24_desc() };
+        let e = AoContext::on_gpu(gpu, &no_bitmask).err().expect("a bounce without the bitmask");
+        assert!(matches!(&e, Error::InvalidParameter { field: "AoDesc::indirect", .. }), "{e:?}");
+        let msaa = AoDesc { indirect: true, samples: 4, ..d24_desc() };
+        assert!(AoContext::on_gpu(gpu, &msaa).is_err(), "a bounce with MSAA");
+        let depth = AppImage::new(gpu, Spec::depth());
+        let good = AppImage::new(gpu, Spec::colour(rgba16));
+        let with = |r: Option<&AppImage>, state| AoInputs {
+            depth: depth.input(ImageState::ShaderReadOnly),
+            normals: None,
+            velocity: None,
+            radiance: r.map(|r| r.input(state)),
+        };
+        let cases: Vec<Case> = vec![
+            (
+                "RGBA8 for RGBA16F",
+                AppImage::new(gpu, Spec::colour(vk::Format::R8G8B8A8_UNORM)),
+                ImageState::ColorAttachment,
+                ("radiance", "format", "R8G8B8A8_UNORM"),
+            ),
+            (
+                "half the size",
+                AppImage::new(gpu, Spec { size: (W / 2, H / 2), ..Spec::colour(rgba16) }),
+                ImageState::ColorAttachment,
+                ("radiance", "size", "48x30"),
+            ),
+            (
+                "not SAMPLED",
+                AppImage::new(gpu, Spec { usage: U::COLOR_ATTACHMENT, ..Spec::colour(rgba16) }),
+                ImageState::ColorAttachment,
+                ("radiance", "usage", "COLOR_ATTACHMENT"),
+            ),
+        ];
+        pool.run_once(|cmd| {
+            to_shader_read(gpu, cmd, &depth);
+            to_shader_read(gpu, cmd, &good);
+            let bitmask = AoFrame { params: AoParams::preset(Estimator::Bitmask), ..frame() };
+            let given = with(Some(&good), ImageState::ShaderReadOnly);
+            record(&context, cmd, &given, AoOutput::Owned, &bitmask).expect("the bitmask gathers");
+            record(&context, cmd, &with(None, ImageState::ShaderReadOnly), AoOutput::Owned, &bitmask).expect("no radiance: no bounce");
+            refused(gpu, "radiance not described", record(&plain, cmd, &given, AoOutput::Owned, &bitmask), ("radiance", "presence", "given"));
+            let gtao = AoFrame { params: AoParams::preset(Estimator::Gtao), ..frame() };
+            refused_as(gpu, "GTAO with radiance", record(&context, cmd, &given, AoOutput::Owned, &gtao), |e| {
+                matches!(e, Error::InvalidParameter { field: "AoParams::estimator", .. })
+            });
+            let compute = AoFrame { backend: Backend::FusedCompute, ..bitmask.clone() };
+            refused_as(gpu, "compute with radiance", record(&context, cmd, &given, AoOutput::Owned, &compute), |e| {
+                matches!(e, Error::InvalidParameter { field: "AoFrame::backend", .. })
+            });
+            let depth_as_radiance = AoInputs { radiance: Some(depth.input(ImageState::ShaderReadOnly)), ..with(None, ImageState::ShaderReadOnly) };
+            refused_as(gpu, "the depth as radiance", record(&context, cmd, &depth_as_radiance, AoOutput::Owned, &bitmask), |e| {
+                matches!(e, Error::InvalidInput { image: "radiance", field: "image handle", given, .. } if given.starts_with("the depth image"))
+            });
+            for (case, image, state, error) in &cases {
+                refused(gpu, case, record(&context, cmd, &with(Some(image), *state), AoOutput::Owned, &bitmask), *error);
+            }
+            Ok(())
+        })
+        .expect("the frame");
+    });
+}
+
 /// Motion vectors given where none were described, none where they were, and wrong ones.
 #[test]
 fn motion_vectors_that_do_not_match_the_description_are_refused() {
@@ -423,6 +499,7 @@ fn motion_vectors_that_do_not_match_the_description_are_refused() {
             depth: depth.input(ImageState::ShaderReadOnly),
             normals: None,
             velocity: v.map(|v| v.input(state)),
+            radiance: None,
         };
         let cases: Vec<Case> = vec![
             (
@@ -488,7 +565,7 @@ fn outputs_that_do_not_match_the_description_are_refused() {
         let pool = CommandPool::new(gpu).expect("pool");
         let context = AoContext::on_gpu(gpu, &d24_desc()).expect("context");
         let depth = AppImage::new(gpu, Spec::depth());
-        let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None };
+        let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None, radiance: None };
         let r8 = vk::Format::R8_UNORM;
         let good = AppImage::new(gpu, Spec::colour(r8));
         let cases: Vec<Case> = vec![
@@ -615,7 +692,7 @@ fn frames_the_context_cannot_run_are_refused() {
     with_gpu(|gpu| {
         let pool = CommandPool::new(gpu).expect("pool");
         let depth = AppImage::new(gpu, Spec::depth());
-        let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None };
+        let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None, radiance: None };
         let enabled = EnabledFeatures { shader_storage_image_extended_formats: false, shader_output_layer: false, ..EnabledFeatures::ALL };
         let bare = deinterleaved_ssao::api::ExternalDevice { enabled, ..external(gpu) };
         // SAFETY: the test device's handles, which outlive the context.
@@ -671,7 +748,7 @@ fn inputs_of_the_old_size_after_a_resize_are_refused() {
             record(
                 &context,
                 cmd,
-                &AoInputs { depth: old.input(ImageState::ShaderReadOnly), normals: None, velocity: None },
+                &AoInputs { depth: old.input(ImageState::ShaderReadOnly), normals: None, velocity: None, radiance: None },
                 AoOutput::Owned,
                 &frame(),
             )
@@ -679,13 +756,13 @@ fn inputs_of_the_old_size_after_a_resize_are_refused() {
         .expect("a frame at the old size");
         context.resize(W + 8, H + 4).expect("resize");
         pool.run_once(|cmd| {
-            let stale = AoInputs { depth: old.input(ImageState::ShaderReadOnly), normals: None, velocity: None };
+            let stale = AoInputs { depth: old.input(ImageState::ShaderReadOnly), normals: None, velocity: None, radiance: None };
             refused(gpu, "the old size's depth", record(&context, cmd, &stale, AoOutput::Owned, &frame()), ("depth", "size", "97x61"));
             to_shader_read(gpu, cmd, &new);
             record(
                 &context,
                 cmd,
-                &AoInputs { depth: new.input(ImageState::ShaderReadOnly), normals: None, velocity: None },
+                &AoInputs { depth: new.input(ImageState::ShaderReadOnly), normals: None, velocity: None, radiance: None },
                 AoOutput::Owned,
                 &frame(),
             )
@@ -709,7 +786,7 @@ fn the_history_after_a_resize_is_cleared_by_the_frames_themselves() {
             pool.run_once(|cmd| {
                 to_shader_read(gpu, cmd, depth);
                 for _ in 0..frames {
-                    let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None };
+                    let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None, radiance: None };
                     record(context, cmd, &inputs, AoOutput::Owned, &with_history)?;
                 }
                 Ok(())
@@ -748,7 +825,7 @@ fn frames_submitted_in_another_order_or_again_run_clean() {
             record(
                 &context,
                 cmd,
-                &AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None },
+                &AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None, radiance: None },
                 AoOutput::Owned,
                 &f,
             )
@@ -876,7 +953,7 @@ fn an_output_that_is_an_input_is_refused() {
         let pool = CommandPool::new(gpu).expect("pool");
         let context = AoContext::on_gpu(gpu, &d24_desc()).expect("context");
         let depth = AppImage::new(gpu, Spec::depth());
-        let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None };
+        let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None, radiance: None };
         let aliased = AoOutput::External(InputImage {
             info: ImageInfo { format: vk::Format::R8_UNORM, ..depth.info },
             ..depth.input(ImageState::Undefined)
@@ -898,6 +975,7 @@ fn an_output_that_is_an_input_is_refused() {
             depth: depth.input(ImageState::ShaderReadOnly),
             normals: Some(depth.input(ImageState::ShaderReadOnly)),
             velocity: None,
+            radiance: None,
         };
         pool.run_once(|cmd| {
             let r = record(&gbuffer, cmd, &same, AoOutput::Owned, &frame());
@@ -919,7 +997,7 @@ fn a_recorded_frame_that_never_ran_is_pending_until_discarded() {
         let pool = CommandPool::new(gpu).expect("pool");
         let mut context = AoContext::on_gpu(gpu, &d24_desc()).expect("context");
         let depth = AppImage::new(gpu, Spec::depth());
-        let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None };
+        let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None, radiance: None };
         pool.run_once(|cmd| {
             to_shader_read(gpu, cmd, &depth);
             record(&context, cmd, &inputs, AoOutput::Owned, &frame())

@@ -147,6 +147,17 @@ fn a_reference_is_cached_and_read_back_the_same() {
     assert_eq!(std::fs::read_dir(&dir).map(|d| d.count()).unwrap_or(0), 2, "one header and one data file");
     assert_eq!(first.ao, second.ao);
     assert_eq!(first.view_z.iter().map(|z| z.to_bits()).collect::<Vec<_>>(), second.view_z.iter().map(|z| z.to_bits()).collect::<Vec<_>>());
+    // The one-bounce reference too (here: the environment is the process's), the light
+    // part of its key.
+    let light = deinterleaved_ssao::scene::Light::default();
+    let first = truth::cached_bounce(&scene, &camera, &light, (40, 23), 4).expect("traced");
+    let second = truth::cached_bounce(&scene, &camera, &light, (40, 23), 4).expect("from the cache");
+    assert_eq!(std::fs::read_dir(&dir).map(|d| d.count()).unwrap_or(0), 3, "and one bounce file");
+    assert_eq!(first, second);
+    assert!(first.iter().any(|c| c.max_element() > 0.0), "the default sun bounces somewhere");
+    let dimmer = deinterleaved_ssao::scene::Light { sun: light.sun * 0.5, ..light };
+    let other = truth::cached_bounce(&scene, &camera, &dimmer, (40, 23), 4).expect("another light, traced");
+    assert_ne!(first, other, "the light is part of the key");
 }
 
 /// A floor under an emitting square ceiling (no sun, no sky): one bounce brings the point

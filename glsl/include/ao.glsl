@@ -288,8 +288,28 @@ uint bitmask_sample(vec3 p, vec3 view, vec3 sample_pos, float side, BitmaskSlice
     return bitmask_sectors(min(a, b), max(a, b));
 }
 
+#ifdef INDIRECT
+// The one-bounce light the bitmask gathers beside its AO (a pass that defines INDIRECT;
+// Therrien et al. 2023's indirect term): each sample's radiance over the sectors it is the
+// first to occupy, weighted as the AO weights its free sectors, so that g_indirect is the
+// incident radiance averaged with the cosine over the hemisphere (the irradiance over pi),
+// what reaches the centre from the surfaces it sees. The includer defines
+// `vec3 ao_sample_radiance()`: the radiance at the sample ao_sample_pos placed last.
+vec3 ao_sample_radiance();
+vec3 g_indirect = vec3(0.0);
+vec3 g_slice_light;
+uint bitmask_occupy(uint occupied, uint sectors) {
+    uint fresh = sectors & ~occupied;
+    if (fresh != 0u) g_slice_light += ao_sample_radiance() * float(bitCount(fresh));
+    return occupied | sectors;
+}
+#else
+uint bitmask_occupy(uint occupied, uint sectors) { return occupied | sectors; }
+#endif
+
 // GTAO's slices, directions and steps (estimate_gtao); each slice's visibility is the free
-// share of its sector mask, times the whole half circle's cosine-weighted measure.
+// share of its sector mask, times the whole half circle's cosine-weighted measure. Samples
+// come nearest first on each side, so a sample's new sectors are those no nearer one hid.
 float estimate_bitmask(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_px) {
     vec3 view = orthographic() ? vec3(0.0, 0.0, -1.0) : normalize(-p);
     float visibility = 0.0;
@@ -305,17 +325,27 @@ float estimate_bitmask(vec3 p, ivec2 centre, vec3 n, vec4 jitter, float radius_p
         Slice sl = gtao_slice(n, view, dir);
         BitmaskSlice b = bitmask_slice(sl);
         uint occupied = 0u;
+#ifdef INDIRECT
+        g_slice_light = vec3(0.0);
+#endif
         for (int s = 0; s < steps; ++s) {
             float ray_px = gtao_step_px(s, inv_steps, k, slices, jitter.z, radius_px);
             // A sample clamped back onto the centre pixel occupies nothing.
             ivec2 pixel;
             vec3 pos = ao_sample_pos(floor(ray_px * dir + g_snap), ray_px, pixel);
-            if (pixel != centre) occupied |= bitmask_sample(p, view, pos, 1.0, b);
+            if (pixel != centre) occupied = bitmask_occupy(occupied, bitmask_sample(p, view, pos, 1.0, b));
             pos = ao_sample_pos(floor(-ray_px * dir + g_snap), ray_px, pixel);
-            if (pixel != centre) occupied |= bitmask_sample(p, view, pos, -1.0, b);
+            if (pixel != centre) occupied = bitmask_occupy(occupied, bitmask_sample(p, view, pos, -1.0, b));
         }
-        visibility += sl.projected_length * b.total * (1.0 - float(bitCount(occupied)) / float(BITMASK_SECTORS));
+        float measure = sl.projected_length * b.total;
+        visibility += measure * (1.0 - float(bitCount(occupied)) / float(BITMASK_SECTORS));
+#ifdef INDIRECT
+        g_indirect += g_slice_light * (measure / float(BITMASK_SECTORS));
+#endif
     }
+#ifdef INDIRECT
+    g_indirect /= float(slices);
+#endif
     return clamp(visibility / float(slices), 0.0, 1.0);
 }
 

@@ -56,3 +56,4 @@ float linear_depth(float d) {
 // f32 to f16 either to nearest or toward zero, and the CPU reference must match exactly.
 float quantize_f16(float x) { return uintBitsToFloat(floatBitsToUint(x) & 0xFFFFE000u); }
 vec2 quantize_f16(vec2 v) { return vec2(quantize_f16(v.x), quantize_f16(v.y)); }
+vec3 quantize_f16(vec3 v) { return uintBitsToFloat(floatBitsToUint(v) & 0xFFFFE000u); }

@@ -26,6 +26,10 @@ ivec2 g_tap_offset;
 ivec2 g_tap_q;
 vec4 g_jitter;
 ivec2 g_q;
+#ifdef INDIRECT
+// The texel of the tap layer ao_sample_pos placed last (whose radiance the gather reads).
+ivec2 g_sample_tap;
+#endif
 ivec2 g_layer_offset;
 // The layer's last texel, computed once: GTAO's loop would convert it on every step.
 ivec2 g_layer_last;
@@ -57,6 +61,9 @@ vec3 ao_sample_pos(vec2 offset, float ray_px, out ivec2 pixel) {
     } else {
         p = view_pos(tap_pixel(t), z);
     }
+#ifdef INDIRECT
+    g_sample_tap = t;
+#endif
     // Texels stand for the centre's grid only where the taps come from its own layer.
     pixel = variant(VARIANT_TEXEL_CENTRE) && g_tap_layer == g_layer ? t : tap_pixel(t);
     return p;

@@ -114,8 +114,14 @@ pub fn frame_images(d: &AoDesc, inputs: &AoInputs, output: &AoOutput) -> Result<
             return Err(invalid("velocity", "image handle", "an image no other input is", format!("the {name} image, {image:?}")));
         }
     }
-    if let AoOutput::External(out) = output {
+    if let Some(r) = inputs.radiance {
         let inputs = [others[0], others[1], inputs.velocity.map(|v| ("velocity", v.image))];
+        if let Some((name, image)) = inputs.into_iter().flatten().find(|&(_, i)| i == r.image && i != vk::Image::null()) {
+            return Err(invalid("radiance", "image handle", "an image no other input is", format!("the {name} image, {image:?}")));
+        }
+    }
+    if let AoOutput::External(out) = output {
+        let inputs = [others[0], others[1], inputs.velocity.map(|v| ("velocity", v.image)), inputs.radiance.map(|r| ("radiance", r.image))];
         if let Some((name, image)) = inputs.into_iter().flatten().find(|&(_, i)| i == out.image && i != vk::Image::null()) {
             return Err(invalid("output", "image handle", "an image no input is", format!("the {name} image, {image:?}")));
         }
@@ -136,6 +142,9 @@ pub fn frame_images(d: &AoDesc, inputs: &AoInputs, output: &AoOutput) -> Result<
             ("none (it was made without AoDesc::velocity)", "given")
         };
         return Err(invalid("velocity", "presence", expected, given));
+    }
+    if inputs.radiance.is_some() && !d.indirect {
+        return Err(invalid("radiance", "presence", "none (it was made without AoDesc::indirect)", "given"));
     }
     let linear = d.depth.format.is_linear();
     check(
@@ -170,6 +179,20 @@ pub fn frame_images(d: &AoDesc, inputs: &AoInputs, output: &AoOutput) -> Result<
             &Needs {
                 image: "velocity",
                 format,
+                size: (d.width, d.height),
+                samples: 1,
+                usage: vk::ImageUsageFlags::SAMPLED,
+                aspect: vk::ImageAspectFlags::COLOR,
+                states: &READ_COLOUR,
+            },
+        )?;
+    }
+    if let Some(radiance) = &inputs.radiance {
+        check(
+            radiance,
+            &Needs {
+                image: "radiance",
+                format: super::RADIANCE_FORMAT,
                 size: (d.width, d.height),
                 samples: 1,
                 usage: vk::ImageUsageFlags::SAMPLED,

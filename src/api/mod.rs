@@ -21,7 +21,7 @@
 //! let frame = AoFrame::new(Projection::Perspective { fov_y: 0.8, near: 0.1, far: 500.0, infinite: false });
 //! // ImageInfo::new(&image_create_info, &view_create_info): how each image was made.
 //! let inputs = AoInputs { depth: InputImage { image: depth.0, view: depth.1, state: ImageState::DepthAttachment, info: depth.2 },
-//!                         normals: None, velocity: None };
+//!                         normals: None, velocity: None, radiance: None };
 //! let output = AoOutput::External(InputImage { image: ao.0, view: ao.1, state: ImageState::ShaderReadOnly, info: ao.2 });
 //! // SAFETY: `cmd` is recording, the images are live and described truthfully, and the
 //! // command buffer is submitted (if at all) while `context` lives.
@@ -50,6 +50,8 @@
 //! | depth | the layout and last writer its [`ImageState`] names (a depth attachment: the depth aspect in `DEPTH_ATTACHMENT_OPTIMAL`, written by the fragment tests; a stencil aspect is never touched) | `SHADER_READ_ONLY_OPTIMAL`; last read by the fragment or compute shader stage: a later write must wait for `FRAGMENT_SHADER \| COMPUTE_SHADER` |
 //! | normals (optional) | as its [`ImageState`] names | as the depth |
 //! | motion vectors (optional) | as its [`ImageState`] names | as the depth |
+//! | radiance (optional) | as its [`ImageState`] names | as the depth |
+//! | indirect light (the context's, [`AoContext::indirect`]; frames that give radiance) | anything | `SHADER_READ_ONLY_OPTIMAL`, as the output |
 //! | output (yours) | as its [`ImageState`] names; its contents are discarded | `SHADER_READ_ONLY_OPTIMAL`; its writes visible to `FRAGMENT_SHADER \| COMPUTE_SHADER` sampled reads |
 //!
 //! Every barrier between those states is recorded by `record` (synchronization2), and
@@ -74,6 +76,7 @@
 //! | an output format not in [`OUTPUT_FORMATS`], or one the device cannot render and sample | `InvalidInput` (`output`, `format`); `DeviceUnsupported` |
 //! | a normals format not in [`NORMALS_FORMATS`], or one the device cannot sample | `InvalidInput` (`normals`, `format`); `DeviceUnsupported` |
 //! | motion vectors (`AoDesc::velocity`) without a history (`AoDesc::history`) | `InvalidParameter` (`AoDesc::velocity`) |
+//! | one bounce (`AoDesc::indirect`) without the bitmask estimator or the raster backend allowed, or with MSAA | `InvalidParameter` (`AoDesc::indirect`) |
 //! | a motion-vector format not in [`VELOCITY_FORMATS`], or one the device cannot sample | `InvalidInput` (`velocity`, `format`); `DeviceUnsupported` |
 //! | a compute workgroup past the device's limits, or whose shared-memory tiles do not fit | `InvalidParameter` (`AoDesc::workgroup`) |
 //! | no mode, estimator or backend allowed | `InvalidParameter` (`AoDesc::modes`, `estimators`, `backends`) |
@@ -84,11 +87,11 @@
 //!
 //! | field | what it must be |
 //! |---|---|
-//! | `presence` | normals given exactly when the description says `Normals::Gbuffer`; motion vectors exactly when it has `velocity` |
+//! | `presence` | normals given exactly when the description says `Normals::Gbuffer`; motion vectors exactly when it has `velocity`; radiance only when it has `indirect` |
 //! | `image handle`, `view handle` | not `VK_NULL_HANDLE`; the output not the image of an input (nor one input another's) |
-//! | `format`, `view format` | the description's depth, normals, motion-vector or output format, in the image and in the view |
+//! | `format`, `view format` | the description's depth, normals, motion-vector or output format, [`RADIANCE_FORMAT`] for the radiance, in the image and in the view |
 //! | `size` | the description's width x height (level 0); after `resize`, the new one |
-//! | `sample count` | the description's for the depth and the normals, 1 for the motion vectors and the output |
+//! | `sample count` | the description's for the depth and the normals, 1 for the motion vectors, the radiance and the output |
 //! | `usage` | `SAMPLED`; the output `COLOR_ATTACHMENT` too (the last pass into your image is a draw, whatever the backend) |
 //! | `view type` | `TYPE_2D` |
 //! | `view aspect` | `DEPTH` alone for a depth format (a D24S8 view with the stencil aspect is refused), `COLOR` otherwise |
@@ -96,7 +99,9 @@
 //! | `state` | depth: `DepthAttachment` or `ShaderReadOnly` (linear depth: `ColorAttachment`, `ComputeWrite` or `ShaderReadOnly`); normals and motion vectors as linear depth; output any but `DepthAttachment`; and one its usage allows (`DepthAttachment` needs `DEPTH_STENCIL_ATTACHMENT`, `ColorAttachment` `COLOR_ATTACHMENT`, `ComputeWrite` `STORAGE`) |
 //!
 //! It also refuses a frame of a mode, estimator or backend the description does not allow
-//! (`InvalidParameter`: `AoFrame::mode`, `AoParams::estimator`, `AoFrame::backend`), an
+//! (`InvalidParameter`: `AoFrame::mode`, `AoParams::estimator`, `AoFrame::backend`), a
+//! frame that gives radiance with an estimator but the bitmask or a backend but raster
+//! (`InvalidParameter`: `AoParams::estimator`, `AoFrame::backend`), an
 //! `AoOutput::Owned` without `AoDesc::owned_output` (`InvalidParameter`), more than
 //! [`MAX_PENDING_FRAMES`] frames not yet seen finished (`FramesPending`), a frame whose
 //! backend the device was not made for (`DeviceUnsupported`:
@@ -222,6 +227,9 @@ pub use crate::vk::context::ExternalDevice;
 pub use crate::vk::device::{required_features, EnabledFeatures, REQUIRED_DEVICE_EXTENSIONS};
 pub use check::ImageInfo;
 
+/// The format of the radiance a frame gathers one bounce of ([`AoInputs::radiance`]).
+pub const RADIANCE_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
+
 /// The output formats an [`AoContext`] writes.
 pub const OUTPUT_FORMATS: [vk::Format; 2] = [vk::Format::R8_UNORM, vk::Format::R16_SFLOAT];
 
@@ -279,6 +287,12 @@ pub struct AoInputs {
     /// The motion vectors, where the description says they are given (`AoDesc::velocity`;
     /// their convention: `Temporal::velocity_scale`).
     pub velocity: Option<InputImage>,
+    /// The radiance to gather one bounce of (where the description has `indirect`):
+    /// [`RADIANCE_FORMAT`], one sample, linear rgb, what each visible surface sends toward
+    /// the eye (a diffuse renderer's direct light, this frame's or the last one's
+    /// reprojected). Given, the frame writes the incident light of one bounce into
+    /// [`AoContext::indirect`]; none, it gathers nothing.
+    pub radiance: Option<InputImage>,
 }
 
 /// Where one frame's AO goes.
@@ -369,6 +383,15 @@ impl AoContext {
         self.stage.targets().output().map(|o| (o.raw, o.view))
     }
 
+    /// The context's one-bounce light and its view, where it was made to gather one
+    /// (`AoDesc::indirect`): RGBA16F, rgb the radiance reaching each pixel's surface after
+    /// one bounce off what the screen shows, averaged with the cosine (the irradiance over
+    /// pi: a diffuse surface of albedo a returns a times it), written by each frame that
+    /// gives radiance. Alive until the context is resized or dropped.
+    pub fn indirect(&self) -> Option<(vk::Image, vk::ImageView)> {
+        self.stage.indirect().map(|o| (o.raw, o.view))
+    }
+
     /// New intermediate images (and own output) for another size; frames after it must give
     /// inputs of the new size (others are refused). It waits for nothing and submits
     /// nothing: while a frame the context recorded has not finished on the GPU (wait for
@@ -411,6 +434,7 @@ impl AoContext {
             });
         }
         self.stage.check_frame(frame)?;
+        self.stage.check_indirect(frame, inputs.radiance.is_some())?;
         if self.marks.finished_since(self.since_resize.get()) {
             self.stage.settle_history();
         }
@@ -430,6 +454,8 @@ impl AoContext {
             .velocity
             .zip(d.velocity)
             .map(|(v, format)| wrap("velocity (application's)", &v, format, sampled, vk::SampleCountFlags::TYPE_1));
+        let radiance =
+            inputs.radiance.map(|r| wrap("radiance (application's)", &r, RADIANCE_FORMAT, sampled, vk::SampleCountFlags::TYPE_1));
         let external = match output {
             AoOutput::Owned => None,
             AoOutput::External(o) => Some(wrap(
@@ -453,7 +479,7 @@ impl AoContext {
         let mut rec = Recorder::new(gpu, cmd, None);
         self.stage.record(
             &mut rec,
-            StageInputs { depth: &depth, normals: normals.as_ref(), velocity: velocity.as_ref() },
+            StageInputs { depth: &depth, normals: normals.as_ref(), velocity: velocity.as_ref(), radiance: radiance.as_ref() },
             out,
             frame,
             &Look::ao(frame.mode),
@@ -462,6 +488,9 @@ impl AoContext {
         // A frame without the history never reads the vectors: they leave as documented.
         if let Some(v) = &velocity {
             rec.transition(v, &v.whole(), State::ShaderSampled, Contents::Keep);
+        }
+        if let (Some(_), Some(indirect)) = (&radiance, self.stage.indirect()) {
+            rec.transition(indirect, &indirect.whole(), State::ShaderSampled, Contents::Keep);
         }
         rec.flush();
         self.marks.record_end(&mut rec, serial);

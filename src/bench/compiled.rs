@@ -105,9 +105,7 @@ pub fn run(gpu: &Arc<Gpu>, desc: &AoDesc, json: Option<&Path>) -> Result<Compile
     };
     print!("{}", report.table());
     if let Some(path) = json {
-        let text = serde_json::to_string_pretty(&report)
-            .map_err(|e| Error::Io { context: format!("cannot write {}", path.display()), source: e.into() })?;
-        crate::output::write(path, (text + "\n").as_bytes())?;
+        crate::output::write_json(path, &report)?;
         println!("wrote {}", path.display());
     }
     Ok(report)

@@ -102,8 +102,9 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, base
             .variants
             .iter()
             .map(|&variant| {
-                let mut r = Renderer::new(gpu, scene, &AoDesc { width, height, samples: msaa, variant, ..*base })?;
-                if args.lit {
+                let desc = AoDesc { width, height, samples: msaa, variant, indirect: args.indirect, ..*base };
+                let mut r = Renderer::new(gpu, scene, &desc)?;
+                if args.lit || args.indirect {
                     r.light(scene)?;
                 }
                 Ok((variant, r))
@@ -124,7 +125,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, base
             progress.set_message(format!("{width}x{height}{msaa_note}, radius {radius} m"));
             let params: Vec<AoParams> = estimators.iter().map(|p| AoParams { radius, ..p.clone() }).collect();
             let owners = crate::vk::live::count();
-            let plan = Plan { warmup: args.warmup, frames: args.frames, detail: !args.no_layer_times, lit: args.lit };
+            let plan = Plan { warmup: args.warmup, frames: args.frames, detail: !args.no_layer_times, lit: args.lit || args.indirect };
             let samples = measure(&renderers, &params, &camera, &variants, plan, &progress)?;
             log::info!(
                 "bench {width}x{height}, radius {radius}: {owners} Vulkan owners before the frames, {} after; resident {} KiB",

@@ -292,9 +292,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, request: &ConvergeRequ
         power_fits,
     };
     print!("{}", report.table());
-    let text = serde_json::to_string_pretty(&report)
-        .map_err(|e| Error::Io { context: format!("cannot write {}", request.json.display()), source: e.into() })?;
-    crate::output::write(&request.json, (text + "\n").as_bytes())?;
+    crate::output::write_json(&request.json, &report)?;
     println!("wrote {}", request.json.display());
     if let (Some(plot), false) = (&request.plot, report.frontier.is_empty()) {
         report.plot(plot)?;

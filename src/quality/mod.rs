@@ -4,6 +4,7 @@
 //! errors. `tune` fits an estimator's free parameters to the references of several views.
 
 pub mod converge;
+pub mod indirect;
 pub mod metrics;
 pub mod panel;
 pub mod tune;
@@ -188,9 +189,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, request: &QualityReque
     };
     print!("{}", report.table());
     if let Some(path) = &request.json {
-        let text = serde_json::to_string_pretty(&report)
-            .map_err(|e| Error::Io { context: format!("cannot write {}", path.display()), source: e.into() })?;
-        crate::output::write(path, (text + "\n").as_bytes())?;
+        crate::output::write_json(path, &report)?;
         println!("wrote {}", path.display());
     }
     if let Some(path) = &request.panel {

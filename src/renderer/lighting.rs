@@ -5,8 +5,10 @@
 //!
 //! A frame of the lit views: the shadow map (`shadow.rs`), then the scene pass over the
 //! depth pre-pass's depth into radiance and albedo (`lit.rs`), and after the AO stage the
-//! composite (`lit_composite.rs`). The radiance image holds the direct light a diffuse
-//! bounce would gather.
+//! composite (`lit_composite.rs`). The radiance image holds the direct light, what the AO
+//! stage's one bounce gathers (where it gathers one); the sky on a surface is not bounced,
+//! since the screen's only stand-in for the sky it sees is its AO (docs/quality.md measures
+//! why that is worse).
 
 use std::sync::Arc;
 
@@ -15,6 +17,7 @@ use glam::{Mat4, Vec3};
 
 use super::light::{sun_clip, Light, LightData};
 use super::lit::{DrawInputs, LitScenePass, ALBEDO_FORMAT, RADIANCE_FORMAT, VERTEX_VEC3S};
+pub use super::lit_composite::LitView;
 use super::lit_composite::LitCompositePass;
 use super::shadow::{ShadowPass, SHADOW_MAP_SIZE};
 use crate::error::{Error, Result};
@@ -27,26 +30,6 @@ use crate::vk::record::Recorder;
 use crate::vk::shader::Read;
 use crate::vk::sync::State;
 use crate::vk::{upload, Buffer, Gpu, Image, ImageDesc};
-
-/// What a lit view shows.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LitView {
-    /// The sun (shadowed) and what surfaces emit: the light a bounce would gather.
-    Direct,
-    /// The direct light plus the sky on every surface, darkened by its AO.
-    Lit,
-}
-
-impl LitView {
-    pub const ALL: [LitView; 2] = [LitView::Direct, LitView::Lit];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            LitView::Direct => "direct",
-            LitView::Lit => "lit",
-        }
-    }
-}
 
 /// The timer scopes of the lit views, in recording order.
 pub const SHADOW_SCOPE: &str = "shadow map";
@@ -176,6 +159,7 @@ impl Lighting {
         )?;
         let (radiance, albedo) = targets(gpu, width, height)?;
         Ok(Lighting {
+
             shadow: ShadowPass::new(gpu, VERTEX_VEC3S)?,
             scene: LitScenePass::new(gpu, depth, (&sampler, &nearest))?,
             composite: LitCompositePass::new(gpu, output_format, &nearest)?,
@@ -237,12 +221,16 @@ impl Lighting {
         });
     }
 
+    /// The radiance the scene pass writes: the direct light, what a bounce gathers.
+    pub fn radiance(&self) -> &Image {
+        &self.radiance
+    }
+
     /// The composite of `view` into `output`, after the AO stage wrote `ao` (its final AO,
-    /// raised to `power` here).
-    pub fn record_composite(&self, rec: &mut Recorder, ao: Read, output: &Image, (view, power): (LitView, f32)) {
-        rec.scope(LIT_COMPOSITE_SCOPE, |rec| {
-            self.composite.record(rec, (&self.radiance, &self.albedo, ao), &self.light, output, (power, view == LitView::Lit))
-        });
+    /// raised to `power` here) and, where it gathered one, `indirect` (the bounce).
+    pub fn record_composite(&self, rec: &mut Recorder, (ao, indirect): (Read, Option<&Image>), output: &Image, (view, power): (LitView, f32)) {
+        let inputs = (&self.radiance, &self.albedo, ao, indirect);
+        rec.scope(LIT_COMPOSITE_SCOPE, |rec| self.composite.record(rec, inputs, &self.light, output, (power, view)));
     }
 }
 

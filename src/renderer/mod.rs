@@ -24,7 +24,7 @@ use crate::scene::{Animation, Camera, Scene};
 use crate::ssao::stage::{AoStage, StageInputs, LINEAR_DEPTH_SCOPE};
 use crate::ssao::targets::{self, Targets, Uses, NORMAL_FORMAT, OUTPUT_FORMAT};
 use crate::ssao::config::Motion;
-use crate::ssao::{device, AoDesc, AoFrame, AoParams, Backend, Look, Mode, MsaaAo, Normals, PassConstants, Show};
+use crate::ssao::{device, AoDesc, AoFrame, AoParams, Backend, Estimator, Look, Mode, MsaaAo, Normals, PassConstants, Show};
 use crate::vk::commands::{CommandPool, Recording};
 use crate::vk::record::Recorder;
 use crate::vk::timer::GpuTimer;
@@ -104,7 +104,7 @@ pub enum View {
 
 impl View {
     /// The AO stage's views, then the lit views.
-    pub const ALL: [View; 8] = [
+    pub const ALL: [View; 9] = [
         View::Stage(Show::Ao),
         View::Stage(Show::Composite),
         View::Stage(Show::Diff),
@@ -113,6 +113,7 @@ impl View {
         View::Stage(Show::History),
         View::Lit(LitView::Direct),
         View::Lit(LitView::Lit),
+        View::Lit(LitView::Indirect),
     ];
 
     pub fn name(self) -> &'static str {
@@ -126,7 +127,10 @@ impl View {
         match self {
             View::Stage(s) => s.about(),
             View::Lit(LitView::Direct) => "The scene's base colour under the sun, shadowed, and what it emits: the direct light (no sky)",
-            View::Lit(LitView::Lit) => "The direct light plus the sky on every surface, times its AO: the frame a renderer would show",
+            View::Lit(LitView::Lit) => {
+                "The direct light plus the sky on every surface, times its AO (and the bounce, with --indirect): the frame a renderer would show"
+            }
+            View::Lit(LitView::Indirect) => "Each surface's albedo times the light one bounce off the screen brings it (needs --indirect)",
         }
     }
 }
@@ -254,6 +258,25 @@ impl Renderer {
         self.lighting.is_some()
     }
 
+    /// Whether `frame` can gather one bounce: a renderer made to (`AoDesc::indirect`) with
+    /// its lit views, the bitmask estimator on the raster backend.
+    pub fn gathers(&self, frame: &Frame) -> bool {
+        let ao = &frame.ao;
+        self.desc().indirect && self.has_lighting() && ao.params.estimator == Estimator::Bitmask && ao.backend == Backend::Raster
+    }
+
+    /// The lit scene's direct light (what the AO stage's bounce gathers), where it has the
+    /// lit views.
+    pub fn radiance(&self) -> Option<&Image> {
+        self.lighting.as_ref().map(lighting::Lighting::radiance)
+    }
+
+    /// The bounce the AO stage gathered in the latest frame that showed a lit view, where
+    /// it gathers one (`AoDesc::indirect`).
+    pub fn indirect(&self) -> Option<&Image> {
+        self.stage.indirect()
+    }
+
     /// The object that moves on its own, if any.
     pub fn animation(&self) -> Option<&Animation> {
         self.animation.as_ref()
@@ -364,6 +387,14 @@ impl Renderer {
         if lit.is_some() {
             frame.light.check().map_err(Error::Usage)?;
         }
+        // The lit view adds the bounce where the frame can gather one; the indirect view
+        // needs it.
+        let gathers = self.gathers(frame);
+        if frame.lit == Some(LitView::Indirect) && !gathers {
+            return Err(Error::Usage(
+                "the indirect view needs a renderer that gathers one bounce (--indirect) and a frame of the bitmask estimator on the raster backend".into(),
+            ));
+        }
         let mut rec = Recorder::new(&self.gpu, cmd, timer);
         if let Some(timer) = rec.timer.as_deref_mut() {
             timer.reset(cmd);
@@ -376,13 +407,15 @@ impl Renderer {
             let f = lighting::LitFrame { light: &frame.light, view: views.view, view_proj: views.view_proj, object: views.object, orthographic };
             lighting.record_scene(&mut rec, (&self.depth, self.depth_pass.indices()), &f);
         }
-        let inputs = StageInputs { depth: &self.depth, normals: self.gbuffer.as_ref(), velocity: self.velocity.as_ref() };
+        let radiance = lit.filter(|(view, _)| view.gathers() && gathers).map(|(_, l)| l.radiance());
+        let inputs = StageInputs { depth: &self.depth, normals: self.gbuffer.as_ref(), velocity: self.velocity.as_ref(), radiance };
         // The depth pre-pass draws motion vectors in UV units.
         let mut ao = frame.ao.clone();
         ao.temporal.velocity_scale = [self.width() as f32, self.height() as f32];
         self.stage.record(&mut rec, inputs, output, &ao, &frame.look)?;
         if let Some((view, lighting)) = lit {
-            lighting.record_composite(&mut rec, self.targets().result(0).sampled(), output, (view, frame.ao.params.power));
+            let indirect = radiance.and(self.stage.indirect());
+            lighting.record_composite(&mut rec, (self.targets().result(0).sampled(), indirect), output, (view, frame.ao.params.power));
         }
         Ok(FrameFootprint { memory_bytes: rec.memory_used(), images: rec.touched() })
     }

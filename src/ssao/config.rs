@@ -248,6 +248,14 @@ pub struct AoDesc {
     /// The backends its frames may use (`AoFrame::backend`); the compute ones make their
     /// images storage images. Default: raster alone.
     pub backends: Set<Backend>,
+    /// Whether frames may gather one bounce of indirect light beside the AO (given a
+    /// radiance image each frame: `AoInputs::radiance`): the bitmask estimator's samples
+    /// bring the radiance of the sectors they are the first to occupy, deinterleaved like
+    /// the depth (a layered radiance array) or at full resolution, into an RGBA16F image of
+    /// the context's own. Needs the bitmask among the estimators, the raster backend and
+    /// one sample; a frame that gives radiance with another estimator or backend is
+    /// refused. Three RGBA16F images more: 24 bytes a pixel. Default: no.
+    pub indirect: bool,
     /// Whether frames may write the context's own output image (`AoOutput::Owned`);
     /// without, it is not made. Default: no.
     pub owned_output: bool,
@@ -271,6 +279,7 @@ impl Default for AoDesc {
             modes: Set::of(&[Mode::Deinterleaved]),
             estimators: Set::of(&[Estimator::Disk]),
             backends: Set::of(&[Backend::Raster]),
+            indirect: false,
             owned_output: false,
         }
     }

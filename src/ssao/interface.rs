@@ -88,7 +88,8 @@ mod tests {
     /// Every full-screen and compute pass shares the one push-constant block; the depth
     /// pre-pass's vertex shaders have their own (one matrix; with G-buffer normals or motion
     /// vectors two, and fragment shaders of none); so do the lit views' (two matrices per
-    /// draw, `renderer::lighting`; the composite's power and view, `renderer::lit_composite`).
+    /// draw, `renderer::lighting`; the composite's power, view and whether a bounce was
+    /// gathered, `renderer::lit_composite`).
     #[test]
     fn every_push_constant_member_is_where_rust_puts_it() {
         let size = std::mem::size_of::<PassConstants>() as u32;
@@ -96,7 +97,7 @@ mod tests {
             let own = match shader.name {
                 "scene.vert" => Some(64),
                 "scene_gbuffer.vert" | "scene_velocity.vert" | "lit_scene.vert" | "lit_scene.frag" => Some(128),
-                "lit_composite.frag" => Some(8),
+                "lit_composite.frag" => Some(12),
                 "scene_gbuffer.frag" | "scene_velocity.frag" | "fullscreen.vert" | "layered.vert" => Some(0),
                 _ => None,
             };

@@ -296,7 +296,7 @@ fn mean_over_slices(
     (jitter, first_slice, snap): (Jitter, usize, Vec2),
     radius_px: f32,
     sample: impl Fn(Vec2, f32) -> Sample,
-    slice_visibility: impl Fn(&Slice, Vec3, &mut dyn Iterator<Item = (f32, Vec3)>) -> f32,
+    slice_visibility: impl Fn(&Slice, Vec3, &mut dyn Iterator<Item = (f32, Sample)>) -> f32,
 ) -> f32 {
     let view = if c.orthographic() { Vec3::new(0.0, 0.0, -1.0) } else { (-p).normalize() };
     let mut visibility = 0.0;
@@ -311,7 +311,7 @@ fn mean_over_slices(
             })
             .filter_map(|(side, offset, ray_px)| {
                 let (pos, pixel) = sample((offset + snap).floor(), ray_px);
-                (pixel != centre).then_some((side, pos))
+                (pixel != centre).then_some((side, (pos, pixel)))
             });
         visibility += slice_visibility(&gtao_slice(n, view, dir), view, &mut samples);
     }
@@ -332,7 +332,7 @@ fn estimate_gtao(
         let Slice { projected_length, cos_gamma, gamma, sin_gamma } = *sl;
         let (low_pos, low_neg) = (-sin_gamma, sin_gamma);
         let (mut horizon_pos, mut horizon_neg) = (low_pos, low_neg);
-        for (side, pos) in samples {
+        for (side, (pos, _)) in samples {
             if side > 0.0 {
                 horizon_pos = horizon_pos.max(gtao_horizon(c, p, view, pos, low_pos));
             } else {
@@ -417,12 +417,73 @@ fn estimate_bitmask(
     radius_px: f32,
     sample: impl Fn(Vec2, f32) -> Sample,
 ) -> f32 {
+    bitmask_indirect(c, centre, n, sampling, radius_px, sample, |_| Vec3::ZERO).0
+}
+
+/// `estimate_bitmask` of glsl/include/ao.glsl with INDIRECT defined: the AO, and the
+/// one-bounce light gathered from `radiance` at each sample's pixel (its radiance over
+/// the sectors it is the first to occupy, weighted as the free sectors are).
+fn bitmask_indirect(
+    c: &PassConstants,
+    centre: Sample,
+    n: Vec3,
+    sampling: (Jitter, usize, Vec2),
+    radius_px: f32,
+    sample: impl Fn(Vec2, f32) -> Sample,
+    radiance: impl Fn((i32, i32)) -> Vec3,
+) -> (f32, Vec3) {
     let p = centre.0;
-    mean_over_slices(c, centre, n, sampling, radius_px, sample, |sl, view, samples| {
+    let light = std::cell::Cell::new(Vec3::ZERO);
+    let slices = c.params.gtao_slices as f32;
+    let ao = mean_over_slices(c, centre, n, sampling, radius_px, sample, |sl, view, samples| {
         let b = bitmask_slice(sl);
-        let occupied = samples.fold(0u32, |mask, (side, pos)| mask | bitmask_sample(c, (p, view), pos, side, &b));
-        sl.projected_length * b.total * (1.0 - occupied.count_ones() as f32 / BITMASK_SECTORS as f32)
-    })
+        let mut slice_light = Vec3::ZERO;
+        let occupied = samples.fold(0u32, |mask, (side, (pos, pixel))| {
+            let sectors = bitmask_sample(c, (p, view), pos, side, &b);
+            let fresh = sectors & !mask;
+            if fresh != 0 {
+                slice_light += radiance(pixel) * fresh.count_ones() as f32;
+            }
+            mask | sectors
+        });
+        let measure = sl.projected_length * b.total;
+        light.set(light.get() + slice_light * (measure / BITMASK_SECTORS as f32));
+        measure * (1.0 - occupied.count_ones() as f32 / BITMASK_SECTORS as f32)
+    });
+    (ao, light.get() / slices)
+}
+
+/// Where a pixel's samples are: the sample `offset` texels away, `ray_px` along its
+/// direction.
+type SampleAt<'a> = &'a dyn Fn(Vec2, f32) -> Sample;
+
+/// What one pixel's estimate gets: the constants, the centre, its normal, how it samples,
+/// its radius in texels and where its samples are.
+type Estimate<'a, T> = &'a dyn Fn(&PassConstants, Sample, Vec3, Sampling, f32, SampleAt) -> T;
+
+/// The one bounce the bitmask gathers in `mode` (its layout) from `radiance` (rgb, full
+/// resolution), as the indirect passes write it: a full-resolution layout's pass reads each
+/// tap's radiance at its pixel, a deinterleaved one's from the radiance layers (the same
+/// pixels). Normals reconstructed; `c` as for the AO.
+pub fn indirect(mode: Mode, view_z: &Grid<f32>, c: &PassConstants, radiance: &Grid<Vec3>) -> Grid<Vec3> {
+    let table = if c.randomize() { JitterTable::randomized().for_frame(c.jitter_frame as u32) } else { JitterTable::uniform() };
+    // The one-bounce light of the bitmask's samples (below one texel of radius: none).
+    let estimate = |c: &PassConstants, centre, n, s: Sampling, radius_px: f32, sample: SampleAt| {
+        if radius_px < 1.0 {
+            return Vec3::ZERO;
+        }
+        let light = bitmask_indirect(c, centre, n, (s.jitter, s.first_direction, s.snap), radius_px, sample, |(x, y)| radiance.at(x, y)).1;
+        Vec3::new(quantize_f16(light.x), quantize_f16(light.y), quantize_f16(light.z))
+    };
+    match mode.layout() {
+        Layout::FullRes { order, .. } => ao_full_by((view_z, None), c, &table, &TapSource::FullRes, order, &estimate),
+        Layout::Deinterleaved(il) => {
+            let n = normals(view_z, c);
+            let encoded = Grid { width: n.width, height: n.height, data: n.data.iter().map(|&n| encode_normal(n)).collect() };
+            let layers = ao_layers_by(&deinterleave(view_z, il), &encoded, c, &table, il, &estimate);
+            reinterleave(&layers, view_z.width, view_z.height, il)
+        }
+    }
 }
 
 /// glsl/include/pass/downsample.glsl: texel q of the coarser level is texel
@@ -465,6 +526,21 @@ pub fn ao_full(
     taps: &TapSource,
     order: Order,
 ) -> Grid<f32> {
+    let estimate = |c: &PassConstants, centre, n, s: Sampling, r, sample: SampleAt| {
+        estimate_ao(c, centre, n, Sampling { estimator, ..s }, r, sample)
+    };
+    ao_full_by((view_z, given), c, table, taps, order, &estimate)
+}
+
+/// `ao_full` with `estimate` per pixel.
+fn ao_full_by<T: Copy>(
+    (view_z, given): (&Grid<f32>, Option<&Grid<[u8; 4]>>),
+    c: &PassConstants,
+    table: &JitterTable,
+    taps: &TapSource,
+    order: Order,
+    estimate: Estimate<T>,
+) -> Grid<T> {
     let randomize = c.randomize();
     let tap_z = |sx: i32, sy: i32, ray_px: f32| match taps {
         TapSource::FullRes => view_z.at(sx, sy),
@@ -481,8 +557,9 @@ pub fn ao_full(
         let index = jitter_index(x as u32, y as u32);
         let jitter = if randomize { table.entry(index) } else { UNRANDOMIZED };
         let first_direction = if randomize && order == Order::Shuffled { first_direction(index) } else { 0 };
-        let sampling = Sampling { jitter, first_direction, estimator, snap: Vec2::splat(0.5) };
-        estimate_ao(c, (p, (x, y)), n, sampling, screen_radius(c, 1.0, z), |o, ray_px| {
+        // The estimate names its own estimator.
+        let sampling = Sampling { jitter, first_direction, estimator: Estimator::Bitmask, snap: Vec2::splat(0.5) };
+        estimate(c, (p, (x, y)), n, sampling, screen_radius(c, 1.0, z), &|o, ray_px| {
             let (sx, sy) = (x + o.x as i32, y + o.y as i32);
             let (sx, sy) = (sx.clamp(0, view_z.width as i32 - 1), sy.clamp(0, view_z.height as i32 - 1));
             (view_pos(c, sx, sy, tap_z(sx, sy, ray_px)), (sx, sy))
@@ -519,6 +596,21 @@ pub fn ao_layers(
     (table, estimator): (&JitterTable, Estimator),
     interleave: Interleave,
 ) -> Vec<Grid<f32>> {
+    let estimate = |c: &PassConstants, centre, n, s: Sampling, r, sample: SampleAt| {
+        estimate_ao(c, centre, n, Sampling { estimator, ..s }, r, sample)
+    };
+    ao_layers_by(layer_z, normals, c, table, interleave, &estimate)
+}
+
+/// `ao_layers` with `estimate` per texel.
+fn ao_layers_by<T: Copy>(
+    layer_z: &[Grid<f32>],
+    normals: &Grid<[u8; 4]>,
+    c: &PassConstants,
+    table: &JitterTable,
+    interleave: Interleave,
+    estimate: Estimate<T>,
+) -> Vec<Grid<T>> {
     let (w, h) = (normals.width as i32, normals.height as i32);
     let randomize = c.randomize();
     let shift = c.layer_shift(interleave);
@@ -541,8 +633,9 @@ pub fn ao_layers(
                 let (ux, uy) = unclamped(qx, qy);
                 let jitter = if randomize { table.entry(jitter_index(ux, uy)) } else { UNRANDOMIZED };
                 let radius_px = screen_radius(c, 1.0 / interleave.factor() as f32, z);
-                let sampling = Sampling { jitter, first_direction: 0, estimator, snap };
-                estimate_ao(c, (view_pos(c, px, py, z), (px, py)), n, sampling, radius_px, |o, _| {
+                // The estimate names its own estimator.
+                let sampling = Sampling { jitter, first_direction: 0, estimator: Estimator::Bitmask, snap };
+                estimate(c, (view_pos(c, px, py, z), (px, py)), n, sampling, radius_px, &|o, _| {
                     let (sx, sy) = ((qx + o.x as i32 + cx).clamp(0, lz.width as i32 - 1), (qy + o.y as i32 + cy).clamp(0, lz.height as i32 - 1));
                     let (fx, fy) = tap_pixel(sx, sy);
                     (view_pos(c, fx, fy, tz.at(sx, sy)), (fx, fy))

@@ -24,7 +24,11 @@ use super::passes::blur::{Axis, BlurInput, BlurPass};
 use super::passes::downsample::DownsamplePass;
 use super::passes::history::{HistoryInputs, HistoryPass};
 use super::history::{History, HistoryFrame};
+use super::passes::indirect_full::IndirectFullPass;
+use super::passes::indirect_layers::IndirectLayersPass;
+use super::passes::indirect_reinterleave::IndirectReinterleavePass;
 use super::passes::normals::NormalsInputs;
+use super::passes::radiance_deinterleave::RadianceDeinterleavePass;
 use super::passes::{composite, deinterleave, linearize, normals, normals_deinterleave, reinterleave, reinterleave_blur, Builder};
 use super::targets::{self, HistoryTargets, Targets, Uses, JITTER_FORMAT, MIP_LEVELS};
 use crate::error::{Error, Result};
@@ -40,12 +44,14 @@ use crate::vk::{upload, Gpu, Image, ImageDesc};
 
 /// What a frame of the AO stage reads: the depth (`samples` samples, in `depth`'s format),
 /// with given normals, the normals (as many samples, RGBA8 n * 0.5 + 0.5 in the AO
-/// passes' view space), and with given motion vectors, those (one sample).
+/// passes' view space), with given motion vectors, those (one sample), and where the frame
+/// gathers one bounce (`AoDesc::indirect`), the radiance it bounces (rgb, one sample).
 #[derive(Clone, Copy)]
 pub struct StageInputs<'a> {
     pub depth: &'a Image,
     pub normals: Option<&'a Image>,
     pub velocity: Option<&'a Image>,
+    pub radiance: Option<&'a Image>,
 }
 
 /// The timer scope of a mode's AO passes (the "AO stage" of the benchmark).
@@ -72,6 +78,16 @@ struct LayeredPasses {
     ao_layers: Vec<AoLayersPass>,
     reinterleave: reinterleave::ReinterleavePass,
     reinterleave_blur: reinterleave_blur::ReinterleaveBlurPass,
+    /// Where the stage gathers one bounce (`AoDesc::indirect`).
+    indirect: Option<LayeredIndirect>,
+}
+
+/// The one-bounce gather over one interleave factor's layers: the radiance deinterleaved,
+/// the bitmask's layer passes writing AO and indirect light, the indirect re-interleaved.
+struct LayeredIndirect {
+    deinterleave: RadianceDeinterleavePass,
+    layers: IndirectLayersPass,
+    reinterleave: IndirectReinterleavePass,
 }
 
 impl LayeredPasses {
@@ -80,6 +96,10 @@ impl LayeredPasses {
             .iter()
             .find(|p| p.estimator == estimator)
             .ok_or_else(|| Error::Internal(format!("no {} layer passes were built for {}", estimator.name(), self.interleave)))
+    }
+
+    fn indirect(&self) -> Result<&LayeredIndirect> {
+        self.indirect.as_ref().ok_or_else(|| Error::Internal(format!("no one-bounce passes were built for {}", self.interleave)))
     }
 }
 
@@ -97,6 +117,9 @@ pub struct Passes {
     history: Option<HistoryPass>,
     composite: composite::CompositePass,
     layered: Vec<LayeredPasses>,
+    /// The one-bounce gather of each full-resolution layout a mode uses, where the stage
+    /// gathers one (`AoDesc::indirect`).
+    indirect_full: Vec<IndirectFullPass>,
 }
 
 /// The images one frame's passes use beside the stage's targets.
@@ -108,6 +131,8 @@ struct FrameImages<'a> {
     gbuffer: Option<&'a Image>,
     /// Given motion vectors, which the history reprojects by.
     velocity: Option<&'a Image>,
+    /// The radiance this frame's mode gathers one bounce of (none for a compared mode).
+    radiance: Option<&'a Image>,
 }
 
 /// Owns the passes and targets for one size. Fields drop in declaration order: everything
@@ -149,6 +174,16 @@ impl Passes {
                     ao_layers: desc.estimators.iter().map(|e| AoLayersPass::new(&layers, il, e, desc.variant)).collect::<Result<_>>()?,
                     reinterleave: reinterleave::ReinterleavePass::new(&b, il)?,
                     reinterleave_blur: reinterleave_blur::ReinterleaveBlurPass::new(&b, il)?,
+                    indirect: desc
+                        .indirect
+                        .then(|| {
+                            Ok::<_, Error>(LayeredIndirect {
+                                deinterleave: RadianceDeinterleavePass::new(&b, il)?,
+                                layers: IndirectLayersPass::new(&b, il, desc.variant)?,
+                                reinterleave: IndirectReinterleavePass::new(&b, il)?,
+                            })
+                        })
+                        .transpose()?,
                 })
             })
             .collect::<Result<Vec<_>>>()?;
@@ -158,7 +193,13 @@ impl Passes {
                 full_res_layouts.push(layout);
             }
         }
+        let indirect_full = if desc.indirect {
+            full_res_layouts.iter().map(|&l| IndirectFullPass::new(&b, l, desc.normals)).collect::<Result<_>>()?
+        } else {
+            Vec::new()
+        };
         Ok(Passes {
+            indirect_full,
             linearize: linearize::LinearizePass::new(&b, desc.samples)?,
             normals: normals::NormalsPass::new(&b, desc.normals, desc.samples)?,
             downsample: desc.modes.iter().any(|m| matches!(m.taps(), Some(Taps::HalfRes | Taps::MipChain))).then(|| DownsamplePass::new(&b)).transpose()?,
@@ -328,6 +369,32 @@ impl AoStage {
         }
     }
 
+    /// Refuses a frame that gives radiance (`gathers`) where it cannot gather one bounce: a
+    /// stage made without `AoDesc::indirect`, an estimator but the bitmask, a backend but
+    /// raster. (A frame that gives none gathers nothing.)
+    pub fn check_indirect(&self, frame: &AoFrame, gathers: bool) -> Result<()> {
+        let refused = |field: &'static str, value: &str, why: &str| Err(Error::InvalidParameter { field, value: value.into(), why: why.into() });
+        match (gathers, self.desc.indirect) {
+            (false, _) => Ok(()),
+            (true, false) => refused("AoInputs::radiance", "given", "needs a context made to gather one bounce (AoDesc::indirect)"),
+            (true, true) if frame.params.estimator != Estimator::Bitmask => refused(
+                "AoParams::estimator",
+                frame.params.estimator.name(),
+                "gathers no indirect light: the bitmask does (give no radiance with the others)",
+            ),
+            (true, true) if frame.backend != Backend::Raster => {
+                refused("AoFrame::backend", frame.backend.name(), "gathers no indirect light: the raster backend does")
+            }
+            (true, true) => Ok(()),
+        }
+    }
+
+    /// The stage's one-bounce light (incident radiance, RGBA16F), written by the latest
+    /// frame that gave radiance, where the stage gathers one (`AoDesc::indirect`).
+    pub fn indirect(&self) -> Option<&Image> {
+        self.targets.full.indirect.as_ref()
+    }
+
     /// Refuses a frame this stage cannot compute, before anything is recorded: one of a
     /// mode, estimator or backend it was not made for among them.
     pub fn check_frame(&self, frame: &AoFrame) -> Result<()> {
@@ -421,6 +488,7 @@ impl AoStage {
                 why: format!("is not a mode this stage compares with (it was made for {})", self.desc.modes),
             });
         }
+        self.check_indirect(frame, inputs.radiance.is_some())?;
         let t = &self.targets;
         let c = self.constants(frame, look);
         let units = frame.backend.units();
@@ -441,12 +509,13 @@ impl AoStage {
         // With one sample, given normals are read where they are; with MSAA, a pass copies
         // each sample's into the stage's own image.
         let images = match (inputs.normals, self.samples()) {
-            (Some(given), 1) => FrameImages { normals: given, gbuffer: None, velocity: inputs.velocity },
+            (Some(given), 1) => FrameImages { normals: given, gbuffer: None, velocity: inputs.velocity, radiance: inputs.radiance },
             // Not made where no pass writes them (full-resolution passes and the fused
             // deinterleaved schedule reconstruct their own, reading none): the linear depth
             // stands in, unread.
             (given, _) => {
-                FrameImages { normals: t.full.normals.as_ref().unwrap_or(t.full.view_z()), gbuffer: given, velocity: inputs.velocity }
+                let normals = t.full.normals.as_ref().unwrap_or(t.full.view_z());
+                FrameImages { normals, gbuffer: given, velocity: inputs.velocity, radiance: inputs.radiance }
             }
         };
         // The frame, pass by pass; with MSAA, everything runs once per sample (each
@@ -472,8 +541,9 @@ impl AoStage {
             if compares {
                 // Each mode's share of the frame, timed apart.
                 for (k, mode) in [frame.mode, look.against].into_iter().enumerate() {
-                    // The history is the frame's mode's.
+                    // The history and the bounce are the frame's mode's.
                     let keep = keep.filter(|_| k == 0);
+                    let images = FrameImages { radiance: images.radiance.filter(|_| k == 0), ..images };
                     rec.scope(mode.name(), |rec| self.record_ao(rec, mode, (frame, images, keep), t.result(k).output_layer(s), &c))?;
                 }
             } else {
@@ -543,8 +613,17 @@ impl AoStage {
                 let inputs = FullResInputs { view_z, jitter: &self.jitter_texture, taps, normals: images.normals.sampled() };
                 let fused = schedule == Schedule::FusedCompute;
                 let unblurred = if blur && fused { t.full.ao_tmp().output() } else { out };
-                let pass = self.full_res(layout, estimator)?;
-                rec.scope(&stage, |rec| pass.record(rec, units, &inputs, unblurred, c));
+                match images.radiance {
+                    Some(radiance) => {
+                        let pass = self.indirect_full(layout)?;
+                        let outputs = [unblurred, t.full.indirect().output()];
+                        rec.scope(&stage, |rec| pass.record(rec, (&inputs, radiance.sampled()), outputs, c));
+                    }
+                    None => {
+                        let pass = self.full_res(layout, estimator)?;
+                        rec.scope(&stage, |rec| pass.record(rec, units, &inputs, unblurred, c));
+                    }
+                }
                 match (blur, fused) {
                     (true, true) => rec.scope("blur", |rec| p.blur.record_tiled(rec, BlurInput::AoZ(t.full.ao_tmp().sampled()), out, c)),
                     (true, false) => self.record_blur_axes(rec, units, (BlurInput::AoZ(out.read()), out), c),
@@ -557,11 +636,17 @@ impl AoStage {
                 self.record_normals(rec, units, images, c);
                 rec.scope("deinterleave", |rec| lp.deinterleave.record(rec, units, view_z, l.z(), &lc));
                 let inputs = LayerInputs { layer_z: l.z(), normals: images.normals, jitter: &self.jitter_texture };
-                if schedule == Schedule::LayeredDraw {
-                    rec.scope(&stage, |rec| ao_layers.record_layered(rec, &inputs, l.ao(), &lc));
-                } else {
-                    let jitter = if c.randomize() { self.jitter } else { JitterTable::uniform() };
-                    rec.scope(&stage, |rec| ao_layers.record_per_layer(rec, units, &inputs, l.ao(), &jitter, &lc));
+                let jitter = if c.randomize() { self.jitter } else { JitterTable::uniform() };
+                match (images.radiance, schedule) {
+                    (Some(radiance), _) => {
+                        let indirect = lp.indirect()?;
+                        rec.scope("deinterleave radiance", |rec| indirect.deinterleave.record(rec, radiance.sampled(), l.radiance(), &lc));
+                        let (read, write) = ((&inputs, l.radiance()), (l.ao(), l.indirect()));
+                        rec.scope(&stage, |rec| indirect.layers.record(rec, read, write, &jitter, &lc));
+                        rec.scope("reinterleave indirect", |rec| indirect.reinterleave.record(rec, l.indirect(), t.full.indirect(), &lc));
+                    }
+                    (None, Schedule::LayeredDraw) => rec.scope(&stage, |rec| ao_layers.record_layered(rec, &inputs, l.ao(), &lc)),
+                    (None, _) => rec.scope(&stage, |rec| ao_layers.record_per_layer(rec, units, &inputs, l.ao(), &jitter, &lc)),
                 }
                 rec.scope("reinterleave", |rec| lp.reinterleave.record(rec, units, (l.ao(), view_z), out, &lc));
                 if blur {
@@ -645,6 +730,14 @@ impl AoStage {
         }
     }
 
+    fn indirect_full(&self, layout: Layout) -> Result<&IndirectFullPass> {
+        self.passes
+            .indirect_full
+            .iter()
+            .find(|p| p.layout == layout)
+            .ok_or_else(|| Error::Internal(format!("no one-bounce pass was built for the layout {layout:?}")))
+    }
+
     fn full_res(&self, layout: Layout, estimator: Estimator) -> Result<&AoFullPass> {
         self.passes
             .full_res
@@ -708,6 +801,18 @@ fn check_allowed(desc: &AoDesc) -> Result<()> {
     }
     if desc.backends.is_empty() {
         return Err(empty("AoDesc::backends"));
+    }
+    if desc.indirect {
+        let needs = |why: &str| Error::InvalidParameter { field: "AoDesc::indirect", value: "true".into(), why: why.into() };
+        if !desc.estimators.contains(Estimator::Bitmask) {
+            return Err(needs("needs the bitmask among the estimators (AoDesc::estimators): it gathers the bounce"));
+        }
+        if !desc.backends.contains(Backend::Raster) {
+            return Err(needs("needs the raster backend among the backends (AoDesc::backends): it gathers the bounce"));
+        }
+        if desc.samples != 1 {
+            return Err(needs("gathers with one sample only (AoDesc::samples 1)"));
+        }
     }
     Ok(())
 }

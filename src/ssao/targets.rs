@@ -26,6 +26,8 @@ pub const AO_Z_FORMAT: vk::Format = vk::Format::R16G16_SFLOAT;
 /// The project's own renderer's output (a PNG's pixels), and the one output format the
 /// compute passes write as a storage image.
 pub const OUTPUT_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
+/// Radiance and the one-bounce light gathered from it (rgb; a unused).
+pub const INDIRECT_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 pub const JITTER_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 /// The history's texel: its AO and the frames it holds, packed (`ssao::history::HistoryTexel`).
 pub const HISTORY_FORMAT: vk::Format = vk::Format::R16_UINT;
@@ -212,6 +214,8 @@ targets! {
         /// shared memory instead).
         ao_tmp: "ao blur tmp", AO_Z_FORMAT, (Full, One, 1), Intermediate,
             needed by |u: &Uses| u.any_pair(|m, b| !fused_layers(m, b));
+        /// The one bounce gathered beside the AO (`AoDesc::indirect`): incident radiance.
+        indirect: "indirect", INDIRECT_FORMAT, (Full, One, 1), Intermediate, needed by |u: &Uses| u.desc.indirect;
     }
 }
 
@@ -270,6 +274,12 @@ targets! {
             needed by |u: &Uses| u.desc.backends.contains(Backend::FusedCompute);
         /// The layers' AO.
         ao: "deinterleaved ao", LAYER_AO_FORMAT, (Layer, PerInterleaveLayer, 1), Intermediate, needed by |_: &Uses| true;
+        /// The radiance the one-bounce gather reads, deinterleaved like the depth.
+        radiance: "deinterleaved radiance", INDIRECT_FORMAT, (Layer, PerInterleaveLayer, 1), Intermediate,
+            needed by |u: &Uses| u.desc.indirect;
+        /// The layers' one-bounce light.
+        indirect: "deinterleaved indirect", INDIRECT_FORMAT, (Layer, PerInterleaveLayer, 1), Intermediate,
+            needed by |u: &Uses| u.desc.indirect;
     }
 }
 

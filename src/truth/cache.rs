@@ -7,12 +7,17 @@ use std::time::Instant;
 
 use sha2::{Digest, Sha256};
 
+use glam::Vec3;
+
+use super::bounce::BounceTracer;
 use super::tracer::{Tracer, TruthParams};
 use crate::error::{Error, Result};
-use crate::scene::{Camera, Scene};
+use crate::scene::{Camera, Light, Scene};
 
 /// Bump when the tracer's output changes, so that older cached references are not reused.
 const TRACER_VERSION: u32 = 1;
+/// As `TRACER_VERSION`, for the one-bounce tracer.
+const BOUNCE_VERSION: u32 = 1;
 
 /// A traced reference frame.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
@@ -125,4 +130,49 @@ fn store(base: &Path, truth: &Truth) -> Result<()> {
     crate::output::write(&base.with_extension("f32"), bytemuck::cast_slice::<f32, u8>(&values))?;
     let header = serde_json::to_string_pretty(truth).map_err(|e| io(e.into()))?;
     crate::output::write(&base.with_extension("json"), header.as_bytes())
+}
+
+fn bounce_key(scene: &Scene, camera: &Camera, light: &Light, (width, height, spp): (u32, u32, u32)) -> String {
+    let mut h = Sha256::new();
+    h.update(BOUNCE_VERSION.to_le_bytes());
+    h.update(bytemuck::cast_slice::<f32, u8>(&scene.positions.iter().flat_map(|p| p.to_array()).collect::<Vec<f32>>()));
+    h.update(bytemuck::cast_slice::<u32, u8>(&scene.indices));
+    h.update(bytemuck::cast_slice::<f32, u8>(&scene.uvs.iter().flatten().copied().collect::<Vec<f32>>()));
+    h.update(bytemuck::cast_slice::<u32, u8>(&scene.triangle_materials().iter().map(|&m| m as u32).collect::<Vec<u32>>()));
+    for m in &scene.materials {
+        h.update(format!("{m:?}"));
+    }
+    for t in &scene.textures {
+        h.update(t.levels.first().map_or(&[][..], Vec::as_slice));
+    }
+    h.update(format!("{camera:?} {light:?} {width}x{height} {spp}"));
+    h.finalize().iter().take(12).map(|b| format!("{b:02x}")).collect()
+}
+
+/// The one-bounce reference (`BounceTracer::trace`) of `scene` (its textures loaded) seen
+/// by `camera` under `light`, `size` pixels, `spp` rays each: from the cache, or traced
+/// and cached (an RGB f32 file).
+pub fn cached_bounce(scene: &Scene, camera: &Camera, light: &Light, size: (u32, u32), spp: u32) -> Result<Vec<Vec3>> {
+    let dir = cache_dir();
+    let path = dir.join(bounce_key(scene, camera, light, (size.0, size.1, spp))).with_extension("bounce.f32");
+    let n = (size.0 * size.1) as usize;
+    if let Ok(bytes) = std::fs::read(&path) {
+        if bytes.len() == n * 12 {
+            log::info!("one-bounce reference from the cache: {}", path.display());
+            let floats: Vec<f32> = bytemuck::pod_collect_to_vec(&bytes);
+            return Ok(floats.chunks_exact(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect());
+        }
+    }
+    let start = Instant::now();
+    let tracer = Tracer::new(scene);
+    let pixels = BounceTracer::new(&tracer, scene, *light).trace(camera, size, spp);
+    log::info!("one-bounce reference traced: {spp} rays at {}x{} in {:.1} s", size.0, size.1, start.elapsed().as_secs_f64());
+    let floats: Vec<f32> = pixels.iter().flat_map(|p| p.to_array()).collect();
+    let stored = std::fs::create_dir_all(&dir)
+        .map_err(|e| Error::Io { context: format!("cannot write {}", dir.display()), source: e })
+        .and_then(|()| crate::output::write(&path, bytemuck::cast_slice::<f32, u8>(&floats)));
+    if let Err(e) = stored {
+        log::warn!("could not cache the one-bounce reference in {}: {e}", dir.display());
+    }
+    Ok(pixels)
 }

@@ -18,5 +18,5 @@ mod cache;
 mod tracer;
 
 pub use bounce::BounceTracer;
-pub use cache::{cached, Truth};
+pub use cache::{cached, cached_bounce, Truth};
 pub use tracer::{PixelTruth, PrimaryRays, Tracer, TruthParams};

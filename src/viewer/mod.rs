@@ -22,7 +22,7 @@ use winit::window::{Window, WindowId};
 
 use crate::cli::ViewArgs;
 use crate::error::{Error, Result};
-use crate::renderer::{Frame, Renderer};
+use crate::renderer::{Frame, LitView, Renderer};
 use crate::scene::Scene;
 use crate::ssao::config::SAMPLE_COUNTS;
 use crate::ssao::{AoDesc, Backend, Normals, Split};
@@ -475,6 +475,9 @@ impl WindowState {
         if !self.renderer.has_lighting() {
             // With MSAA there are no lit views: their choice shows the AO under them.
             frame.lit = None;
+        } else if frame.lit == Some(LitView::Indirect) && !self.renderer.gathers(&frame) {
+            // Without a bounce to show (--indirect, the bitmask on raster), the lit view.
+            frame.lit = Some(LitView::Lit);
         }
         frame
     }

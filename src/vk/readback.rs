@@ -55,6 +55,13 @@ pub fn read_rg16f(gpu: &Arc<Gpu>, pool: &CommandPool, image: &Image, layer: u32)
     Ok(bytes.chunks_exact(4).map(|c| [half(&c[0..2]), half(&c[2..4])]).collect())
 }
 
+/// `read_layer` of an RGBA16F image as its texels.
+pub fn read_rgba16f(gpu: &Arc<Gpu>, pool: &CommandPool, image: &Image, layer: u32) -> Result<Vec<[f32; 4]>> {
+    let bytes = read_layer(gpu, pool, image, layer)?;
+    let half = |b: &[u8]| half::f16::from_le_bytes([b[0], b[1]]).to_f32();
+    Ok(bytes.chunks_exact(8).map(|c| [half(&c[0..2]), half(&c[2..4]), half(&c[4..6]), half(&c[6..8])]).collect())
+}
+
 /// `read_layer` of a 16-bit single-channel image (R16_UINT) as its texels.
 pub fn read_u16(gpu: &Arc<Gpu>, pool: &CommandPool, image: &Image, layer: u32) -> Result<Vec<u16>> {
     let bytes = read_layer(gpu, pool, image, layer)?;

@@ -96,6 +96,12 @@ pub fn read_rgba8_layer(r: &Renderer, image: &Image, layer: u32) -> Grid<[u8; 4]
     Grid { width: image.desc.width, height: image.desc.height, data: bytes.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect() }
 }
 
+/// An RGBA16F image's rgb.
+pub fn read_rgb16f(r: &Renderer, image: &Image) -> Grid<glam::Vec3> {
+    let texels = readback::read_rgba16f(&r.gpu, &r.pool, image, 0).expect("readback");
+    Grid { width: image.desc.width, height: image.desc.height, data: texels.iter().map(|t| glam::Vec3::new(t[0], t[1], t[2])).collect() }
+}
+
 /// An RG16F image as (r, g) pairs.
 pub fn read_rg16f(r: &Renderer, image: &Image) -> Grid<[f32; 2]> {
     let data = readback::read_rg16f(&r.gpu, &r.pool, image, 0).expect("readback");

@@ -16,6 +16,10 @@ layout(set = 0, binding = 3) uniform sampler2D normals_tex;
 #endif
 
 ivec2 g_center;
+#ifdef INDIRECT
+// The pixel ao_sample_pos placed last (whose radiance the gather reads).
+ivec2 g_sample_pixel;
+#endif
 
 float view_z_at(ivec2 px) { return texelFetch(view_z_tex, px, 0).r; }
 
@@ -31,6 +35,9 @@ float tap_z(ivec2 pixel, float ray_px) {
 // As SAO: the tap's position is its own pixel's, at the depth its level holds there.
 vec3 ao_sample_pos(vec2 offset, float ray_px, out ivec2 pixel) {
     pixel = clamp(g_center + ivec2(offset), ivec2(0), full_max());
+#ifdef INDIRECT
+    g_sample_pixel = pixel;
+#endif
     return view_pos(pixel, tap_z(pixel, ray_px));
 }
 

@@ -9,9 +9,13 @@ pub mod composite;
 pub mod deinterleave;
 pub mod downsample;
 pub mod history;
+pub mod indirect_full;
+pub mod indirect_layers;
+pub mod indirect_reinterleave;
 pub mod linearize;
 pub mod normals;
 pub mod normals_deinterleave;
+pub mod radiance_deinterleave;
 pub mod reinterleave;
 pub mod reinterleave_blur;
 
