@@ -396,6 +396,9 @@ impl FrameArgs {
     /// range when out of it.
     pub fn validated(&self) -> Result<AoParams> {
         let estimator = self.ao.estimators(&[self.estimator])[0];
+        if self.indirect && (estimator != Estimator::Bitmask || self.backend != Backend::Raster || self.msaa != 1) {
+            return Err(Error::Usage("--indirect gathers with --estimator bitmask on --backend raster, with one sample (--msaa 1)".into()));
+        }
         let params = self.ao.params(estimator);
         params.validate()?;
         Ok(params)

@@ -45,6 +45,10 @@ fn bad_input_gives_one_clear_error() {
     assert_clear_error(&["render", "--eye", "1,2", "--output", &out], &[], "x,y,z");
     assert_clear_error(&["--device", "no-such-gpu", "render", "--output", &out], &[], "no-such-gpu");
     assert_clear_error(&["bench", "--sizes", "64x64", "--modes", "fast"], &[], "fast");
+    assert_clear_error(&["render", "--indirect", "--show", "lit", "--output", &out], &[], "--indirect gathers with --estimator bitmask");
+    let bitmask = ["render", "--indirect", "--estimator", "bitmask", "--output", &out];
+    assert_clear_error(&[&bitmask[..], &["--backend", "compute"]].concat(), &[], "--backend raster");
+    assert_clear_error(&["render", "--show", "indirect", "--estimator", "bitmask", "--output", &out], &[], "--indirect");
     assert!(!Path::new(&out).exists(), "a failed run wrote its output");
 }
 

@@ -339,7 +339,8 @@ impl App<'_> {
         let Some(w) = self.window.as_mut() else { return };
         for request in requests {
             let desc = match request {
-                Request::Msaa(samples) => AoDesc { samples, ..self.desc },
+                // The bounce gathers with one sample: with MSAA the lit views go without.
+                Request::Msaa(samples) => AoDesc { samples, indirect: self.args.frame.indirect && samples == 1, ..self.desc },
                 Request::Normals(normals) => AoDesc { normals, ..self.desc },
                 Request::ToggleOrtho => {
                     w.fly.camera = toggle_ortho(w.fly.camera, &self.scene);
