@@ -93,6 +93,8 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, base
             .progress_chars("=> "),
     );
 
+    // The bounce is gathered under the lit view.
+    let lit = args.lit || args.indirect;
     let mut results = Vec::new();
     let mut quality = Vec::new();
     let mut statistics = None;
@@ -104,7 +106,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, base
             .map(|&variant| {
                 let desc = AoDesc { width, height, samples: msaa, variant, indirect: args.indirect, ..*base };
                 let mut r = Renderer::new(gpu, scene, &desc)?;
-                if args.lit || args.indirect {
+                if lit {
                     r.light(scene)?;
                 }
                 Ok((variant, r))
@@ -125,7 +127,7 @@ pub fn run(gpu: &Arc<Gpu>, scene: &Scene, camera: Camera, args: &BenchArgs, base
             progress.set_message(format!("{width}x{height}{msaa_note}, radius {radius} m"));
             let params: Vec<AoParams> = estimators.iter().map(|p| AoParams { radius, ..p.clone() }).collect();
             let owners = crate::vk::live::count();
-            let plan = Plan { warmup: args.warmup, frames: args.frames, detail: !args.no_layer_times, lit: args.lit || args.indirect };
+            let plan = Plan { warmup: args.warmup, frames: args.frames, detail: !args.no_layer_times, lit };
             let samples = measure(&renderers, &params, &camera, &variants, plan, &progress)?;
             log::info!(
                 "bench {width}x{height}, radius {radius}: {owners} Vulkan owners before the frames, {} after; resident {} KiB",

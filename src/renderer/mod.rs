@@ -24,7 +24,7 @@ use crate::scene::{Animation, Camera, Scene};
 use crate::ssao::stage::{AoStage, StageInputs, LINEAR_DEPTH_SCOPE};
 use crate::ssao::targets::{self, Targets, Uses, NORMAL_FORMAT, OUTPUT_FORMAT};
 use crate::ssao::config::Motion;
-use crate::ssao::{device, AoDesc, AoFrame, AoParams, Backend, Estimator, Look, Mode, MsaaAo, Normals, PassConstants, Show};
+use crate::ssao::{device, AoDesc, AoFrame, AoParams, Backend, Look, Mode, MsaaAo, Normals, PassConstants, Show};
 use crate::vk::commands::{CommandPool, Recording};
 use crate::vk::record::Recorder;
 use crate::vk::timer::GpuTimer;
@@ -261,8 +261,7 @@ impl Renderer {
     /// Whether `frame` can gather one bounce: a renderer made to (`AoDesc::indirect`) with
     /// its lit views, the bitmask estimator on the raster backend.
     pub fn gathers(&self, frame: &Frame) -> bool {
-        let ao = &frame.ao;
-        self.desc().indirect && self.has_lighting() && ao.params.estimator == Estimator::Bitmask && ao.backend == Backend::Raster
+        self.has_lighting() && self.stage.gathers(&frame.ao)
     }
 
     /// The lit scene's direct light (what the AO stage's bounce gathers), where it has the

@@ -376,17 +376,21 @@ impl AoStage {
         let refused = |field: &'static str, value: &str, why: &str| Err(Error::InvalidParameter { field, value: value.into(), why: why.into() });
         match (gathers, self.desc.indirect) {
             (false, _) => Ok(()),
+            (true, _) if self.gathers(frame) => Ok(()),
             (true, false) => refused("AoInputs::radiance", "given", "needs a context made to gather one bounce (AoDesc::indirect)"),
             (true, true) if frame.params.estimator != Estimator::Bitmask => refused(
                 "AoParams::estimator",
                 frame.params.estimator.name(),
                 "gathers no indirect light: the bitmask does (give no radiance with the others)",
             ),
-            (true, true) if frame.backend != Backend::Raster => {
-                refused("AoFrame::backend", frame.backend.name(), "gathers no indirect light: the raster backend does")
-            }
-            (true, true) => Ok(()),
+            (true, true) => refused("AoFrame::backend", frame.backend.name(), "gathers no indirect light: the raster backend does"),
         }
+    }
+
+    /// Whether `frame`, given radiance, gathers one bounce on this stage (else
+    /// `check_indirect` says why not).
+    pub fn gathers(&self, frame: &AoFrame) -> bool {
+        self.desc.indirect && frame.params.estimator == Estimator::Bitmask && frame.backend == Backend::Raster
     }
 
     /// The stage's one-bounce light (incident radiance, RGBA16F), written by the latest

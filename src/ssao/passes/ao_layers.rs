@@ -22,6 +22,16 @@ use crate::vk::pass::{ComputePass, FullscreenPass, TwinPass, Units};
 use crate::vk::record::Recorder;
 use crate::vk::Image;
 
+/// Each layer pass's constants, `c` with its layer and, where a layer is one entry of the
+/// table (the paper's case), that entry of this frame's `table` as a push constant.
+pub fn layer_constants<'a>(interleave: Interleave, table: &JitterTable, c: &'a PassConstants) -> impl Iterator<Item = PassConstants> + 'a {
+    let frame_table = table.for_frame(c.jitter_frame as u32);
+    (0..interleave.layers()).map(move |layer| {
+        let (ox, oy) = interleave.offset(layer);
+        c.with_layer(layer as i32, frame_table.entry(interleave::jitter_index(ox, oy)))
+    })
+}
+
 pub struct AoLayersPass {
     interleave: Interleave,
     pub estimator: Estimator,
@@ -67,9 +77,7 @@ impl AoLayersPass {
             })
             .collect();
         rec.flush();
-        for (layer, b) in bound.iter().enumerate() {
-            let (ox, oy) = self.interleave.offset(layer as u32);
-            let constants = c.with_layer(layer as i32, table.for_frame(c.jitter_frame as u32).entry(interleave::jitter_index(ox, oy)));
+        for (layer, (b, constants)) in bound.iter().zip(layer_constants(self.interleave, table, c)).enumerate() {
             rec.detail_scope(&format!("ao layer {layer:02}"), |rec| self.per_layer.record(rec, b, bytemuck::bytes_of(&constants)));
         }
     }

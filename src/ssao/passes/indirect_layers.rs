@@ -8,9 +8,9 @@ use crate::error::Result;
 use crate::shaders::ao_layer_indirect_frag as program;
 use crate::ssao::estimator::Estimator;
 use crate::ssao::interface::{PassConstants, VARIANT_CONSTANT_ID};
-use crate::ssao::interleave::{self, Interleave};
+use crate::ssao::interleave::Interleave;
 use crate::ssao::jitter::JitterTable;
-use crate::ssao::passes::ao_layers::LayerInputs;
+use crate::ssao::passes::ao_layers::{layer_constants, LayerInputs};
 use crate::ssao::targets::{INDIRECT_FORMAT, LAYER_AO_FORMAT};
 use crate::ssao::config::ShaderVariant;
 use crate::vk::pass::FullscreenPass;
@@ -55,9 +55,7 @@ impl IndirectLayersPass {
             })
             .collect();
         rec.flush();
-        for (layer, b) in bound.iter().enumerate() {
-            let (ox, oy) = self.interleave.offset(layer as u32);
-            let constants = c.with_layer(layer as i32, table.for_frame(c.jitter_frame as u32).entry(interleave::jitter_index(ox, oy)));
+        for (layer, (b, constants)) in bound.iter().zip(layer_constants(self.interleave, table, c)).enumerate() {
             rec.detail_scope(&format!("ao layer {layer:02}"), |rec| self.pass.draw(rec, b, bytemuck::bytes_of(&constants)));
         }
     }
