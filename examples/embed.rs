@@ -412,7 +412,8 @@ fn run() -> Result<()> {
 
     // The AO: from our depth, just written, into our R8 image. The library checks both
     // images' descriptions against the context's before it records anything.
-    let inputs = AoInputs { depth: depth.input(ImageState::DepthAttachment), normals: None, velocity: None, radiance: None };
+    let inputs =
+        AoInputs { depth: depth.input(ImageState::DepthAttachment), far_depth: None, normals: None, velocity: None, radiance: None };
     let output = AoOutput::External(ao.input(ImageState::Undefined));
     // SAFETY: `cmd` is recording outside any rendering, from a pool of our queue family;
     // the images are ours, described by the create infos we made them with, and alive

@@ -398,7 +398,8 @@ fn record_and_run(
         (S::COPY, A::TRANSFER_WRITE, L::TRANSFER_DST_OPTIMAL),
         (shaders, A::SHADER_SAMPLED_READ, L::SHADER_READ_ONLY_OPTIMAL),
     )]);
-    let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None, radiance: None };
+    let inputs =
+        AoInputs { depth: depth.input(ImageState::ShaderReadOnly), far_depth: None, normals: None, velocity: None, radiance: None };
     let frame = AoFrame::new(shared::projection());
     // SAFETY: cmd is recording outside any rendering, from a pool of the context's family;
     // the images are live, described by the create infos they were made with, and outlive

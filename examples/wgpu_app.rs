@@ -367,6 +367,7 @@ fn record_ao(
     let ao_info = info(vk::Format::R8_UNORM, U::SAMPLED | U::COLOR_ATTACHMENT | U::TRANSFER_SRC, vk::ImageAspectFlags::COLOR);
     let inputs = AoInputs {
         depth: InputImage { image: depth_image, view: depth_view, state: ImageState::ShaderReadOnly, info: depth_info },
+        far_depth: None,
         normals: None,
         velocity: None,
         radiance: None,

@@ -9,11 +9,13 @@ layout(set = 0, binding = 0) uniform sampler2D layer_z_tex;
 layout(set = 0, binding = 1) uniform sampler2D normal_tex;
 layout(set = 0, binding = 2) uniform sampler2D jitter_tex;
 layout(set = 0, binding = 3) uniform sampler2D tap_z_tex;
-layout(set = 0, binding = 4) uniform sampler2D tap_radiance_tex;
+layout(set = 0, binding = 4) uniform sampler2D tap_far_tex;
+layout(set = 0, binding = 5) uniform sampler2D tap_radiance_tex;
 layout(location = 0) out float out_ao;
 layout(location = 1) out vec4 out_indirect;
 float layer_z_at(ivec2 q) { return texelFetch(layer_z_tex, q, 0).r; }
 float layer_tap_z_at(ivec2 t) { return texelFetch(tap_z_tex, t, 0).r; }
+float layer_tap_far_z_at(ivec2 t) { return texelFetch(tap_far_tex, t, 0).r; }
 vec3 layer_normal(ivec2 q, ivec2 px) { return decode_normal(texelFetch(normal_tex, px, 0)); }
 #include "layer_ao.glsl"
 vec3 ao_sample_radiance() { return texelFetch(tap_radiance_tex, g_sample_tap, 0).rgb; }

@@ -8,10 +8,12 @@ layout(local_size_x_id = WORKGROUP_X_CONSTANT_ID, local_size_y_id = WORKGROUP_Y_
 layout(set = 0, binding = 0) uniform sampler2DArray layer_z_array;
 layout(set = 0, binding = 1) uniform sampler2DArray layer_normals;
 layout(set = 0, binding = 2) uniform sampler2D jitter_tex;
-layout(set = 0, binding = 3, r16f) uniform writeonly image2DArray out_layers;
+layout(set = 0, binding = 3) uniform sampler2DArray far_z_array;
+layout(set = 0, binding = 4, r16f) uniform writeonly image2DArray out_layers;
 #include "layer_ao.glsl"
 float layer_z_at(ivec2 q) { return texelFetch(layer_z_array, ivec3(q, g_layer), 0).r; }
 float layer_tap_z_at(ivec2 t) { return texelFetch(layer_z_array, ivec3(t, g_tap_layer), 0).r; }
+float layer_tap_far_z_at(ivec2 t) { return texelFetch(far_z_array, ivec3(t, g_tap_layer), 0).r; }
 vec3 layer_normal(ivec2 q, ivec2 px) { return decode_normal(texelFetch(layer_normals, ivec3(q, g_layer), 0)); }
 void main() {
     ivec3 q = ivec3(gl_GlobalInvocationID);

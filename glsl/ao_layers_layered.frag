@@ -7,11 +7,13 @@
 layout(set = 0, binding = 0) uniform sampler2DArray layer_z_array;
 layout(set = 0, binding = 1) uniform sampler2D normal_tex;
 layout(set = 0, binding = 2) uniform sampler2D jitter_tex;
+layout(set = 0, binding = 3) uniform sampler2DArray far_z_array;
 layout(location = 0) flat in int v_layer;
 layout(location = 0) out float out_ao;
 #include "layer_ao.glsl"
 float layer_z_at(ivec2 q) { return texelFetch(layer_z_array, ivec3(q, g_layer), 0).r; }
 float layer_tap_z_at(ivec2 t) { return texelFetch(layer_z_array, ivec3(t, g_tap_layer), 0).r; }
+float layer_tap_far_z_at(ivec2 t) { return texelFetch(far_z_array, ivec3(t, g_tap_layer), 0).r; }
 vec3 layer_normal(ivec2 q, ivec2 px) { return decode_normal(texelFetch(normal_tex, px, 0)); }
 void main() {
     ivec2 q = ivec2(gl_FragCoord.xy);

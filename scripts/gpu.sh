@@ -8,8 +8,8 @@
 # SCENES  the folder that holds sibenik/sibenik.gltf (../shared/scenes)
 # OUT     where the results go: OUT/gpu-results.tar.gz, one .txt/.json/.csv per phase
 #         (repacked after every phase), and OUT/gpu.log, everything the run printed
-# PHASE   any of: info strategies estimators variants presets indirect msaa stats gbuffer
-#         validate reference ab (default: all of them, in that order)
+# PHASE   any of: info strategies estimators variants presets indirect farside msaa stats
+#         gbuffer validate reference ab (default: all of them, in that order)
 #
 # DEBS=DIR unpacks the Debian packages in DIR (the Vulkan loader, the validation layer)
 # into / first, for a machine that has the GPU driver but not the loader. Each phase runs
@@ -22,7 +22,7 @@ scenes="$(realpath "$2")"
 out="$(realpath -m "$3")"
 shift 3
 phases=("$@")
-((${#phases[@]})) || phases=(info strategies estimators variants presets indirect msaa stats gbuffer validate reference ab)
+((${#phases[@]})) || phases=(info strategies estimators variants presets indirect farside msaa stats gbuffer validate reference ab)
 phase_limit="${PHASE_LIMIT:-240}"
 deadline=$((SECONDS + ${TOTAL_LIMIT:-540}))
 mkdir -p "$out"
@@ -132,6 +132,25 @@ phase_indirect() {
     run indirect-disk "${bench[@]}" --estimators disk "${common[@]}" --json "$results/indirect-disk.json"
     run indirect-gtao "${bench[@]}" --lit --preset high --estimators gtao,bitmask "${common[@]}" --json "$results/indirect-ao.json"
     run indirect "${bench[@]}" --indirect --preset high --estimators bitmask "${common[@]}" --json "$results/indirect.json"
+}
+
+# The bitmask at the high preset's shape with and without each pixel's far side (the
+# renderer's back faces, --far-side), alternated twice on the same warm card, and every mode
+# and backend with the far side under validation (docs/quality.md, "Thickness measured").
+phase_farside() {
+    if ! "$bin" --help | grep -q -- '--far-side'; then
+        echo "farside: this build reads no far side; skipped" | tee "$results/farside.txt"
+        return
+    fi
+    local args=(--preset high --estimators bitmask --modes full,deinterleaved --backends raster,compute
+        --sizes 1920x1080,3840x2160 --warmup 10 --frames 40 --no-layer-times)
+    local round
+    for round in 1 2; do
+        run "farside-off-$round" "${bench[@]}" "${args[@]}" --json "$results/farside-off-$round.json"
+        run "farside-on-$round" "$bin" --far-side bench "${S[@]}" "${args[@]}" --json "$results/farside-on-$round.json"
+    done
+    run farside-validate "$bin" --validate --far-side bench "${S[@]}" --estimators bitmask --modes "$ALL_MODES" \
+        --backends raster,raster-layered,compute,compute-per-layer --sizes 641x359 --warmup 2 --frames 3
 }
 
 # Validation and synchronization validation on this driver.

@@ -27,6 +27,12 @@ struct Cli {
     /// Workgroup shape of the compute backend's passes, WxH (default 16x16).
     #[arg(long, global = true, value_parser = parse_size)]
     workgroup: Option<(u32, u32)>,
+    /// The renderer also draws each pixel's far side (the nearest back face), and the
+    /// bitmask's samples occupy the sectors from their front to it (its depth times
+    /// --far-side-scale), where it lies behind the front within the radius, instead of
+    /// --thickness behind the front (GTAO and the disk do not read it).
+    #[arg(long, global = true)]
+    far_side: bool,
     /// More log output (repeat for more).
     #[arg(short, long, global = true, action = clap::ArgAction::Count)]
     verbose: u8,
@@ -133,7 +139,7 @@ fn gpu_options(cli: &Cli) -> GpuOptions {
 /// size is the subcommand's).
 fn base_desc(cli: &Cli) -> AoDesc {
     let base = Renderer::default_desc(1280, 720);
-    AoDesc { workgroup: cli.workgroup.unwrap_or(DEFAULT_WORKGROUP), ..base }
+    AoDesc { workgroup: cli.workgroup.unwrap_or(DEFAULT_WORKGROUP), far_side: cli.far_side, ..base }
 }
 
 fn run(cli: &Cli) -> anyhow::Result<()> {
@@ -328,6 +334,9 @@ fn render(gpu: &Arc<Gpu>, args: &RenderArgs, base: &AoDesc) -> anyhow::Result<()
     };
     write_png(&args.output, width, height, rgba)?;
     println!("wrote {} ({width}x{height}, {} mode, --show {})", args.output.display(), settings.mode.name(), frame.shown());
+    if let Some(cases) = renderer.far_side_cases(camera.far, settings.params.effective_radius())? {
+        println!("far side of the {} covered pixels: {cases}", cases.covered());
+    }
     if look.show == Show::Diff {
         let power = settings.params.power;
         let g = agreement(&renderer.read_final_ao(0, power)?, &renderer.read_final_ao(1, power)?);

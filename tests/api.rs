@@ -79,7 +79,8 @@ fn run_frame(
     let desc = AoDesc { width: w, height: h, depth, output_format, ..AoDesc::default() }.with_frame(frame);
     // SAFETY: the handles are the test device's, which outlives the context.
     let context = unsafe { AoContext::new(&external(gpu), &desc) }.expect("context");
-    let inputs = AoInputs { depth: input(&depth_image, ImageState::ShaderReadOnly), normals: None, velocity: None, radiance: None };
+    let inputs =
+        AoInputs { depth: input(&depth_image, ImageState::ShaderReadOnly), far_depth: None, normals: None, velocity: None, radiance: None };
     let output = AoOutput::External(input(&out, ImageState::Undefined));
     pool.run_once(|cmd| record(&context, cmd, &inputs, output, frame)).expect("record");
     let c = context.constants(frame);
@@ -203,7 +204,8 @@ fn r16f_and_owned_outputs_hold_the_same_ao() {
         upload::image(gpu, &pool, &image, &bytes, State::ShaderSampled).expect("upload");
         let desc = AoDesc { width: size.0, height: size.1, owned_output: true, ..AoDesc::default() }.with_frame(&frame);
         let context = AoContext::on_gpu(gpu, &desc).expect("context");
-        let inputs = AoInputs { depth: input(&image, ImageState::ShaderReadOnly), normals: None, velocity: None, radiance: None };
+        let inputs =
+            AoInputs { depth: input(&image, ImageState::ShaderReadOnly), far_depth: None, normals: None, velocity: None, radiance: None };
         pool.run_once(|cmd| record(&context, cmd, &inputs, AoOutput::Owned, &frame)).expect("record");
         let (raw, view) = context.output().expect("an output of its own");
         let owned_desc = ImageDesc::new("owned", vk::Format::R8_UNORM, size.0, size.1, vk::ImageUsageFlags::SAMPLED);

@@ -259,7 +259,13 @@ fn through_the_api_the_history_keeps_its_contents_and_counts_its_frames() {
         let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST;
         let depth_image = Image::new(gpu, ImageDesc::new("app depth", vk::Format::R32_SFLOAT, w, h, usage)).expect("depth");
         upload::image(gpu, &pool, &depth_image, bytemuck::cast_slice(&view_z.data), State::ShaderSampled).expect("upload");
-        let inputs = AoInputs { depth: input(&depth_image, ImageState::ShaderReadOnly), normals: None, velocity: None, radiance: None };
+        let inputs = AoInputs {
+            depth: input(&depth_image, ImageState::ShaderReadOnly),
+            far_depth: None,
+            normals: None,
+            velocity: None,
+            radiance: None,
+        };
         let depth = DepthDesc { format: DepthFormat::LinearR32Sfloat, z: ZConvention::Reversed };
         let desc = AoDesc { width: w, height: h, depth, history: true, ..Default::default() };
         let messages = gpu.messages();

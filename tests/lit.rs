@@ -169,7 +169,7 @@ fn the_gathered_bounce_is_the_cpu_mirrors_in_either_layout() {
             let radiance = read_rgb16f(&r, r.radiance().expect("the radiance"));
             let view_z = read_f32(&r, r.targets().full.view_z(), 0);
             let c = r.constants(&frame);
-            let want = deinterleaved_ssao::ssao::reference::indirect(mode, &view_z, &c, &radiance);
+            let want = deinterleaved_ssao::ssao::reference::indirect(mode, (&view_z, None), &c, &radiance);
             let (mut worst, mut sum, mut over, mut lit) = (0.0f32, 0.0f32, 0, 0);
             for (g, w) in got.data.iter().zip(&want.data) {
                 assert!(g.is_finite(), "{}: an unwritten (poisoned) texel", mode.name());

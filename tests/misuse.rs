@@ -209,7 +209,13 @@ fn depth_images_that_do_not_match_the_description_are_refused() {
         let context = AoContext::on_gpu(gpu, &d24_desc()).expect("context");
         let good = AppImage::new(gpu, Spec::depth());
         let wrong = |spec: Spec| AppImage::new(gpu, spec);
-        let depth = |image: &AppImage, state| AoInputs { depth: image.input(state), normals: None, velocity: None, radiance: None };
+        let depth = |image: &AppImage, state| AoInputs {
+            depth: image.input(state),
+            far_depth: None,
+            normals: None,
+            velocity: None,
+            radiance: None,
+        };
         let cases: Vec<Case> = vec![
             (
                 "D32 for D24S8",
@@ -311,7 +317,7 @@ fn depth_images_that_do_not_match_the_description_are_refused() {
             for (case, image, state, error) in &cases {
                 refused(gpu, case, record(&context, cmd, &depth(image, *state), AoOutput::Owned, &frame()), *error);
             }
-            let null = |i: InputImage| AoInputs { depth: i, normals: None, velocity: None, radiance: None };
+            let null = |i: InputImage| AoInputs { depth: i, far_depth: None, normals: None, velocity: None, radiance: None };
             refused(
                 gpu,
                 "no image",
@@ -352,6 +358,7 @@ fn normals_that_do_not_match_the_description_are_refused() {
         let good = AppImage::new(gpu, Spec::colour(f16));
         let with = |n: Option<&AppImage>, state| AoInputs {
             depth: depth.input(ImageState::ShaderReadOnly),
+            far_depth: None,
             normals: n.map(|n| n.input(state)),
             velocity: None,
             radiance: None,
@@ -408,6 +415,85 @@ fn normals_that_do_not_match_the_description_are_refused() {
     });
 }
 
+/// A far-side depth given to a context made without one, none given to one made with one,
+/// and far sides that do not match the description (format, size, samples, usage, view
+/// aspect, the depth's own image) are refused naming what is wrong; the right one runs, and
+/// the context's memory counts the far side's two images.
+#[test]
+fn far_sides_that_do_not_match_the_description_are_refused() {
+    with_gpu(|gpu| {
+        use vk::ImageUsageFlags as U;
+        let pool = CommandPool::new(gpu).expect("pool");
+        let desc = AoDesc { far_side: true, estimators: Set::of(&[Estimator::Bitmask]), ..d24_desc() };
+        let context = AoContext::on_gpu(gpu, &desc).expect("context");
+        let plain = AoContext::on_gpu(gpu, &AoDesc { estimators: desc.estimators, ..d24_desc() }).expect("context without a far side");
+        let names: Vec<String> = context.memory().images.iter().map(|i| i.name.clone()).collect();
+        assert!(names.iter().any(|n| n == "far-side z") && names.iter().any(|n| n.starts_with("deinterleaved far-side z")), "{names:?}");
+        let plain_names: Vec<String> = plain.memory().images.iter().map(|i| i.name.clone()).collect();
+        assert!(!plain_names.iter().any(|n| n.contains("far-side")), "{plain_names:?}");
+        let depth = AppImage::new(gpu, Spec::depth());
+        let good = AppImage::new(gpu, Spec::depth());
+        let with = |f: Option<&AppImage>, state| AoInputs {
+            depth: depth.input(ImageState::ShaderReadOnly),
+            far_depth: f.map(|f| f.input(state)),
+            normals: None,
+            velocity: None,
+            radiance: None,
+        };
+        let wrong = |spec: Spec| AppImage::new(gpu, spec);
+        let cases: Vec<Case> = vec![
+            (
+                "D32 for D24S8",
+                wrong(Spec { format: vk::Format::D32_SFLOAT, view_format: vk::Format::D32_SFLOAT, ..Spec::depth() }),
+                ImageState::DepthAttachment,
+                ("far_depth", "format", "D32_SFLOAT"),
+            ),
+            (
+                "one pixel wider",
+                wrong(Spec { size: (W + 1, H), ..Spec::depth() }),
+                ImageState::DepthAttachment,
+                ("far_depth", "size", "98x61"),
+            ),
+            (
+                "4x MSAA for 1x",
+                wrong(Spec { samples: vk::SampleCountFlags::TYPE_4, ..Spec::depth() }),
+                ImageState::DepthAttachment,
+                ("far_depth", "sample count", "4"),
+            ),
+            (
+                "not SAMPLED",
+                wrong(Spec { usage: U::DEPTH_STENCIL_ATTACHMENT | U::TRANSFER_SRC, ..Spec::depth() }),
+                ImageState::DepthAttachment,
+                ("far_depth", "usage", "TRANSFER_SRC | DEPTH_STENCIL_ATTACHMENT"),
+            ),
+            (
+                "a depth-and-stencil view",
+                wrong(Spec::depth().with_range(|r| r.aspect_mask = vk::ImageAspectFlags::DEPTH | vk::ImageAspectFlags::STENCIL)),
+                ImageState::DepthAttachment,
+                ("far_depth", "view aspect", "DEPTH | STENCIL"),
+            ),
+        ];
+        pool.run_once(|cmd| {
+            to_shader_read(gpu, cmd, &depth);
+            to_shader_read(gpu, cmd, &good);
+            let bitmask = AoFrame { params: AoParams::preset(Estimator::Bitmask), ..frame() };
+            let given = with(Some(&good), ImageState::ShaderReadOnly);
+            record(&context, cmd, &given, AoOutput::Owned, &bitmask).expect("the far side is read");
+            refused(gpu, "no far side", record(&context, cmd, &with(None, ImageState::ShaderReadOnly), AoOutput::Owned, &bitmask), ("far_depth", "presence", "none given"));
+            refused(gpu, "a far side not described", record(&plain, cmd, &given, AoOutput::Owned, &bitmask), ("far_depth", "presence", "given"));
+            let depth_as_far = AoInputs { far_depth: Some(depth.input(ImageState::ShaderReadOnly)), ..with(None, ImageState::ShaderReadOnly) };
+            refused_as(gpu, "the depth as its far side", record(&context, cmd, &depth_as_far, AoOutput::Owned, &bitmask), |e| {
+                matches!(e, Error::InvalidInput { image: "far_depth", field: "image handle", given, .. } if given.starts_with("the depth image"))
+            });
+            for (case, image, state, error) in &cases {
+                refused(gpu, case, record(&context, cmd, &with(Some(image), *state), AoOutput::Owned, &bitmask), *error);
+            }
+            Ok(())
+        })
+        .expect("the frame");
+    });
+}
+
 /// Radiance given to a context that gathers no bounce, wrong radiance, and frames that
 /// cannot gather (another estimator, another backend) are refused; the right one runs and
 /// leaves the context's bounce image. A description that cannot gather is refused too.
@@ -430,6 +516,7 @@ fn radiance_that_cannot_be_gathered_is_refused() {
         let good = AppImage::new(gpu, Spec::colour(rgba16));
         let with = |r: Option<&AppImage>, state| AoInputs {
             depth: depth.input(ImageState::ShaderReadOnly),
+            far_depth: None,
             normals: None,
             velocity: None,
             radiance: r.map(|r| r.input(state)),
@@ -497,6 +584,7 @@ fn motion_vectors_that_do_not_match_the_description_are_refused() {
         let good = AppImage::new(gpu, Spec::colour(rg16));
         let with = |v: Option<&AppImage>, state| AoInputs {
             depth: depth.input(ImageState::ShaderReadOnly),
+            far_depth: None,
             normals: None,
             velocity: v.map(|v| v.input(state)),
             radiance: None,
@@ -565,7 +653,8 @@ fn outputs_that_do_not_match_the_description_are_refused() {
         let pool = CommandPool::new(gpu).expect("pool");
         let context = AoContext::on_gpu(gpu, &d24_desc()).expect("context");
         let depth = AppImage::new(gpu, Spec::depth());
-        let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None, radiance: None };
+        let inputs =
+            AoInputs { depth: depth.input(ImageState::ShaderReadOnly), far_depth: None, normals: None, velocity: None, radiance: None };
         let r8 = vk::Format::R8_UNORM;
         let good = AppImage::new(gpu, Spec::colour(r8));
         let cases: Vec<Case> = vec![
@@ -692,7 +781,8 @@ fn frames_the_context_cannot_run_are_refused() {
     with_gpu(|gpu| {
         let pool = CommandPool::new(gpu).expect("pool");
         let depth = AppImage::new(gpu, Spec::depth());
-        let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None, radiance: None };
+        let inputs =
+            AoInputs { depth: depth.input(ImageState::ShaderReadOnly), far_depth: None, normals: None, velocity: None, radiance: None };
         let enabled = EnabledFeatures { shader_storage_image_extended_formats: false, shader_output_layer: false, ..EnabledFeatures::ALL };
         let bare = deinterleaved_ssao::api::ExternalDevice { enabled, ..external(gpu) };
         // SAFETY: the test device's handles, which outlive the context.
@@ -748,7 +838,7 @@ fn inputs_of_the_old_size_after_a_resize_are_refused() {
             record(
                 &context,
                 cmd,
-                &AoInputs { depth: old.input(ImageState::ShaderReadOnly), normals: None, velocity: None, radiance: None },
+                &AoInputs { depth: old.input(ImageState::ShaderReadOnly), far_depth: None, normals: None, velocity: None, radiance: None },
                 AoOutput::Owned,
                 &frame(),
             )
@@ -756,13 +846,14 @@ fn inputs_of_the_old_size_after_a_resize_are_refused() {
         .expect("a frame at the old size");
         context.resize(W + 8, H + 4).expect("resize");
         pool.run_once(|cmd| {
-            let stale = AoInputs { depth: old.input(ImageState::ShaderReadOnly), normals: None, velocity: None, radiance: None };
+            let stale =
+                AoInputs { depth: old.input(ImageState::ShaderReadOnly), far_depth: None, normals: None, velocity: None, radiance: None };
             refused(gpu, "the old size's depth", record(&context, cmd, &stale, AoOutput::Owned, &frame()), ("depth", "size", "97x61"));
             to_shader_read(gpu, cmd, &new);
             record(
                 &context,
                 cmd,
-                &AoInputs { depth: new.input(ImageState::ShaderReadOnly), normals: None, velocity: None, radiance: None },
+                &AoInputs { depth: new.input(ImageState::ShaderReadOnly), far_depth: None, normals: None, velocity: None, radiance: None },
                 AoOutput::Owned,
                 &frame(),
             )
@@ -786,7 +877,13 @@ fn the_history_after_a_resize_is_cleared_by_the_frames_themselves() {
             pool.run_once(|cmd| {
                 to_shader_read(gpu, cmd, depth);
                 for _ in 0..frames {
-                    let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None, radiance: None };
+                    let inputs = AoInputs {
+                        depth: depth.input(ImageState::ShaderReadOnly),
+                        far_depth: None,
+                        normals: None,
+                        velocity: None,
+                        radiance: None,
+                    };
                     record(context, cmd, &inputs, AoOutput::Owned, &with_history)?;
                 }
                 Ok(())
@@ -825,7 +922,13 @@ fn frames_submitted_in_another_order_or_again_run_clean() {
             record(
                 &context,
                 cmd,
-                &AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None, radiance: None },
+                &AoInputs {
+                    depth: depth.input(ImageState::ShaderReadOnly),
+                    far_depth: None,
+                    normals: None,
+                    velocity: None,
+                    radiance: None,
+                },
                 AoOutput::Owned,
                 &f,
             )
@@ -953,7 +1056,8 @@ fn an_output_that_is_an_input_is_refused() {
         let pool = CommandPool::new(gpu).expect("pool");
         let context = AoContext::on_gpu(gpu, &d24_desc()).expect("context");
         let depth = AppImage::new(gpu, Spec::depth());
-        let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None, radiance: None };
+        let inputs =
+            AoInputs { depth: depth.input(ImageState::ShaderReadOnly), far_depth: None, normals: None, velocity: None, radiance: None };
         let aliased = AoOutput::External(InputImage {
             info: ImageInfo { format: vk::Format::R8_UNORM, ..depth.info },
             ..depth.input(ImageState::Undefined)
@@ -973,6 +1077,7 @@ fn an_output_that_is_an_input_is_refused() {
         let gbuffer = AoContext::on_gpu(gpu, &AoDesc { normals: Normals::Gbuffer, ..d24_desc() }).expect("context");
         let same = AoInputs {
             depth: depth.input(ImageState::ShaderReadOnly),
+            far_depth: None,
             normals: Some(depth.input(ImageState::ShaderReadOnly)),
             velocity: None,
             radiance: None,
@@ -997,7 +1102,8 @@ fn a_recorded_frame_that_never_ran_is_pending_until_discarded() {
         let pool = CommandPool::new(gpu).expect("pool");
         let mut context = AoContext::on_gpu(gpu, &d24_desc()).expect("context");
         let depth = AppImage::new(gpu, Spec::depth());
-        let inputs = AoInputs { depth: depth.input(ImageState::ShaderReadOnly), normals: None, velocity: None, radiance: None };
+        let inputs =
+            AoInputs { depth: depth.input(ImageState::ShaderReadOnly), far_depth: None, normals: None, velocity: None, radiance: None };
         pool.run_once(|cmd| {
             to_shader_read(gpu, cmd, &depth);
             record(&context, cmd, &inputs, AoOutput::Owned, &frame())

@@ -3,7 +3,8 @@
 //! blur on and off, with every intermediate image poisoned (NaN) before the frame;
 //! perspective and orthographic; normals reconstructed or from the G-buffer; one sample or MSAA, each sample's AO
 //! against the reference of that sample's linear depth and the resolved output against
-//! the average of the samples' references.
+//! the average of the samples' references. With a far side (`AoDesc::far_side`, the
+//! renderer's back faces), the reference reads the far side's linear depth the GPU made.
 //!
 //! Tolerance, per pixel of the 8-bit output against the reference in f32: mean error
 //! within 0.5/255 (the output's own quantisation is up to 0.5/255 of that), at most 0.01%
@@ -44,6 +45,8 @@ struct Case {
     variant: ShaderVariant,
     /// The frame's index in its jitter sequence.
     frame: u64,
+    /// The renderer draws each pixel's far side and the stage reads it.
+    far_side: bool,
 }
 
 const ONE_SAMPLE: Case = Case {
@@ -53,6 +56,7 @@ const ONE_SAMPLE: Case = Case {
     depth: (DepthDesc { format: DepthFormat::D32Sfloat, z: ZConvention::Reversed }, false),
     variant: ShaderVariant::DEFAULT,
     frame: 0,
+    far_side: false,
 };
 
 /// Every mode in `modes` on every backend, each against the reference, on one renderer.
@@ -70,8 +74,14 @@ fn check_case(
 ) {
     with_gpu(|gpu| {
         let (depth, finite_far) = case.depth;
-        let desc =
-            AoDesc { samples: case.samples, normals: case.normals, depth, variant: case.variant, ..Renderer::default_desc(width, height) };
+        let desc = AoDesc {
+            samples: case.samples,
+            normals: case.normals,
+            depth,
+            variant: case.variant,
+            far_side: case.far_side,
+            ..Renderer::default_desc(width, height)
+        };
         let r = Renderer::new(gpu, scene, &desc).expect("renderer");
         let camera = Camera { finite_far, ..camera };
         for &mode in modes {
@@ -92,7 +102,7 @@ fn check_backend(r: &Renderer, case: Case, backend: Backend, mode: Mode, params:
     let c = r.constants(&s);
     let (depth_desc, finite_far) = case.depth;
     let what = format!(
-        "{} {} {} {} {width}x{height} blur {} {}x {} {:?} {} {:?}{} frame {}{}",
+        "{} {} {} {} {width}x{height} blur {} {}x {} {:?} {} {:?}{} frame {}{}{}",
         case.variant.name(),
         params.estimator.name(),
         backend.name(),
@@ -105,7 +115,8 @@ fn check_backend(r: &Renderer, case: Case, backend: Backend, mode: Mode, params:
         depth_desc.z,
         if finite_far { " finite far" } else { "" },
         case.frame,
-        if params.layer_shift { " layer shift" } else { "" }
+        if params.layer_shift { " layer shift" } else { "" },
+        if case.far_side { " far side" } else { "" }
     );
     if r.samples() == 1 {
         check_view_z(r, &c, depth_desc.format, &what);
@@ -119,9 +130,10 @@ fn check_backend(r: &Renderer, case: Case, backend: Backend, mode: Mode, params:
     let mut resolved: Option<Grid<f32>> = None;
     for sample in checked.clone() {
         let view_z = read_f32(r, r.targets().full.view_z(), sample);
-        let want = reference::run_from_view_z(mode, view_z.clone(), gbuffer.as_ref(), &c.for_sample(sample), &params);
+        let far_z = case.far_side.then(|| read_f32(r, r.targets().full.far_z(), sample));
+        let want = reference::run_with_far_side(mode, (view_z.clone(), far_z.as_ref()), gbuffer.as_ref(), &c.for_sample(sample), &params);
         if sample == last {
-            check_intermediates(r, backend, mode, &want, &view_z, &what);
+            check_intermediates(r, backend, mode, &want, (&view_z, far_z.as_ref()), &what);
         }
         let got = r.read_final_ao_sample(0, sample, params.power).expect("readback");
         let e = errors_f32(&got, &want.ao.data);
@@ -166,8 +178,16 @@ fn check_view_z(r: &Renderer, c: &deinterleaved_ssao::ssao::PassConstants, forma
     }
 }
 
-/// The last sample's normals and deinterleaved depth, against the reference's.
-fn check_intermediates(r: &Renderer, backend: Backend, mode: Mode, want: &reference::Reference, view_z: &Grid<f32>, what: &str) {
+/// The last sample's normals and deinterleaved depth (and far side), against the
+/// reference's.
+fn check_intermediates(
+    r: &Renderer,
+    backend: Backend,
+    mode: Mode,
+    want: &reference::Reference,
+    (view_z, far_z): (&Grid<f32>, Option<&Grid<f32>>),
+    what: &str,
+) {
     let Some(il) = deinterleaved_ssao::ssao::mode::interleave_of(mode) else { return };
     let lt = r.targets().layers(il).expect("layer targets");
     // The fused compute schedule keeps its normals deinterleaved: compare them layer by
@@ -185,6 +205,11 @@ fn check_intermediates(r: &Renderer, backend: Backend, mode: Mode, want: &refere
     // The deinterleaved depth is an exact copy of view z, layer by layer.
     for (i, layer) in reference::deinterleave(view_z, il).iter().enumerate() {
         assert_eq!(&read_f32(r, lt.z(), i as u32), layer, "{what}: depth layer {i}");
+    }
+    if let Some(far_z) = far_z {
+        for (i, layer) in reference::deinterleave(far_z, il).iter().enumerate() {
+            assert_eq!(&read_f32(r, lt.far_z(), i as u32), layer, "{what}: far-side layer {i}");
+        }
     }
 }
 
@@ -395,6 +420,31 @@ fn every_shader_variant_matches_reference() {
         check_case(case, &modes, (333, 187), AoParams::default(), &scene, scene.default_camera());
         check_case(case, &modes, (141, 83), no_blur(), &scene, scene.default_camera());
     }
+}
+
+/// The far side (the renderer's back faces, linearized and deinterleaved like the depth):
+/// every mode, backend and estimator against the reference that reads it, at odd sizes,
+/// blur on and off, perspective, orthographic and per MSAA sample. The bitmask's samples
+/// end there; the others read none of it.
+#[test]
+fn the_far_side_matches_reference() {
+    let scene = default_scene();
+    let case = Case { far_side: true, ..ONE_SAMPLE };
+    let bitmask = AoParams::preset(Estimator::Bitmask);
+    check_case(case, &Mode::ALL, (97, 61), AoParams { blur: false, ..bitmask.clone() }, &scene, scene.default_camera());
+    check_case(case, &Mode::ALL, (141, 83), bitmask.clone(), &scene, orthographic(&scene));
+    let modes = [Mode::Full, Mode::Deinterleaved];
+    check_case(Case { samples: 4, ..case }, &modes, (75, 43), AoParams { blur: false, ..bitmask.clone() }, &scene, scene.default_camera());
+    check_case(Case { normals: Normals::Gbuffer, ..case }, &modes, (75, 43), bitmask, &scene, scene.default_camera());
+}
+
+#[test]
+fn the_far_side_matches_reference_on_sibenik() {
+    let Some(path) = shared_scene("sibenik/sibenik.gltf") else { return };
+    let scene = deinterleaved_ssao::scene::load(&path).expect("sibenik loads");
+    let case = Case { far_side: true, ..ONE_SAMPLE };
+    let params = AoParams { blur: false, ..AoParams::preset(Estimator::Bitmask) };
+    check_case(case, &[Mode::Full, Mode::Deinterleaved], (161, 91), params, &scene, sibenik_camera(&scene));
 }
 
 /// What the bitmask is for, on the reference alone: a wall 10 m away with a pole 1 m in

@@ -13,12 +13,16 @@
 // Needs `vec3 ao_sample_pos(vec2 offset, float ray_px, out ivec2 pixel)` from the includer:
 // the view-space position of the texel `offset` (whole texels of the pass's own resolution,
 // `ray_px` along the direction) away from the centre, clamped to the image, and the
-// full-resolution pixel it stands for. A full-resolution mode with shuffled directions sets
+// full-resolution pixel it stands for; and `float ao_sample_far_z()`: the far side's view
+// depth at the sample it placed last (read by the bitmask alone, in a pass built with
+// FAR_SIDE). A full-resolution mode with shuffled directions sets
 // g_first_direction (glsl/include/strategy.glsl).
 
 vec3 ao_sample_pos(vec2 offset, float ray_px, out ivec2 pixel);
+float ao_sample_far_z();
 layout(constant_id = SHUFFLED_CONSTANT_ID) const bool SHUFFLED_DIRECTIONS = false;
 layout(constant_id = ESTIMATOR_CONSTANT_ID) const int ESTIMATOR = ESTIMATOR_DISK;
+layout(constant_id = FAR_SIDE_CONSTANT_ID) const bool FAR_SIDE = false;
 int g_first_direction = 0;
 // Where a sample's offset rounds to a whole texel: floor(v + g_snap). A layer pass whose
 // taps come from a displaced layer (the layer shift) rounds to that layer's texels, whose
@@ -274,15 +278,35 @@ uint bitmask_sectors(float a, float b) {
     return below_end & ~((1u << first) - 1u);
 }
 
+// Where the occluder a sample sees ends, relative to the centre p (`front`: the sample's
+// own). Where the frame measured the far side (FAR_SIDE) and it lies behind the front
+// by no more than the radius (further behind, it is taken for another surface's back, as
+// where a thin panel stands before a wall), on the sample's view ray at that depth times
+// the far-side scale (pc.estimator.w: a few samples stand for the whole surface between
+// them, and a sample's span stretched behind it covers what its neighbours would); else the
+// thickness (pc.estimator.z) behind the front along the ray. A far side at the front itself
+// (an open surface seen from behind, a single plane) measures nothing.
+vec3 bitmask_back(vec3 p, vec3 sample_pos, vec3 front) {
+    if (FAR_SIDE) {
+        float depth = ao_sample_far_z() - sample_pos.z;
+        if (depth > 0.0 && depth <= pc.radius) {
+            float back_z = sample_pos.z + depth * pc.estimator.w;
+            vec3 back_pos = orthographic() ? vec3(sample_pos.xy, back_z) : sample_pos * (back_z / sample_pos.z);
+            return back_pos - p;
+        }
+    }
+    vec3 away = orthographic() ? vec3(0.0, 0.0, 1.0) : normalize(sample_pos);
+    return front + away * pc.estimator.z;
+}
+
 // The sectors one sample occupies on the side `side` (1: toward the slice's direction, -1:
-// away): from its front face to the point pc.estimator.z behind it along the view ray, if
-// it lies inside the radius.
+// away): from its front face to where its occluder ends behind it (bitmask_back), if it
+// lies inside the radius.
 uint bitmask_sample(vec3 p, vec3 view, vec3 sample_pos, float side, BitmaskSlice sl) {
     vec3 front = sample_pos - p;
     float dist = length(front);
     if (dist * pc.estimator.x + pc.estimator.y <= 0.0) return 0u;
-    vec3 away = orthographic() ? vec3(0.0, 0.0, 1.0) : normalize(sample_pos);
-    vec3 back = front + away * pc.estimator.z;
+    vec3 back = bitmask_back(p, sample_pos, front);
     float a = bitmask_position(clamp(dot(front, view) / dist, -1.0, 1.0), side, sl);
     float b = bitmask_position(clamp(dot(back, view) / length(back), -1.0, 1.0), side, sl);
     return bitmask_sectors(min(a, b), max(a, b));

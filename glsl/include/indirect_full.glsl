@@ -6,9 +6,9 @@
 #include "pass/ao_full.glsl"
 // The binding after the pass's own (the G-buffer variant has one more).
 #ifdef GBUFFER_NORMALS
-#define RADIANCE_BINDING 4
+#define RADIANCE_BINDING 5
 #else
-#define RADIANCE_BINDING 3
+#define RADIANCE_BINDING 4
 #endif
 layout(set = 0, binding = RADIANCE_BINDING) uniform sampler2D radiance_tex;
 vec3 ao_sample_radiance() { return texelFetch(radiance_tex, g_sample_pixel, 0).rgb; }

@@ -17,6 +17,9 @@ layout(constant_id = VARIANT_CONSTANT_ID) const int VARIANT = 0;
 
 float layer_z_at(ivec2 q);
 float layer_tap_z_at(ivec2 t);
+// The far side's view depth at texel t of the tap layer (the far-side layers, deinterleaved
+// like the depth: the same texels).
+float layer_tap_far_z_at(ivec2 t);
 vec3 layer_normal(ivec2 q, ivec2 px);
 int g_layer;
 // The layer the taps come from, its offset in the block, and the texel of it that holds
@@ -26,10 +29,9 @@ ivec2 g_tap_offset;
 ivec2 g_tap_q;
 vec4 g_jitter;
 ivec2 g_q;
-#ifdef INDIRECT
-// The texel of the tap layer ao_sample_pos placed last (whose radiance the gather reads).
+// The texel of the tap layer ao_sample_pos placed last (whose far side the bitmask and
+// whose radiance the gather reads).
 ivec2 g_sample_tap;
-#endif
 ivec2 g_layer_offset;
 // The layer's last texel, computed once: GTAO's loop would convert it on every step.
 ivec2 g_layer_last;
@@ -61,15 +63,15 @@ vec3 ao_sample_pos(vec2 offset, float ray_px, out ivec2 pixel) {
     } else {
         p = view_pos(tap_pixel(t), z);
     }
-#ifdef INDIRECT
     g_sample_tap = t;
-#endif
     // Texels stand for the centre's grid only where the taps come from its own layer.
     pixel = variant(VARIANT_TEXEL_CENTRE) && g_tap_layer == g_layer ? t : tap_pixel(t);
     return p;
 }
 
 #include "ao.glsl"
+
+float ao_sample_far_z() { return layer_tap_far_z_at(g_sample_tap); }
 
 float layer_ao(ivec2 q) {
     g_q = q;

@@ -114,14 +114,27 @@ pub fn frame_images(d: &AoDesc, inputs: &AoInputs, output: &AoOutput) -> Result<
             return Err(invalid("velocity", "image handle", "an image no other input is", format!("the {name} image, {image:?}")));
         }
     }
-    if let Some(r) = inputs.radiance {
+    if let Some(f) = inputs.far_depth {
         let inputs = [others[0], others[1], inputs.velocity.map(|v| ("velocity", v.image))];
+        if let Some((name, image)) = inputs.into_iter().flatten().find(|&(_, i)| i == f.image && i != vk::Image::null()) {
+            return Err(invalid("far_depth", "image handle", "an image no other input is", format!("the {name} image, {image:?}")));
+        }
+    }
+    if let Some(r) = inputs.radiance {
+        let inputs =
+            [others[0], others[1], inputs.velocity.map(|v| ("velocity", v.image)), inputs.far_depth.map(|f| ("far_depth", f.image))];
         if let Some((name, image)) = inputs.into_iter().flatten().find(|&(_, i)| i == r.image && i != vk::Image::null()) {
             return Err(invalid("radiance", "image handle", "an image no other input is", format!("the {name} image, {image:?}")));
         }
     }
     if let AoOutput::External(out) = output {
-        let inputs = [others[0], others[1], inputs.velocity.map(|v| ("velocity", v.image)), inputs.radiance.map(|r| ("radiance", r.image))];
+        let inputs = [
+            others[0],
+            others[1],
+            inputs.velocity.map(|v| ("velocity", v.image)),
+            inputs.radiance.map(|r| ("radiance", r.image)),
+            inputs.far_depth.map(|f| ("far_depth", f.image)),
+        ];
         if let Some((name, image)) = inputs.into_iter().flatten().find(|&(_, i)| i == out.image && i != vk::Image::null()) {
             return Err(invalid("output", "image handle", "an image no input is", format!("the {name} image, {image:?}")));
         }
@@ -143,22 +156,31 @@ pub fn frame_images(d: &AoDesc, inputs: &AoInputs, output: &AoOutput) -> Result<
         };
         return Err(invalid("velocity", "presence", expected, given));
     }
+    if inputs.far_depth.is_some() != d.far_side {
+        let (expected, given) = if d.far_side {
+            ("a far-side depth (it was made with AoDesc::far_side)", "none given")
+        } else {
+            ("none (it was made without AoDesc::far_side)", "given")
+        };
+        return Err(invalid("far_depth", "presence", expected, given));
+    }
     if inputs.radiance.is_some() && !d.indirect {
         return Err(invalid("radiance", "presence", "none (it was made without AoDesc::indirect)", "given"));
     }
     let linear = d.depth.format.is_linear();
-    check(
-        &inputs.depth,
-        &Needs {
-            image: "depth",
-            format: d.depth.format.vk(),
-            size: (d.width, d.height),
-            samples: d.samples,
-            usage: vk::ImageUsageFlags::SAMPLED,
-            aspect: if linear { vk::ImageAspectFlags::COLOR } else { vk::ImageAspectFlags::DEPTH },
-            states: if linear { &READ_COLOUR } else { &READ_DEPTH },
-        },
-    )?;
+    let depth_needs = |image| Needs {
+        image,
+        format: d.depth.format.vk(),
+        size: (d.width, d.height),
+        samples: d.samples,
+        usage: vk::ImageUsageFlags::SAMPLED,
+        aspect: if linear { vk::ImageAspectFlags::COLOR } else { vk::ImageAspectFlags::DEPTH },
+        states: if linear { &READ_COLOUR } else { &READ_DEPTH },
+    };
+    check(&inputs.depth, &depth_needs("depth"))?;
+    if let Some(far) = &inputs.far_depth {
+        check(far, &depth_needs("far_depth"))?;
+    }
     if let Some(normals) = &inputs.normals {
         check(
             normals,

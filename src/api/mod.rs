@@ -21,7 +21,7 @@
 //! let frame = AoFrame::new(Projection::Perspective { fov_y: 0.8, near: 0.1, far: 500.0, infinite: false });
 //! // ImageInfo::new(&image_create_info, &view_create_info): how each image was made.
 //! let inputs = AoInputs { depth: InputImage { image: depth.0, view: depth.1, state: ImageState::DepthAttachment, info: depth.2 },
-//!                         normals: None, velocity: None, radiance: None };
+//!                         far_depth: None, normals: None, velocity: None, radiance: None };
 //! let output = AoOutput::External(InputImage { image: ao.0, view: ao.1, state: ImageState::ShaderReadOnly, info: ao.2 });
 //! // SAFETY: `cmd` is recording, the images are live and described truthfully, and the
 //! // command buffer is submitted (if at all) while `context` lives.
@@ -47,7 +47,7 @@
 //!
 //! | image | on entry | on exit |
 //! |---|---|---|
-//! | depth | the layout and last writer its [`ImageState`] names (a depth attachment: the depth aspect in `DEPTH_ATTACHMENT_OPTIMAL`, written by the fragment tests; a stencil aspect is never touched) | `SHADER_READ_ONLY_OPTIMAL`; last read by the fragment or compute shader stage: a later write must wait for `FRAGMENT_SHADER \| COMPUTE_SHADER` |
+//! | depth, far-side depth (optional) | the layout and last writer its [`ImageState`] names (a depth attachment: the depth aspect in `DEPTH_ATTACHMENT_OPTIMAL`, written by the fragment tests; a stencil aspect is never touched) | `SHADER_READ_ONLY_OPTIMAL`; last read by the fragment or compute shader stage: a later write must wait for `FRAGMENT_SHADER \| COMPUTE_SHADER` |
 //! | normals (optional) | as its [`ImageState`] names | as the depth |
 //! | motion vectors (optional) | as its [`ImageState`] names | as the depth |
 //! | radiance (optional) | as its [`ImageState`] names | as the depth |
@@ -83,20 +83,20 @@
 //!
 //! `AoContext::record` refuses each image whose [`ImageInfo`] does not match the
 //! description, as `Error::InvalidInput { image, field, expected, given }` (`image` is
-//! `depth`, `normals`, `velocity` or `output`):
+//! `depth`, `far_depth`, `normals`, `velocity`, `radiance` or `output`):
 //!
 //! | field | what it must be |
 //! |---|---|
-//! | `presence` | normals given exactly when the description says `Normals::Gbuffer`; motion vectors exactly when it has `velocity`; radiance only when it has `indirect` |
+//! | `presence` | the far-side depth given exactly when the description has `far_side`; normals given exactly when the description says `Normals::Gbuffer`; motion vectors exactly when it has `velocity`; radiance only when it has `indirect` |
 //! | `image handle`, `view handle` | not `VK_NULL_HANDLE`; the output not the image of an input (nor one input another's) |
-//! | `format`, `view format` | the description's depth, normals, motion-vector or output format, [`RADIANCE_FORMAT`] for the radiance, in the image and in the view |
+//! | `format`, `view format` | the description's depth (for the far-side depth too), normals, motion-vector or output format, [`RADIANCE_FORMAT`] for the radiance, in the image and in the view |
 //! | `size` | the description's width x height (level 0); after `resize`, the new one |
-//! | `sample count` | the description's for the depth and the normals, 1 for the motion vectors, the radiance and the output |
+//! | `sample count` | the description's for the depth, the far-side depth and the normals, 1 for the motion vectors, the radiance and the output |
 //! | `usage` | `SAMPLED`; the output `COLOR_ATTACHMENT` too (the last pass into your image is a draw, whatever the backend) |
 //! | `view type` | `TYPE_2D` |
 //! | `view aspect` | `DEPTH` alone for a depth format (a D24S8 view with the stencil aspect is refused), `COLOR` otherwise |
 //! | `view levels`, `view layers` | level 0 and layer 0 alone (`REMAINING_*` counts resolved from the image's) |
-//! | `state` | depth: `DepthAttachment` or `ShaderReadOnly` (linear depth: `ColorAttachment`, `ComputeWrite` or `ShaderReadOnly`); normals and motion vectors as linear depth; output any but `DepthAttachment`; and one its usage allows (`DepthAttachment` needs `DEPTH_STENCIL_ATTACHMENT`, `ColorAttachment` `COLOR_ATTACHMENT`, `ComputeWrite` `STORAGE`) |
+//! | `state` | depth and far-side depth: `DepthAttachment` or `ShaderReadOnly` (linear depth: `ColorAttachment`, `ComputeWrite` or `ShaderReadOnly`); normals and motion vectors as linear depth; output any but `DepthAttachment`; and one its usage allows (`DepthAttachment` needs `DEPTH_STENCIL_ATTACHMENT`, `ColorAttachment` `COLOR_ATTACHMENT`, `ComputeWrite` `STORAGE`) |
 //!
 //! It also refuses a frame of a mode, estimator or backend the description does not allow
 //! (`InvalidParameter`: `AoFrame::mode`, `AoParams::estimator`, `AoFrame::backend`), a
@@ -282,6 +282,13 @@ pub struct InputImage {
 pub struct AoInputs {
     /// The depth, in the description's format and sample count.
     pub depth: InputImage,
+    /// The depth of each pixel's far side, where the description says it is given
+    /// (`AoDesc::far_side`): as the depth (format, sample count, convention, the frame's
+    /// projection), where the surface each pixel sees ends behind it: the depth of the
+    /// nearest back face (a pass that culls front faces), or of a second layer peeled
+    /// behind the first. Where it lies at the front itself, further behind than the radius
+    /// or at the far plane, the bitmask takes `AoParams::thickness` instead.
+    pub far_depth: Option<InputImage>,
     /// The normals, where the description says they are given.
     pub normals: Option<InputImage>,
     /// The motion vectors, where the description says they are given (`AoDesc::velocity`;
@@ -449,6 +456,7 @@ impl AoContext {
         };
         let sampled = vk::ImageUsageFlags::SAMPLED;
         let depth = wrap("depth (application's)", &inputs.depth, d.depth.format.vk(), sampled, samples);
+        let far_depth = inputs.far_depth.map(|f| wrap("far-side depth (application's)", &f, d.depth.format.vk(), sampled, samples));
         let normals = inputs.normals.map(|n| wrap("normals (application's)", &n, d.normals_format, sampled, samples));
         let velocity = inputs
             .velocity
@@ -479,7 +487,13 @@ impl AoContext {
         let mut rec = Recorder::new(gpu, cmd, None);
         self.stage.record(
             &mut rec,
-            StageInputs { depth: &depth, normals: normals.as_ref(), velocity: velocity.as_ref(), radiance: radiance.as_ref() },
+            StageInputs {
+                depth: &depth,
+                far_depth: far_depth.as_ref(),
+                normals: normals.as_ref(),
+                velocity: velocity.as_ref(),
+                radiance: radiance.as_ref(),
+            },
             out,
             frame,
             &Look::ao(frame.mode),

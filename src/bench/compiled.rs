@@ -11,7 +11,7 @@ use std::sync::Arc;
 
 use crate::error::{Error, Result};
 use crate::ssao::interface::{
-    ESTIMATOR_CONSTANT_ID, INTERLEAVE_CONSTANT_ID, SHUFFLED_CONSTANT_ID, SPLIT_VIEW_CONSTANT_ID, TAPS_CONSTANT_ID,
+    ESTIMATOR_CONSTANT_ID, FAR_SIDE_CONSTANT_ID, INTERLEAVE_CONSTANT_ID, SHUFFLED_CONSTANT_ID, SPLIT_VIEW_CONSTANT_ID, TAPS_CONSTANT_ID,
     TAPS_HALF, TAPS_MIPS, WORKGROUP_X_CONSTANT_ID, WORKGROUP_Y_CONSTANT_ID,
 };
 use crate::ssao::stage::Passes;
@@ -70,6 +70,9 @@ pub fn describe(constants: &[(u32, u32)], default_workgroup: (u32, u32)) -> Stri
     if let Some(e) = find(ESTIMATOR_CONSTANT_ID) {
         let estimator = Estimator::ALL.into_iter().find(|estimator| estimator.constant().1 == e);
         words.push(estimator.map_or_else(|| format!("estimator {e}"), |estimator| estimator.name().to_string()));
+    }
+    if find(FAR_SIDE_CONSTANT_ID) == Some(1) {
+        words.push("far side".into());
     }
     words.join(", ")
 }

@@ -50,6 +50,9 @@ pub struct Views {
 
 pub struct DepthPass {
     pass: ScenePass,
+    /// Where the renderer gives the AO stage a far side (`AoDesc::far_side`): the scene
+    /// with its front faces culled.
+    far: Option<ScenePass>,
     writes: Writes,
     clear: f32,
     vertices: Buffer,
@@ -60,14 +63,14 @@ pub struct DepthPass {
 
 impl DepthPass {
     /// The pass for `samples` samples of `depth`'s format and Z convention, with G-buffer
-    /// normals where `normals` says so, or motion vectors in `velocity`'s format; the draws
-    /// `animation` moves get its transform.
+    /// normals where `normals` says so, or motion vectors in `velocity`'s format, and a far
+    /// side's pass where `far_side` says so; the draws `animation` moves get its transform.
     pub fn new(
         gpu: &Arc<Gpu>,
         pool: &CommandPool,
         (scene, animation): (&Scene, Option<&Animation>),
         (normals, velocity, samples): (Normals, Option<vk::Format>, vk::SampleCountFlags),
-        depth: DepthDesc,
+        (depth, far_side): (DepthDesc, bool),
     ) -> Result<DepthPass> {
         let reversed = depth.z == ZConvention::Reversed;
         let depth_compare = if reversed { vk::CompareOp::GREATER } else { vk::CompareOp::LESS };
@@ -76,7 +79,7 @@ impl DepthPass {
             (Normals::Depth, Some(_)) => Writes::Velocity,
             (Normals::Depth, None) => Writes::Depth,
         };
-        let scene_desc = |vertex, fragment, vertex_vec3s, color_formats| SceneDesc {
+        let scene_desc = |vertex, fragment, vertex_vec3s, color_formats, cull| SceneDesc {
             vertex,
             fragment,
             vertex_vec3s,
@@ -89,22 +92,27 @@ impl DepthPass {
             samples,
             sampler: None,
             sampler_overrides: &[],
+            cull,
         };
         let positions = || scene.positions.iter().map(|p| p.to_array()).collect::<Vec<_>>();
         let velocity_formats = [velocity.unwrap_or(vk::Format::R16G16_SFLOAT)];
         let (desc, vertices): (SceneDesc, Vec<[f32; 3]>) = match writes {
-            Writes::Depth => (scene_desc(&scene_vert::SHADER, None, 1, &[]), positions()),
-            Writes::Velocity => {
-                (scene_desc(&scene_velocity_vert::SHADER, Some(&scene_velocity_frag::SHADER), 1, &velocity_formats), positions())
-            }
+            Writes::Depth => (scene_desc(&scene_vert::SHADER, None, 1, &[], vk::CullModeFlags::NONE), positions()),
+            Writes::Velocity => (
+                scene_desc(&scene_velocity_vert::SHADER, Some(&scene_velocity_frag::SHADER), 1, &velocity_formats, vk::CullModeFlags::NONE),
+                positions(),
+            ),
             // Position and normal interleaved; zero where the primitive has no normals.
             Writes::Normals => (
-                scene_desc(&scene_gbuffer_vert::SHADER, Some(&scene_gbuffer_frag::SHADER), 2, &[NORMAL_FORMAT]),
+                scene_desc(&scene_gbuffer_vert::SHADER, Some(&scene_gbuffer_frag::SHADER), 2, &[NORMAL_FORMAT], vk::CullModeFlags::NONE),
                 scene.positions.iter().zip(&scene.normals).flat_map(|(p, n)| [p.to_array(), n.unwrap_or_default().to_array()]).collect(),
             ),
         };
         let moves = |d: usize| animation.is_some_and(|a| a.moves(d));
+        // The far side: the nearest back face, the depth-only shader over the same vertices.
+        let far_desc = SceneDesc { stride_vec3s: desc.stride_vec3s, ..scene_desc(&scene_vert::SHADER, None, 1, &[], vk::CullModeFlags::FRONT) };
         Ok(DepthPass {
+            far: far_side.then(|| ScenePass::new(gpu, &far_desc)).transpose()?,
             pass: ScenePass::new(gpu, &desc)?,
             writes,
             // The far end of the depth range.
@@ -144,5 +152,17 @@ impl DepthPass {
         let pushes = [bytemuck::bytes_of(&first), bytemuck::bytes_of(&second)];
         let clear = if self.writes == Writes::Normals { BACKGROUND_NORMAL } else { [0.0; 4] };
         self.pass.record(rec, pass, target(clear), &geometry, &pushes);
+    }
+
+    /// The far side of what each pixel sees into `far` (cleared to the far end): the depth
+    /// of the nearest back face. Behind a closed surface's front that is its own back;
+    /// where the front is an open surface seen from behind or a single plane it is the
+    /// front itself (and the AO stage takes its thickness there), and behind a panel
+    /// standing free it is whatever lies behind (the AO stage's far-side limit tells).
+    pub fn record_far(&self, rec: &mut Recorder, far: &Image, views: &Views) {
+        let Some(pass) = &self.far else { return };
+        let geometry = Geometry { vertices: &self.vertices, indices: &self.indices, draws: &self.draws };
+        let (still, moving) = ([views.view_proj.to_cols_array()], [(views.view_proj * views.object).to_cols_array()]);
+        pass.record(rec, (far, self.clear), None, &geometry, &[bytemuck::bytes_of(&still), bytemuck::bytes_of(&moving)]);
     }
 }

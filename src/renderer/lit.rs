@@ -57,6 +57,7 @@ impl LitScenePass {
                 color_formats: &[RADIANCE_FORMAT, ALBEDO_FORMAT],
                 samples: vk::SampleCountFlags::TYPE_1,
                 sampler: Some(sampler),
+                cull: vk::CullModeFlags::NONE,
                 sampler_overrides: &[("shadow_tex", nearest)],
             },
         )?;

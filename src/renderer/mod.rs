@@ -4,6 +4,7 @@
 //! views around it (`lighting.rs`). `record_to` is the whole frame.
 
 pub mod depth;
+pub mod far_side;
 pub mod light;
 pub mod lighting;
 mod lit;
@@ -162,8 +163,13 @@ pub struct FrameFootprint {
 /// The timer scope of the depth pre-pass.
 pub const DEPTH_PREPASS_SCOPE: &str = "depth pre-pass";
 
-/// The timer scopes before the AO pipeline begins.
-pub const BEFORE_AO: [&str; 2] = [DEPTH_PREPASS_SCOPE, LINEAR_DEPTH_SCOPE];
+/// The timer scope of the far side's depth pass (`AoDesc::far_side`).
+pub const FAR_SIDE_SCOPE: &str = "far-side depth";
+
+/// The timer scopes before the AO pipeline begins: the renderer's scene draws and the
+/// depth's linearization (the far side's linear depth and deinterleave are the AO
+/// pipeline's: an engine that gives a far side pays them).
+pub const BEFORE_AO: [&str; 3] = [DEPTH_PREPASS_SCOPE, FAR_SIDE_SCOPE, LINEAR_DEPTH_SCOPE];
 
 /// Owns the depth pre-pass, its images and the AO stage for one scene and size. Fields
 /// drop in declaration order: everything that uses the device goes before the `Gpu`.
@@ -173,6 +179,9 @@ pub struct Renderer {
     depth_pass: depth::DepthPass,
     /// The depth pre-pass's depth (`samples` samples).
     pub depth: Image,
+    /// With a far side (`AoDesc::far_side`), the depth of its nearest back faces (as many
+    /// samples).
+    pub far_depth: Option<Image>,
     /// With G-buffer normals, the depth pre-pass's normals (as many samples).
     pub gbuffer: Option<Image>,
     /// With motion vectors (`AoDesc::velocity`), the depth pre-pass's.
@@ -215,7 +224,8 @@ impl Renderer {
         device::check_depth_attachment(gpu, desc.depth.format)?;
         AoStage::check_device(gpu, desc)?;
         let (depth_desc, colour_desc) = engine_images(desc);
-        let own = depth_desc.bytes() + colour_desc.as_ref().map_or(0, ImageDesc::bytes);
+        let far_desc = desc.far_side.then(|| ImageDesc { name: "far-side depth".into(), ..depth_desc.clone() });
+        let own = depth_desc.bytes() + colour_desc.as_ref().map_or(0, ImageDesc::bytes) + far_desc.as_ref().map_or(0, ImageDesc::bytes);
         // Every image of the frame must fit before any is made.
         // The renderer writes into the stage's own output; with two modes or more, its views
         // compare them.
@@ -225,11 +235,18 @@ impl Renderer {
         let pool = CommandPool::new(gpu)?;
         let stage = AoStage::new(gpu, &pool, desc, uses.compare)?;
         let depth = Image::new(gpu, depth_desc)?;
+        let far_depth = far_desc.map(|d| Image::new(gpu, d)).transpose()?;
         let colour = colour_desc.map(|d| Image::new(gpu, d)).transpose()?;
         let (gbuffer, velocity) = if desc.velocity.is_some() { (None, colour) } else { (colour, None) };
         let samples = vk::SampleCountFlags::from_raw(desc.samples);
-        let depth_pass = depth::DepthPass::new(gpu, &pool, (scene, animation.as_ref()), (desc.normals, desc.velocity, samples), desc.depth)?;
-        Ok(Renderer { lighting: None, depth_pass, depth, gbuffer, velocity, animation, stage, pool, gpu: gpu.clone() })
+        let depth_pass = depth::DepthPass::new(
+            gpu,
+            &pool,
+            (scene, animation.as_ref()),
+            (desc.normals, desc.velocity, samples),
+            (desc.depth, desc.far_side),
+        )?;
+        Ok(Renderer { lighting: None, depth_pass, depth, far_depth, gbuffer, velocity, animation, stage, pool, gpu: gpu.clone() })
     }
 
     /// Makes the lit views of `scene` (the one the renderer draws; its textures as loaded):
@@ -345,6 +362,9 @@ impl Renderer {
         self.stage.resize(width, height)?;
         self.stage.clear_history(&self.pool)?;
         let (depth, colour) = engine_images(self.desc());
+        if self.far_depth.is_some() {
+            self.far_depth = Some(Image::new(&self.gpu, ImageDesc { name: "far-side depth".into(), ..depth.clone() })?);
+        }
         self.depth = Image::new(&self.gpu, depth)?;
         let colour = colour.map(|d| Image::new(&self.gpu, d)).transpose()?;
         (self.gbuffer, self.velocity) = if self.desc().velocity.is_some() { (None, colour) } else { (colour, None) };
@@ -401,13 +421,22 @@ impl Renderer {
         let views = self.views(frame);
         let colour = self.gbuffer.as_ref().or(self.velocity.as_ref());
         rec.scope(DEPTH_PREPASS_SCOPE, |rec| self.depth_pass.record(rec, (&self.depth, colour), &views));
+        if let Some(far) = &self.far_depth {
+            rec.scope(FAR_SIDE_SCOPE, |rec| self.depth_pass.record_far(rec, far, &views));
+        }
         if let Some((_, lighting)) = lit {
             let orthographic = matches!(frame.ao.projection, crate::projection::Projection::Orthographic { .. });
             let f = lighting::LitFrame { light: &frame.light, view: views.view, view_proj: views.view_proj, object: views.object, orthographic };
             lighting.record_scene(&mut rec, (&self.depth, self.depth_pass.indices()), &f);
         }
         let radiance = lit.filter(|(view, _)| view.gathers() && gathers).map(|(_, l)| l.radiance());
-        let inputs = StageInputs { depth: &self.depth, normals: self.gbuffer.as_ref(), velocity: self.velocity.as_ref(), radiance };
+        let inputs = StageInputs {
+            depth: &self.depth,
+            far_depth: self.far_depth.as_ref(),
+            normals: self.gbuffer.as_ref(),
+            velocity: self.velocity.as_ref(),
+            radiance,
+        };
         // The depth pre-pass draws motion vectors in UV units.
         let mut ao = frame.ao.clone();
         ao.temporal.velocity_scale = [self.width() as f32, self.height() as f32];

@@ -41,6 +41,7 @@ impl ShadowPass {
                 color_formats: &[],
                 samples: vk::SampleCountFlags::TYPE_1,
                 sampler: None,
+                cull: vk::CullModeFlags::NONE,
                 sampler_overrides: &[],
             },
         )?;

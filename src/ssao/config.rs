@@ -239,6 +239,19 @@ pub struct AoDesc {
     /// (one of [`VELOCITY_FORMATS`]): the history reprojects by them, so that what moves on
     /// its own keeps its history. None: by the camera's motion alone. Needs `history`.
     pub velocity: Option<vk::Format>,
+    /// Whether each frame gives the far side of what each pixel sees
+    /// (`AoInputs::far_depth`): a second depth image in the depth's format, sample count,
+    /// convention and projection, holding where the surface each pixel sees ends behind it
+    /// (an engine's back-face depth pass, or a second layer peeled behind the first;
+    /// cleared to the far plane where nothing is behind). The bitmask's samples then
+    /// occupy the sectors from their front to that far side (its depth behind the front
+    /// times `AoParams::far_side_scale`), where it lies behind the front by no more than
+    /// the radius, and to `AoParams::thickness` behind the front elsewhere; GTAO and the
+    /// disk do not read it. It is linearized, deinterleaved and reduced (mixed-res, mip) as
+    /// the depth is: an R32F image and the R32F layers of each interleave a mode uses (8
+    /// bytes a pixel and sample), and the half-resolution copy or mip chain of the modes
+    /// that reduce the depth. Default: no.
+    pub far_side: bool,
     /// The modes its frames may use (`AoFrame::mode`): only their images and pipelines are
     /// made, and a frame of another is refused. Default: the paper's method alone.
     pub modes: Set<Mode>,
@@ -276,6 +289,7 @@ impl Default for AoDesc {
             variant: ShaderVariant::DEFAULT,
             history: false,
             velocity: None,
+            far_side: false,
             modes: Set::of(&[Mode::Deinterleaved]),
             estimators: Set::of(&[Estimator::Disk]),
             backends: Set::of(&[Backend::Raster]),

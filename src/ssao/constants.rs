@@ -27,7 +27,12 @@ impl PassConstants {
         let estimator = match params.estimator {
             Estimator::Disk => [-1.0 / (r * r), params.bias, 1.0 / (1.0 - params.bias), 0.0],
             Estimator::Gtao => [-1.0 / (r * params.falloff_range), 1.0 / params.falloff_range, 1.0 + params.thin_occluder, 0.0],
-            Estimator::Bitmask => [-1.0 / (r * params.falloff_range), 1.0 / params.falloff_range, params.thickness * params.units_per_metre, 0.0],
+            Estimator::Bitmask => [
+                -1.0 / (r * params.falloff_range),
+                1.0 / params.falloff_range,
+                params.thickness * params.units_per_metre,
+                params.far_side_scale,
+            ],
         };
         let mut c = PassConstants {
             full_size: [w, h],

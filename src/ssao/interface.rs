@@ -81,6 +81,11 @@ impl super::estimator::Estimator {
     }
 }
 
+/// The specialisation constant that builds an AO pass to read a far side (or not).
+pub(crate) fn far_side_constant(far_side: bool) -> (u32, u32) {
+    (FAR_SIDE_CONSTANT_ID, u32::from(far_side))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -105,6 +105,11 @@ shader_interface! {
         ESTIMATOR_CONSTANT_ID: u32 = 7;
         /// Specialisation constant: the VARIANT_* bits of the layer passes' arithmetic.
         VARIANT_CONSTANT_ID: u32 = 8;
+        /// Specialisation constant: an AO pass reads each pixel's far side
+        /// (`AoDesc::far_side`), where the bitmask's samples end (stretched by
+        /// `estimator.w`) if it lies behind their front within the radius; read where each
+        /// sample's depth is read. Off, the passes compile as they would without one.
+        FAR_SIDE_CONSTANT_ID: u32 = 9;
         /// A layer pass tests "is this sample the centre" on layer texels, not on the
         /// full-resolution pixels they stand for.
         VARIANT_TEXEL_CENTRE: i32 = 1;
@@ -130,7 +135,7 @@ shader_interface! {
         /// What the frame's estimator needs beside the radius. Disk: (-1 / R^2, bias,
         /// 1 / (1 - bias), 0); GTAO: (-1 / (R * falloff range), 1 / falloff range, 1 + the
         /// thin-occluder compensation, 0); the bitmask: (GTAO's two, the thickness in view
-        /// units, 0).
+        /// units, the far-side scale).
         estimator: vec4,
         /// R, the effective radius (the AO radius times its multiplier), in view units.
         radius: float,

@@ -43,6 +43,14 @@ ao_parameters! {
     /// face; a sample occupies the sectors between its front and that far behind it.
     thickness: f32 = number { range: (0.001, 10.0), slider: (0.01, 2.0) },
         flag "thickness", preset [1.0, 1.0, 1.0], for [Bitmask], tune (0.05, 4.0);
+    /// The bitmask, where frames give each pixel's far side (`AoDesc::far_side`): a sample
+    /// occupies the sectors from its front to this many times its measured depth behind it
+    /// (1: the far side itself). A slice's few samples stand for the whole surface between
+    /// them, and a span stretched behind each covers what its neighbours would. A far side
+    /// further behind than the radius is taken for another surface's (a wall behind a thin
+    /// panel), and such a sample ends `thickness` behind its front.
+    far_side_scale: f32 = number { range: (0.1, 10.0), slider: (0.5, 5.0) },
+        flag "far-side-scale", preset [2.0, 2.0, 2.0], for [Bitmask], tune (0.5, 6.0);
     /// The exponent applied to the AO last.
     power: f32 = number { range: (0.0, 4.0), slider: (0.0, 4.0) },
         flag "power", preset [2.0, 1.419, 1.419], for [Disk, Gtao, Bitmask], tune (0.5, 3.0);

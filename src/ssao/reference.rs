@@ -2,7 +2,10 @@
 //! and the pass shaders): linear depth, normals, AO in every mode with either estimator
 //! (with a deinterleaved mode's snapping of samples to layer texels), re-interleave, blur,
 //! power. It starts from the
-//! GPU's hardware depth, the one input the CPU cannot reproduce bit for bit.
+//! GPU's hardware depth, the one input the CPU cannot reproduce bit for bit. Where a frame
+//! gives each pixel's far side (`AoDesc::far_side`), its linear depth comes as a grid of
+//! its own, read where each sample's depth is (the far-side layers at its texel, the
+//! reduced far side at its texel and level).
 //!
 //! Intermediate formats are modelled: RGBA8 normals, R16F AO layers, RG16F (AO, z); the
 //! shaders truncate to f16 themselves, so the result does not hang on a GPU's rounding.
@@ -159,6 +162,14 @@ fn ao_contribution(c: &PassConstants, p: Vec3, n: Vec3, s: Vec3) -> f32 {
 /// A sample: its view position and the full-resolution pixel it stands for.
 type Sample = (Vec3, (i32, i32));
 
+/// The far side's linear depth per full-resolution pixel, where the frame gives one.
+pub type FarSide<'a> = Option<&'a Grid<f32>>;
+
+/// The far side of the sample placed last, by the full-resolution pixel it stands for
+/// (glsl/include/ao.glsl's `ao_sample_far_z`: a reduced depth's sample reads the reduced
+/// far side at its texel and level), where the frame gives one.
+pub type FarAt<'a> = Option<&'a dyn Fn((i32, i32)) -> f32>;
+
 /// How one pixel samples: its jitter entry, the direction (disk) or slice (GTAO) it starts
 /// at (0: the sectored order), and the estimator.
 #[derive(Clone, Copy, Debug)]
@@ -171,14 +182,15 @@ pub struct Sampling {
 }
 
 /// The estimators of glsl/include/ao.glsl; `sample` gives the (clamped) sample `offset`
-/// texels from the centre pixel `centre`, `ray_px` along its direction.
+/// texels from the centre pixel `centre`, `ray_px` along its direction; the bitmask reads
+/// `far` at each sample just placed.
 pub fn estimate_ao(
     c: &PassConstants,
     centre: Sample,
     n: Vec3,
     sampling: Sampling,
     radius_px: f32,
-    sample: impl Fn(Vec2, f32) -> Sample,
+    (sample, far): (impl Fn(Vec2, f32) -> Sample, FarAt),
 ) -> f32 {
     if radius_px < 1.0 {
         return 1.0;
@@ -186,7 +198,9 @@ pub fn estimate_ao(
     match sampling.estimator {
         Estimator::Disk => estimate_disk(c, centre, n, (sampling.jitter, sampling.first_direction, sampling.snap), radius_px, sample),
         Estimator::Gtao => estimate_gtao(c, centre, n, (sampling.jitter, sampling.first_direction, sampling.snap), radius_px, sample),
-        Estimator::Bitmask => estimate_bitmask(c, centre, n, (sampling.jitter, sampling.first_direction, sampling.snap), radius_px, sample),
+        Estimator::Bitmask => {
+            estimate_bitmask(c, centre, n, (sampling.jitter, sampling.first_direction, sampling.snap), radius_px, (sample, far))
+        }
     }
 }
 
@@ -393,16 +407,32 @@ fn bitmask_sectors(a: f32, b: f32) -> u32 {
     below_end & !((1u32 << first) - 1)
 }
 
+/// `bitmask_back` of glsl/include/ao.glsl: where the occluder the sample at `sample_pos`
+/// sees ends (relative to the centre p), its far side's linear depth `far_z` where the
+/// frame gives one.
+fn bitmask_back(c: &PassConstants, p: Vec3, (sample_pos, far_z): (Vec3, Option<f32>), front: Vec3) -> Vec3 {
+    let [_, _, thickness, scale] = c.estimator;
+    if let Some(far_z) = far_z {
+        let depth = far_z - sample_pos.z;
+        if depth > 0.0 && depth <= c.radius {
+            let back_z = sample_pos.z + depth * scale;
+            let back_pos = if c.orthographic() { Vec3::new(sample_pos.x, sample_pos.y, back_z) } else { sample_pos * (back_z / sample_pos.z) };
+            return back_pos - p;
+        }
+    }
+    let away = if c.orthographic() { Vec3::new(0.0, 0.0, 1.0) } else { sample_pos.normalize() };
+    front + away * thickness
+}
+
 /// `bitmask_sample` of glsl/include/ao.glsl.
-fn bitmask_sample(c: &PassConstants, (p, view): (Vec3, Vec3), sample_pos: Vec3, side: f32, b: &BitmaskSlice) -> u32 {
+fn bitmask_sample(c: &PassConstants, (p, view): (Vec3, Vec3), (sample_pos, far_z): (Vec3, Option<f32>), side: f32, b: &BitmaskSlice) -> u32 {
     let front = sample_pos - p;
     let dist = front.length();
-    let [falloff_mul, falloff_add, thickness, _] = c.estimator;
+    let [falloff_mul, falloff_add, ..] = c.estimator;
     if dist * falloff_mul + falloff_add <= 0.0 {
         return 0;
     }
-    let away = if c.orthographic() { Vec3::new(0.0, 0.0, 1.0) } else { sample_pos.normalize() };
-    let back = front + away * thickness;
+    let back = bitmask_back(c, p, (sample_pos, far_z), front);
     let front_at = bitmask_position((front.dot(view) / dist).clamp(-1.0, 1.0), side, b);
     let back_at = bitmask_position((back.dot(view) / back.length()).clamp(-1.0, 1.0), side, b);
     bitmask_sectors(front_at.min(back_at), front_at.max(back_at))
@@ -415,7 +445,7 @@ fn estimate_bitmask(
     n: Vec3,
     sampling: (Jitter, usize, Vec2),
     radius_px: f32,
-    sample: impl Fn(Vec2, f32) -> Sample,
+    sample: (impl Fn(Vec2, f32) -> Sample, FarAt),
 ) -> f32 {
     bitmask_indirect(c, centre, n, sampling, radius_px, sample, |_| Vec3::ZERO).0
 }
@@ -429,7 +459,7 @@ fn bitmask_indirect(
     n: Vec3,
     sampling: (Jitter, usize, Vec2),
     radius_px: f32,
-    sample: impl Fn(Vec2, f32) -> Sample,
+    (sample, far): (impl Fn(Vec2, f32) -> Sample, FarAt),
     radiance: impl Fn((i32, i32)) -> Vec3,
 ) -> (f32, Vec3) {
     let p = centre.0;
@@ -439,7 +469,7 @@ fn bitmask_indirect(
         let b = bitmask_slice(sl);
         let mut slice_light = Vec3::ZERO;
         let occupied = samples.fold(0u32, |mask, (side, (pos, pixel))| {
-            let sectors = bitmask_sample(c, (p, view), pos, side, &b);
+            let sectors = bitmask_sample(c, (p, view), (pos, far.map(|f| f(pixel))), side, &b);
             let fresh = sectors & !mask;
             if fresh != 0 {
                 slice_light += radiance(pixel) * fresh.count_ones() as f32;
@@ -458,29 +488,33 @@ fn bitmask_indirect(
 type SampleAt<'a> = &'a dyn Fn(Vec2, f32) -> Sample;
 
 /// What one pixel's estimate gets: the constants, the centre, its normal, how it samples,
-/// its radius in texels and where its samples are.
-type Estimate<'a, T> = &'a dyn Fn(&PassConstants, Sample, Vec3, Sampling, f32, SampleAt) -> T;
+/// its radius in texels, where its samples are and their far side.
+type Estimate<'a, T> = &'a dyn Fn(&PassConstants, Sample, Vec3, Sampling, f32, SampleAt, FarAt) -> T;
 
 /// The one bounce the bitmask gathers in `mode` (its layout) from `radiance` (rgb, full
 /// resolution), as the indirect passes write it: a full-resolution layout's pass reads each
 /// tap's radiance at its pixel, a deinterleaved one's from the radiance layers (the same
-/// pixels). Normals reconstructed; `c` as for the AO.
-pub fn indirect(mode: Mode, view_z: &Grid<f32>, c: &PassConstants, radiance: &Grid<Vec3>) -> Grid<Vec3> {
+/// pixels). Normals reconstructed; `c` and `far` as for the AO.
+pub fn indirect(mode: Mode, (view_z, far): (&Grid<f32>, FarSide), c: &PassConstants, radiance: &Grid<Vec3>) -> Grid<Vec3> {
     let table = if c.randomize() { JitterTable::randomized().for_frame(c.jitter_frame as u32) } else { JitterTable::uniform() };
     // The one-bounce light of the bitmask's samples (below one texel of radius: none).
-    let estimate = |c: &PassConstants, centre, n, s: Sampling, radius_px: f32, sample: SampleAt| {
+    let estimate = |c: &PassConstants, centre, n, s: Sampling, radius_px: f32, sample: SampleAt, far: FarAt| {
         if radius_px < 1.0 {
             return Vec3::ZERO;
         }
-        let light = bitmask_indirect(c, centre, n, (s.jitter, s.first_direction, s.snap), radius_px, sample, |(x, y)| radiance.at(x, y)).1;
+        let sampling = (s.jitter, s.first_direction, s.snap);
+        let light = bitmask_indirect(c, centre, n, sampling, radius_px, (sample, far), |(x, y)| radiance.at(x, y)).1;
         Vec3::new(quantize_f16(light.x), quantize_f16(light.y), quantize_f16(light.z))
     };
     match mode.layout() {
-        Layout::FullRes { order, .. } => ao_full_by((view_z, None), c, &table, &TapSource::FullRes, order, &estimate),
+        Layout::FullRes { order, .. } => {
+            let far = far.map(|f| (f, &TapSource::FullRes));
+            ao_full_by((view_z, None), c, &table, (&TapSource::FullRes, far), order, &estimate)
+        }
         Layout::Deinterleaved(il) => {
             let n = normals(view_z, c);
             let encoded = Grid { width: n.width, height: n.height, data: n.data.iter().map(|&n| encode_normal(n)).collect() };
-            let layers = ao_layers_by(&deinterleave(view_z, il), &encoded, c, &table, il, &estimate);
+            let layers = ao_layers_by((&deinterleave(view_z, il), far), &encoded, c, &table, il, &estimate);
             reinterleave(&layers, view_z.width, view_z.height, il)
         }
     }
@@ -502,6 +536,23 @@ pub fn mips(view_z: &Grid<f32>, levels: u32) -> Vec<Grid<f32>> {
     chain
 }
 
+/// What a full-resolution mode reduces an image to for its taps.
+enum Reduced {
+    Full,
+    Half(Grid<f32>),
+    Mips(Vec<Grid<f32>>),
+}
+
+impl Reduced {
+    fn source(&self) -> TapSource<'_> {
+        match self {
+            Reduced::Full => TapSource::FullRes,
+            Reduced::Half(half) => TapSource::HalfRes(half),
+            Reduced::Mips(chain) => TapSource::Mips(chain),
+        }
+    }
+}
+
 /// Where a full-resolution mode's taps read depth.
 pub enum TapSource<'a> {
     FullRes,
@@ -518,18 +569,29 @@ pub fn tap_level(ray_px: f32, max_level: i32) -> usize {
 }
 
 /// A full-resolution mode: per-pixel jitter, taps from `taps`, normals inline (or the
-/// G-buffer's `given` ones), directions in `order`.
+/// G-buffer's `given` ones), directions in `order`; with a far side, its full-resolution
+/// linear depth and what the taps read of it (reduced as the depth is).
 pub fn ao_full(
     (view_z, given): (&Grid<f32>, Option<&Grid<[u8; 4]>>),
     c: &PassConstants,
     (table, estimator): (&JitterTable, Estimator),
-    taps: &TapSource,
+    (taps, far): (&TapSource, Option<(&Grid<f32>, &TapSource)>),
     order: Order,
 ) -> Grid<f32> {
-    let estimate = |c: &PassConstants, centre, n, s: Sampling, r, sample: SampleAt| {
-        estimate_ao(c, centre, n, Sampling { estimator, ..s }, r, sample)
+    let estimate = |c: &PassConstants, centre, n, s: Sampling, r, sample: SampleAt, far: FarAt| {
+        estimate_ao(c, centre, n, Sampling { estimator, ..s }, r, (sample, far))
     };
-    ao_full_by((view_z, given), c, table, taps, order, &estimate)
+    ao_full_by((view_z, given), c, table, (taps, far), order, &estimate)
+}
+
+/// Texel (x, y) of a full-resolution image as a mode's taps read it, at the level a tap
+/// `ray_px` along its direction reads (the mip chain's; 0 elsewhere).
+fn tap_texel(source: &TapSource, full: &Grid<f32>, (x, y): (i32, i32), level: usize) -> f32 {
+    match source {
+        TapSource::FullRes => full.at(x, y),
+        TapSource::HalfRes(half) => half.clamped(x >> 1, y >> 1),
+        TapSource::Mips(chain) => chain[level].clamped(x >> level, y >> level),
+    }
 }
 
 /// `ao_full` with `estimate` per pixel.
@@ -537,19 +599,19 @@ fn ao_full_by<T: Copy>(
     (view_z, given): (&Grid<f32>, Option<&Grid<[u8; 4]>>),
     c: &PassConstants,
     table: &JitterTable,
-    taps: &TapSource,
+    (taps, far): (&TapSource, Option<(&Grid<f32>, &TapSource)>),
     order: Order,
     estimate: Estimate<T>,
 ) -> Grid<T> {
     let randomize = c.randomize();
-    let tap_z = |sx: i32, sy: i32, ray_px: f32| match taps {
-        TapSource::FullRes => view_z.at(sx, sy),
-        TapSource::HalfRes(half) => half.clamped(sx >> 1, sy >> 1),
-        TapSource::Mips(chain) => {
-            let level = tap_level(ray_px, c.max_mip_level());
-            chain[level].clamped(sx >> level, sy >> level)
-        }
+    // The mip level the sample placed last read, where its far side is read too.
+    let level = &std::cell::Cell::new(0);
+    let tap_z = |sx: i32, sy: i32, ray_px: f32| {
+        level.set(if matches!(taps, TapSource::Mips(_)) { tap_level(ray_px, c.max_mip_level()) } else { 0 });
+        tap_texel(taps, view_z, (sx, sy), level.get())
     };
+    let far_at = far.map(|(full, source)| move |pixel: (i32, i32)| tap_texel(source, full, pixel, level.get()));
+    let far_at: FarAt = far_at.as_ref().map(|f| f as &dyn Fn((i32, i32)) -> f32);
     Grid::from_fn(view_z.width, view_z.height, |x, y| {
         let z = view_z.at(x, y);
         let p = view_pos(c, x, y, z);
@@ -559,11 +621,12 @@ fn ao_full_by<T: Copy>(
         let first_direction = if randomize && order == Order::Shuffled { first_direction(index) } else { 0 };
         // The estimate names its own estimator.
         let sampling = Sampling { jitter, first_direction, estimator: Estimator::Bitmask, snap: Vec2::splat(0.5) };
-        estimate(c, (p, (x, y)), n, sampling, screen_radius(c, 1.0, z), &|o, ray_px| {
+        let sample = |o: Vec2, ray_px| {
             let (sx, sy) = (x + o.x as i32, y + o.y as i32);
             let (sx, sy) = (sx.clamp(0, view_z.width as i32 - 1), sy.clamp(0, view_z.height as i32 - 1));
             (view_pos(c, sx, sy, tap_z(sx, sy, ray_px)), (sx, sy))
-        })
+        };
+        estimate(c, (p, (x, y)), n, sampling, screen_radius(c, 1.0, z), &sample, far_at)
     })
 }
 
@@ -588,23 +651,25 @@ pub fn reinterleave<T: Copy>(layers: &[Grid<T>], width: u32, height: u32, interl
     })
 }
 
-/// The layer passes. A texel's jitter is that of the (unclamped) pixel it stands for.
+/// The layer passes. A texel's jitter is that of the (unclamped) pixel it stands for; a
+/// sample's far side is `far` at the full-resolution pixel its texel holds (the far-side
+/// layers are deinterleaved as the depth is).
 pub fn ao_layers(
-    layer_z: &[Grid<f32>],
+    (layer_z, far): (&[Grid<f32>], FarSide),
     normals: &Grid<[u8; 4]>,
     c: &PassConstants,
     (table, estimator): (&JitterTable, Estimator),
     interleave: Interleave,
 ) -> Vec<Grid<f32>> {
-    let estimate = |c: &PassConstants, centre, n, s: Sampling, r, sample: SampleAt| {
-        estimate_ao(c, centre, n, Sampling { estimator, ..s }, r, sample)
+    let estimate = |c: &PassConstants, centre, n, s: Sampling, r, sample: SampleAt, far: FarAt| {
+        estimate_ao(c, centre, n, Sampling { estimator, ..s }, r, (sample, far))
     };
-    ao_layers_by(layer_z, normals, c, table, interleave, &estimate)
+    ao_layers_by((layer_z, far), normals, c, table, interleave, &estimate)
 }
 
 /// `ao_layers` with `estimate` per texel.
 fn ao_layers_by<T: Copy>(
-    layer_z: &[Grid<f32>],
+    (layer_z, far): (&[Grid<f32>], FarSide),
     normals: &Grid<[u8; 4]>,
     c: &PassConstants,
     table: &JitterTable,
@@ -616,6 +681,9 @@ fn ao_layers_by<T: Copy>(
     let shift = c.layer_shift(interleave);
     // A tap rounds to the lattice of the layer it comes from (glsl/include/ao.glsl g_snap).
     let snap = Vec2::splat(0.5) - Vec2::new(shift.0 as f32, shift.1 as f32) / interleave.factor() as f32;
+    // The far-side layers hold the far side of the pixels the depth layers' texels do.
+    let far_at = far.map(|f| move |(x, y): (i32, i32)| f.at(x, y));
+    let far_at: FarAt = far_at.as_ref().map(|f| f as &dyn Fn((i32, i32)) -> f32);
     (0..interleave.layers())
         .map(|l| {
             let lz = &layer_z[l as usize];
@@ -635,11 +703,12 @@ fn ao_layers_by<T: Copy>(
                 let radius_px = screen_radius(c, 1.0 / interleave.factor() as f32, z);
                 // The estimate names its own estimator.
                 let sampling = Sampling { jitter, first_direction: 0, estimator: Estimator::Bitmask, snap };
-                estimate(c, (view_pos(c, px, py, z), (px, py)), n, sampling, radius_px, &|o, _| {
+                let sample = |o: Vec2, _| {
                     let (sx, sy) = ((qx + o.x as i32 + cx).clamp(0, lz.width as i32 - 1), (qy + o.y as i32 + cy).clamp(0, lz.height as i32 - 1));
                     let (fx, fy) = tap_pixel(sx, sy);
                     (view_pos(c, fx, fy, tz.at(sx, sy)), (fx, fy))
-                })
+                };
+                estimate(c, (view_pos(c, px, py, z), (px, py)), n, sampling, radius_px, &sample, far_at)
             })
         })
         .collect()
@@ -872,6 +941,17 @@ pub fn run(mode: Mode, depth: &Grid<f32>, c: &PassConstants, params: &AoParams) 
 /// The reference of `mode` with `params` from linear depth (one MSAA sample's, say) and,
 /// with G-buffer normals, the encoded normals the AO passes read.
 pub fn run_from_view_z(mode: Mode, view_z: Grid<f32>, gbuffer: Option<&Grid<[u8; 4]>>, c: &PassConstants, params: &AoParams) -> Reference {
+    run_with_far_side(mode, (view_z, None), gbuffer, c, params)
+}
+
+/// `run_from_view_z` where the frame gives the far side's linear depth too (`far`).
+pub fn run_with_far_side(
+    mode: Mode,
+    (view_z, far): (Grid<f32>, FarSide),
+    gbuffer: Option<&Grid<[u8; 4]>>,
+    c: &PassConstants,
+    params: &AoParams,
+) -> Reference {
     let (estimator, blur_on) = (params.estimator, params.blur);
     let table = if c.randomize() { JitterTable::randomized().for_frame(c.jitter_frame as u32) } else { JitterTable::uniform() };
     let normals = match gbuffer {
@@ -884,22 +964,18 @@ pub fn run_from_view_z(mode: Mode, view_z: Grid<f32>, gbuffer: Option<&Grid<[u8;
     let (width, height) = (view_z.width, view_z.height);
     let ao = match mode.layout() {
         Layout::FullRes { taps, order } => {
-            let (half, chain);
-            let source = match taps {
-                Taps::FullRes => TapSource::FullRes,
-                Taps::HalfRes => {
-                    half = downsample(&view_z);
-                    TapSource::HalfRes(&half)
-                }
-                Taps::MipChain => {
-                    chain = mips(&view_z, c.max_mip_level() as u32 + 1);
-                    TapSource::Mips(&chain)
-                }
+            // The far side is reduced as the depth is, each level from the same texels.
+            let reduced = |full: &Grid<f32>| match taps {
+                Taps::FullRes => Reduced::Full,
+                Taps::HalfRes => Reduced::Half(downsample(full)),
+                Taps::MipChain => Reduced::Mips(mips(full, c.max_mip_level() as u32 + 1)),
             };
-            ao_full((&view_z, gbuffer), c, (&table, estimator), &source, order)
+            let (depth_taps, far_taps) = (reduced(&view_z), far.map(reduced));
+            let far = far.zip(far_taps.as_ref()).map(|(f, t)| (f, t.source()));
+            ao_full((&view_z, gbuffer), c, (&table, estimator), (&depth_taps.source(), far.as_ref().map(|(f, s)| (*f, s))), order)
         }
         Layout::Deinterleaved(il) => {
-            let layers = ao_layers(&deinterleave(&view_z, il), &normals, c, (&table, estimator), il);
+            let layers = ao_layers((&deinterleave(&view_z, il), far), &normals, c, (&table, estimator), il);
             let layers: Vec<Grid<f32>> = layers
                 .into_iter()
                 .map(|g| Grid { width: g.width, height: g.height, data: g.data.into_iter().map(quantize_f16).collect() })

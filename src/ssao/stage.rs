@@ -43,12 +43,14 @@ use crate::vk::readback;
 use crate::vk::{upload, Gpu, Image, ImageDesc};
 
 /// What a frame of the AO stage reads: the depth (`samples` samples, in `depth`'s format),
-/// with given normals, the normals (as many samples, RGBA8 n * 0.5 + 0.5 in the AO
+/// where the stage was made for one (`AoDesc::far_side`) the far side's depth (as the
+/// depth), with given normals, the normals (as many samples, RGBA8 n * 0.5 + 0.5 in the AO
 /// passes' view space), with given motion vectors, those (one sample), and where the frame
 /// gathers one bounce (`AoDesc::indirect`), the radiance it bounces (rgb, one sample).
 #[derive(Clone, Copy)]
 pub struct StageInputs<'a> {
     pub depth: &'a Image,
+    pub far_depth: Option<&'a Image>,
     pub normals: Option<&'a Image>,
     pub velocity: Option<&'a Image>,
     pub radiance: Option<&'a Image>,
@@ -68,6 +70,10 @@ const PASS_WORKGROUPS: ((u32, u32), (u32, u32)) = ((8, 8), (32, 8));
 
 /// The timer scope of the linear depth (the first pass of the stage).
 pub const LINEAR_DEPTH_SCOPE: &str = "linear depth";
+/// The timer scope of the far side's linear depth (`AoDesc::far_side`).
+pub const LINEAR_FAR_SIDE_SCOPE: &str = "linear far side";
+/// The timer scope of the far side's deinterleave.
+pub const DEINTERLEAVE_FAR_SIDE_SCOPE: &str = "deinterleave far side";
 
 /// The passes over one interleave factor's layers.
 struct LayeredPasses {
@@ -122,6 +128,13 @@ pub struct Passes {
     indirect_full: Vec<IndirectFullPass>,
 }
 
+/// Which linear depth of the frame: the depth's, or the far side's.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Linear {
+    Depth,
+    FarSide,
+}
+
 /// The images one frame's passes use beside the stage's targets.
 #[derive(Clone, Copy)]
 struct FrameImages<'a> {
@@ -171,7 +184,7 @@ impl Passes {
                     interleave: il,
                     deinterleave: deinterleave::DeinterleavePass::new(&b, il)?,
                     normals_deinterleave: normals_deinterleave::NormalsDeinterleavePass::new(&deinterleaving, il, desc.normals)?,
-                    ao_layers: desc.estimators.iter().map(|e| AoLayersPass::new(&layers, il, e, desc.variant)).collect::<Result<_>>()?,
+                    ao_layers: desc.estimators.iter().map(|e| AoLayersPass::new(&layers, il, e, (desc.variant, desc.far_side))).collect::<Result<_>>()?,
                     reinterleave: reinterleave::ReinterleavePass::new(&b, il)?,
                     reinterleave_blur: reinterleave_blur::ReinterleaveBlurPass::new(&b, il)?,
                     indirect: desc
@@ -179,7 +192,7 @@ impl Passes {
                         .then(|| {
                             Ok::<_, Error>(LayeredIndirect {
                                 deinterleave: RadianceDeinterleavePass::new(&b, il)?,
-                                layers: IndirectLayersPass::new(&b, il, desc.variant)?,
+                                layers: IndirectLayersPass::new(&b, il, (desc.variant, desc.far_side))?,
                                 reinterleave: IndirectReinterleavePass::new(&b, il)?,
                             })
                         })
@@ -194,7 +207,7 @@ impl Passes {
             }
         }
         let indirect_full = if desc.indirect {
-            full_res_layouts.iter().map(|&l| IndirectFullPass::new(&b, l, desc.normals)).collect::<Result<_>>()?
+            full_res_layouts.iter().map(|&l| IndirectFullPass::new(&b, l, (desc.normals, desc.far_side))).collect::<Result<_>>()?
         } else {
             Vec::new()
         };
@@ -206,7 +219,7 @@ impl Passes {
             full_res: full_res_layouts
                 .into_iter()
                 .flat_map(|l| desc.estimators.iter().map(move |e| (l, e)))
-                .map(|shape| AoFullPass::new(&b, shape, desc.normals))
+                .map(|shape| AoFullPass::new(&b, shape, (desc.normals, desc.far_side)))
                 .collect::<Result<_>>()?,
             blur: BlurPass::new(&b, desc.history)?,
             history: desc.history.then(|| HistoryPass::new(&b, desc.output_format)).transpose()?,
@@ -493,6 +506,13 @@ impl AoStage {
             });
         }
         self.check_indirect(frame, inputs.radiance.is_some())?;
+        if inputs.far_depth.is_some() != self.desc.far_side {
+            return Err(Error::InvalidParameter {
+                field: "AoInputs::far_depth",
+                value: if inputs.far_depth.is_some() { "given" } else { "none" }.into(),
+                why: "is given exactly when the stage was made for a far side (AoDesc::far_side)".into(),
+            });
+        }
         let t = &self.targets;
         let c = self.constants(frame, look);
         let units = frame.backend.units();
@@ -530,6 +550,13 @@ impl AoStage {
                 p.linearize.record(rec, units, inputs.depth, t.full.view_z().output_layer(s), &c.for_sample(s));
             }
         });
+        if let Some(far) = inputs.far_depth {
+            rec.scope(LINEAR_FAR_SIDE_SCOPE, |rec| {
+                for s in 0..self.samples() {
+                    p.linearize.record(rec, units, far, t.full.far_z().output_layer(s), &c.for_sample(s));
+                }
+            });
+        }
         let compares = look.compares();
         // The depth and normals views need no AO.
         let ao_samples = match look.show {
@@ -607,14 +634,19 @@ impl AoStage {
         let (blur, estimator) = (frame.params.blur && keep.is_none(), frame.params.estimator);
         let stage = ao_stage_scope(mode);
         let view_z = t.full.view_z().sampled_layer(c.sample_index as u32);
+        let far_side = self.desc.far_side;
+        // Where the stage has no far side, its bindings read the depth, unread.
+        let far_z = if far_side { t.full.far_z().sampled_layer(c.sample_index as u32) } else { view_z };
         let gbuffer = self.desc.normals == Normals::Gbuffer;
         match (mode.layout(), backend.schedule()) {
             (layout @ Layout::FullRes { taps, .. }, schedule) => {
                 if gbuffer {
                     self.record_normals(rec, units, images, c);
                 }
-                let taps = self.record_taps(rec, units, taps, view_z, c);
-                let inputs = FullResInputs { view_z, jitter: &self.jitter_texture, taps, normals: images.normals.sampled() };
+                // The far side reduced as the depth is: the taps read both at one texel.
+                let far_z = if far_side { self.record_taps(rec, units, taps, Linear::FarSide, c) } else { view_z };
+                let taps = self.record_taps(rec, units, taps, Linear::Depth, c);
+                let inputs = FullResInputs { view_z, jitter: &self.jitter_texture, taps, far_z, normals: images.normals.sampled() };
                 let fused = schedule == Schedule::FusedCompute;
                 let unblurred = if blur && fused { t.full.ao_tmp().output() } else { out };
                 match images.radiance {
@@ -639,7 +671,11 @@ impl AoStage {
                 let ao_layers = lp.ao_layers(estimator)?;
                 self.record_normals(rec, units, images, c);
                 rec.scope("deinterleave", |rec| lp.deinterleave.record(rec, units, view_z, l.z(), &lc));
-                let inputs = LayerInputs { layer_z: l.z(), normals: images.normals, jitter: &self.jitter_texture };
+                if far_side {
+                    rec.scope(DEINTERLEAVE_FAR_SIDE_SCOPE, |rec| lp.deinterleave.record(rec, units, far_z, l.far_z(), &lc));
+                }
+                let far_layers = if far_side { l.far_z() } else { l.z() };
+                let inputs = LayerInputs { layer_z: l.z(), far_z: far_layers, normals: images.normals, jitter: &self.jitter_texture };
                 let jitter = if c.randomize() { self.jitter } else { JitterTable::uniform() };
                 match (images.radiance, schedule) {
                     (Some(radiance), _) => {
@@ -664,7 +700,11 @@ impl AoStage {
                 }
                 let nd = &lp.normals_deinterleave;
                 rec.scope(nd.scope(), |rec| nd.record(rec, (view_z, images.normals.sampled()), (l.z(), l.normals()), &lc));
-                let inputs = LayerInputs { layer_z: l.z(), normals: l.normals(), jitter: &self.jitter_texture };
+                if far_side {
+                    rec.scope(DEINTERLEAVE_FAR_SIDE_SCOPE, |rec| lp.deinterleave.record(rec, Units::Compute, far_z, l.far_z(), &lc));
+                }
+                let far_layers = if far_side { l.far_z() } else { l.z() };
+                let inputs = LayerInputs { layer_z: l.z(), far_z: far_layers, normals: l.normals(), jitter: &self.jitter_texture };
                 let ao_layers = lp.ao_layers(estimator)?;
                 rec.scope(&stage, |rec| ao_layers.record_batched(rec, &inputs, l.ao(), &lc));
                 if blur {
@@ -709,27 +749,32 @@ impl AoStage {
         }
     }
 
-    /// What a full-resolution mode's taps read, built first where it is not the linear
-    /// depth itself: the half-resolution depth (one pass), or the mip chain (level 0 a copy
-    /// of the linear depth, then one pass per level: each level is a subsample of the one
-    /// above, and a level is a render target of its own size on the raster units).
-    fn record_taps<'a>(&'a self, rec: &mut Recorder, units: Units, taps: Taps, view_z: Read<'a>, c: &PassConstants) -> Read<'a> {
-        let t = &self.targets;
+    /// What a full-resolution mode's taps read of `linear` (the depth, or the far side:
+    /// sample `c.sample_index`), built first where it is not that image itself: the
+    /// half-resolution copy (one pass), or the mip chain (level 0 a copy of the linear
+    /// image, then one pass per level: each level is a subsample of the one above, and a
+    /// level is a render target of its own size on the raster units).
+    fn record_taps(&self, rec: &mut Recorder, units: Units, taps: Taps, linear: Linear, c: &PassConstants) -> Read<'_> {
+        let full = &self.targets.full;
+        let far = linear == Linear::FarSide;
+        let (source, suffix) = if far { (full.far_z(), " (far side)") } else { (full.view_z(), "") };
         match taps {
-            Taps::FullRes => view_z,
+            Taps::FullRes => source.sampled_layer(c.sample_index as u32),
             Taps::HalfRes => {
-                rec.scope("half-res depth", |rec| self.passes.downsample().record(rec, units, view_z, t.full.half_z().output(), c));
-                t.full.half_z().sampled()
+                let half = if far { full.half_far_z() } else { full.half_z() };
+                let scope = format!("half-res depth{suffix}");
+                rec.scope(&scope, |rec| self.passes.downsample().record(rec, units, source.sampled_layer(c.sample_index as u32), half.output(), c));
+                half.sampled()
             }
             Taps::MipChain => {
-                rec.scope("depth mips", |rec| {
-                    let mips = t.full.z_mips();
-                    rec.copy_to_level((t.full.view_z(), c.sample_index as u32), mips, 0);
+                let mips = if far { full.far_z_mips() } else { full.z_mips() };
+                rec.scope(&format!("depth mips{suffix}"), |rec| {
+                    rec.copy_to_level((source, c.sample_index as u32), mips, 0);
                     for level in 1..mips.desc.levels {
                         self.passes.downsample().record(rec, units, mips.sampled_level(level - 1), mips.output_level(level), c);
                     }
                 });
-                t.full.z_mips().sampled()
+                mips.sampled()
             }
         }
     }

@@ -190,12 +190,22 @@ targets! {
     struct FullTargets {
         /// The linear view depth, a layer per sample.
         view_z: "view z", VIEW_Z_FORMAT, (Full, PerSample, 1), Intermediate, needed by |_: &Uses| true;
+        /// The linear view depth of each pixel's far side (`AoDesc::far_side`), a layer per
+        /// sample.
+        far_z: "far-side z", VIEW_Z_FORMAT, (Full, PerSample, 1), Intermediate, needed by |u: &Uses| u.desc.far_side;
         /// The mixed-resolution mode's taps: view depth at half resolution (mip level 1's size).
         half_z: "half-res z", VIEW_Z_FORMAT, (Half, One, 1), Intermediate,
             needed by |u: &Uses| u.any_mode(|m| m.taps() == Some(Taps::HalfRes));
         /// The mip mode's taps: view depth and its SAO mip chain.
         z_mips: "z mips", VIEW_Z_FORMAT, (Full, One, MIP_LEVELS), Intermediate,
             needed by |u: &Uses| u.any_mode(|m| m.taps() == Some(Taps::MipChain));
+        /// The mixed-resolution mode's far side, reduced as its depth is.
+        half_far_z: "half-res far-side z", VIEW_Z_FORMAT, (Half, One, 1), Intermediate,
+            needed by |u: &Uses| u.desc.far_side && u.any_mode(|m| m.taps() == Some(Taps::HalfRes));
+        /// The mip mode's far side, reduced as its depth is (each level from the same
+        /// texels).
+        far_z_mips: "far-side z mips", VIEW_Z_FORMAT, (Full, One, MIP_LEVELS), Intermediate,
+            needed by |u: &Uses| u.desc.far_side && u.any_mode(|m| m.taps() == Some(Taps::MipChain));
         /// The normals the AO passes read (one sample's): reconstructed for the layer
         /// passes, or with given multisampled normals that sample's copy (given with one
         /// sample, they are read where they are; full-resolution passes reconstruct their
@@ -269,6 +279,9 @@ targets! {
     struct LayerTargets {
         /// View depth, deinterleaved.
         z: "deinterleaved z", LAYER_Z_FORMAT, (Layer, PerInterleaveLayer, 1), Intermediate, needed by |_: &Uses| true;
+        /// The far side's view depth, deinterleaved like the depth (`AoDesc::far_side`).
+        far_z: "deinterleaved far-side z", LAYER_Z_FORMAT, (Layer, PerInterleaveLayer, 1), Intermediate,
+            needed by |u: &Uses| u.desc.far_side;
         /// The fused compute schedule's normals, deinterleaved like the depth.
         normals: "deinterleaved normals", NORMAL_FORMAT, (Layer, PerInterleaveLayer, 1), Intermediate,
             needed by |u: &Uses| u.desc.backends.contains(Backend::FusedCompute);

@@ -74,6 +74,9 @@ pub struct SceneDesc<'a> {
     /// A constant and a slope-scaled depth bias (Vulkan's units), added to every fragment's
     /// depth; None: no bias.
     pub depth_bias: Option<(f32, f32)>,
+    /// The faces not drawn (glTF's counter-clockwise winding is the front): NONE for every
+    /// pass that needs each visible surface whatever its winding, FRONT for the far side's.
+    pub cull: vk::CullModeFlags,
     /// The immutable sampler of every sampled binding of the fragment shader.
     pub sampler: Option<&'a Arc<Sampler>>,
     /// Bindings (by name) that take another sampler: a depth image read with texelFetch
@@ -120,6 +123,7 @@ impl Pipeline {
             vertex_vec3s: 0,
             stride_vec3s: 0,
             depth_bias: None,
+            cull: vk::CullModeFlags::NONE,
             color_formats: desc.color_formats,
             blend: &blend,
             depth_format: None,
@@ -193,6 +197,7 @@ impl Pipeline {
             blend: &blend,
             depth_format: Some((desc.depth_format, desc.depth_compare, desc.depth_write)),
             depth_bias: desc.depth_bias,
+            cull: desc.cull,
             samples: desc.samples,
             constants: &[],
         })?;
@@ -315,11 +320,10 @@ impl Pipeline {
             .vertex_attribute_descriptions(&vertex_attributes);
         let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
         let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
-        // AO needs every visible surface whatever its winding, as the original sample did.
         let (bias_constant, bias_slope) = d.depth_bias.unwrap_or_default();
         let raster = vk::PipelineRasterizationStateCreateInfo::default()
             .polygon_mode(vk::PolygonMode::FILL)
-            .cull_mode(vk::CullModeFlags::NONE)
+            .cull_mode(d.cull)
             .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
             .depth_bias_enable(d.depth_bias.is_some())
             .depth_bias_constant_factor(bias_constant)
@@ -464,6 +468,7 @@ struct GraphicsDesc<'a> {
     /// The depth attachment's format, compare op and whether it is written.
     depth_format: Option<(vk::Format, vk::CompareOp, bool)>,
     depth_bias: Option<(f32, f32)>,
+    cull: vk::CullModeFlags,
     samples: vk::SampleCountFlags,
     constants: Constants<'a>,
 }

@@ -9,7 +9,7 @@ use crate::error::Result;
 use crate::shaders::{ao_full, ao_full_gbuffer};
 use crate::ssao::config::Normals;
 use crate::ssao::estimator::Estimator;
-use crate::ssao::interface::PassConstants;
+use crate::ssao::interface::{far_side_constant, PassConstants};
 use crate::ssao::mode::Layout;
 use crate::ssao::targets::AO_Z_FORMAT;
 use crate::vk::pass::{TwinPass, Units};
@@ -30,19 +30,21 @@ pub struct AoFullPass {
 
 /// What a full-resolution AO pass reads: the linear depth (centre and normal), the jitter
 /// table as a texture, the image its taps come from (the linear depth again, the
-/// half-resolution depth or the mip chain), and the G-buffer normals where it uses them.
+/// half-resolution depth or the mip chain), the far side's linear depth (the linear depth
+/// again where the stage has none: unread), and the G-buffer normals where it uses them.
 pub struct FullResInputs<'a> {
     pub view_z: Read<'a>,
     pub jitter: &'a Image,
     pub taps: Read<'a>,
+    pub far_z: Read<'a>,
     pub normals: Read<'a>,
 }
 
 impl AoFullPass {
-    /// `layout`: a full-resolution layout.
-    pub fn new(b: &Builder, (layout, estimator): (Layout, Estimator), normals: Normals) -> Result<Self> {
+    /// `layout`: a full-resolution layout; `far_side`: whether it reads the far side.
+    pub fn new(b: &Builder, (layout, estimator): (Layout, Estimator), (normals, far_side): (Normals, bool)) -> Result<Self> {
         let mut constants = layout.constants();
-        constants.push(estimator.constant());
+        constants.extend([estimator.constant(), far_side_constant(far_side)]);
         let pass = match normals {
             Normals::Depth => Program::Reconstructed(b.twin(AO_Z_FORMAT, &constants)?),
             Normals::Gbuffer => Program::Gbuffer(b.twin(AO_Z_FORMAT, &constants)?),
@@ -52,11 +54,11 @@ impl AoFullPass {
 
     pub fn record(&self, rec: &mut Recorder, units: Units, i: &FullResInputs, out: Output, c: &PassConstants) {
         let push = bytemuck::bytes_of(c);
-        let (view_z_tex, jitter_tex, tap_z_tex) = (i.view_z, i.jitter.sampled(), i.taps);
+        let (view_z_tex, jitter_tex, tap_z_tex, far_z_tex) = (i.view_z, i.jitter.sampled(), i.taps, i.far_z);
         match &self.pass {
-            Program::Reconstructed(p) => p.run(rec, units, ao_full::Inputs { view_z_tex, jitter_tex, tap_z_tex }, out, push),
+            Program::Reconstructed(p) => p.run(rec, units, ao_full::Inputs { view_z_tex, jitter_tex, tap_z_tex, far_z_tex }, out, push),
             Program::Gbuffer(p) => {
-                let inputs = ao_full_gbuffer::Inputs { view_z_tex, jitter_tex, tap_z_tex, normals_tex: i.normals };
+                let inputs = ao_full_gbuffer::Inputs { view_z_tex, jitter_tex, tap_z_tex, far_z_tex, normals_tex: i.normals };
                 p.run(rec, units, inputs, out, push);
             }
         }

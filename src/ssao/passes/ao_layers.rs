@@ -13,8 +13,7 @@ use crate::error::Result;
 use crate::shaders::{ao_layer, ao_layers_batched_comp, ao_layers_layered_frag};
 use crate::ssao::config::ShaderVariant;
 use crate::ssao::estimator::Estimator;
-use crate::ssao::interface::PassConstants;
-use crate::ssao::interface::VARIANT_CONSTANT_ID;
+use crate::ssao::interface::{far_side_constant, PassConstants, VARIANT_CONSTANT_ID};
 use crate::ssao::interleave::{self, Interleave};
 use crate::ssao::jitter::JitterTable;
 use crate::ssao::targets::LAYER_AO_FORMAT;
@@ -40,18 +39,22 @@ pub struct AoLayersPass {
     batched: Option<ComputePass<ao_layers_batched_comp::Program>>,
 }
 
-/// What the layer passes read: the depth layers, the normals (the full-resolution image
-/// for the per-layer passes, the normal layers for the batched one) and the jitter texture.
+/// What the layer passes read: the depth layers, the far side's layers (the depth layers
+/// again where the stage has none: unread), the normals (the full-resolution image for the
+/// per-layer passes, the normal layers for the batched one) and the jitter texture.
 pub struct LayerInputs<'a> {
     pub layer_z: &'a Image,
+    pub far_z: &'a Image,
     pub normals: &'a Image,
     pub jitter: &'a Image,
 }
 
 impl AoLayersPass {
-    pub fn new(b: &Builder, interleave: Interleave, estimator: Estimator, variant: ShaderVariant) -> Result<Self> {
+    /// `far_side`: whether the passes read the far side's layers (`AoDesc::far_side`).
+    pub fn new(b: &Builder, interleave: Interleave, estimator: Estimator, (variant, far_side): (ShaderVariant, bool)) -> Result<Self> {
         let [factor, jitter_size] = interleave.constants();
-        let constants = [factor, jitter_size, estimator.constant(), (VARIANT_CONSTANT_ID, variant.shader_bits())];
+        let constants =
+            [factor, jitter_size, estimator.constant(), (VARIANT_CONSTANT_ID, variant.shader_bits()), far_side_constant(far_side)];
         Ok(AoLayersPass {
             interleave,
             estimator,
@@ -67,11 +70,13 @@ impl AoLayersPass {
         let shift = c.layer_shift(self.interleave);
         let bound: Vec<_> = (0..self.interleave.layers())
             .map(|layer| {
+                let tap = self.interleave.tap_layer(layer, shift).0;
                 let inputs = ao_layer::Inputs {
                     layer_z_tex: i.layer_z.sampled_layer(layer),
                     normal_tex: i.normals.sampled(),
                     jitter_tex: i.jitter.sampled(),
-                    tap_z_tex: i.layer_z.sampled_layer(self.interleave.tap_layer(layer, shift).0),
+                    tap_z_tex: i.layer_z.sampled_layer(tap),
+                    tap_far_tex: i.far_z.sampled_layer(tap),
                 };
                 self.per_layer.prepare(rec, units, inputs, out.output_layer(layer))
             })
@@ -88,6 +93,7 @@ impl AoLayersPass {
             layer_z_array: i.layer_z.sampled(),
             normal_tex: i.normals.sampled(),
             jitter_tex: i.jitter.sampled(),
+            far_z_array: i.far_z.sampled(),
         };
         built(&self.layered).run(rec, bindings, &[out.output()], bytemuck::bytes_of(c));
     }
@@ -98,6 +104,7 @@ impl AoLayersPass {
             layer_z_array: i.layer_z.sampled(),
             layer_normals: i.normals.sampled(),
             jitter_tex: i.jitter.sampled(),
+            far_z_array: i.far_z.sampled(),
             out_layers: out.output(),
         };
         built(&self.batched).run(rec, bindings, (out.extent(), self.interleave.layers()), bytemuck::bytes_of(c));

@@ -7,7 +7,7 @@ use super::Builder;
 use crate::error::Result;
 use crate::shaders::ao_layer_indirect_frag as program;
 use crate::ssao::estimator::Estimator;
-use crate::ssao::interface::{PassConstants, VARIANT_CONSTANT_ID};
+use crate::ssao::interface::{far_side_constant, PassConstants, VARIANT_CONSTANT_ID};
 use crate::ssao::interleave::Interleave;
 use crate::ssao::jitter::JitterTable;
 use crate::ssao::passes::ao_layers::{layer_constants, LayerInputs};
@@ -23,9 +23,10 @@ pub struct IndirectLayersPass {
 }
 
 impl IndirectLayersPass {
-    pub fn new(b: &Builder, interleave: Interleave, variant: ShaderVariant) -> Result<Self> {
+    pub fn new(b: &Builder, interleave: Interleave, (variant, far_side): (ShaderVariant, bool)) -> Result<Self> {
         let [factor, jitter_size] = interleave.constants();
-        let constants = [factor, jitter_size, Estimator::Bitmask.constant(), (VARIANT_CONSTANT_ID, variant.shader_bits())];
+        let constants =
+            [factor, jitter_size, Estimator::Bitmask.constant(), (VARIANT_CONSTANT_ID, variant.shader_bits()), far_side_constant(far_side)];
         Ok(IndirectLayersPass { interleave, pass: b.fullscreen(&program::SHADER, &[LAYER_AO_FORMAT, INDIRECT_FORMAT], &constants)? })
     }
 
@@ -49,6 +50,7 @@ impl IndirectLayersPass {
                     normal_tex: i.normals.sampled(),
                     jitter_tex: i.jitter.sampled(),
                     tap_z_tex: i.layer_z.sampled_layer(tap),
+                    tap_far_tex: i.far_z.sampled_layer(tap),
                     tap_radiance_tex: radiance.sampled_layer(tap),
                 };
                 self.pass.prepare(rec, bindings, &[ao.output_layer(layer), indirect.output_layer(layer)])
