@@ -28,6 +28,14 @@ layout(set = 0, binding = 5) uniform sampler2D velocity_tex;
 
 #include "history_texel.glsl"
 
+// The unit normal of the plane through p and its neighbours' differences from it along x
+// and y (the degenerate plane's: toward the eye).
+vec3 normal_of(vec3 dx, vec3 dy) {
+    vec3 n = cross(dy, dx);
+    float len2 = dot(n, n);
+    return len2 > 0.0 ? n * inversesqrt(len2) : vec3(0.0, 0.0, -1.0);
+}
+
 // The surface's normal at px (view position p) from the linear depth z: from one neighbour
 // on each axis (the next, or at the image's last column or row the previous): half the
 // fetches of the AO passes' reconstruction, which picks the shorter of both sides; the two
@@ -38,10 +46,13 @@ vec3 surface_normal(sampler2D z, ivec2 px, vec3 p) {
     ivec2 ay = px.y + 1 < size.y ? ivec2(0, 1) : ivec2(0, -1);
     vec3 dx = (view_pos(px + ax, texelFetch(z, px + ax, 0).r) - p) * float(ax.x);
     vec3 dy = (view_pos(px + ay, texelFetch(z, px + ay, 0).r) - p) * float(ay.y);
-    vec3 n = cross(dy, dx);
-    float len2 = dot(n, n);
-    return len2 > 0.0 ? n * inversesqrt(len2) : vec3(0.0, 0.0, -1.0);
+    return normal_of(dx, dy);
 }
+
+// Whether a tap's history h = (AO, frames) with the previous frame's depth then_z there saw
+// the surface now at view depth z: a history held, and that depth within the relative
+// tolerance (the normal's test follows where this holds).
+bool same_depth(vec2 h, float then_z, float z) { return h.y >= 1.0 && abs(then_z - z) <= temporal.data.limits.z * z; }
 
 // The history at tap, h = (AO, frames), and whether it saw the surface now at view depth z
 // with normal n_then (both in the previous frame's view space): inside the image, a history
@@ -52,10 +63,39 @@ bool history_tap(ivec2 tap, float z, vec3 n_then, out vec2 h) {
     if (any(lessThan(tap, ivec2(0))) || any(greaterThan(tap, full_max()))) return false;
     uint texel = texelFetch(history_tex, tap, 0).r;
     h = vec2(held_ao(texel), held_frames(texel));
-    if (h.y < 1.0) return false;
     float then_z = texelFetch(history_z_tex, tap, 0).r;
-    if (!(abs(then_z - z) <= temporal.data.limits.z * z)) return false;
+    if (!same_depth(h, then_z, z)) return false;
     return dot(n_then, surface_normal(history_z_tex, tap, view_pos(tap, then_z))) >= temporal.data.limits.w;
+}
+
+// history_tap for the four bilinear taps at base + (i & 1, i >> 1) at once, where they and
+// their right and lower neighbours lie inside the image (so each tap's normal reads the next
+// column and row): four gathers, the history's 2 x 2 and the depth's 3 x 3 less its far
+// corner, instead of up to sixteen fetches; each tap decides as history_tap would.
+void history_taps(ivec2 base, float z, vec3 n_then, out bool same[4], out vec4 ao, out vec4 frames) {
+    vec2 inv = pc.inv_full_size;
+    // A gather at the corner shared by texels t and t + 1 returns them as (0,1), (1,1),
+    // (1,0), (0,0); reordered to the taps' order (0,0), (1,0), (0,1), (1,1).
+    uvec4 texels = textureGather(history_tex, (vec2(base) + 1.0) * inv).wzxy;
+    vec4 z00 = textureGather(history_z_tex, (vec2(base) + 1.0) * inv).wzxy;
+    vec4 z_right = textureGather(history_z_tex, (vec2(base) + vec2(2.0, 1.0)) * inv).wzxy;
+    vec4 z_down = textureGather(history_z_tex, (vec2(base) + vec2(1.0, 2.0)) * inv).wzxy;
+    // Each tap's right neighbour (x + 1) and lower one (y + 1), in the taps' order.
+    vec4 right = vec4(z00.y, z_right.y, z00.w, z_right.w);
+    vec4 down = vec4(z00.z, z00.w, z_down.z, z_down.w);
+    for (int i = 0; i < 4; ++i) {
+        ivec2 tap = base + ivec2(i & 1, i >> 1);
+        vec2 h = vec2(held_ao(texels[i]), held_frames(texels[i]));
+        ao[i] = h.x;
+        frames[i] = h.y;
+        same[i] = same_depth(h, z00[i], z);
+        if (same[i]) {
+            vec3 p = view_pos(tap, z00[i]);
+            vec3 dx = (view_pos(tap + ivec2(1, 0), right[i]) - p) * 1.0;
+            vec3 dy = (view_pos(tap + ivec2(0, 1), down[i]) - p) * 1.0;
+            same[i] = dot(n_then, normal_of(dx, dy)) >= temporal.data.limits.w;
+        }
+    }
 }
 
 // The Catmull-Rom weights of the four texels at -1, 0, 1, 2 for a point t (0 to 1) past 0.
@@ -66,15 +106,33 @@ vec4 catmull_rom(float t) {
 }
 
 uint history(ivec2 px) {
-    vec2 now = texelFetch(ao_z_tex, px, 0).rg;
-    float z = texelFetch(view_z_tex, px, 0).r;
-    vec3 p = view_pos(px, z);
-    vec3 n = surface_normal(view_z_tex, px, p);
+    vec2 inv = pc.inv_full_size;
+    // This frame's AO of the pixel and its four nearest, as two gathers: the 2 x 2 blocks
+    // that end and start at the pixel (x: left, y: the pixel, z: up; x: down, z: right),
+    // clamped to the image as the sampler clamps.
+    vec4 up_left = textureGather(ao_z_tex, vec2(px) * inv, 0);
+    vec4 down_right = textureGather(ao_z_tex, (vec2(px) + 1.0) * inv, 0);
+    float now = up_left.y;
+    float z;
+    vec3 p;
+    vec3 n;
+    if (all(lessThan(px + 1, ivec2(pc.full_size)))) {
+        // Its depth and its right and lower neighbours' in one gather (w, z, x): the normal
+        // surface_normal makes away from the last column and row.
+        vec4 zs = textureGather(view_z_tex, (vec2(px) + 1.0) * inv, 0);
+        z = zs.w;
+        p = view_pos(px, z);
+        n = normal_of((view_pos(px + ivec2(1, 0), zs.z) - p) * 1.0, (view_pos(px + ivec2(0, 1), zs.x) - p) * 1.0);
+    } else {
+        z = texelFetch(view_z_tex, px, 0).r;
+        p = view_pos(px, z);
+        n = surface_normal(view_z_tex, px, p);
+    }
     // The neighbourhood: the pixel and its four nearest (a plus: the corners add little to
     // the range of AO this noisy, and cost as much again); or, with the variance clamp, the
     // mean and deviation of the 3 x 3 around it.
-    float lo = now.x;
-    float hi = now.x;
+    float lo = now;
+    float hi = now;
     float gamma = temporal.data.motion.y;
     if (gamma > 0.0) {
         float sum = 0.0;
@@ -91,12 +149,9 @@ uint history(ivec2 px) {
         lo = mean - gamma * deviation;
         hi = mean + gamma * deviation;
     } else {
-        const ivec2 NEAREST[4] = ivec2[](ivec2(1, 0), ivec2(-1, 0), ivec2(0, 1), ivec2(0, -1));
-        for (int i = 0; i < 4; ++i) {
-            float a = texelFetch(ao_z_tex, clamp(px + NEAREST[i], ivec2(0), full_max()), 0).r;
-            lo = min(lo, a);
-            hi = max(hi, a);
-        }
+        vec4 nearest = vec4(down_right.z, up_left.x, down_right.x, up_left.z);
+        lo = min(lo, min(min(nearest.x, nearest.y), min(nearest.z, nearest.w)));
+        hi = max(hi, max(max(nearest.x, nearest.y), max(nearest.z, nearest.w)));
     }
     // The previous frame's history at the reprojected position: the four pixels around it,
     // bilinearly weighted, each kept only where it saw the same surface; with the sharp
@@ -121,17 +176,27 @@ uint history(ivec2 px) {
         vec3 n_then = mat3(temporal.data.reproject) * n;
         bool all_same = true;
         vec4 centre = vec4(0.0);
+        bool same[4];
+        vec4 held_frames_at = vec4(0.0);
+        ivec2 b = ivec2(base);
+        if (all(greaterThanEqual(b, ivec2(0))) && all(lessThanEqual(b + 2, full_max()))) {
+            history_taps(b, q.z, n_then, same, centre, held_frames_at);
+        } else {
+            for (int i = 0; i < 4; ++i) {
+                vec2 h;
+                same[i] = history_tap(b + ivec2(i & 1, i >> 1), q.z, n_then, h);
+                centre[i] = h.x;
+                held_frames_at[i] = h.y;
+            }
+        }
         for (int i = 0; i < 4; ++i) {
             ivec2 o = ivec2(i & 1, i >> 1);
-            vec2 h;
-            bool same = history_tap(ivec2(base) + o, q.z, n_then, h);
-            all_same = all_same && same;
-            centre[i] = h.x;
+            all_same = all_same && same[i];
             float w = (o.x == 1 ? f.x : 1.0 - f.x) * (o.y == 1 ? f.y : 1.0 - f.y);
-            if (same && w > 0.0) {
+            if (same[i] && w > 0.0) {
                 weight += w;
-                then_ao += w * h.x;
-                then_frames += w * h.y;
+                then_ao += w * centre[i];
+                then_frames += w * held_frames_at[i];
             }
         }
         if (temporal.data.motion.w > 0.0 && all_same) {
@@ -165,10 +230,10 @@ uint history(ivec2 px) {
     // Too little of the history is this surface's: start again from this frame.
     bool valid = weight >= 0.25;
     float frames = valid ? min(then_frames / weight + 1.0, most) : 1.0;
-    float ao = now.x;
+    float ao = now;
     if (valid) {
         float kept = clamp(then_ao / weight, lo - temporal.data.limits.y, hi + temporal.data.limits.y);
-        ao = kept + (now.x - kept) / frames;
+        ao = kept + (now - kept) / frames;
     }
     return history_pack(ao, frames);
 }
