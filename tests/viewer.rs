@@ -95,6 +95,21 @@ fn viewer_survives_resize_and_minimise_and_matches_headless_render() {
 
 /// A dropped file that is no scene is one line in the panel and on stdout; the window stays
 /// and the run ends normally. A dropped scene replaces the one shown.
+/// The viewer with the far side (the back-face pass, its images remade on each resize, the
+/// bitmask reading it) through a resize and a minimise shows what the headless render does.
+#[test]
+fn the_viewer_reads_the_far_side_as_the_headless_render_does() {
+    let args = ["--far-side", "--estimator", "bitmask"];
+    let window = ["--size", "641x359", "--frames", "45", "--exercise", "--no-panel", "--no-split"];
+    let viewer = screenshot("viewer-far-side.png", &[&window[..], &args[..]].concat());
+    let size = format!("{}x{}", viewer.width(), viewer.height());
+    let headless = render(&size, &args, "headless-far-side.png");
+    let differing = viewer.pixels().zip(headless.pixels()).filter(|(a, b)| a != b).count();
+    assert_eq!(differing, 0, "{differing} pixels differ from the headless render with the far side");
+    let without = render(&size, &["--estimator", "bitmask"], "headless-no-far-side.png");
+    assert_ne!(viewer, without, "the far side changed nothing");
+}
+
 #[test]
 fn a_dropped_file_loads_or_says_why_not() {
     let garbage = tmp("dropped-garbage.glb");

@@ -50,7 +50,7 @@ ao_parameters! {
     /// further behind than the radius is taken for another surface's (a wall behind a thin
     /// panel), and such a sample ends `thickness` behind its front.
     far_side_scale: f32 = number { range: (0.1, 10.0), slider: (0.5, 5.0) },
-        flag "far-side-scale", preset [2.0, 2.0, 2.0], for [Bitmask], tune (0.5, 6.0);
+        flag "far-side-scale", preset [2.0, 2.0, 2.0], for [Bitmask];
     /// The exponent applied to the AO last.
     power: f32 = number { range: (0.0, 4.0), slider: (0.0, 4.0) },
         flag "power", preset [2.0, 1.419, 1.419], for [Disk, Gtao, Bitmask], tune (0.5, 3.0);
