@@ -148,6 +148,23 @@ impl HistoryHealth {
     }
 }
 
+/// The still camera's gain at one pose of the path (`STILL_FRAMES` frames of the level with
+/// its history, the camera held there, against the level without its history) beside the
+/// moving camera's gain at that frame.
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct PoseGain {
+    pub frame: u32,
+    pub still_gain_db: f64,
+    pub moving_gain_db: f64,
+}
+
+/// Where along the path the still camera's gain is measured (shares of the path: two going
+/// forward, one in the turn, two sideways).
+const POSES: [f32; 5] = [0.15, 0.35, 0.55, 0.7, 0.9];
+
+/// Frames a still pose accumulates.
+pub const STILL_FRAMES: u32 = 8;
+
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct PathReport {
     pub level: Level,
@@ -160,6 +177,12 @@ pub struct PathReport {
     /// The least of (with history - without) over the frames, and where.
     pub worst_gain_db: f64,
     pub worst_frame: u32,
+    /// The still camera's gain at a handful of the path's poses, and the moving camera's
+    /// there.
+    pub poses: Vec<PoseGain>,
+    /// The share of the still camera's gain the moving camera keeps, both as means over
+    /// the poses (the goal: 0.8 or more).
+    pub kept_share: f64,
 }
 
 #[derive(Clone, Debug, serde::Serialize)]
@@ -491,7 +514,33 @@ fn run_path(gpu: &Arc<Gpu>, scene: &Scene, start: &Camera, p: &PathRequest, back
         write_strip(path, p.size, &strip)?;
         println!("wrote {}", path.display());
     }
-    Ok(PathReport { level: p.level, size: p.size, spp: p.spp, frames, mean_gain_db, worst_gain_db, worst_frame })
+    let mut poses = Vec::new();
+    for k in pose_frames(p.frames) {
+        let (camera, posed) = (path_camera(start, radius, k, p.frames), animation.map(|a| a.posed(scene, u64::from(k))));
+        // The frame's own truth again (cached when the path traced it).
+        let (truth, covered) = reference(posed.as_ref().unwrap_or(scene), &camera, p.size, p.spp, &moving)?;
+        let mut held = Frame::new(&camera, Mode::Deinterleaved, moving.clone());
+        (held.ao.backend, held.time) = (backend, u64::from(k));
+        for i in 0..STILL_FRAMES {
+            (held.ao.temporal.index, held.ao.temporal.reset) = (Some(u64::from(i)), i == 0);
+            r.render(&held)?;
+        }
+        let still = metrics::compare(&r.read_final_ao(0, moving.power)?, &truth.ao, &covered, p.size);
+        let at = &frames[k as usize];
+        if let Some(moving_gain_db) = at.gain() {
+            poses.push(PoseGain { frame: k, still_gain_db: still.fitted.psnr_db - at.still.fitted.psnr_db, moving_gain_db });
+        }
+    }
+    let mean = |f: fn(&PoseGain) -> f64| poses.iter().map(f).sum::<f64>() / poses.len().max(1) as f64;
+    let kept_share = mean(|g| g.moving_gain_db) / mean(|g| g.still_gain_db);
+    Ok(PathReport { level: p.level, size: p.size, spp: p.spp, frames, mean_gain_db, worst_gain_db, worst_frame, poses, kept_share })
+}
+
+/// The frames of a path of `frames` where the still camera's gain is measured, once each.
+fn pose_frames(frames: u32) -> Vec<u32> {
+    let mut at: Vec<u32> = POSES.iter().map(|&t| ((t * frames as f32).round() as u32).min(frames.saturating_sub(1))).collect();
+    at.dedup();
+    at
 }
 
 /// The pixels where `a`'s object, posed at frame `k`, is what `camera`'s primary ray hits
@@ -644,6 +693,21 @@ impl ConvergeReport {
                     with - without
                 );
             }
+            if !p.poses.is_empty() {
+                let gains: Vec<String> =
+                    p.poses.iter().map(|g| format!("frame {}: {:+.2} still, {:+.2} moving", g.frame, g.still_gain_db, g.moving_gain_db)).collect();
+                let met = |ok: bool| if ok { "met" } else { "missed" };
+                let _ = writeln!(
+                    out,
+                    "  the still camera's gain after {STILL_FRAMES} frames at {} poses ({}): the moving camera keeps {:.0}% of it (goal 80%: {}); its worst frame {:+.2} dB (goal -0.10: {})",
+                    p.poses.len(),
+                    gains.join("; "),
+                    100.0 * p.kept_share,
+                    met(p.kept_share >= 0.8),
+                    p.worst_gain_db,
+                    met(p.worst_gain_db >= -0.1)
+                );
+            }
             let count = p.frames.len() as u32;
             for (part, (name, _)) in PATH_PARTS.iter().enumerate() {
                 let frames: Vec<&PathFrame> = p.frames.iter().filter(|f| path_part(f.frame, count) == part).collect();
@@ -713,5 +777,14 @@ mod tests {
         // 120 frames: forward 0-59, the turn 60-74, sideways 75-119.
         let parts: Vec<usize> = [0, 59, 60, 74, 75, 119].iter().map(|&k| path_part(k, 120)).collect();
         assert_eq!(parts, [0, 0, 1, 1, 2, 2]);
+    }
+
+    #[test]
+    fn the_still_poses_lie_in_every_part_of_the_path() {
+        let poses = pose_frames(120);
+        assert_eq!(poses, [18, 42, 66, 84, 108]);
+        let parts: Vec<usize> = poses.iter().map(|&k| path_part(k, 120)).collect();
+        assert_eq!(parts, [0, 0, 1, 2, 2]);
+        assert_eq!(pose_frames(2), [0, 1]);
     }
 }
