@@ -19,20 +19,30 @@ struct Baseline {
     pipelines: Vec<(String, String, f64)>,
 }
 
-#[test]
-fn the_layer_passes_compile_to_no_more_instructions_than_recorded() {
-    assert!(Path::new(RADV).exists(), "Mesa's RADV driver ({RADV}) is missing: scripts/setup.sh installs it (mesa-vulkan-drivers)");
-    let json = common::temp_path("shader-stats.json");
+/// What `shader-stats` (with `flags` before it) reports on RADV's null device.
+fn compiled(flags: &[&str]) -> CompiledReport {
+    let json = common::temp_path(&format!("shader-stats{}.json", flags.join("")));
     let out = common::program()
+        .args(flags)
         .args(["shader-stats", "--json"])
         .arg(&json)
         .env("RADV_FORCE_FAMILY", "navi21")
         .env("VK_ICD_FILENAMES", RADV)
         .output()
         .expect("shader-stats runs");
-    assert!(out.status.success(), "shader-stats on RADV's null device failed: {}", String::from_utf8_lossy(&out.stderr));
-    let report: CompiledReport = serde_json::from_slice(&std::fs::read(&json).expect("the JSON was written")).expect("it parses");
+    assert!(out.status.success(), "shader-stats {flags:?} on RADV's null device failed: {}", String::from_utf8_lossy(&out.stderr));
+    let report = serde_json::from_slice(&std::fs::read(&json).expect("the JSON was written")).expect("it parses");
     let _ = std::fs::remove_file(&json);
+    report
+}
+
+/// The layer passes as every context builds them, and the bitmask's as a context with a
+/// far side builds them (`--far-side`: the baseline's rows named "far side").
+#[test]
+fn the_layer_passes_compile_to_no_more_instructions_than_recorded() {
+    assert!(Path::new(RADV).exists(), "Mesa's RADV driver ({RADV}) is missing: scripts/setup.sh installs it (mesa-vulkan-drivers)");
+    let report = compiled(&[]);
+    let far_side = compiled(&["--far-side"]);
     let baseline: Baseline = serde_json::from_str(include_str!("shader-stats-baseline.json")).expect("the baseline parses");
     if report.device.driver != baseline.driver {
         use std::io::Write as _;
@@ -46,7 +56,8 @@ fn the_layer_passes_compile_to_no_more_instructions_than_recorded() {
     }
     let mut grew = Vec::new();
     for (name, executable, recorded) in &baseline.pipelines {
-        let now = report
+        let from = if name.contains("far side") { &far_side } else { &report };
+        let now = from
             .value(name, executable, &baseline.statistic)
             .unwrap_or_else(|| panic!("{name} ({executable}) reports no {:?}: was it renamed?", baseline.statistic));
         println!("{name} ({executable}): {} {now} (baseline {recorded})", baseline.statistic);
