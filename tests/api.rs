@@ -11,7 +11,7 @@ use std::sync::Arc;
 use ash::vk;
 use common::*;
 use deinterleaved_ssao::api::{
-    AoContext, AoDesc, AoFrame, AoInputs, AoOutput, DepthDesc, DepthFormat, ImageState, Mode, Projection, ZConvention,
+    AoContext, AoDesc, AoFrame, AoInputs, AoOutput, DepthDesc, DepthFormat, Estimator, ImageState, Mode, Projection, ZConvention,
 };
 use deinterleaved_ssao::renderer::Renderer;
 use deinterleaved_ssao::scene::Camera;
@@ -60,27 +60,42 @@ fn encode(view_z: &Grid<f32>, projection: &Projection, depth: DepthDesc) -> Vec<
         .collect()
 }
 
-/// One frame through the API: `depth_bytes` uploaded into the application's depth image,
-/// AO recorded into its `output_format` image by a context made from its device handles;
-/// the AO read back, and the constants the frame ran with.
+/// What the application hands over: its size and depth description, its depth's bytes and
+/// its far side's, where it gives one.
+type Uploaded<'a> = ((u32, u32), DepthDesc, &'a [u8], Option<&'a [u8]>);
+
+/// One frame through the API: `depth_bytes` uploaded into the application's depth image
+/// (and `far_bytes`, where given, into its far-side depth), AO recorded into its
+/// `output_format` image by a context made from its device handles; the AO read back, and
+/// the constants the frame ran with.
 fn run_frame(
     gpu: &Arc<Gpu>,
-    (size, depth, depth_bytes): ((u32, u32), DepthDesc, &[u8]),
+    (size, depth, depth_bytes, far_bytes): Uploaded,
     output_format: vk::Format,
     frame: &AoFrame,
 ) -> (Vec<f32>, deinterleaved_ssao::ssao::PassConstants) {
     use vk::ImageUsageFlags as U;
     let (w, h) = size;
     let pool = CommandPool::new(gpu).expect("pool");
-    let depth_image = Image::new(gpu, ImageDesc::new("app depth", depth.format.vk(), w, h, U::SAMPLED | U::TRANSFER_DST)).expect("depth");
-    upload::image(gpu, &pool, &depth_image, depth_bytes, State::ShaderSampled).expect("upload");
+    let upload_depth = |name: &str, bytes: &[u8]| {
+        let image = Image::new(gpu, ImageDesc::new(name, depth.format.vk(), w, h, U::SAMPLED | U::TRANSFER_DST)).expect("depth");
+        upload::image(gpu, &pool, &image, bytes, State::ShaderSampled).expect("upload");
+        image
+    };
+    let depth_image = upload_depth("app depth", depth_bytes);
+    let far_image = far_bytes.map(|bytes| upload_depth("app far-side depth", bytes));
     let out =
         Image::new(gpu, ImageDesc::new("app ao", output_format, w, h, U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_SRC)).expect("output");
-    let desc = AoDesc { width: w, height: h, depth, output_format, ..AoDesc::default() }.with_frame(frame);
+    let desc = AoDesc { width: w, height: h, depth, output_format, far_side: far_bytes.is_some(), ..AoDesc::default() }.with_frame(frame);
     // SAFETY: the handles are the test device's, which outlives the context.
     let context = unsafe { AoContext::new(&external(gpu), &desc) }.expect("context");
-    let inputs =
-        AoInputs { depth: input(&depth_image, ImageState::ShaderReadOnly), far_depth: None, normals: None, velocity: None, radiance: None };
+    let inputs = AoInputs {
+        depth: input(&depth_image, ImageState::ShaderReadOnly),
+        far_depth: far_image.as_ref().map(|f| input(f, ImageState::ShaderReadOnly)),
+        normals: None,
+        velocity: None,
+        radiance: None,
+    };
     let output = AoOutput::External(input(&out, ImageState::Undefined));
     pool.run_once(|cmd| record(&context, cmd, &inputs, output, frame)).expect("record");
     let c = context.constants(frame);
@@ -134,7 +149,7 @@ fn every_depth_input_through_the_api_matches_reference() {
                     for (mode, backend) in cases {
                         let frame = AoFrame { mode, backend, ..AoFrame::new(projection) };
                         let bytes = encode(&view_z, &projection, depth);
-                        let (got, c) = run_frame(gpu, (size, depth, &bytes), vk::Format::R8_UNORM, &frame);
+                        let (got, c) = run_frame(gpu, (size, depth, &bytes, None), vk::Format::R8_UNORM, &frame);
                         // What the GPU linearised, from what was uploaded: the reference's own
                         // linearisation of the same bytes.
                         let depth_values = decode(&bytes, format);
@@ -151,6 +166,57 @@ fn every_depth_input_through_the_api_matches_reference() {
                         );
                         assert_close(&got, &want.ao.data, &what);
                     }
+                }
+            }
+        }
+    });
+}
+
+/// A far side through the API in every depth format (linear depth too), perspective and
+/// orthographic: where a pixel's surface ends is made up (0.3 and 1.5 m behind in bands,
+/// the front itself, the far plane), and the bitmask's AO in four modes (mip and
+/// mixed-res reduce the far side too) against the reference that reads the far side the
+/// GPU was given.
+#[test]
+fn a_far_side_through_the_api_matches_reference() {
+    let size = (97, 61);
+    with_gpu(|gpu| {
+        for ortho in [false, true] {
+            let (view_z, projection) = scene_view_z(gpu, size, ortho);
+            let far_z = Grid::from_fn(size.0, size.1, |x, y| {
+                let z = view_z.at(x, y);
+                match (x / 8 + y / 8) % 4 {
+                    0 => z + 0.3,
+                    1 => z + 1.5,
+                    2 => z,
+                    _ => projection.far(),
+                }
+            });
+            for format in DepthFormat::ALL {
+                let depth = DepthDesc { format, z: ZConvention::Reversed };
+                let (bytes, far_bytes) = (encode(&view_z, &projection, depth), encode(&far_z, &projection, depth));
+                for (mode, backend) in [
+                    (Mode::Full, Backend::Raster),
+                    (Mode::Mip, Backend::ComputePerPass),
+                    (Mode::MixedRes, Backend::Raster),
+                    (Mode::Deinterleaved, Backend::FusedCompute),
+                ] {
+                    let frame = AoFrame { mode, backend, params: AoParams::preset(Estimator::Bitmask), ..AoFrame::new(projection) };
+                    let (got, c) = run_frame(gpu, (size, depth, &bytes, Some(&far_bytes)), vk::Format::R8_UNORM, &frame);
+                    let linear = |b: &[u8]| {
+                        let values = decode(b, format);
+                        Grid::from_fn(size.0, size.1, |x, y| reference::linear_depth(&c, values[(y as u32 * size.0 + x as u32) as usize]))
+                    };
+                    let far_ref = linear(&far_bytes);
+                    let want = reference::run_with_far_side(mode, (linear(&bytes), Some(&far_ref)), None, &c, &frame.params);
+                    let what = format!(
+                        "far side {} {} {} {}",
+                        format.name(),
+                        if ortho { "ortho" } else { "perspective" },
+                        mode.name(),
+                        backend.name()
+                    );
+                    assert_close(&got, &want.ao.data, &what);
                 }
             }
         }
@@ -177,8 +243,8 @@ fn r16f_and_owned_outputs_hold_the_same_ao() {
         let depth = DepthDesc::default();
         let bytes = encode(&view_z, &projection, depth);
         let frame = AoFrame::new(projection);
-        let (r8, c) = run_frame(gpu, (size, depth, &bytes), vk::Format::R8_UNORM, &frame);
-        let (r16, _) = run_frame(gpu, (size, depth, &bytes), vk::Format::R16_SFLOAT, &frame);
+        let (r8, c) = run_frame(gpu, (size, depth, &bytes, None), vk::Format::R8_UNORM, &frame);
+        let (r16, _) = run_frame(gpu, (size, depth, &bytes, None), vk::Format::R16_SFLOAT, &frame);
         let want = reference::run_from_view_z(
             frame.mode,
             reference::linearize(&Grid { width: size.0, height: size.1, data: decode(&bytes, depth.format) }, &c),
