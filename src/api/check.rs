@@ -108,34 +108,25 @@ pub fn frame_images(d: &AoDesc, inputs: &AoInputs, output: &AoOutput) -> Result<
     if let Some(n) = inputs.normals.filter(|n| n.image == depth && depth != vk::Image::null()) {
         return Err(invalid("normals", "image handle", "an image other than the depth's", format!("the depth's own, {:?}", n.image)));
     }
-    let others = [Some(("depth", depth)), inputs.normals.map(|n| ("normals", n.image))];
-    if let Some(v) = inputs.velocity {
-        if let Some((name, image)) = others.into_iter().flatten().find(|&(_, i)| i == v.image && i != vk::Image::null()) {
-            return Err(invalid("velocity", "image handle", "an image no other input is", format!("the {name} image, {image:?}")));
-        }
-    }
-    if let Some(f) = inputs.far_depth {
-        let inputs = [others[0], others[1], inputs.velocity.map(|v| ("velocity", v.image))];
-        if let Some((name, image)) = inputs.into_iter().flatten().find(|&(_, i)| i == f.image && i != vk::Image::null()) {
-            return Err(invalid("far_depth", "image handle", "an image no other input is", format!("the {name} image, {image:?}")));
-        }
-    }
-    if let Some(r) = inputs.radiance {
-        let inputs =
-            [others[0], others[1], inputs.velocity.map(|v| ("velocity", v.image)), inputs.far_depth.map(|f| ("far_depth", f.image))];
-        if let Some((name, image)) = inputs.into_iter().flatten().find(|&(_, i)| i == r.image && i != vk::Image::null()) {
-            return Err(invalid("radiance", "image handle", "an image no other input is", format!("the {name} image, {image:?}")));
+    // Each input against those before it, then the output against them all.
+    let named = [
+        Some(("depth", depth)),
+        inputs.normals.map(|n| ("normals", n.image)),
+        inputs.velocity.map(|v| ("velocity", v.image)),
+        inputs.far_depth.map(|f| ("far_depth", f.image)),
+        inputs.radiance.map(|r| ("radiance", r.image)),
+    ];
+    let shared = |before: &[Option<(&'static str, vk::Image)>], image: vk::Image| {
+        before.iter().flatten().copied().find(|&(_, i)| i == image && i != vk::Image::null())
+    };
+    for (k, entry) in named.iter().enumerate().skip(2) {
+        let Some((name, image)) = *entry else { continue };
+        if let Some((other, _)) = shared(&named[..k], image) {
+            return Err(invalid(name, "image handle", "an image no other input is", format!("the {other} image, {image:?}")));
         }
     }
     if let AoOutput::External(out) = output {
-        let inputs = [
-            others[0],
-            others[1],
-            inputs.velocity.map(|v| ("velocity", v.image)),
-            inputs.radiance.map(|r| ("radiance", r.image)),
-            inputs.far_depth.map(|f| ("far_depth", f.image)),
-        ];
-        if let Some((name, image)) = inputs.into_iter().flatten().find(|&(_, i)| i == out.image && i != vk::Image::null()) {
+        if let Some((name, image)) = shared(&named, out.image) {
             return Err(invalid("output", "image handle", "an image no input is", format!("the {name} image, {image:?}")));
         }
     }

@@ -158,7 +158,8 @@ impl DepthPass {
     /// of the nearest back face. Behind a closed surface's front that is its own back;
     /// where the front is an open surface seen from behind or a single plane it is the
     /// front itself (and the AO stage takes its thickness there), and behind a panel
-    /// standing free it is whatever lies behind (the AO stage's far-side limit tells).
+    /// standing free it is whatever lies behind (the AO stage takes its thickness where
+    /// that is further than the radius).
     pub fn record_far(&self, rec: &mut Recorder, far: &Image, views: &Views) {
         let Some(pass) = &self.far else { return };
         let geometry = Geometry { vertices: &self.vertices, indices: &self.indices, draws: &self.draws };

@@ -223,9 +223,8 @@ impl Renderer {
         }
         device::check_depth_attachment(gpu, desc.depth.format)?;
         AoStage::check_device(gpu, desc)?;
-        let (depth_desc, colour_desc) = engine_images(desc);
-        let far_desc = desc.far_side.then(|| ImageDesc { name: "far-side depth".into(), ..depth_desc.clone() });
-        let own = depth_desc.bytes() + colour_desc.as_ref().map_or(0, ImageDesc::bytes) + far_desc.as_ref().map_or(0, ImageDesc::bytes);
+        let EngineImages { depth: depth_desc, far: far_desc, colour: colour_desc } = engine_images(desc);
+        let own = depth_desc.bytes() + [&far_desc, &colour_desc].into_iter().flatten().map(ImageDesc::bytes).sum::<u64>();
         // Every image of the frame must fit before any is made.
         // The renderer writes into the stage's own output; with two modes or more, its views
         // compare them.
@@ -361,10 +360,8 @@ impl Renderer {
         self.gpu.wait_idle()?;
         self.stage.resize(width, height)?;
         self.stage.clear_history(&self.pool)?;
-        let (depth, colour) = engine_images(self.desc());
-        if self.far_depth.is_some() {
-            self.far_depth = Some(Image::new(&self.gpu, ImageDesc { name: "far-side depth".into(), ..depth.clone() })?);
-        }
+        let EngineImages { depth, far, colour } = engine_images(self.desc());
+        self.far_depth = far.map(|d| Image::new(&self.gpu, d)).transpose()?;
         self.depth = Image::new(&self.gpu, depth)?;
         let colour = colour.map(|d| Image::new(&self.gpu, d)).transpose()?;
         (self.gbuffer, self.velocity) = if self.desc().velocity.is_some() { (None, colour) } else { (colour, None) };
@@ -483,9 +480,16 @@ impl Renderer {
     }
 }
 
-/// The depth pre-pass's images: the depth, and with G-buffer normals their target (or with
-/// motion vectors, theirs).
-fn engine_images(desc: &AoDesc) -> (ImageDesc, Option<ImageDesc>) {
+/// The depth pre-pass's images.
+struct EngineImages {
+    depth: ImageDesc,
+    /// With a far side (`AoDesc::far_side`), the depth of its back faces, as the depth.
+    far: Option<ImageDesc>,
+    /// With G-buffer normals their target (or with motion vectors, theirs).
+    colour: Option<ImageDesc>,
+}
+
+fn engine_images(desc: &AoDesc) -> EngineImages {
     use vk::ImageUsageFlags as U;
     let (width, height) = (desc.width, desc.height);
     let samples = vk::SampleCountFlags::from_raw(desc.samples);
@@ -493,6 +497,7 @@ fn engine_images(desc: &AoDesc) -> (ImageDesc, Option<ImageDesc>) {
     let readable = if desc.samples == 1 { U::TRANSFER_SRC } else { U::empty() };
     let format = desc.depth.format.vk();
     let depth = ImageDesc::new("depth", format, width, height, U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED | readable).samples(samples);
+    let far = desc.far_side.then(|| ImageDesc { name: "far-side depth".into(), ..depth.clone() });
     let colour = match (desc.normals, desc.velocity) {
         (Normals::Gbuffer, _) => Some(("g-buffer normals", NORMAL_FORMAT)),
         (Normals::Depth, Some(format)) => Some(("motion vectors", format)),
@@ -501,7 +506,7 @@ fn engine_images(desc: &AoDesc) -> (ImageDesc, Option<ImageDesc>) {
     let colour = colour.map(|(name, format)| {
         ImageDesc::new(name, format, width, height, U::COLOR_ATTACHMENT | U::SAMPLED | readable).samples(samples)
     });
-    (depth, colour)
+    EngineImages { depth, far, colour }
 }
 
 impl Drop for Renderer {

@@ -971,8 +971,8 @@ pub fn run_with_far_side(
                 Taps::MipChain => Reduced::Mips(mips(full, c.max_mip_level() as u32 + 1)),
             };
             let (depth_taps, far_taps) = (reduced(&view_z), far.map(reduced));
-            let far = far.zip(far_taps.as_ref()).map(|(f, t)| (f, t.source()));
-            ao_full((&view_z, gbuffer), c, (&table, estimator), (&depth_taps.source(), far.as_ref().map(|(f, s)| (*f, s))), order)
+            let far_source = far_taps.as_ref().map(Reduced::source);
+            ao_full((&view_z, gbuffer), c, (&table, estimator), (&depth_taps.source(), far.zip(far_source.as_ref())), order)
         }
         Layout::Deinterleaved(il) => {
             let layers = ao_layers((&deinterleave(&view_z, il), far), &normals, c, (&table, estimator), il);

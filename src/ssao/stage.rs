@@ -30,7 +30,7 @@ use super::passes::indirect_reinterleave::IndirectReinterleavePass;
 use super::passes::normals::NormalsInputs;
 use super::passes::radiance_deinterleave::RadianceDeinterleavePass;
 use super::passes::{composite, deinterleave, linearize, normals, normals_deinterleave, reinterleave, reinterleave_blur, Builder};
-use super::targets::{self, HistoryTargets, Targets, Uses, JITTER_FORMAT, MIP_LEVELS};
+use super::targets::{self, HistoryTargets, LayerTargets, Targets, Uses, JITTER_FORMAT, MIP_LEVELS};
 use crate::error::{Error, Result};
 use crate::vk::commands::CommandPool;
 use crate::vk::memory::Sampler;
@@ -671,10 +671,7 @@ impl AoStage {
                 let ao_layers = lp.ao_layers(estimator)?;
                 self.record_normals(rec, units, images, c);
                 rec.scope("deinterleave", |rec| lp.deinterleave.record(rec, units, view_z, l.z(), &lc));
-                if far_side {
-                    rec.scope(DEINTERLEAVE_FAR_SIDE_SCOPE, |rec| lp.deinterleave.record(rec, units, far_z, l.far_z(), &lc));
-                }
-                let far_layers = if far_side { l.far_z() } else { l.z() };
+                let far_layers = self.record_far_layers(rec, units, (far_z, l, lp), &lc);
                 let inputs = LayerInputs { layer_z: l.z(), far_z: far_layers, normals: images.normals, jitter: &self.jitter_texture };
                 let jitter = if c.randomize() { self.jitter } else { JitterTable::uniform() };
                 match (images.radiance, schedule) {
@@ -700,10 +697,7 @@ impl AoStage {
                 }
                 let nd = &lp.normals_deinterleave;
                 rec.scope(nd.scope(), |rec| nd.record(rec, (view_z, images.normals.sampled()), (l.z(), l.normals()), &lc));
-                if far_side {
-                    rec.scope(DEINTERLEAVE_FAR_SIDE_SCOPE, |rec| lp.deinterleave.record(rec, Units::Compute, far_z, l.far_z(), &lc));
-                }
-                let far_layers = if far_side { l.far_z() } else { l.z() };
+                let far_layers = self.record_far_layers(rec, Units::Compute, (far_z, l, lp), &lc);
                 let inputs = LayerInputs { layer_z: l.z(), far_z: far_layers, normals: l.normals(), jitter: &self.jitter_texture };
                 let ao_layers = lp.ao_layers(estimator)?;
                 rec.scope(&stage, |rec| ao_layers.record_batched(rec, &inputs, l.ao(), &lc));
@@ -747,6 +741,22 @@ impl AoStage {
             (true, false) => self.record_blur_axes(rec, units, (history, out), c),
             (false, _) => rec.scope("history ao", |rec| p.history().record_result(rec, units, (keep.next.sampled(), view_z, keep.data), out, c)),
         }
+    }
+
+    /// The far side's layers the layer passes read, deinterleaved from `far_z` on `units`
+    /// first where the stage has a far side (elsewhere the depth's layers, unread).
+    fn record_far_layers<'a>(
+        &self,
+        rec: &mut Recorder,
+        units: Units,
+        (far_z, l, lp): (Read, &'a LayerTargets, &LayeredPasses),
+        lc: &PassConstants,
+    ) -> &'a Image {
+        if !self.desc.far_side {
+            return l.z();
+        }
+        rec.scope(DEINTERLEAVE_FAR_SIDE_SCOPE, |rec| lp.deinterleave.record(rec, units, far_z, l.far_z(), lc));
+        l.far_z()
     }
 
     /// What a full-resolution mode's taps read of `linear` (the depth, or the far side:

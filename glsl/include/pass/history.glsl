@@ -49,6 +49,12 @@ vec3 surface_normal(sampler2D z, ivec2 px, vec3 p) {
     return normal_of(dx, dy);
 }
 
+// surface_normal where px's next column and row lie inside the image, their depths given
+// (z_right, z_down): the same normal, from depths a gather already holds.
+vec3 inner_normal(ivec2 px, vec3 p, float z_right, float z_down) {
+    return normal_of(view_pos(px + ivec2(1, 0), z_right) - p, view_pos(px + ivec2(0, 1), z_down) - p);
+}
+
 // Whether a tap's history h = (AO, frames) with the previous frame's depth then_z there saw
 // the surface now at view depth z: a history held, and that depth within the relative
 // tolerance (the normal's test follows where this holds).
@@ -89,12 +95,7 @@ void history_taps(ivec2 base, float z, vec3 n_then, out bool same[4], out vec4 a
         ao[i] = h.x;
         frames[i] = h.y;
         same[i] = same_depth(h, z00[i], z);
-        if (same[i]) {
-            vec3 p = view_pos(tap, z00[i]);
-            vec3 dx = (view_pos(tap + ivec2(1, 0), right[i]) - p) * 1.0;
-            vec3 dy = (view_pos(tap + ivec2(0, 1), down[i]) - p) * 1.0;
-            same[i] = dot(n_then, normal_of(dx, dy)) >= temporal.data.limits.w;
-        }
+        if (same[i]) same[i] = dot(n_then, inner_normal(tap, view_pos(tap, z00[i]), right[i], down[i])) >= temporal.data.limits.w;
     }
 }
 
@@ -122,7 +123,7 @@ uint history(ivec2 px) {
         vec4 zs = textureGather(view_z_tex, (vec2(px) + 1.0) * inv, 0);
         z = zs.w;
         p = view_pos(px, z);
-        n = normal_of((view_pos(px + ivec2(1, 0), zs.z) - p) * 1.0, (view_pos(px + ivec2(0, 1), zs.x) - p) * 1.0);
+        n = inner_normal(px, p, zs.z, zs.x);
     } else {
         z = texelFetch(view_z_tex, px, 0).r;
         p = view_pos(px, z);
