@@ -49,7 +49,8 @@ fn main() {
     let root = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|e| fail(format!("CARGO_MANIFEST_DIR: {e}"))));
     let glsl = root.join("glsl");
     let include_dir = glsl.join("include");
-    for dir in [&glsl, &include_dir, &include_dir.join("pass"), &include_dir.join("twin"), &root.join("build")] {
+    for dir in [&glsl, &include_dir, &include_dir.join("pass"), &include_dir.join("twin"), &include_dir.join("scene"), &root.join("build")]
+    {
         println!("cargo:rerun-if-changed={}", dir.display());
     }
     for shared in ["interleave_constants.rs", "interface_constants.rs", "params_table.rs"] {

@@ -11,7 +11,8 @@ layout(push_constant) uniform Push { mat4 clip; mat4 object; } pc;
 layout(set = 0, binding = 0) uniform sampler2D base_tex;
 layout(set = 0, binding = 1) uniform sampler2D emissive_tex;
 layout(set = 0, binding = 2) uniform sampler2D shadow_tex;
-// Per material: base colour factor (rgb, a unused), emissive factor (rgb, w unused).
+// Per material: base colour factor (rgba), emissive factor (rgb) and alphaCutoff (w: 0
+// where the material is not masked).
 layout(std430, set = 0, binding = 4) readonly buffer Materials { vec4 factors[]; } materials;
 
 layout(location = 0) in vec3 v_world;
@@ -51,7 +52,11 @@ void main() {
         n = normalize(cross(dFdx(v_world), dFdy(v_world)));
         n = dot(n, to_eye) < 0.0 ? -n : n;
     }
-    vec3 base = materials.factors[2 * v_material].rgb * texture(base_tex, v_uv).rgb;
+    vec4 base_alpha = materials.factors[2 * v_material] * texture(base_tex, v_uv);
+    // A masked surface's holes, as the depth pre-pass cut them (the equal test alone would
+    // let the surface through where its cut-out shows what lies behind).
+    if (base_alpha.a < materials.factors[2 * v_material + 1].w) discard;
+    vec3 base = base_alpha.rgb;
     vec3 emissive = materials.factors[2 * v_material + 1].rgb * texture(emissive_tex, v_uv).rgb;
     float cos_sun = max(dot(n, light.sun_direction.xyz), 0.0);
     float sun = cos_sun > 0.0 ? cos_sun * sun_visibility(v_world, n) : 0.0;

@@ -1,11 +1,2 @@
 #version 450
-// The motion vector of the depth pre-pass: where the surface was in the previous frame
-// minus where it is, in UV units of the image (x right, y down: Vulkan's NDC halved), so
-// that times the image's size it is in pixels. The clip positions are interpolated and
-// divided here, per fragment, which is exact under perspective.
-layout(location = 0) in vec4 v_now;
-layout(location = 1) in vec4 v_then;
-layout(location = 0) out vec2 out_velocity;
-void main() {
-    out_velocity = (v_then.xy / v_then.w - v_now.xy / v_now.w) * 0.5;
-}
+#include "scene/velocity_frag.glsl"

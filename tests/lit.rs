@@ -132,6 +132,42 @@ fn a_missing_texture_is_named_and_a_look_at_the_ao_does_not_read_it() {
     assert!(plain.scene.textures.is_empty());
 }
 
+/// A masked material's base colour texture is read whatever the options say (every depth
+/// pass cuts the surface out by it), with glTF's default cutoff of 0.5 where the file gives
+/// none; a cutoff that is not a number is refused by name.
+#[test]
+fn a_masked_material_is_read_with_its_texture_even_for_the_ao_alone() {
+    let dir = temp_dir("lit-masked-material");
+    let source = scene::default_scene_path();
+    let mut gltf: serde_json::Value = serde_json::from_slice(&std::fs::read(&source).expect("scene")).expect("json");
+    std::fs::copy(source.with_file_name("colonnade.bin"), dir.join("colonnade.bin")).expect("copy");
+    image::RgbaImage::from_fn(4, 2, |x, _| image::Rgba([255, 255, 255, if x % 2 == 0 { 255 } else { 0 }]))
+        .save(dir.join("leaves.png"))
+        .expect("png");
+    gltf["images"] = serde_json::json!([{ "uri": "leaves.png" }]);
+    gltf["textures"] = serde_json::json!([{ "source": 0 }]);
+    gltf["materials"] = serde_json::json!([
+        { "alphaMode": "MASK", "doubleSided": true, "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } } },
+        { "alphaMode": "BLEND", "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } } },
+    ]);
+    for (i, mesh) in gltf["meshes"].as_array_mut().expect("meshes").iter_mut().enumerate() {
+        mesh["primitives"][0]["material"] = serde_json::json!(i % 2);
+    }
+    let path = dir.join("colonnade.gltf");
+    std::fs::write(&path, serde_json::to_vec(&gltf).expect("json")).expect("write");
+    let plain = scene::load_with(&path, &LoadOptions::default()).expect("a masked scene");
+    let s = &plain.scene;
+    assert_eq!(s.textures.len(), 1, "the masked material's texture, once");
+    assert_eq!((s.textures[0].width, s.textures[0].height), (4, 2));
+    assert_eq!((s.materials[0].alpha_cutoff, s.materials[0].double_sided, s.materials[0].base_texture), (Some(0.5), true, Some(0)));
+    assert!(s.materials[0].masked() && !s.materials[1].masked());
+    assert_eq!(s.materials[1].base_texture, None, "a blended surface's texture is the lit views' alone");
+    gltf["materials"][0]["alphaCutoff"] = serde_json::json!(-1.0);
+    std::fs::write(&path, serde_json::to_vec(&gltf).expect("json")).expect("write");
+    let e = scene::load_with(&path, &LoadOptions::default()).err().expect("a negative cutoff");
+    assert!(e.to_string().contains("alphaCutoff"), "{e}");
+}
+
 #[test]
 fn sibenik_loads_its_textures_with_their_mip_chains() {
     let Some(path) = shared_scene("sibenik/sibenik.gltf") else { return };

@@ -555,7 +555,7 @@ fn object_pixels(a: &Animation, scene: &Scene, k: u32, camera: &Camera, truth: &
             let (origin, dir) = rays.ray(x, y);
             let scene_z = truth.view_z[(y * width + x) as usize];
             let limit = if scene_z.is_nan() { f32::MAX } else { scene_z / dir.dot(forward) * 1.001 };
-            tracer.closest(origin, dir, limit).is_some()
+            tracer.seen(origin, dir, limit).is_some()
         })
         .collect()
 }

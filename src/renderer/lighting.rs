@@ -16,7 +16,8 @@ use ash::vk;
 use glam::{Mat4, Vec3};
 
 use super::light::{sun_clip, Light, LightData};
-use super::lit::{DrawInputs, LitScenePass, ALBEDO_FORMAT, RADIANCE_FORMAT, VERTEX_VEC3S};
+use super::cutout::{self, Cutouts};
+use super::lit::{DrawInputs, LitScenePass, ALBEDO_FORMAT, RADIANCE_FORMAT};
 pub use super::lit_composite::LitView;
 use super::lit_composite::LitCompositePass;
 use super::shadow::{ShadowPass, SHADOW_MAP_SIZE};
@@ -95,19 +96,11 @@ impl Lighting {
         if material_count as u64 >= 1 << 24 {
             return Err(Error::Usage(format!("the scene has {material_count} materials; the lit views take fewer than 2^24")));
         }
-        // Each primitive has vertices of its own, so a vertex has its triangle's material.
-        let mut vertex_material = vec![0.0f32; scene.positions.len()];
-        for (corners, &m) in scene.indices.chunks_exact(3).zip(&scene.triangle_materials()) {
-            corners.iter().for_each(|&i| vertex_material[i as usize] = m as f32);
-        }
-        let vertices: Vec<[f32; 3]> = (0..scene.positions.len())
-            .flat_map(|i| {
-                let uv = scene.uvs.get(i).copied().unwrap_or_default();
-                [scene.positions[i].to_array(), scene.normals[i].unwrap_or_default().to_array(), [uv[0], uv[1], vertex_material[i]]]
-            })
-            .collect();
+        let vertices = cutout::surface_vertices(scene);
         let moving: Vec<bool> = (0..scene.draws.len()).map(|d| animation.is_some_and(|a| a.moves(d))).collect();
-        let casts = |d: usize| !scene.materials[scene.draw_material(d)].blend;
+        // Masked draws cast theirs through the cut-outs (`DepthPass::cutouts`).
+        let casts = |d: usize| !scene.materials[scene.draw_material(d)].blend && !cutout::masked(scene, d);
+        let masked = (0..scene.draws.len()).any(|d| cutout::masked(scene, d));
         let shadow_draws = scene
             .draws
             .iter()
@@ -146,7 +139,10 @@ impl Lighting {
         let factors: Vec<[f32; 4]> = scene
             .materials
             .iter()
-            .flat_map(|m| [[m.base_colour[0], m.base_colour[1], m.base_colour[2], 1.0], [m.emissive[0], m.emissive[1], m.emissive[2], 0.0]])
+            .flat_map(|m| {
+                let cutoff = m.alpha_cutoff.unwrap_or(0.0);
+                [m.base_colour, [m.emissive[0], m.emissive[1], m.emissive[2], cutoff]]
+            })
             .collect();
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let materials = upload::buffer(gpu, pool, "materials", bytemuck::cast_slice(&factors), storage)?;
@@ -160,7 +156,7 @@ impl Lighting {
         let (radiance, albedo) = targets(gpu, width, height)?;
         Ok(Lighting {
 
-            shadow: ShadowPass::new(gpu, VERTEX_VEC3S)?,
+            shadow: ShadowPass::new(gpu, masked)?,
             scene: LitScenePass::new(gpu, depth, (&sampler, &nearest))?,
             composite: LitCompositePass::new(gpu, output_format, &nearest)?,
             vertices: upload::buffer(gpu, pool, "lit vertices", bytemuck::cast_slice(&vertices), vk::BufferUsageFlags::VERTEX_BUFFER)?,
@@ -190,14 +186,14 @@ impl Lighting {
     }
 
     /// The light of this frame, then the shadow map and the scene pass over `depth` (the
-    /// depth pre-pass's, as `indices` are): before the AO stage, which does not read what
-    /// they write.
-    pub fn record_scene(&self, rec: &mut Recorder, (depth, indices): (&Image, &Buffer), f: &LitFrame) {
+    /// depth pre-pass's, as `indices` and `cutouts` are): before the AO stage, which does not
+    /// read what they write.
+    pub fn record_scene(&self, rec: &mut Recorder, (depth, indices, cutouts): (&Image, &Buffer, Option<&Cutouts>), f: &LitFrame) {
         let (clip, texel) = sun_clip(f.light.sun_direction, self.bounds, SHADOW_MAP_SIZE);
         let data = LightData::new(f.light, (clip, texel), f.view, f.orthographic);
         rec.update_buffer(&self.light, bytemuck::bytes_of(&data));
         let shadow_geometry = Geometry { vertices: &self.vertices, indices, draws: &self.shadow_draws };
-        rec.scope(SHADOW_SCOPE, |rec| self.shadow.record(rec, &shadow_geometry, clip, f.object));
+        rec.scope(SHADOW_SCOPE, |rec| self.shadow.record(rec, &shadow_geometry, cutouts, (clip, f.object)));
         let inputs: Vec<DrawInputs> =
             self.bindings.iter().map(|&(_, b, e)| DrawInputs { base: &self.textures[b], emissive: &self.textures[e] }).collect();
         let pushes: Vec<[[f32; 16]; 2]> = self

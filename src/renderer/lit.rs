@@ -6,6 +6,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
+use super::cutout::SURFACE_VEC3S;
 use crate::error::Result;
 use crate::projection::{DepthDesc, ZConvention};
 use crate::shaders::{lit_scene_frag, lit_scene_vert};
@@ -21,8 +22,6 @@ pub const RADIANCE_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 /// The albedo, sRGB-encoded by the attachment (alpha 0 where nothing was drawn).
 pub const ALBEDO_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
 
-/// Position, normal, (u, v, material) per vertex.
-pub const VERTEX_VEC3S: u32 = 3;
 
 pub struct LitScenePass {
     pass: ScenePass,
@@ -48,8 +47,8 @@ impl LitScenePass {
             &SceneDesc {
                 vertex: &lit_scene_vert::SHADER,
                 fragment: Some(&lit_scene_frag::SHADER),
-                vertex_vec3s: VERTEX_VEC3S,
-                stride_vec3s: VERTEX_VEC3S,
+                vertex_attributes: &[0, 1, 2],
+                stride_vec3s: SURFACE_VEC3S,
                 depth_format: depth.format.vk(),
                 depth_compare,
                 depth_write: false,

@@ -3,6 +3,7 @@
 //! application embedding `crate::api` holds its context; and, when asked for, the lit
 //! views around it (`lighting.rs`). `record_to` is the whole frame.
 
+mod cutout;
 pub mod depth;
 pub mod far_side;
 pub mod light;
@@ -424,7 +425,7 @@ impl Renderer {
         if let Some((_, lighting)) = lit {
             let orthographic = matches!(frame.ao.projection, crate::projection::Projection::Orthographic { .. });
             let f = lighting::LitFrame { light: &frame.light, view: views.view, view_proj: views.view_proj, object: views.object, orthographic };
-            lighting.record_scene(&mut rec, (&self.depth, self.depth_pass.indices()), &f);
+            lighting.record_scene(&mut rec, (&self.depth, self.depth_pass.indices(), self.depth_pass.cutouts()), &f);
         }
         let radiance = lit.filter(|(view, _)| view.gathers() && gathers).map(|(_, l)| l.radiance());
         let inputs = StageInputs {

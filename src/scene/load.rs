@@ -62,7 +62,8 @@ pub struct Scene {
 
 impl Scene {
     /// One draw of `indices` over `positions`, named `name`: no normals, no texture
-    /// coordinates, glTF's default material, no camera (made geometry, as the tests make).
+    /// coordinates, glTF's default material drawn double-sided (made geometry keeps no
+    /// winding convention), no camera (as the tests make).
     pub fn of_triangles(name: &str, positions: Vec<Vec3>, indices: Vec<u32>) -> Scene {
         let min = positions.iter().fold(Vec3::splat(f32::MAX), |a, &p| a.min(p));
         let max = positions.iter().fold(Vec3::splat(f32::MIN), |a, &p| a.max(p));
@@ -76,7 +77,7 @@ impl Scene {
             indices,
             draw_nodes: vec![name.into()],
             draw_materials: vec![0],
-            materials: vec![Material::default()],
+            materials: vec![Material { double_sided: true, ..Material::default() }],
             textures: Vec::new(),
             min,
             max,

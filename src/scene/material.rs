@@ -1,8 +1,11 @@
 //! What the lit views shade with: each draw's base colour and emissive, as factors and, when
 //! the scene is loaded with `LoadOptions::textures`, as decoded textures with their mip
-//! chains. Nothing else of glTF's material model is read: metal, roughness, normal maps,
-//! occlusion maps and alpha are left out (a diffuse surface is what the AO and its bounce
-//! assume), and each is named once in the loader's warnings.
+//! chains; and what every depth pass cuts out: glTF's alphaMode MASK (the base colour's
+//! alpha against alphaCutoff), whose base colour textures are decoded whatever the options
+//! say, since the AO needs them too. Nothing else of glTF's material model is read: metal,
+//! roughness, normal maps, occlusion maps and blending are left out (a diffuse surface is
+//! what the AO and its bounce assume; a BLEND surface is drawn opaque and casts no shadow),
+//! and each is named once in the loader's warnings.
 //!
 //! Images are read with the same rules as buffers (inside the scene's folder, within its byte
 //! budget) and decoded by the `image` crate (PNG and JPEG) under its size limits, so a hostile
@@ -20,7 +23,7 @@ pub const MAX_TEXTURE_SIZE: u32 = 16384;
 /// A surface's diffuse colour and its emitted light, linear RGB.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Material {
-    /// glTF's baseColorFactor (alpha unused).
+    /// glTF's baseColorFactor (its alpha counts where the material is masked).
     pub base_colour: [f32; 4],
     /// Which of `Scene::textures` multiplies it, if any (sampled with TEXCOORD_0).
     pub base_texture: Option<usize>,
@@ -29,12 +32,35 @@ pub struct Material {
     pub emissive_texture: Option<usize>,
     /// alphaMode BLEND (glass): drawn opaque, but it casts no shadow.
     pub blend: bool,
+    /// alphaMode MASK's alphaCutoff: where the base colour's alpha (factor times texture)
+    /// is below it, the surface is not there, for every depth pass and the ray tracers.
+    pub alpha_cutoff: Option<f32>,
+    /// glTF's doubleSided: where false the depth pre-pass culls the surface's back faces
+    /// and the tracer's camera rays pass them, as glTF defines it; every other pass (the
+    /// far side, the shadow map, the rays of the AO and the bounce) meets both faces, as
+    /// it would a solid.
+    pub double_sided: bool,
+}
+
+impl Material {
+    /// Whether the surface has holes cut in it (alphaMode MASK with a cutoff above 0).
+    pub fn masked(&self) -> bool {
+        self.alpha_cutoff.is_some_and(|c| c > 0.0)
+    }
 }
 
 impl Default for Material {
     /// glTF's default material: white, emitting nothing.
     fn default() -> Self {
-        Material { base_colour: [1.0; 4], base_texture: None, emissive: [0.0; 3], emissive_texture: None, blend: false }
+        Material {
+            base_colour: [1.0; 4],
+            base_texture: None,
+            emissive: [0.0; 3],
+            emissive_texture: None,
+            blend: false,
+            alpha_cutoff: None,
+            double_sided: false,
+        }
     }
 }
 
@@ -48,6 +74,9 @@ pub struct Texture {
     /// Tightly packed RGBA8 texels of every level, level 0 first.
     pub levels: Vec<Vec<u8>>,
 }
+
+/// The base colour texture, as messages name it.
+const BASE: &str = "base colour";
 
 /// Every material of `root` (in its order) and, with `decode`, the textures they use;
 /// `budget` bounds the bytes of images read and decoded together. Warnings name what is
@@ -74,10 +103,22 @@ pub fn load(
         if pbr.metallic_factor.0 > 0.0 || pbr.metallic_roughness_texture.is_some() {
             unsupported.push("metal and roughness");
         }
-        let blend = matches!(m.alpha_mode, Checked::Valid(gltf::json::material::AlphaMode::Blend));
-        if !matches!(m.alpha_mode, Checked::Valid(gltf::json::material::AlphaMode::Opaque)) {
-            unsupported.push("alpha (drawn opaque; blended surfaces cast no shadow)");
+        use gltf::json::material::AlphaMode;
+        let blend = matches!(m.alpha_mode, Checked::Valid(AlphaMode::Blend));
+        if blend {
+            unsupported.push("blending (drawn opaque; blended surfaces cast no shadow)");
         }
+        let alpha_cutoff = match m.alpha_mode {
+            Checked::Valid(AlphaMode::Mask) => {
+                // glTF's default cutoff is 0.5.
+                let cutoff = m.alpha_cutoff.map_or(0.5, |c| c.0);
+                if !(cutoff.is_finite() && cutoff >= 0.0) {
+                    return Err(format!("material {i} has an alphaCutoff of {cutoff}, not a finite, non-negative number"));
+                }
+                Some(cutoff)
+            }
+            _ => None,
+        };
         let strength = m.extensions.as_ref().and_then(|e| e.emissive_strength.as_ref()).map_or(1.0, |s| s.emissive_strength.0);
         let finite = |v: &[f32]| v.iter().all(|x| x.is_finite() && *x >= 0.0);
         let base_colour = pbr.base_color_factor.0;
@@ -91,14 +132,16 @@ pub fn load(
                 warnings.push(format!("material {i}: its {what} texture uses TEXCOORD_{}; only TEXCOORD_0 is read, so it is left out", info.tex_coord));
                 return Ok(None);
             }
-            if !decode {
+            // A masked surface's holes are in its base colour's alpha: every pass needs them.
+            if !(decode || alpha_cutoff.is_some() && what == BASE) {
                 return Ok(None);
             }
             textures.get(info.index.value()).map(Some).map_err(|e| format!("material {i}'s {what} texture: {e}"))
         };
-        let base_texture = texture(&pbr.base_color_texture, "base colour")?;
+        let base_texture = texture(&pbr.base_color_texture, BASE)?;
         let emissive_texture = texture(&m.emissive_texture, "emissive")?;
-        materials.push(Material { base_colour, base_texture, emissive, emissive_texture, blend });
+        let double_sided = m.double_sided;
+        materials.push(Material { base_colour, base_texture, emissive, emissive_texture, blend, alpha_cutoff, double_sided });
     }
     unsupported.sort_unstable();
     unsupported.dedup();

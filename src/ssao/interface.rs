@@ -92,7 +92,8 @@ mod tests {
 
     /// Every full-screen and compute pass shares the one push-constant block; the depth
     /// pre-pass's vertex shaders have their own (one matrix; with G-buffer normals or motion
-    /// vectors two, and fragment shaders of none); so do the lit views' (two matrices per
+    /// vectors two, and fragment shaders of none but where they cut masked surfaces out, which
+    /// declare their vertex shader's); so do the lit views' (two matrices per
     /// draw, `renderer::lighting`; the composite's power, view and whether a bounce was
     /// gathered, `renderer::lit_composite`).
     #[test]
@@ -100,8 +101,11 @@ mod tests {
         let size = std::mem::size_of::<PassConstants>() as u32;
         for shader in crate::shaders::ALL {
             let own = match shader.name {
-                "scene.vert" => Some(64),
+                "scene.vert" | "scene_masked.vert" | "scene_masked.frag" => Some(64),
                 "scene_gbuffer.vert" | "scene_velocity.vert" | "lit_scene.vert" | "lit_scene.frag" => Some(128),
+                "scene_gbuffer_masked.vert" | "scene_velocity_masked.vert" | "scene_gbuffer_masked.frag" | "scene_velocity_masked.frag" => {
+                    Some(128)
+                }
                 "lit_composite.frag" => Some(12),
                 "scene_gbuffer.frag" | "scene_velocity.frag" | "fullscreen.vert" | "layered.vert" => Some(0),
                 _ => None,

@@ -16,7 +16,7 @@
 use glam::Vec3;
 use rayon::prelude::*;
 
-use super::tracer::{cosine_direction, pixel_rotation, r2, PrimaryRays, Tracer};
+use super::tracer::{barycentrics, cosine_direction, pixel_rotation, r2, PrimaryRays, Tracer};
 use crate::scene::material::srgb_to_linear_table;
 use crate::scene::{Camera, Light, Material, Scene, Texture};
 
@@ -76,18 +76,6 @@ impl<'a> Surfaces<'a> {
         let emitted = Vec3::from(m.emissive) * texture(m.emissive_texture);
         (base, emitted, m.blend)
     }
-}
-
-/// The barycentrics (of corners 1 and 2) of `p` on the triangle `c`.
-fn barycentrics(c: [Vec3; 3], p: Vec3) -> (f32, f32) {
-    let (e1, e2, d) = (c[1] - c[0], c[2] - c[0], p - c[0]);
-    let (d11, d12, d22) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
-    let (d1, d2) = (d.dot(e1), d.dot(e2));
-    let det = d11 * d22 - d12 * d12;
-    if det.abs() < 1e-30 {
-        return (0.0, 0.0);
-    }
-    ((d22 * d1 - d12 * d2) / det, (d11 * d2 - d12 * d1) / det)
 }
 
 /// What one bounce brings to a surface, per pixel.
@@ -156,7 +144,7 @@ impl<'a> BounceTracer<'a> {
                 (0..width)
                     .map(|x| {
                         let (origin, dir) = rays.ray(x, y);
-                        let Some(hit) = self.tracer.closest(origin, dir, f32::INFINITY) else { return Vec3::ZERO };
+                        let Some(hit) = self.tracer.seen(origin, dir, f32::INFINITY) else { return Vec3::ZERO };
                         let p = origin + dir * hit.t;
                         let n = self.tracer.facing_normal(hit.triangle, dir);
                         self.indirect_at(p, n, spp, pixel_rotation(x, y))

@@ -1,6 +1,7 @@
 //! References cached on disk, keyed by everything they depend on (the scene's triangles, the
-//! camera, size, radius, rays per pixel and the tracer's version): a raw f32 file and a JSON
-//! header, so a `quality` run after the first traces nothing.
+//! camera, size, radius, rays per pixel and the tracer's version; with alpha-masked
+//! materials, their cutoffs, alpha factors, textures and the texture coordinates): a raw f32
+//! file and a JSON header, so a `quality` run after the first traces nothing.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -15,9 +16,9 @@ use crate::error::{Error, Result};
 use crate::scene::{Camera, Light, Scene};
 
 /// Bump when the tracer's output changes, so that older cached references are not reused.
-const TRACER_VERSION: u32 = 1;
+const TRACER_VERSION: u32 = 2;
 /// As `TRACER_VERSION`, for the one-bounce tracer.
-const BOUNCE_VERSION: u32 = 1;
+const BOUNCE_VERSION: u32 = 2;
 
 /// A traced reference frame.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
@@ -57,6 +58,10 @@ fn key(scene: &Scene, camera: &Camera, params: &TruthParams) -> String {
     h.update(TRACER_VERSION.to_le_bytes());
     h.update(bytemuck::cast_slice::<f32, u8>(&scene.positions.iter().flat_map(|p| p.to_array()).collect::<Vec<f32>>()));
     h.update(bytemuck::cast_slice::<u32, u8>(&scene.indices));
+    // A scene without cut-outs keeps the key it had before the tracer cut any.
+    if scene.materials.iter().any(crate::scene::Material::masked) {
+        hash_surfaces(&mut h, scene);
+    }
     h.update(serde_json::to_string(&(camera, params)).unwrap_or_default());
     h.finalize().iter().take(12).map(|b| format!("{b:02x}")).collect()
 }
@@ -132,11 +137,9 @@ fn store(base: &Path, truth: &Truth) -> Result<()> {
     crate::output::write(&base.with_extension("json"), header.as_bytes())
 }
 
-fn bounce_key(scene: &Scene, camera: &Camera, light: &Light, (width, height, spp): (u32, u32, u32)) -> String {
-    let mut h = Sha256::new();
-    h.update(BOUNCE_VERSION.to_le_bytes());
-    h.update(bytemuck::cast_slice::<f32, u8>(&scene.positions.iter().flat_map(|p| p.to_array()).collect::<Vec<f32>>()));
-    h.update(bytemuck::cast_slice::<u32, u8>(&scene.indices));
+/// What the surfaces add to a reference: texture coordinates, each triangle's material,
+/// the materials and their textures.
+fn hash_surfaces(h: &mut Sha256, scene: &Scene) {
     h.update(bytemuck::cast_slice::<f32, u8>(&scene.uvs.iter().flatten().copied().collect::<Vec<f32>>()));
     h.update(bytemuck::cast_slice::<u32, u8>(&scene.triangle_materials().iter().map(|&m| m as u32).collect::<Vec<u32>>()));
     for m in &scene.materials {
@@ -145,6 +148,14 @@ fn bounce_key(scene: &Scene, camera: &Camera, light: &Light, (width, height, spp
     for t in &scene.textures {
         h.update(t.levels.first().map_or(&[][..], Vec::as_slice));
     }
+}
+
+fn bounce_key(scene: &Scene, camera: &Camera, light: &Light, (width, height, spp): (u32, u32, u32)) -> String {
+    let mut h = Sha256::new();
+    h.update(BOUNCE_VERSION.to_le_bytes());
+    h.update(bytemuck::cast_slice::<f32, u8>(&scene.positions.iter().flat_map(|p| p.to_array()).collect::<Vec<f32>>()));
+    h.update(bytemuck::cast_slice::<u32, u8>(&scene.indices));
+    hash_surfaces(&mut h, scene);
     h.update(format!("{camera:?} {light:?} {width}x{height} {spp}"));
     h.finalize().iter().take(12).map(|b| format!("{b:02x}")).collect()
 }

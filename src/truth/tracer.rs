@@ -1,5 +1,10 @@
 //! The BVH (obvhs's compressed wide BVH8) over a scene's triangles, primary rays with the
-//! renderer's camera, and the AO integral per pixel, parallel over rows (rayon).
+//! renderer's camera, and the AO integral per pixel, parallel over rows (rayon). An
+//! alpha-masked triangle (glTF's alphaMode MASK) is hit only where its base colour's alpha
+//! (factor times texture, bilinear from the texture's full resolution) reaches the cutoff:
+//! elsewhere the ray goes on through it, as the depth passes cut it out. A camera's ray
+//! (`seen`) sees a single-sided surface (glTF's doubleSided false) from its front alone, as
+//! the depth pre-pass culls it; every other ray is stopped by either face, as by a solid.
 
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
@@ -32,6 +37,107 @@ pub struct Tracer {
     triangles: Vec<Triangle>,
     /// Origins move this far along the normal before hemisphere rays, against self-hits.
     offset_scale: f32,
+    cutouts: Cutouts,
+}
+
+/// What the tracer cuts out of alpha-masked triangles.
+struct Cutouts {
+    /// Per triangle (the tracer's order): its entry in `masked`, or `NOT_MASKED`.
+    of_triangle: Vec<u32>,
+    /// Per triangle: whether its material is single-sided.
+    single_sided: Vec<bool>,
+    masked: Vec<MaskedTriangle>,
+    /// The alpha channel of each masked material's base colour texture, level 0.
+    alphas: Vec<Alpha>,
+}
+
+const NOT_MASKED: u32 = u32::MAX;
+
+struct MaskedTriangle {
+    uv: [[f32; 2]; 3],
+    /// Into `Cutouts::alphas`, or None: the factor alone.
+    alpha: Option<usize>,
+    factor: f32,
+    cutoff: f32,
+}
+
+struct Alpha {
+    width: usize,
+    height: usize,
+    texels: Vec<u8>,
+}
+
+impl Alpha {
+    /// Bilinear, repeating, as the GPU's sampler reads level 0.
+    fn sample(&self, [u, v]: [f32; 2]) -> f32 {
+        let (x, y) = (u * self.width as f32 - 0.5, v * self.height as f32 - 0.5);
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = (x - x0, y - y0);
+        let wrap = |i: f32, n: usize| (i as i64).rem_euclid(n as i64) as usize;
+        let texel = |xi: f32, yi: f32| f32::from(self.texels[wrap(yi, self.height) * self.width + wrap(xi, self.width)]) / 255.0;
+        let top = texel(x0, y0) + (texel(x0 + 1.0, y0) - texel(x0, y0)) * fx;
+        let bottom = texel(x0, y0 + 1.0) + (texel(x0 + 1.0, y0 + 1.0) - texel(x0, y0 + 1.0)) * fx;
+        top + (bottom - top) * fy
+    }
+}
+
+impl Cutouts {
+    /// The masked triangles of `scene`, `order[i]` the scene triangle of tracer triangle `i`.
+    fn new(scene: &Scene, order: &[u32]) -> Cutouts {
+        let materials = scene.triangle_materials();
+        let mut alphas = Vec::new();
+        let mut alpha_of: Vec<(usize, usize)> = Vec::new();
+        let mut masked = Vec::new();
+        let single_sided = order.iter().map(|&t| scene.materials.get(materials[t as usize]).is_some_and(|m| !m.double_sided)).collect();
+        let of_triangle = order
+            .iter()
+            .map(|&t| {
+                let t = t as usize;
+                let Some(m) = scene.materials.get(materials[t]).filter(|m| m.masked()) else { return NOT_MASKED };
+                let alpha = m.base_texture.and_then(|i| {
+                    if let Some(&(_, at)) = alpha_of.iter().find(|(s, _)| *s == i) {
+                        return Some(at);
+                    }
+                    let texture = scene.textures.get(i)?;
+                    let texels = texture.levels.first()?.chunks_exact(4).map(|c| c[3]).collect();
+                    alphas.push(Alpha { width: texture.width as usize, height: texture.height as usize, texels });
+                    alpha_of.push((i, alphas.len() - 1));
+                    Some(alphas.len() - 1)
+                });
+                let corner = |k: usize| scene.uvs.get(scene.indices[t * 3 + k] as usize).copied().unwrap_or_default();
+                masked.push(MaskedTriangle {
+                    uv: [corner(0), corner(1), corner(2)],
+                    alpha,
+                    factor: m.base_colour[3],
+                    cutoff: m.alpha_cutoff.unwrap_or(0.0),
+                });
+                (masked.len() - 1) as u32
+            })
+            .collect();
+        Cutouts { of_triangle, single_sided, masked, alphas }
+    }
+
+    /// Whether tracer triangle `i` (corners `c`) is cut out at `p`.
+    fn cut(&self, i: usize, c: [Vec3; 3], p: Vec3) -> bool {
+        let Some(m) = self.masked.get(self.of_triangle[i] as usize) else { return false };
+        let (b1, b2) = barycentrics(c, p);
+        let b0 = 1.0 - b1 - b2;
+        let uv = [0, 1].map(|k| m.uv[0][k] * b0 + m.uv[1][k] * b1 + m.uv[2][k] * b2);
+        let alpha = m.alpha.map_or(1.0, |a| self.alphas[a].sample(uv));
+        m.factor * alpha < m.cutoff
+    }
+}
+
+/// The barycentrics (of corners 1 and 2) of `p` on the triangle `c`.
+pub fn barycentrics(c: [Vec3; 3], p: Vec3) -> (f32, f32) {
+    let (e1, e2, d) = (c[1] - c[0], c[2] - c[0], p - c[0]);
+    let (d11, d12, d22) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
+    let (d1, d2) = (d.dot(e1), d.dot(e2));
+    let det = d11 * d22 - d12 * d12;
+    if det.abs() < 1e-30 {
+        return (0.0, 0.0);
+    }
+    ((d22 * d1 - d12 * d2) / det, (d11 * d2 - d12 * d1) / det)
 }
 
 fn v3a(v: Vec3) -> Vec3A {
@@ -73,7 +179,8 @@ impl Tracer {
         let bvh = build_cwbvh_from_tris(&triangles, BvhBuildParams::medium_build(), &mut Duration::default());
         // The triangles in the BVH's order: a leaf's triangles are then adjacent in memory.
         let triangles = bvh.primitive_indices.iter().map(|&i| triangles[i as usize]).collect();
-        Tracer { bvh, triangles, offset_scale: scene.radius().max(1e-6) * 1e-6 }
+        let cutouts = Cutouts::new(scene, &bvh.primitive_indices);
+        Tracer { bvh, triangles, offset_scale: scene.radius().max(1e-6) * 1e-6, cutouts }
     }
 
     pub fn triangle_count(&self) -> usize {
@@ -96,11 +203,33 @@ impl Tracer {
         self.offset_scale
     }
 
-    /// The closest hit along `dir` from `origin` within `t_max`.
+    /// The closest hit along `dir` from `origin` within `t_max`, past cut-outs.
     pub fn closest(&self, origin: Vec3, dir: Vec3, t_max: f32) -> Option<Hit> {
+        self.first_hit(origin, dir, t_max, false)
+    }
+
+    /// As `closest`, for a camera's ray: past single-sided surfaces seen from behind too.
+    pub fn seen(&self, origin: Vec3, dir: Vec3, t_max: f32) -> Option<Hit> {
+        self.first_hit(origin, dir, t_max, true)
+    }
+
+    fn first_hit(&self, origin: Vec3, dir: Vec3, t_max: f32, sided: bool) -> Option<Hit> {
         let ray = Ray::new(v3a(origin), v3a(dir), 0.0, t_max);
         let mut hit = RayHit::none();
-        let found = self.bvh.ray_traverse(ray, &mut hit, |ray, id| self.triangles[id].intersect(ray));
+        let found = self.bvh.ray_traverse(ray, &mut hit, |ray, id| {
+            let t = self.triangles[id].intersect(ray);
+            if t == f32::INFINITY {
+                return t;
+            }
+            let corners = self.corners(id);
+            // A back face of a single-sided surface, or a cut-out, is no hit: the traversal
+            // goes on to what lies behind.
+            let behind = sided && self.cutouts.single_sided[id] && (corners[1] - corners[0]).cross(corners[2] - corners[0]).dot(dir) > 0.0;
+            if behind || self.cutouts.cut(id, corners, origin + dir * t) {
+                return f32::INFINITY;
+            }
+            t
+        });
         (found && hit.t < t_max).then_some(Hit { t: hit.t, triangle: hit.primitive_id as usize })
     }
 
@@ -142,7 +271,7 @@ impl Tracer {
                 let row = (0..w)
                     .map(|x| {
                         let (origin, dir) = rays.ray(x, y);
-                        let Some(hit) = self.closest(origin, dir, f32::INFINITY) else {
+                        let Some(hit) = self.seen(origin, dir, f32::INFINITY) else {
                             return PixelTruth { view_z: None, ao: 1.0 };
                         };
                         let p = origin + dir * hit.t;

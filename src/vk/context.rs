@@ -155,8 +155,12 @@ impl Gpu {
         let storage_unsupported = device::storage_support(instance, physical, &options.requirements.storage_formats);
         let output_layer = options.requirements.output_layer && candidate.output_layer;
         let (features12, features13) = device::required_features();
-        let (mut features12, mut features13) =
-            (features12.shader_output_layer(output_layer).shader_output_viewport_index(output_layer), features13);
+        // The renderer's cut-outs `discard`, which SPIR-V 1.6 spells as a demotion to a helper
+        // invocation; Vulkan 1.3 requires every device to offer it.
+        let (mut features12, mut features13) = (
+            features12.shader_output_layer(output_layer).shader_output_viewport_index(output_layer),
+            features13.shader_demote_to_helper_invocation(true),
+        );
         let features = vk::PhysicalDeviceFeatures::default().shader_storage_image_extended_formats(storage_unsupported.is_none());
         let capture = options.pipeline_stats && super::stats::offered(instance, physical);
         if capture {

@@ -276,14 +276,29 @@ impl<P: TwinProgram> TwinPass<P> {
 /// a fragment shader, a colour attachment, both cleared first: a scene's depth pre-pass.
 pub struct ScenePass {
     pipeline: Pipeline,
+    /// The faces it culls unless a batch says otherwise per draw key.
+    cull: vk::CullModeFlags,
 }
 
 /// The geometry a scene pass draws: 32-bit indices, and (first index, index count, which
 /// push constants) per draw, every range inside the index buffer.
+#[derive(Clone, Copy)]
 pub struct Geometry<'a> {
     pub vertices: &'a super::Buffer,
     pub indices: &'a super::Buffer,
     pub draws: &'a [(u32, u32, usize)],
+}
+
+/// More draws inside a scene pass's rendering, by a pipeline of their own (over the same
+/// attachments): the alpha-masked draws after the opaque ones.
+pub struct Batch<'a> {
+    pub pass: &'a ScenePass,
+    pub geometry: Geometry<'a>,
+    /// Per draw key, its push constants, its bindings (none where the pipeline binds
+    /// nothing) and the faces it culls (none given: the pass's own).
+    pub pushes: &'a [&'a [u8]],
+    pub descriptors: &'a [Vec<Descriptor>],
+    pub culls: &'a [vk::CullModeFlags],
 }
 
 /// A colour target of a scene pass and the value it is cleared to.
@@ -294,18 +309,18 @@ pub struct SceneColor<'a> {
 
 impl ScenePass {
     pub fn new(gpu: &Arc<Gpu>, desc: &SceneDesc) -> Result<Self> {
-        Ok(ScenePass { pipeline: Pipeline::scene(gpu, desc)? })
+        Ok(ScenePass { pipeline: Pipeline::scene(gpu, desc)?, cull: desc.cull })
     }
 
     /// Clears `depth` to `clear` (and `color` to its value) and draws `geometry`, each draw
-    /// with the push constants it names in `pushes`.
+    /// with the push constants it names in `pushes`, then each of `then`.
     pub fn record(
         &self,
         rec: &mut Recorder,
         (depth, clear): (&super::Image, f32),
         color: Option<SceneColor>,
-        geometry: &Geometry,
-        pushes: &[&[u8]],
+        (geometry, pushes, culls): (&Geometry, &[&[u8]], &[vk::CullModeFlags]),
+        then: &[Batch],
     ) {
         rec.transition(depth, &depth.whole(), super::sync::State::DepthAttachment, Contents::Discard);
         let depth_attachment = vk::RenderingAttachmentInfo::default()
@@ -315,7 +330,9 @@ impl ScenePass {
             .store_op(vk::AttachmentStoreOp::STORE)
             .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: clear, stencil: 0 } });
         let colors: Vec<SceneColor> = color.into_iter().collect();
-        self.draw(rec, (depth, depth_attachment), &colors, geometry, (pushes, &[]));
+        let first = Batch { pass: self, geometry: *geometry, pushes, descriptors: &[], culls };
+        let batches: Vec<&Batch> = std::iter::once(&first).chain(then).collect();
+        Self::draw(rec, (depth, depth_attachment), &colors, &batches);
     }
 
     /// Draws `geometry` over the depth `depth` holds (tested, as the pipeline says), into
@@ -335,17 +352,17 @@ impl ScenePass {
             .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
             .load_op(vk::AttachmentLoadOp::LOAD)
             .store_op(vk::AttachmentStoreOp::STORE);
-        self.draw(rec, (depth, depth_attachment), colors, geometry, (pushes, descriptors));
+        let batch = Batch { pass: self, geometry: *geometry, pushes, descriptors, culls: &[] };
+        Self::draw(rec, (depth, depth_attachment), colors, &[&batch]);
     }
 
-    /// The rendering itself; the depth is in its transition (batched), the colours not yet.
+    /// The rendering itself, `batches` one after the other; the depth is in its transition
+    /// (batched), the colours not yet.
     fn draw(
-        &self,
         rec: &mut Recorder,
         (depth, depth_attachment): (&super::Image, vk::RenderingAttachmentInfo),
         colors: &[SceneColor],
-        geometry: &Geometry,
-        (pushes, descriptors): (&[&[u8]], &[Vec<Descriptor>]),
+        batches: &[&Batch],
     ) {
         for c in colors {
             rec.transition(c.image, &c.image.whole(), super::sync::State::ColorAttachment, Contents::Discard);
@@ -372,24 +389,31 @@ impl ScenePass {
         // SAFETY: cmd is recording; the attachments are in their attachment layouts (above).
         unsafe { d.cmd_begin_rendering(rec.cmd.raw(), &info) };
         set_viewport(d, rec.cmd, extent);
-        self.pipeline.bind(rec.cmd);
-        // SAFETY: inside the rendering begun above; the buffers are live.
-        unsafe {
-            d.cmd_bind_vertex_buffers(rec.cmd.raw(), 0, &[geometry.vertices.raw], &[0]);
-            d.cmd_bind_index_buffer(rec.cmd.raw(), geometry.indices.raw, 0, vk::IndexType::UINT32);
-        }
-        let mut pushed = None;
-        for &(first, count, key) in geometry.draws {
-            if pushed != Some(key) {
-                self.pipeline.push_constants(rec.cmd, pushes[key]);
-                if let Some(bound) = descriptors.get(key) {
-                    self.pipeline.push_descriptors(rec.cmd, bound);
-                }
-                pushed = Some(key);
+        for batch in batches {
+            let (pipeline, geometry) = (&batch.pass.pipeline, &batch.geometry);
+            pipeline.bind(rec.cmd);
+            // SAFETY: inside the rendering begun above; the buffers are live.
+            unsafe {
+                d.cmd_bind_vertex_buffers(rec.cmd.raw(), 0, &[geometry.vertices.raw], &[0]);
+                d.cmd_bind_index_buffer(rec.cmd.raw(), geometry.indices.raw, 0, vk::IndexType::UINT32);
             }
-            // SAFETY: inside the rendering begun above; by `Geometry`'s contract every draw
-            // range lies inside the index buffer.
-            unsafe { d.cmd_draw_indexed(rec.cmd.raw(), count, 1, first, 0, 0) };
+            let mut pushed = None;
+            for &(first, count, key) in geometry.draws {
+                if pushed != Some(key) {
+                    pipeline.push_constants(rec.cmd, batch.pushes[key]);
+                    if let Some(bound) = batch.descriptors.get(key) {
+                        pipeline.push_descriptors(rec.cmd, bound);
+                    }
+                    let cull = batch.culls.get(key).copied().unwrap_or(batch.pass.cull);
+                    // SAFETY: inside the rendering begun above; every scene pipeline's cull
+                    // mode is dynamic state.
+                    unsafe { d.cmd_set_cull_mode(rec.cmd.raw(), cull) };
+                    pushed = Some(key);
+                }
+                // SAFETY: inside the rendering begun above; by `Geometry`'s contract every
+                // draw range lies inside the index buffer.
+                unsafe { d.cmd_draw_indexed(rec.cmd.raw(), count, 1, first, 0, 0) };
+            }
         }
         // SAFETY: the rendering begun above.
         unsafe { d.cmd_end_rendering(rec.cmd.raw()) };

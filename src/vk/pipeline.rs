@@ -60,10 +60,12 @@ pub struct FullscreenDesc<'a> {
 pub struct SceneDesc<'a> {
     pub vertex: &'static Shader,
     pub fragment: Option<&'static Shader>,
-    /// Interleaved `vec3` attributes per vertex.
-    pub vertex_vec3s: u32,
-    /// `vec3`s from one vertex to the next (at least `vertex_vec3s`): a pass may read the
-    /// first attributes of a longer vertex.
+    /// The `vec3`s of a vertex its shader reads, each at the location of its place in the
+    /// vertex (a shader reads no attribute it is not given, and is given none it does not
+    /// read).
+    pub vertex_attributes: &'a [u32],
+    /// `vec3`s from one vertex to the next (past every attribute read): a pass may read
+    /// some attributes of a longer vertex.
     pub stride_vec3s: u32,
     pub depth_format: vk::Format,
     /// Which fragments pass: GREATER for reversed Z, LESS for standard.
@@ -76,6 +78,7 @@ pub struct SceneDesc<'a> {
     pub depth_bias: Option<(f32, f32)>,
     /// The faces not drawn (glTF's counter-clockwise winding is the front): NONE for every
     /// pass that needs each visible surface whatever its winding, FRONT for the far side's.
+    /// A scene pass may set it per draw (`Batch::culls`): it is dynamic state.
     pub cull: vk::CullModeFlags,
     /// The immutable sampler of every sampled binding of the fragment shader.
     pub sampler: Option<&'a Arc<Sampler>>,
@@ -120,10 +123,10 @@ impl Pipeline {
         p.raw = p.build_graphics(&GraphicsDesc {
             vertex: desc.vertex,
             fragment: Some(shader),
-            vertex_vec3s: 0,
+            vertex_attributes: &[],
             stride_vec3s: 0,
             depth_bias: None,
-            cull: vk::CullModeFlags::NONE,
+            cull: None,
             color_formats: desc.color_formats,
             blend: &blend,
             depth_format: None,
@@ -180,7 +183,7 @@ impl Pipeline {
             }
             None => Pipeline::with_layout(gpu, vertex, vk::ShaderStageFlags::VERTEX, vk::PipelineBindPoint::GRAPHICS, None)?,
         };
-        if desc.stride_vec3s < desc.vertex_vec3s {
+        if desc.vertex_attributes.iter().any(|&a| a >= desc.stride_vec3s) {
             return Err(internal(vertex, "has a vertex stride shorter than its attributes"));
         }
         let outputs = desc.fragment.map_or(0, |f| f.color_outputs as usize);
@@ -191,13 +194,13 @@ impl Pipeline {
         p.raw = p.build_graphics(&GraphicsDesc {
             vertex,
             fragment: desc.fragment,
-            vertex_vec3s: desc.vertex_vec3s,
+            vertex_attributes: desc.vertex_attributes,
             stride_vec3s: desc.stride_vec3s,
             color_formats: desc.color_formats,
             blend: &blend,
             depth_format: Some((desc.depth_format, desc.depth_compare, desc.depth_write)),
             depth_bias: desc.depth_bias,
-            cull: desc.cull,
+            cull: Some(desc.cull),
             samples: desc.samples,
             constants: &[],
         })?;
@@ -299,7 +302,7 @@ impl Pipeline {
             );
         }
         const VEC3: u32 = 12;
-        let vertex_bindings: Vec<_> = (d.vertex_vec3s > 0)
+        let vertex_bindings: Vec<_> = (!d.vertex_attributes.is_empty())
             .then_some(vk::VertexInputBindingDescription {
                 binding: 0,
                 stride: VEC3 * d.stride_vec3s,
@@ -307,8 +310,10 @@ impl Pipeline {
             })
             .into_iter()
             .collect();
-        let vertex_attributes: Vec<_> = (0..d.vertex_vec3s)
-            .map(|i| vk::VertexInputAttributeDescription {
+        let vertex_attributes: Vec<_> = d
+            .vertex_attributes
+            .iter()
+            .map(|&i| vk::VertexInputAttributeDescription {
                 location: i,
                 binding: 0,
                 format: vk::Format::R32G32B32_SFLOAT,
@@ -323,7 +328,7 @@ impl Pipeline {
         let (bias_constant, bias_slope) = d.depth_bias.unwrap_or_default();
         let raster = vk::PipelineRasterizationStateCreateInfo::default()
             .polygon_mode(vk::PolygonMode::FILL)
-            .cull_mode(d.cull)
+            .cull_mode(d.cull.unwrap_or(vk::CullModeFlags::NONE))
             .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
             .depth_bias_enable(d.depth_bias.is_some())
             .depth_bias_constant_factor(bias_constant)
@@ -335,8 +340,9 @@ impl Pipeline {
             .depth_write_enable(d.depth_format.is_some_and(|(_, _, write)| write))
             .depth_compare_op(d.depth_format.map_or(vk::CompareOp::ALWAYS, |(_, op, _)| op));
         let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(d.blend);
-        let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
-        let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+        let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR, vk::DynamicState::CULL_MODE];
+        let dynamic_count = if d.cull.is_some() { 3 } else { 2 };
+        let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states[..dynamic_count]);
         let mut rendering = vk::PipelineRenderingCreateInfo::default()
             .color_attachment_formats(d.color_formats)
             .depth_attachment_format(d.depth_format.map_or(vk::Format::UNDEFINED, |(f, _, _)| f));
@@ -459,8 +465,8 @@ fn internal(shader: &Shader, what: &str) -> Error {
 struct GraphicsDesc<'a> {
     vertex: &'static Shader,
     fragment: Option<&'static Shader>,
-    /// Interleaved `vec3` vertex attributes at locations 0, 1, ... (0: no vertex buffer).
-    vertex_vec3s: u32,
+    /// The `vec3`s of a vertex read, each at its place's location (none: no vertex buffer).
+    vertex_attributes: &'a [u32],
     /// The vertex stride in `vec3`s.
     stride_vec3s: u32,
     color_formats: &'a [vk::Format],
@@ -468,7 +474,9 @@ struct GraphicsDesc<'a> {
     /// The depth attachment's format, compare op and whether it is written.
     depth_format: Option<(vk::Format, vk::CompareOp, bool)>,
     depth_bias: Option<(f32, f32)>,
-    cull: vk::CullModeFlags,
+    /// Some: the scene's pipelines, whose cull mode is dynamic state (set per draw);
+    /// None: a full-screen pass, which culls nothing.
+    cull: Option<vk::CullModeFlags>,
     samples: vk::SampleCountFlags,
     constants: Constants<'a>,
 }
