@@ -60,7 +60,8 @@ enum Command {
     ShaderStats(deinterleaved_ssao::cli::ShaderStatsArgs),
     /// One self-contained HTML page of bench results from any number of machines.
     Report(deinterleaved_ssao::cli::ReportArgs),
-    /// Regenerate the default scene (scenes/colonnade.gltf).
+    /// Regenerate the project's scenes (scenes/: the default colonnade, the cloister, the
+    /// street and the frozen market hall).
     MakeScene {
         #[arg(long, default_value = "scenes")]
         output_dir: PathBuf,
@@ -145,8 +146,9 @@ fn base_desc(cli: &Cli) -> AoDesc {
 fn run(cli: &Cli) -> anyhow::Result<()> {
     match &cli.command {
         Command::MakeScene { output_dir } => {
-            let path = scene::generate::write(output_dir)?;
-            println!("wrote {}", path.display());
+            for path in scene::generate::write(output_dir)? {
+                println!("wrote {}", path.display());
+            }
             Ok(())
         }
         Command::Render(args) => with_gpu(cli, |gpu| render(gpu, args, &base_desc(cli))),
@@ -397,6 +399,9 @@ fn tune(gpu: &Arc<Gpu>, args: &deinterleaved_ssao::cli::QualityArgs, base: &AoDe
             evaluations: args.evaluations,
             leave_one_scene_out: args.leave_one_scene_out,
             penalty: args.tune_penalty,
+            frames: args.frames,
+            objective: args.tune_objective,
+            unfitted: quality::tune::unfitted(&start),
         };
         let report = quality::tune::tune(gpu, &request, &start, base)?;
         println!("{}", report.table());

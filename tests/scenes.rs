@@ -37,16 +37,57 @@ fn load_error(path: &Path) -> String {
 }
 
 #[test]
-fn default_scene_is_what_the_generator_makes() {
+fn the_projects_scenes_are_what_the_generator_makes() {
     let dir = tmp_dir("regenerated");
-    generate::write(&dir).expect("generate");
+    let written = generate::write(&dir).expect("generate");
+    assert_eq!(written.len(), generate::SCENES.len());
     let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
-    for file in [generate::FILE_NAME, generate::BIN_NAME] {
-        let a = std::fs::read(dir.join(file)).expect("generated");
-        let b = std::fs::read(committed.join(file)).expect("committed");
-        assert!(a == b, "scenes/{file} differs from the generator's output: run `deinterleaved-ssao make-scene`");
+    for g in generate::SCENES {
+        for file in [g.file_name, g.bin_name] {
+            let a = std::fs::read(dir.join(file)).expect("generated");
+            let b = std::fs::read(committed.join(file)).expect("committed");
+            assert!(a == b, "scenes/{file} differs from the generator's output: run `deinterleaved-ssao make-scene`");
+        }
     }
 }
+
+/// FNV-1a, 64 bits: enough to notice that a file changed.
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+}
+
+#[test]
+fn the_frozen_scene_stays_as_it_was_frozen() {
+    // The held-out measure of `quality --tune` is only a measure while no fit has seen the
+    // scene: a changed market hall is a new scene, to be frozen under a new name.
+    let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let frozen: Vec<_> = generate::SCENES.iter().filter(|g| g.frozen).collect();
+    assert_eq!(frozen.len(), 1);
+    let g = frozen[0];
+    let hashes = [g.file_name, g.bin_name].map(|f| fnv1a(&std::fs::read(committed.join(f)).expect("committed")));
+    assert_eq!(hashes, FROZEN_HASHES, "{} changed", g.file_name);
+}
+
+#[test]
+fn the_training_scenes_hold_what_they_are_made_for() {
+    let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    for (file, units, extent) in [("cloister.gltf", 100.0, 20.0), ("street.gltf", 1.0, 100.0), ("market-hall.gltf", 100.0, 30.0)] {
+        let loaded = scene::load_with(&committed.join(file), &LoadOptions::default()).unwrap_or_else(|e| panic!("{file}: {e}"));
+        assert!(loaded.warnings.is_empty(), "{file}: {:?}", loaded.warnings);
+        let s = loaded.scene;
+        // In its units: the cloister and the hall in centimetres, the street in metres.
+        let size = (s.max - s.min).max_element();
+        assert!(size > extent * units && size < 3.0 * extent * units, "{file}: {size} units across");
+        assert!(s.materials.iter().any(|m| m.masked()), "{file}: alpha-masked leaves");
+        assert!(s.materials.iter().any(|m| m.double_sided && !m.masked()), "{file}: cloth");
+        assert!(s.textures.len() == 1 && s.uvs.len() == s.positions.len(), "{file}: the leaves' texture, read for the cut-outs");
+        assert!(s.camera.is_some(), "{file}: its own camera");
+        assert!(s.triangle_count() > 5_000, "{file}: {} triangles", s.triangle_count());
+    }
+}
+
+/// The frozen scene's .gltf and .bin (`fnv1a`), as frozen.
+const FROZEN_HASHES: [u64; 2] = [0x24c29037a8f67f26, 0xb7f08a6c60f78f6a];
 
 #[test]
 fn default_scene_bakes_the_node_hierarchy() {
