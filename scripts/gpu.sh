@@ -8,8 +8,8 @@
 # SCENES  the folder that holds sibenik/sibenik.gltf (../shared/scenes)
 # OUT     where the results go: OUT/gpu-results.tar.gz, one .txt/.json/.csv per phase
 #         (repacked after every phase), and OUT/gpu.log, everything the run printed
-# PHASE   any of: info strategies estimators variants presets indirect farside msaa stats
-#         gbuffer validate reference ab (default: all of them, in that order)
+# PHASE   any of: info strategies estimators variants presets frontier indirect farside msaa
+#         stats gbuffer validate reference ab (default: all of them, in that order)
 #
 # DEBS=DIR unpacks the Debian packages in DIR (the Vulkan loader, the validation layer)
 # into / first, for a machine that has the GPU driver but not the loader. Each phase runs
@@ -22,7 +22,7 @@ scenes="$(realpath "$2")"
 out="$(realpath -m "$3")"
 shift 3
 phases=("$@")
-((${#phases[@]})) || phases=(info strategies estimators variants presets indirect farside msaa stats gbuffer validate reference ab)
+((${#phases[@]})) || phases=(info strategies estimators variants presets frontier indirect farside msaa stats gbuffer validate reference ab)
 phase_limit="${PHASE_LIMIT:-240}"
 deadline=$((SECONDS + ${TOTAL_LIMIT:-540}))
 mkdir -p "$out"
@@ -117,6 +117,26 @@ phase_presets() {
     for p in low medium high ultra; do
         run "preset-$p" "${bench[@]}" --preset "$p" --modes full,deinterleaved --backends raster,compute \
             --sizes 1920x1080,3840x2160 --warmup 10 --frames 40 --no-layer-times --json "$results/preset-$p.json"
+    done
+}
+
+# The presets' shapes on this card (docs/quality.md, "The frontier on a GPU"): GTAO, and
+# the bitmask with each pixel's far side, at slices x steps under the high preset's jitter
+# and history, full against deinterleaved, compute.
+phase_frontier() {
+    if ! "$bin" --help | grep -q -- '--far-side'; then
+        echo "frontier: this build reads no far side; skipped" | tee "$results/frontier.txt"
+        return
+    fi
+    local args=(--preset high --modes full,deinterleaved --backends compute --sizes 1920x1080,3840x2160
+        --warmup 10 --frames 40 --no-layer-times)
+    local shape
+    for shape in ${SHAPES:-1x4 2x3 2x5 2x8 4x5 4x8}; do
+        local slices="${shape%x*}" steps="${shape#*x}"
+        run "frontier-gtao-$shape" "${bench[@]}" "${args[@]}" --estimators gtao --slices "$slices" --steps "$steps" \
+            --json "$results/frontier-gtao-$shape.json"
+        run "frontier-bitmask-$shape" "$bin" --far-side bench "${S[@]}" "${args[@]}" --estimators bitmask \
+            --slices "$slices" --steps "$steps" --json "$results/frontier-bitmask-$shape.json"
     done
 }
 

@@ -689,8 +689,9 @@ pub struct QualityArgs {
     #[arg(long, default_value = "quality.png")]
     pub panel: PathBuf,
     /// Fit each estimator's free parameters to the references of the training views
-    /// (this project's scene and the shared ones, several cameras each; --size, --spp, the
-    /// first mode and backend), report every view before and after, and write the result
+    /// (this project's scenes and the shared ones, several cameras each; --size, --spp,
+    /// --frames, the first mode and backend: pass --modes deinterleaved to fit the presets
+    /// as they are used), report every view unfitted, before and after, and write the result
     /// to --json; the scene and camera arguments are not used.
     #[arg(long)]
     pub tune: bool,
@@ -709,12 +710,28 @@ pub struct QualityArgs {
     /// near the starting values (0: a free fit).
     #[arg(long, default_value_t = 0.0)]
     pub tune_penalty: f64,
+    /// With --tune: what the fit minimises over the training views: the worst view's loss of
+    /// fitted PSNR against the unfitted configuration (XeGTAO's falloff 0.615, the radius as
+    /// given), the mean of those losses plus their spread, or the mean fitted error.
+    #[arg(long, value_enum, default_value_t = Objective::Worst)]
+    pub tune_objective: Objective,
+    /// With --tune: the error the objective weighs: as rendered (raw) or after each view's
+    /// gain and offset (fitted).
+    #[arg(long, value_enum, default_value_t = Metric::Fitted)]
+    pub tune_metric: Metric,
+    /// With --tune: fit only these parameters (their flags: radius-multiplier,
+    /// falloff-range, thin-occluder, thickness, bias, power); the others keep the values
+    /// the other flags give (default: every one the estimator reads).
+    #[arg(long, value_delimiter = ',')]
+    pub tune_parameters: Vec<String>,
     /// Compare the one bounce the bitmask gathers (with --estimators bitmask) against the
     /// ray-traced one-bounce reference of the lit views (--spp rays, cached), per mode, as
     /// the mean of --frames frames of the jitter sequence; the scene's textures are loaded.
     #[arg(long)]
     pub indirect: bool,
-    /// With --indirect: frames of the jitter sequence averaged per mode.
+    /// With --indirect: frames of the jitter sequence averaged per mode. With --tune: frames
+    /// of a still camera each view is rendered for (a preset's history and jitter as they
+    /// are used), its error read after the last.
     #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(1..=1024))]
     pub frames: u32,
     /// With --indirect: the light.
@@ -722,6 +739,36 @@ pub struct QualityArgs {
     pub light: LightArgs,
     #[command(flatten)]
     pub ao: AoArgs,
+}
+
+/// What `quality --tune` minimises over the training views.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+pub enum Objective {
+    /// The mean squared error of the views.
+    Mean,
+    /// The largest loss of any view's PSNR against the unfitted configuration's.
+    Worst,
+    /// The mean of those losses plus their standard deviation.
+    MeanSpread,
+}
+
+/// Which error of a view `quality --tune` weighs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+pub enum Metric {
+    /// As rendered: how the AO looks against the truth, its intensity included.
+    Raw,
+    /// After the least-squares gain and offset: where the occlusion falls, not how dark.
+    Fitted,
+}
+
+impl Metric {
+    pub fn name(self) -> &'static str {
+        match self {
+            Metric::Raw => "raw",
+            Metric::Fitted => "fitted",
+        }
+    }
+
 }
 
 /// What `converge` measures.

@@ -401,8 +401,11 @@ fn tune(gpu: &Arc<Gpu>, args: &deinterleaved_ssao::cli::QualityArgs, base: &AoDe
             penalty: args.tune_penalty,
             frames: args.frames,
             objective: args.tune_objective,
+            metric: args.tune_metric,
             unfitted: quality::tune::unfitted(&start),
+            parameters: args.tune_parameters.clone(),
         };
+        quality::tune::check_free(start.estimator, &request.parameters)?;
         let report = quality::tune::tune(gpu, &request, &start, base)?;
         println!("{}", report.table());
         reports.push(report);

@@ -49,6 +49,7 @@ fn bad_input_gives_one_clear_error() {
     let bitmask = ["render", "--indirect", "--estimator", "bitmask", "--output", &out];
     assert_clear_error(&[&bitmask[..], &["--backend", "compute"]].concat(), &[], "--backend raster");
     assert_clear_error(&["render", "--show", "indirect", "--estimator", "bitmask", "--output", &out], &[], "--indirect");
+    assert_clear_error(&["quality", "--tune", "--estimators", "gtao", "--tune-parameters", "bias"], &[], "--tune-parameters bias");
     assert!(!Path::new(&out).exists(), "a failed run wrote its output");
 }
 

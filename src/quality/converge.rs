@@ -19,6 +19,7 @@ use glam::Quat;
 use plotters::prelude::*;
 
 use super::metrics::{self, Comparison};
+use super::still_frames;
 use crate::bench::{Plan, Variant};
 use crate::error::{Error, Result};
 use crate::renderer::{Frame, Renderer};
@@ -206,24 +207,6 @@ fn reference(scene: &Scene, camera: &Camera, (width, height): (u32, u32), spp: u
     let truth = truth::cached(scene, camera, &TruthParams { width, height, radius: params.radius * params.units_per_metre, spp })?;
     let covered = (0..truth.ao.len()).map(|i| truth.covered(i)).collect();
     Ok((truth, covered))
-}
-
-/// `frames` frames of a still camera with `params` in `mode`: the final AO after each of
-/// `checkpoints` (ascending).
-fn still_frames(r: &Renderer, camera: &Camera, (mode, backend): (Mode, Backend), params: &AoParams, checkpoints: &[u32]) -> Result<Vec<Vec<f32>>> {
-    let mut frame = Frame::new(camera, mode, params.clone());
-    frame.ao.backend = backend;
-    let last = checkpoints.iter().copied().max().unwrap_or(1);
-    let mut out = Vec::new();
-    for k in 0..last {
-        frame.ao.temporal.index = Some(u64::from(k));
-        frame.ao.temporal.reset = k == 0;
-        r.render(&frame)?;
-        if checkpoints.contains(&(k + 1)) {
-            out.push(r.read_final_ao(0, params.power)?);
-        }
-    }
-    Ok(out)
 }
 
 fn cost(r: &Renderer, camera: &Camera, (mode, backend): (Mode, Backend), params: &AoParams, plan: Plan) -> Result<Cost> {

@@ -213,3 +213,21 @@ pub fn render_ao(renderer: &Renderer, camera: &Camera, (mode, backend): (Mode, B
     renderer.render(&frame)?;
     renderer.read_final_ao(0, params.power)
 }
+
+/// `frames` frames of a still camera with `params` in `mode`: the final AO after each of
+/// `checkpoints` (ascending).
+pub fn still_frames(r: &Renderer, camera: &Camera, (mode, backend): (Mode, Backend), params: &AoParams, checkpoints: &[u32]) -> Result<Vec<Vec<f32>>> {
+    let mut frame = Frame::new(camera, mode, params.clone());
+    frame.ao.backend = backend;
+    let last = checkpoints.iter().copied().max().unwrap_or(1);
+    let mut out = Vec::new();
+    for k in 0..last {
+        frame.ao.temporal.index = Some(u64::from(k));
+        frame.ao.temporal.reset = k == 0;
+        r.render(&frame)?;
+        if checkpoints.contains(&(k + 1)) {
+            out.push(r.read_final_ao(0, params.power)?);
+        }
+    }
+    Ok(out)
+}

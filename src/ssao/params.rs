@@ -7,7 +7,8 @@
 //! The disk estimator's presets are the original sample's (bias 0.2, power 2), which this
 //! project reproduces. GTAO's radius multiplier, falloff range, thin-occluder term and
 //! power were fitted to the ray-traced truth: `quality --tune --estimators gtao --size
-//! 640x360 --spp 256` over the nine training views of `quality::tune::VIEWS` (a second start
+//! 640x360 --spp 256` by the mean raw error of one frame over the nine training views
+//! `quality::tune::VIEWS` had then (four scenes; it has six now, and a frozen one) (a second start
 //! at x1.5, 0.8, 0.3, 1.2 ended in the same shallow valley at a slightly higher error:
 //! x1.265, 0.589, 0, 1.500). docs/quality.md has the views and the errors.
 

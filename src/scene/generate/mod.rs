@@ -78,11 +78,12 @@ impl Look {
         Look { leaves: true, double_sided: true, ..Look::solid(name, colour) }
     }
 
-    fn json(&self, leaf_texture: usize) -> Value {
+    fn json(&self) -> Value {
         let mut pbr = json!({ "baseColorFactor": self.colour, "metallicFactor": 0.0 });
         let mut m = json!({ "name": self.name });
         if self.leaves {
-            pbr["baseColorTexture"] = json!({ "index": leaf_texture });
+            // The leaves are the scene's one texture.
+            pbr["baseColorTexture"] = json!({ "index": 0 });
             m["alphaMode"] = json!("MASK");
             m["alphaCutoff"] = json!(0.5);
         }
@@ -185,7 +186,7 @@ impl Builder {
     /// The scene as glTF JSON and its binary buffer (to be written as `bin_name`), with a
     /// camera at `eye` looking at `target` (`yfov_deg`, near plane `znear` in metres) among
     /// `roots`.
-    pub fn finish(mut self, (name, bin_name): (&str, &str), mut roots: Vec<usize>, (eye, target, yfov_deg, znear): (Vec3, Vec3, f32, f32)) -> (Value, Vec<u8>) {
+    pub fn finish(mut self, (name, bin_name): (&str, &str), mut roots: Vec<usize>, (eye, target, yfov_deg, znear): (Vec3, Vec3, f32, f64)) -> (Value, Vec<u8>) {
         let (_, rotation, _) = Mat4::look_at_rh(eye * self.unit, target * self.unit, Vec3::Y).inverse().to_scale_rotation_translation();
         let cam = self.node("camera", eye, rotation, Vec3::ONE, None, vec![]);
         self.nodes[cam]["camera"] = json!(0);
@@ -237,8 +238,8 @@ impl Builder {
             "scene": 0,
             "scenes": [{ "name": name, "nodes": roots }],
             "nodes": self.nodes,
-            "cameras": [{ "type": "perspective", "perspective": { "yfov": yfov_deg.to_radians(), "znear": znear * self.unit, "aspectRatio": 1.7778 } }],
-            "materials": self.looks.iter().map(|l| l.json(0)).collect::<Vec<_>>(),
+            "cameras": [{ "type": "perspective", "perspective": { "yfov": yfov_deg.to_radians(), "znear": znear * f64::from(self.unit), "aspectRatio": 1.7778 } }],
+            "materials": self.looks.iter().map(Look::json).collect::<Vec<_>>(),
             "meshes": meshes,
         });
         if self.looks.iter().any(|l| l.leaves) {

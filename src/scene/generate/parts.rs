@@ -78,10 +78,12 @@ pub fn crates(b: &mut Builder, look: Look, at: Vec3, count: u32) -> usize {
     for _ in 0..count {
         let s = b.random(0.35, 0.8);
         let turn = b.random(-20.0, 20.0);
-        parts.push(b.cube(("crate", look), Vec3::new(x + s * 0.5, s * 0.5, b.random(-0.1, 0.1)), Vec3::splat(s), turn));
+        let z = b.random(-0.1, 0.1);
+        parts.push(b.cube(("crate", look), Vec3::new(x + s * 0.5, s * 0.5, z), Vec3::splat(s), turn));
         if b.random(0.0, 1.0) < 0.4 {
             let t = s * b.random(0.5, 0.8);
-            parts.push(b.cube(("crate", look), Vec3::new(x + s * 0.5, s + t * 0.5, 0.0), Vec3::splat(t), b.random(-30.0, 30.0)));
+            let turn = b.random(-30.0, 30.0);
+            parts.push(b.cube(("crate", look), Vec3::new(x + s * 0.5, s + t * 0.5, 0.0), Vec3::splat(t), turn));
         }
         x += s + b.random(0.02, 0.25);
     }
