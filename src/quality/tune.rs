@@ -221,15 +221,16 @@ pub fn check_free(estimator: Estimator, only: &[String]) -> Result<()> {
     }
 }
 
-/// A view ready to render: its renderer, camera, reference and covered pixels, and the
-/// unfitted configuration's fitted PSNR there.
+/// A view ready to render: its renderer, camera, reference and covered pixels, and how
+/// the unfitted configuration compares there.
 struct Loaded {
     view: View,
     renderer: Renderer,
     camera: Camera,
     reference: Vec<f32>,
     covered: Vec<bool>,
-    unfitted_db: f64,
+    /// Set by `load` once the view can render.
+    unfitted: Option<Comparison>,
 }
 
 fn load(gpu: &Arc<Gpu>, view: &View, request: &TuneRequest, base: &AoDesc) -> Result<Loaded> {
@@ -254,12 +255,17 @@ fn load(gpu: &Arc<Gpu>, view: &View, request: &TuneRequest, base: &AoDesc) -> Re
     let truth = truth::cached(&scene, &camera, &truth_params)?;
     let covered = (0..truth.ao.len()).map(|i| truth.covered(i)).collect();
     let renderer = Renderer::new(gpu, &scene, &AoDesc { width, height, history: true, ..*base })?;
-    let mut loaded = Loaded { view: *view, renderer, camera, reference: truth.ao, covered, unfitted_db: 0.0 };
-    loaded.unfitted_db = db(request.metric, &loaded.compare(&request.unfitted, request)?);
+    let mut loaded = Loaded { view: *view, renderer, camera, reference: truth.ao, covered, unfitted: None };
+    loaded.unfitted = Some(loaded.compare(&request.unfitted, request)?);
     Ok(loaded)
 }
 
 impl Loaded {
+    /// The unfitted configuration's PSNR by `metric` (measured as the view loads).
+    fn unfitted_db(&self, metric: Metric) -> f64 {
+        self.unfitted.as_ref().map_or(f64::NAN, |c| db(metric, c))
+    }
+
     fn compare(&self, params: &AoParams, request: &TuneRequest) -> Result<Comparison> {
         let p = AoParams { radius: self.view.radius_m, units_per_metre: self.view.units_per_metre, ..params.clone() };
         let ao = still_frames(&self.renderer, &self.camera, (request.mode, request.backend), &p, &[request.frames])?;
@@ -286,7 +292,7 @@ fn objective(views: &[&Loaded], params: &AoParams, request: &TuneRequest) -> Res
     for v in views {
         dbs.push(db(request.metric, &v.compare(params, request)?));
     }
-    let unfitted: Vec<f64> = views.iter().map(|v| v.unfitted_db).collect();
+    let unfitted: Vec<f64> = views.iter().map(|v| v.unfitted_db(request.metric)).collect();
     Ok(aggregate(request.objective, &dbs, &unfitted))
 }
 
@@ -329,7 +335,7 @@ pub fn tune(gpu: &Arc<Gpu>, request: &TuneRequest, start: &AoParams, base: &AoDe
         results.push(ViewResult {
             name: v.view.name.to_string(),
             held_out: v.view.held_out,
-            unfitted: v.compare(&request.unfitted, request)?,
+            unfitted: v.unfitted.ok_or_else(|| Error::Internal(format!("view {:?} loaded without its unfitted comparison", v.view.name)))?,
             untuned: v.compare(start, request)?,
             tuned: v.compare(&tuned, request)?,
         });

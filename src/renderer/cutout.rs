@@ -13,7 +13,7 @@ use std::sync::Arc;
 use ash::vk;
 
 use crate::error::Result;
-use crate::scene::Scene;
+use crate::scene::{Scene, Texture};
 use crate::shaders::scene_masked_frag;
 use crate::vk::commands::CommandPool;
 use crate::vk::pass::{Batch, Geometry, SceneColor, ScenePass};
@@ -42,6 +42,21 @@ pub fn surface_vertices(scene: &Scene) -> Vec<[f32; 3]> {
         .collect()
 }
 
+/// One white texel: the texture of a factor alone.
+pub fn white() -> Texture {
+    Texture { name: "white".into(), width: 1, height: 1, levels: vec![vec![255; 4]] }
+}
+
+/// `t` with its mip chain as a sampled sRGB image, uploaded and ready for fragment shaders.
+pub fn texture_image(gpu: &Arc<Gpu>, pool: &CommandPool, t: &Texture, name: &str) -> Result<Image> {
+    use vk::ImageUsageFlags as U;
+    let desc = ImageDesc::new(name, vk::Format::R8G8B8A8_SRGB, t.width, t.height, U::SAMPLED | U::TRANSFER_DST).levels(t.levels.len() as u32);
+    let image = Image::new(gpu, desc)?;
+    let levels: Vec<&[u8]> = t.levels.iter().map(Vec::as_slice).collect();
+    upload::image_levels(gpu, pool, &image, &levels, State::FragmentSampled)?;
+    Ok(image)
+}
+
 /// Whether draw `d` of `scene` is alpha-masked.
 pub fn masked(scene: &Scene, d: usize) -> bool {
     scene.materials.get(scene.draw_material(d)).is_some_and(|m| m.masked())
@@ -56,6 +71,8 @@ pub struct Cutouts {
     materials: Buffer,
     /// The `draw_key` of each key's draws, and their texture.
     keys: Vec<(usize, usize)>,
+    /// The faces each key's draws cull where a pass honours `doubleSided`.
+    sided_culls: Vec<vk::CullModeFlags>,
     /// (first index, index count, key) of every masked draw, grouped by key.
     draws: Vec<(u32, u32, usize)>,
 }
@@ -68,21 +85,14 @@ impl Cutouts {
         if masked_draws.is_empty() {
             return Ok(None);
         }
-        use vk::ImageUsageFlags as U;
         let mut textures = Vec::new();
         // (scene texture, its place in `textures`).
         let mut uploaded: Vec<(usize, usize)> = Vec::new();
-        let white = crate::scene::Texture { name: "white".into(), width: 1, height: 1, levels: vec![vec![255; 4]] };
-        let mut upload = |t: &crate::scene::Texture| -> Result<usize> {
-            let desc = ImageDesc::new(&format!("cut-out {}", t.name), vk::Format::R8G8B8A8_SRGB, t.width, t.height, U::SAMPLED | U::TRANSFER_DST)
-                .levels(t.levels.len() as u32);
-            let image = Image::new(gpu, desc)?;
-            let levels: Vec<&[u8]> = t.levels.iter().map(Vec::as_slice).collect();
-            upload::image_levels(gpu, pool, &image, &levels, State::FragmentSampled)?;
-            textures.push(image);
+        let mut upload = |t: &Texture| -> Result<usize> {
+            textures.push(texture_image(gpu, pool, t, &format!("cut-out {}", t.name))?);
             Ok(textures.len() - 1)
         };
-        let white_texture = upload(&white)?;
+        let white_texture = upload(&white())?;
         let mut keys = Vec::new();
         let mut draws = Vec::with_capacity(masked_draws.len());
         for d in masked_draws {
@@ -109,7 +119,8 @@ impl Cutouts {
         draws.sort_by_key(|&(first, _, k)| (k, first));
         let factors: Vec<[f32; 4]> = scene.materials.iter().map(|m| [m.base_colour[3], m.alpha_cutoff.unwrap_or(0.0), 0.0, 0.0]).collect();
         let materials = upload::buffer(gpu, pool, "cut-outs", bytemuck::cast_slice(&factors), vk::BufferUsageFlags::STORAGE_BUFFER)?;
-        Ok(Some(Cutouts { textures, materials, keys, draws }))
+        let sided_culls = keys.iter().map(|&(key, _)| SIDED_CULLS[key]).collect();
+        Ok(Some(Cutouts { textures, materials, keys, sided_culls, draws }))
     }
 
     /// The masked draws, keyed as `descriptors` and `pushes` are.
@@ -164,9 +175,9 @@ pub fn record(
     };
     let descriptors = cutouts.descriptors(rec);
     let masked_pushes = cutouts.keys.iter().map(|&(key, _)| pushes[key]).collect::<Vec<_>>();
-    let masked_culls: Vec<vk::CullModeFlags> = if sided { cutouts.keys.iter().map(|&(key, _)| SIDED_CULLS[key]).collect() } else { Vec::new() };
+    let masked_culls: &[vk::CullModeFlags] = if sided { &cutouts.sided_culls } else { &[] };
     let geometry_masked = Geometry { draws: cutouts.draws(), ..*geometry };
     let then =
-        [Batch { pass: masked_pass, geometry: geometry_masked, pushes: &masked_pushes, descriptors: &descriptors, culls: &masked_culls }];
+        [Batch { pass: masked_pass, geometry: geometry_masked, pushes: &masked_pushes, descriptors: &descriptors, culls: masked_culls }];
     pass.record(rec, depth, color, (geometry, &pushes, culls), &then);
 }

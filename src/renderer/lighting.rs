@@ -29,7 +29,6 @@ use crate::vk::memory::Sampler;
 use crate::vk::pass::Geometry;
 use crate::vk::record::Recorder;
 use crate::vk::shader::Read;
-use crate::vk::sync::State;
 use crate::vk::{upload, Buffer, Gpu, Image, ImageDesc};
 
 /// The timer scopes of the lit views, in recording order.
@@ -108,16 +107,12 @@ impl Lighting {
             .filter(|&(d, _)| casts(d))
             .map(|(d, r)| (r.first_index, r.index_count, usize::from(moving[d])))
             .collect();
-        let mut textures = Vec::with_capacity(scene.textures.len() + 1);
-        use vk::ImageUsageFlags as U;
-        for t in scene.textures.iter().chain(std::iter::once(&white())) {
-            let desc = ImageDesc::new(&t.name, vk::Format::R8G8B8A8_SRGB, t.width, t.height, U::SAMPLED | U::TRANSFER_DST)
-                .levels(t.levels.len() as u32);
-            let image = Image::new(gpu, desc)?;
-            let levels: Vec<&[u8]> = t.levels.iter().map(Vec::as_slice).collect();
-            upload::image_levels(gpu, pool, &image, &levels, State::FragmentSampled)?;
-            textures.push(image);
-        }
+        let textures = scene
+            .textures
+            .iter()
+            .chain(std::iter::once(&cutout::white()))
+            .map(|t| cutout::texture_image(gpu, pool, t, &t.name))
+            .collect::<Result<Vec<_>>>()?;
         let white_texture = textures.len() - 1;
         let mut bindings = Vec::new();
         let mut draws: Vec<(u32, u32, usize)> = scene
@@ -238,9 +233,4 @@ fn targets(gpu: &Arc<Gpu>, width: u32, height: u32) -> Result<(Image, Image)> {
         Image::new(gpu, ImageDesc::new("radiance", RADIANCE_FORMAT, width, height, usage))?,
         Image::new(gpu, ImageDesc::new("albedo", ALBEDO_FORMAT, width, height, usage))?,
     ))
-}
-
-/// One white texel: the texture of a factor alone.
-fn white() -> crate::scene::Texture {
-    crate::scene::Texture { name: "white".into(), width: 1, height: 1, levels: vec![vec![255; 4]] }
 }

@@ -221,10 +221,15 @@ impl Tracer {
             if t == f32::INFINITY {
                 return t;
             }
+            let one_sided = sided && self.cutouts.single_sided[id];
+            // Most triangles are neither: their hits need no corners.
+            if !one_sided && self.cutouts.of_triangle[id] == NOT_MASKED {
+                return t;
+            }
             let corners = self.corners(id);
             // A back face of a single-sided surface, or a cut-out, is no hit: the traversal
             // goes on to what lies behind.
-            let behind = sided && self.cutouts.single_sided[id] && (corners[1] - corners[0]).cross(corners[2] - corners[0]).dot(dir) > 0.0;
+            let behind = one_sided && (corners[1] - corners[0]).cross(corners[2] - corners[0]).dot(dir) > 0.0;
             if behind || self.cutouts.cut(id, corners, origin + dir * t) {
                 return f32::INFINITY;
             }
