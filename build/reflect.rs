@@ -63,6 +63,7 @@ pub fn reflect(name: &str, stage: Stage, words: &[u32]) -> Result<Reflected, Str
                 (format!("Storage {{ arrayed: {arrayed}, format: ash::vk::Format::{format} }}"), "Output")
             }
             rspirv_reflect::DescriptorType::STORAGE_BUFFER => ("Buffer".to_string(), "BufferRead"),
+            rspirv_reflect::DescriptorType::UNIFORM_BUFFER => ("Uniform".to_string(), "UniformRead"),
             other => return Err(format!("binding {binding} ({:?}) has a descriptor type no pass uses: {other:?}", info.name)),
         };
         bindings.push(Binding { name: info.name.clone(), kind: format!("crate::vk::shader::BindingKind::{kind}"), field_type });

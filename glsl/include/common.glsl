@@ -57,3 +57,4 @@ float linear_depth(float d) {
 float quantize_f16(float x) { return uintBitsToFloat(floatBitsToUint(x) & 0xFFFFE000u); }
 vec2 quantize_f16(vec2 v) { return vec2(quantize_f16(v.x), quantize_f16(v.y)); }
 vec3 quantize_f16(vec3 v) { return uintBitsToFloat(floatBitsToUint(v) & 0xFFFFE000u); }
+vec4 quantize_f16(vec4 v) { return uintBitsToFloat(floatBitsToUint(v) & 0xFFFFE000u); }

@@ -2,7 +2,7 @@
 // a directional sun with its shadow map's transform, a uniform sky, the eye. World space,
 // y up. Radiometry: the sun is an irradiance at normal incidence, the sky a radiance, so a
 // diffuse surface of albedo a returns a * (sun * cos * shadow / pi + sky * visibility).
-layout(std430, set = 0, binding = LIGHT_BINDING) readonly buffer Light {
+layout(std140, set = 0, binding = LIGHT_BINDING) uniform Light {
     // World to the shadow map's clip space (depth 0 near the sun).
     mat4 sun_clip;
     // Towards the sun, unit length; w: the shadow map's texel size in world units.

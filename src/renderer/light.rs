@@ -25,7 +25,7 @@ pub fn sun_clip(direction: Vec3, (min, max): (Vec3, Vec3), size: u32) -> (Mat4, 
     (projection * view, 2.0 * radius / size as f32)
 }
 
-/// The per-frame block of glsl/include/lit.glsl, in its std430 layout.
+/// The per-frame uniform block of glsl/include/lit.glsl, in its std140 layout.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct LightData {

@@ -145,7 +145,7 @@ impl Lighting {
             gpu,
             "light",
             std::mem::size_of::<LightData>() as u64,
-            storage | vk::BufferUsageFlags::TRANSFER_DST,
+            vk::BufferUsageFlags::UNIFORM_BUFFER | vk::BufferUsageFlags::TRANSFER_DST,
             gpu_allocator::MemoryLocation::GpuOnly,
         )?;
         let (radiance, albedo) = targets(gpu, width, height)?;

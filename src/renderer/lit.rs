@@ -81,7 +81,7 @@ impl LitScenePass {
                     base_tex: d.base.sampled(),
                     emissive_tex: d.emissive.sampled(),
                     shadow_tex: shadow.sampled(),
-                    light: light.storage(),
+                    light: light.uniform(),
                     materials: materials.storage(),
                 };
                 rec.declare(ShaderStage::Fragment, &bindings.uses())

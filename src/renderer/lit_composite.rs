@@ -88,7 +88,7 @@ impl LitCompositePass {
             radiance_tex: radiance.sampled(),
             albedo_tex: albedo.sampled(),
             ao_tex: ao,
-            light: light.storage(),
+            light: light.uniform(),
             // Unread where nothing was gathered: any image this frame samples.
             indirect_tex: indirect.unwrap_or(radiance).sampled(),
         };

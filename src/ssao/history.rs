@@ -118,7 +118,7 @@ pub struct History {
 impl History {
     /// The pair `plan` declares, made and cleared (one submission through `pool`, waited for).
     pub fn new(gpu: &Arc<Gpu>, pool: &CommandPool, plan: HistoryTargets<ImageDesc>) -> Result<History> {
-        let usage = vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
+        let usage = vk::BufferUsageFlags::UNIFORM_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
         let data = Buffer::new(gpu, "history data", std::mem::size_of::<TemporalData>() as u64, usage, MemoryLocation::GpuOnly)?;
         let history = History { images: plan.make(gpu)?, data, next: Cell::new(0), filled: Cell::new(false), settled: Cell::new(false) };
         history.clear(pool)?;

@@ -56,7 +56,7 @@ macro_rules! shader_interface {
 
         $(#[doc = $bdoc])*
         ///
-        /// `#[repr(C)]`: its members are all 16-byte aligned, where std430 puts them too.
+        /// `#[repr(C)]`: its members are all 16-byte aligned, where std140 puts them too.
         #[repr(C)]
         #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
         pub struct $buf { $( $(#[doc = $bfdoc])* pub $bfield: rust_type!($bglsl), )* }
@@ -134,10 +134,10 @@ mod tests {
             .collect()
     }
 
-    /// std430 places a vec4, ivec4 or mat4 member at the next multiple of 16 bytes: where
+    /// std140 places a vec4, ivec4 or mat4 member at the next multiple of 16 bytes: where
     /// `#[repr(C)]` places arrays of four 4-byte scalars that follow one another.
     #[test]
-    fn the_history_data_is_laid_out_as_std430() {
+    fn the_history_data_is_laid_out_as_std140() {
         let mut end = 0;
         for &(name, offset) in BUFFER_MEMBERS {
             assert_eq!(offset, end, "{name}");

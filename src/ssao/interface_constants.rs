@@ -110,6 +110,12 @@ shader_interface! {
         /// `estimator.w`) if it lies behind their front within the radius; read where each
         /// sample's depth is read. Off, the passes compile as they would without one.
         FAR_SIDE_CONSTANT_ID: u32 = 9;
+        /// Specialisation constant: the history clamps to its 3 x 3's mean and deviation
+        /// (`AoParams::history_variance` > 0), not to the plus's range.
+        HISTORY_VARIANCE_CONSTANT_ID: u32 = 10;
+        /// Specialisation constant: the history resamples with Catmull-Rom where every tap
+        /// agrees (`AoParams::history_sharp`).
+        HISTORY_SHARP_CONSTANT_ID: u32 = 11;
         /// A layer pass tests "is this sample the centre" on layer texels, not on the
         /// full-resolution pixels they stand for.
         VARIANT_TEXEL_CENTRE: i32 = 1;
@@ -168,7 +174,7 @@ shader_interface! {
         params: parameters,
     }
 
-    /// The history pass's per-frame data (a storage buffer, std430), written into the
+    /// The history pass's per-frame data (a uniform buffer, std140), written into the
     /// frame's command buffer before the pass reads it.
     buffer TemporalData {
         /// This frame's view space (the AO passes': x right, y down, z forward) to the

@@ -736,20 +736,18 @@ pub fn blur(ao_z: &Grid<[f32; 2]>, c: &PassConstants, axis: (i32, i32)) -> Grid<
     })
 }
 
-/// `surface_normal` of glsl/include/pass/history.glsl, from the linear depth `z`: from the
-/// next neighbour on each axis (the previous at the last column or row).
-fn surface_normal(z: &Grid<f32>, c: &PassConstants, (x, y): (i32, i32), p: Vec3) -> Vec3 {
-    let ax = if x + 1 < z.width as i32 { 1 } else { -1 };
-    let ay = if y + 1 < z.height as i32 { 1 } else { -1 };
-    let dx = (view_pos(c, x + ax, y, z.at(x + ax, y)) - p) * ax as f32;
-    let dy = (view_pos(c, x, y + ay, z.at(x, y + ay)) - p) * ay as f32;
+/// `normal_from` of glsl/include/pass/history.glsl, from the linear depth `z`: from the
+/// next neighbour on each axis; None on the last column or row (`has_normal`), which has
+/// none.
+fn surface_normal(z: &Grid<f32>, c: &PassConstants, (x, y): (i32, i32), p: Vec3) -> Option<Vec3> {
+    if x + 1 >= z.width as i32 || y + 1 >= z.height as i32 {
+        return None;
+    }
+    let dx = view_pos(c, x + 1, y, z.at(x + 1, y)) - p;
+    let dy = view_pos(c, x, y + 1, z.at(x, y + 1)) - p;
     let n = dy.cross(dx);
     let len2 = n.dot(n);
-    if len2 > 0.0 {
-        n * (1.0 / len2.sqrt())
-    } else {
-        Vec3::new(0.0, 0.0, -1.0)
-    }
+    Some(if len2 > 0.0 { n * (1.0 / len2.sqrt()) } else { Vec3::new(0.0, 0.0, -1.0) })
 }
 
 /// A history texel's (AO, frames).
@@ -810,7 +808,7 @@ pub fn history(
             let base = at.floor();
             let f = at - base;
             most = (most / (1.0 + data.motion[0] * (at - Vec2::new(x as f32, y as f32)).length())).max(1.0);
-            let n_then = glam::Mat3::from_mat4(reproject) * n;
+            let n_then = n.map(|n| glam::Mat3::from_mat4(reproject) * n);
             let tap = |(dx, dy): (i32, i32)| -> Option<Held> {
                 let (tx, ty) = (base.x as i32 + dx, base.y as i32 + dy);
                 if tx < 0 || ty < 0 || tx >= w || ty >= h {
@@ -818,9 +816,12 @@ pub fn history(
                 }
                 let t = HistoryTexel::unpack(texels.at(tx, ty));
                 let z = then_z.at(tx, ty);
-                let same = t.frames >= 1
-                    && (z - q.z).abs() <= depth_tolerance * q.z
-                    && n_then.dot(surface_normal(then_z, c, (tx, ty), view_pos(c, tx, ty, z))) >= least_cosine;
+                // The normal's test where both have one; the depth's alone elsewhere.
+                let same_normal = || match (n_then, surface_normal(then_z, c, (tx, ty), view_pos(c, tx, ty, z))) {
+                    (Some(a), Some(b)) => a.dot(b) >= least_cosine,
+                    _ => true,
+                };
+                let same = t.frames >= 1 && (z - q.z).abs() <= depth_tolerance * q.z && same_normal();
                 same.then_some([t.ao, t.frames as f32])
             };
             let mut centre = [None; 4];

@@ -22,7 +22,7 @@ use super::passes::ao_full::{AoFullPass, FullResInputs};
 use super::passes::ao_layers::{AoLayersPass, LayerInputs};
 use super::passes::blur::{Axis, BlurInput, BlurPass};
 use super::passes::downsample::DownsamplePass;
-use super::passes::history::{HistoryInputs, HistoryPass};
+use super::passes::history::{HistoryInputs, HistoryParts, HistoryPass};
 use super::history::{History, HistoryFrame};
 use super::passes::indirect_full::IndirectFullPass;
 use super::passes::indirect_layers::IndirectLayersPass;
@@ -709,7 +709,8 @@ impl AoStage {
             }
         }
         if let Some(keep) = keep {
-            self.record_history(rec, units, (keep, frame.params.blur, backend.schedule() == Schedule::FusedCompute), (out, view_z, images.velocity), c);
+            let how = (HistoryParts::of(&frame.params), frame.params.blur, backend.schedule() == Schedule::FusedCompute);
+            self.record_history(rec, units, (keep, how), (out, view_z, images.velocity), c);
         }
         Ok(())
     }
@@ -722,7 +723,7 @@ impl AoStage {
         &self,
         rec: &mut Recorder,
         units: Units,
-        (keep, blur, fused): (HistoryFrame, bool, bool),
+        (keep, (parts, blur, fused)): (HistoryFrame, (HistoryParts, bool, bool)),
         (out, view_z, velocity): (Output, Read, Option<&Image>),
         c: &PassConstants,
     ) {
@@ -732,7 +733,7 @@ impl AoStage {
         let inputs =
             HistoryInputs { ao_z: out.read(), view_z, previous: keep.previous.sampled(), previous_z: keep.z.sampled(), velocity, data: keep.data };
         rec.scope("history", |rec| {
-            p.history().record(rec, units, inputs, keep.next.output(), c);
+            p.history().record(rec, (units, parts), inputs, keep.next.output(), c);
             rec.copy_to_level((self.targets.full.view_z(), c.sample_index as u32), keep.z, 0);
         });
         let history = BlurInput::History { history: keep.next.sampled(), view_z };

@@ -104,6 +104,8 @@ pub enum Descriptor {
     Image(vk::ImageView, vk::ImageLayout),
     /// A whole storage buffer.
     Buffer(vk::Buffer),
+    /// A whole uniform buffer.
+    Uniform(vk::Buffer),
     /// A storage image (layout GENERAL), written by a compute pass.
     StorageImage(vk::ImageView),
 }
@@ -400,13 +402,15 @@ impl Pipeline {
                 Descriptor::StorageImage(view) => {
                     [vk::DescriptorImageInfo { sampler: vk::Sampler::null(), image_view: view, image_layout: vk::ImageLayout::GENERAL }]
                 }
-                Descriptor::Buffer(_) => [vk::DescriptorImageInfo::default()],
+                Descriptor::Buffer(_) | Descriptor::Uniform(_) => [vk::DescriptorImageInfo::default()],
             })
             .collect();
         let buffers: Vec<[vk::DescriptorBufferInfo; 1]> = descriptors
             .iter()
             .map(|d| match *d {
-                Descriptor::Buffer(buffer) => [vk::DescriptorBufferInfo { buffer, offset: 0, range: vk::WHOLE_SIZE }],
+                Descriptor::Buffer(buffer) | Descriptor::Uniform(buffer) => {
+                    [vk::DescriptorBufferInfo { buffer, offset: 0, range: vk::WHOLE_SIZE }]
+                }
                 Descriptor::Image(..) | Descriptor::StorageImage(_) => [vk::DescriptorBufferInfo::default()],
             })
             .collect();
@@ -419,6 +423,7 @@ impl Pipeline {
                     Descriptor::Image(..) => write.descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER).image_info(&images[i]),
                     Descriptor::StorageImage(_) => write.descriptor_type(vk::DescriptorType::STORAGE_IMAGE).image_info(&images[i]),
                     Descriptor::Buffer(_) => write.descriptor_type(vk::DescriptorType::STORAGE_BUFFER).buffer_info(&buffers[i]),
+                    Descriptor::Uniform(_) => write.descriptor_type(vk::DescriptorType::UNIFORM_BUFFER).buffer_info(&buffers[i]),
                 }
             })
             .collect();

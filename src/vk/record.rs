@@ -72,6 +72,7 @@ impl<'a> Recorder<'a> {
                 }
                 // Written by the host before the submission, which makes the writes visible.
                 Use::Buffer(b) => Descriptor::Buffer(b.buffer.raw),
+                Use::Uniform(b) => Descriptor::Uniform(b.buffer.raw),
             })
             .collect()
     }

@@ -38,6 +38,8 @@ pub enum BindingKind {
     Storage { arrayed: bool, format: vk::Format },
     /// A storage buffer.
     Buffer,
+    /// A uniform buffer: small per-frame constants every invocation reads alike.
+    Uniform,
 }
 
 impl BindingKind {
@@ -46,6 +48,7 @@ impl BindingKind {
             BindingKind::Sampled { .. } => vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
             BindingKind::Storage { .. } => vk::DescriptorType::STORAGE_IMAGE,
             BindingKind::Buffer => vk::DescriptorType::STORAGE_BUFFER,
+            BindingKind::Uniform => vk::DescriptorType::UNIFORM_BUFFER,
         }
     }
 }
@@ -150,12 +153,20 @@ pub struct BufferRead<'a> {
     pub buffer: &'a Buffer,
 }
 
+/// A uniform buffer a pass reads, written before the pass on the queue or by the host
+/// before the submission.
+#[derive(Clone, Copy)]
+pub struct UniformRead<'a> {
+    pub buffer: &'a Buffer,
+}
+
 /// One binding's resource.
 #[derive(Clone, Copy)]
 pub enum Use<'a> {
     Read(Read<'a>),
     Write(Output<'a>),
     Buffer(BufferRead<'a>),
+    Uniform(UniformRead<'a>),
 }
 
 impl<'a> From<Read<'a>> for Use<'a> {
@@ -176,6 +187,12 @@ impl<'a> From<BufferRead<'a>> for Use<'a> {
     }
 }
 
+impl<'a> From<UniformRead<'a>> for Use<'a> {
+    fn from(b: UniformRead<'a>) -> Self {
+        Use::Uniform(b)
+    }
+}
+
 impl Use<'_> {
     /// Whether this resource fits `binding`; the reason if not.
     pub fn check(&self, binding: &BindingInfo) -> Result<(), String> {
@@ -186,7 +203,7 @@ impl Use<'_> {
             (Use::Write(o), BindingKind::Storage { arrayed, format }) => {
                 o.part.arrayed(o.image) == arrayed && o.image.desc.format == format
             }
-            (Use::Buffer(_), BindingKind::Buffer) => true,
+            (Use::Buffer(_), BindingKind::Buffer) | (Use::Uniform(_), BindingKind::Uniform) => true,
             _ => false,
         };
         if fits {
@@ -196,6 +213,7 @@ impl Use<'_> {
             Use::Read(r) => format!("sampled {:?} ({:?}, {:?})", r.image.desc.name, r.image.desc.format, r.part),
             Use::Write(o) => format!("written {:?} ({:?}, {:?})", o.image.desc.name, o.image.desc.format, o.part),
             Use::Buffer(_) => "a storage buffer".into(),
+            Use::Uniform(_) => "a uniform buffer".into(),
         };
         Err(format!("binding {:?} is {:?} in the shader, but the pass gave {what}", binding.name, binding.kind))
     }
@@ -236,6 +254,10 @@ impl Image {
 impl Buffer {
     pub fn storage(&self) -> BufferRead<'_> {
         BufferRead { buffer: self }
+    }
+
+    pub fn uniform(&self) -> UniformRead<'_> {
+        UniformRead { buffer: self }
     }
 }
 

@@ -4,9 +4,10 @@
 // it, bilinearly (or, sharper, Catmull-Rom over the 4 x 4 around it where all of them
 // agree). Of those that saw the same surface (the previous frame's view depth there within
 // a relative tolerance, its normal, reconstructed from that depth as this frame's is,
-// within an angle), the weighted accumulated AO, clamped to the range of this frame's
-// neighbourhood (the plus of the pixel and its four nearest; or its 3 x 3's mean plus or
-// minus a number of standard deviations) widened by a margin, is blended with this frame's
+// within an angle where both have one: not on the image's last column or row), the
+// weighted accumulated AO, clamped to the range of this frame's neighbourhood (the plus of
+// the pixel and its four nearest; or its 3 x 3's mean plus or minus a number of standard
+// deviations) widened by a margin, is blended with this frame's
 // as a running mean of at most `limits.x` frames, fewer the further the surface moved
 // (`motion.x`). Elsewhere (a disocclusion, the image's border, a reset) the history starts
 // again from this frame. The result is the history's texel (glsl/include/history_texel.glsl:
@@ -21,12 +22,18 @@ layout(set = 0, binding = 2) uniform usampler2D history_tex;
 // The previous frame's linear view depth.
 layout(set = 0, binding = 3) uniform sampler2D history_z_tex;
 // TemporalData: the interface's struct (src/ssao/interface_constants.rs).
-layout(set = 0, binding = 4, std430) readonly buffer TemporalBlock { TemporalData data; } temporal;
+layout(set = 0, binding = 4, std140) uniform TemporalBlock { TemporalData data; } temporal;
 // Given motion vectors (state.y): times velocity.xy, where the pixel's surface was in the
 // previous frame minus where it is, in pixels. Unread otherwise.
 layout(set = 0, binding = 5) uniform sampler2D velocity_tex;
 
 #include "history_texel.glsl"
+
+// The optional parts, compiled in only where a frame asks for them (`motion.y` > 0 and
+// `motion.w` = 1 pick the pipeline): a CPU rasteriser such as lavapipe runs both sides of
+// every branch, so a part it skips at run time still costs it its fetches.
+layout(constant_id = HISTORY_VARIANCE_CONSTANT_ID) const bool VARIANCE_CLAMP = false;
+layout(constant_id = HISTORY_SHARP_CONSTANT_ID) const bool SHARP_RESAMPLING = false;
 
 // The unit normal of the plane through p and its neighbours' differences from it along x
 // and y (the degenerate plane's: toward the eye).
@@ -36,49 +43,51 @@ vec3 normal_of(vec3 dx, vec3 dy) {
     return len2 > 0.0 ? n * inversesqrt(len2) : vec3(0.0, 0.0, -1.0);
 }
 
-// The surface's normal at px (view position p) from the linear depth z: from one neighbour
-// on each axis (the next, or at the image's last column or row the previous): half the
-// fetches of the AO passes' reconstruction, which picks the shorter of both sides; the two
-// differ only at depth edges, where the history is rejected either way.
-vec3 surface_normal(sampler2D z, ivec2 px, vec3 p) {
-    ivec2 size = ivec2(pc.full_size);
-    ivec2 ax = px.x + 1 < size.x ? ivec2(1, 0) : ivec2(-1, 0);
-    ivec2 ay = px.y + 1 < size.y ? ivec2(0, 1) : ivec2(0, -1);
-    vec3 dx = (view_pos(px + ax, texelFetch(z, px + ax, 0).r) - p) * float(ax.x);
-    vec3 dy = (view_pos(px + ay, texelFetch(z, px + ay, 0).r) - p) * float(ay.y);
-    return normal_of(dx, dy);
-}
-
-// surface_normal where px's next column and row lie inside the image, their depths given
-// (z_right, z_down): the same normal, from depths a gather already holds.
-vec3 inner_normal(ivec2 px, vec3 p, float z_right, float z_down) {
+// The surface's normal at px (view position p) from its next column's and row's depths
+// (z_right, z_down): half the fetches of the AO passes' reconstruction, which picks the
+// shorter of both sides; the two differ only at depth edges, where the history is rejected
+// either way. On the image's last column and row there is no next one (has_normal): there
+// the depth's test alone decides.
+vec3 normal_from(ivec2 px, vec3 p, float z_right, float z_down) {
     return normal_of(view_pos(px + ivec2(1, 0), z_right) - p, view_pos(px + ivec2(0, 1), z_down) - p);
 }
+
+bool has_normal(ivec2 px) { return all(lessThan(px + 1, ivec2(pc.full_size))); }
+
+bool inside(ivec2 px) { return all(greaterThanEqual(px, ivec2(0))) && all(lessThanEqual(px, full_max())); }
 
 // Whether a tap's history h = (AO, frames) with the previous frame's depth then_z there saw
 // the surface now at view depth z: a history held, and that depth within the relative
 // tolerance (the normal's test follows where this holds).
 bool same_depth(vec2 h, float then_z, float z) { return h.y >= 1.0 && abs(then_z - z) <= temporal.data.limits.z * z; }
 
+// Whether the normal n_then (this pixel's, in the previous frame's view space) and a tap's
+// normal lie within the angle.
+bool same_normal(vec3 n_then, vec3 n) { return dot(n_then, n) >= temporal.data.limits.w; }
+
 // The history at tap, h = (AO, frames), and whether it saw the surface now at view depth z
-// with normal n_then (both in the previous frame's view space): inside the image, a history
-// held, the previous frame's depth there within the relative tolerance, its normal within
-// the angle.
-bool history_tap(ivec2 tap, float z, vec3 n_then, out vec2 h) {
+// with normal n_then (both in the previous frame's view space; test_normal: this pixel has
+// one): inside the image, a history held, the previous frame's depth there within the
+// relative tolerance, its normal, where both have one, within the angle.
+bool history_tap(ivec2 tap, float z, vec3 n_then, bool test_normal, out vec2 h) {
     h = vec2(0.0);
-    if (any(lessThan(tap, ivec2(0))) || any(greaterThan(tap, full_max()))) return false;
+    if (!inside(tap)) return false;
     uint texel = texelFetch(history_tex, tap, 0).r;
     h = vec2(held_ao(texel), held_frames(texel));
     float then_z = texelFetch(history_z_tex, tap, 0).r;
     if (!same_depth(h, then_z, z)) return false;
-    return dot(n_then, surface_normal(history_z_tex, tap, view_pos(tap, then_z))) >= temporal.data.limits.w;
+    if (!test_normal || !has_normal(tap)) return true;
+    float z_right = texelFetch(history_z_tex, tap + ivec2(1, 0), 0).r;
+    float z_down = texelFetch(history_z_tex, tap + ivec2(0, 1), 0).r;
+    return same_normal(n_then, normal_from(tap, view_pos(tap, then_z), z_right, z_down));
 }
 
-// history_tap for the four bilinear taps at base + (i & 1, i >> 1) at once, where they and
-// their right and lower neighbours lie inside the image (so each tap's normal reads the next
-// column and row): four gathers, the history's 2 x 2 and the depth's 3 x 3 less its far
-// corner, instead of up to sixteen fetches; each tap decides as history_tap would.
-void history_taps(ivec2 base, float z, vec3 n_then, out bool same[4], out vec4 ao, out vec4 frames) {
+// history_tap for the four bilinear taps at base + (i & 1, i >> 1) at once: four gathers,
+// the history's 2 x 2 and the previous depth's 3 x 3 less its far corner (each tap's depth
+// and its right and lower neighbours', clamped to the image), instead of up to sixteen
+// fetches; each tap decides as history_tap would, without a branch: a CPU rasteriser such
+// as lavapipe runs both sides of every branch.
+void history_taps(ivec2 base, float z, vec3 n_then, bool test_normal, out bool same[4], out vec4 ao, out vec4 frames) {
     vec2 inv = pc.inv_full_size;
     // A gather at the corner shared by texels t and t + 1 returns them as (0,1), (1,1),
     // (1,0), (0,0); reordered to the taps' order (0,0), (1,0), (0,1), (1,1).
@@ -94,8 +103,9 @@ void history_taps(ivec2 base, float z, vec3 n_then, out bool same[4], out vec4 a
         vec2 h = vec2(held_ao(texels[i]), held_frames(texels[i]));
         ao[i] = h.x;
         frames[i] = h.y;
-        same[i] = same_depth(h, z00[i], z);
-        if (same[i]) same[i] = dot(n_then, inner_normal(tap, view_pos(tap, z00[i]), right[i], down[i])) >= temporal.data.limits.w;
+        bool normal_decides = test_normal && has_normal(tap);
+        same[i] = inside(tap) && same_depth(h, z00[i], z)
+            && (!normal_decides || same_normal(n_then, normal_from(tap, view_pos(tap, z00[i]), right[i], down[i])));
     }
 }
 
@@ -114,28 +124,19 @@ uint history(ivec2 px) {
     vec4 up_left = textureGather(ao_z_tex, vec2(px) * inv, 0);
     vec4 down_right = textureGather(ao_z_tex, (vec2(px) + 1.0) * inv, 0);
     float now = up_left.y;
-    float z;
-    vec3 p;
-    vec3 n;
-    if (all(lessThan(px + 1, ivec2(pc.full_size)))) {
-        // Its depth and its right and lower neighbours' in one gather (w, z, x): the normal
-        // surface_normal makes away from the last column and row.
-        vec4 zs = textureGather(view_z_tex, (vec2(px) + 1.0) * inv, 0);
-        z = zs.w;
-        p = view_pos(px, z);
-        n = inner_normal(px, p, zs.z, zs.x);
-    } else {
-        z = texelFetch(view_z_tex, px, 0).r;
-        p = view_pos(px, z);
-        n = surface_normal(view_z_tex, px, p);
-    }
+    // Its depth and its right and lower neighbours' in one gather (w, z, x).
+    vec4 zs = textureGather(view_z_tex, (vec2(px) + 1.0) * inv, 0);
+    float z = zs.w;
+    vec3 p = view_pos(px, z);
+    bool test_normal = has_normal(px);
+    vec3 n = normal_from(px, p, zs.z, zs.x);
     // The neighbourhood: the pixel and its four nearest (a plus: the corners add little to
     // the range of AO this noisy, and cost as much again); or, with the variance clamp, the
     // mean and deviation of the 3 x 3 around it.
     float lo = now;
     float hi = now;
-    float gamma = temporal.data.motion.y;
-    if (gamma > 0.0) {
+    if (VARIANCE_CLAMP) {
+        float gamma = temporal.data.motion.y;
         float sum = 0.0;
         float sum2 = 0.0;
         for (int dy = -1; dy <= 1; ++dy) {
@@ -179,17 +180,7 @@ uint history(ivec2 px) {
         vec4 centre = vec4(0.0);
         bool same[4];
         vec4 held_frames_at = vec4(0.0);
-        ivec2 b = ivec2(base);
-        if (all(greaterThanEqual(b, ivec2(0))) && all(lessThanEqual(b + 2, full_max()))) {
-            history_taps(b, q.z, n_then, same, centre, held_frames_at);
-        } else {
-            for (int i = 0; i < 4; ++i) {
-                vec2 h;
-                same[i] = history_tap(b + ivec2(i & 1, i >> 1), q.z, n_then, h);
-                centre[i] = h.x;
-                held_frames_at[i] = h.y;
-            }
-        }
+        history_taps(ivec2(base), q.z, n_then, test_normal, same, centre, held_frames_at);
         for (int i = 0; i < 4; ++i) {
             ivec2 o = ivec2(i & 1, i >> 1);
             all_same = all_same && same[i];
@@ -200,7 +191,7 @@ uint history(ivec2 px) {
                 then_frames += w * held_frames_at[i];
             }
         }
-        if (temporal.data.motion.w > 0.0 && all_same) {
+        if (SHARP_RESAMPLING && all_same) {
             vec4 wx = catmull_rom(f.x);
             vec4 wy = catmull_rom(f.y);
             float sum = 0.0;
@@ -214,7 +205,7 @@ uint history(ivec2 px) {
             const ivec2 OUTER[8] = ivec2[](ivec2(-1, 0), ivec2(-1, 1), ivec2(2, 0), ivec2(2, 1), ivec2(0, -1), ivec2(1, -1), ivec2(0, 2), ivec2(1, 2));
             for (int i = 0; i < 8 && all_same; ++i) {
                 vec2 h;
-                all_same = history_tap(ivec2(base) + OUTER[i], q.z, n_then, h);
+                all_same = history_tap(ivec2(base) + OUTER[i], q.z, n_then, test_normal, h);
                 float w = wx[OUTER[i].x + 1] * wy[OUTER[i].y + 1];
                 sum += w * h.x;
                 total += w;

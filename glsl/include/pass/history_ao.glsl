@@ -9,23 +9,45 @@
 layout(set = 0, binding = 0) uniform usampler2D history_tex;
 layout(set = 0, binding = 1) uniform sampler2D view_z_tex;
 // TemporalData: the interface's struct (src/ssao/interface_constants.rs).
-layout(set = 0, binding = 2, std430) readonly buffer TemporalBlock { TemporalData data; } temporal;
+layout(set = 0, binding = 2, std140) uniform TemporalBlock { TemporalData data; } temporal;
 
 #include "history_texel.glsl"
 
+// The 2 x 2 of a gather at the corner shared by texels t and t + 1 in the order (0,0),
+// (1,0), (0,1), (1,1); clamped to the image, as history_ao_z clamps.
+uvec4 history_block(ivec2 t) { return textureGather(history_tex, (vec2(t) + 1.0) * pc.inv_full_size).wzxy; }
+vec4 z_block(ivec2 t) { return quantize_f16(textureGather(view_z_tex, (vec2(t) + 1.0) * pc.inv_full_size).wzxy); }
+
 vec2 history_ao(ivec2 px) {
-    uint texel = texelFetch(history_tex, px, 0).r;
-    vec2 h = vec2(written_ao(texel), quantize_f16(texelFetch(view_z_tex, px, 0).r));
-    float frames = held_frames(texel);
+    // The 3 x 3 around px is read as four gathers of each, their 4 x 4 from px - 1 (less the
+    // last row and column): what history_ao_z reads there, at a quarter of the fetches. The
+    // first holds px itself, so an old history, which needs nothing else, costs two.
+    uvec4 t[4];
+    vec4 zs[4];
+    t[0] = history_block(px - 1);
+    zs[0] = z_block(px - 1);
+    vec2 h = vec2(written_ao(t[0].w), zs[0].w);
+    float frames = held_frames(t[0].w);
     float young = temporal.data.motion.z;
     if (frames >= young) return h;
     float strength = clamp((young - frames) / max(young - 1.0, 1.0), 0.0, 1.0);
+    t[1] = history_block(px + ivec2(1, -1));
+    t[2] = history_block(px + ivec2(-1, 1));
+    t[3] = history_block(px + 1);
+    zs[1] = z_block(px + ivec2(1, -1));
+    zs[2] = z_block(px + ivec2(-1, 1));
+    zs[3] = z_block(px + 1);
     float sum = h.x;
     float weight = 1.0;
     for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
             if (dx == 0 && dy == 0) continue;
-            vec2 n = history_ao_z(history_tex, view_z_tex, px + ivec2(dx, dy));
+            // (dx, dy) in the 4 x 4: block (x >> 1) + 2 (y >> 1), texel (x & 1) + 2 (y & 1).
+            int x = dx + 1;
+            int y = dy + 1;
+            int block = (x >> 1) + 2 * (y >> 1);
+            int at = (x & 1) + 2 * (y & 1);
+            vec2 n = vec2(written_ao(t[block][at]), zs[block][at]);
             float w = abs(n.y - h.y) <= temporal.data.limits.z * h.y ? strength : 0.0;
             sum += w * n.x;
             weight += w;
