@@ -16,7 +16,7 @@ use ash::vk;
 use common::*;
 use deinterleaved_ssao::api::{
     required_features, AoContext, AoDesc, AoFrame, AoInputs, AoOutput, AoParams, Backend, DepthDesc, DepthFormat, EnabledFeatures,
-    Estimator, ImageInfo, ImageState, InputImage, Normals, Projection, Set, ZConvention, NORMALS_FORMATS,
+    Estimator, ImageInfo, ImageState, InputImage, Motion, Normals, Projection, Set, Temporal, ZConvention, NORMALS_FORMATS,
 };
 use deinterleaved_ssao::vk::commands::CommandPool;
 use deinterleaved_ssao::vk::Gpu;
@@ -496,7 +496,8 @@ fn far_sides_that_do_not_match_the_description_are_refused() {
 
 /// Radiance given to a context that gathers no bounce, wrong radiance, and frames that
 /// cannot gather (another estimator, another backend) are refused; the right one runs and
-/// leaves the context's bounce image. A description that cannot gather is refused too.
+/// leaves the context's bounce image, which the context gives only from then on (before, it
+/// is in no layout a read may name). A description that cannot gather is refused too.
 #[test]
 fn radiance_that_cannot_be_gathered_is_refused() {
     with_gpu(|gpu| {
@@ -504,7 +505,7 @@ fn radiance_that_cannot_be_gathered_is_refused() {
         let pool = CommandPool::new(gpu).expect("pool");
         let rgba16 = vk::Format::R16G16B16A16_SFLOAT;
         let context = AoContext::on_gpu(gpu, &AoDesc { indirect: true, ..d24_desc() }).expect("context");
-        assert!(context.indirect().is_some(), "a gathering context has its bounce image");
+        assert!(context.indirect().is_none(), "no bounce image before a frame gathered one");
         let plain = AoContext::on_gpu(gpu, &d24_desc()).expect("context without the bounce");
         assert!(plain.indirect().is_none());
         let no_bitmask = AoDesc { indirect: true, estimators: Set::of(&[Estimator::Gtao]), ..d24_desc() };
@@ -567,6 +568,7 @@ fn radiance_that_cannot_be_gathered_is_refused() {
             Ok(())
         })
         .expect("the frame");
+        assert!(context.indirect().is_some(), "a context that gathered has its bounce image");
     });
 }
 
@@ -629,6 +631,28 @@ fn motion_vectors_that_do_not_match_the_description_are_refused() {
             for (case, image, state, error) in &cases {
                 refused(gpu, case, record(&context, cmd, &with(Some(image), *state), AoOutput::Owned, &history), *error);
             }
+            // What would leave the history without a word: an index that stands still (the
+            // same jitter table every frame), or a scale or view that reprojects nowhere.
+            let given = with(Some(&good), ImageState::ShaderReadOnly);
+            let at = |index| AoFrame { temporal: Temporal { index: Some(index), ..Temporal::default() }, ..history.clone() };
+            record(&context, cmd, &given, AoOutput::Owned, &at(7)).expect("frame 7");
+            refused_as(gpu, "frame 7 again", record(&context, cmd, &given, AoOutput::Owned, &at(7)), |e| {
+                matches!(e, Error::InvalidParameter { field: "Temporal::index", .. })
+            });
+            let restart = AoFrame { temporal: Temporal { reset: true, ..at(7).temporal }, ..history.clone() };
+            record(&context, cmd, &given, AoOutput::Owned, &restart).expect("frame 7 again, the history reset");
+            record(&context, cmd, &given, AoOutput::Owned, &at(8)).expect("frame 8");
+            let nan_scale = AoFrame { temporal: Temporal { velocity_scale: [f32::NAN, 1.0], ..Temporal::default() }, ..history.clone() };
+            refused_as(gpu, "a NaN scale of the motion vectors", record(&context, cmd, &given, AoOutput::Owned, &nan_scale), |e| {
+                matches!(e, Error::InvalidParameter { field: "Temporal::velocity_scale", .. })
+            });
+            let mut current = [[0.0; 4]; 4];
+            current[3][3] = f32::INFINITY;
+            let views = Temporal { motion: Motion::Views { current, previous: [[0.0; 4]; 4] }, ..Temporal::default() };
+            let infinite_view = AoFrame { temporal: views, ..history.clone() };
+            refused_as(gpu, "an infinite view matrix", record(&context, cmd, &given, AoOutput::Owned, &infinite_view), |e| {
+                matches!(e, Error::InvalidParameter { field: "Temporal::motion", .. })
+            });
             Ok(())
         })
         .expect("the frame");

@@ -154,10 +154,10 @@ fn a_deinterleaved_context_makes_what_its_frames_use_and_says_how_much() {
             (memory.images.iter().map(|i| i.name.clone()).collect::<Vec<_>>(), memory.total())
         };
         let (plain, bytes) = names(&desc);
-        assert_eq!(plain, ["view z", "normals", "ao", "ao blur tmp", "deinterleaved z 4x4", "deinterleaved ao 4x4"]);
+        assert_eq!(plain, ["view z", "normals", "ao", "ao blur tmp", "deinterleaved z 4x4", "deinterleaved ao 4x4", "jitter"]);
         let (with_history, history_bytes) = names(&AoDesc { history: true, ..desc });
-        assert_eq!(with_history[..6], plain[..]);
-        assert_eq!(with_history[6..], ["history a", "history b", "history z"]);
+        assert_eq!(with_history[..7], plain[..]);
+        assert_eq!(with_history[7..], ["history a", "history b", "history z"]);
         // Texels alone: 4 images of 4 bytes a pixel (the blur's temporary in the normals'),
         // the AO layers of 2; the history's pair 2 each, its depth 4.
         let pixels = 1920 * 1080;

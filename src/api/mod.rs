@@ -334,6 +334,11 @@ pub struct AoContext {
     /// The serial of the first frame recorded since creation or the latest resize: once
     /// one such frame has finished, the history's images are at rest.
     since_resize: Cell<u64>,
+    /// Whether a frame recorded since creation or the latest resize gathered the bounce
+    /// (before one, the indirect image holds nothing and is in no layout to read).
+    gathered: Cell<bool>,
+    /// The `Temporal::index` the latest frame recorded with (None: it gave none).
+    last_index: Cell<Option<u64>>,
 }
 
 /// The longest dropping an [`AoContext`] waits for frames it recorded to finish on the GPU.
@@ -375,7 +380,13 @@ impl AoContext {
         }
         let pool = CommandPool::new(gpu)?;
         let stage = AoStage::new(gpu, &pool, desc, false)?;
-        Ok(AoContext { marks: ManuallyDrop::new(Marks::new(gpu)?), stage: ManuallyDrop::new(stage), since_resize: Cell::new(1) })
+        Ok(AoContext {
+            marks: ManuallyDrop::new(Marks::new(gpu)?),
+            stage: ManuallyDrop::new(stage),
+            since_resize: Cell::new(1),
+            gathered: Cell::new(false),
+            last_index: Cell::new(None),
+        })
     }
 
     /// The description it was made with (and resized to).
@@ -394,9 +405,12 @@ impl AoContext {
     /// (`AoDesc::indirect`): RGBA16F, rgb the radiance reaching each pixel's surface after
     /// one bounce off what the screen shows, averaged with the cosine (the irradiance over
     /// pi: a diffuse surface of albedo a returns a times it), written by each frame that
-    /// gives radiance. Alive until the context is resized or dropped.
+    /// gives radiance, and left in `SHADER_READ_ONLY_OPTIMAL`. None until a frame recorded
+    /// since the context's creation or its latest resize gave radiance: before, the image
+    /// holds nothing and is in no layout a read may name. Alive until the context is resized
+    /// or dropped.
     pub fn indirect(&self) -> Option<(vk::Image, vk::ImageView)> {
-        self.stage.indirect().map(|o| (o.raw, o.view))
+        self.stage.indirect().filter(|_| self.gathered.get()).map(|o| (o.raw, o.view))
     }
 
     /// New intermediate images (and own output) for another size; frames after it must give
@@ -411,6 +425,7 @@ impl AoContext {
         }
         self.stage.resize(width, height)?;
         self.since_resize.set(self.marks.next());
+        self.gathered.set(false);
         Ok(())
     }
 
@@ -442,6 +457,16 @@ impl AoContext {
         }
         self.stage.check_frame(frame)?;
         self.stage.check_indirect(frame, inputs.radiance.is_some())?;
+        let index = frame.temporal.index;
+        if frame.params.history && !frame.temporal.reset && index.is_some() && index == self.last_index.get() {
+            return Err(Error::InvalidParameter {
+                field: "Temporal::index",
+                value: format!("{index:?}"),
+                why: "is the frame before's: with the history each frame's index must advance (or be None, the context's own count), or \
+                      every frame samples the same jitter table and the history averages one pattern; set reset to start again"
+                    .into(),
+            });
+        }
         if self.marks.finished_since(self.since_resize.get()) {
             self.stage.settle_history();
         }
@@ -505,9 +530,11 @@ impl AoContext {
         }
         if let (Some(_), Some(indirect)) = (&radiance, self.stage.indirect()) {
             rec.transition(indirect, &indirect.whole(), State::ShaderSampled, Contents::Keep);
+            self.gathered.set(true);
         }
         rec.flush();
         self.marks.record_end(&mut rec, serial);
+        self.last_index.set(index);
         Ok(())
     }
 

@@ -372,7 +372,7 @@ impl Renderer {
         Ok(())
     }
 
-    /// Every image the stage made (its targets, then the history's pair).
+    /// Every image the stage made (its targets, the jitter tables, then the history's pair).
     pub fn stage_images(&self) -> impl Iterator<Item = &Image> {
         self.stage.images()
     }

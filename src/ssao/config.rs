@@ -11,6 +11,7 @@ use super::interface::{VARIANT_LAYER_POSITION, VARIANT_SELECT_CENTRE, VARIANT_TE
 use super::mode::Mode;
 use super::params::AoParams;
 use super::preset::Preset;
+use crate::error::Error;
 use crate::names::{named_enum, Set};
 use crate::projection::{DepthDesc, Projection};
 
@@ -349,7 +350,9 @@ pub struct Temporal {
     /// The frame's number: it samples with jitter table `index mod AoParams::jitter_frames`
     /// (index 0, 1, 2, ... from one frame to the next). None: the count of frames the stage
     /// (the `AoContext`) recorded before this one, so that a caller who only records a frame
-    /// after the other gets the sequence.
+    /// after the other gets the sequence. With the history, a given index must move from
+    /// one frame to the next: the frame before's again is refused (unless `reset`), as every
+    /// frame would sample one jitter table and the history average one pattern.
     pub index: Option<u64>,
     /// How the camera moved since the frame before.
     pub motion: Motion,
@@ -361,8 +364,30 @@ pub struct Temporal {
     /// convention, `[-width, -height]` for UV-space vectors that point from the previous
     /// position to this one (this minus previous), `[-width / 2, height / 2]` for the same
     /// in NDC with y up. The program's renderer writes previous minus this in UV units, and
-    /// passes `[width, height]`.
+    /// passes `[width, height]`. Finite (a NaN or an infinity is refused).
     pub velocity_scale: [f32; 2],
+}
+
+impl Temporal {
+    /// Refuses what would change the AO without a word: a motion vectors' scale or a
+    /// camera matrix that is not finite (the history would reproject nowhere and start
+    /// again at every pixel, every frame).
+    pub fn validate(&self) -> crate::error::Result<()> {
+        let invalid = |field, value: String| Error::InvalidParameter {
+            field,
+            value,
+            why: "is not finite: the history would reproject nowhere".into(),
+        };
+        if !self.velocity_scale.iter().all(|v| v.is_finite()) {
+            return Err(invalid("Temporal::velocity_scale", format!("{:?}", self.velocity_scale)));
+        }
+        if let Motion::Views { current, previous } = self.motion {
+            if !current.iter().chain(previous.iter()).flatten().all(|v| v.is_finite()) {
+                return Err(invalid("Temporal::motion", format!("{:?}", self.motion)));
+            }
+        }
+        Ok(())
+    }
 }
 
 impl Default for Temporal {

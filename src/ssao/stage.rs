@@ -299,10 +299,10 @@ impl AoStage {
         Ok((targets, history))
     }
 
-    /// Every image the stage made, with the bytes bound to it: the targets, then the
-    /// history's pair.
+    /// Every image the stage made, with the bytes bound to it: the targets, the jitter
+    /// sequence's tables, then the history's pair.
     pub fn images(&self) -> impl Iterator<Item = &Image> {
-        self.targets.iter().chain(self.history.iter().flat_map(History::images))
+        self.targets.iter().chain(std::iter::once(&self.jitter_texture)).chain(self.history.iter().flat_map(History::images))
     }
 
     /// What the stage was made for (and resized to).
@@ -432,6 +432,7 @@ impl AoStage {
         }
         self.check_backend(frame.backend)?;
         frame.params.validate()?;
+        frame.temporal.validate()?;
         if frame.params.history && self.history.is_none() {
             return Err(Error::InvalidParameter {
                 field: "AoParams::history",
