@@ -849,6 +849,38 @@ fn frames_the_context_cannot_run_are_refused() {
     });
 }
 
+/// A depth image with a mip chain, given through a view of its level 0, runs as one of a
+/// single level does, whether its description says every level (as it was made) or one:
+/// the context reads, and moves between states, level 0 alone. (An outside client saw such
+/// a frame never complete on one GPU driver, without a validation message.)
+#[test]
+fn a_depth_image_with_a_mip_chain_is_read_through_its_level_0() {
+    with_gpu(|gpu| {
+        let pool = CommandPool::new(gpu).expect("pool");
+        let context = AoContext::on_gpu(gpu, &d24_desc()).expect("context");
+        let chain = AppImage::new(gpu, Spec { levels: 4, ..Spec::depth() }.with_range(|r| r.level_count = 1));
+        let as_made =
+            AoInputs { depth: chain.input(ImageState::ShaderReadOnly), far_depth: None, normals: None, velocity: None, radiance: None };
+        let one_level = InputImage { info: ImageInfo { mip_levels: 1, ..chain.info }, ..as_made.depth };
+        let as_one_level = AoInputs { depth: one_level, ..as_made };
+        for (case, inputs) in [("described with its 4 levels", &as_made), ("described as one level", &as_one_level)] {
+            for backend in [Backend::Raster, Backend::FusedCompute] {
+                let f = AoFrame { backend, ..frame() };
+                let ran = pool.run_once(|cmd| {
+                    to_shader_read(gpu, cmd, &chain);
+                    record(&context, cmd, inputs, AoOutput::Owned, &f)
+                });
+                match ran {
+                    Ok(()) => println!("{case}, {}: ran", backend.name()),
+                    Err(Error::DeviceUnsupported { .. }) => println!("NOT RUN: {case}, {}: the device lacks the backend", backend.name()),
+                    Err(e) => panic!("{case}, {}: {e}", backend.name()),
+                }
+                assert_eq!(gpu.messages().count(), 0, "{case}: the validation layer spoke (see the log)");
+            }
+        }
+    });
+}
+
 /// After `resize`, the old size's inputs are refused, the new size's run.
 #[test]
 fn inputs_of_the_old_size_after_a_resize_are_refused() {

@@ -124,9 +124,12 @@
 //!   queue of that family. The context's images are exclusive to that family.
 //! - **A recorded frame is submitted while its context lives, or never.** The command
 //!   buffer refers to the context's pipelines and images; once the context is dropped,
-//!   submitting it is undefined behaviour (drivers crash). Dropping the context waits for
-//!   the device, then checks which of its latest 64 recorded frames never ran, and logs a
-//!   warning naming them (`log` crate): reset or free those command buffers.
+//!   submitting it is undefined behaviour (drivers crash). Dropping the context waits up to
+//!   [`DROP_WAIT`] for its recorded frames to finish; where some have not (recorded and not
+//!   yet submitted, or never to be), it leaves its objects alive and logs a warning naming
+//!   them (`log` crate): reset or free those command buffers, and declare the ones that
+//!   will never run first ([`AoContext::discard_pending_frames`]) to have the context's
+//!   objects destroyed.
 //! - **Frames of one context run one at a time**: on one queue, or on several with
 //!   semaphores ordering them, since they share the context's intermediate images. Within
 //!   that, any order is safe: each frame's first barrier waits for every earlier command on
@@ -443,8 +446,9 @@ impl AoContext {
     ///   as its [`ImageInfo`] says and last used as its [`ImageState`] says, and stays alive
     ///   until the recorded commands have run.
     /// - `cmd` is submitted, if at all, before the context is dropped, to a queue of its
-    ///   family, and the context's frames run one at a time (the module's rules). Dropping
-    ///   the context warns of recorded frames that never ran: never submit those after.
+    ///   family, and the context's frames run one at a time (the module's rules). Once the
+    ///   context is dropped, never submit a frame it recorded (the drop leaves its objects
+    ///   alive while one is pending, and destroys them once none is).
     pub unsafe fn record(&self, cmd: vk::CommandBuffer, inputs: &AoInputs, output: AoOutput, frame: &AoFrame) -> Result<()> {
         let d = self.stage.desc();
         check::frame_images(d, inputs, &output)?;
