@@ -68,6 +68,11 @@ macro_rules! shader_interface {
 
 include!("interface_constants.rs");
 
+/// The push-constant block every full-screen and compute pass shares fits the 128 bytes
+/// every Vulkan device guarantees (`maxPushConstantsSize`): a member that would not fit
+/// fails the build here, not a device at pipeline creation.
+const _: () = assert!(std::mem::size_of::<PassConstants>() <= 128, "PassConstants exceeds the 128 guaranteed push-constant bytes");
+
 impl super::estimator::Estimator {
     /// The specialisation constant that builds an AO pass for it.
     pub(crate) fn constant(self) -> (u32, u32) {
