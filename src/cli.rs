@@ -768,7 +768,6 @@ impl Metric {
             Metric::Fitted => "fitted",
         }
     }
-
 }
 
 /// What `converge` measures.

@@ -14,6 +14,12 @@ int max_mip_level() { return (pc.flags >> FLAGS_MIP_SHIFT) & 63; }
 
 ivec2 full_max() { return ivec2(pc.full_size) - 1; }
 
+// The 2 x 2 from texel t (t to t + 1 on each axis) of a full-resolution image in one
+// gather, in the order (0,0), (1,0), (0,1), (1,1), clamped to the image as the sampler
+// clamps: a gather at the corner they share returns them as (0,1), (1,1), (1,0), (0,0).
+vec4 gather_block(sampler2D tex, ivec2 t) { return textureGather(tex, (vec2(t) + 1.0) * pc.inv_full_size).wzxy; }
+uvec4 gather_block(usampler2D tex, ivec2 t) { return textureGather(tex, (vec2(t) + 1.0) * pc.inv_full_size).wzxy; }
+
 // A normal as the RGBA8 normal targets store it (n * 0.5 + 0.5), not renormalized.
 vec3 decode_normal(vec4 e) { return e.xyz * 2.0 - 1.0; }
 

@@ -229,8 +229,7 @@ struct Loaded {
     camera: Camera,
     reference: Vec<f32>,
     covered: Vec<bool>,
-    /// Set by `load` once the view can render.
-    unfitted: Option<Comparison>,
+    unfitted: Comparison,
 }
 
 fn load(gpu: &Arc<Gpu>, view: &View, request: &TuneRequest, base: &AoDesc) -> Result<Loaded> {
@@ -253,24 +252,29 @@ fn load(gpu: &Arc<Gpu>, view: &View, request: &TuneRequest, base: &AoDesc) -> Re
     let (width, height) = request.size;
     let truth_params = TruthParams { width, height, radius: view.radius_m * view.units_per_metre, spp: request.spp };
     let truth = truth::cached(&scene, &camera, &truth_params)?;
-    let covered = (0..truth.ao.len()).map(|i| truth.covered(i)).collect();
+    let covered: Vec<bool> = (0..truth.ao.len()).map(|i| truth.covered(i)).collect();
     let renderer = Renderer::new(gpu, &scene, &AoDesc { width, height, history: true, ..*base })?;
-    let mut loaded = Loaded { view: *view, renderer, camera, reference: truth.ao, covered, unfitted: None };
-    loaded.unfitted = Some(loaded.compare(&request.unfitted, request)?);
-    Ok(loaded)
+    let unfitted = compare_view(view, (&renderer, &camera), (&truth.ao, &covered), &request.unfitted, request)?;
+    Ok(Loaded { view: *view, renderer, camera, reference: truth.ao, covered, unfitted })
+}
+
+/// `params`' error at `view`, rendered as `request` asks, against its reference.
+fn compare_view(
+    view: &View,
+    (renderer, camera): (&Renderer, &Camera),
+    (reference, covered): (&[f32], &[bool]),
+    params: &AoParams,
+    request: &TuneRequest,
+) -> Result<Comparison> {
+    let p = AoParams { radius: view.radius_m, units_per_metre: view.units_per_metre, ..params.clone() };
+    let ao = still_frames(renderer, camera, (request.mode, request.backend), &p, &[request.frames])?;
+    let ao = ao.first().ok_or_else(|| Error::Internal("a still camera gave no frame".into()))?;
+    Ok(metrics::compare(ao, reference, covered, request.size))
 }
 
 impl Loaded {
-    /// The unfitted configuration's PSNR by `metric` (measured as the view loads).
-    fn unfitted_db(&self, metric: Metric) -> f64 {
-        self.unfitted.as_ref().map_or(f64::NAN, |c| db(metric, c))
-    }
-
     fn compare(&self, params: &AoParams, request: &TuneRequest) -> Result<Comparison> {
-        let p = AoParams { radius: self.view.radius_m, units_per_metre: self.view.units_per_metre, ..params.clone() };
-        let ao = still_frames(&self.renderer, &self.camera, (request.mode, request.backend), &p, &[request.frames])?;
-        let ao = ao.first().ok_or_else(|| Error::Internal("a still camera gave no frame".into()))?;
-        Ok(metrics::compare(ao, &self.reference, &self.covered, request.size))
+        compare_view(&self.view, (&self.renderer, &self.camera), (&self.reference, &self.covered), params, request)
     }
 }
 
@@ -292,7 +296,7 @@ fn objective(views: &[&Loaded], params: &AoParams, request: &TuneRequest) -> Res
     for v in views {
         dbs.push(db(request.metric, &v.compare(params, request)?));
     }
-    let unfitted: Vec<f64> = views.iter().map(|v| v.unfitted_db(request.metric)).collect();
+    let unfitted: Vec<f64> = views.iter().map(|v| db(request.metric, &v.unfitted)).collect();
     Ok(aggregate(request.objective, &dbs, &unfitted))
 }
 
@@ -335,7 +339,7 @@ pub fn tune(gpu: &Arc<Gpu>, request: &TuneRequest, start: &AoParams, base: &AoDe
         results.push(ViewResult {
             name: v.view.name.to_string(),
             held_out: v.view.held_out,
-            unfitted: v.unfitted.ok_or_else(|| Error::Internal(format!("view {:?} loaded without its unfitted comparison", v.view.name)))?,
+            unfitted: v.unfitted,
             untuned: v.compare(start, request)?,
             tuned: v.compare(&tuned, request)?,
         });

@@ -739,7 +739,7 @@ pub fn blur(ao_z: &Grid<[f32; 2]>, c: &PassConstants, axis: (i32, i32)) -> Grid<
 /// `normal_from` of glsl/include/pass/history.glsl, from the linear depth `z`: from the
 /// next neighbour on each axis; None on the last column or row (`has_normal`), which has
 /// none.
-fn surface_normal(z: &Grid<f32>, c: &PassConstants, (x, y): (i32, i32), p: Vec3) -> Option<Vec3> {
+fn normal_from(z: &Grid<f32>, c: &PassConstants, (x, y): (i32, i32), p: Vec3) -> Option<Vec3> {
     if x + 1 >= z.width as i32 || y + 1 >= z.height as i32 {
         return None;
     }
@@ -772,7 +772,7 @@ pub fn history(
         let now = ao_z.at(x, y);
         let z = view_z.at(x, y);
         let p = view_pos(c, x, y, z);
-        let n = surface_normal(view_z, c, (x, y), p);
+        let n = normal_from(view_z, c, (x, y), p);
         let (mut lo, mut hi) = (now[0], now[0]);
         let gamma = data.motion[1];
         if gamma > 0.0 {
@@ -817,7 +817,7 @@ pub fn history(
                 let t = HistoryTexel::unpack(texels.at(tx, ty));
                 let z = then_z.at(tx, ty);
                 // The normal's test where both have one; the depth's alone elsewhere.
-                let same_normal = || match (n_then, surface_normal(then_z, c, (tx, ty), view_pos(c, tx, ty, z))) {
+                let same_normal = || match (n_then, normal_from(then_z, c, (tx, ty), view_pos(c, tx, ty, z))) {
                     (Some(a), Some(b)) => a.dot(b) >= least_cosine,
                     _ => true,
                 };

@@ -88,13 +88,11 @@ bool history_tap(ivec2 tap, float z, vec3 n_then, bool test_normal, out vec2 h) 
 // fetches; each tap decides as history_tap would, without a branch: a CPU rasteriser such
 // as lavapipe runs both sides of every branch.
 void history_taps(ivec2 base, float z, vec3 n_then, bool test_normal, out bool same[4], out vec4 ao, out vec4 frames) {
-    vec2 inv = pc.inv_full_size;
-    // A gather at the corner shared by texels t and t + 1 returns them as (0,1), (1,1),
-    // (1,0), (0,0); reordered to the taps' order (0,0), (1,0), (0,1), (1,1).
-    uvec4 texels = textureGather(history_tex, (vec2(base) + 1.0) * inv).wzxy;
-    vec4 z00 = textureGather(history_z_tex, (vec2(base) + 1.0) * inv).wzxy;
-    vec4 z_right = textureGather(history_z_tex, (vec2(base) + vec2(2.0, 1.0)) * inv).wzxy;
-    vec4 z_down = textureGather(history_z_tex, (vec2(base) + vec2(1.0, 2.0)) * inv).wzxy;
+    // In the taps' order (0,0), (1,0), (0,1), (1,1).
+    uvec4 texels = gather_block(history_tex, base);
+    vec4 z00 = gather_block(history_z_tex, base);
+    vec4 z_right = gather_block(history_z_tex, base + ivec2(1, 0));
+    vec4 z_down = gather_block(history_z_tex, base + ivec2(0, 1));
     // Each tap's right neighbour (x + 1) and lower one (y + 1), in the taps' order.
     vec4 right = vec4(z00.y, z_right.y, z00.w, z_right.w);
     vec4 down = vec4(z00.z, z00.w, z_down.z, z_down.w);

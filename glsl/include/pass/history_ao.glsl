@@ -13,10 +13,10 @@ layout(set = 0, binding = 2, std140) uniform TemporalBlock { TemporalData data; 
 
 #include "history_texel.glsl"
 
-// The 2 x 2 of a gather at the corner shared by texels t and t + 1 in the order (0,0),
-// (1,0), (0,1), (1,1); clamped to the image, as history_ao_z clamps.
-uvec4 history_block(ivec2 t) { return textureGather(history_tex, (vec2(t) + 1.0) * pc.inv_full_size).wzxy; }
-vec4 z_block(ivec2 t) { return quantize_f16(textureGather(view_z_tex, (vec2(t) + 1.0) * pc.inv_full_size).wzxy); }
+// The 2 x 2s of the history and of the depth as history_ao_z reads them (gather_block
+// clamps to the image as it does).
+uvec4 history_block(ivec2 t) { return gather_block(history_tex, t); }
+vec4 z_block(ivec2 t) { return quantize_f16(gather_block(view_z_tex, t)); }
 
 vec2 history_ao(ivec2 px) {
     // The 3 x 3 around px is read as four gathers of each, their 4 x 4 from px - 1 (less the
